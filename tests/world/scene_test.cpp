@@ -1,0 +1,124 @@
+#include <filesystem>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "world/error.h"
+#include "world/file_io.h"
+#include "world/scene.h"
+
+namespace fs = std::filesystem;
+using uavrhc::Error;
+using uavrhc::parse_scene;
+
+namespace {
+
+const char* kValid = R"({
+  "name": "t",
+  "map": {"min": [0, 0, 0], "max": [100, 100, 50]},
+  "buildings": [{"name": "tower", "box": {"min": [40, 40, 0], "max": [60, 60, 30]}}],
+  "vehicle": {"radius": 0.5, "v_max": 10, "a_max": 5, "limit_norm": "inf"},
+  "start": {"position": [5, 5, 0], "velocity": [0, 0, 0]},
+  "goal": {"position": [95, 95, 10]},
+  "planner": {"dt": 1, "weights": {"a": 1, "b": 0.01, "c": 1}}
+})";
+
+// kValid with one substitution, to provoke one error at a time.
+std::string with(const std::string& from, const std::string& to) {
+  std::string text = kValid;
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, from.size(), to);
+}
+
+}  // namespace
+
+TEST_CASE("a valid scene parses with its defaults", "[world][scene]") {
+  const uavrhc::Scene scene = parse_scene(kValid, "scenes/x.json");
+  CHECK(scene.name == "t");
+  CHECK(scene.map.min() == Eigen::Vector3d(0, 0, 0));
+  CHECK(scene.map.max() == Eigen::Vector3d(100, 100, 50));
+  REQUIRE(scene.buildings.size() == 1);
+  CHECK(scene.buildings[0].name == "tower");
+  CHECK(scene.buildings[0].mesh.triangles.size() == 12);
+  CHECK(scene.buildings[0].mesh.bounds().max() == Eigen::Vector3d(60, 60, 30));
+  CHECK(scene.goal.velocity == Eigen::Vector3d::Zero());
+  CHECK(scene.vehicle.limit_norm == uavrhc::LimitNorm::kInf);
+  // Defaults documented in the README.
+  CHECK(scene.planner.avoidance == uavrhc::Avoidance::kSegments);
+  CHECK(scene.planner.formulation == uavrhc::Formulation::kOptimised);
+  CHECK(scene.planner.max_steps == 200);
+  CHECK(scene.planner.goal_tol_position == 0.01);
+  CHECK(scene.planner.adaptive.w_dis == 0.6);
+  CHECK(!scene.planner.adaptive.n_ref.has_value());
+  CHECK(scene.obstacles.boxes_per_building == 1);
+}
+
+TEST_CASE("the shipped paper scenes load", "[world][scene]") {
+  for (const char* name : {"paper_scene_one.json", "paper_scene_two.json"}) {
+    const uavrhc::Scene scene = uavrhc::load_scene(fs::path(UAVRHC_SCENES_DIR) / name);
+    INFO(name);
+    CHECK(scene.buildings.size() == (std::string(name) == "paper_scene_one.json" ? 6u : 11u));
+  }
+}
+
+TEST_CASE("scene errors name the file, the JSON pointer and what was expected",
+          "[world][scene][errors]") {
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("v_max": 10)", R"("v_max": "ten")"), "scenes/x.json"),
+                      R"(scenes/x.json: /vehicle/v_max: expected a positive number, got "ten")");
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("v_max": 10)", R"("v_max": -1)"), "scenes/x.json"),
+                      "scenes/x.json: /vehicle/v_max: expected a positive number, got -1");
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("radius")", R"("radius_m")"), "s.json"),
+                      Catch::StartsWith("s.json: /vehicle/radius_m: unknown field"));
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("name": "t",)", R"("nmae": "t",)"), "s.json"),
+                      Catch::StartsWith("s.json: /nmae: unknown field"));
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("dt": 1)", R"("dt": 0)"), "s.json"),
+                      "s.json: /planner/dt: expected a positive number, got 0");
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("limit_norm": "inf")", R"("limit_norm": "two")"), "s.json"),
+      R"(s.json: /vehicle/limit_norm: expected one of "inf", "poly", got "two")");
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("position": [5, 5, 0])", R"("position": [5, 5])"),
+                                  "s.json"),
+                      "s.json: /start/position: expected an array of 3 numbers [x, y, z], got [5,5]");
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("start": {"position": [5, 5, 0], "velocity": [0, 0, 0]},)", ""),
+                                  "s.json"),
+                      "s.json: /start: missing (this field is required)");
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("max": [100, 100, 50])", R"("max": [100, 100, -5])"),
+                                  "s.json"),
+                      Catch::StartsWith("s.json: /map: expected max > min on every axis"));
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("box": {"min": [40, 40, 0], "max": [60, 60, 30]})",
+                                       R"("box": {"min": [40, 40, 0], "max": [60, 60, 30]}, "mesh": "a.obj")"),
+                                  "s.json"),
+                      Catch::StartsWith("s.json: /buildings/0: expected exactly one of"));
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("a": 1,)", R"("a": "1",)"), "s.json"),
+                      R"(s.json: /planner/weights/a: expected a non-negative number, got "1")");
+  REQUIRE_THROWS_WITH(parse_scene("{\"map\": ", "s.json"),
+                      Catch::StartsWith("s.json: not valid JSON"));
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("dt": 1)", R"("dt": 1, "adaptive": {"w_dis": 0.5})"),
+                                  "s.json"),
+                      "s.json: /planner/adaptive: expected w_dis + w_obs = 1, got 0.5 + 0.4 = 0.9");
+  REQUIRE_THROWS_WITH(uavrhc::load_scene("no/such/scene.json"),
+                      "no/such/scene.json: scene file not found");
+}
+
+TEST_CASE("a missing mesh names the path it tried", "[world][scene][errors]") {
+  const fs::path dir = fs::temp_directory_path() / "uavrhc_scene_test";
+  fs::create_directories(dir);
+  const std::string text =
+      with(R"({"name": "tower", "box": {"min": [40, 40, 0], "max": [60, 60, 30]}})",
+           R"({"mesh": "meshes/missing.obj"})");
+  const fs::path file = dir / "x.json";
+  uavrhc::write_file_atomically(file, text);
+  REQUIRE_THROWS_WITH(uavrhc::load_scene(file),
+                      Catch::Contains("/buildings/0/mesh") &&
+                          Catch::Contains((dir / "meshes/missing.obj").string()));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a malformed regular expression is a scene error", "[world][scene][errors]") {
+  const std::string text =
+      with(R"({"name": "tower", "box": {"min": [40, 40, 0], "max": [60, 60, 30]}})",
+           R"({"mesh": "m.obj", "include": "(unclosed"})");
+  REQUIRE_THROWS_WITH(parse_scene(text, "s.json"),
+                      Catch::StartsWith("s.json: /buildings/0/include: expected a regular expression"));
+}

@@ -1,0 +1,20 @@
+uavrhc_add_library(world
+  SOURCES
+    collision_check.cpp
+    file_io.cpp
+    mesh.cpp
+    mesh_import.cpp
+    obstacle_boxes.cpp
+    scene.cpp
+    trajectory.cpp
+  HEADERS
+    collision_check.h
+    error.h
+    file_io.h
+    mesh.h
+    mesh_import.h
+    obstacle_boxes.h
+    scene.h
+    trajectory.h
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt fcl ccd assimp::assimp)

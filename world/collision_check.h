@@ -1,0 +1,72 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "world/mesh.h"
+#include "world/trajectory.h"
+
+namespace uavrhc {
+
+/// One contact between the vehicle's sphere and a building along the true motion.
+struct Contact {
+  int k = 0;           ///< step: the contact lies on the motion from sample k to k+1
+  double t = 0.0;      ///< time of (first) contact along the trajectory, s
+  std::string obstacle;  ///< building name
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< a witness point on the building
+  double depth = 0.0;  ///< penetration estimate, m (radius minus the centre's distance)
+  bool inside = false;  ///< the sphere's centre is inside a closed building
+};
+
+struct VerificationOptions {
+  double radius = 0.5;      ///< the vehicle's sphere, m
+  double tolerance = 1e-3;  ///< eps: max distance between the parabola and the checked chords, m
+  bool compute_clearance = true;
+  int max_contacts = 100;   ///< stop listing contacts after this many (the verdict is exact)
+};
+
+struct VerificationReport {
+  bool collision_free = true;
+  std::vector<Contact> contacts;
+  bool touches_only_at_start = false;  ///< every contact is at t = 0 (the start state)
+  double min_clearance_m = 0.0;  ///< min over the motion of the distance between the sphere
+                                 ///< surface and any building (negative inside a contact)
+  int min_clearance_k = 0;
+  double min_clearance_t = 0.0;
+  std::string min_clearance_obstacle;
+  Eigen::Vector3d min_clearance_point = Eigen::Vector3d::Zero();  ///< on the building
+  int chords_checked = 0;
+};
+
+/// Checks the true continuous motion of a sphere against building triangles (FCL).
+/// Non-copyable (owns the BVHs), movable.
+///
+/// @code
+/// CollisionChecker checker(scene.buildings);
+/// VerificationReport report = checker.verify(trajectory, {.radius = scene.vehicle.radius});
+/// @endcode
+class CollisionChecker {
+ public:
+  explicit CollisionChecker(const std::vector<Building>& buildings);
+  /// Boxes as closed box obstacles (the second check, against the planner's boxes).
+  CollisionChecker(const std::vector<Eigen::AlignedBox3d>& boxes,
+                   const std::vector<std::string>& names);
+  ~CollisionChecker();
+  CollisionChecker(CollisionChecker&&) noexcept;
+  CollisionChecker& operator=(CollisionChecker&&) noexcept;
+  CollisionChecker(const CollisionChecker&) = delete;
+  CollisionChecker& operator=(const CollisionChecker&) = delete;
+
+  VerificationReport verify(const Trajectory& trajectory,
+                            const VerificationOptions& options) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace uavrhc

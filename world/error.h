@@ -1,0 +1,16 @@
+#pragma once
+
+#include <stdexcept>
+
+namespace uavrhc {
+
+/// The one exception type of the project: misuse and bad input (a scene file, a mesh, a
+/// trajectory file, a command-line value). The message names the file, the field and what
+/// was expected. Expected outcomes (a goal not reached, an infeasible MILP, a collision) are
+/// values, never exceptions.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace uavrhc

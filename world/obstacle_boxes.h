@@ -1,0 +1,59 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "world/scene.h"
+
+namespace uavrhc {
+
+/// One obstacle box exactly as the planner uses it.
+struct ObstacleBox {
+  std::string building;       ///< name of the building it covers
+  int building_index = -1;    ///< index into Scene::buildings (-1: not from a building)
+  Eigen::AlignedBox3d raw;    ///< covers the building's triangles (after clipping/extension)
+  Eigen::AlignedBox3d inflated;  ///< raw grown by radius + margin on every side
+};
+
+/// Per-building extraction figures, for the `boxes` report.
+struct BuildingBoxStats {
+  std::string name;
+  int triangles = 0;
+  int boxes = 0;                 ///< boxes kept for the planner
+  double mesh_box_volume = 0.0;  ///< volume of the building's single bounding box, m^3
+  double boxes_volume = 0.0;     ///< volume of the union of its boxes, m^3
+  double excess_volume = 0.0;    ///< boxes_volume minus the building's enclosed volume (est.)
+};
+
+struct ObstacleSet {
+  std::vector<ObstacleBox> boxes;
+  std::vector<BuildingBoxStats> buildings;
+  double inflation = 0.0;         ///< radius + margin applied to every side, m
+  int dropped_outside_map = 0;    ///< boxes wholly outside the map
+  int removed_contained = 0;      ///< boxes contained in another box
+};
+
+/// Covers each building with up to `settings.boxes_per_building` axis-aligned boxes whose union
+/// contains every triangle (conservative). Exposed for tests; extract_obstacles() uses it.
+std::vector<Eigen::AlignedBox3d> decompose_building(const TriangleMesh& mesh,
+                                                    const ObstacleSettings& settings);
+
+/// How much every box is grown on every side for the planner: `vehicle.radius + planner.margin`,
+/// plus `a_max * dt^2 / 8` with `segments` avoidance (the parabola's largest deviation from
+/// its chord, so the true motion is clear when the chords are).
+double planner_inflation(const Scene& scene);
+
+/// The planner's obstacle boxes: decomposition, clipping to the map, dropping boxes outside it,
+/// extending boxes that stand on the floor below it, removing contained boxes, and inflating
+/// by planner_inflation(scene). What `uavrhc boxes` prints and the planner uses: one mechanism.
+ObstacleSet extract_obstacles(const Scene& scene);
+
+/// Checks what must hold before any planning: positive limits and dt, start and goal inside
+/// the map and outside every inflated box.
+/// @throws Error naming the scene file, the field and, for a blocked start or goal, the
+///         building.
+void validate_query(const Scene& scene, const ObstacleSet& obstacles);
+
+}  // namespace uavrhc

@@ -1,0 +1,368 @@
+#include "world/scene.h"
+
+#include <cmath>
+#include <map>
+#include <regex>
+#include <set>
+#include <string>
+#include <utility>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "world/error.h"
+#include "world/file_io.h"
+#include "world/mesh_import.h"
+
+namespace uavrhc {
+namespace {
+
+using nlohmann::json;
+
+// Shows a JSON value in a message the way the user wrote it, shortened.
+std::string show(const json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+// A view of one JSON object of the scene file that knows its file and JSON pointer, so that
+// every error names both, and that rejects keys it was not asked about (catches typos).
+class Node {
+ public:
+  Node(const json& value, std::string file, std::string pointer)
+      : value_(value), file_(std::move(file)), pointer_(std::move(pointer)) {}
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw Error(fmt::format("{}: {}: {}", file_, pointer_.empty() ? "/" : pointer_, what));
+  }
+  [[noreturn]] void expected(const std::string& what) const {
+    fail(fmt::format("expected {}, got {}", what, show(value_)));
+  }
+
+  const json& value() const { return value_; }
+  const std::string& pointer() const { return pointer_; }
+  const std::string& file() const { return file_; }
+
+  Node object() const {
+    if (!value_.is_object()) expected("an object");
+    return *this;
+  }
+  bool has(const std::string& key) {
+    known_.insert(key);
+    return value_.contains(key) && !value_[key].is_null();
+  }
+  Node at(const std::string& key) {
+    known_.insert(key);
+    if (!value_.contains(key)) {
+      Node(value_, file_, pointer_ + "/" + key).fail("missing (this field is required)");
+    }
+    return Node(value_.at(key), file_, pointer_ + "/" + key);
+  }
+  Node element(std::size_t i) const {
+    return Node(value_.at(i), file_, fmt::format("{}/{}", pointer_, i));
+  }
+  // Rejects keys that were not asked about.
+  void finish() const {
+    for (const auto& item : value_.items()) {
+      if (known_.count(item.key()) == 0) {
+        std::string allowed;
+        for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
+        Node(item.value(), file_, pointer_ + "/" + item.key())
+            .fail(fmt::format("unknown field (allowed here: {})", allowed));
+      }
+    }
+  }
+
+  double number() const {
+    if (!value_.is_number()) expected("a number");
+    const double x = value_.get<double>();
+    if (!std::isfinite(x)) expected("a finite number");
+    return x;
+  }
+  double positive() const {
+    if (!value_.is_number() || !(value_.get<double>() > 0) || !std::isfinite(value_.get<double>()))
+      expected("a positive number");
+    return value_.get<double>();
+  }
+  double non_negative() const {
+    if (!value_.is_number() || !(value_.get<double>() >= 0) ||
+        !std::isfinite(value_.get<double>()))
+      expected("a non-negative number");
+    return value_.get<double>();
+  }
+  int integer(int min_value) const {
+    if (!value_.is_number_integer() && !(value_.is_number() && std::floor(value_.get<double>()) ==
+                                                                   value_.get<double>()))
+      expected(fmt::format("an integer >= {}", min_value));
+    const double x = value_.get<double>();
+    if (x < min_value || x > 1e9) expected(fmt::format("an integer >= {}", min_value));
+    return static_cast<int>(x);
+  }
+  std::string string() const {
+    if (!value_.is_string()) expected("a string");
+    return value_.get<std::string>();
+  }
+  bool boolean() const {
+    if (!value_.is_boolean()) expected("true or false");
+    return value_.get<bool>();
+  }
+  Eigen::Vector3d vec3() const {
+    if (!value_.is_array() || value_.size() != 3) expected("an array of 3 numbers [x, y, z]");
+    Eigen::Vector3d v;
+    for (std::size_t i = 0; i < 3; ++i) v[static_cast<int>(i)] = element(i).number();
+    return v;
+  }
+  template <typename Enum>
+  Enum choice(const std::vector<std::pair<std::string, Enum>>& options) const {
+    std::string names;
+    for (const auto& [name, value] : options) {
+      names += (names.empty() ? "" : ", ") + ("\"" + name + "\"");
+      if (value_.is_string() && value_.get<std::string>() == name) return value;
+    }
+    expected("one of " + names);
+  }
+
+ private:
+  const json& value_;
+  std::string file_;
+  std::string pointer_;
+  std::set<std::string> known_;
+};
+
+Eigen::AlignedBox3d read_box(Node node) {
+  node.object();
+  const Eigen::Vector3d lo = node.at("min").vec3();
+  const Eigen::Vector3d hi = node.at("max").vec3();
+  node.finish();
+  for (int i = 0; i < 3; ++i) {
+    if (!(hi[i] > lo[i])) {
+      node.fail(fmt::format("expected max > min on every axis, got min [{}, {}, {}] and max "
+                            "[{}, {}, {}]", lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()));
+    }
+  }
+  return Eigen::AlignedBox3d(lo, hi);
+}
+
+State read_state(Node node) {
+  node.object();
+  State state;
+  state.position = node.at("position").vec3();
+  if (node.has("velocity")) state.velocity = node.at("velocity").vec3();
+  node.finish();
+  return state;
+}
+
+void read_vehicle(Node node, Vehicle* vehicle) {
+  node.object();
+  if (node.has("radius")) vehicle->radius = node.at("radius").non_negative();
+  if (node.has("v_max")) vehicle->v_max = node.at("v_max").positive();
+  if (node.has("a_max")) vehicle->a_max = node.at("a_max").positive();
+  if (node.has("limit_norm")) {
+    vehicle->limit_norm = node.at("limit_norm").choice<LimitNorm>(
+        {{"inf", LimitNorm::kInf}, {"poly", LimitNorm::kPoly}});
+  }
+  if (node.has("poly_facets")) vehicle->poly_facets = node.at("poly_facets").integer(4);
+  node.finish();
+}
+
+void read_planner(Node node, PlannerSettings* p) {
+  node.object();
+  if (node.has("dt")) p->dt = node.at("dt").positive();
+  if (node.has("weights")) {
+    Node w = node.at("weights").object();
+    if (w.has("a")) p->weights.a = w.at("a").non_negative();
+    if (w.has("b")) p->weights.b = w.at("b").non_negative();
+    if (w.has("c")) p->weights.c = w.at("c").non_negative();
+    w.finish();
+  }
+  if (node.has("avoidance")) {
+    p->avoidance = node.at("avoidance").choice<Avoidance>(
+        {{"segments", Avoidance::kSegments}, {"samples", Avoidance::kSamples}});
+  }
+  if (node.has("formulation")) {
+    p->formulation = node.at("formulation").choice<Formulation>(
+        {{"optimised", Formulation::kOptimised}, {"baseline", Formulation::kBaseline}});
+  }
+  if (node.has("time_limit_s")) p->time_limit_s = node.at("time_limit_s").non_negative();
+  if (node.has("goal_tolerance")) {
+    Node g = node.at("goal_tolerance").object();
+    if (g.has("position")) p->goal_tol_position = g.at("position").positive();
+    if (g.has("velocity")) p->goal_tol_velocity = g.at("velocity").positive();
+    g.finish();
+  }
+  if (node.has("max_steps")) p->max_steps = node.at("max_steps").integer(1);
+  if (node.has("margin")) p->margin = node.at("margin").non_negative();
+  if (node.has("relative_gap")) p->relative_gap = node.at("relative_gap").non_negative();
+  if (node.has("threads")) p->threads = node.at("threads").integer(1);
+  if (node.has("stall_steps")) p->stall_steps = node.at("stall_steps").integer(1);
+  if (node.has("adaptive")) {
+    Node a = node.at("adaptive").object();
+    AdaptiveSettings& s = p->adaptive;
+    if (a.has("w_ini")) {
+      s.w_ini = a.at("w_ini").positive();
+      if (s.w_ini > 0.5) a.at("w_ini").expected("a number in (0, 0.5]");
+    }
+    if (a.has("w_dis")) s.w_dis = a.at("w_dis").non_negative();
+    if (a.has("w_obs")) s.w_obs = a.at("w_obs").non_negative();
+    if (a.has("w_n")) {
+      s.w_n = a.at("w_n").positive();
+      if (s.w_n <= 0.5 || s.w_n > 1) a.at("w_n").expected("a number in (0.5, 1]");
+    }
+    if (a.has("n_ref")) s.n_ref = a.at("n_ref").integer(0);
+    if (a.has("n0_retries")) s.n0_retries = a.at("n0_retries").integer(0);
+    a.finish();
+    if (std::abs(s.w_dis + s.w_obs - 1.0) > 1e-9) {
+      a.fail(fmt::format("expected w_dis + w_obs = 1, got {} + {} = {}", s.w_dis, s.w_obs,
+                         s.w_dis + s.w_obs));
+    }
+  }
+  node.finish();
+}
+
+void read_obstacles(Node node, ObstacleSettings* o) {
+  node.object();
+  if (node.has("boxes_per_building")) o->boxes_per_building = node.at("boxes_per_building").integer(1);
+  if (node.has("excess_tolerance")) o->excess_tolerance = node.at("excess_tolerance").non_negative();
+  if (node.has("ground_extension")) o->ground_extension = node.at("ground_extension").non_negative();
+  if (node.has("ground_tolerance")) o->ground_tolerance = node.at("ground_tolerance").non_negative();
+  node.finish();
+}
+
+std::string checked_regex(Node node) {
+  const std::string pattern = node.string();
+  try {
+    std::regex re(pattern, std::regex::ECMAScript);
+  } catch (const std::regex_error& e) {
+    node.fail(fmt::format("expected a regular expression (ECMAScript), got \"{}\": {}", pattern,
+                          e.what()));
+  }
+  return pattern;
+}
+
+MeshSource read_mesh_source(Node node, const std::filesystem::path& scene_dir) {
+  MeshSource src;
+  const std::string rel = node.at("mesh").string();
+  src.path = (scene_dir / rel).lexically_normal();
+  if (node.has("name")) src.name = node.at("name").string();
+  const bool has_scale = node.has("scale");
+  const bool has_units = node.has("units");
+  if (has_scale && has_units) node.fail("give either \"scale\" or \"units\", not both");
+  if (has_scale) src.scale = node.at("scale").positive();
+  if (has_units) {
+    const std::string u = node.at("units").string();
+    static const std::map<std::string, double> kUnits = {
+        {"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}, {"inch", 0.0254}};
+    if (u == "file") {
+      src.units_from_file = true;
+    } else if (kUnits.count(u) != 0) {
+      src.scale = kUnits.at(u);
+    } else {
+      node.at("units").expected("one of \"m\", \"cm\", \"mm\", \"inch\", \"file\"");
+    }
+  }
+  if (node.has("up_axis")) {
+    src.up_axis = node.at("up_axis").choice<char>({{"z", 'z'}, {"y", 'y'}});
+  }
+  if (node.has("origin")) src.origin = node.at("origin").vec3();
+  if (node.has("translate")) src.translate = node.at("translate").vec3();
+  if (node.has("rotate_z_deg")) src.rotate_z_deg = node.at("rotate_z_deg").number();
+  if (node.has("include")) src.include = checked_regex(node.at("include"));
+  if (node.has("exclude")) src.exclude = checked_regex(node.at("exclude"));
+  if (node.has("group")) src.group = checked_regex(node.at("group"));
+  if (node.has("materials")) {
+    Node m = node.at("materials");
+    if (!m.value().is_array()) m.expected("an array of material indices");
+    for (std::size_t i = 0; i < m.value().size(); ++i) src.materials.push_back(m.element(i).integer(0));
+  }
+  if (node.has("split")) {
+    src.split = node.at("split").choice<SplitMode>(
+        {{"mesh", SplitMode::kMesh}, {"node", SplitMode::kNode}, {"component", SplitMode::kComponent}});
+  }
+  node.finish();
+  return src;
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& json_text, const std::filesystem::path& file) {
+  const std::string file_name = file.string();
+  json root;
+  try {
+    root = json::parse(json_text);
+  } catch (const json::parse_error& e) {
+    throw Error(fmt::format("{}: not valid JSON: {}", file_name, e.what()));
+  }
+  Scene scene;
+  scene.file = file;
+  Node top(root, file_name, "");
+  top.object();
+  scene.name = top.has("name") ? top.at("name").string() : file.stem().string();
+  scene.map = read_box(top.at("map"));
+  if (top.has("vehicle")) read_vehicle(top.at("vehicle"), &scene.vehicle);
+  scene.start = read_state(top.at("start"));
+  scene.goal = read_state(top.at("goal"));
+  if (top.has("planner")) read_planner(top.at("planner"), &scene.planner);
+  if (top.has("obstacles")) read_obstacles(top.at("obstacles"), &scene.obstacles);
+
+  const std::filesystem::path scene_dir = file.has_parent_path() ? file.parent_path() : ".";
+  if (top.has("buildings")) {
+    Node list = top.at("buildings");
+    if (!list.value().is_array()) list.expected("an array of buildings");
+    for (std::size_t i = 0; i < list.value().size(); ++i) {
+      Node entry = list.element(i).object();
+      const bool is_mesh = entry.value().contains("mesh");
+      const bool is_box = entry.value().contains("box");
+      if (is_mesh == is_box) {
+        entry.fail("expected exactly one of \"mesh\" (a mesh file) or \"box\" ({\"min\", \"max\"})");
+      }
+      if (is_box) {
+        Building b;
+        b.name = entry.has("name") ? entry.at("name").string() : fmt::format("box{}", i);
+        b.mesh = box_mesh(read_box(entry.at("box")));
+        b.source_index = static_cast<int>(i);
+        entry.finish();
+        scene.buildings.push_back(std::move(b));
+        continue;
+      }
+      const MeshSource src = read_mesh_source(entry, scene_dir);
+      std::vector<Building> imported;
+      try {
+        imported = import_mesh(src, &scene.import_stats);
+      } catch (const Error& e) {
+        throw Error(fmt::format("{}: {}/mesh: {}", file_name, entry.pointer(), e.what()));
+      }
+      for (Building& b : imported) {
+        b.source_index = static_cast<int>(i);
+        scene.buildings.push_back(std::move(b));
+      }
+    }
+  }
+  top.finish();
+  return scene;
+}
+
+Scene load_scene(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file)) {
+    throw Error(fmt::format("{}: scene file not found", file.string()));
+  }
+  return parse_scene(read_file(file), file);
+}
+
+std::string to_string(LimitNorm norm) { return norm == LimitNorm::kInf ? "inf" : "poly"; }
+std::string to_string(Avoidance avoidance) {
+  return avoidance == Avoidance::kSamples ? "samples" : "segments";
+}
+std::string to_string(Formulation formulation) {
+  return formulation == Formulation::kOptimised ? "optimised" : "baseline";
+}
+std::string to_string(SplitMode split) {
+  switch (split) {
+    case SplitMode::kMesh: return "mesh";
+    case SplitMode::kNode: return "node";
+    case SplitMode::kComponent: return "component";
+  }
+  return "mesh";
+}
+
+}  // namespace uavrhc

@@ -1,0 +1,157 @@
+#include "world/trajectory.h"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "world/error.h"
+#include "world/file_io.h"
+
+namespace uavrhc {
+namespace {
+
+constexpr const char* kHeader = "k,t,x,y,z,vx,vy,vz,ax,ay,az";
+constexpr int kColumns = 11;
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+std::string trim(std::string s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r");
+  return s.substr(first, last - first + 1);
+}
+
+}  // namespace
+
+Eigen::Vector3d Trajectory::position_at(int k, double tau) const {
+  const TrajectorySample& s = samples.at(static_cast<std::size_t>(k));
+  return s.position + s.velocity * tau + 0.5 * s.acceleration * tau * tau;
+}
+
+int Trajectory::first_dynamics_violation(double tol, double* max_error) const {
+  double worst = 0.0;
+  int first = -1;
+  for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
+    const TrajectorySample& s = samples[i];
+    const TrajectorySample& n = samples[i + 1];
+    const Eigen::Vector3d p = s.position + s.velocity * dt + 0.5 * s.acceleration * dt * dt;
+    const Eigen::Vector3d v = s.velocity + s.acceleration * dt;
+    const double err = std::max((p - n.position).cwiseAbs().maxCoeff(),
+                                (v - n.velocity).cwiseAbs().maxCoeff());
+    worst = std::max(worst, err);
+    if (err > tol && first < 0) first = static_cast<int>(i + 1);
+  }
+  if (max_error != nullptr) *max_error = worst;
+  return first;
+}
+
+void write_trajectory_csv(const std::filesystem::path& file, const Trajectory& trajectory) {
+  std::string out = std::string(kHeader) + "\n";
+  for (const TrajectorySample& s : trajectory.samples) {
+    // {:.17g} round-trips a double exactly; -0 is printed as 0 for readable files.
+    auto num = [](double x) { return fmt::format("{:.17g}", x == 0.0 ? 0.0 : x); };
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", s.k, num(s.t), num(s.position.x()),
+                       num(s.position.y()), num(s.position.z()), num(s.velocity.x()),
+                       num(s.velocity.y()), num(s.velocity.z()), num(s.acceleration.x()),
+                       num(s.acceleration.y()), num(s.acceleration.z()));
+  }
+  write_file_atomically(file, out);
+}
+
+Trajectory read_trajectory_csv(const std::filesystem::path& file, double dynamics_tol) {
+  const std::string text = read_file(file);
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  const std::string name = file.string();
+  if (!std::getline(in, line)) throw Error(fmt::format("{}: empty file, expected the header {}", name, kHeader));
+  ++line_no;
+  if (trim(line) != kHeader) {
+    throw Error(fmt::format("{}: line 1: expected the header '{}', got '{}'", name, kHeader,
+                            trim(line)));
+  }
+  Trajectory trajectory;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    const auto fields = split_csv(trim(line));
+    if (static_cast<int>(fields.size()) != kColumns) {
+      throw Error(fmt::format("{}: line {}: expected {} comma-separated columns ({}), got {}",
+                              name, line_no, kColumns, kHeader, fields.size()));
+    }
+    double values[kColumns];
+    for (int c = 0; c < kColumns; ++c) {
+      const std::string f = trim(fields[static_cast<std::size_t>(c)]);
+      std::size_t used = 0;
+      bool ok = !f.empty();
+      if (ok) {
+        try {
+          values[c] = std::stod(f, &used);
+        } catch (const std::exception&) {
+          ok = false;
+        }
+      }
+      if (!ok || used != f.size() || !std::isfinite(values[c])) {
+        throw Error(fmt::format("{}: line {}: column '{}': expected a finite number, got '{}'",
+                                name, line_no, split_csv(kHeader)[static_cast<std::size_t>(c)], f));
+      }
+    }
+    TrajectorySample s;
+    s.k = static_cast<int>(values[0]);
+    const int expected_k = static_cast<int>(trajectory.samples.size());
+    if (values[0] != expected_k) {
+      throw Error(fmt::format("{}: line {}: column 'k': expected {} (rows are consecutive steps "
+                              "from 0), got {}", name, line_no, expected_k, fields[0]));
+    }
+    s.t = values[1];
+    s.position = {values[2], values[3], values[4]};
+    s.velocity = {values[5], values[6], values[7]};
+    s.acceleration = {values[8], values[9], values[10]};
+    trajectory.samples.push_back(s);
+  }
+  if (trajectory.samples.empty()) {
+    throw Error(fmt::format("{}: no rows after the header: expected at least one state", name));
+  }
+  const auto& samples = trajectory.samples;
+  if (samples.size() >= 2) {
+    trajectory.dt = samples[1].t - samples[0].t;
+    if (!(trajectory.dt > 0)) {
+      throw Error(fmt::format("{}: line 3: column 't': expected t to increase (dt > 0)", name));
+    }
+    for (std::size_t i = 1; i < samples.size(); ++i) {
+      const double expected = samples[0].t + static_cast<double>(i) * trajectory.dt;
+      if (std::abs(samples[i].t - expected) > 1e-6 * std::max(1.0, std::abs(expected))) {
+        throw Error(fmt::format("{}: line {}: column 't': expected {} (uniform steps of dt = {}), "
+                                "got {}", name, i + 2, expected, trajectory.dt, samples[i].t));
+      }
+    }
+  }
+  double max_error = 0.0;
+  const int bad = trajectory.first_dynamics_violation(dynamics_tol, &max_error);
+  if (bad >= 0) {
+    const auto& s = samples[static_cast<std::size_t>(bad)];
+    const auto& p = samples[static_cast<std::size_t>(bad - 1)];
+    const Eigen::Vector3d pe = p.position + p.velocity * trajectory.dt +
+                               0.5 * p.acceleration * trajectory.dt * trajectory.dt;
+    throw Error(fmt::format(
+        "{}: line {} (k = {}): the state does not follow from the previous row by the "
+        "double-integrator dynamics (p' = p + v dt + a dt^2/2, v' = v + a dt): expected position "
+        "({:.6g}, {:.6g}, {:.6g}), got ({:.6g}, {:.6g}, {:.6g}); tolerance {}",
+        name, bad + 2, s.k, pe.x(), pe.y(), pe.z(), s.position.x(), s.position.y(),
+        s.position.z(), dynamics_tol));
+  }
+  return trajectory;
+}
+
+}  // namespace uavrhc

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace uavrhc {
+
+/// One sample of a trajectory: the state at step k and the acceleration applied from k to k+1
+/// (zero on the last sample).
+struct TrajectorySample {
+  int k = 0;
+  double t = 0.0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+};
+
+/// A piecewise constant-acceleration trajectory sampled every `dt`: between samples k and k+1
+/// the motion is p(t) = p_k + v_k t + a_k t^2 / 2.
+struct Trajectory {
+  double dt = 1.0;
+  std::vector<TrajectorySample> samples;
+
+  bool empty() const { return samples.empty(); }
+  int steps() const { return samples.empty() ? 0 : static_cast<int>(samples.size()) - 1; }
+  /// Position at time `tau` in [0, dt] after sample k (the exact parabola).
+  Eigen::Vector3d position_at(int k, double tau) const;
+  /// Largest deviation from the double-integrator dynamics between consecutive samples
+  /// (infinity norm over position and velocity), and the first row index where it exceeds
+  /// `tol` (or -1).
+  int first_dynamics_violation(double tol, double* max_error = nullptr) const;
+};
+
+/// Writes `k,t,x,y,z,vx,vy,vz,ax,ay,az` with full precision, atomically (temporary file, then
+/// rename). @throws Error when the file cannot be written.
+void write_trajectory_csv(const std::filesystem::path& file, const Trajectory& trajectory);
+
+/// Reads a trajectory CSV in the format above; `dt` is taken from the t column.
+/// @throws Error naming the file, the row and what was expected: wrong header, malformed
+///         number, non-uniform t, or dynamics that do not hold between two rows (tolerance
+///         `dynamics_tol`, infinity norm).
+Trajectory read_trajectory_csv(const std::filesystem::path& file, double dynamics_tol = 1e-4);
+
+}  // namespace uavrhc
