@@ -1,5 +1,6 @@
 uavrhc_add_library(world
   SOURCES
+    city_generator.cpp
     collision_check.cpp
     file_io.cpp
     mesh.cpp
@@ -8,6 +9,7 @@ uavrhc_add_library(world
     scene.cpp
     trajectory.cpp
   HEADERS
+    city_generator.h
     collision_check.h
     error.h
     file_io.h

@@ -81,7 +81,7 @@ struct PlannerSettings {
 /// What one building is, when a mesh file is split into buildings.
 enum class SplitMode {
   kMesh,       ///< one building per mesh instance (per node that references it)
-  kNode,       ///< one building per node: all meshes of a node and its children
+  kNode,       ///< one building per node that holds meshes: all of its own meshes
   kComponent,  ///< one building per connected component of triangles (shared vertices)
 };
 

@@ -1,0 +1,448 @@
+#include "world/obstacle_boxes.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "world/error.h"
+
+namespace uavrhc {
+namespace {
+
+using Box = Eigen::AlignedBox3d;
+using Polygon = std::vector<Eigen::Vector3d>;
+
+// At most this many split planes are tried per axis and cell (evenly spaced over the distinct
+// vertex coordinates): enough for building footprints, bounded for artist meshes.
+constexpr std::size_t kMaxCandidates = 48;
+// Fewer for the look-ahead, whose cost grows with their number to the power of its depth.
+constexpr std::size_t kLookaheadCandidates = 8;
+
+double volume(const Box& b) { return b.isEmpty() ? 0.0 : b.volume(); }
+
+Box bounds(const std::vector<Polygon>& pieces) {
+  Box b;
+  for (const Polygon& p : pieces) {
+    for (const auto& v : p) b.extend(v);
+  }
+  return b;
+}
+
+// A cell of the decomposition: the building's surface pieces that its box must cover.
+struct Cell {
+  std::vector<Polygon> pieces;
+  Box box;
+  bool evaluated = false;
+  double gain = 0.0;  // volume removed by the best split
+  int axis = 0;
+  double plane = 0.0;
+};
+
+// Sutherland-Hodgman against one half-space; `keep_low` keeps x[axis] <= plane. Points on the
+// plane are set to it exactly, so the two halves meet without a gap.
+Polygon clip(const Polygon& poly, int axis, double plane, bool keep_low) {
+  Polygon out;
+  const auto inside = [&](const Eigen::Vector3d& p) {
+    return keep_low ? p[axis] <= plane : p[axis] >= plane;
+  };
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector3d& a = poly[i];
+    const Eigen::Vector3d& b = poly[(i + 1) % poly.size()];
+    const bool ia = inside(a);
+    const bool ib = inside(b);
+    if (ia) out.push_back(a);
+    if (ia != ib) {
+      const double t = (plane - a[axis]) / (b[axis] - a[axis]);
+      Eigen::Vector3d p = a + t * (b - a);
+      p[axis] = plane;
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+enum class Side { kLow, kHigh, kBoth, kOn };
+
+Side classify(const Polygon& poly, int axis, double plane) {
+  double lo = poly[0][axis];
+  double hi = lo;
+  for (const auto& v : poly) {
+    lo = std::min(lo, v[axis]);
+    hi = std::max(hi, v[axis]);
+  }
+  if (lo == plane && hi == plane) return Side::kOn;
+  if (hi <= plane) return Side::kLow;
+  if (lo >= plane) return Side::kHigh;
+  return Side::kBoth;
+}
+
+// Pieces lying in the split plane can go to either side; put each where it grows the boxes
+// least (a wall on an L's inner corner must not stretch the other arm's box).
+bool on_plane_goes_low(const Box& piece, const Box& low, const Box& high) {
+  if (!low.isEmpty() && low.contains(piece)) return true;
+  if (!high.isEmpty() && high.contains(piece)) return false;
+  const double grow_low = volume(Box(low).extend(piece)) - volume(low);
+  const double grow_high = volume(Box(high).extend(piece)) - volume(high);
+  return grow_low <= grow_high;
+}
+
+std::pair<std::vector<Polygon>, std::vector<Polygon>> split_pieces(
+    const std::vector<Polygon>& pieces, int axis, double plane) {
+  std::vector<Polygon> low;
+  std::vector<Polygon> high;
+  std::vector<const Polygon*> on;
+  for (const Polygon& p : pieces) {
+    switch (classify(p, axis, plane)) {
+      case Side::kLow:
+        low.push_back(p);
+        break;
+      case Side::kHigh:
+        high.push_back(p);
+        break;
+      case Side::kOn:
+        on.push_back(&p);
+        break;
+      case Side::kBoth: {
+        Polygon a = clip(p, axis, plane, true);
+        Polygon b = clip(p, axis, plane, false);
+        if (a.size() >= 3) low.push_back(std::move(a));
+        if (b.size() >= 3) high.push_back(std::move(b));
+        break;
+      }
+    }
+  }
+  Box low_box = bounds(low);
+  Box high_box = bounds(high);
+  for (const Polygon* p : on) {
+    const Box pb = bounds({*p});
+    if (on_plane_goes_low(pb, low_box, high_box)) {
+      low.push_back(*p);
+      low_box.extend(pb);
+    } else {
+      high.push_back(*p);
+      high_box.extend(pb);
+    }
+  }
+  return {std::move(low), std::move(high)};
+}
+
+// Volume of the two boxes a split would give, without building the clipped polygons.
+double split_volume(const std::vector<Polygon>& pieces, int axis, double plane) {
+  Box low;
+  Box high;
+  std::vector<Box> on;
+  for (const Polygon& p : pieces) {
+    switch (classify(p, axis, plane)) {
+      case Side::kLow:
+        for (const auto& v : p) low.extend(v);
+        break;
+      case Side::kHigh:
+        for (const auto& v : p) high.extend(v);
+        break;
+      case Side::kOn:
+        on.push_back(bounds({p}));
+        break;
+      case Side::kBoth:
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          const Eigen::Vector3d& a = p[i];
+          const Eigen::Vector3d& b = p[(i + 1) % p.size()];
+          if (a[axis] <= plane) low.extend(a);
+          if (a[axis] >= plane) high.extend(a);
+          if ((a[axis] < plane) != (b[axis] < plane) && a[axis] != b[axis]) {
+            Eigen::Vector3d x = a + (plane - a[axis]) / (b[axis] - a[axis]) * (b - a);
+            x[axis] = plane;
+            low.extend(x);
+            high.extend(x);
+          }
+        }
+        break;
+    }
+  }
+  for (const Box& pb : on) {
+    if (on_plane_goes_low(pb, low, high)) {
+      low.extend(pb);
+    } else {
+      high.extend(pb);
+    }
+  }
+  return volume(low) + volume(high);
+}
+
+// Distinct vertex coordinates strictly inside the box along `axis`, at most `limit` of them
+// (evenly spaced).
+std::vector<double> candidates(const std::vector<Polygon>& pieces, const Box& box, int axis,
+                               std::size_t limit) {
+  std::vector<double> coords;
+  for (const Polygon& p : pieces) {
+    for (const auto& v : p) {
+      if (v[axis] > box.min()[axis] && v[axis] < box.max()[axis]) coords.push_back(v[axis]);
+    }
+  }
+  std::sort(coords.begin(), coords.end());
+  coords.erase(std::unique(coords.begin(), coords.end()), coords.end());
+  const std::size_t n = coords.size();
+  if (n <= limit) return coords;
+  std::vector<double> picked;
+  for (std::size_t k = 0; k < limit; ++k) picked.push_back(coords[(k * (n - 1)) / (limit - 1)]);
+  return picked;
+}
+
+void evaluate(Cell* cell) {
+  cell->evaluated = true;
+  cell->gain = 0.0;
+  const double whole = volume(cell->box);
+  if (whole <= 0.0) return;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double plane : candidates(cell->pieces, cell->box, axis, kMaxCandidates)) {
+      const double gain = whole - split_volume(cell->pieces, axis, plane);
+      if (gain > cell->gain) {
+        cell->gain = gain;
+        cell->axis = axis;
+        cell->plane = plane;
+      }
+    }
+  }
+}
+
+// U shapes and courtyards gain nothing from any single split: the first cut only pays off
+// after one or two more. Looks `depth` splits ahead (a chain: the split, then the best split of
+// one child, ...) and returns the chain's total gain and its first split.
+double lookahead(const std::vector<Polygon>& pieces, const Box& box, int depth, int* axis,
+                 double* plane) {
+  double best = 0.0;
+  const double whole = volume(box);
+  if (whole <= 0.0 || depth <= 0) return 0.0;
+  for (int a = 0; a < 3; ++a) {
+    for (double c : candidates(pieces, box, a, kLookaheadCandidates)) {
+      double gain = 0.0;
+      if (depth == 1) {
+        gain = whole - split_volume(pieces, a, c);
+      } else {
+        auto [low, high] = split_pieces(pieces, a, c);
+        const Box lb = bounds(low);
+        const Box hb = bounds(high);
+        int unused_axis = 0;
+        double unused_plane = 0.0;
+        gain = whole - volume(lb) - volume(hb) +
+               std::max(lookahead(low, lb, depth - 1, &unused_axis, &unused_plane),
+                        lookahead(high, hb, depth - 1, &unused_axis, &unused_plane));
+      }
+      if (gain > best) {
+        best = gain;
+        *axis = a;
+        *plane = c;
+      }
+    }
+  }
+  return best;
+}
+
+// Volume enclosed by the surface (divergence theorem); exact for closed, consistently oriented
+// meshes, an estimate otherwise, so it is clamped to the bounding box.
+double enclosed_volume(const TriangleMesh& mesh) {
+  double six_v = 0.0;
+  const Eigen::Vector3d c = mesh.bounds().center();
+  for (const auto& t : mesh.triangles) {
+    const Eigen::Vector3d a = mesh.vertices[static_cast<std::size_t>(t[0])] - c;
+    const Eigen::Vector3d b = mesh.vertices[static_cast<std::size_t>(t[1])] - c;
+    const Eigen::Vector3d d = mesh.vertices[static_cast<std::size_t>(t[2])] - c;
+    six_v += a.dot(b.cross(d));
+  }
+  return std::clamp(std::abs(six_v) / 6.0, 0.0, volume(mesh.bounds()));
+}
+
+std::string file_label(const Scene& scene) {
+  return scene.file.empty() ? std::string("scene") : scene.file.string();
+}
+
+std::string point_text(const Eigen::Vector3d& p) {
+  return fmt::format("({}, {}, {})", p.x(), p.y(), p.z());
+}
+
+}  // namespace
+
+std::vector<Eigen::AlignedBox3d> decompose_building(const TriangleMesh& mesh,
+                                                    const ObstacleSettings& settings) {
+  if (mesh.empty()) return {};
+  const Box whole = mesh.bounds();
+  const int k_max = std::max(1, settings.boxes_per_building);
+  if (k_max == 1) return {whole};
+
+  std::vector<Cell> cells(1);
+  cells[0].box = whole;
+  cells[0].pieces.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) {
+    cells[0].pieces.push_back({mesh.vertices[static_cast<std::size_t>(t[0])],
+                               mesh.vertices[static_cast<std::size_t>(t[1])],
+                               mesh.vertices[static_cast<std::size_t>(t[2])]});
+  }
+  const double enclosed = enclosed_volume(mesh);
+  while (static_cast<int>(cells.size()) < k_max) {
+    double total = 0.0;
+    for (const Cell& c : cells) total += volume(c.box);
+    if (total - enclosed <= settings.excess_tolerance * total) break;
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (!cells[i].evaluated) evaluate(&cells[i]);
+      if (cells[i].gain > cells[best].gain) best = i;
+    }
+    int axis = cells[best].axis;
+    double plane = cells[best].plane;
+    if (cells[best].gain <= 1e-9 * total) {
+      const int budget = k_max - static_cast<int>(cells.size());
+      if (budget < 2) break;
+      double chain_gain = 0.0;
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        int a = 0;
+        double c = 0.0;
+        const int depth = cells[i].pieces.size() <= 500 ? std::min(budget, 3) : 2;
+        const double g = lookahead(cells[i].pieces, cells[i].box, depth, &a, &c);
+        if (g > chain_gain) {
+          chain_gain = g;
+          best = i;
+          axis = a;
+          plane = c;
+        }
+      }
+      if (chain_gain <= 1e-9 * total) break;
+    }
+    auto [low, high] = split_pieces(cells[best].pieces, axis, plane);
+    Cell low_cell;
+    low_cell.box = bounds(low);
+    low_cell.pieces = std::move(low);
+    Cell high_cell;
+    high_cell.box = bounds(high);
+    high_cell.pieces = std::move(high);
+    cells[best] = std::move(low_cell);
+    if (!high_cell.pieces.empty())
+      cells.insert(cells.begin() + static_cast<std::ptrdiff_t>(best) + 1, std::move(high_cell));
+  }
+  std::vector<Box> boxes;
+  for (const Cell& c : cells) {
+    if (!c.pieces.empty()) boxes.push_back(c.box);
+  }
+  return boxes;
+}
+
+double planner_inflation(const Scene& scene) {
+  double r = scene.vehicle.radius + scene.planner.margin;
+  if (scene.planner.avoidance == Avoidance::kSegments) {
+    r += scene.vehicle.a_max * scene.planner.dt * scene.planner.dt / 8.0;
+  }
+  return r;
+}
+
+ObstacleSet extract_obstacles(const Scene& scene) {
+  ObstacleSet set;
+  set.inflation = planner_inflation(scene);
+  const Box& map = scene.map;
+  std::vector<ObstacleBox> candidates;
+  std::vector<std::size_t> owner_stats;  // index into set.buildings per candidate
+  for (std::size_t i = 0; i < scene.buildings.size(); ++i) {
+    const Building& b = scene.buildings[i];
+    BuildingBoxStats stats;
+    stats.name = b.name;
+    stats.triangles = static_cast<int>(b.mesh.triangles.size());
+    const std::vector<Box> boxes = decompose_building(b.mesh, scene.obstacles);
+    stats.mesh_box_volume = volume(b.mesh.bounds());
+    for (const Box& box : boxes) stats.boxes_volume += volume(box);
+    stats.excess_volume = std::max(0.0, stats.boxes_volume - enclosed_volume(b.mesh));
+    for (Box box : boxes) {
+      bool outside = false;
+      for (int a = 0; a < 3; ++a) {
+        if (box.min()[a] > map.max()[a] || box.max()[a] < map.min()[a]) outside = true;
+      }
+      if (outside) {
+        ++set.dropped_outside_map;
+        continue;
+      }
+      box = box.intersection(map);
+      // A bottom at the floor would let the planner slip under the building at z = floor.
+      if (box.min().z() - map.min().z() <= scene.obstacles.ground_tolerance) {
+        box.min().z() = map.min().z() - scene.obstacles.ground_extension;
+      }
+      ObstacleBox ob;
+      ob.building = b.name;
+      ob.building_index = static_cast<int>(i);
+      ob.raw = box;
+      candidates.push_back(ob);
+      owner_stats.push_back(set.buildings.size());
+    }
+    set.buildings.push_back(stats);
+  }
+  // Sorting by min x lets the containment scan stop early; ties keep the earlier box.
+  std::vector<std::size_t> order(candidates.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return candidates[a].raw.min().x() < candidates[b].raw.min().x();
+  });
+  std::vector<bool> removed(candidates.size(), false);
+  for (std::size_t oi = 0; oi < order.size(); ++oi) {
+    const std::size_t i = order[oi];
+    const Box& bi = candidates[i].raw;
+    for (std::size_t oj = 0; oj < order.size(); ++oj) {
+      const std::size_t j = order[oj];
+      const Box& bj = candidates[j].raw;
+      if (bj.min().x() > bi.min().x()) break;  // cannot contain bi
+      if (j == i || removed[j] || !bj.contains(bi)) continue;
+      if (bj.isApprox(bi, 0.0) && j > i) continue;  // identical: keep the earlier one
+      removed[i] = true;
+      break;
+    }
+  }
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (removed[i]) {
+      ++set.removed_contained;
+      continue;
+    }
+    ObstacleBox& ob = candidates[i];
+    const Eigen::Vector3d grow = Eigen::Vector3d::Constant(set.inflation);
+    ob.inflated = Box(ob.raw.min() - grow, ob.raw.max() + grow);
+    ++set.buildings[owner_stats[i]].boxes;
+    set.boxes.push_back(std::move(ob));
+  }
+  return set;
+}
+
+void validate_query(const Scene& scene, const ObstacleSet& obstacles) {
+  const std::string file = file_label(scene);
+  const auto positive = [&](double value, const char* pointer) {
+    if (!(value > 0.0)) {
+      throw Error(fmt::format("{}: {}: expected a positive number, got {}", file, pointer, value));
+    }
+  };
+  positive(scene.vehicle.v_max, "/vehicle/v_max");
+  positive(scene.vehicle.a_max, "/vehicle/a_max");
+  positive(scene.planner.dt, "/planner/dt");
+  if (!(scene.vehicle.radius >= 0.0)) {
+    throw Error(fmt::format("{}: /vehicle/radius: expected a non-negative number, got {}", file,
+                            scene.vehicle.radius));
+  }
+  const Box& map = scene.map;
+  const std::pair<const State*, const char*> queries[] = {{&scene.start, "/start/position"},
+                                                          {&scene.goal, "/goal/position"}};
+  for (const auto& [state, pointer] : queries) {
+    const Eigen::Vector3d& p = state->position;
+    if (!map.contains(p)) {
+      throw Error(fmt::format("{}: {}: {} lies outside the map {} .. {}", file, pointer,
+                              point_text(p), point_text(map.min()), point_text(map.max())));
+    }
+    for (const ObstacleBox& box : obstacles.boxes) {
+      // The boundary of an inflated box is allowed: the MILP's constraints are closed.
+      const bool inside = (p.array() > box.inflated.min().array()).all() &&
+                          (p.array() < box.inflated.max().array()).all();
+      if (inside) {
+        throw Error(fmt::format(
+            "{}: {}: {} lies inside building '{}' (inflated by {} m); move it or shrink the "
+            "radius",
+            file, pointer, point_text(p), box.building, obstacles.inflation));
+      }
+    }
+  }
+}
+
+}  // namespace uavrhc
