@@ -24,7 +24,8 @@ struct Contact {
 
 struct VerificationOptions {
   double radius = 0.5;      ///< the vehicle's sphere, m
-  double tolerance = 1e-3;  ///< eps: max distance between the parabola and the checked chords, m
+  double tolerance = 1e-3;  ///< eps, m: contacts are never missed, and reported only when the
+                            ///< clearance is below eps; the clearance is accurate to eps
   bool compute_clearance = true;
   int max_contacts = 100;   ///< stop listing contacts after this many (the verdict is exact)
 };
@@ -34,12 +35,16 @@ struct VerificationReport {
   std::vector<Contact> contacts;
   bool touches_only_at_start = false;  ///< every contact is at t = 0 (the start state)
   double min_clearance_m = 0.0;  ///< min over the motion of the distance between the sphere
-                                 ///< surface and any building (negative inside a contact)
+                                 ///< surface and any building (negative inside a contact:
+                                 ///< minus the largest depth); when clear, within
+                                 ///< [true - tolerance, true].
+                                 ///< 0 when clear and compute_clearance is false; +infinity
+                                 ///< when the checker holds no obstacles
   int min_clearance_k = 0;
   double min_clearance_t = 0.0;
   std::string min_clearance_obstacle;
   Eigen::Vector3d min_clearance_point = Eigen::Vector3d::Zero();  ///< on the building
-  int chords_checked = 0;
+  int chords_checked = 0;  ///< capsule tests of the verdict (chords after subdivision)
 };
 
 /// Checks the true continuous motion of a sphere against building triangles (FCL).
