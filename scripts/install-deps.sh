@@ -11,7 +11,7 @@ packages=(
   libassimp-dev
   catch2
   nlohmann-json3-dev libcli11-dev libfmt-dev
-  libpng-dev libstb-dev
+  libpng-dev libstb-dev fonts-dejavu-core
   glpk-utils
 )
 

@@ -1,0 +1,150 @@
+// Render benchmark: a 1600 x 1200 iso view of the Den Haag LoD2 tile (41k triangles) with seven
+// paths, rendered and written as PNG; the target is under 2 s. Falls back to a generated
+// 40k-triangle city when the tile is absent.
+//
+//   render_bench [SCENE.json] [--out DIR]
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "render/image.h"
+#include "render/offscreen_context.h"
+#include "render/scene_view.h"
+#include "world/city_generator.h"
+#include "world/error.h"
+#include "world/scene.h"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// A double-integrator path through waypoints (PD law, 2-norm acceleration limit, exact
+// integration), so the drawn parabolas are the flown ones.
+uavrhc::Trajectory fly_through(const std::vector<Eigen::Vector3d>& waypoints) {
+  uavrhc::Trajectory t;
+  t.dt = 1.0;
+  Eigen::Vector3d p = waypoints.front(), v = Eigen::Vector3d::Zero();
+  std::size_t target = 1;
+  for (int k = 0; k < 400; ++k) {
+    const bool final_leg = target + 1 == waypoints.size();
+    const Eigen::Vector3d goal = waypoints[target];
+    Eigen::Vector3d a = 0.5 * (goal - p) - 1.3 * v;
+    if (a.norm() > 4.0) a *= 4.0 / a.norm();
+    const bool arrived = final_leg && (goal - p).norm() < 0.05 && v.norm() < 0.05;
+    if (arrived) a.setZero();
+    t.samples.push_back({k, k * t.dt, p, v, a});
+    if (arrived) break;
+    p += v * t.dt + 0.5 * a * t.dt * t.dt;
+    v += a * t.dt;
+    if (!final_leg && (goal - p).norm() < 8.0) ++target;
+  }
+  return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path scene_file;
+#ifdef UAVRHC_SOURCE_DIR
+  scene_file = fs::path(UAVRHC_SOURCE_DIR) / "scenes" / "cities" / "denhaag.json";
+#endif
+  fs::path out_dir = fs::temp_directory_path() / "uavrhc_render_bench";
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--out" && i + 1 < argc) {
+      out_dir = argv[++i];
+    } else {
+      scene_file = arg;
+    }
+  }
+  try {
+    uavrhc::Scene scene;
+    const auto t_load = Clock::now();
+    std::string source;
+    if (!scene_file.empty() && fs::exists(scene_file)) {
+      scene = uavrhc::load_scene(scene_file);
+      source = scene_file.string();
+    } else {
+      uavrhc::CityOptions options;
+      options.buildings = 3400;  // 12 triangles each: ~40k triangles
+      options.size_x = 800.0;
+      options.size_y = 700.0;
+      options.street = 3.0;
+      scene = uavrhc::generate_city(options);
+      source = "generated city (Den Haag tile not found)";
+    }
+    const double load_s = seconds_since(t_load);
+    std::size_t triangles = 0;
+    for (const auto& b : scene.buildings) triangles += b.mesh.triangles.size();
+
+    const Eigen::Vector3d s = scene.start.position, g = scene.goal.position;
+    const Eigen::Vector3d d = g - s;
+    const Eigen::Vector3d side = Eigen::Vector3d(-d.y(), d.x(), 0.0).normalized();
+    const char* labels[] = {"N = 5", "N = 8", "N = 10", "N = 14", "N = 19", "Adaptive", "Full"};
+    uavrhc::RenderRequest request;
+    request.scene = &scene;
+    request.view = uavrhc::View::kIso;
+    request.width = 1600;
+    request.height = 1200;
+    request.title = fmt::format("{}: seven strategies", scene.name);
+    for (int i = 0; i < 7; ++i) {
+      const double offset = (i - 3) * 0.12 * d.norm();
+      const double altitude = 12.0 + 3.0 * i;
+      std::vector<Eigen::Vector3d> waypoints = {s};
+      waypoints.push_back(s + 0.35 * d + side * offset + Eigen::Vector3d(0, 0, altitude - s.z()));
+      waypoints.push_back(s + 0.7 * d + side * (0.6 * offset) +
+                          Eigen::Vector3d(0, 0, altitude - s.z()));
+      waypoints.push_back(g);
+      request.paths.push_back({fly_through(waypoints), labels[i], std::nullopt});
+    }
+
+    fmt::print("## Rendering: {} ({} buildings, {} triangles; scene loaded in {:.2f} s)\n\n",
+               source, scene.buildings.size(), triangles, load_s);
+    fmt::print(
+        "Seven paths, 4x multisampling. The first figure of a process pays Mesa's\n"
+        "start-up; target for the iso view: render + PNG write < 2 s.\n\n");
+    fmt::print("| figure | context s | render s | PNG s | total s |\n");
+    fmt::print("|---|---|---|---|---|\n");
+    const uavrhc::View views[] = {uavrhc::View::kIso, uavrhc::View::kTop, uavrhc::View::kFront,
+                                  uavrhc::View::kSide};
+    for (int repeat = 0; repeat < 2; ++repeat) {
+      for (const auto view : views) {
+        for (bool translucent : {false, true}) {
+          if (repeat == 1 && (view != uavrhc::View::kIso || translucent)) continue;
+          request.view = view;
+          request.translucent_buildings = translucent;
+          const auto t0 = Clock::now();
+          uavrhc::OffscreenContext context(request.width, request.height, 4);
+          const double context_s = seconds_since(t0);
+          const auto t1 = Clock::now();
+          const uavrhc::Image image = uavrhc::render_scene(context, request);
+          const double render_s = seconds_since(t1);
+          const auto t2 = Clock::now();
+          const std::string name =
+              fmt::format("{}{}.png", uavrhc::to_string(view), translucent ? "_glass" : "");
+          uavrhc::write_png(out_dir / name, image);
+          const double png_s = seconds_since(t2);
+          fmt::print("| {} 1600x1200{}{} | {:.3f} | {:.3f} | {:.3f} | {:.3f} |\n",
+                     uavrhc::to_string(view), translucent ? " translucent" : "",
+                     repeat == 0 && view == uavrhc::View::kIso && !translucent ? " (first)" : "",
+                     context_s, render_s, png_s, seconds_since(t0));
+        }
+      }
+    }
+    fmt::print("\nImages in {}\n\n", out_dir.string());
+  } catch (const uavrhc::Error& e) {
+    std::fprintf(stderr, "render_bench: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,335 @@
+#include "render/chart.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/internal/axes.h"
+#include "render/internal/canvas.h"
+#include "render/offscreen_context.h"
+#include "world/error.h"
+
+namespace uavrhc {
+
+using render_detail::Canvas;
+using render_detail::grey;
+using render_detail::HAlign;
+using render_detail::rgba;
+using render_detail::Rgba;
+using render_detail::text_height;
+using render_detail::text_width;
+using render_detail::VAlign;
+
+namespace {
+
+double unit_scale(int width, int height) {
+  return std::max(1.0, std::min(width * 0.75, static_cast<double>(height)) / 400.0);
+}
+
+void check_size(const char* what, int width, int height) {
+  if (width <= 0 || height <= 0) {
+    throw Error(
+        fmt::format("{}: size {}x{}: expected positive width and height", what, width, height));
+  }
+}
+
+void check_values(const char* what, const char* field, const std::vector<double>& values,
+                  std::size_t expected, bool non_negative) {
+  if (values.size() != expected) {
+    throw Error(fmt::format("{}: {} has {} values: expected one per category ({})", what, field,
+                            values.size(), expected));
+  }
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!std::isfinite(values[i]) || (non_negative && values[i] < 0.0)) {
+      throw Error(
+          fmt::format("{}: {}[{}] = {}: expected a finite value >= 0", what, field, i, values[i]));
+    }
+  }
+}
+
+struct Frame {
+  double u = 1.0;
+  double title_y = 0.0;
+  double legend_y = 0.0;
+  std::array<double, 4> plot{};
+};
+
+Frame chart_frame(int width, int height, bool title, bool right_axis) {
+  Frame f;
+  f.u = unit_scale(width, height);
+  const double u = f.u;
+  double y = 5.0 * u;
+  if (title) {
+    f.title_y = y;
+    y += text_height(1.25 * u) + 6.0 * u;
+  }
+  f.legend_y = y;
+  y += 14.0 * u;
+  const double tick_room = text_width("00000", 0.85 * u) + 22.0 * u;
+  f.plot = {tick_room, y, width - (right_axis ? tick_room : 10.0 * u), height - 30.0 * u};
+  if (f.plot[2] - f.plot[0] < 32.0 || f.plot[3] - f.plot[1] < 32.0) {
+    throw Error(
+        fmt::format("chart: size {}x{} leaves no room for the plot: expected a larger "
+                    "image (e.g. 400x300 or more)",
+                    width, height));
+  }
+  return f;
+}
+
+void draw_title(Canvas& canvas, const std::string& title, const Frame& f) {
+  if (title.empty()) return;
+  canvas.text(title, 0.5 * canvas.width(), f.title_y, 1.25 * f.u, grey(0.12f), HAlign::kCenter);
+}
+
+void draw_frame(Canvas& canvas, const Frame& f) {
+  const auto& r = f.plot;
+  const double lw = 0.7 * f.u;
+  const Rgba ink = grey(0.15f);
+  canvas.line(r[0], r[1], r[2], r[1], lw, ink);
+  canvas.line(r[2], r[1], r[2], r[3], lw, ink);
+  canvas.line(r[2], r[3], r[0], r[3], lw, ink);
+  canvas.line(r[0], r[3], r[0], r[1], lw, ink);
+}
+
+// A y axis: ticks and labels on the left (side < 0) or right (side > 0) of the plot, grid
+// lines when asked; `to_pixel` maps a value to a pixel row.
+template <typename ToPixel>
+void draw_y_axis(Canvas& canvas, const Frame& f, const std::vector<double>& values,
+                 const std::vector<std::string>& labels, const std::string& name, int side,
+                 bool grid, const Rgba& ink, ToPixel to_pixel) {
+  const auto& r = f.plot;
+  const double u = f.u, tick = 3.0 * u, ts = 0.85 * u, lw = 0.7 * u;
+  const double x = side < 0 ? r[0] : r[2];
+  double widest = 0.0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double y = to_pixel(values[i]);
+    if (grid) canvas.line(r[0], y, r[2], y, 0.5 * u, grey(0.88f));
+    canvas.line(x, y, x + side * tick, y, lw, ink);
+    canvas.text(labels[i], x + side * (tick + 2.0 * u), y, ts, ink,
+                side < 0 ? HAlign::kRight : HAlign::kLeft, VAlign::kMiddle);
+    widest = std::max(widest, text_width(labels[i], ts));
+  }
+  canvas.text(name, x + side * (tick + 5.0 * u + widest), 0.5 * (r[1] + r[3]), 0.95 * u, ink,
+              HAlign::kCenter, side < 0 ? VAlign::kBottom : VAlign::kTop, true);
+}
+
+}  // namespace
+
+BarLineChartLayout bar_line_chart_layout(const BarLineChartData& data, int width, int height) {
+  constexpr const char* kWhat = "bar/line chart";
+  check_size(kWhat, width, height);
+  const std::size_t n = data.categories.size();
+  if (n == 0) throw Error(fmt::format("{}: no categories: expected at least one", kWhat));
+  check_values(kWhat, "bar_values", data.bar_values, n, true);
+  if (!data.line_values.empty()) check_values(kWhat, "line_values", data.line_values, n, true);
+  const Frame f = chart_frame(width, height, !data.title.empty(), !data.line_values.empty());
+  BarLineChartLayout l;
+  l.plot_rect = f.plot;
+  const double bar_max = *std::max_element(data.bar_values.begin(), data.bar_values.end());
+  // Headroom for the printed values above the tallest bar.
+  l.bar_axis_max = render_detail::nice_ticks_from_zero(bar_max * 1.12, 6).values.back();
+  if (!data.line_values.empty()) {
+    const double line_max = *std::max_element(data.line_values.begin(), data.line_values.end());
+    l.line_axis_max = render_detail::nice_ticks_from_zero(line_max * 1.12, 6).values.back();
+  }
+  const auto& r = f.plot;
+  const double slot = (r[2] - r[0]) / n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double cx = r[0] + (i + 0.5) * slot;
+    const double top = r[3] - (r[3] - r[1]) * data.bar_values[i] / l.bar_axis_max;
+    l.bars.push_back({cx - 0.3 * slot, top, cx + 0.3 * slot, r[3]});
+  }
+  return l;
+}
+
+Image render_bar_line_chart(const BarLineChartData& data, int width, int height) {
+  const BarLineChartLayout l = bar_line_chart_layout(data, width, height);
+  const bool has_line = !data.line_values.empty();
+  const Frame f = chart_frame(width, height, !data.title.empty(), has_line);
+  const double u = f.u;
+  const auto& r = f.plot;
+  const Rgba ink = grey(0.15f);
+  OffscreenContext context(width, height, 4);
+  context.clear({1.0f, 1.0f, 1.0f, 1.0f});
+  Canvas canvas(width, height);
+
+  const auto bar_ticks = render_detail::nice_ticks_from_zero(l.bar_axis_max, 6);
+  auto bar_y = [&](double v) { return r[3] - (r[3] - r[1]) * v / l.bar_axis_max; };
+  std::vector<std::string> labels;
+  for (double v : bar_ticks.values) labels.push_back(bar_ticks.label(v));
+  draw_y_axis(canvas, f, bar_ticks.values, labels, data.bar_label, -1, true, ink, bar_y);
+  canvas.flush({});
+
+  const Rgba bar = rgba(data.bar_color);
+  const Rgba bar_edge{data.bar_color[0] * 0.6f, data.bar_color[1] * 0.6f, data.bar_color[2] * 0.6f,
+                      1.0f};
+  const double slot = (r[2] - r[0]) / data.categories.size();
+  for (std::size_t i = 0; i < l.bars.size(); ++i) {
+    const auto& b = l.bars[i];
+    canvas.rect(b[0], b[1], b[2], b[3], bar_edge);
+    const double e = 0.6 * u;
+    canvas.rect(b[0] + e, b[1] + e, b[2] - e, b[3], bar);
+    canvas.text(render_detail::format_value(data.bar_values[i]), 0.5 * (b[0] + b[2]),
+                b[1] - 3.0 * u, 0.8 * u, ink, HAlign::kCenter, VAlign::kBottom);
+    canvas.line(0.5 * (b[0] + b[2]), r[3], 0.5 * (b[0] + b[2]), r[3] + 3.0 * u, 0.7 * u, ink);
+    canvas.text(data.categories[i], r[0] + (i + 0.5) * slot, r[3] + 5.0 * u, 0.85 * u, ink,
+                HAlign::kCenter);
+  }
+  canvas.flush({});
+
+  if (has_line) {
+    const Rgba line = rgba(data.line_color);
+    const auto line_ticks = render_detail::nice_ticks_from_zero(l.line_axis_max, 6);
+    auto line_y = [&](double v) { return r[3] - (r[3] - r[1]) * v / l.line_axis_max; };
+    labels.clear();
+    for (double v : line_ticks.values) labels.push_back(line_ticks.label(v));
+    draw_y_axis(canvas, f, line_ticks.values, labels, data.line_label, +1, false, line, line_y);
+    std::vector<Eigen::Vector4d> points;
+    for (std::size_t i = 0; i < data.line_values.size(); ++i) {
+      points.push_back(canvas.at_pixel(r[0] + (i + 0.5) * slot, line_y(data.line_values[i])));
+    }
+    canvas.polyline(points, 1.3 * u, line);
+    for (std::size_t i = 0; i < data.line_values.size(); ++i) {
+      const double x = r[0] + (i + 0.5) * slot, y = line_y(data.line_values[i]);
+      canvas.circle(x, y, 3.3 * u, grey(1.0f));
+      canvas.circle(x, y, 2.6 * u, line);
+      // The value to the right of the point, on a white backing so bars do not hide it.
+      const std::string text = render_detail::format_value(data.line_values[i]) + " s";
+      const double tx = x + 5.0 * u, ty = y - 5.0 * u;
+      const double tw = text_width(text, 0.8 * u), th = text_height(0.8 * u);
+      canvas.rect(tx - 1.0 * u, ty - th - 1.5 * u, tx + tw + 1.0 * u, ty + 1.5 * u,
+                  {1.0f, 1.0f, 1.0f, 0.85f});
+      canvas.text(text, tx, ty, 0.8 * u, line, HAlign::kLeft, VAlign::kBottom);
+    }
+  }
+  draw_frame(canvas, f);
+  canvas.text(data.x_label, 0.5 * (r[0] + r[2]), r[3] + 8.0 * u + text_height(0.85 * u), 0.95 * u,
+              ink, HAlign::kCenter);
+  // Legend, centred under the title.
+  {
+    const double s = 0.9 * u, sw = 9.0 * u, gap = 2.5 * u, item_gap = 10.0 * u;
+    double total = sw + gap + text_width(data.bar_label, s);
+    if (has_line) total += item_gap + sw + gap + text_width(data.line_label, s);
+    double x = 0.5 * (width - total);
+    const double cy = f.legend_y + 6.0 * u;
+    canvas.rect(x, cy - 3.0 * u, x + sw, cy + 3.0 * u, bar);
+    x += sw + gap;
+    canvas.text(data.bar_label, x, cy, s, ink, HAlign::kLeft, VAlign::kMiddle);
+    x += text_width(data.bar_label, s) + item_gap;
+    if (has_line) {
+      const Rgba line = rgba(data.line_color);
+      canvas.line(x, cy, x + sw, cy, 1.3 * u, line);
+      canvas.circle(x + 0.5 * sw, cy, 2.6 * u, line);
+      x += sw + gap;
+      canvas.text(data.line_label, x, cy, s, ink, HAlign::kLeft, VAlign::kMiddle);
+    }
+  }
+  draw_title(canvas, data.title, f);
+  canvas.flush({});
+  return context.read_pixels();
+}
+
+Image render_line_chart(const LineChartData& data, int width, int height) {
+  constexpr const char* kWhat = "line chart";
+  check_size(kWhat, width, height);
+  double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
+  std::size_t points = 0;
+  for (std::size_t s = 0; s < data.series.size(); ++s) {
+    const auto& series = data.series[s];
+    if (series.x.size() != series.y.size()) {
+      throw Error(
+          fmt::format("{}: series {} (\"{}\") has {} x and {} y values: expected equal "
+                      "counts",
+                      kWhat, s, series.label, series.x.size(), series.y.size()));
+    }
+    for (std::size_t i = 0; i < series.x.size(); ++i) {
+      const double x = series.x[i], y = series.y[i];
+      if (!std::isfinite(x) || !std::isfinite(y) || (data.log_y && y <= 0.0)) {
+        throw Error(fmt::format("{}: series \"{}\" point {} = ({}, {}): expected finite values{}",
+                                kWhat, series.label, i, x, y, data.log_y ? ", y > 0" : ""));
+      }
+      x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x);
+      y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+      ++points;
+    }
+  }
+  if (points == 0) throw Error(fmt::format("{}: no points: expected at least one", kWhat));
+  const Frame f = chart_frame(width, height, !data.title.empty(), false);
+  const double u = f.u;
+  const auto& r = f.plot;
+  const Rgba ink = grey(0.15f);
+  if (x_hi - x_lo < 1e-12) x_lo -= 1.0, x_hi += 1.0;
+  const double pad = 0.04 * (x_hi - x_lo);
+  x_lo -= pad, x_hi += pad;
+  double ya, yb;  // axis range in axis units (log10 y for log axes)
+  std::vector<double> y_ticks;
+  std::vector<std::string> y_labels;
+  if (data.log_y) {
+    ya = std::floor(std::log10(y_lo));
+    yb = std::ceil(std::log10(y_hi));
+    if (yb - ya < 1.0) yb = ya + 1.0;
+    for (double e = ya; e <= yb + 1e-9; e += 1.0) {
+      y_ticks.push_back(e);
+      const int decimals = std::max(0, -static_cast<int>(e));
+      y_labels.push_back(fmt::format("{:.{}f}", std::pow(10.0, e), decimals));
+    }
+  } else {
+    const auto t = render_detail::nice_ticks_from_zero(y_hi * 1.08, 6);
+    ya = std::min(0.0, y_lo);
+    yb = t.values.back();
+    for (double v : t.values) y_ticks.push_back(v), y_labels.push_back(t.label(v));
+  }
+  auto axis_y = [&](double y) { return data.log_y ? std::log10(y) : y; };
+  auto px = [&](double x) { return r[0] + (r[2] - r[0]) * (x - x_lo) / (x_hi - x_lo); };
+  auto py = [&](double a) { return r[3] - (r[3] - r[1]) * (a - ya) / (yb - ya); };
+
+  OffscreenContext context(width, height, 4);
+  context.clear({1.0f, 1.0f, 1.0f, 1.0f});
+  Canvas canvas(width, height);
+  draw_y_axis(canvas, f, y_ticks, y_labels, data.y_label, -1, true, ink, py);
+  const auto xt = render_detail::nice_ticks(x_lo, x_hi, 8);
+  for (double v : xt.values) {
+    canvas.line(px(v), r[1], px(v), r[3], 0.5 * u, grey(0.9f));
+    canvas.line(px(v), r[3], px(v), r[3] + 3.0 * u, 0.7 * u, ink);
+    canvas.text(xt.label(v), px(v), r[3] + 5.0 * u, 0.85 * u, ink, HAlign::kCenter);
+  }
+  canvas.flush({});
+  for (std::size_t s = 0; s < data.series.size(); ++s) {
+    const auto& series = data.series[s];
+    const Rgba color = rgba(path_palette(static_cast<int>(s)));
+    std::vector<Eigen::Vector4d> pts;
+    for (std::size_t i = 0; i < series.x.size(); ++i) {
+      pts.push_back(canvas.at_pixel(px(series.x[i]), py(axis_y(series.y[i]))));
+    }
+    canvas.polyline(pts, 1.3 * u, color);
+    for (std::size_t i = 0; i < series.x.size(); ++i) {
+      canvas.circle(px(series.x[i]), py(axis_y(series.y[i])), 3.0 * u, grey(1.0f));
+      canvas.circle(px(series.x[i]), py(axis_y(series.y[i])), 2.4 * u, color);
+    }
+  }
+  draw_frame(canvas, f);
+  canvas.text(data.x_label, 0.5 * (r[0] + r[2]), r[3] + 8.0 * u + text_height(0.85 * u), 0.95 * u,
+              ink, HAlign::kCenter);
+  {
+    const double s = 0.9 * u, sw = 9.0 * u, gap = 2.5 * u, item_gap = 10.0 * u;
+    double total = 0.0;
+    for (const auto& series : data.series) total += sw + gap + text_width(series.label, s);
+    total += item_gap * (data.series.size() - 1);
+    double x = 0.5 * (width - total);
+    const double cy = f.legend_y + 6.0 * u;
+    for (std::size_t i = 0; i < data.series.size(); ++i) {
+      const Rgba color = rgba(path_palette(static_cast<int>(i)));
+      canvas.line(x, cy, x + sw, cy, 1.3 * u, color);
+      canvas.circle(x + 0.5 * sw, cy, 2.4 * u, color);
+      x += sw + gap;
+      canvas.text(data.series[i].label, x, cy, s, ink, HAlign::kLeft, VAlign::kMiddle);
+      x += text_width(data.series[i].label, s) + item_gap;
+    }
+  }
+  draw_title(canvas, data.title, f);
+  canvas.flush({});
+  return context.read_pixels();
+}
+
+}  // namespace uavrhc
