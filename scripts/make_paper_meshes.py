@@ -9,15 +9,17 @@ import pathlib
 
 SCENES = {
     # map 75 x 120 x 40 (E 30..105, N -60..60); start (65, -60, 0), goal (98, 50, 10).
-    # Two staggered walls reaching the 40 m ceiling force an S-shaped detour; two lower
-    # buildings can be overflown.
+    # The start sits in a pocket (b5 north of it, b6 east, both to the 40 m ceiling) open to
+    # the west: a short horizon sees no way out that lowers the cost and is trapped (N <= 5).
+    # A wall from the floor to the ceiling (b1 + b2, E 30..94) leaves a narrow gap at the east
+    # edge, and a 30 m block (b3) stands before the goal; b4 is low. M* = 16 > M_min = 13.
     "paper_scene_one": [
-        ("b1", (30, -32, 0), (58, -18, 40)),
-        ("b2", (58, -32, 0), (88, -18, 40)),
-        ("b3", (47, 8, 0), (76, 22, 40)),
-        ("b4", (76, 8, 0), (105, 22, 40)),
-        ("b5", (78, 34, 0), (90, 44, 25)),
-        ("b6", (38, -54, 0), (50, -44, 20)),
+        ("b1", (30, -15, 0), (62, -3, 40)),
+        ("b2", (62, -15, 0), (94, -3, 40)),
+        ("b3", (70, 20, 0), (95, 32, 30)),
+        ("b4", (40, 25, 0), (55, 40, 15)),
+        ("b5", (60, -50, 0), (80, -44, 40)),
+        ("b6", (80, -60, 0), (88, -44, 40)),
     ],
     # map 200 x 300 x 100 (E 0..200, N 0..300); start (0, 0, 0), goal (200, 300, 50).
     "paper_scene_two": [

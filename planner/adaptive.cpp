@@ -1,0 +1,88 @@
+#include "planner/adaptive.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "planner/min_steps.h"
+
+namespace uavrhc {
+
+int reference_horizon(const Scene& scene, int obstacle_count) {
+  if (scene.planner.adaptive.n_ref) return *scene.planner.adaptive.n_ref;
+  const double side = scene.map.sizes().maxCoeff();
+  const int size = side <= 1000.0 ? 0 : side <= 5000.0 ? 1 : 2;
+  static const int kTable[3][3] = {{20, 50, 100}, {50, 100, 200}, {100, 200, 500}};
+  const int row = obstacle_count <= 5 ? 0 : obstacle_count <= 10 ? 1 : 2;
+  return kTable[row][size];
+}
+
+FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_min, int n0,
+                        const SolveContext& context) {
+  FullPlan out;
+  const auto& w = scene.planner.weights;
+  const int retries = std::max(0, scene.planner.adaptive.n0_retries);
+  const long cap_long = static_cast<long>(std::max(n0, 1)) << std::min(retries, 16);
+  const int cap = static_cast<int>(std::min<long>(cap_long, 100000));
+  const bool grow = w.c <= w.a;
+  int horizon = std::max(1, grow ? m_min : n0);
+  std::optional<HorizonPlan> previous;
+  while (true) {
+    const std::vector<Eigen::Vector3d> guess =
+        previous ? shifted_guess(*previous, 0, horizon) : std::vector<Eigen::Vector3d>{};
+    HorizonSolve solved = solve_horizon(scene, obstacles, scene.start, 0, horizon, guess, context);
+    out.solves.push_back(solved.record);
+    if (!solved.plan) {
+      out.reason = solved.record.status == SolveStatus::kInfeasible
+                       ? "infeasible at k = 0 (N = " + std::to_string(horizon) +
+                             "): no plan avoids the obstacles"
+                       : to_string(solved.record.status) + " in the M* solve at N = " +
+                             std::to_string(horizon);
+      return out;
+    }
+    if (const auto arrival = plan_arrival(*solved.plan, scene)) {
+      out.plan = std::move(solved.plan);
+      out.m_star = *arrival;
+      out.horizon = horizon;
+      return out;
+    }
+    if (horizon >= cap) {
+      out.reason = "no optimal plan reaches the goal within N = " + std::to_string(horizon) +
+                   " (N_0 = " + std::to_string(n0) + " grown " + std::to_string(retries) +
+                   " times)";
+      return out;
+    }
+    int next = 2 * horizon;
+    if (grow) {
+      const State& last = solved.plan->states.back();
+      const int missing = minimum_steps_between(last, scene.goal, scene.vehicle,
+                                                scene.planner.dt, scene.map);
+      next = horizon + std::max(1, missing);
+    }
+    horizon = std::min(next, cap);
+    previous = std::move(solved.plan);
+  }
+}
+
+AdaptiveUpdate adaptive_update(const Scene& scene, const ObstacleSet& obstacles,
+                               const HorizonPlan& plan, int m_star, int n0) {
+  AdaptiveUpdate u;
+  const AdaptiveSettings& a = scene.planner.adaptive;
+  const double dis = (scene.goal.position - scene.start.position).norm();
+  const Eigen::Vector3d p = plan.states.front().position;
+  const Eigen::Vector3d q = plan.states.back().position;
+  u.rho_dis = dis > 0.0 ? (p - q).norm() / dis : 0.0;
+  const double half = plan.horizon() * scene.planner.dt * scene.vehicle.v_max;
+  const Eigen::AlignedBox3d region(p.array() - half, p.array() + half);
+  for (const ObstacleBox& b : obstacles.boxes) {
+    if (region.intersects(b.inflated)) ++u.region_obstacles;
+  }
+  const int total = static_cast<int>(obstacles.boxes.size());
+  u.rho_obs = total > 0 ? static_cast<double>(u.region_obstacles) / total : 0.0;
+  u.w_env = a.w_dis * u.rho_dis + a.w_obs * u.rho_obs;
+  const int n = static_cast<int>(std::ceil(a.w_n * u.w_env * m_star - 1e-9));
+  u.next_horizon = std::clamp(n, 1, std::max(1, n0));
+  return u;
+}
+
+}  // namespace uavrhc

@@ -1,0 +1,50 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "planner/horizon_problem.h"
+#include "planner/planner.h"
+#include "planner/receding_horizon.h"
+
+namespace uavrhc {
+
+/// Table 1's N_ref by obstacle count and map size (largest side: Small <= 1000 m, Middle
+/// <= 5000 m, Big), unless the scene overrides it (planner.adaptive.n_ref).
+int reference_horizon(const Scene& scene, int obstacle_count);
+
+/// The optimal plan from the start and its arrival step M* (PAPER.md section 4, step 4).
+struct FullPlan {
+  std::optional<HorizonPlan> plan;  ///< the reaching plan, when found
+  std::optional<int> m_star;
+  int horizon = 0;                  ///< N of the solve that produced `plan`
+  std::vector<SolveRecord> solves;  ///< in order; the last one produced `plan`
+  std::string reason;               ///< why there is no plan
+};
+
+/// Finds the plan the paper gets from Algorithm 1 with N_0. Since the cost of P(0, N) on the
+/// first N steps of any plan is at most its cost in P(0, N') for N' > N when c <= a, an
+/// optimum of P(0, N) that reaches the goal is also an optimum of every longer horizon: so the
+/// search solves N = M_min, then N + (obstacle-free steps still missing from the plan's last
+/// state), until the plan reaches, up to N_0 * 2^n0_retries. With c > a it solves N_0 directly
+/// and doubles it (n0_retries times) when the plan does not reach.
+FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_min, int n0,
+                        const SolveContext& context);
+
+/// Algorithm 2's horizon update after a non-reaching plan at step k.
+struct AdaptiveUpdate {
+  int next_horizon = 1;
+  double rho_dis = 0.0;
+  double rho_obs = 0.0;
+  double w_env = 0.0;
+  int region_obstacles = 0;  ///< On(k)
+};
+
+/// N = clamp(ceil(w_n * w_env * M*), 1, N_0) with w_env = w_dis * rho_dis + w_obs * rho_obs,
+/// rho_dis = |p[k|k] - p[k+N|k]|_2 / |p_f - p_0|_2 and rho_obs = On(k) / On, On(k) = boxes
+/// meeting the box of half-width N * dt * v_max around p[k|k].
+AdaptiveUpdate adaptive_update(const Scene& scene, const ObstacleSet& obstacles,
+                               const HorizonPlan& plan, int m_star, int n0);
+
+}  // namespace uavrhc

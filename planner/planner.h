@@ -1,0 +1,90 @@
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "planner/cost.h"
+#include "planner/min_steps.h"
+#include "planner/planner_types.h"
+#include "world/obstacle_boxes.h"
+#include "world/scene.h"
+#include "world/trajectory.h"
+
+namespace uavrhc {
+
+/// The horizon strategies of PAPER.md sections 3-4.
+enum class StrategyKind {
+  kFull,      ///< one solve whose horizon reaches the goal (the paper's N = M*, the optimum)
+  kFixed,     ///< Algorithm 1 with RunOptions::horizon
+  kAdaptive,  ///< Algorithm 2
+  kFuel,      ///< Algorithm 1 with N = ceil(M* / 2)
+  kRealtime,  ///< Algorithm 1 with N = ceil(M* / 3)
+};
+
+/// "full", "fixed", "adaptive", "fuel", "realtime".
+std::string to_string(StrategyKind strategy);
+
+/// One MILP solved during a run (a row of steps.csv).
+struct SolveRecord {
+  int k = 0;            ///< step at which P(k, N) was solved
+  int horizon = 0;      ///< N
+  int obstacles = 0;    ///< boxes that constrain P(k, N) (after reachability pruning)
+  int binaries = 0;
+  int constraints = 0;  ///< rows
+  int columns = 0;
+  SolveStatus status = SolveStatus::kError;
+  double objective = 0.0;  ///< MILP objective (0 without a solution)
+  double solve_s = 0.0;
+  long nodes = 0;
+  bool preflight = false;  ///< before take-off: the M* search (adaptive, fuel, realtime, full)
+  bool fallback = false;   ///< no solution: the rest of the previous plan was applied
+};
+
+struct RunOptions {
+  StrategyKind strategy = StrategyKind::kAdaptive;
+  int horizon = 0;  ///< N for kFixed (>= 1); ignored otherwise
+  bool verbose = false;  ///< CBC's log on stdout
+  /// Writes every P(k, N) as k<k>_N<N>.lp and k<k>_N<N>.mps into this folder.
+  std::optional<std::filesystem::path> export_model_dir;
+};
+
+struct RunResult {
+  StrategyKind strategy = StrategyKind::kAdaptive;
+  /// fixed N; the N used by fuel and realtime; for full the N of the solve whose plan is flown.
+  std::optional<int> horizon;
+  /// Executed closed loop, k = 0..arrival (or the last step reached).
+  Trajectory trajectory;
+  bool reached = false;
+  std::optional<int> arrival_step;  ///< M
+  double cost = 0.0;                ///< trajectory_cost() of `trajectory`
+  std::string reason;               ///< why not reached, or notes (fallbacks, time limits)
+  std::vector<SolveRecord> solves;  ///< every MILP, pre-flight ones flagged
+  int m_min = 0;
+  std::optional<int> m_star;        ///< arrival step of the optimal (full) plan, when computed
+  std::optional<int> n0;            ///< N_0 = M_min + N_ref (adaptive, fuel, realtime, full)
+  double preflight_solve_s = 0.0;   ///< seconds in pre-flight solves
+
+  /// All solves, pre-flight included (counted in the totals, issue 6).
+  int solves_count() const;
+  double total_solve_s() const;
+  double mean_solve_s() const;
+  double max_solve_s() const;
+  /// In-flight solves only (preflight == false): the real-time figures. Mean and max are 0
+  /// when there is none.
+  int inflight_count() const;
+  double inflight_total_s() const;
+  double inflight_mean_s() const;
+  double inflight_max_s() const;
+  long total_nodes() const;
+};
+
+/// Runs one strategy on a scene: validates the query, computes M_min (and M* where needed),
+/// and flies the receding-horizon loop. Expected failures (not reached, infeasible, no
+/// solution within the time limit) are in the result, not exceptions.
+/// @throws Error for misuse: a fixed horizon < 1, a bad scene (validate_query()).
+RunResult run_strategy(const Scene& scene, const ObstacleSet& obstacles,
+                       const RunOptions& options);
+
+}  // namespace uavrhc

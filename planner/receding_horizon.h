@@ -1,0 +1,68 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "planner/horizon_problem.h"
+#include "planner/planner.h"
+
+namespace uavrhc {
+
+/// What every solve of a run shares.
+struct SolveContext {
+  bool verbose = false;
+  std::optional<std::filesystem::path> export_model_dir;
+};
+
+/// One solved P(k, N): its record and, when the solver found one, the plan.
+struct HorizonSolve {
+  SolveRecord record;
+  std::optional<HorizonPlan> plan;
+};
+
+/// Builds and solves P(k, N) from `current`. `guess` (positions for steps 0..N, may be empty)
+/// becomes the MIP start in the optimised formulation. Exports the model when asked.
+HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles,
+                           const State& current, int k, int horizon,
+                           const std::vector<Eigen::Vector3d>& guess, const SolveContext& context);
+
+/// True when |p - p_f|_inf <= tol_p and |v - v_f|_inf <= tol_v.
+bool at_goal(const State& state, const Scene& scene);
+
+/// When the plan's last state is at the goal: the first step i from which every planned state
+/// is at the goal (the plan's arrival); otherwise nullopt.
+std::optional<int> plan_arrival(const HorizonPlan& plan, const Scene& scene);
+
+/// Positions for a MIP start of a horizon-N problem: the plan shifted by `shift` steps, the
+/// last position held where the plan runs out.
+std::vector<Eigen::Vector3d> shifted_guess(const HorizonPlan& plan, int shift, int horizon);
+
+/// After a solve whose plan does not reach the goal: the N of the next solve.
+using HorizonUpdate = std::function<int(int k, int horizon, const HorizonPlan& plan)>;
+
+/// Algorithm 1's loop from the scene's start, with the horizon given by `update`.
+struct RecedingRun {
+  Trajectory trajectory;
+  bool reached = false;
+  std::optional<int> arrival_step;
+  std::string reason;
+  std::vector<SolveRecord> solves;
+};
+
+/// Flies Algorithm 1: solve P(k, N); when the plan reaches, execute it and stop; otherwise
+/// apply its first input. Stops as not reached after `max_steps`, after `stall_steps` without
+/// a new closest approach, or on an infeasible problem; a solve without a solution falls back
+/// to the previous plan's next input while one is left.
+RecedingRun run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles,
+                                 int initial_horizon, const HorizonUpdate& update,
+                                 const SolveContext& context);
+
+/// Applies x[k+1] = A x[k] + B u[k] exactly.
+State step_dynamics(const State& x, const Eigen::Vector3d& u, double dt);
+
+}  // namespace uavrhc

@@ -1,0 +1,112 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "planner/cbc_solver.h"
+#include "planner/horizon_problem.h"
+#include "test_support.h"
+
+using namespace uavrhc;
+
+namespace {
+
+double solve_optimum(const Scene& s, const ObstacleSet& o, int n) {
+  const HorizonProblem p(s, o, s.start, n);
+  const MilpSolution r = solve_with_cbc(p.model(), CbcOptions{});
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  return r.objective;
+}
+
+}  // namespace
+
+TEST_CASE("1-step and 2-step problems have their hand-derived optima", "[planner][horizon]") {
+  // From rest at 0 to p_f = (1, 0, 0), dt = 1, a = b... weights a = c = 1, b = 0.01.
+  Scene s = test::open_scene({-10, -10, -10}, {10, 10, 10}, {0, 0, 0}, {1, 0, 0});
+  const ObstacleSet none;
+  // N = 1: p1 = u/2, v1 = u, cost |u/2 - 1| + |u| + 0.01 |u|; for 0 <= u <= 2 it is
+  // 1 + 0.51 u, for u < 0 larger: optimum u = 0, cost 1.
+  CHECK(solve_optimum(s, none, 1) == Approx(1.0).margin(1e-9));
+  // N = 2: p1 = u0/2, v1 = u0, p2 = 1.5 u0 + 0.5 u1, v2 = u0 + u1. u0 = 1, u1 = -1 reaches the
+  // goal at rest: stage |0.5 - 1| + |1| = 1.5, terminal 0, inputs 0.02: 1.52. A grid search
+  // over (u0, u1) (step 0.01, all the kinks' intersections on it) confirms it is the minimum.
+  double grid = 1e9;
+  for (int i = -500; i <= 500; ++i) {
+    for (int j = -500; j <= 500; ++j) {
+      const double u0 = i * 0.01, u1 = j * 0.01;
+      const double p1 = u0 / 2, v1 = u0, p2 = 1.5 * u0 + 0.5 * u1, v2 = u0 + u1;
+      grid = std::min(grid, std::abs(p1 - 1) + std::abs(v1) + std::abs(p2 - 1) + std::abs(v2) +
+                                0.01 * (std::abs(u0) + std::abs(u1)));
+    }
+  }
+  CHECK(grid == Approx(1.52).margin(1e-12));
+  CHECK(solve_optimum(s, none, 2) == Approx(1.52).margin(1e-9));
+}
+
+TEST_CASE("reachable boxes contain every simulated trajectory", "[planner][horizon]") {
+  const Scene s = test::open_scene({-100, -100, -100}, {100, 100, 100}, {0, 0, 0}, {1, 0, 0});
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  State x0;
+  x0.velocity = Eigen::Vector3d(7, -3, 0);
+  const auto reach = reachable_boxes(x0, 10, s.vehicle, 1.0, s.map);
+  for (int trial = 0; trial < 500; ++trial) {
+    Eigen::Vector3d p = x0.position, v = x0.velocity;
+    for (int i = 1; i <= 10; ++i) {
+      Eigen::Vector3d a(u(rng), u(rng), u(rng));
+      a *= 5.0;
+      if (trial % 3 == 0) a = a.cwiseSign() * 5.0;  // bang-bang extremes
+      Eigen::Vector3d vn = (v + a).cwiseMax(-10.0).cwiseMin(10.0);
+      a = vn - v;
+      p += v + 0.5 * a;
+      v = vn;
+      REQUIRE(reach[static_cast<std::size_t>(i)].exteriorDistance(p) < 1e-9);
+    }
+  }
+}
+
+TEST_CASE("pruned optimised formulation has the baseline's optimum", "[planner][horizon]") {
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    auto [s, o] = test::random_scene(seed);
+    for (Avoidance mode : {Avoidance::kSamples, Avoidance::kSegments}) {
+      s.planner.avoidance = mode;
+      const int n = 5 + static_cast<int>(seed % 4);
+      s.planner.formulation = Formulation::kOptimised;
+      const double opt = solve_optimum(s, o, n);
+      const HorizonProblem pruned(s, o, s.start, n);
+      s.planner.formulation = Formulation::kBaseline;
+      const double base = solve_optimum(s, o, n);
+      const HorizonProblem full(s, o, s.start, n);
+      INFO("seed " << seed << " mode " << to_string(mode) << " N " << n);
+      CHECK(opt == Approx(base).epsilon(1e-6));
+      CHECK(pruned.binaries() <= full.binaries());
+    }
+  }
+}
+
+TEST_CASE("segments keep chords clear and cost at least as much as samples",
+          "[planner][horizon]") {
+  // A thin wall the sample-only plan can cut a corner of.
+  Scene s = test::open_scene({0, 0, 0}, {60, 60, 10}, {5, 5, 0}, {50, 50, 0});
+  s.map.max().z() = 0.0;  // planar
+  const ObstacleSet o = test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(20, 20, -5),
+                                                         Eigen::Vector3d(30, 30, 5))});
+  s.planner.avoidance = Avoidance::kSamples;
+  const double samples = solve_optimum(s, o, 10);
+  s.planner.avoidance = Avoidance::kSegments;
+  const HorizonProblem p(s, o, s.start, 10);
+  const MilpSolution r = solve_with_cbc(p.model(), CbcOptions{});
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  CHECK(r.objective >= samples - 1e-6);
+  const HorizonPlan plan = p.plan(r.values);
+  const auto& box = o.boxes[0].inflated;
+  for (int i = 0; i < plan.horizon(); ++i) {
+    for (int q = 0; q <= 20; ++q) {
+      const double t = q / 20.0;
+      const Eigen::Vector3d c = (1 - t) * plan.states[i].position + t * plan.states[i + 1].position;
+      const Eigen::Vector3d inner_lo = box.min().array() + 1e-5;
+      const Eigen::Vector3d inner_hi = box.max().array() - 1e-5;
+      REQUIRE_FALSE(Eigen::AlignedBox3d(inner_lo, inner_hi).contains(c));
+    }
+  }
+}

@@ -1,0 +1,201 @@
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+
+#include "planner/planner.h"
+#include "test_support.h"
+
+using namespace uavrhc;
+
+namespace {
+
+RunResult run(const Scene& s, const ObstacleSet& o, StrategyKind k, int n = 0) {
+  RunOptions options;
+  options.strategy = k;
+  options.horizon = n;
+  return run_strategy(s, o, options);
+}
+
+// Dynamics, limits, map bounds, and every sample and chord outside the inflated boxes.
+void check_invariants(const Scene& s, const ObstacleSet& o, const RunResult& r) {
+  const auto& t = r.trajectory.samples;
+  REQUIRE(!t.empty());
+  CHECK((t.front().position - s.start.position).norm() < 1e-12);
+  const double dt = s.planner.dt;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    CHECK(t[k].velocity.lpNorm<Eigen::Infinity>() <= s.vehicle.v_max + 1e-6);
+    CHECK(t[k].acceleration.lpNorm<Eigen::Infinity>() <= s.vehicle.a_max + 1e-6);
+    CHECK(s.map.exteriorDistance(t[k].position) <= 1e-6);
+    if (k + 1 == t.size()) break;
+    const Eigen::Vector3d p = t[k].position + dt * t[k].velocity + 0.5 * dt * dt * t[k].acceleration;
+    const Eigen::Vector3d v = t[k].velocity + dt * t[k].acceleration;
+    CHECK((p - t[k + 1].position).norm() < 1e-9);
+    CHECK((v - t[k + 1].velocity).norm() < 1e-9);
+    for (const auto& b : o.boxes) {
+      const Eigen::AlignedBox3d inner(b.inflated.min().array() + 1e-5,
+                                      b.inflated.max().array() - 1e-5);
+      for (int q = 0; q <= 10; ++q) {
+        const double a = q / 10.0;
+        const Eigen::Vector3d c = (1 - a) * t[k].position + a * t[k + 1].position;
+        if (s.planner.avoidance == Avoidance::kSegments || q == 0) CHECK_FALSE(inner.contains(c));
+      }
+    }
+  }
+  if (r.reached) {
+    CHECK((t.back().position - s.goal.position).lpNorm<Eigen::Infinity>() <=
+          s.planner.goal_tol_position + 1e-9);
+    CHECK(r.arrival_step == static_cast<int>(t.size()) - 1);
+  }
+  CHECK(r.cost == Approx(trajectory_cost(r.trajectory, s.goal, s.planner.weights)));
+}
+
+std::pair<Scene, ObstacleSet> blocked_scene() {
+  Scene s = test::open_scene({0, 0, 0}, {60, 60, 20}, {2, 2, 0}, {55, 52, 5});
+  const ObstacleSet o = test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(15, 15, -1),
+                                                         Eigen::Vector3d(30, 35, 21)),
+                                     Eigen::AlignedBox3d(Eigen::Vector3d(35, 30, -1),
+                                                         Eigen::Vector3d(50, 45, 12))});
+  return {s, o};
+}
+
+}  // namespace
+
+TEST_CASE("executed trajectories satisfy dynamics, limits, bounds and avoidance; full is best",
+          "[planner][strategy]") {
+  for (Avoidance mode : {Avoidance::kSegments, Avoidance::kSamples}) {
+    auto [s, o] = blocked_scene();
+    s.planner.avoidance = mode;
+    const RunResult full = run(s, o, StrategyKind::kFull);
+    REQUIRE(full.reached);
+    REQUIRE(full.m_star);
+    CHECK(*full.arrival_step == *full.m_star);
+    CHECK(*full.m_star >= full.m_min);
+    check_invariants(s, o, full);
+    for (int n : {3, 5, 8}) {
+      INFO(to_string(mode) << " N = " << n);
+      const RunResult fixed = run(s, o, StrategyKind::kFixed, n);
+      check_invariants(s, o, fixed);
+      if (fixed.reached) {
+        CHECK(full.cost <= fixed.cost + 1e-6 * full.cost);
+        CHECK(*full.arrival_step <= *fixed.arrival_step + 0);
+      }
+    }
+    // A fixed horizon at least the one that reached in one solve reproduces full.
+    const RunResult longer = run(s, o, StrategyKind::kFixed, *full.horizon + 2);
+    REQUIRE(longer.reached);
+    CHECK(longer.solves_count() == 1);
+    CHECK(longer.cost == Approx(full.cost).epsilon(1e-6));
+    const RunResult adaptive = run(s, o, StrategyKind::kAdaptive);
+    check_invariants(s, o, adaptive);
+    CHECK(adaptive.reached);
+  }
+}
+
+TEST_CASE("segments cost at least as much as samples", "[planner][strategy]") {
+  auto [s, o] = blocked_scene();
+  s.planner.avoidance = Avoidance::kSamples;
+  const double samples = run(s, o, StrategyKind::kFull).cost;
+  s.planner.avoidance = Avoidance::kSegments;
+  const double segments = run(s, o, StrategyKind::kFull).cost;
+  CHECK(segments >= samples - 1e-6);
+}
+
+TEST_CASE("bad input: horizon 0, zero time limit, inevitable collision, walled-in goal",
+          "[planner][strategy][errors]") {
+  auto [s, o] = blocked_scene();
+  REQUIRE_THROWS_WITH(run(s, o, StrategyKind::kFixed, 0), Catch::Contains("horizon N >= 1"));
+
+  Scene zero = s;
+  zero.planner.time_limit_s = 0.0;
+  const RunResult z = run(zero, o, StrategyKind::kFixed, 5);
+  CHECK_FALSE(z.reached);
+  REQUIRE(z.solves.size() == 1);
+  CHECK(z.solves[0].status == SolveStatus::kNoSolutionTimeLimit);
+  CHECK_THAT(z.reason, Catch::Contains("no_solution_time_limit"));
+
+  // Moving at v_max straight at a wall 3 m away: no input avoids it.
+  Scene crash = s;
+  crash.start.position = Eigen::Vector3d(11, 25, 5);
+  crash.start.velocity = Eigen::Vector3d(10, 0, 0);
+  const RunResult c = run(crash, o, StrategyKind::kFixed, 5);
+  CHECK_FALSE(c.reached);
+  CHECK_THAT(c.reason, Catch::Contains("infeasible at k = 0"));
+
+  // The goal inside a closed shell of six boxes: never reached, reported as no progress.
+  Scene caged = test::open_scene({0, 0, 0}, {60, 60, 20}, {2, 2, 0}, {30, 30, 10});
+  std::vector<Eigen::AlignedBox3d> shell;
+  const Eigen::Vector3d lo(25, 25, 5), hi(35, 35, 15);
+  for (int j = 0; j < 3; ++j) {
+    Eigen::Vector3d a = lo.array() - 2, b = hi.array() + 2;
+    b[j] = lo[j];
+    shell.emplace_back(a, b);
+    a = lo.array() - 2;
+    b = hi.array() + 2;
+    a[j] = hi[j];
+    shell.emplace_back(a, b);
+  }
+  caged.planner.stall_steps = 8;
+  const RunResult g = run(caged, test::boxes(shell), StrategyKind::kFixed, 6);
+  CHECK_FALSE(g.reached);
+  CHECK_THAT(g.reason, Catch::Contains("no progress"));
+}
+
+TEST_CASE("export writes every P(k, N) as LP and MPS", "[planner][strategy][export]") {
+  auto [s, o] = blocked_scene();
+  const auto dir = std::filesystem::temp_directory_path() / "uavrhc_export_test";
+  std::filesystem::remove_all(dir);
+  RunOptions options;
+  options.strategy = StrategyKind::kFixed;
+  options.horizon = 6;
+  options.export_model_dir = dir;
+  const RunResult r = run_strategy(s, o, options);
+  for (const auto& rec : r.solves) {
+    const std::string stem = "k" + std::to_string(rec.k) + "_N" + std::to_string(rec.horizon);
+    CHECK(std::filesystem::exists(dir / (stem + ".lp")));
+    CHECK(std::filesystem::exists(dir / (stem + ".mps")));
+  }
+}
+
+TEST_CASE("paper scene one: the paper's qualitative findings", "[planner][paper]") {
+  const Scene s = load_scene(std::filesystem::path(UAVRHC_SCENES_DIR) / "paper_scene_one.json");
+  const ObstacleSet o = extract_obstacles(s);
+  const RunResult full = run(s, o, StrategyKind::kFull);
+  REQUIRE(full.reached);
+  CHECK(full.m_min == 13);
+  CHECK(*full.m_star > full.m_min);
+  check_invariants(s, o, full);
+  std::map<int, RunResult> fixed;
+  for (int n : {3, 5, 8, 10, 14}) fixed.emplace(n, run(s, o, StrategyKind::kFixed, n));
+  // A small N is trapped in the start's pocket and reported as not reached.
+  for (int n : {3, 5}) {
+    CHECK_FALSE(fixed.at(n).reached);
+    CHECK_THAT(fixed.at(n).reason, Catch::Contains("no progress"));
+  }
+  // Among the horizons that reach: smaller N, higher (or equal) cost and later (or equal)
+  // arrival; full is the best of all and strictly better than the smallest that reaches.
+  for (int n : {8, 10}) {
+    const int bigger = n == 8 ? 10 : 14;
+    REQUIRE(fixed.at(n).reached);
+    REQUIRE(fixed.at(bigger).reached);
+    CHECK(fixed.at(n).cost >= fixed.at(bigger).cost - 1e-6);
+    CHECK(*fixed.at(n).arrival_step >= *fixed.at(bigger).arrival_step);
+  }
+  for (const auto& [n, r] : fixed) {
+    if (r.reached) CHECK(full.cost <= r.cost + 1e-6);
+  }
+  CHECK(fixed.at(8).cost > full.cost + 1e-3);
+  // Adaptive: reaches, cost within 2 % of full, with smaller problems than the full solve.
+  const RunResult adaptive = run(s, o, StrategyKind::kAdaptive);
+  REQUIRE(adaptive.reached);
+  check_invariants(s, o, adaptive);
+  CHECK(adaptive.cost <= 1.02 * full.cost);
+  int adaptive_max_binaries = 0;
+  for (const auto& rec : adaptive.solves) {
+    if (!rec.preflight) adaptive_max_binaries = std::max(adaptive_max_binaries, rec.binaries);
+  }
+  const SolveRecord& full_solve = full.solves.back();
+  CHECK_FALSE(full_solve.preflight);
+  CHECK(adaptive_max_binaries < full_solve.binaries);
+}

@@ -1,0 +1,58 @@
+#pragma once
+
+// Scenes built in code for the planner tests (independent of the scene-file loader).
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "world/obstacle_boxes.h"
+#include "world/scene.h"
+
+namespace uavrhc::test {
+
+inline Scene open_scene(const Eigen::Vector3d& map_min, const Eigen::Vector3d& map_max,
+                        const Eigen::Vector3d& start, const Eigen::Vector3d& goal) {
+  Scene s;
+  s.name = "test";
+  s.map = Eigen::AlignedBox3d(map_min, map_max);
+  s.start.position = start;
+  s.goal.position = goal;
+  s.vehicle.v_max = 10.0;
+  s.vehicle.a_max = 5.0;
+  s.vehicle.radius = 0.5;
+  s.planner.time_limit_s = 60.0;
+  return s;
+}
+
+/// Boxes given as already inflated (the planner does not inflate again).
+inline ObstacleSet boxes(const std::vector<Eigen::AlignedBox3d>& inflated) {
+  ObstacleSet set;
+  int i = 0;
+  for (const auto& b : inflated) {
+    set.boxes.push_back(ObstacleBox{"box" + std::to_string(i++), -1, b, b});
+  }
+  return set;
+}
+
+/// A small random scene: 2-4 boxes in a 60 x 60 x 20 map, start and goal outside them.
+inline std::pair<Scene, ObstacleSet> random_scene(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Scene s = open_scene({0, 0, 0}, {60, 60, 20}, {2, 2, 0}, {55, 52, 5});
+  std::vector<Eigen::AlignedBox3d> list;
+  const int n = 2 + static_cast<int>(rng() % 3);
+  while (static_cast<int>(list.size()) < n) {
+    const Eigen::Vector3d lo(5 + 40 * u01(rng), 5 + 40 * u01(rng), -1.0);
+    const Eigen::Vector3d size(4 + 12 * u01(rng), 4 + 12 * u01(rng), 6 + 16 * u01(rng));
+    const Eigen::AlignedBox3d b(lo, lo + size);
+    if (b.exteriorDistance(s.start.position) < 2.0 || b.exteriorDistance(s.goal.position) < 2.0) {
+      continue;
+    }
+    list.push_back(b);
+  }
+  return {s, boxes(list)};
+}
+
+}  // namespace uavrhc::test
