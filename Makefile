@@ -27,7 +27,10 @@ test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure --no-tests=error -j$(JOBS)
 
 bench: build
-	$(BUILD_DIR)/bench/uavrhc_bench --out output/bench
+	$(BUILD_DIR)/bench/load_bench
+	$(BUILD_DIR)/bench/verify_bench
+	$(BUILD_DIR)/bench/render_bench
+	$(BUILD_DIR)/bench/planner_bench --out output/bench
 
 clean:
 	rm -rf $(BUILD_DIR)

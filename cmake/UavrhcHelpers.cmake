@@ -16,7 +16,8 @@ function(uavrhc_add_library name)
   target_compile_features(uavrhc_${name} PUBLIC cxx_std_17)
   target_include_directories(uavrhc_${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/uavrhc>)
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/uavrhc>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(uavrhc_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   uavrhc_set_warnings(uavrhc_${name})
   install(TARGETS uavrhc_${name} EXPORT uavrhcTargets

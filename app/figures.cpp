@@ -1,0 +1,111 @@
+#include "app/figures.h"
+
+#include <fmt/format.h>
+
+#include "render/chart.h"
+#include "render/image.h"
+#include "render/offscreen_context.h"
+#include "render/scene_view.h"
+
+namespace uavrhc::app {
+namespace {
+
+constexpr int kWidth = 1600;
+constexpr int kHeight = 1200;
+
+PathInput path_of(const StrategyOutcome& o) {
+  return PathInput{o.result.trajectory, strategy_label(o.result), std::nullopt};
+}
+
+void render_to(const RenderRequest& request, const std::filesystem::path& file) {
+  write_png(file, render_scene(request));
+}
+
+}  // namespace
+
+void write_run_figures(const Scene& scene, const ObstacleSet& obstacles,
+                       const StrategyOutcome& outcome, const std::filesystem::path& dir) {
+  (void)obstacles;
+  RenderRequest request;
+  request.scene = &scene;
+  request.paths = {path_of(outcome)};
+  request.width = kWidth;
+  request.height = kHeight;
+  request.translucent_buildings = true;
+  for (View view : {View::kIso, View::kTop, View::kFront}) {
+    request.view = view;
+    request.title = fmt::format("{}: {} ({} view)", scene.name, strategy_label(outcome.result),
+                                to_string(view));
+    render_to(request, dir / (to_string(view) + ".png"));
+  }
+}
+
+void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
+                           const std::vector<StrategyOutcome>& outcomes,
+                           const std::filesystem::path& dir) {
+  (void)obstacles;
+  RenderRequest request;
+  request.scene = &scene;
+  request.width = kWidth;
+  request.height = kHeight;
+  request.translucent_buildings = true;
+
+  // Figure 1: every strategy, iso and top.
+  for (const StrategyOutcome& o : outcomes) request.paths.push_back(path_of(o));
+  for (View view : {View::kIso, View::kTop}) {
+    request.view = view;
+    request.title = fmt::format("{}: all strategies ({} view)", scene.name, to_string(view));
+    render_to(request, dir / fmt::format("paths_{}.png", to_string(view)));
+  }
+
+  // Figure 2: the adaptive path against each fixed N, same colours as Figure 1.
+  const StrategyOutcome* adaptive = nullptr;
+  int adaptive_index = 0;
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    if (outcomes[i].result.strategy == StrategyKind::kAdaptive) {
+      adaptive = &outcomes[i];
+      adaptive_index = static_cast<int>(i);
+    }
+  }
+  if (adaptive != nullptr) {
+    for (std::size_t i = 0; i < outcomes.size(); ++i) {
+      const RunResult& r = outcomes[i].result;
+      if (r.strategy != StrategyKind::kFixed) continue;
+      request.paths = {PathInput{r.trajectory, strategy_label(r), path_palette(static_cast<int>(i))},
+                       PathInput{adaptive->result.trajectory, "Adaptive",
+                                 path_palette(adaptive_index)}};
+      request.view = View::kIso;
+      request.title = fmt::format("{}: adaptive against N = {}", scene.name, r.horizon.value_or(0));
+      render_to(request, dir / fmt::format("adaptive_vs_N{}.png", r.horizon.value_or(0)));
+    }
+  }
+
+  // Figure 3: cost per strategy (bars) and mean solve time (line).
+  BarLineChartData chart;
+  chart.title = fmt::format("{}: cost and mean solve time per strategy", scene.name);
+  for (const StrategyOutcome& o : outcomes) {
+    const RunResult& r = o.result;
+    chart.categories.push_back(strategy_label(r) + (r.reached ? "" : " (trapped)"));
+    chart.bar_values.push_back(r.cost);
+    chart.line_values.push_back(figures(r).mean_s);
+  }
+  write_png(dir / "chart.png", render_bar_line_chart(chart, kWidth, 1000));
+}
+
+void write_render(const Scene& scene, const std::optional<ObstacleSet>& boxes,
+                  const std::vector<std::pair<Trajectory, std::string>>& paths,
+                  const std::string& view, int width, int height, bool translucent,
+                  const std::string& title, const std::filesystem::path& file) {
+  RenderRequest request;
+  request.scene = &scene;
+  for (const auto& [trajectory, label] : paths) request.paths.push_back({trajectory, label, {}});
+  request.view = parse_view(view);
+  request.width = width;
+  request.height = height;
+  request.translucent_buildings = translucent;
+  request.boxes = boxes ? &*boxes : nullptr;
+  request.title = title;
+  render_to(request, file);
+}
+
+}  // namespace uavrhc::app

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app/report.h"
+#include "world/obstacle_boxes.h"
+#include "world/scene.h"
+#include "world/trajectory.h"
+
+namespace uavrhc::app {
+
+/// `run`: iso.png, top.png and front.png of the executed path.
+void write_run_figures(const Scene& scene, const ObstacleSet& obstacles,
+                       const StrategyOutcome& outcome, const std::filesystem::path& dir);
+
+/// `compare`: every strategy overlaid (the paper's Figure 1, iso and top), the adaptive path
+/// against each fixed N (Figure 2), and the cost / mean-solve-time chart (Figure 3).
+void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
+                           const std::vector<StrategyOutcome>& outcomes,
+                           const std::filesystem::path& dir);
+
+/// `render`: one view of the scene and the given trajectories.
+void write_render(const Scene& scene, const std::optional<ObstacleSet>& boxes,
+                  const std::vector<std::pair<Trajectory, std::string>>& paths,
+                  const std::string& view, int width, int height, bool translucent,
+                  const std::string& title, const std::filesystem::path& file);
+
+}  // namespace uavrhc::app

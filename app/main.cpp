@@ -1,0 +1,422 @@
+// uavrhc: the command-line program. Thin: parse, call the modules, write the outputs.
+// Exit status: 0 success; 1 the run completed but failed (goal not reached, collision found,
+// solver gave up); 2 bad input or usage.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "app/figures.h"
+#include "app/report.h"
+#include "planner/planner.h"
+#include "world/collision_check.h"
+#include "world/error.h"
+#include "world/file_io.h"
+#include "world/obstacle_boxes.h"
+#include "world/scene.h"
+#include "world/trajectory.h"
+
+namespace fs = std::filesystem;
+using namespace uavrhc;
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+
+// Planner settings that the command line may override (unset: the scene file's value).
+struct Overrides {
+  std::optional<double> time_limit_s;
+  std::optional<std::string> avoidance;
+  std::optional<std::string> formulation;
+  std::optional<int> max_steps;
+  std::optional<int> n_ref;
+  std::optional<int> threads;
+  std::optional<std::string> limit_norm;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("--time-limit", time_limit_s, "CBC time limit per solve, s (0: no search)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--avoidance", avoidance, "samples | segments")
+        ->check(CLI::IsMember({"samples", "segments"}));
+    cmd->add_option("--formulation", formulation, "optimised | baseline")
+        ->check(CLI::IsMember({"optimised", "baseline"}));
+    cmd->add_option("--limit-norm", limit_norm, "inf | poly")
+        ->check(CLI::IsMember({"inf", "poly"}));
+    cmd->add_option("--max-steps", max_steps, "steps before a run ends as not reached")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--n-ref", n_ref, "N_ref of the adaptive strategy (overrides Table 1)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threads", threads, "CBC threads")->check(CLI::PositiveNumber);
+  }
+  void apply(Scene* scene) const {
+    if (time_limit_s) scene->planner.time_limit_s = *time_limit_s;
+    if (avoidance) {
+      scene->planner.avoidance = *avoidance == "samples" ? Avoidance::kSamples : Avoidance::kSegments;
+    }
+    if (formulation) {
+      scene->planner.formulation =
+          *formulation == "baseline" ? Formulation::kBaseline : Formulation::kOptimised;
+    }
+    if (limit_norm) scene->vehicle.limit_norm = *limit_norm == "poly" ? LimitNorm::kPoly : LimitNorm::kInf;
+    if (max_steps) scene->planner.max_steps = *max_steps;
+    if (n_ref) scene->planner.adaptive.n_ref = *n_ref;
+    if (threads) scene->planner.threads = *threads;
+  }
+};
+
+StrategyKind parse_strategy(const std::string& name) {
+  if (name == "full") return StrategyKind::kFull;
+  if (name == "fixed") return StrategyKind::kFixed;
+  if (name == "fuel") return StrategyKind::kFuel;
+  if (name == "realtime") return StrategyKind::kRealtime;
+  return StrategyKind::kAdaptive;
+}
+
+fs::path default_out(const fs::path& scene_file, const std::string& suffix) {
+  return fs::path("output") / (scene_file.stem().string() + suffix);
+}
+
+// Plans one strategy and verifies what the planner returned against the real triangles.
+app::StrategyOutcome plan_and_verify(const Scene& scene, const ObstacleSet& obstacles,
+                                     const CollisionChecker& checker, const RunOptions& options,
+                                     std::string folder) {
+  app::StrategyOutcome o;
+  o.folder = std::move(folder);
+  o.result = run_strategy(scene, obstacles, options);
+  VerificationOptions vo;
+  vo.radius = scene.vehicle.radius;
+  o.verification = checker.verify(o.result.trajectory, vo);
+  return o;
+}
+
+void write_outcome(const Scene& scene, const app::StrategyOutcome& o, const fs::path& dir) {
+  write_trajectory_csv(dir / "trajectory.csv", o.result.trajectory);
+  write_file_atomically(dir / "steps.csv", app::steps_csv(o.result));
+  write_file_atomically(dir / "summary.json", app::summary_json(scene, o));
+}
+
+int outcome_status(const app::StrategyOutcome& o) {
+  return o.result.reached && o.verification.collision_free ? kExitOk : kExitFailed;
+}
+
+int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::string& strategy,
+            int horizon, std::optional<fs::path> out, bool no_render, bool quiet, bool verbose,
+            std::optional<fs::path> export_dir) {
+  Scene scene = load_scene(scene_file);
+  overrides.apply(&scene);
+  const ObstacleSet obstacles = extract_obstacles(scene);
+  validate_query(scene, obstacles);
+  RunOptions options;
+  options.strategy = parse_strategy(strategy);
+  options.horizon = horizon;
+  options.verbose = verbose;
+  options.export_model_dir = export_dir;
+  if (options.strategy == StrategyKind::kFixed && horizon < 1) {
+    throw Error("--horizon: expected a positive integer with --strategy fixed, e.g. --horizon 8");
+  }
+  const CollisionChecker checker(scene.buildings);
+  const app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, options, "");
+  const fs::path dir = out.value_or(default_out(scene_file, "_" + strategy));
+  write_outcome(scene, o, dir);
+  if (!no_render) {
+    app::write_run_figures(scene, obstacles, o, dir);
+  }
+  if (!quiet) {
+    std::cout << app::human_summary(scene, o) << "  outputs in " << dir.string() << "\n";
+  }
+  return outcome_status(o);
+}
+
+std::vector<int> parse_horizons(const std::string& text) {
+  std::vector<int> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const int n = std::stoi(item, &used);
+      if (used != item.size() || n < 1) throw std::invalid_argument(item);
+      out.push_back(n);
+    } catch (const std::exception&) {
+      throw Error(fmt::format("--horizons: expected a comma-separated list of positive integers "
+                              "such as 5,8,10,14,19, got '{}'", text));
+    }
+  }
+  if (out.empty()) throw Error("--horizons: expected at least one horizon");
+  return out;
+}
+
+int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
+                const std::string& horizons_text, std::optional<fs::path> out, bool no_render,
+                bool quiet, bool verbose) {
+  const std::vector<int> horizons = parse_horizons(horizons_text);
+  Scene scene = load_scene(scene_file);
+  overrides.apply(&scene);
+  const ObstacleSet obstacles = extract_obstacles(scene);
+  validate_query(scene, obstacles);
+  const CollisionChecker checker(scene.buildings);
+  const fs::path dir = out.value_or(default_out(scene_file, ""));
+
+  std::vector<std::pair<RunOptions, std::string>> jobs;
+  for (int n : horizons) {
+    RunOptions o;
+    o.strategy = StrategyKind::kFixed;
+    o.horizon = n;
+    jobs.emplace_back(o, fmt::format("fixed_N{}", n));
+  }
+  for (auto [kind, folder] : {std::pair{StrategyKind::kFuel, "fuel"},
+                              std::pair{StrategyKind::kRealtime, "realtime"},
+                              std::pair{StrategyKind::kAdaptive, "adaptive"},
+                              std::pair{StrategyKind::kFull, "full"}}) {
+    RunOptions o;
+    o.strategy = kind;
+    jobs.emplace_back(o, folder);
+  }
+  std::vector<app::StrategyOutcome> outcomes;
+  for (auto& [options, folder] : jobs) {
+    options.verbose = verbose;
+    app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, options, folder);
+    write_outcome(scene, o, dir / folder);
+    if (!quiet) {
+      std::cerr << fmt::format("  {:<18} {}\n", app::strategy_label(o.result),
+                               o.result.reached ? fmt::format("M = {}, cost {:.2f}",
+                                                              *o.result.arrival_step, o.result.cost)
+                                                : "not reached: " + o.result.reason);
+    }
+    outcomes.push_back(std::move(o));
+  }
+  write_file_atomically(dir / "table.csv", app::table_csv(outcomes));
+  const std::string table = app::table_markdown(scene, outcomes);
+  write_file_atomically(dir / "table.md", table);
+  if (!no_render) app::write_compare_figures(scene, obstacles, outcomes, dir);
+  if (!quiet) std::cout << table << "\noutputs in " << dir.string() << "\n";
+  // compare succeeds when every planned trajectory is collision free; strategies that do not
+  // reach the goal (small N) are a finding of the comparison, not a failure.
+  for (const auto& o : outcomes) {
+    if (!o.verification.collision_free) return kExitFailed;
+  }
+  return kExitOk;
+}
+
+int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool boxes_too,
+               bool quiet) {
+  const Scene scene = load_scene(scene_file);
+  const Trajectory trajectory = read_trajectory_csv(trajectory_file);
+  const CollisionChecker checker(scene.buildings);
+  VerificationOptions vo;
+  vo.radius = scene.vehicle.radius;
+  const VerificationReport report = checker.verify(trajectory, vo);
+  std::cout << fmt::format("{}: {} steps against {} buildings (radius {} m): ", trajectory_file.string(),
+                           trajectory.steps(), scene.buildings.size(), vo.radius);
+  if (report.collision_free) {
+    std::cout << fmt::format("collision free; min clearance {:.3f} m at step {} (t = {:.3f} s) "
+                             "near '{}'\n",
+                             report.min_clearance_m, report.min_clearance_k,
+                             report.min_clearance_t, report.min_clearance_obstacle);
+  } else {
+    const Contact& c = report.contacts.front();
+    std::cout << fmt::format("COLLISION: first contact at step {} (t = {:.3f} s) with '{}' at "
+                             "({:.3f}, {:.3f}, {:.3f}), depth {:.3f} m{}; {} contact(s)\n",
+                             c.k, c.t, c.obstacle, c.point.x(), c.point.y(), c.point.z(), c.depth,
+                             c.inside ? " (inside the building)" : "", report.contacts.size());
+  }
+  if (boxes_too) {
+    const ObstacleSet obstacles = extract_obstacles(scene);
+    std::vector<Eigen::AlignedBox3d> boxes;
+    std::vector<std::string> names;
+    for (const ObstacleBox& b : obstacles.boxes) {
+      boxes.push_back(b.raw);
+      names.push_back(b.building);
+    }
+    const CollisionChecker box_checker(boxes, names);
+    const VerificationReport box_report = box_checker.verify(trajectory, vo);
+    std::cout << fmt::format("  against the planner's {} raw boxes: {}\n", boxes.size(),
+                             box_report.collision_free ? "collision free" : "COLLISION");
+  }
+  (void)quiet;
+  return report.collision_free ? kExitOk : kExitFailed;
+}
+
+int cmd_boxes(const fs::path& scene_file, bool as_json) {
+  const Scene scene = load_scene(scene_file);
+  const ObstacleSet set = extract_obstacles(scene);
+  if (as_json) {
+    nlohmann::ordered_json j;
+    j["scene"] = scene.name;
+    j["inflation_m"] = set.inflation;
+    j["avoidance"] = to_string(scene.planner.avoidance);
+    auto box = [](const Eigen::AlignedBox3d& b) {
+      return nlohmann::ordered_json{{"min", {b.min().x(), b.min().y(), b.min().z()}},
+                                    {"max", {b.max().x(), b.max().y(), b.max().z()}}};
+    };
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const ObstacleBox& b : set.boxes) {
+      list.push_back({{"building", b.building},
+                      {"building_index", b.building_index},
+                      {"raw", box(b.raw)},
+                      {"inflated", box(b.inflated)}});
+    }
+    j["boxes"] = list;
+    j["dropped_outside_map"] = set.dropped_outside_map;
+    j["removed_contained"] = set.removed_contained;
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  const ImportStats& s = scene.import_stats;
+  int triangles = 0;
+  double excess = 0.0, boxes_volume = 0.0;
+  for (const auto& b : set.buildings) {
+    triangles += b.triangles;
+    excess += b.excess_volume;
+    boxes_volume += b.boxes_volume;
+  }
+  std::cout << fmt::format("{} ({})\n", scene.name, scene.file.string());
+  std::cout << fmt::format("| buildings | triangles | boxes | dropped outside map | contained removed "
+                           "| skipped points | skipped lines | skipped zero-area | excess volume m^3 "
+                           "| excess % |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  std::cout << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.0f} | {:.1f} |\n",
+                           scene.buildings.size(), triangles, set.boxes.size(),
+                           set.dropped_outside_map, set.removed_contained, s.point_primitives,
+                           s.line_primitives, s.degenerate_triangles, excess,
+                           boxes_volume > 0 ? 100.0 * excess / boxes_volume : 0.0);
+  std::cout << fmt::format("boxes inflated by {:.3f} m per side (radius {} + margin {}{}); `--json` "
+                           "prints them\n",
+                           set.inflation, scene.vehicle.radius, scene.planner.margin,
+                           scene.planner.avoidance == Avoidance::kSegments
+                               ? fmt::format(" + a_max dt^2/8 = {:.3f}",
+                                             scene.vehicle.a_max * scene.planner.dt *
+                                                 scene.planner.dt / 8)
+                               : "");
+  return kExitOk;
+}
+
+int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajectories,
+               const std::string& view, const std::string& size, std::optional<fs::path> out,
+               bool show_boxes, bool opaque, std::optional<std::string> title) {
+  const Scene scene = load_scene(scene_file);
+  int width = 1600, height = 1200;
+  if (std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 ||
+      width > 16384 || height > 16384) {
+    throw Error(fmt::format("--size: expected WIDTHxHEIGHT such as 1600x1200, got '{}'", size));
+  }
+  std::vector<std::pair<Trajectory, std::string>> paths;
+  for (const fs::path& t : trajectories) {
+    std::string label = t.parent_path().filename().string();
+    if (label.empty()) label = t.stem().string();
+    paths.emplace_back(read_trajectory_csv(t), label);
+  }
+  const fs::path file = out.value_or(default_out(scene_file, "") / fmt::format("{}.png", view));
+  app::write_render(scene, show_boxes ? std::optional<ObstacleSet>(extract_obstacles(scene))
+                                      : std::nullopt,
+                    paths, view, width, height, !opaque, title.value_or(scene.name), file);
+  std::cout << file.string() << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"uavrhc: UAV path planning by receding-horizon MILP (Zhang et al., CCDC 2017)"};
+  cli.require_subcommand(1);
+  cli.set_version_flag("--version", "uavrhc 0.1.0");
+
+  std::string scene_file, strategy = "adaptive", horizons = "5,8,10,14,19", view = "iso",
+                          size = "1600x1200";
+  int horizon = 0;
+  std::optional<std::string> out, export_dir, title;
+  bool no_render = false, quiet = false, verbose = false, as_json = false, boxes_too = false,
+       show_boxes = false, opaque = false;
+  std::string trajectory_file;
+  std::vector<std::string> trajectory_files;
+  Overrides overrides;
+
+  CLI::App* run = cli.add_subcommand("run", "plan one strategy, verify it, write its outputs");
+  run->add_option("SCENE", scene_file, "scene file (JSON)")->required();
+  run->add_option("--strategy", strategy, "adaptive | fixed | full | fuel | realtime")
+      ->check(CLI::IsMember({"adaptive", "fixed", "full", "fuel", "realtime"}));
+  run->add_option("--horizon", horizon, "N for --strategy fixed");
+  run->add_option("--out", out, "output folder (default output/<scene>_<strategy>)");
+  run->add_flag("--no-render", no_render, "do not write the PNG figures");
+  run->add_flag("--quiet", quiet, "print nothing on success");
+  run->add_flag("--verbose", verbose, "show CBC's log");
+  run->add_option("--export-model", export_dir, "write every horizon MILP as .lp and .mps here");
+  overrides.add_to(run);
+
+  CLI::App* compare = cli.add_subcommand("compare", "fixed horizons, fuel, real-time, adaptive "
+                                                    "and full side by side (Table 2)");
+  compare->add_option("SCENE", scene_file, "scene file (JSON)")->required();
+  compare->add_option("--horizons", horizons, "fixed horizons, comma-separated");
+  compare->add_option("--out", out, "output folder (default output/<scene>)");
+  compare->add_flag("--no-render", no_render, "do not write the PNG figures");
+  compare->add_flag("--quiet", quiet, "print nothing on success");
+  compare->add_flag("--verbose", verbose, "show CBC's log");
+  overrides.add_to(compare);
+
+  CLI::App* verify = cli.add_subcommand("verify", "check a trajectory against the real buildings");
+  verify->add_option("SCENE", scene_file, "scene file (JSON)")->required();
+  verify->add_option("TRAJECTORY", trajectory_file, "trajectory CSV (k,t,x,y,z,vx,vy,vz,ax,ay,az)")
+      ->required();
+  verify->add_flag("--boxes", boxes_too, "also check against the planner's raw boxes");
+
+  CLI::App* render = cli.add_subcommand("render", "draw the scene and trajectories as a PNG");
+  render->add_option("SCENE", scene_file, "scene file (JSON)")->required();
+  render->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
+  render->add_option("--view", view, "iso | top | front | side")
+      ->check(CLI::IsMember({"iso", "top", "front", "side"}));
+  render->add_option("--size", size, "WIDTHxHEIGHT");
+  render->add_option("--out", out, "PNG file (default output/<scene>/<view>.png)");
+  render->add_flag("--boxes", show_boxes, "draw the planner's boxes as wireframes");
+  render->add_flag("--opaque", opaque, "opaque buildings (default translucent)");
+  render->add_option("--title", title, "figure title (default the scene name)");
+
+  CLI::App* boxes = cli.add_subcommand("boxes", "the planner's obstacle boxes");
+  boxes->add_option("SCENE", scene_file, "scene file (JSON)")->required();
+  boxes->add_flag("--json", as_json, "print the boxes as JSON, exactly as the planner uses them");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    cli.exit(e);
+    return kExitBadInput;
+  }
+
+  try {
+    auto opt_path = [](const std::optional<std::string>& s) {
+      return s ? std::optional<fs::path>(*s) : std::nullopt;
+    };
+    if (run->parsed()) {
+      return cmd_run(scene_file, overrides, strategy, horizon, opt_path(out), no_render, quiet,
+                     verbose, opt_path(export_dir));
+    }
+    if (compare->parsed()) {
+      return cmd_compare(scene_file, overrides, horizons, opt_path(out), no_render, quiet,
+                         verbose);
+    }
+    if (verify->parsed()) return cmd_verify(scene_file, trajectory_file, boxes_too, quiet);
+    if (boxes->parsed()) return cmd_boxes(scene_file, as_json);
+    if (render->parsed()) {
+      std::vector<fs::path> files(trajectory_files.begin(), trajectory_files.end());
+      return cmd_render(scene_file, files, view, size, opt_path(out), show_boxes, opaque, title);
+    }
+  } catch (const Error& e) {
+    std::cerr << "uavrhc: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "uavrhc: internal error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return kExitBadInput;
+}

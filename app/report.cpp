@@ -1,0 +1,190 @@
+#include "app/report.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace uavrhc::app {
+
+SolveFigures figures(const RunResult& r) {
+  SolveFigures f;
+  f.solves = r.solves_count();
+  f.total_s = r.total_solve_s();
+  f.preflight_s = r.preflight_solve_s;
+  // A run flown without in-flight solves (full: its one solve is the flight plan) reports
+  // that solve as its per-solve figure.
+  const bool any_in_flight = r.inflight_count() > 0;
+  f.mean_s = any_in_flight ? r.inflight_mean_s() : r.mean_solve_s();
+  f.max_s = any_in_flight ? r.inflight_max_s() : r.max_solve_s();
+  f.nodes = r.total_nodes();
+  for (const SolveRecord& s : r.solves) {
+    f.max_binaries = std::max(f.max_binaries, s.binaries);
+    if (s.fallback) ++f.fallbacks;
+  }
+  return f;
+}
+
+namespace {
+
+using ordered_json = nlohmann::ordered_json;
+
+ordered_json vec(const Eigen::Vector3d& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
+
+// Rounds for readable JSON and tables without changing what a reader can compare (1e-9).
+double clean(double x) { return std::abs(x) < 1e-12 ? 0.0 : x; }
+
+}  // namespace
+
+std::string strategy_label(const RunResult& r) {
+  switch (r.strategy) {
+    case StrategyKind::kFixed: return fmt::format("N = {}", r.horizon.value_or(0));
+    case StrategyKind::kAdaptive: return "Adaptive";
+    case StrategyKind::kFull: return "Full";
+    case StrategyKind::kFuel: return fmt::format("Fuel (N = {})", r.horizon.value_or(0));
+    case StrategyKind::kRealtime: return fmt::format("Real-time (N = {})", r.horizon.value_or(0));
+  }
+  return "?";
+}
+
+std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
+  const RunResult& r = outcome.result;
+  const SolveFigures f = figures(r);
+  ordered_json j;
+  j["scene"] = scene.name;
+  j["scene_file"] = scene.file.string();
+  j["strategy"] = to_string(r.strategy);
+  j["horizon"] = r.horizon ? ordered_json(*r.horizon) : ordered_json(nullptr);
+  j["reached"] = r.reached;
+  j["arrival_step"] = r.arrival_step ? ordered_json(*r.arrival_step) : ordered_json(nullptr);
+  j["cost"] = clean(r.cost);
+  j["solves"] = f.solves;
+  j["total_solve_s"] = f.total_s;
+  j["mean_solve_s"] = f.mean_s;
+  j["max_solve_s"] = f.max_s;
+  j["preflight_solve_s"] = f.preflight_s;
+  j["nodes"] = f.nodes;
+  j["max_binaries"] = f.max_binaries;
+  j["fallbacks"] = f.fallbacks;
+  j["m_min"] = r.m_min;
+  j["m_star"] = r.m_star ? ordered_json(*r.m_star) : ordered_json(nullptr);
+  j["n0"] = r.n0 ? ordered_json(*r.n0) : ordered_json(nullptr);
+  j["reason"] = r.reason;
+  j["dt"] = scene.planner.dt;
+  j["avoidance"] = to_string(scene.planner.avoidance);
+  j["formulation"] = to_string(scene.planner.formulation);
+  j["limit_norm"] = to_string(scene.vehicle.limit_norm);
+  const VerificationReport& v = outcome.verification;
+  ordered_json ver;
+  ver["collision_free"] = v.collision_free;
+  ver["min_clearance_m"] = v.min_clearance_m;
+  ver["min_clearance_at"] = {{"k", v.min_clearance_k},
+                             {"t", v.min_clearance_t},
+                             {"obstacle", v.min_clearance_obstacle},
+                             {"point", vec(v.min_clearance_point)}};
+  ver["touches_only_at_start"] = v.touches_only_at_start;
+  ver["chords_checked"] = v.chords_checked;
+  ordered_json violations = ordered_json::array();
+  for (const Contact& c : v.contacts) {
+    violations.push_back({{"k", c.k},
+                          {"t", c.t},
+                          {"obstacle", c.obstacle},
+                          {"point", vec(c.point)},
+                          {"depth_m", c.depth},
+                          {"inside", c.inside}});
+  }
+  ver["violations"] = violations;
+  j["verification"] = ver;
+  return j.dump(2) + "\n";
+}
+
+std::string steps_csv(const RunResult& r) {
+  std::string out = "k,horizon,obstacles,binaries,constraints,status,objective,solve_s,nodes,preflight,fallback\n";
+  for (const SolveRecord& s : r.solves) {
+    out += fmt::format("{},{},{},{},{},{},{:.10g},{:.6f},{},{},{}\n", s.k, s.horizon, s.obstacles,
+                       s.binaries, s.constraints, to_string(s.status), clean(s.objective),
+                       s.solve_s, s.nodes, s.preflight ? 1 : 0, s.fallback ? 1 : 0);
+  }
+  return out;
+}
+
+std::string table_csv(const std::vector<StrategyOutcome>& outcomes) {
+  std::string out =
+      "strategy,horizon,solves,total_solve_s,mean_solve_s,max_solve_s,arrival_step,cost,reached,"
+      "preflight_solve_s,m_star,nodes,max_binaries,collision_free,min_clearance_m\n";
+  for (const StrategyOutcome& o : outcomes) {
+    const RunResult& r = o.result;
+    const SolveFigures f = figures(r);
+    const bool fixed_like = r.strategy == StrategyKind::kFixed;
+    out += fmt::format("{},{},{},{:.6f},{:.6f},{:.6f},{},{:.6f},{},{:.6f},{},{},{},{},{:.4f}\n",
+                       to_string(r.strategy),
+                       fixed_like && r.horizon ? std::to_string(*r.horizon) : "", f.solves,
+                       f.total_s, f.mean_s, f.max_s,
+                       r.arrival_step ? std::to_string(*r.arrival_step) : "", clean(r.cost),
+                       r.reached ? "true" : "false", f.preflight_s,
+                       r.m_star ? std::to_string(*r.m_star) : "", f.nodes, f.max_binaries,
+                       o.verification.collision_free ? "true" : "false",
+                       o.verification.min_clearance_m);
+  }
+  return out;
+}
+
+std::string table_markdown(const Scene& scene, const std::vector<StrategyOutcome>& outcomes) {
+  std::string out = fmt::format(
+      "# {}: strategies compared (the form of the paper's Table 2)\n\n"
+      "dt = {} s, weights a = {}, b = {}, c = {}, avoidance `{}`, formulation `{}`, limit norm "
+      "`{}`. Times are CBC wall-clock seconds on this machine; mean and max are over the "
+      "in-flight solves (the adaptive strategy's pre-flight M* solve is its own column and "
+      "counts in the total).\n\n",
+      scene.name, scene.planner.dt, scene.planner.weights.a, scene.planner.weights.b,
+      scene.planner.weights.c, to_string(scene.planner.avoidance),
+      to_string(scene.planner.formulation), to_string(scene.vehicle.limit_norm));
+  out +=
+      "| strategy | N | solves | total time s | mean time s | max time s | pre-flight s | M | "
+      "cost | reached | collision free | min clearance m |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const StrategyOutcome& o : outcomes) {
+    const RunResult& r = o.result;
+    const SolveFigures f = figures(r);
+    out += fmt::format("| {} | {} | {} | {:.3f} | {:.4f} | {:.4f} | {} | {} | {:.2f} | {} | {} | {:.3f} |\n",
+                       strategy_label(r), r.horizon ? std::to_string(*r.horizon) : "-", f.solves,
+                       f.total_s, f.mean_s, f.max_s,
+                       f.preflight_s > 0 ? fmt::format("{:.3f}", f.preflight_s) : "-",
+                       r.arrival_step ? std::to_string(*r.arrival_step) : "-", r.cost,
+                       r.reached ? "yes" : "no (" + r.reason + ")",
+                       o.verification.collision_free ? "yes" : "NO", o.verification.min_clearance_m);
+  }
+  return out;
+}
+
+std::string human_summary(const Scene& scene, const StrategyOutcome& o) {
+  const RunResult& r = o.result;
+  const SolveFigures f = figures(r);
+  std::string out = fmt::format("{}: {} — ", scene.name, strategy_label(r));
+  if (r.reached) {
+    out += fmt::format("reached the goal at step M = {} (t = {:g} s), cost {:.2f}\n",
+                       *r.arrival_step, *r.arrival_step * scene.planner.dt, r.cost);
+  } else {
+    out += fmt::format("NOT reached: {} (cost so far {:.2f})\n", r.reason, r.cost);
+  }
+  out += fmt::format("  {} MILP solves, total {:.3f} s, in-flight mean {:.4f} s, max {:.4f} s", f.solves,
+                     f.total_s, f.mean_s, f.max_s);
+  if (f.preflight_s > 0) out += fmt::format(", pre-flight {:.3f} s", f.preflight_s);
+  if (r.m_star) out += fmt::format("; M_min = {}, M* = {}", r.m_min, *r.m_star);
+  out += "\n";
+  const VerificationReport& v = o.verification;
+  if (v.collision_free) {
+    out += fmt::format("  verified collision free against {} buildings; min clearance {:.3f} m "
+                       "(step {}, near '{}')\n",
+                       scene.buildings.size(), v.min_clearance_m, v.min_clearance_k,
+                       v.min_clearance_obstacle);
+  } else {
+    const Contact& c = v.contacts.front();
+    out += fmt::format("  COLLISION: {} contact(s); first at step {} (t = {:.3f} s) with '{}'\n",
+                       v.contacts.size(), c.k, c.t, c.obstacle);
+  }
+  return out;
+}
+
+}  // namespace uavrhc::app

@@ -1,0 +1,54 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "planner/planner.h"
+#include "world/collision_check.h"
+#include "world/scene.h"
+
+namespace uavrhc::app {
+
+/// One strategy's outcome as the app reports it: the planner's result and its verification.
+struct StrategyOutcome {
+  std::string folder;  ///< output sub-folder (compare) or "" (run)
+  RunResult result;
+  VerificationReport verification;
+};
+
+/// Per-solve figures of a run. The adaptive strategy's M* solves happen before take-off: they
+/// count in the totals but not in the in-flight (real-time) mean and max.
+struct SolveFigures {
+  int solves = 0;
+  double total_s = 0.0;
+  double mean_s = 0.0;  ///< in flight
+  double max_s = 0.0;   ///< in flight
+  double preflight_s = 0.0;
+  long nodes = 0;
+  int max_binaries = 0;
+  int fallbacks = 0;
+};
+SolveFigures figures(const RunResult& result);
+
+/// summary.json (DESIGN.md): scene, strategy, horizon, reached, arrival_step, cost, solves,
+/// times, m_star, verification, and more.
+std::string summary_json(const Scene& scene, const StrategyOutcome& outcome);
+
+/// steps.csv: one row per MILP solved.
+std::string steps_csv(const RunResult& result);
+
+/// The label of a strategy in tables and legends: "N = 5", "Adaptive", "Full", "Fuel (N = 10)".
+std::string strategy_label(const RunResult& result);
+
+/// table.csv: `strategy,horizon,solves,total_solve_s,mean_solve_s,max_solve_s,arrival_step,
+/// cost,reached,...`.
+std::string table_csv(const std::vector<StrategyOutcome>& outcomes);
+
+/// table.md: the paper's Table 2 layout, plus collision-free and pre-flight columns.
+std::string table_markdown(const Scene& scene, const std::vector<StrategyOutcome>& outcomes);
+
+/// The short human summary `run` prints.
+std::string human_summary(const Scene& scene, const StrategyOutcome& outcome);
+
+}  // namespace uavrhc::app

@@ -1,0 +1,14 @@
+# Benchmarks: timings and ratios printed as Markdown tables (`make bench` runs them all).
+# Never tests: nothing here asserts a time.
+function(uavrhc_add_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} fmt::fmt)
+  target_compile_definitions(${name} PRIVATE UAVRHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             UAVRHC_SHARED_DATA_DIR="${UAVRHC_SHARED_DATA_DIR}")
+  uavrhc_set_warnings(${name})
+endfunction()
+
+uavrhc_add_bench(load_bench SOURCES load_bench.cpp LIBS uavrhc::world)
+uavrhc_add_bench(verify_bench SOURCES verify_bench.cpp LIBS uavrhc::world)
+uavrhc_add_bench(render_bench SOURCES render_bench.cpp LIBS uavrhc::render uavrhc::world)

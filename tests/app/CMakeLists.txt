@@ -1,0 +1,10 @@
+# End-to-end tests of the uavrhc program: exit codes, output files, error messages.
+uavrhc_add_test(app_cli_test SOURCES cli_test.cpp LIBS uavrhc::world nlohmann_json::nlohmann_json)
+target_compile_definitions(app_cli_test PRIVATE UAVRHC_EXE="$<TARGET_FILE:uavrhc>")
+add_dependencies(app_cli_test uavrhc)
+
+# The installed CMake package: find_package(uavrhc) from a consumer project.
+add_test(NAME install_consumer_find_package
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_test.sh
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install_consumer_find_package PROPERTIES TIMEOUT 600)
