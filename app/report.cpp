@@ -152,9 +152,16 @@ std::string table_markdown(const Scene& scene, const std::vector<StrategyOutcome
                        f.total_s, f.mean_s, f.max_s,
                        f.preflight_s > 0 ? fmt::format("{:.3f}", f.preflight_s) : "-",
                        r.arrival_step ? std::to_string(*r.arrival_step) : "-", r.cost,
-                       r.reached ? "yes" : "no (" + r.reason + ")",
+                       r.reached ? "yes" : "no",
                        o.verification.collision_free ? "yes" : "NO", o.verification.min_clearance_m);
   }
+  std::string notes;
+  for (const StrategyOutcome& o : outcomes) {
+    if (!o.result.reason.empty()) {
+      notes += fmt::format("- {}: {}\n", strategy_label(o.result), o.result.reason);
+    }
+  }
+  if (!notes.empty()) out += "\nNotes:\n\n" + notes;
   return out;
 }
 

@@ -45,8 +45,8 @@ View parse_view(const std::string& name) {
 }
 
 Rgb path_palette(int index) {
-  // Okabe & Ito's colour-blind-safe set (without its yellow, weak on white), then two dark
-  // extras.
+  // Okabe & Ito's colour-blind-safe set (without its yellow, weak on white), then dark
+  // extras, so that a full `compare` (up to 12 strategies) never repeats a colour.
   static constexpr Rgb kColors[] = {
       {0.000f, 0.447f, 0.698f},  // blue
       {0.835f, 0.369f, 0.000f},  // vermillion
@@ -56,6 +56,10 @@ Rgb path_palette(int index) {
       {0.337f, 0.706f, 0.914f},  // sky blue
       {0.150f, 0.150f, 0.150f},  // near black
       {0.550f, 0.340f, 0.160f},  // brown
+      {0.580f, 0.404f, 0.741f},  // purple
+      {0.090f, 0.500f, 0.560f},  // teal
+      {0.560f, 0.560f, 0.100f},  // olive
+      {0.500f, 0.500f, 0.500f},  // grey
   };
   constexpr int n = static_cast<int>(sizeof(kColors) / sizeof(kColors[0]));
   return kColors[((index % n) + n) % n];
