@@ -222,3 +222,33 @@ TEST_CASE("compare writes table.csv with the contract's columns", "[app][cli][co
   }
   CHECK(fs::exists(out / "table.md"));
 }
+
+TEST_CASE("render writes a PNG of the requested size; a bad size is a usage error",
+          "[app][cli][render]") {
+  const fs::path out = scratch() / "render_fixed";
+  REQUIRE(run_cli("run " + scene("paper_scene_one.json") +
+                  " --strategy fixed --horizon 10 --no-render --quiet --out " + out.string())
+              .status == 0);
+  const fs::path png = scratch() / "top.png";
+  const CliResult r = run_cli("render " + scene("paper_scene_one.json") + " " +
+                              (out / "trajectory.csv").string() +
+                              " --view top --size 640x480 --out " + png.string());
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  // PNG signature, then the IHDR chunk's width and height (big-endian).
+  const std::string bytes = uavrhc::read_file(png);
+  REQUIRE(bytes.size() > 24);
+  CHECK(bytes.substr(1, 3) == "PNG");
+  auto be32 = [&bytes](std::size_t at) {
+    return (static_cast<unsigned char>(bytes[at]) << 24) |
+           (static_cast<unsigned char>(bytes[at + 1]) << 16) |
+           (static_cast<unsigned char>(bytes[at + 2]) << 8) | static_cast<unsigned char>(bytes[at + 3]);
+  };
+  CHECK(be32(16) == 640u);
+  CHECK(be32(20) == 480u);
+  const CliResult bad = run_cli("render " + scene("paper_scene_one.json") + " --size big --out " +
+                                (scratch() / "never.png").string());
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.err, Catch::Contains("--size: expected WIDTHxHEIGHT"));
+  CHECK(!fs::exists(scratch() / "never.png"));
+}
