@@ -3,6 +3,7 @@ uavrhc_add_library(planner
     adaptive.cpp
     cbc_solver.cpp
     cost.cpp
+    deadline.cpp
     horizon_problem.cpp
     limit_polytope.cpp
     milp_model.cpp
@@ -13,6 +14,7 @@ uavrhc_add_library(planner
     adaptive.h
     cbc_solver.h
     cost.h
+    deadline.h
     horizon_problem.h
     limit_polytope.h
     milp_model.h

@@ -1,16 +1,23 @@
 // The one file that includes CBC headers.
 #include "planner/cbc_solver.h"
 
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <string>
-#include <vector>
-
 #include <coin/CbcModel.hpp>
 #include <coin/CbcSolver.hpp>
 #include <coin/CoinPackedMatrix.hpp>
 #include <coin/OsiClpSolverInterface.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "planner/deadline.h"
+#include "world/error.h"
 
 namespace uavrhc {
 
@@ -21,9 +28,8 @@ double finite_or(double value, double infinity) {
   return value;
 }
 
-}  // namespace
-
-MilpSolution solve_with_cbc(const MilpModel& model, const CbcOptions& options) {
+// The solve itself, in this process.
+MilpSolution solve_in_process(const MilpModel& model, const CbcOptions& options) {
   MilpSolution result;
   // A zero (or negative) time limit is a status, not "no limit" (CBC reads -sec 0 as none).
   if (!(options.time_limit_s > 0.0)) {
@@ -31,6 +37,7 @@ MilpSolution solve_with_cbc(const MilpModel& model, const CbcOptions& options) {
     return result;
   }
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
 
   OsiClpSolverInterface solver;
   const double inf = solver.getInfinity();
@@ -82,7 +89,7 @@ MilpSolution solve_with_cbc(const MilpModel& model, const CbcOptions& options) {
   std::snprintf(sec, sizeof sec, "%.6g", options.time_limit_s);
   std::snprintf(gap, sizeof gap, "%.6g", options.relative_gap);
   std::snprintf(threads, sizeof threads, "%d", options.threads);
-  std::vector<const char*> argv = {"uavrhc", "-log", options.verbose ? "1" : "0", "-sec", sec,
+  std::vector<const char*> argv = {"uavrhc", "-log", options.verbose ? "1" : "0", "-timeMode", "elapsed", "-sec", sec,
                                    "-ratio", gap};
   if (options.threads > 1) {
     argv.push_back("-threads");
@@ -113,6 +120,7 @@ MilpSolution solve_with_cbc(const MilpModel& model, const CbcOptions& options) {
     }
     result.solve_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     return result;
   }
   const double* best = cbc.bestSolution();
@@ -139,9 +147,69 @@ MilpSolution solve_with_cbc(const MilpModel& model, const CbcOptions& options) {
   } else {
     result.status = SolveStatus::kError;
   }
-  result.solve_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   return result;
+}
+
+// A solution crosses the process boundary as raw bytes: status, objective, nodes, times,
+// values.
+std::string encode(const MilpSolution& s) {
+  std::string out;
+  auto put = [&out](const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); };
+  const int status = static_cast<int>(s.status);
+  const std::uint64_t count = s.values.size();
+  put(&status, sizeof status);
+  put(&s.objective, sizeof s.objective);
+  put(&s.nodes, sizeof s.nodes);
+  put(&s.solve_s, sizeof s.solve_s);
+  put(&s.cpu_s, sizeof s.cpu_s);
+  put(&count, sizeof count);
+  put(s.values.data(), count * sizeof(double));
+  return out;
+}
+
+MilpSolution decode(const std::string& bytes) {
+  MilpSolution s;
+  std::size_t at = 0;
+  auto get = [&](void* p, std::size_t n) {
+    if (at + n > bytes.size()) throw Error("solver: truncated result from the solver process");
+    std::memcpy(p, bytes.data() + at, n);
+    at += n;
+  };
+  int status = 0;
+  std::uint64_t count = 0;
+  get(&status, sizeof status);
+  get(&s.objective, sizeof s.objective);
+  get(&s.nodes, sizeof s.nodes);
+  get(&s.solve_s, sizeof s.solve_s);
+  get(&s.cpu_s, sizeof s.cpu_s);
+  get(&count, sizeof count);
+  s.status = static_cast<SolveStatus>(status);
+  s.values.resize(count);
+  get(s.values.data(), count * sizeof(double));
+  return s;
+}
+
+}  // namespace
+
+MilpSolution solve_with_cbc(const MilpModel& model, const CbcOptions& options) {
+  if (!(options.time_limit_s > 0.0)) return solve_in_process(model, options);
+  // CBC does not check its limit while it solves the root LP or generates root cuts, so the
+  // solve runs in a child process that is stopped at a hard deadline: the limit plus 20% and
+  // half a second, after which CBC's own (wall-clock) limit should long have returned.
+  const auto start = std::chrono::steady_clock::now();
+  const double hard_limit = options.time_limit_s * 1.2 + 0.5;
+  const std::optional<std::string> bytes =
+      run_with_deadline([&] { return encode(solve_in_process(model, options)); }, hard_limit);
+  if (!bytes) {
+    MilpSolution stopped;
+    stopped.status = SolveStatus::kNoSolutionTimeLimit;
+    stopped.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stopped.cpu_s = stopped.solve_s;
+    return stopped;
+  }
+  return decode(*bytes);
 }
 
 }  // namespace uavrhc

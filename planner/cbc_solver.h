@@ -31,6 +31,7 @@ struct MilpSolution {
   std::vector<double> values;  ///< one per column (empty without a solution)
   long nodes = 0;              ///< branch-and-bound nodes
   double solve_s = 0.0;        ///< wall-clock seconds in CBC (model hand-over included)
+  double cpu_s = 0.0;          ///< process CPU seconds of the same span (load-independent)
   bool has_solution() const { return !values.empty(); }
 };
 

@@ -77,7 +77,7 @@ std::vector<Eigen::AlignedBox3d> reachable_boxes(const State& current, int horiz
 }
 
 HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
-                               const State& current, int horizon)
+                               const State& current, int horizon, const PlannerLevers& levers)
     : horizon_(horizon), current_(current) {
   if (horizon < 1) {
     throw Error("horizon problem: expected a horizon N >= 1, got " + std::to_string(horizon));
@@ -86,6 +86,9 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
   const Vehicle& veh = scene.vehicle;
   const double dt = ps.dt;
   const bool optimised = ps.formulation == Formulation::kOptimised;
+  const bool prune = optimised && levers.reach_pruning;
+  const bool remove_faces = optimised && levers.face_removal;
+  const bool tight_m = optimised && levers.tight_big_m;
   segments_ = ps.avoidance == Avoidance::kSegments;
   const int n = horizon;
   for (const ObstacleBox& b : obstacles.boxes) boxes_.push_back(b.inflated);
@@ -123,8 +126,7 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
     for (int j = 0; j < 3; ++j) {
       if (i == 0) {
         model_.add_row(idx("dp", kAxis[j], i), {p(1, j), u(0, j)}, {1.0, -h2},
-                       MilpModel::Sense::kEq,
-                       current.position[j] + dt * current.velocity[j]);
+                       MilpModel::Sense::kEq, current.position[j] + dt * current.velocity[j]);
         model_.add_row(idx("dv", kAxis[j], i), {v(1, j), u(0, j)}, {1.0, -dt},
                        MilpModel::Sense::kEq, current.velocity[j]);
       } else {
@@ -192,20 +194,16 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
       BoxStep bs;
       bs.box = static_cast<int>(o);
       bs.step = i;
-      if (!optimised) {
-        for (int f = 0; f < 6; ++f) bs.faces.push_back(f);
-      } else {
-        const Eigen::AlignedBox3d region = segments_ ? here.merged(before) : here;
-        if (!interiors_overlap(region, box)) continue;
-        for (int f = 0; f < 6; ++f) {
-          const bool usable = face_usable(here, box, f) &&
-                              (!segments_ || face_usable(before, box, f));
-          if (usable) bs.faces.push_back(f);
-        }
-        if (bs.faces.empty()) {
-          trivially_infeasible_ = true;
-          continue;
-        }
+      const Eigen::AlignedBox3d region = segments_ ? here.merged(before) : here;
+      if (prune && !interiors_overlap(region, box)) continue;
+      for (int f = 0; f < 6; ++f) {
+        const bool usable =
+            face_usable(here, box, f) && (!segments_ || face_usable(before, box, f));
+        if (usable || !remove_faces) bs.faces.push_back(f);
+      }
+      if (optimised && bs.faces.empty()) {
+        trivially_infeasible_ = true;
+        continue;
       }
       used[o] = true;
       if (bs.faces.size() == 1) {
@@ -236,13 +234,11 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
           const auto& region = reach[static_cast<std::size_t>(step)];
           const std::string row = "o_" + tag + "_" + std::to_string(f) + (step < i ? "p" : "");
           double big_m = kBaselineBigM;
-          if (optimised) {
-            const double over = overshoot(region, box, f);
-            if (over <= 0.0) continue;  // every reachable point satisfies the face
-            big_m = over + kBigMSlack;
-          }
+          const double over = overshoot(region, box, f);
+          if (optimised && over <= 0.0) continue;  // every reachable point satisfies the face
+          if (tight_m) big_m = over + kBigMSlack;
           if (step == 0) {
-            if (optimised) continue;  // usable faces hold at the known current position
+            if (optimised && face_holds(current.position, box, f, kGeomTol)) continue;
             // sign * p0 - M b <= sign * bound
             model_.add_row(row, {b}, {-big_m}, MilpModel::Sense::kLe,
                            sign * bound - sign * current.position[j]);
@@ -294,9 +290,9 @@ std::vector<std::pair<std::string, double>> HorizonProblem::mip_start(
     std::size_t chosen = bs.faces.size();
     for (std::size_t q = 0; q < bs.faces.size() && chosen == bs.faces.size(); ++q) {
       const int f = bs.faces[q];
-      const bool ok = face_holds(guess[static_cast<std::size_t>(bs.step)], box, f, 1e-6) &&
-                      (!segments_ || face_holds(guess[static_cast<std::size_t>(bs.step) - 1],
-                                                box, f, 1e-6));
+      const bool ok =
+          face_holds(guess[static_cast<std::size_t>(bs.step)], box, f, 1e-6) &&
+          (!segments_ || face_holds(guess[static_cast<std::size_t>(bs.step) - 1], box, f, 1e-6));
       if (ok) chosen = q;
     }
     if (chosen == bs.faces.size()) return {};  // the guess crosses a box: no start

@@ -1,13 +1,13 @@
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
-
 #include "planner/milp_model.h"
+#include "planner/planner_types.h"
 #include "world/obstacle_boxes.h"
 #include "world/scene.h"
 
@@ -37,14 +37,15 @@ std::vector<Eigen::AlignedBox3d> reachable_boxes(const State& current, int horiz
 /// a separating face, so pruning changes no optimum), drops faces no reachable point can use,
 /// writes a box with one usable face as plain rows, and takes big-M per row as the largest
 /// distance a reachable point can be past the face plus 1 m. `kBaseline` keeps every box and
-/// face at every step with M = 1e4.
+/// face at every step with M = 1e4. `levers` turns the optimised formulation's pruning, face
+/// removal and tight big-M off one at a time (for measuring them).
 ///
 /// Non-copyable data holder (the model can be large); movable.
 class HorizonProblem {
  public:
   /// @pre horizon >= 1. The boxes are used as given (already inflated).
   HorizonProblem(const Scene& scene, const ObstacleSet& obstacles, const State& current,
-                 int horizon);
+                 int horizon, const PlannerLevers& levers = {});
   HorizonProblem(const HorizonProblem&) = delete;
   HorizonProblem& operator=(const HorizonProblem&) = delete;
   HorizonProblem(HorizonProblem&&) = default;

@@ -61,8 +61,8 @@ double RunResult::max_solve_s() const {
 }
 
 int RunResult::inflight_count() const {
-  return static_cast<int>(
-      std::count_if(solves.begin(), solves.end(), [](const SolveRecord& s) { return !s.preflight; }));
+  return static_cast<int>(std::count_if(solves.begin(), solves.end(),
+                                        [](const SolveRecord& s) { return !s.preflight; }));
 }
 
 double RunResult::inflight_total_s() const {
@@ -83,6 +83,12 @@ double RunResult::inflight_max_s() const {
   for (const auto& s : solves) {
     if (!s.preflight) t = std::max(t, s.solve_s);
   }
+  return t;
+}
+
+double RunResult::total_cpu_s() const {
+  double t = 0.0;
+  for (const auto& s : solves) t += s.cpu_s;
   return t;
 }
 
@@ -145,7 +151,7 @@ RunResult run_strategy(const Scene& scene, const ObstacleSet& obstacles,
   }
   RunResult r;
   r.strategy = options.strategy;
-  const SolveContext context{options.verbose, options.export_model_dir};
+  const SolveContext context{options.verbose, options.export_model_dir, options.levers};
   r.m_min = minimum_steps(scene);
   auto fixed = [](int n) { return [n](int, int, const HorizonPlan&) { return n; }; };
 
@@ -174,8 +180,8 @@ RunResult run_strategy(const Scene& scene, const ObstacleSet& obstacles,
   for (std::size_t i = 0; i < full.solves.size(); ++i) {
     SolveRecord s = full.solves[i];
     // The full strategy flies the last plan: that solve is its in-flight one.
-    s.preflight = !(options.strategy == StrategyKind::kFull && full.plan &&
-                    i + 1 == full.solves.size());
+    s.preflight =
+        !(options.strategy == StrategyKind::kFull && full.plan && i + 1 == full.solves.size());
     if (s.preflight) r.preflight_solve_s += s.solve_s;
     r.solves.push_back(s);
   }
@@ -205,8 +211,8 @@ RunResult run_strategy(const Scene& scene, const ObstacleSet& obstacles,
     }
     case StrategyKind::kAdaptive: {
       const double w_ini = scene.planner.adaptive.w_ini;
-      const int n = std::clamp(static_cast<int>(std::ceil(w_ini * m_star - 1e-9)), 1,
-                               std::max(1, n0));
+      const int n =
+          std::clamp(static_cast<int>(std::ceil(w_ini * m_star - 1e-9)), 1, std::max(1, n0));
       auto update = [&](int, int, const HorizonPlan& plan) {
         return adaptive_update(scene, obstacles, plan, m_star, n0).next_horizon;
       };

@@ -28,15 +28,16 @@ std::string to_string(StrategyKind strategy);
 
 /// One MILP solved during a run (a row of steps.csv).
 struct SolveRecord {
-  int k = 0;            ///< step at which P(k, N) was solved
-  int horizon = 0;      ///< N
-  int obstacles = 0;    ///< boxes that constrain P(k, N) (after reachability pruning)
+  int k = 0;          ///< step at which P(k, N) was solved
+  int horizon = 0;    ///< N
+  int obstacles = 0;  ///< boxes that constrain P(k, N) (after reachability pruning)
   int binaries = 0;
   int constraints = 0;  ///< rows
   int columns = 0;
   SolveStatus status = SolveStatus::kError;
   double objective = 0.0;  ///< MILP objective (0 without a solution)
-  double solve_s = 0.0;
+  double solve_s = 0.0;    ///< wall clock
+  double cpu_s = 0.0;  ///< CPU seconds of the solve (what a shared machine's load cannot inflate)
   long nodes = 0;
   bool preflight = false;  ///< before take-off: the M* search (adaptive, fuel, realtime, full)
   bool fallback = false;   ///< no solution: the rest of the previous plan was applied
@@ -44,10 +45,12 @@ struct SolveRecord {
 
 struct RunOptions {
   StrategyKind strategy = StrategyKind::kAdaptive;
-  int horizon = 0;  ///< N for kFixed (>= 1); ignored otherwise
+  int horizon = 0;       ///< N for kFixed (>= 1); ignored otherwise
   bool verbose = false;  ///< CBC's log on stdout
   /// Writes every P(k, N) as k<k>_N<N>.lp and k<k>_N<N>.mps into this folder.
   std::optional<std::filesystem::path> export_model_dir;
+  /// The optimised formulation's levers (all on by default; the bench turns them off).
+  PlannerLevers levers;
 };
 
 struct RunResult {
@@ -62,9 +65,9 @@ struct RunResult {
   std::string reason;               ///< why not reached, or notes (fallbacks, time limits)
   std::vector<SolveRecord> solves;  ///< every MILP, pre-flight ones flagged
   int m_min = 0;
-  std::optional<int> m_star;        ///< arrival step of the optimal (full) plan, when computed
-  std::optional<int> n0;            ///< N_0 = M_min + N_ref (adaptive, fuel, realtime, full)
-  double preflight_solve_s = 0.0;   ///< seconds in pre-flight solves
+  std::optional<int> m_star;       ///< arrival step of the optimal (full) plan, when computed
+  std::optional<int> n0;           ///< N_0 = M_min + N_ref (adaptive, fuel, realtime, full)
+  double preflight_solve_s = 0.0;  ///< seconds in pre-flight solves
 
   /// All solves, pre-flight included (counted in the totals, issue 6).
   int solves_count() const;
@@ -78,13 +81,13 @@ struct RunResult {
   double inflight_mean_s() const;
   double inflight_max_s() const;
   long total_nodes() const;
+  double total_cpu_s() const;  ///< CPU seconds of all solves
 };
 
 /// Runs one strategy on a scene: validates the query, computes M_min (and M* where needed),
 /// and flies the receding-horizon loop. Expected failures (not reached, infeasible, no
 /// solution within the time limit) are in the result, not exceptions.
 /// @throws Error for misuse: a fixed horizon < 1, a bad scene (validate_query()).
-RunResult run_strategy(const Scene& scene, const ObstacleSet& obstacles,
-                       const RunOptions& options);
+RunResult run_strategy(const Scene& scene, const ObstacleSet& obstacles, const RunOptions& options);
 
 }  // namespace uavrhc

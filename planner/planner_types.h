@@ -13,6 +13,20 @@ enum class SolveStatus {
   kError,                ///< the solver failed otherwise
 };
 
+/// Switches for the optimised formulation's speed levers, each on by default (the bench's
+/// levers table turns them off one at a time). Every lever leaves the optimum unchanged; the
+/// baseline formulation ignores them all.
+struct PlannerLevers {
+  bool reach_pruning = true;   ///< a box only at the steps where it meets the reachable set
+  bool face_removal = true;    ///< drop faces no reachable point can use; one face: plain bound
+  bool tight_big_m = true;     ///< per-row big-M from the reachable set (off: 1e4)
+  bool mip_start = true;       ///< the shifted previous plan as a MIP start
+  bool preprocess_off = true;  ///< CBC `-preprocess off`
+  bool light_cuts =
+      true;  ///< one root cut pass, probing cuts only (`-cuts off -probing on -passC 1 -passT 1`)
+  bool no_heuristics_with_start = true;  ///< `-heuristics off -feas off` when a MIP start is given
+};
+
 /// "optimal", "feasible_time_limit", "infeasible", "no_solution_time_limit", "error".
 std::string to_string(SolveStatus status);
 

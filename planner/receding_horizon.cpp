@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "planner/cbc_solver.h"
 #include "world/file_io.h"
@@ -39,11 +40,10 @@ std::vector<Eigen::Vector3d> shifted_guess(const HorizonPlan& plan, int shift, i
   return guess;
 }
 
-HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles,
-                           const State& current, int k, int horizon,
-                           const std::vector<Eigen::Vector3d>& guess,
+HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, const State& current,
+                           int k, int horizon, const std::vector<Eigen::Vector3d>& guess,
                            const SolveContext& context) {
-  const HorizonProblem problem(scene, obstacles, current, horizon);
+  const HorizonProblem problem(scene, obstacles, current, horizon, context.levers);
   HorizonSolve out;
   SolveRecord& r = out.record;
   r.k = k;
@@ -55,8 +55,7 @@ HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles,
   if (context.export_model_dir) {
     const std::string stem = "k" + std::to_string(k) + "_N" + std::to_string(horizon);
     write_file_atomically(*context.export_model_dir / (stem + ".lp"), problem.model().write_lp());
-    write_file_atomically(*context.export_model_dir / (stem + ".mps"),
-                          problem.model().write_mps());
+    write_file_atomically(*context.export_model_dir / (stem + ".mps"), problem.model().write_mps());
   }
   if (problem.trivially_infeasible()) {
     r.status = SolveStatus::kInfeasible;
@@ -69,21 +68,40 @@ HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles,
   options.threads = ps.threads;
   options.relative_gap = ps.relative_gap;
   options.verbose = context.verbose;
-  options.tuned = optimised;
-  if (optimised && !guess.empty()) options.mip_start = problem.mip_start(guess);
+  const PlannerLevers& lv = context.levers;
+  options.tuned = optimised && lv.preprocess_off;
+  if (optimised && lv.mip_start && !guess.empty()) options.mip_start = problem.mip_start(guess);
+  auto cbc_arguments = [&](bool with_start) {
+    std::vector<std::string> args;
+    if (!optimised) return args;
+    if (lv.light_cuts) {
+      // Measured: CBC's 20-100 root cut passes cost more than the nodes they save here;
+      // probing is the one generator that pays (without it 10-100x the nodes).
+      args = {"-cuts", "off", "-probing", "on", "-passC", "1", "-passT", "1"};
+    }
+    if (with_start && lv.no_heuristics_with_start) {
+      // With the shifted plan as incumbent the root heuristics only cost time.
+      for (const char* a : {"-heuristics", "off", "-feas", "off"}) args.emplace_back(a);
+    }
+    return args;
+  };
+  options.extra_arguments = cbc_arguments(!options.mip_start.empty());
   MilpSolution solution = solve_with_cbc(problem.model(), options);
-  if (!options.mip_start.empty() && (solution.status == SolveStatus::kInfeasible ||
-                                     solution.status == SolveStatus::kError)) {
+  if (!options.mip_start.empty() &&
+      (solution.status == SolveStatus::kInfeasible || solution.status == SolveStatus::kError)) {
     // Measured: CBC 2.10.8 can report "infeasible" for a feasible model when handed a MIP
     // start it cannot complete. Only a cold solve is trusted with that verdict.
-    const double first_s = solution.solve_s;
+    const double first_s = solution.solve_s, first_cpu_s = solution.cpu_s;
     options.mip_start.clear();
+    options.extra_arguments = cbc_arguments(false);
     solution = solve_with_cbc(problem.model(), options);
     solution.solve_s += first_s;
+    solution.cpu_s += first_cpu_s;
   }
   r.status = solution.status;
   r.objective = solution.has_solution() ? solution.objective : 0.0;
   r.solve_s = solution.solve_s;
+  r.cpu_s = solution.cpu_s;
   r.nodes = solution.nodes;
   if (solution.has_solution()) out.plan = problem.plan(solution.values);
   return out;
@@ -135,14 +153,14 @@ RecedingRun run_receding_horizon(const Scene& scene, const ObstacleSet& obstacle
       break;
     }
     if (k >= ps.max_steps) {
-      add_note(run.reason, "not reached after max_steps = " + std::to_string(ps.max_steps) +
-                               " steps");
+      add_note(run.reason,
+               "not reached after max_steps = " + std::to_string(ps.max_steps) + " steps");
       break;
     }
     if (k - best_k >= ps.stall_steps) {
       add_note(run.reason, "no progress: no closer approach to the goal for " +
-                               std::to_string(ps.stall_steps) + " steps (stall_steps), k = " +
-                               std::to_string(k));
+                               std::to_string(ps.stall_steps) +
+                               " steps (stall_steps), k = " + std::to_string(k));
       break;
     }
     const std::vector<Eigen::Vector3d> guess =

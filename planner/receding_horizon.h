@@ -1,12 +1,11 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "planner/horizon_problem.h"
 #include "planner/planner.h"
@@ -17,6 +16,7 @@ namespace uavrhc {
 struct SolveContext {
   bool verbose = false;
   std::optional<std::filesystem::path> export_model_dir;
+  PlannerLevers levers;
 };
 
 /// One solved P(k, N): its record and, when the solver found one, the plan.
@@ -27,9 +27,9 @@ struct HorizonSolve {
 
 /// Builds and solves P(k, N) from `current`. `guess` (positions for steps 0..N, may be empty)
 /// becomes the MIP start in the optimised formulation. Exports the model when asked.
-HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles,
-                           const State& current, int k, int horizon,
-                           const std::vector<Eigen::Vector3d>& guess, const SolveContext& context);
+HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, const State& current,
+                           int k, int horizon, const std::vector<Eigen::Vector3d>& guess,
+                           const SolveContext& context);
 
 /// True when |p - p_f|_inf <= tol_p and |v - v_f|_inf <= tol_v.
 bool at_goal(const State& state, const Scene& scene);

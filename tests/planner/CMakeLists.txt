@@ -5,9 +5,7 @@ uavrhc_add_test(planner_test
     horizon_problem_test.cpp
     glpk_crosscheck_test.cpp
     strategy_test.cpp
+    paper_findings_test.cpp
+    levers_test.cpp
   LIBS uavrhc::planner uavrhc::world)
 
-# Timings are not tests: a small program that prints the strategies' solve times.
-add_executable(planner_bench planner_bench.cpp)
-target_link_libraries(planner_bench PRIVATE uavrhc::planner uavrhc::world)
-uavrhc_set_warnings(planner_bench)

@@ -1,0 +1,418 @@
+// planner_bench [--out DIR] [--quick] [--only SECTION]: the planner's timings (issues 3 and 6). Not
+// a test.
+//
+// Prints Markdown tables on stdout and writes DIR/bench.json (and DIR/scaling.png):
+//   (a) Table 2 of the paper for both paper scenes, both avoidance modes;
+//   (b) per scene and strategy, the optimised formulation against the paper-faithful baseline
+//       in the same run (the baseline gets a per-solve time limit; capped entries say ">=");
+//   (c) scaling of one P(0, N) solve with N and with the obstacle count;
+//   (d) each speed lever of the optimised formulation turned off alone.
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "planner/planner.h"
+#include "planner/receding_horizon.h"
+#include "render/chart.h"
+#include "render/image.h"
+#include "world/city_generator.h"
+#include "world/collision_check.h"
+#include "world/file_io.h"
+#include "world/obstacle_boxes.h"
+#include "world/scene.h"
+
+namespace {
+
+using namespace uavrhc;
+using nlohmann::json;
+
+struct Args {
+  std::filesystem::path out = "output/bench";
+  bool quick = false;
+  std::string only;  ///< one section: table2, versus, scaling or levers (empty: all)
+  bool want(const std::string& section) const { return only.empty() || only == section; }
+};
+
+std::string machine() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, model = "unknown CPU";
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  }
+  return fmt::format("{} logical CPUs ({}), CBC 1 thread", std::thread::hardware_concurrency(),
+                     model);
+}
+
+struct NamedScene {
+  std::string name;
+  Scene scene;
+  ObstacleSet obstacles;
+};
+
+struct Strategy {
+  std::string label;
+  StrategyKind kind;
+  int horizon = 0;
+};
+
+RunResult run(const NamedScene& s, const Strategy& st, const PlannerLevers& levers = {}) {
+  RunOptions o;
+  o.strategy = st.kind;
+  o.horizon = st.horizon;
+  o.levers = levers;
+  return run_strategy(s.scene, s.obstacles, o);
+}
+
+double median_inflight(const RunResult& r) {
+  std::vector<double> t;
+  for (const auto& s : r.solves) {
+    if (!s.preflight) t.push_back(s.solve_s);
+  }
+  if (t.empty()) return 0.0;
+  std::sort(t.begin(), t.end());
+  const std::size_t n = t.size();
+  return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
+}
+
+double mean_binaries(const RunResult& r) {
+  if (r.solves.empty()) return 0.0;
+  double b = 0.0;
+  for (const auto& s : r.solves) b += s.binaries;
+  return b / static_cast<double>(r.solves.size());
+}
+
+bool capped(const RunResult& r) {
+  return std::any_of(r.solves.begin(), r.solves.end(), [](const SolveRecord& s) {
+    return s.status == SolveStatus::kFeasibleTimeLimit ||
+           s.status == SolveStatus::kNoSolutionTimeLimit;
+  });
+}
+
+std::string secs(double s, bool at_least = false) {
+  return (at_least ? ">= " : "") + fmt::format("{:.3f}", s);
+}
+
+json record(const RunResult& r) {
+  json j;
+  j["strategy"] = to_string(r.strategy);
+  j["horizon"] = r.horizon ? json(*r.horizon) : json();
+  j["solves"] = r.solves_count();
+  j["total_solve_s"] = r.total_solve_s();
+  j["total_cpu_s"] = r.total_cpu_s();
+  j["mean_solve_s"] = r.mean_solve_s();
+  j["max_solve_s"] = r.max_solve_s();
+  j["inflight_max_s"] = r.inflight_max_s();
+  j["inflight_median_s"] = median_inflight(r);
+  j["inflight_total_s"] = r.inflight_total_s();
+  j["preflight_solve_s"] = r.preflight_solve_s;
+  j["nodes"] = r.total_nodes();
+  j["mean_binaries"] = mean_binaries(r);
+  j["cost"] = r.cost;
+  j["arrival_step"] = r.arrival_step ? json(*r.arrival_step) : json();
+  j["reached"] = r.reached;
+  j["m_star"] = r.m_star ? json(*r.m_star) : json();
+  j["time_limited"] = capped(r);
+  j["reason"] = r.reason;
+  return j;
+}
+
+std::string arrival(const RunResult& r) {
+  return r.arrival_step ? std::to_string(*r.arrival_step) : "-";
+}
+
+// (a) Table 2.
+json table2(const std::vector<NamedScene>& paper) {
+  json out = json::array();
+  const std::vector<Strategy> strategies = {
+      {"5", StrategyKind::kFixed, 5},   {"8", StrategyKind::kFixed, 8},
+      {"10", StrategyKind::kFixed, 10}, {"14", StrategyKind::kFixed, 14},
+      {"19", StrategyKind::kFixed, 19}, {"adaptive", StrategyKind::kAdaptive},
+      {"full", StrategyKind::kFull}};
+  for (const NamedScene& base : paper) {
+    for (Avoidance mode : {Avoidance::kSamples, Avoidance::kSegments}) {
+      NamedScene s = base;
+      s.scene.planner.avoidance = mode;
+      std::printf("\n### Table 2: %s, avoidance %s\n\n", s.name.c_str(), to_string(mode).c_str());
+      std::printf(
+          "| N | total time (s) | mean time (s) | max time (s) | pre-flight (s) | M | cost |"
+          " nodes | reached | total CPU (s) |\n|---|---|---|---|---|---|---|---|---|---|\n");
+      for (const Strategy& st : strategies) {
+        const RunResult r = run(s, st);
+        const std::string n = st.kind == StrategyKind::kFixed ? st.label
+                              : st.kind == StrategyKind::kFull
+                                  ? fmt::format("full (M* = {})", r.m_star.value_or(-1))
+                                  : "adaptive";
+        std::printf("| %s | %.3f | %.3f | %.3f | %.3f | %s | %.2f | %ld | %s | %.3f |\n", n.c_str(),
+                    r.total_solve_s(), r.mean_solve_s(), r.max_solve_s(), r.preflight_solve_s,
+                    arrival(r).c_str(), r.cost, r.total_nodes(), r.reached ? "yes" : "no",
+                    r.total_cpu_s());
+        std::fflush(stdout);
+        json j = record(r);
+        j["scene"] = s.name;
+        j["avoidance"] = to_string(mode);
+        out.push_back(j);
+      }
+    }
+  }
+  return out;
+}
+
+// (b) optimised against baseline.
+json versus(const std::vector<NamedScene>& scenes, double baseline_limit_s) {
+  json out = json::array();
+  const std::vector<Strategy> strategies = {
+      {"full", StrategyKind::kFull},    {"adaptive", StrategyKind::kAdaptive},
+      {"5", StrategyKind::kFixed, 5},   {"8", StrategyKind::kFixed, 8},
+      {"10", StrategyKind::kFixed, 10}, {"14", StrategyKind::kFixed, 14}};
+  for (const NamedScene& s : scenes) {
+    const CollisionChecker checker(s.scene.buildings);
+    std::printf(
+        "\n### %s: %zu boxes, optimised vs baseline (baseline capped at %.0f s a solve)"
+        "\n\n",
+        s.name.c_str(), s.obstacles.boxes.size(), baseline_limit_s);
+    std::printf(
+        "| strategy | solves | max (s) | median in-flight (s) | total (s) | pre-flight (s) |"
+        " nodes | binaries/solve | cost | cost / full | M | collision free |"
+        " baseline total (s) | baseline max (s) | speed-up | CPU (s) | baseline CPU (s) |"
+        " CPU speed-up |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    double full_cost = 0.0;
+    for (const Strategy& st : strategies) {
+      const RunResult r = run(s, st);
+      if (st.kind == StrategyKind::kFull) full_cost = r.cost;
+      NamedScene b = s;
+      b.scene.planner.formulation = Formulation::kBaseline;
+      b.scene.planner.time_limit_s = baseline_limit_s;
+      const RunResult rb = run(b, st);
+      VerificationOptions vo;
+      vo.radius = s.scene.vehicle.radius;
+      vo.compute_clearance = false;
+      const bool free = r.reached && checker.verify(r.trajectory, vo).collision_free;
+      const bool cap = capped(rb);
+      const double speedup = rb.total_solve_s() / std::max(1e-9, r.total_solve_s());
+      const double cpu_speedup = rb.total_cpu_s() / std::max(1e-9, r.total_cpu_s());
+      const std::string ratio =
+          r.reached && full_cost > 0.0 ? fmt::format("{:.4f}", r.cost / full_cost) : "-";
+      std::printf(
+          "| %s | %d | %.3f | %.3f | %.3f | %.3f | %ld | %.0f | %.2f | %s | %s | %s | %s |"
+          " %s | %s | %.3f | %s | %s |\n",
+          st.label.c_str(), r.solves_count(), r.max_solve_s(), median_inflight(r),
+          r.total_solve_s(), r.preflight_solve_s, r.total_nodes(), mean_binaries(r), r.cost,
+          ratio.c_str(), arrival(r).c_str(), free ? "yes" : "no",
+          secs(rb.total_solve_s(), cap).c_str(), secs(rb.max_solve_s(), cap).c_str(),
+          fmt::format("{}{:.1f}x", cap ? ">= " : "", speedup).c_str(), r.total_cpu_s(),
+          secs(rb.total_cpu_s(), cap).c_str(),
+          fmt::format("{}{:.1f}x", cap ? ">= " : "", cpu_speedup).c_str());
+      std::fflush(stdout);
+      json j = record(r);
+      j["scene"] = s.name;
+      j["collision_free"] = free;
+      j["cost_ratio_to_full"] = full_cost > 0.0 ? json(r.cost / full_cost) : json();
+      j["baseline"] = record(rb);
+      j["baseline_capped"] = cap;
+      j["speedup"] = speedup;
+      j["cpu_speedup"] = cpu_speedup;
+      out.push_back(j);
+    }
+  }
+  return out;
+}
+
+// One cold P(0, N) solve from the start, as the planner does it (no MIP start).
+SolveRecord solve_once(const NamedScene& s, int n) {
+  return solve_horizon(s.scene, s.obstacles, s.scene.start, 0, n, {}, SolveContext{}).record;
+}
+
+// (c) scaling.
+json scaling(const NamedScene& one, bool quick, double limit_s,
+             const std::filesystem::path& out_dir) {
+  json out;
+  std::printf("\n### Scaling: one cold P(0, N) solve (optimised, time limit %.0f s)\n\n", limit_s);
+  std::printf(
+      "| scene | boxes | N | binaries | solve (s) | CPU (s) | nodes | status |\n"
+      "|---|---|---|---|---|---|---|---|\n");
+  LineSeries by_n{one.name + " (6 boxes)", {}, {}};
+  NamedScene s = one;
+  s.scene.planner.time_limit_s = limit_s;
+  const std::vector<int> ns =
+      quick ? std::vector<int>{5, 10, 20} : std::vector<int>{5, 10, 15, 20, 30, 40, 50, 60};
+  json jn = json::array();
+  for (int n : ns) {
+    const SolveRecord r = solve_once(s, n);
+    std::printf("| %s | %zu | %d | %d | %.3f | %.3f | %ld | %s |\n", s.name.c_str(),
+                s.obstacles.boxes.size(), n, r.binaries, r.solve_s, r.cpu_s, r.nodes,
+                to_string(r.status).c_str());
+    std::fflush(stdout);
+    by_n.x.push_back(n);
+    by_n.y.push_back(std::max(1e-3, r.solve_s));
+    jn.push_back({{"N", n},
+                  {"binaries", r.binaries},
+                  {"solve_s", r.solve_s},
+                  {"nodes", r.nodes},
+                  {"status", to_string(r.status)}});
+  }
+  out["by_horizon"] = jn;
+  const std::vector<int> counts =
+      quick ? std::vector<int>{6, 50} : std::vector<int>{6, 25, 50, 100, 200, 300};
+  const int n_city = 10;
+  LineSeries by_count{fmt::format("generated city, N = {}", n_city), {}, {}};
+  json jc = json::array();
+  for (int count : counts) {
+    CityOptions co;
+    co.seed = 1;
+    co.buildings = count;
+    NamedScene c{fmt::format("city{}", count), generate_city(co), {}};
+    c.obstacles = extract_obstacles(c.scene);
+    c.scene.planner.time_limit_s = limit_s;
+    const SolveRecord r = solve_once(c, n_city);
+    std::printf("| %s | %zu | %d | %d | %.3f | %.3f | %ld | %s |\n", c.name.c_str(),
+                c.obstacles.boxes.size(), n_city, r.binaries, r.solve_s, r.cpu_s, r.nodes,
+                to_string(r.status).c_str());
+    std::fflush(stdout);
+    by_count.x.push_back(static_cast<double>(c.obstacles.boxes.size()));
+    by_count.y.push_back(std::max(1e-3, r.solve_s));
+    jc.push_back({{"buildings", count},
+                  {"boxes", c.obstacles.boxes.size()},
+                  {"N", n_city},
+                  {"binaries", r.binaries},
+                  {"obstacles_used", r.obstacles},
+                  {"solve_s", r.solve_s},
+                  {"nodes", r.nodes},
+                  {"status", to_string(r.status)}});
+  }
+  out["by_obstacles"] = jc;
+  try {
+    LineChartData a{"P(0, N) solve time against N", "N", "solve time (s)", {by_n}, true};
+    write_png(out_dir / "scaling.png", render_line_chart(a, 1200, 800));
+    LineChartData b{
+        "P(0, 10) solve time against the box count", "boxes", "solve time (s)", {by_count}, true};
+    write_png(out_dir / "scaling_obstacles.png", render_line_chart(b, 1200, 800));
+    std::printf("\nplots: %s, %s\n", (out_dir / "scaling.png").c_str(),
+                (out_dir / "scaling_obstacles.png").c_str());
+  } catch (const std::exception& e) {
+    std::printf("\n(no scaling plot: %s)\n", e.what());
+  }
+  return out;
+}
+
+// (d) levers.
+json levers(const std::vector<std::pair<NamedScene, Strategy>>& cases) {
+  json out = json::array();
+  using Set = std::function<void(PlannerLevers&)>;
+  const std::vector<std::pair<std::string, Set>> rows = {
+      {"all levers on", [](PlannerLevers&) {}},
+      {"reachability pruning off", [](PlannerLevers& l) { l.reach_pruning = false; }},
+      {"face removal off", [](PlannerLevers& l) { l.face_removal = false; }},
+      {"tight big-M off (1e4)", [](PlannerLevers& l) { l.tight_big_m = false; }},
+      {"MIP start off", [](PlannerLevers& l) { l.mip_start = false; }},
+      {"CBC preprocessing on", [](PlannerLevers& l) { l.preprocess_off = false; }},
+      {"CBC default cuts", [](PlannerLevers& l) { l.light_cuts = false; }},
+      {"heuristics with a start", [](PlannerLevers& l) { l.no_heuristics_with_start = false; }},
+  };
+  std::printf("\n### Levers: each one off alone (time = all solves of the run)\n\n");
+  std::printf(
+      "| scene | strategy | lever | total (s) | total CPU (s) | in-flight max (s) | pre-flight (s) |"
+      " nodes | cost |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [s, st] : cases) {
+    for (const auto& [label, set] : rows) {
+      PlannerLevers l;
+      set(l);
+      const RunResult r = run(s, st, l);
+      std::printf("| %s | %s | %s | %.3f | %.3f | %.3f | %.3f | %ld | %.2f |\n", s.name.c_str(),
+                  st.label.c_str(), label.c_str(), r.total_solve_s(), r.total_cpu_s(),
+                  r.inflight_max_s(), r.preflight_solve_s, r.total_nodes(), r.cost);
+      std::fflush(stdout);
+      json j = record(r);
+      j["scene"] = s.name;
+      j["lever"] = label;
+      out.push_back(j);
+    }
+  }
+  return out;
+}
+
+NamedScene load(const std::string& name, const std::filesystem::path& file) {
+  NamedScene s{name, load_scene(file), {}};
+  s.obstacles = extract_obstacles(s.scene);
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--out" && i + 1 < argc) {
+      args.out = argv[++i];
+    } else if (a == "--quick") {
+      args.quick = true;
+    } else if (a == "--only" && i + 1 < argc) {
+      args.only = argv[++i];
+    } else {
+      std::fprintf(
+          stderr,
+          "usage: planner_bench [--out DIR] [--quick] [--only table2|versus|scaling|levers]\n");
+      return 2;
+    }
+  }
+  try {
+    std::filesystem::create_directories(args.out);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::filesystem::path root(UAVRHC_SOURCE_DIR);
+    std::printf("## Planner benchmark\n\nMachine: %s\n", machine().c_str());
+    const NamedScene one = load("paper_scene_one", root / "scenes/paper_scene_one.json");
+    const NamedScene two = load("paper_scene_two", root / "scenes/paper_scene_two.json");
+    std::vector<NamedScene> scenes = {one, two};
+    const std::filesystem::path fuerth = root / "scenes/cities/fuerth.json";
+    try {
+      scenes.push_back(load("fuerth", fuerth));
+    } catch (const std::exception& e) {
+      std::printf("\n(Fuerth tile skipped: %s)\n", e.what());
+    }
+    CityOptions co;
+    co.seed = 1;
+    co.buildings = 50;
+    NamedScene city{"city50", generate_city(co), {}};
+    city.obstacles = extract_obstacles(city.scene);
+    scenes.push_back(city);
+
+    json j;
+    j["machine"] = machine();
+    j["quick"] = args.quick;
+    if (args.want("table2")) j["table2"] = table2({one, two});
+    const double baseline_limit = args.quick ? 1.0 : 3.0;
+    if (args.want("versus"))
+      j["versus_baseline"] =
+          versus(args.quick ? std::vector<NamedScene>{one} : scenes, baseline_limit);
+    if (args.want("scaling"))
+      j["scaling"] = scaling(one, args.quick, args.quick ? 5.0 : 10.0, args.out);
+    // The adaptive run of scene one, and a larger instance that stays affordable with every
+    // lever off: fixed N = 10 on the generated city.
+    std::vector<std::pair<NamedScene, Strategy>> cases = {
+        {one, {"adaptive", StrategyKind::kAdaptive}}};
+    if (!args.quick) cases.push_back({city, {"fixed 10", StrategyKind::kFixed, 10}});
+    if (args.want("levers")) j["levers"] = levers(cases);
+    const double total =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    j["bench_s"] = total;
+    write_file_atomically(args.out / "bench.json", j.dump(2) + "\n");
+    std::printf("\nbench: %.0f s; %s\n", total, (args.out / "bench.json").c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "planner_bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
