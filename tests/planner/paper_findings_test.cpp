@@ -71,7 +71,8 @@ TEST_CASE("paper scene one: the paper's qualitative findings", "[planner][paper]
     CHECK((small.trajectory.samples.back().position - s.goal.position).norm() > 20.0);
   }
 
-  {  // Smaller N: higher cost and later (or equal) arrival; full beats every fixed N.
+  {  // Smaller N: higher cost and later arrival (never better, and strictly worse from the
+     // smallest N that reaches to the largest); full beats every fixed N.
     std::vector<int> reached;
     for (int n : horizons) {
       if (fixed.at(n).reached) reached.push_back(n);
@@ -87,7 +88,8 @@ TEST_CASE("paper scene one: the paper's qualitative findings", "[planner][paper]
     const RunResult& smallest = fixed.at(reached.front());
     const RunResult& largest = fixed.at(reached.back());
     CHECK(smallest.cost > largest.cost + 1e-3);
-    CHECK(*smallest.arrival_step >= *full.arrival_step);
+    CHECK(*smallest.arrival_step > *largest.arrival_step);
+    CHECK(*smallest.arrival_step > *full.arrival_step);
     // A trapped (not reached) N is the extreme of "later": it never arrives.
     CHECK(reached.front() > horizons.front());
     for (const auto& [n, r] : fixed) {
