@@ -223,7 +223,7 @@ TEST_CASE("compare writes table.csv with the contract's columns", "[app][cli][co
   CHECK(fs::exists(out / "table.md"));
 }
 
-TEST_CASE("render writes a PNG of the requested size; a bad size is a usage error",
+TEST_CASE("render writes a PNG of the requested size, and a bad size is a usage error",
           "[app][cli][render]") {
   const fs::path out = scratch() / "render_fixed";
   REQUIRE(run_cli("run " + scene("paper_scene_one.json") +
