@@ -7,6 +7,7 @@
 #include <map>
 
 #include "planner/planner.h"
+#include "test_support.h"
 
 using namespace uavrhc;
 
@@ -17,23 +18,6 @@ RunResult run(const Scene& s, const ObstacleSet& o, StrategyKind k, int n = 0) {
   options.strategy = k;
   options.horizon = n;
   return run_strategy(s, o, options);
-}
-
-// Dynamics, limits and map bounds of the executed closed loop (collisions are checked by
-// strategy_test and by `uavrhc run`'s verification).
-void check_flyable(const Scene& s, const RunResult& r) {
-  const auto& t = r.trajectory.samples;
-  REQUIRE(!t.empty());
-  CHECK((t.front().position - s.start.position).norm() < 1e-12);
-  const double dt = s.planner.dt;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    CHECK(t[k].velocity.lpNorm<Eigen::Infinity>() <= s.vehicle.v_max + 1e-6);
-    CHECK(t[k].acceleration.lpNorm<Eigen::Infinity>() <= s.vehicle.a_max + 1e-6);
-    CHECK(s.map.exteriorDistance(t[k].position) <= 1e-6);
-    if (k + 1 == t.size()) break;
-    const Eigen::Vector3d p = t[k].position + dt * t[k].velocity + 0.5 * dt * dt * t[k].acceleration;
-    CHECK((p - t[k + 1].position).norm() < 1e-9);
-  }
 }
 
 int max_inflight_binaries(const RunResult& r) {
@@ -55,7 +39,7 @@ TEST_CASE("paper scene one: the paper's qualitative findings", "[planner][paper]
   CHECK(full.m_min == 13);  // PAPER.md: v_max 10, a_max 5, inf norm
   CHECK(*full.m_star > full.m_min);
   CHECK(*full.arrival_step == *full.m_star);
-  check_flyable(s, full);
+  test::check_invariants(s, o, full);
 
   const std::vector<int> horizons = {3, 5, 8, 10, 14};
   std::map<int, RunResult> fixed;
@@ -102,7 +86,7 @@ TEST_CASE("paper scene one: the paper's qualitative findings", "[planner][paper]
   {  // Adaptive reaches within 2 % of full with smaller problems than the full solve.
     const RunResult adaptive = run(s, o, StrategyKind::kAdaptive);
     REQUIRE(adaptive.reached);
-    check_flyable(s, adaptive);
+    test::check_invariants(s, o, adaptive);
     CAPTURE(adaptive.cost, full.cost);
     CHECK(adaptive.cost <= 1.02 * full.cost);
     CHECK(adaptive.cost >= full.cost - 1e-6);  // full is the optimum

@@ -18,39 +18,6 @@ RunResult run(const Scene& s, const ObstacleSet& o, StrategyKind k, int n = 0) {
   return run_strategy(s, o, options);
 }
 
-// Dynamics, limits, map bounds, and every sample and chord outside the inflated boxes.
-void check_invariants(const Scene& s, const ObstacleSet& o, const RunResult& r) {
-  const auto& t = r.trajectory.samples;
-  REQUIRE(!t.empty());
-  CHECK((t.front().position - s.start.position).norm() < 1e-12);
-  const double dt = s.planner.dt;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    CHECK(t[k].velocity.lpNorm<Eigen::Infinity>() <= s.vehicle.v_max + 1e-6);
-    CHECK(t[k].acceleration.lpNorm<Eigen::Infinity>() <= s.vehicle.a_max + 1e-6);
-    CHECK(s.map.exteriorDistance(t[k].position) <= 1e-6);
-    if (k + 1 == t.size()) break;
-    const Eigen::Vector3d p = t[k].position + dt * t[k].velocity + 0.5 * dt * dt * t[k].acceleration;
-    const Eigen::Vector3d v = t[k].velocity + dt * t[k].acceleration;
-    CHECK((p - t[k + 1].position).norm() < 1e-9);
-    CHECK((v - t[k + 1].velocity).norm() < 1e-9);
-    for (const auto& b : o.boxes) {
-      const Eigen::AlignedBox3d inner(b.inflated.min().array() + 1e-5,
-                                      b.inflated.max().array() - 1e-5);
-      for (int q = 0; q <= 10; ++q) {
-        const double a = q / 10.0;
-        const Eigen::Vector3d c = (1 - a) * t[k].position + a * t[k + 1].position;
-        if (s.planner.avoidance == Avoidance::kSegments || q == 0) CHECK_FALSE(inner.contains(c));
-      }
-    }
-  }
-  if (r.reached) {
-    CHECK((t.back().position - s.goal.position).lpNorm<Eigen::Infinity>() <=
-          s.planner.goal_tol_position + 1e-9);
-    CHECK(r.arrival_step == static_cast<int>(t.size()) - 1);
-  }
-  CHECK(r.cost == Approx(trajectory_cost(r.trajectory, s.goal, s.planner.weights)));
-}
-
 std::pair<Scene, ObstacleSet> blocked_scene() {
   Scene s = test::open_scene({0, 0, 0}, {60, 60, 20}, {2, 2, 0}, {55, 52, 5});
   const ObstacleSet o = test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(15, 15, -1),
@@ -72,11 +39,11 @@ TEST_CASE("executed trajectories satisfy dynamics, limits, bounds and avoidance;
     REQUIRE(full.m_star);
     CHECK(*full.arrival_step == *full.m_star);
     CHECK(*full.m_star >= full.m_min);
-    check_invariants(s, o, full);
+    test::check_invariants(s, o, full);
     for (int n : {3, 5, 8}) {
       INFO(to_string(mode) << " N = " << n);
       const RunResult fixed = run(s, o, StrategyKind::kFixed, n);
-      check_invariants(s, o, fixed);
+      test::check_invariants(s, o, fixed);
       if (fixed.reached) {
         CHECK(full.cost <= fixed.cost + 1e-6 * full.cost);
         CHECK(*full.arrival_step <= *fixed.arrival_step + 0);
@@ -88,7 +55,7 @@ TEST_CASE("executed trajectories satisfy dynamics, limits, bounds and avoidance;
     CHECK(longer.solves_count() == 1);
     CHECK(longer.cost == Approx(full.cost).epsilon(1e-6));
     const RunResult adaptive = run(s, o, StrategyKind::kAdaptive);
-    check_invariants(s, o, adaptive);
+    test::check_invariants(s, o, adaptive);
     CHECK(adaptive.reached);
   }
 }

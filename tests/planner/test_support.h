@@ -1,12 +1,16 @@
 #pragma once
 
-// Scenes built in code for the planner tests (independent of the scene-file loader).
+// Scenes built in code for the planner tests (independent of the scene-file loader), and the
+// invariants every executed trajectory must satisfy.
+#include <catch2/catch.hpp>
+
 #include <random>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "planner/planner.h"
 #include "world/obstacle_boxes.h"
 #include "world/scene.h"
 
@@ -53,6 +57,39 @@ inline std::pair<Scene, ObstacleSet> random_scene(unsigned seed) {
     list.push_back(b);
   }
   return {s, boxes(list)};
+}
+
+// Dynamics, limits, map bounds, and every sample and chord outside the inflated boxes.
+inline void check_invariants(const Scene& s, const ObstacleSet& o, const RunResult& r) {
+  const auto& t = r.trajectory.samples;
+  REQUIRE(!t.empty());
+  CHECK((t.front().position - s.start.position).norm() < 1e-12);
+  const double dt = s.planner.dt;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    CHECK(t[k].velocity.lpNorm<Eigen::Infinity>() <= s.vehicle.v_max + 1e-6);
+    CHECK(t[k].acceleration.lpNorm<Eigen::Infinity>() <= s.vehicle.a_max + 1e-6);
+    CHECK(s.map.exteriorDistance(t[k].position) <= 1e-6);
+    if (k + 1 == t.size()) break;
+    const Eigen::Vector3d p = t[k].position + dt * t[k].velocity + 0.5 * dt * dt * t[k].acceleration;
+    const Eigen::Vector3d v = t[k].velocity + dt * t[k].acceleration;
+    CHECK((p - t[k + 1].position).norm() < 1e-9);
+    CHECK((v - t[k + 1].velocity).norm() < 1e-9);
+    for (const auto& b : o.boxes) {
+      const Eigen::AlignedBox3d inner(b.inflated.min().array() + 1e-5,
+                                      b.inflated.max().array() - 1e-5);
+      for (int q = 0; q <= 10; ++q) {
+        const double a = q / 10.0;
+        const Eigen::Vector3d c = (1 - a) * t[k].position + a * t[k + 1].position;
+        if (s.planner.avoidance == Avoidance::kSegments || q == 0) CHECK_FALSE(inner.contains(c));
+      }
+    }
+  }
+  if (r.reached) {
+    CHECK((t.back().position - s.goal.position).lpNorm<Eigen::Infinity>() <=
+          s.planner.goal_tol_position + 1e-9);
+    CHECK(r.arrival_step == static_cast<int>(t.size()) - 1);
+  }
+  CHECK(r.cost == Approx(trajectory_cost(r.trajectory, s.goal, s.planner.weights)));
 }
 
 }  // namespace uavrhc::test
