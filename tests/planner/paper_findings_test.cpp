@@ -13,12 +13,7 @@ using namespace uavrhc;
 
 namespace {
 
-RunResult run(const Scene& s, const ObstacleSet& o, StrategyKind k, int n = 0) {
-  RunOptions options;
-  options.strategy = k;
-  options.horizon = n;
-  return run_strategy(s, o, options);
-}
+using test::run;
 
 int max_inflight_binaries(const RunResult& r) {
   int m = 0;

@@ -11,12 +11,7 @@ using namespace uavrhc;
 
 namespace {
 
-RunResult run(const Scene& s, const ObstacleSet& o, StrategyKind k, int n = 0) {
-  RunOptions options;
-  options.strategy = k;
-  options.horizon = n;
-  return run_strategy(s, o, options);
-}
+using test::run;
 
 std::pair<Scene, ObstacleSet> blocked_scene() {
   Scene s = test::open_scene({0, 0, 0}, {60, 60, 20}, {2, 2, 0}, {55, 52, 5});

@@ -92,4 +92,12 @@ inline void check_invariants(const Scene& s, const ObstacleSet& o, const RunResu
   CHECK(r.cost == Approx(trajectory_cost(r.trajectory, s.goal, s.planner.weights)));
 }
 
+/// Runs one strategy with default options (N for fixed).
+inline RunResult run(const Scene& s, const ObstacleSet& o, StrategyKind k, int n = 0) {
+  RunOptions options;
+  options.strategy = k;
+  options.horizon = n;
+  return run_strategy(s, o, options);
+}
+
 }  // namespace uavrhc::test
