@@ -252,3 +252,24 @@ TEST_CASE("render writes a PNG of the requested size, and a bad size is a usage 
   CHECK_THAT(bad.err, Catch::Contains("--size: expected WIDTHxHEIGHT"));
   CHECK(!fs::exists(scratch() / "never.png"));
 }
+
+TEST_CASE("run exits 1 when its verified trajectory is not collision free", "[app][cli][run]") {
+  // With `samples` avoidance only the samples are kept out of the boxes; on scene one the
+  // chords cut a building corner, and the verification in the same run must say so.
+  const fs::path out = scratch() / "run_samples";
+  const CliResult r = run_cli("run " + scene("paper_scene_one.json") +
+                              " --strategy fixed --horizon 14 --avoidance samples --no-render --out " +
+                              out.string());
+  INFO(r.out << r.err);
+  CHECK(r.status == 1);
+  CHECK_THAT(r.out, Catch::Contains("COLLISION"));
+  const auto summary = nlohmann::json::parse(uavrhc::read_file(out / "summary.json"));
+  CHECK(summary["reached"] == true);
+  CHECK(summary["avoidance"] == "samples");
+  CHECK(summary["verification"]["collision_free"] == false);
+  REQUIRE(!summary["verification"]["violations"].empty());
+  CHECK(summary["verification"]["min_clearance_m"].get<double>() < 0.0);
+  const auto& v = summary["verification"]["violations"][0];
+  CHECK(!v["obstacle"].get<std::string>().empty());
+  CHECK(v["k"].get<int>() >= 0);
+}

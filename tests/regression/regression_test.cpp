@@ -79,9 +79,11 @@ const KnownScene kKnownScenes[] = {
     // Not recorded: full and adaptive stop at the time limit (5 s per solve here).
     {"cities/fuerth.json", 5.0, {kNotRecorded, kNotRecorded, 4, 4}},
     {"cities/gazebo_block.json", 5.0, {2, 2, 2, 2}},
-    // Delft (453 boxes) and Den Haag (838 boxes): one `full` solve with a 5 s limit took 270 s
-    // and fixed N = 8 did not finish in 300 s (2 cores, shared): hidden cases ([.slow], run
-    // them by name) until the planner is fast enough for the CI budget. Counts not recorded.
+    // Delft (453 boxes) and Den Haag (838 boxes): most solves stop at their time limit (now
+    // enforced by the solver's hard deadline: fixed N = 8 on Delft with a 2 s limit took 29 s
+    // for 12 solves, 10 of them at the limit, and did not reach), so a run takes minutes:
+    // hidden cases ([.slow], run them by name) until the planner is fast enough for the CI
+    // budget. Counts not recorded.
     {"cities/delft.json", 5.0, {kNotRecorded, kNotRecorded, kNotRecorded, kNotRecorded}},
     {"cities/denhaag.json", 5.0, {kNotRecorded, kNotRecorded, kNotRecorded, kNotRecorded}},
 };
