@@ -82,13 +82,24 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
 
   // Figure 3: cost per strategy (bars) and mean solve time (line).
   BarLineChartData chart;
-  chart.title = fmt::format("{}: cost and mean solve time per strategy", scene.name);
+  bool any_not_reached = false;
   for (const StrategyOutcome& o : outcomes) {
     const RunResult& r = o.result;
-    chart.categories.push_back(strategy_label(r) + (r.reached ? "" : " (trapped)"));
+    // Short labels so that eleven categories fit side by side; "*" marks a run that did not
+    // reach the goal (explained in the title).
+    std::string label = strategy_label(r);
+    if (r.strategy == StrategyKind::kFuel) label = "Fuel";
+    if (r.strategy == StrategyKind::kRealtime) label = "Real-time";
+    if (!r.reached) {
+      label += "*";
+      any_not_reached = true;
+    }
+    chart.categories.push_back(label);
     chart.bar_values.push_back(r.cost);
     chart.line_values.push_back(figures(r).mean_s);
   }
+  chart.title = fmt::format("{}: cost and mean in-flight solve time per strategy{}", scene.name,
+                            any_not_reached ? " (* goal not reached)" : "");
   write_png(dir / "chart.png", render_bar_line_chart(chart, kWidth, 1000));
 }
 
