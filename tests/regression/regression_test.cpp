@@ -79,12 +79,12 @@ const KnownScene kKnownScenes[] = {
     // Not recorded: full and adaptive stop at the time limit (5 s per solve here).
     {"cities/fuerth.json", 5.0, {kNotRecorded, kNotRecorded, 4, 4}},
     {"cities/gazebo_block.json", 5.0, {2, 2, 2, 2}},
-    // Delft (453 boxes) and Den Haag (838 boxes): most solves stop at their time limit (now
-    // enforced by the solver's hard deadline: fixed N = 8 on Delft with a 2 s limit took 29 s
-    // for 12 solves, 10 of them at the limit, and did not reach), so a run takes minutes:
+    // Delft (146 boxes, one per building): most solves stop at the 5 s limit, so no count is
+    // asserted; the segments runs are still verified (any feasible plan keeps its chords clear).
+    {"cities/delft.json", 5.0, {kNotRecorded, kNotRecorded, kNotRecorded, kNotRecorded}},
+    // Den Haag (838 boxes): even P(0, 8) finds no solution within 5 s, so a run takes minutes:
     // hidden cases ([.slow], run them by name) until the planner is fast enough for the CI
     // budget. Counts not recorded.
-    {"cities/delft.json", 5.0, {kNotRecorded, kNotRecorded, kNotRecorded, kNotRecorded}},
     {"cities/denhaag.json", 5.0, {kNotRecorded, kNotRecorded, kNotRecorded, kNotRecorded}},
 };
 
@@ -328,10 +328,10 @@ TEST_CASE("paper_scene_two: segments runs are collision free", "[regression][seg
 TEST_CASE("paper_scene_two: samples runs cut corners as recorded", "[regression][samples]") {
   check_samples("paper_scene_two.json");
 }
-TEST_CASE("delft: segments runs are collision free", "[regression][segments][city][.slow]") {
+TEST_CASE("delft: segments runs are collision free", "[regression][segments][city]") {
   check_segments_known("cities/delft.json");
 }
-TEST_CASE("delft: samples runs cut corners as recorded", "[regression][samples][city][.slow]") {
+TEST_CASE("delft: samples runs cut corners as recorded", "[regression][samples][city]") {
   check_samples("cities/delft.json");
 }
 TEST_CASE("denhaag: segments runs are collision free", "[regression][segments][city][.slow]") {
