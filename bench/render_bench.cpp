@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
       source = "generated city (Den Haag tile not found)";
     }
     const double load_s = seconds_since(t_load);
+    // The whole tile, not just the part the scene plans in: the figure frames the map box.
+    Eigen::AlignedBox3d all = scene.map;
+    for (const auto& b : scene.buildings) all.extend(b.mesh.bounds());
+    scene.map = all;
     std::size_t triangles = 0;
     for (const auto& b : scene.buildings) triangles += b.mesh.triangles.size();
 

@@ -334,10 +334,10 @@ TEST_CASE("delft: segments runs are collision free", "[regression][segments][cit
 TEST_CASE("delft: samples runs cut corners as recorded", "[regression][samples][city]") {
   check_samples("cities/delft.json");
 }
-TEST_CASE("denhaag: segments runs are collision free", "[regression][segments][city][.slow]") {
+TEST_CASE("denhaag: segments runs are collision free", "[regression][segments][city]") {
   check_segments_known("cities/denhaag.json");
 }
-TEST_CASE("denhaag: samples runs cut corners as recorded", "[regression][samples][city][.slow]") {
+TEST_CASE("denhaag: samples runs cut corners as recorded", "[regression][samples][city]") {
   check_samples("cities/denhaag.json");
 }
 TEST_CASE("fuerth: segments runs are collision free", "[regression][segments][city]") {
