@@ -231,15 +231,8 @@ int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool
   }
   if (boxes_too) {
     const ObstacleSet obstacles = extract_obstacles(scene);
-    std::vector<Eigen::AlignedBox3d> boxes;
-    std::vector<std::string> names;
-    for (const ObstacleBox& b : obstacles.boxes) {
-      boxes.push_back(b.raw);
-      names.push_back(b.building);
-    }
-    const CollisionChecker box_checker(boxes, names);
-    const VerificationReport box_report = box_checker.verify(trajectory, vo);
-    std::cout << fmt::format("  against the planner's {} raw boxes: {}\n", boxes.size(),
+    const VerificationReport box_report = raw_box_checker(obstacles.boxes).verify(trajectory, vo);
+    std::cout << fmt::format("  against the planner's {} raw boxes: {}\n", obstacles.boxes.size(),
                              box_report.collision_free ? "collision free" : "COLLISION");
   }
   (void)quiet;

@@ -752,4 +752,16 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
   return report;
 }
 
+CollisionChecker raw_box_checker(const std::vector<ObstacleBox>& boxes) {
+  std::vector<Eigen::AlignedBox3d> raw;
+  std::vector<std::string> names;
+  raw.reserve(boxes.size());
+  names.reserve(boxes.size());
+  for (const ObstacleBox& b : boxes) {
+    raw.push_back(b.raw);
+    names.push_back(b.building);
+  }
+  return CollisionChecker(raw, names);
+}
+
 }  // namespace uavrhc

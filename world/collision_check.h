@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "world/mesh.h"
+#include "world/obstacle_boxes.h"
 #include "world/trajectory.h"
 
 namespace uavrhc {
@@ -73,5 +74,9 @@ class CollisionChecker {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// A checker against the planner's raw boxes (each named by its building): the second check,
+/// beside the real triangles.
+CollisionChecker raw_box_checker(const std::vector<ObstacleBox>& boxes);
 
 }  // namespace uavrhc

@@ -160,13 +160,7 @@ SceneRuns plan_and_verify(const std::string& relative, Avoidance avoidance, doub
   validate_query(scene, obstacles);
 
   const CollisionChecker real_checker(scene.buildings);
-  std::vector<Eigen::AlignedBox3d> raw;
-  std::vector<std::string> names;
-  for (const ObstacleBox& b : obstacles.boxes) {
-    raw.push_back(b.raw);
-    names.push_back(b.building);
-  }
-  const CollisionChecker box_checker(raw, names);
+  const CollisionChecker box_checker = raw_box_checker(obstacles.boxes);
   VerificationOptions vo;
   vo.radius = scene.vehicle.radius;
   vo.max_contacts = 1000000;  // count every contact, not only the first hundred
