@@ -81,7 +81,8 @@ AdaptiveUpdate adaptive_update(const Scene& scene, const ObstacleSet& obstacles,
   u.rho_obs = total > 0 ? static_cast<double>(u.region_obstacles) / total : 0.0;
   u.w_env = a.w_dis * u.rho_dis + a.w_obs * u.rho_obs;
   const int n = static_cast<int>(std::ceil(a.w_n * u.w_env * m_star - 1e-9));
-  u.next_horizon = std::clamp(n, 1, std::max(1, n0));
+  const int top = std::max(1, n0);
+  u.next_horizon = std::clamp(n, std::clamp(a.n_min, 1, top), top);
   return u;
 }
 

@@ -211,8 +211,9 @@ RunResult run_strategy(const Scene& scene, const ObstacleSet& obstacles,
     }
     case StrategyKind::kAdaptive: {
       const double w_ini = scene.planner.adaptive.w_ini;
-      const int n =
-          std::clamp(static_cast<int>(std::ceil(w_ini * m_star - 1e-9)), 1, std::max(1, n0));
+      const int top = std::max(1, n0);
+      const int n = std::clamp(static_cast<int>(std::ceil(w_ini * m_star - 1e-9)),
+                               std::clamp(scene.planner.adaptive.n_min, 1, top), top);
       auto update = [&](int, int, const HorizonPlan& plan) {
         return adaptive_update(scene, obstacles, plan, m_star, n0).next_horizon;
       };

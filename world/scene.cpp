@@ -211,6 +211,7 @@ void read_planner(Node node, PlannerSettings* p) {
     }
     if (a.has("n_ref")) s.n_ref = a.at("n_ref").integer(0);
     if (a.has("n0_retries")) s.n0_retries = a.at("n0_retries").integer(0);
+    if (a.has("n_min")) s.n_min = a.at("n_min").integer(1);
     a.finish();
     if (std::abs(s.w_dis + s.w_obs - 1.0) > 1e-9) {
       a.fail(fmt::format("expected w_dis + w_obs = 1, got {} + {} = {}", s.w_dis, s.w_obs,

@@ -59,6 +59,9 @@ struct AdaptiveSettings {
   double w_n = 0.88;          ///< N = ceil(w_n * w_env * M*), in (0.5, 1]
   std::optional<int> n_ref;   ///< overrides Table 1's N_ref
   int n0_retries = 3;         ///< times N_0 is grown (doubled) when its run does not reach
+  /// Floor of the adaptive N (the paper clamps N to [1, N_0]): N is clamped to
+  /// [min(n_min, N_0), N_0].
+  int n_min = 1;
 };
 
 /// Planner settings: the scene file's `planner` object.

@@ -55,6 +55,24 @@ TEST_CASE("executed trajectories satisfy dynamics, limits, bounds and avoidance;
   }
 }
 
+TEST_CASE("the adaptive horizon never drops below n_min", "[planner][strategy][adaptive]") {
+  auto [s, o] = blocked_scene();
+  const RunResult paper = run(s, o, StrategyKind::kAdaptive);
+  REQUIRE(paper.reached);
+  int smallest = 1 << 20;
+  for (const SolveRecord& r : paper.solves) {
+    if (!r.preflight) smallest = std::min(smallest, r.horizon);
+  }
+  // A floor above the paper run's smallest N changes the horizons it plans with.
+  s.planner.adaptive.n_min = smallest + 2;
+  const RunResult floored = run(s, o, StrategyKind::kAdaptive);
+  test::check_invariants(s, o, floored);
+  CHECK(floored.reached);
+  for (const SolveRecord& r : floored.solves) {
+    if (!r.preflight) CHECK(r.horizon >= smallest + 2);
+  }
+}
+
 TEST_CASE("segments cost at least as much as samples", "[planner][strategy]") {
   auto [s, o] = blocked_scene();
   s.planner.avoidance = Avoidance::kSamples;

@@ -51,6 +51,7 @@ TEST_CASE("a valid scene parses with its defaults", "[world][scene]") {
   CHECK(scene.planner.goal_tol_position == 0.01);
   CHECK(scene.planner.adaptive.w_dis == 0.6);
   CHECK(!scene.planner.adaptive.n_ref.has_value());
+  CHECK(scene.planner.adaptive.n_min == 1);
   CHECK(scene.obstacles.boxes_per_building == 1);
 }
 
@@ -97,6 +98,11 @@ TEST_CASE("scene errors name the file, the JSON pointer and what was expected",
   REQUIRE_THROWS_WITH(parse_scene(with(R"("dt": 1)", R"("dt": 1, "adaptive": {"w_dis": 0.5})"),
                                   "s.json"),
                       "s.json: /planner/adaptive: expected w_dis + w_obs = 1, got 0.5 + 0.4 = 0.9");
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("dt": 1)", R"("dt": 1, "adaptive": {"n_min": 0})"),
+                                  "s.json"),
+                      Catch::StartsWith("s.json: /planner/adaptive/n_min: expected an integer >= 1"));
+  CHECK(parse_scene(with(R"("dt": 1)", R"("dt": 1, "adaptive": {"n_min": 5})"), "s.json")
+            .planner.adaptive.n_min == 5);
   REQUIRE_THROWS_WITH(uavrhc::load_scene("no/such/scene.json"),
                       "no/such/scene.json: scene file not found");
 }
