@@ -100,11 +100,12 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
 }
 
 std::string steps_csv(const RunResult& r) {
-  std::string out = "k,horizon,obstacles,binaries,constraints,status,objective,solve_s,nodes,preflight,fallback\n";
+  std::string out = "k,horizon,obstacles,binaries,constraints,status,objective,solve_s,nodes,preflight,fallback,rounds,cpu_s\n";
   for (const SolveRecord& s : r.solves) {
-    out += fmt::format("{},{},{},{},{},{},{:.10g},{:.6f},{},{},{}\n", s.k, s.horizon, s.obstacles,
-                       s.binaries, s.constraints, to_string(s.status), clean(s.objective),
-                       s.solve_s, s.nodes, s.preflight ? 1 : 0, s.fallback ? 1 : 0);
+    out += fmt::format("{},{},{},{},{},{},{:.10g},{:.6f},{},{},{},{},{:.6f}\n", s.k, s.horizon,
+                       s.obstacles, s.binaries, s.constraints, to_string(s.status),
+                       clean(s.objective), s.solve_s, s.nodes, s.preflight ? 1 : 0,
+                       s.fallback ? 1 : 0, s.rounds, s.cpu_s);
   }
   return out;
 }

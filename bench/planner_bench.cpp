@@ -183,9 +183,9 @@ json versus(const std::vector<NamedScene>& scenes, double baseline_limit_s) {
         "\n\n",
         s.name.c_str(), s.obstacles.boxes.size(), baseline_limit_s);
     std::printf(
-        "| strategy | solves | max (s) | median in-flight (s) | total (s) | pre-flight (s) |"
+        "| strategy | solves | in-flight max (s) | median in-flight (s) | total (s) | pre-flight (s) |"
         " nodes | binaries/solve | cost | cost / full | M | collision free |"
-        " baseline total (s) | baseline max (s) | speed-up | CPU (s) | baseline CPU (s) |"
+        " baseline total (s) | baseline in-flight max (s) | speed-up | CPU (s) | baseline CPU (s) |"
         " CPU speed-up |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     double full_cost = 0.0;
@@ -208,10 +208,10 @@ json versus(const std::vector<NamedScene>& scenes, double baseline_limit_s) {
       std::printf(
           "| %s | %d | %.3f | %.3f | %.3f | %.3f | %ld | %.0f | %.2f | %s | %s | %s | %s |"
           " %s | %s | %.3f | %s | %s |\n",
-          st.label.c_str(), r.solves_count(), r.max_solve_s(), median_inflight(r),
+          st.label.c_str(), r.solves_count(), r.inflight_max_s(), median_inflight(r),
           r.total_solve_s(), r.preflight_solve_s, r.total_nodes(), mean_binaries(r), r.cost,
           ratio.c_str(), arrival(r).c_str(), free ? "yes" : "no",
-          secs(rb.total_solve_s(), cap).c_str(), secs(rb.max_solve_s(), cap).c_str(),
+          secs(rb.total_solve_s(), cap).c_str(), secs(rb.inflight_max_s(), cap).c_str(),
           fmt::format("{}{:.1f}x", cap ? ">= " : "", speedup).c_str(), r.total_cpu_s(),
           secs(rb.total_cpu_s(), cap).c_str(),
           fmt::format("{}{:.1f}x", cap ? ">= " : "", cpu_speedup).c_str());
@@ -320,6 +320,9 @@ json levers(const std::vector<std::pair<NamedScene, Strategy>>& cases) {
       {"CBC preprocessing on", [](PlannerLevers& l) { l.preprocess_off = false; }},
       {"CBC default cuts", [](PlannerLevers& l) { l.light_cuts = false; }},
       {"heuristics with a start", [](PlannerLevers& l) { l.no_heuristics_with_start = false; }},
+      {"constraint generation off", [](PlannerLevers& l) { l.constraint_generation = false; }},
+      {"split variables off (epigraph rows)", [](PlannerLevers& l) { l.split_variables = false; }},
+      {"box merging off", [](PlannerLevers& l) { l.merge_boxes = false; }},
   };
   std::printf("\n### Levers: each one off alone (time = all solves of the run)\n\n");
   std::printf(

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "planner/limit_polytope.h"
@@ -50,6 +51,51 @@ double overshoot(const Eigen::AlignedBox3d& region, const Eigen::AlignedBox3d& b
 
 }  // namespace
 
+namespace {
+
+// The union of a and b when it is a box.
+std::optional<Eigen::AlignedBox3d> box_union(const Eigen::AlignedBox3d& a,
+                                             const Eigen::AlignedBox3d& b) {
+  constexpr double kTol = 1e-9;
+  if (a.contains(b)) return a;
+  if (b.contains(a)) return b;
+  int differ = -1;
+  for (int j = 0; j < 3; ++j) {
+    const bool same = std::abs(a.min()[j] - b.min()[j]) <= kTol &&
+                      std::abs(a.max()[j] - b.max()[j]) <= kTol;
+    if (same) continue;
+    if (differ >= 0) return std::nullopt;
+    differ = j;
+  }
+  if (differ < 0) return a;
+  const int j = differ;
+  if (a.max()[j] < b.min()[j] - kTol || b.max()[j] < a.min()[j] - kTol) return std::nullopt;
+  return a.merged(b);
+}
+
+}  // namespace
+
+std::vector<Eigen::AlignedBox3d> avoidance_boxes(const Scene& scene, const ObstacleSet& obstacles,
+                                                 const PlannerLevers& levers) {
+  std::vector<Eigen::AlignedBox3d> boxes;
+  for (const ObstacleBox& b : obstacles.boxes) boxes.push_back(b.inflated);
+  if (scene.planner.formulation != Formulation::kOptimised || !levers.merge_boxes) return boxes;
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t i = 0; i < boxes.size() && !merged; ++i) {
+      for (std::size_t j = i + 1; j < boxes.size(); ++j) {
+        if (const auto u = box_union(boxes[i], boxes[j])) {
+          boxes[i] = *u;
+          boxes.erase(boxes.begin() + static_cast<std::ptrdiff_t>(j));
+          merged = true;
+          break;
+        }
+      }
+    }
+  }
+  return boxes;
+}
+
 std::vector<Eigen::AlignedBox3d> reachable_boxes(const State& current, int horizon,
                                                  const Vehicle& vehicle, double dt,
                                                  const Eigen::AlignedBox3d& map) {
@@ -77,7 +123,8 @@ std::vector<Eigen::AlignedBox3d> reachable_boxes(const State& current, int horiz
 }
 
 HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
-                               const State& current, int horizon, const PlannerLevers& levers)
+                               const State& current, int horizon, const PlannerLevers& levers,
+                               const PairSet* only)
     : horizon_(horizon), current_(current) {
   if (horizon < 1) {
     throw Error("horizon problem: expected a horizon N >= 1, got " + std::to_string(horizon));
@@ -91,74 +138,78 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
   const bool tight_m = optimised && levers.tight_big_m;
   segments_ = ps.avoidance == Avoidance::kSegments;
   const int n = horizon;
-  for (const ObstacleBox& b : obstacles.boxes) boxes_.push_back(b.inflated);
+  boxes_ = avoidance_boxes(scene, obstacles, levers);
 
   const auto reach = reachable_boxes(current, n, veh, dt, scene.map);
-  // Columns: states, inputs.
-  p_col_.resize(3 * static_cast<std::size_t>(n));
-  v_col_.resize(3 * static_cast<std::size_t>(n));
-  u_col_.resize(3 * static_cast<std::size_t>(n));
+  const CostWeights& w = ps.weights;
+  split_ = optimised && levers.split_variables;
+  // Every state and input component x with a cost weight |x - target|: with split variables
+  // x = target + x+ - x- (x+, x- >= 0, the cost on both, no rows); otherwise a column x and
+  // an epigraph slack s >= |x - target| (two rows), as a modelling language writes it.
+  auto add_quantity = [&](const std::string& name, double lo, double hi, double target,
+                          double weight) {
+    Quantity q;
+    q.lower = lo;
+    q.upper = hi;
+    if (split_) {
+      q.offset = target;
+      q.plus = model_.add_column(name + "_pos", 0.0, 0.0, weight);
+      q.minus = model_.add_column(name + "_neg", 0.0, 0.0, weight);
+    } else {
+      q.plus = model_.add_column(name, lo, hi);
+      const int slack = model_.add_column("s" + name, 0.0, MilpModel::kInf, weight);
+      model_.add_row("s" + name + "_lo", {q.plus, slack}, {1.0, -1.0}, MilpModel::Sense::kLe,
+                     target);
+      model_.add_row("s" + name + "_hi", {q.plus, slack}, {1.0, 1.0}, MilpModel::Sense::kGe,
+                     target);
+    }
+    quantities_.push_back(q);
+    return static_cast<int>(quantities_.size()) - 1;
+  };
+  p_q_.resize(3 * static_cast<std::size_t>(n));
+  v_q_.resize(3 * static_cast<std::size_t>(n));
+  u_q_.resize(3 * static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < 3; ++j) {
-      u_col_[3 * i + j] = model_.add_column(idx("a", kAxis[j], i), -veh.a_max, veh.a_max);
+      u_q_[3 * i + j] = add_quantity(idx("a", kAxis[j], i), -veh.a_max, veh.a_max, 0.0, w.b);
     }
   }
   for (int i = 1; i <= n; ++i) {
     const auto& r = reach[static_cast<std::size_t>(i)];
+    const double weight = i < n ? w.a : w.c;
     for (int j = 0; j < 3; ++j) {
       const double lo =
           optimised ? std::max(scene.map.min()[j], r.min()[j] - kGeomTol) : scene.map.min()[j];
       const double hi =
           optimised ? std::min(scene.map.max()[j], r.max()[j] + kGeomTol) : scene.map.max()[j];
-      p_col_[3 * (i - 1) + j] = model_.add_column(idx("p", kAxis[j], i), lo, hi);
+      p_q_[3 * (i - 1) + j] =
+          add_quantity(idx("p", kAxis[j], i), lo, hi, scene.goal.position[j], weight);
     }
     for (int j = 0; j < 3; ++j) {
-      v_col_[3 * (i - 1) + j] = model_.add_column(idx("v", kAxis[j], i), -veh.v_max, veh.v_max);
+      v_q_[3 * (i - 1) + j] = add_quantity(idx("v", kAxis[j], i), -veh.v_max, veh.v_max,
+                                           scene.goal.velocity[j], weight);
     }
   }
-  auto p = [&](int i, int j) { return p_col_[3 * (i - 1) + j]; };
-  auto v = [&](int i, int j) { return v_col_[3 * (i - 1) + j]; };
-  auto u = [&](int i, int j) { return u_col_[3 * i + j]; };
+  auto p = [&](int i, int j) { return p_q_[3 * (i - 1) + j]; };
+  auto v = [&](int i, int j) { return v_q_[3 * (i - 1) + j]; };
+  auto u = [&](int i, int j) { return u_q_[3 * i + j]; };
 
   // Dynamics: x[i+1] = A x[i] + B u[i]; x[0] is a constant.
   const double h2 = 0.5 * dt * dt;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < 3; ++j) {
       if (i == 0) {
-        model_.add_row(idx("dp", kAxis[j], i), {p(1, j), u(0, j)}, {1.0, -h2},
-                       MilpModel::Sense::kEq, current.position[j] + dt * current.velocity[j]);
-        model_.add_row(idx("dv", kAxis[j], i), {v(1, j), u(0, j)}, {1.0, -dt},
-                       MilpModel::Sense::kEq, current.velocity[j]);
+        add_row(idx("dp", kAxis[j], i), {{p(1, j), 1.0}, {u(0, j), -h2}}, {},
+                MilpModel::Sense::kEq, current.position[j] + dt * current.velocity[j]);
+        add_row(idx("dv", kAxis[j], i), {{v(1, j), 1.0}, {u(0, j), -dt}}, {},
+                MilpModel::Sense::kEq, current.velocity[j]);
       } else {
-        model_.add_row(idx("dp", kAxis[j], i), {p(i + 1, j), p(i, j), v(i, j), u(i, j)},
-                       {1.0, -1.0, -dt, -h2}, MilpModel::Sense::kEq, 0.0);
-        model_.add_row(idx("dv", kAxis[j], i), {v(i + 1, j), v(i, j), u(i, j)}, {1.0, -1.0, -dt},
-                       MilpModel::Sense::kEq, 0.0);
+        add_row(idx("dp", kAxis[j], i),
+                {{p(i + 1, j), 1.0}, {p(i, j), -1.0}, {v(i, j), -dt}, {u(i, j), -h2}}, {},
+                MilpModel::Sense::kEq, 0.0);
+        add_row(idx("dv", kAxis[j], i), {{v(i + 1, j), 1.0}, {v(i, j), -1.0}, {u(i, j), -dt}},
+                {}, MilpModel::Sense::kEq, 0.0);
       }
-    }
-  }
-
-  // Cost (6): 1-norm slacks over the full state and the input.
-  const CostWeights& w = ps.weights;
-  for (int i = 1; i <= n; ++i) {
-    const double weight = i < n ? w.a : w.c;
-    for (int j = 0; j < 6; ++j) {
-      const bool pos = j < 3;
-      const int axis = j % 3;
-      const int x = pos ? p(i, axis) : v(i, axis);
-      const double target = pos ? scene.goal.position[axis] : scene.goal.velocity[axis];
-      const std::string name = idx(pos ? "sp" : "sv", kAxis[axis], i);
-      const int s = model_.add_column(name, 0.0, MilpModel::kInf, weight);
-      model_.add_row(name + "_lo", {x, s}, {1.0, -1.0}, MilpModel::Sense::kLe, target);
-      model_.add_row(name + "_hi", {x, s}, {1.0, 1.0}, MilpModel::Sense::kGe, target);
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      const std::string name = idx("sa", kAxis[j], i);
-      const int s = model_.add_column(name, 0.0, MilpModel::kInf, w.b);
-      model_.add_row(name + "_lo", {u(i, j), s}, {1.0, -1.0}, MilpModel::Sense::kLe, 0.0);
-      model_.add_row(name + "_hi", {u(i, j), s}, {1.0, 1.0}, MilpModel::Sense::kGe, 0.0);
     }
   }
 
@@ -168,17 +219,15 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
     for (std::size_t f = 0; f < poly.normals.size(); ++f) {
       const Eigen::Vector3d& d = poly.normals[f];
       for (int i = 0; i < n; ++i) {
-        std::vector<int> vc, uc;
-        std::vector<double> coef;
+        std::vector<std::pair<int, double>> vt, ut;
         for (int j = 0; j < 3; ++j) {
           if (std::abs(d[j]) < 1e-15) continue;
-          vc.push_back(v(i + 1, j));
-          uc.push_back(u(i, j));
-          coef.push_back(d[j]);
+          vt.emplace_back(v(i + 1, j), d[j]);
+          ut.emplace_back(u(i, j), d[j]);
         }
         const std::string tag = std::to_string(i) + "_" + std::to_string(f);
-        model_.add_row("lv_" + tag, vc, coef, MilpModel::Sense::kLe, poly.scale * veh.v_max);
-        model_.add_row("la_" + tag, uc, coef, MilpModel::Sense::kLe, poly.scale * veh.a_max);
+        add_row("lv_" + tag, vt, {}, MilpModel::Sense::kLe, poly.scale * veh.v_max);
+        add_row("la_" + tag, ut, {}, MilpModel::Sense::kLe, poly.scale * veh.a_max);
       }
     }
   }
@@ -205,6 +254,10 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
         trivially_infeasible_ = true;
         continue;
       }
+      if (only != nullptr && bs.faces.size() > 1 && !only->contains(static_cast<int>(o), i)) {
+        deferred_.push_back(bs);
+        continue;
+      }
       used[o] = true;
       if (bs.faces.size() == 1) {
         // One usable face: a bound, no binary (the previous sample, if a variable, too).
@@ -212,11 +265,11 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
         const int j = f / 2;
         for (int step = segments_ ? i - 1 : i; step <= i; ++step) {
           if (step == 0) continue;
-          auto& col = model_.column(p(step, j));
+          Quantity& q = quantities_[static_cast<std::size_t>(p(step, j))];
           if (f % 2 == 0) {
-            col.upper = std::min(col.upper, box.min()[j]);
+            q.upper = std::min(q.upper, box.min()[j]);
           } else {
-            col.lower = std::max(col.lower, box.max()[j]);
+            q.lower = std::max(q.lower, box.max()[j]);
           }
         }
         box_steps_.push_back(bs);
@@ -243,8 +296,8 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
             model_.add_row(row, {b}, {-big_m}, MilpModel::Sense::kLe,
                            sign * bound - sign * current.position[j]);
           } else {
-            model_.add_row(row, {p(step, j), b}, {sign, -big_m}, MilpModel::Sense::kLe,
-                           sign * bound);
+            add_row(row, {{p(step, j), sign}}, {{b, -big_m}}, MilpModel::Sense::kLe,
+                    sign * bound);
           }
         }
       }
@@ -254,6 +307,69 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
     }
   }
   obstacles_used_ = static_cast<int>(std::count(used.begin(), used.end(), true));
+
+  // The ranges are final (one-face boxes tighten positions): set the columns' bounds.
+  for (const Quantity& q : quantities_) {
+    if (split_) {
+      // x in [lo, hi] for x = t + x+ - x-: x+ in [(lo - t)+, (hi - t)+], x- in
+      // [(t - hi)+, (t - lo)+]; every x has the representation min(x+, x-) = 0 there.
+      auto& plus = model_.column(q.plus);
+      auto& minus = model_.column(q.minus);
+      plus.lower = std::max(0.0, q.lower - q.offset);
+      plus.upper = std::max(0.0, q.upper - q.offset);
+      minus.lower = std::max(0.0, q.offset - q.upper);
+      minus.upper = std::max(0.0, q.offset - q.lower);
+    } else {
+      auto& col = model_.column(q.plus);
+      col.lower = q.lower;
+      col.upper = q.upper;
+    }
+  }
+}
+
+void HorizonProblem::add_row(const std::string& name,
+                             const std::vector<std::pair<int, double>>& quantities,
+                             const std::vector<std::pair<int, double>>& columns,
+                             MilpModel::Sense sense, double rhs) {
+  std::vector<int> cols;
+  std::vector<double> coefs;
+  for (const auto& [index, coef] : quantities) {
+    const Quantity& q = quantities_[static_cast<std::size_t>(index)];
+    cols.push_back(q.plus);
+    coefs.push_back(coef);
+    if (q.minus >= 0) {
+      cols.push_back(q.minus);
+      coefs.push_back(-coef);
+    }
+    rhs -= coef * q.offset;
+  }
+  for (const auto& [col, coef] : columns) {
+    cols.push_back(col);
+    coefs.push_back(coef);
+  }
+  model_.add_row(name, std::move(cols), std::move(coefs), sense, rhs);
+}
+
+double HorizonProblem::value(int quantity, const std::vector<double>& values) const {
+  const Quantity& q = quantities_[static_cast<std::size_t>(quantity)];
+  double x = q.offset + values[static_cast<std::size_t>(q.plus)];
+  if (q.minus >= 0) x -= values[static_cast<std::size_t>(q.minus)];
+  return x;
+}
+
+std::vector<std::pair<int, int>> HorizonProblem::violated(const HorizonPlan& plan) const {
+  constexpr double kTol = 1e-6;
+  std::vector<std::pair<int, int>> out;
+  for (const BoxStep& bs : deferred_) {
+    const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
+    const Eigen::Vector3d& here = plan.states[static_cast<std::size_t>(bs.step)].position;
+    const Eigen::Vector3d& before = plan.states[static_cast<std::size_t>(bs.step) - 1].position;
+    const bool clear = std::any_of(bs.faces.begin(), bs.faces.end(), [&](int f) {
+      return face_holds(here, box, f, kTol) && (!segments_ || face_holds(before, box, f, kTol));
+    });
+    if (!clear) out.emplace_back(bs.box, bs.step);
+  }
+  return out;
 }
 
 HorizonPlan HorizonProblem::plan(const std::vector<double>& values) const {
@@ -266,14 +382,14 @@ HorizonPlan HorizonProblem::plan(const std::vector<double>& values) const {
   for (int i = 1; i <= horizon_; ++i) {
     State s;
     for (int j = 0; j < 3; ++j) {
-      s.position[j] = values[static_cast<std::size_t>(p_col_[3 * (i - 1) + j])];
-      s.velocity[j] = values[static_cast<std::size_t>(v_col_[3 * (i - 1) + j])];
+      s.position[j] = value(p_q_[3 * (i - 1) + j], values);
+      s.velocity[j] = value(v_q_[3 * (i - 1) + j], values);
     }
     out.states.push_back(s);
   }
   for (int i = 0; i < horizon_; ++i) {
     Eigen::Vector3d a;
-    for (int j = 0; j < 3; ++j) a[j] = values[static_cast<std::size_t>(u_col_[3 * i + j])];
+    for (int j = 0; j < 3; ++j) a[j] = value(u_q_[3 * i + j], values);
     out.inputs.push_back(a);
   }
   return out;

@@ -28,10 +28,41 @@ std::vector<Eigen::AlignedBox3d> reachable_boxes(const State& current, int horiz
                                                  const Vehicle& vehicle, double dt,
                                                  const Eigen::AlignedBox3d& map);
 
+/// The boxes P(k, N) avoids: the inflated obstacle boxes, in order. In the optimised
+/// formulation with `levers.merge_boxes`, two boxes whose union is a box (one contains the
+/// other, or they agree on two axes and meet on the third, like the halves of a wall) are
+/// replaced by that union until no such pair is left; the free space is unchanged.
+std::vector<Eigen::AlignedBox3d> avoidance_boxes(const Scene& scene, const ObstacleSet& obstacles,
+                                                 const PlannerLevers& levers);
+
+/// A set of (box, step) pairs of a horizon problem: box o at step i (1..N).
+class PairSet {
+ public:
+  PairSet() = default;
+  PairSet(int boxes, int horizon)
+      : steps_(horizon + 1), on_(static_cast<std::size_t>(boxes) * (horizon + 1), 0) {}
+  bool contains(int box, int step) const {
+    return on_[static_cast<std::size_t>(box) * steps_ + step] != 0;
+  }
+  /// True when the pair was not in the set before.
+  bool insert(int box, int step) {
+    char& c = on_[static_cast<std::size_t>(box) * steps_ + step];
+    const bool fresh = c == 0;
+    c = 1;
+    return fresh;
+  }
+
+ private:
+  std::size_t steps_ = 0;
+  std::vector<char> on_;
+};
+
 /// The horizon problem P(k, N) of PAPER.md section 2 as a neutral MILP.
 ///
-/// Columns: p and v for steps 1..N (x[k|k] is a constant), inputs for steps 0..N-1, 1-norm
-/// slacks of the cost (6), and binaries `b_<box>_<step>_<face>` (faces -x,+x,-y,+y,-z,+z).
+/// Columns: p and v for steps 1..N (x[k|k] is a constant), inputs for steps 0..N-1, and
+/// binaries `b_<box>_<step>_<face>` (faces -x,+x,-y,+y,-z,+z). The 1-norm cost (6) uses split
+/// variables in the optimised formulation (x = target + x_pos - x_neg, no rows) and epigraph
+/// slacks with two rows each in the baseline.
 /// `kOptimised` keeps a box at step i only if it meets the reachable box of that step (for
 /// `segments`: the bounding box of steps i-1 and i; two disjoint axis-aligned boxes always have
 /// a separating face, so pruning changes no optimum), drops faces no reachable point can use,
@@ -44,8 +75,12 @@ std::vector<Eigen::AlignedBox3d> reachable_boxes(const State& current, int horiz
 class HorizonProblem {
  public:
   /// @pre horizon >= 1. The boxes are used as given (already inflated).
+  ///
+  /// With `only`, a (box, step) pair that needs binaries gets its avoidance rows only when it
+  /// is in `only`; the others are deferred: the model is then a relaxation of P(k, N), and
+  /// `violated` names the deferred pairs a plan breaks.
   HorizonProblem(const Scene& scene, const ObstacleSet& obstacles, const State& current,
-                 int horizon, const PlannerLevers& levers = {});
+                 int horizon, const PlannerLevers& levers = {}, const PairSet* only = nullptr);
   HorizonProblem(const HorizonProblem&) = delete;
   HorizonProblem& operator=(const HorizonProblem&) = delete;
   HorizonProblem(HorizonProblem&&) = default;
@@ -54,10 +89,17 @@ class HorizonProblem {
   const MilpModel& model() const { return model_; }
   int horizon() const { return horizon_; }
   int binaries() const { return model_.num_integer(); }
+  /// The boxes avoided (`avoidance_boxes`); pairs and `violated` index them.
+  const std::vector<Eigen::AlignedBox3d>& boxes() const { return boxes_; }
   /// Boxes that constrain at least one step of this problem.
   int obstacles() const { return obstacles_used_; }
   /// A box that no reachable sample can avoid: the problem is infeasible without solving.
   bool trivially_infeasible() const { return trivially_infeasible_; }
+
+  /// Deferred pairs (box, step) that `plan` violates: no usable face holds for the step's
+  /// sample (for `segments`: for both ends of the step's segment).
+  std::vector<std::pair<int, int>> violated(const HorizonPlan& plan) const;
+  int deferred() const { return static_cast<int>(deferred_.size()); }
 
   /// Reads a solution (one value per column) back into a plan.
   HorizonPlan plan(const std::vector<double>& values) const;
@@ -75,6 +117,21 @@ class HorizonProblem {
     std::vector<int> binaries;  // column per usable face (empty when one face is forced)
   };
 
+  // A state or input component: offset + plus - minus (split) or the column plus (minus < 0),
+  // within [lower, upper].
+  struct Quantity {
+    int plus = -1;
+    int minus = -1;
+    double offset = 0.0;
+    double lower = 0.0;
+    double upper = 0.0;
+  };
+  // Adds sum coef * quantity + sum coef * column (sense) rhs.
+  void add_row(const std::string& name, const std::vector<std::pair<int, double>>& quantities,
+               const std::vector<std::pair<int, double>>& columns, MilpModel::Sense sense,
+               double rhs);
+  double value(int quantity, const std::vector<double>& values) const;
+
   MilpModel model_;
   int horizon_ = 0;
   int obstacles_used_ = 0;
@@ -82,10 +139,13 @@ class HorizonProblem {
   bool segments_ = true;
   State current_;
   std::vector<Eigen::AlignedBox3d> boxes_;
-  std::vector<int> p_col_;  // 3 per step 1..N: p_col_[3*(i-1)+j]
-  std::vector<int> v_col_;
-  std::vector<int> u_col_;  // 3 per step 0..N-1
+  bool split_ = false;
+  std::vector<Quantity> quantities_;
+  std::vector<int> p_q_;  // quantity index, 3 per step 1..N: p_q_[3*(i-1)+j]
+  std::vector<int> v_q_;
+  std::vector<int> u_q_;  // 3 per step 0..N-1
   std::vector<BoxStep> box_steps_;
+  std::vector<BoxStep> deferred_;
 };
 
 }  // namespace uavrhc

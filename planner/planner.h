@@ -31,14 +31,15 @@ struct SolveRecord {
   int k = 0;          ///< step at which P(k, N) was solved
   int horizon = 0;    ///< N
   int obstacles = 0;  ///< boxes that constrain P(k, N) (after reachability pruning)
-  int binaries = 0;
+  int binaries = 0;     ///< in the (last round's) model
   int constraints = 0;  ///< rows
   int columns = 0;
   SolveStatus status = SolveStatus::kError;
   double objective = 0.0;  ///< MILP objective (0 without a solution)
   double solve_s = 0.0;    ///< wall clock
   double cpu_s = 0.0;  ///< CPU seconds of the solve (what a shared machine's load cannot inflate)
-  long nodes = 0;
+  long nodes = 0;       ///< over all rounds
+  int rounds = 0;       ///< CBC solves of constraint generation (1 without it)
   bool preflight = false;  ///< before take-off: the M* search (adaptive, fuel, realtime, full)
   bool fallback = false;   ///< no solution: the rest of the previous plan was applied
 };

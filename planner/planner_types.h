@@ -25,6 +25,13 @@ struct PlannerLevers {
   bool light_cuts =
       true;  ///< one root cut pass, probing cuts only (`-cuts off -probing on -passC 1 -passT 1`)
   bool no_heuristics_with_start = true;  ///< `-heuristics off -feas off` when a MIP start is given
+  /// Avoidance rows only for the (box, step) pairs the plan needs, added round by round
+  /// (constraint generation); off: every pair in one solve.
+  bool constraint_generation = true;
+  bool merge_boxes = true;  ///< two boxes whose union is a box are avoided as that one box
+  /// The 1-norm cost by split variables x = target + x+ - x- (no rows); off: epigraph slacks
+  /// with two rows each.
+  bool split_variables = true;
 };
 
 /// "optimal", "feasible_time_limit", "infeasible", "no_solution_time_limit", "error".

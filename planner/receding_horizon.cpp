@@ -1,6 +1,7 @@
 #include "planner/receding_horizon.h"
 
 #include <algorithm>
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -40,52 +41,42 @@ std::vector<Eigen::Vector3d> shifted_guess(const HorizonPlan& plan, int shift, i
   return guess;
 }
 
-HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, const State& current,
-                           int k, int horizon, const std::vector<Eigen::Vector3d>& guess,
-                           const SolveContext& context) {
-  const HorizonProblem problem(scene, obstacles, current, horizon, context.levers);
-  HorizonSolve out;
-  SolveRecord& r = out.record;
-  r.k = k;
-  r.horizon = horizon;
-  r.obstacles = problem.obstacles();
-  r.binaries = problem.binaries();
-  r.constraints = problem.model().num_rows();
-  r.columns = problem.model().num_columns();
-  if (context.export_model_dir) {
-    const std::string stem = "k" + std::to_string(k) + "_N" + std::to_string(horizon);
-    write_file_atomically(*context.export_model_dir / (stem + ".lp"), problem.model().write_lp());
-    write_file_atomically(*context.export_model_dir / (stem + ".mps"), problem.model().write_mps());
+namespace {
+
+// Measured on both paper scenes: a pair enters the first round when the guess passes within
+// one step of travel of its box, and a violated pair brings its neighbours within two steps.
+constexpr int kViolationWindow = 2;
+
+std::vector<std::string> cbc_arguments(const PlannerLevers& lv, bool optimised, bool with_start) {
+  std::vector<std::string> args;
+  if (!optimised) return args;
+  if (lv.light_cuts) {
+    // Measured: CBC's 20-100 root cut passes cost more than the nodes they save here;
+    // probing is the one generator that pays (without it 10-100x the nodes).
+    args = {"-cuts", "off", "-probing", "on", "-passC", "1", "-passT", "1"};
   }
-  if (problem.trivially_infeasible()) {
-    r.status = SolveStatus::kInfeasible;
-    return out;
+  if (with_start && lv.no_heuristics_with_start) {
+    // With the shifted plan as incumbent the root heuristics only cost time.
+    for (const char* a : {"-heuristics", "off", "-feas", "off"}) args.emplace_back(a);
   }
+  return args;
+}
+
+// One CBC solve of `problem` (with `guess` as MIP start where it fits), within `time_limit_s`.
+MilpSolution solve_once(const Scene& scene, const HorizonProblem& problem,
+                        const std::vector<Eigen::Vector3d>& guess, double time_limit_s,
+                        const SolveContext& context) {
   const PlannerSettings& ps = scene.planner;
   const bool optimised = ps.formulation == Formulation::kOptimised;
+  const PlannerLevers& lv = context.levers;
   CbcOptions options;
-  options.time_limit_s = ps.time_limit_s;
+  options.time_limit_s = time_limit_s;
   options.threads = ps.threads;
   options.relative_gap = ps.relative_gap;
   options.verbose = context.verbose;
-  const PlannerLevers& lv = context.levers;
   options.tuned = optimised && lv.preprocess_off;
   if (optimised && lv.mip_start && !guess.empty()) options.mip_start = problem.mip_start(guess);
-  auto cbc_arguments = [&](bool with_start) {
-    std::vector<std::string> args;
-    if (!optimised) return args;
-    if (lv.light_cuts) {
-      // Measured: CBC's 20-100 root cut passes cost more than the nodes they save here;
-      // probing is the one generator that pays (without it 10-100x the nodes).
-      args = {"-cuts", "off", "-probing", "on", "-passC", "1", "-passT", "1"};
-    }
-    if (with_start && lv.no_heuristics_with_start) {
-      // With the shifted plan as incumbent the root heuristics only cost time.
-      for (const char* a : {"-heuristics", "off", "-feas", "off"}) args.emplace_back(a);
-    }
-    return args;
-  };
-  options.extra_arguments = cbc_arguments(!options.mip_start.empty());
+  options.extra_arguments = cbc_arguments(lv, optimised, !options.mip_start.empty());
   MilpSolution solution = solve_with_cbc(problem.model(), options);
   if (!options.mip_start.empty() &&
       (solution.status == SolveStatus::kInfeasible || solution.status == SolveStatus::kError)) {
@@ -93,11 +84,126 @@ HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, con
     // start it cannot complete. Only a cold solve is trusted with that verdict.
     const double first_s = solution.solve_s, first_cpu_s = solution.cpu_s;
     options.mip_start.clear();
-    options.extra_arguments = cbc_arguments(false);
+    options.extra_arguments = cbc_arguments(lv, optimised, false);
     solution = solve_with_cbc(problem.model(), options);
     solution.solve_s += first_s;
     solution.cpu_s += first_cpu_s;
   }
+  return solution;
+}
+
+void describe(SolveRecord& r, const HorizonProblem& problem) {
+  r.obstacles = problem.obstacles();
+  r.binaries = problem.binaries();
+  r.constraints = problem.model().num_rows();
+  r.columns = problem.model().num_columns();
+}
+
+// Adds to `set` every (box, step) pair whose step (the segment from sample i-1 to i) passes
+// within `margin` of the box.
+void add_pairs_near(PairSet& set, const std::vector<Eigen::AlignedBox3d>& boxes,
+                    const std::vector<Eigen::Vector3d>& positions, double margin) {
+  for (std::size_t i = 1; i < positions.size(); ++i) {
+    Eigen::AlignedBox3d step(positions[i - 1].cwiseMin(positions[i]),
+                             positions[i - 1].cwiseMax(positions[i]));
+    step.min().array() -= margin;
+    step.max().array() += margin;
+    for (std::size_t o = 0; o < boxes.size(); ++o) {
+      if (step.intersects(boxes[o])) set.insert(static_cast<int>(o), static_cast<int>(i));
+    }
+  }
+}
+
+std::vector<Eigen::Vector3d> positions_of(const HorizonPlan& plan) {
+  std::vector<Eigen::Vector3d> out;
+  for (const State& s : plan.states) out.push_back(s.position);
+  return out;
+}
+
+// Constraint generation (Earl and D'Andrea's iterative MILP): solve with the avoidance rows
+// of the pairs near the guess only; while the optimum crosses a deferred pair, add that pair,
+// its neighbours in time and the pairs near the new plan, and solve again. Every round is a
+// relaxation of P(k, N), so the first optimum that crosses no box is P(k, N)'s optimum.
+void solve_by_generation(const Scene& scene, const ObstacleSet& obstacles, const State& current,
+                         const std::vector<Eigen::Vector3d>& guess, const SolveContext& context,
+                         HorizonSolve& out) {
+  SolveRecord& r = out.record;
+  const PlannerSettings& ps = scene.planner;
+  const int n = r.horizon;
+  const double margin = scene.vehicle.v_max * ps.dt;
+  const std::vector<Eigen::AlignedBox3d> boxes = avoidance_boxes(scene, obstacles, context.levers);
+  PairSet active(static_cast<int>(boxes.size()), n);
+  if (guess.size() == static_cast<std::size_t>(n) + 1) add_pairs_near(active, boxes, guess, margin);
+  const auto begin = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  };
+  while (true) {
+    const HorizonProblem problem(scene, obstacles, current, n, context.levers, &active);
+    ++r.rounds;
+    describe(r, problem);
+    if (problem.trivially_infeasible()) {
+      r.status = SolveStatus::kInfeasible;
+      break;
+    }
+    const double left = ps.time_limit_s - elapsed();
+    const MilpSolution solution = solve_once(scene, problem, guess, left, context);
+    r.cpu_s += solution.cpu_s;
+    r.nodes += solution.nodes;
+    r.status = solution.status;
+    if (!solution.has_solution()) break;  // infeasible or out of time: so is P(k, N)
+    HorizonPlan plan = problem.plan(solution.values);
+    const std::vector<std::pair<int, int>> crossed = problem.violated(plan);
+    if (crossed.empty()) {
+      r.objective = solution.objective;
+      out.plan = std::move(plan);
+      break;
+    }
+    if (solution.status != SolveStatus::kOptimal || elapsed() >= ps.time_limit_s) {
+      // Out of time with a plan of a relaxation, which crosses a box: no plan for P(k, N).
+      r.status = SolveStatus::kNoSolutionTimeLimit;
+      break;
+    }
+    add_pairs_near(active, boxes, positions_of(plan), margin);
+    for (const auto& [o, i] : crossed) {
+      for (int j = std::max(1, i - kViolationWindow); j <= std::min(n, i + kViolationWindow); ++j) {
+        active.insert(o, j);
+      }
+    }
+  }
+  r.solve_s = elapsed();
+}
+
+}  // namespace
+
+HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, const State& current,
+                           int k, int horizon, const std::vector<Eigen::Vector3d>& guess,
+                           const SolveContext& context) {
+  HorizonSolve out;
+  SolveRecord& r = out.record;
+  r.k = k;
+  r.horizon = horizon;
+  if (context.export_model_dir) {
+    // The whole P(k, N), whichever way it is solved here.
+    const HorizonProblem whole(scene, obstacles, current, horizon, context.levers);
+    const std::string stem = "k" + std::to_string(k) + "_N" + std::to_string(horizon);
+    write_file_atomically(*context.export_model_dir / (stem + ".lp"), whole.model().write_lp());
+    write_file_atomically(*context.export_model_dir / (stem + ".mps"), whole.model().write_mps());
+  }
+  const bool optimised = scene.planner.formulation == Formulation::kOptimised;
+  if (optimised && context.levers.constraint_generation) {
+    solve_by_generation(scene, obstacles, current, guess, context, out);
+    return out;
+  }
+  const HorizonProblem problem(scene, obstacles, current, horizon, context.levers);
+  r.rounds = 1;
+  describe(r, problem);
+  if (problem.trivially_infeasible()) {
+    r.status = SolveStatus::kInfeasible;
+    return out;
+  }
+  const MilpSolution solution =
+      solve_once(scene, problem, guess, scene.planner.time_limit_s, context);
   r.status = solution.status;
   r.objective = solution.has_solution() ? solution.objective : 0.0;
   r.solve_s = solution.solve_s;

@@ -8,6 +8,7 @@
 
 #include "planner/cbc_solver.h"
 #include "planner/horizon_problem.h"
+#include "planner/receding_horizon.h"
 #include "test_support.h"
 
 using namespace uavrhc;
@@ -54,6 +55,10 @@ TEST_CASE("CBC's optimum of P(0, N) equals glpsol's on random scenes", "[planner
       INFO("seed " << seed << " " << to_string(mode) << " N " << n << " binaries "
                    << p.binaries() << (use_mps ? " (MPS)" : " (LP)"));
       CHECK(r.objective == Approx(g).epsilon(1e-6));
+      // The planner's path: constraint generation over the merged boxes, split variables.
+      const HorizonSolve h = solve_horizon(s, o, s.start, 0, n, {}, SolveContext{});
+      REQUIRE(h.record.status == SolveStatus::kOptimal);
+      CHECK(h.record.objective == Approx(g).epsilon(1e-6));
       ++compared;
     }
   }

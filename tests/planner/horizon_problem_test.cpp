@@ -110,3 +110,69 @@ TEST_CASE("segments keep chords clear and cost at least as much as samples",
     }
   }
 }
+
+namespace {
+
+Eigen::AlignedBox3d box(double x0, double y0, double z0, double x1, double y1, double z1) {
+  return {Eigen::Vector3d(x0, y0, z0), Eigen::Vector3d(x1, y1, z1)};
+}
+
+}  // namespace
+
+TEST_CASE("merged avoidance boxes cover exactly the points the obstacle boxes cover",
+          "[planner][horizon][merge]") {
+  // Wall halves, a contained box, a stack of two, and boxes that must stay apart (an L, a
+  // gap, a box that agrees on only one axis).
+  const std::vector<Eigen::AlignedBox3d> list = {
+      box(0, 0, 0, 10, 2, 5),   box(10, 0, 0, 20, 2, 5),  box(20, 0, 0, 25, 2, 5),
+      box(3, 0, 1, 4, 1, 2),    box(30, 0, 0, 34, 4, 6),  box(30, 0, 6, 34, 4, 9),
+      box(40, 0, 0, 44, 4, 6),  box(44, 0, 0, 48, 8, 6),  box(50, 0, 0, 52, 2, 5),
+      box(52.5, 0, 0, 54, 2, 5), box(0, 10, 0, 5, 15, 5), box(5, 10, 1, 9, 16, 5)};
+  Scene s = test::open_scene({-5, -5, 0}, {60, 30, 20}, {-4, -4, 0}, {58, 28, 5});
+  const ObstacleSet o = test::boxes(list);
+  const auto merged = avoidance_boxes(s, o, PlannerLevers{});
+  // Wall (3 + the contained one) -> 1, stack -> 1; the L, the gap and the last two stay.
+  CHECK(merged.size() == 8);
+  PlannerLevers off;
+  off.merge_boxes = false;
+  CHECK(avoidance_boxes(s, o, off).size() == list.size());
+  auto inside = [](const std::vector<Eigen::AlignedBox3d>& boxes, const Eigen::Vector3d& p) {
+    for (const auto& b : boxes) {
+      if (b.contains(p)) return true;
+    }
+    return false;
+  };
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> x(-1, 56), y(-1, 17), z(-0.5, 10);
+  for (int i = 0; i < 200000; ++i) {
+    const Eigen::Vector3d p(x(rng), y(rng), z(rng));
+    REQUIRE(inside(merged, p) == inside(list, p));
+  }
+}
+
+TEST_CASE("constraint generation defers pairs and reports the ones a plan crosses",
+          "[planner][horizon][generation]") {
+  Scene s = test::open_scene({0, 0, 0}, {60, 60, 20}, {2, 2, 0}, {55, 52, 5});
+  const ObstacleSet o = test::boxes({box(20, 15, -1, 35, 40, 25)});
+  const int n = 12;
+  const HorizonProblem whole(s, o, s.start, n);
+  const PairSet none(1, n);
+  const HorizonProblem relaxed(s, o, s.start, n, PlannerLevers{}, &none);
+  CHECK(relaxed.binaries() == 0);
+  CHECK(relaxed.deferred() > 0);
+  const MilpSolution free_flight = solve_with_cbc(relaxed.model(), CbcOptions{});
+  REQUIRE(free_flight.status == SolveStatus::kOptimal);
+  // Without the box the optimum flies the straight line through it.
+  const auto crossed = relaxed.violated(relaxed.plan(free_flight.values));
+  REQUIRE_FALSE(crossed.empty());
+  for (const auto& [box, step] : crossed) {
+    CHECK(box == 0);
+    CHECK(step >= 1);
+    CHECK(step <= n);
+  }
+  // The whole problem's optimum crosses nothing and costs more.
+  const MilpSolution avoided = solve_with_cbc(whole.model(), CbcOptions{});
+  REQUIRE(avoided.status == SolveStatus::kOptimal);
+  CHECK(whole.violated(whole.plan(avoided.values)).empty());
+  CHECK(avoided.objective > free_flight.objective + 1.0);
+}
