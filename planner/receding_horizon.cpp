@@ -124,14 +124,17 @@ std::vector<Eigen::Vector3d> positions_of(const HorizonPlan& plan) {
 // of the pairs near the guess only; while the optimum crosses a deferred pair, add that pair,
 // its neighbours in time and the pairs near the new plan, and solve again. Every round is a
 // relaxation of P(k, N), so the first optimum that crosses no box is P(k, N)'s optimum.
-void solve_by_generation(const Scene& scene, const ObstacleSet& obstacles, const State& current,
-                         const std::vector<Eigen::Vector3d>& guess, const SolveContext& context,
-                         HorizonSolve& out) {
+// Without `generate` the one round has every pair and nothing deferred.
+void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const State& current,
+                     const std::vector<Eigen::Vector3d>& guess, const SolveContext& context,
+                     bool generate, HorizonSolve& out) {
   SolveRecord& r = out.record;
   const PlannerSettings& ps = scene.planner;
   const int n = r.horizon;
   const double margin = scene.vehicle.v_max * ps.dt;
-  const std::vector<Eigen::AlignedBox3d> boxes = avoidance_boxes(scene, obstacles, context.levers);
+  const std::vector<Eigen::AlignedBox3d> boxes =
+      generate ? avoidance_boxes(scene, obstacles, context.levers)
+               : std::vector<Eigen::AlignedBox3d>{};
   PairSet active(static_cast<int>(boxes.size()), n);
   if (guess.size() == static_cast<std::size_t>(n) + 1) add_pairs_near(active, boxes, guess, margin);
   const auto begin = std::chrono::steady_clock::now();
@@ -139,7 +142,8 @@ void solve_by_generation(const Scene& scene, const ObstacleSet& obstacles, const
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   };
   while (true) {
-    const HorizonProblem problem(scene, obstacles, current, n, context.levers, &active);
+    const HorizonProblem problem(scene, obstacles, current, n, context.levers,
+                                 generate ? &active : nullptr);
     ++r.rounds;
     describe(r, problem);
     if (problem.trivially_infeasible()) {
@@ -191,25 +195,8 @@ HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, con
     write_file_atomically(*context.export_model_dir / (stem + ".mps"), whole.model().write_mps());
   }
   const bool optimised = scene.planner.formulation == Formulation::kOptimised;
-  if (optimised && context.levers.constraint_generation) {
-    solve_by_generation(scene, obstacles, current, guess, context, out);
-    return out;
-  }
-  const HorizonProblem problem(scene, obstacles, current, horizon, context.levers);
-  r.rounds = 1;
-  describe(r, problem);
-  if (problem.trivially_infeasible()) {
-    r.status = SolveStatus::kInfeasible;
-    return out;
-  }
-  const MilpSolution solution =
-      solve_once(scene, problem, guess, scene.planner.time_limit_s, context);
-  r.status = solution.status;
-  r.objective = solution.has_solution() ? solution.objective : 0.0;
-  r.solve_s = solution.solve_s;
-  r.cpu_s = solution.cpu_s;
-  r.nodes = solution.nodes;
-  if (solution.has_solution()) out.plan = problem.plan(solution.values);
+  solve_in_rounds(scene, obstacles, current, guess, context,
+                  optimised && context.levers.constraint_generation, out);
   return out;
 }
 
