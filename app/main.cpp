@@ -1,6 +1,7 @@
 // uavrhc: the command-line program. Thin: parse, call the modules, write the outputs.
 // Exit status: 0 success; 1 the run completed but failed (goal not reached, collision found,
 // solver gave up); 2 bad input or usage.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -17,6 +18,7 @@
 #include "app/report.h"
 #include "planner/planner.h"
 #include "world/collision_check.h"
+#include "world/cover_measure.h"
 #include "world/error.h"
 #include "world/file_io.h"
 #include "world/obstacle_boxes.h"
@@ -239,9 +241,28 @@ int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool
   return report.collision_free ? kExitOk : kExitFailed;
 }
 
-int cmd_boxes(const fs::path& scene_file, bool as_json) {
+std::string bounds_text(const Eigen::AlignedBox3d& b) {
+  if (b.isEmpty()) return "none";
+  return fmt::format("min [{:.2f}, {:.2f}, {:.2f}] max [{:.2f}, {:.2f}, {:.2f}] ({:.1f} x {:.1f} x "
+                     "{:.1f} m)",
+                     b.min().x(), b.min().y(), b.min().z(), b.max().x(), b.max().y(), b.max().z(),
+                     b.sizes().x(), b.sizes().y(), b.sizes().z());
+}
+
+// The raster cell of `boxes --at-z`, m.
+constexpr double kAtZCell = 0.1;
+
+int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at_z) {
   const Scene scene = load_scene(scene_file);
   const ObstacleSet set = extract_obstacles(scene);
+  std::optional<AltitudeCoverage> at;
+  if (at_z) {
+    if (!std::isfinite(*at_z)) throw Error("--at-z: expected a finite altitude in metres");
+    std::vector<Eigen::AlignedBox3d> raw;
+    for (const ObstacleBox& b : set.boxes) raw.push_back(b.raw);
+    at = measure_at_z(scene.buildings, raw, scene.map, *at_z, kAtZCell);
+  }
+  const MeshDefects& d = set.defects;
   if (as_json) {
     nlohmann::ordered_json j;
     j["scene"] = scene.name;
@@ -261,6 +282,28 @@ int cmd_boxes(const fs::path& scene_file, bool as_json) {
     j["boxes"] = list;
     j["dropped_outside_map"] = set.dropped_outside_map;
     j["removed_contained"] = set.removed_contained;
+    j["cover"] = to_string(scene.obstacles.cover);
+    if (!set.building_bounds.isEmpty()) j["building_bounds"] = box(set.building_bounds);
+    if (!set.terrain_bounds.isEmpty()) j["terrain_bounds"] = box(set.terrain_bounds);
+    j["terrain_boxes"] = set.terrain_boxes;
+    j["defects"] = {{"duplicate_vertices", d.duplicate_vertices},
+                    {"collapsed_triangles", d.collapsed_triangles},
+                    {"boundary_edges", d.boundary_edges},
+                    {"nonmanifold_edges", d.nonmanifold_edges},
+                    {"inconsistent_edges", d.inconsistent_edges},
+                    {"solids_winding", set.solids_winding},
+                    {"solids_parity", set.solids_parity},
+                    {"solids_open", set.solids_open}};
+    if (at) {
+      j["at_z"] = {{"z", at->z},
+                   {"cell_m", at->cell_m},
+                   {"solid_m2", at->solid_m2},
+                   {"free_air_m2", at->free_air_m2},
+                   {"blocked_m2", at->blocked_m2},
+                   {"blocked_fraction", at->blocked_fraction()},
+                   {"uncovered_m2", at->uncovered_m2},
+                   {"uncovered_fraction", at->uncovered_fraction()}};
+    }
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
@@ -289,6 +332,33 @@ int cmd_boxes(const fs::path& scene_file, bool as_json) {
                                              scene.vehicle.a_max * scene.planner.dt *
                                                  scene.planner.dt / 8)
                                : "");
+  std::cout << fmt::format("cover: {}\n",
+                           scene.obstacles.cover == CoverMode::kFootprint
+                               ? fmt::format("footprint, max error {} m", scene.obstacles.max_error_m)
+                               : fmt::format("bbox, up to {} box(es) per building",
+                                             scene.obstacles.boxes_per_building));
+  std::cout << fmt::format("buildings' bounds before clipping: {}\n",
+                           bounds_text(set.building_bounds));
+  if (!set.terrain_bounds.isEmpty()) {
+    std::cout << fmt::format("terrain bounds: {}; {} height-field columns ({} m cells)\n",
+                             bounds_text(set.terrain_bounds), set.terrain_boxes,
+                             scene.obstacles.terrain_cell_m);
+  }
+  std::cout << fmt::format("map: {}\n", bounds_text(scene.map));
+  std::cout << fmt::format(
+      "mesh defects: {} duplicate vertices (welded), {} collapsed triangles (skipped), {} "
+      "boundary edges, {} non-manifold edges, {} inconsistently wound edges; solids: {} by "
+      "winding number, {} by parity, {} open (volume under their surfaces)\n",
+      d.duplicate_vertices, d.collapsed_triangles, d.boundary_edges, d.nonmanifold_edges,
+      d.inconsistent_edges, set.solids_winding, set.solids_parity, set.solids_open);
+  if (at) {
+    std::cout << fmt::format(
+        "at z = {} m over the map ({} m raster): real solid {:.0f} m^2, free air {:.0f} m^2; "
+        "raw boxes block {:.0f} m^2 of free air ({:.2f} %); real solid in no box {:.1f} m^2 "
+        "({:.3f} %)\n",
+        at->z, at->cell_m, at->solid_m2, at->free_air_m2, at->blocked_m2,
+        100.0 * at->blocked_fraction(), at->uncovered_m2, 100.0 * at->uncovered_fraction());
+  }
   return kExitOk;
 }
 
@@ -374,6 +444,10 @@ int main(int argc, char** argv) {
   CLI::App* boxes = cli.add_subcommand("boxes", "the planner's obstacle boxes");
   boxes->add_option("SCENE", scene_file, "scene file (JSON)")->required();
   boxes->add_flag("--json", as_json, "print the boxes as JSON, exactly as the planner uses them");
+  std::optional<double> at_z;
+  boxes->add_option("--at-z", at_z,
+                    "measure the free air the raw boxes block at this altitude against the real "
+                    "triangles");
 
   try {
     cli.parse(argc, argv);
@@ -399,7 +473,7 @@ int main(int argc, char** argv) {
                          verbose);
     }
     if (verify->parsed()) return cmd_verify(scene_file, trajectory_file, boxes_too, quiet);
-    if (boxes->parsed()) return cmd_boxes(scene_file, as_json);
+    if (boxes->parsed()) return cmd_boxes(scene_file, as_json, at_z);
     if (render->parsed()) {
       std::vector<fs::path> files(trajectory_files.begin(), trajectory_files.end());
       return cmd_render(scene_file, files, view, size, opt_path(out), show_boxes, opaque, title);

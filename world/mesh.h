@@ -28,6 +28,9 @@ struct Building {
   TriangleMesh mesh;
   /// Which `buildings` entry of the scene file this came from.
   int source_index = 0;
+  /// Ground (a `"terrain": true` mesh entry): height-field columns instead of building boxes;
+  /// verified against like any building.
+  bool terrain = false;
 };
 
 /// Builds the 12-triangle closed mesh of an axis-aligned box (outward orientation).

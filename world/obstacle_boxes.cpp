@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "world/error.h"
+#include "world/footprint_cover.h"
+#include "world/terrain.h"
 
 namespace uavrhc {
 namespace {
@@ -342,37 +344,89 @@ ObstacleSet extract_obstacles(const Scene& scene) {
   const Box& map = scene.map;
   std::vector<ObstacleBox> candidates;
   std::vector<std::size_t> owner_stats;  // index into set.buildings per candidate
+  std::vector<const TriangleMesh*> terrain;
+  std::vector<std::size_t> terrain_owner;
+  const auto add_candidate = [&](Box box, const Building& b, std::size_t index) {
+    for (int a = 0; a < 3; ++a) {
+      if (box.min()[a] > map.max()[a] || box.max()[a] < map.min()[a]) {
+        ++set.dropped_outside_map;
+        return;
+      }
+    }
+    box = box.intersection(map);
+    // A bottom at the floor would let the planner slip under the building at z = floor.
+    if (box.min().z() - map.min().z() <= scene.obstacles.ground_tolerance) {
+      box.min().z() = map.min().z() - scene.obstacles.ground_extension;
+    }
+    ObstacleBox ob;
+    ob.building = b.name;
+    ob.building_index = static_cast<int>(index);
+    ob.raw = box;
+    candidates.push_back(ob);
+    owner_stats.push_back(set.buildings.size());
+  };
   for (std::size_t i = 0; i < scene.buildings.size(); ++i) {
     const Building& b = scene.buildings[i];
     BuildingBoxStats stats;
     stats.name = b.name;
     stats.triangles = static_cast<int>(b.mesh.triangles.size());
-    const std::vector<Box> boxes = decompose_building(b.mesh, scene.obstacles);
+    stats.terrain = b.terrain;
+    if (b.terrain) {
+      set.terrain_bounds.extend(b.mesh.bounds());
+      terrain.push_back(&b.mesh);
+      terrain_owner.push_back(set.buildings.size());
+      set.buildings.push_back(stats);
+      continue;
+    }
+    set.building_bounds.extend(b.mesh.bounds());
+    std::vector<Box> boxes;
+    if (scene.obstacles.cover == CoverMode::kFootprint) {
+      FootprintCover cover = footprint_cover(b.mesh, scene.obstacles.max_error_m);
+      boxes = std::move(cover.boxes);
+      stats.rule = cover.rule;
+      stats.defects = cover.defects;
+    } else {
+      boxes = decompose_building(b.mesh, scene.obstacles);
+      stats.defects = analyse_mesh(b.mesh, &stats.rule);
+    }
+    MeshDefects& d = set.defects;
+    d.duplicate_vertices += stats.defects.duplicate_vertices;
+    d.collapsed_triangles += stats.defects.collapsed_triangles;
+    d.boundary_edges += stats.defects.boundary_edges;
+    d.nonmanifold_edges += stats.defects.nonmanifold_edges;
+    d.inconsistent_edges += stats.defects.inconsistent_edges;
+    if (!b.mesh.empty()) {
+      ++(stats.rule == SolidRule::kWinding  ? set.solids_winding
+         : stats.rule == SolidRule::kParity ? set.solids_parity
+                                            : set.solids_open);
+    }
     stats.mesh_box_volume = volume(b.mesh.bounds());
     for (const Box& box : boxes) stats.boxes_volume += volume(box);
     stats.excess_volume = std::max(0.0, stats.boxes_volume - enclosed_volume(b.mesh));
-    for (Box box : boxes) {
-      bool outside = false;
-      for (int a = 0; a < 3; ++a) {
-        if (box.min()[a] > map.max()[a] || box.max()[a] < map.min()[a]) outside = true;
-      }
-      if (outside) {
-        ++set.dropped_outside_map;
-        continue;
-      }
-      box = box.intersection(map);
-      // A bottom at the floor would let the planner slip under the building at z = floor.
-      if (box.min().z() - map.min().z() <= scene.obstacles.ground_tolerance) {
-        box.min().z() = map.min().z() - scene.obstacles.ground_extension;
-      }
-      ObstacleBox ob;
-      ob.building = b.name;
-      ob.building_index = static_cast<int>(i);
-      ob.raw = box;
-      candidates.push_back(ob);
-      owner_stats.push_back(set.buildings.size());
-    }
+    for (const Box& box : boxes) add_candidate(box, b, i);
     set.buildings.push_back(stats);
+  }
+  if (!terrain.empty()) {
+    // One height field over the map for all terrain entries; its columns are named after the
+    // first terrain building.
+    TerrainColumnSettings ts;
+    ts.cell_m = scene.obstacles.terrain_cell_m;
+    ts.bottom_z = map.min().z() - scene.obstacles.ground_extension;
+    ts.min_top_z = map.min().z();
+    ts.merge_tolerance_m = scene.obstacles.max_error_m;
+    std::size_t first = 0;
+    while (!scene.buildings[first].terrain) ++first;
+    const std::size_t owner = terrain_owner.front();
+    for (const Box& box : terrain_columns(terrain, map, ts)) {
+      ObstacleBox ob;
+      ob.building = scene.buildings[first].name;
+      ob.building_index = static_cast<int>(first);
+      ob.raw = box.intersection(map);
+      ob.raw.min().z() = ts.bottom_z;
+      if (ob.raw.isEmpty()) continue;
+      candidates.push_back(ob);
+      owner_stats.push_back(owner);
+    }
   }
   // Sorting by min x lets the containment scan stop early; ties keep the earlier box.
   std::vector<std::size_t> order(candidates.size());
@@ -380,12 +434,37 @@ ObstacleSet extract_obstacles(const Scene& scene) {
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return candidates[a].raw.min().x() < candidates[b].raw.min().x();
   });
+  // A box that contains bi contains its centre: only boxes listed in the bucket of bi's centre
+  // can (a grid of buckets over x, y keeps this near linear with thousands of boxes).
+  Box all;
+  for (const ObstacleBox& c : candidates) all.extend(c.raw);
+  constexpr double kBucketM = 16.0;
+  const int bx = all.isEmpty() ? 1 : std::max(1, static_cast<int>(std::ceil(all.sizes().x() / kBucketM)));
+  const int by = all.isEmpty() ? 1 : std::max(1, static_cast<int>(std::ceil(all.sizes().y() / kBucketM)));
+  const auto bucket = [&](double v, int axis, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - all.min()[axis]) / kBucketM)), 0, n - 1);
+  };
+  std::vector<std::vector<std::size_t>> buckets(static_cast<std::size_t>(bx) *
+                                                static_cast<std::size_t>(by));
+  for (std::size_t oj = 0; oj < order.size(); ++oj) {  // each bucket in sorted order
+    const Box& b = candidates[order[oj]].raw;
+    for (int y = bucket(b.min().y(), 1, by); y <= bucket(b.max().y(), 1, by); ++y) {
+      for (int x = bucket(b.min().x(), 0, bx); x <= bucket(b.max().x(), 0, bx); ++x) {
+        buckets[static_cast<std::size_t>(y) * static_cast<std::size_t>(bx) +
+                static_cast<std::size_t>(x)]
+            .push_back(order[oj]);
+      }
+    }
+  }
   std::vector<bool> removed(candidates.size(), false);
   for (std::size_t oi = 0; oi < order.size(); ++oi) {
     const std::size_t i = order[oi];
     const Box& bi = candidates[i].raw;
-    for (std::size_t oj = 0; oj < order.size(); ++oj) {
-      const std::size_t j = order[oj];
+    const Eigen::Vector3d c = bi.center();
+    const auto& list = buckets[static_cast<std::size_t>(bucket(c.y(), 1, by)) *
+                                   static_cast<std::size_t>(bx) +
+                               static_cast<std::size_t>(bucket(c.x(), 0, bx))];
+    for (const std::size_t j : list) {
       const Box& bj = candidates[j].raw;
       if (bj.min().x() > bi.min().x()) break;  // cannot contain bi
       if (j == i || removed[j] || !bj.contains(bi)) continue;
@@ -403,6 +482,7 @@ ObstacleSet extract_obstacles(const Scene& scene) {
     const Eigen::Vector3d grow = Eigen::Vector3d::Constant(set.inflation);
     ob.inflated = Box(ob.raw.min() - grow, ob.raw.max() + grow);
     ++set.buildings[owner_stats[i]].boxes;
+    if (set.buildings[owner_stats[i]].terrain) ++set.terrain_boxes;
     set.boxes.push_back(std::move(ob));
   }
   return set;

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "world/footprint_cover.h"
 #include "world/scene.h"
 
 namespace uavrhc {
@@ -25,6 +26,9 @@ struct BuildingBoxStats {
   double mesh_box_volume = 0.0;  ///< volume of the building's single bounding box, m^3
   double boxes_volume = 0.0;     ///< volume of the union of its boxes, m^3
   double excess_volume = 0.0;    ///< boxes_volume minus the building's enclosed volume (est.)
+  SolidRule rule = SolidRule::kWinding;  ///< how its solid was read (footprint cover)
+  MeshDefects defects;
+  bool terrain = false;          ///< the entry is ground (its boxes are height-field columns)
 };
 
 struct ObstacleSet {
@@ -33,6 +37,15 @@ struct ObstacleSet {
   double inflation = 0.0;         ///< radius + margin applied to every side, m
   int dropped_outside_map = 0;    ///< boxes wholly outside the map
   int removed_contained = 0;      ///< boxes contained in another box
+  /// Bounds of every building's triangles (terrain not included) before clipping to the map:
+  /// what a map for a new mesh file should enclose.
+  Eigen::AlignedBox3d building_bounds;
+  Eigen::AlignedBox3d terrain_bounds;  ///< bounds of the terrain triangles (empty: none)
+  int terrain_boxes = 0;          ///< height-field columns kept (after merging and clipping)
+  MeshDefects defects;            ///< summed over the buildings
+  int solids_winding = 0;         ///< buildings per SolidRule
+  int solids_parity = 0;
+  int solids_open = 0;
 };
 
 /// Covers each building with up to `settings.boxes_per_building` axis-aligned boxes whose union
@@ -45,9 +58,11 @@ std::vector<Eigen::AlignedBox3d> decompose_building(const TriangleMesh& mesh,
 /// its chord, so the true motion is clear when the chords are).
 double planner_inflation(const Scene& scene);
 
-/// The planner's obstacle boxes: decomposition, clipping to the map, dropping boxes outside it,
-/// extending boxes that stand on the floor below it, removing contained boxes, and inflating
-/// by planner_inflation(scene). What `uavrhc boxes` prints and the planner uses: one mechanism.
+/// The planner's obstacle boxes: each building's cover (`obstacles.cover`: its bounding box or
+/// decomposition, or footprint_cover()), the terrain's height-field columns (terrain_columns()
+/// over the map, from ground_extension below the floor), clipping to the map, dropping boxes
+/// outside it, extending boxes that stand on the floor below it, removing contained boxes, and
+/// inflating by planner_inflation(scene). What `uavrhc boxes` prints and the planner uses: one mechanism.
 ObstacleSet extract_obstacles(const Scene& scene);
 
 /// Checks what must hold before any planning: positive limits and dt, start and goal inside

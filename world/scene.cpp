@@ -223,6 +223,21 @@ void read_planner(Node node, PlannerSettings* p) {
 
 void read_obstacles(Node node, ObstacleSettings* o) {
   node.object();
+  if (node.has("cover")) {
+    o->cover = node.at("cover").choice<CoverMode>(
+        {{"bbox", CoverMode::kBbox}, {"footprint", CoverMode::kFootprint}});
+  }
+  // Bounded below: the cover's raster and the height field grow with the inverse square.
+  if (node.has("max_error_m")) {
+    o->max_error_m = node.at("max_error_m").positive();
+    if (o->max_error_m < 0.1 || o->max_error_m > 100) {
+      node.at("max_error_m").expected("a number in [0.1, 100] (metres)");
+    }
+  }
+  if (node.has("terrain_cell_m")) {
+    o->terrain_cell_m = node.at("terrain_cell_m").positive();
+    if (o->terrain_cell_m < 0.5) node.at("terrain_cell_m").expected("a number >= 0.5 (metres)");
+  }
   if (node.has("boxes_per_building")) o->boxes_per_building = node.at("boxes_per_building").integer(1);
   if (node.has("excess_tolerance")) o->excess_tolerance = node.at("excess_tolerance").non_negative();
   if (node.has("ground_extension")) o->ground_extension = node.at("ground_extension").non_negative();
@@ -276,6 +291,7 @@ MeshSource read_mesh_source(Node node, const std::filesystem::path& scene_dir) {
     if (!m.value().is_array()) m.expected("an array of material indices");
     for (std::size_t i = 0; i < m.value().size(); ++i) src.materials.push_back(m.element(i).integer(0));
   }
+  if (node.has("terrain")) src.terrain = node.at("terrain").boolean();
   if (node.has("split")) {
     src.split = node.at("split").choice<SplitMode>(
         {{"mesh", SplitMode::kMesh}, {"node", SplitMode::kNode}, {"component", SplitMode::kComponent}});
@@ -335,6 +351,7 @@ Scene parse_scene(const std::string& json_text, const std::filesystem::path& fil
       }
       for (Building& b : imported) {
         b.source_index = static_cast<int>(i);
+        b.terrain = src.terrain;
         scene.buildings.push_back(std::move(b));
       }
     }
@@ -356,6 +373,9 @@ std::string to_string(Avoidance avoidance) {
 }
 std::string to_string(Formulation formulation) {
   return formulation == Formulation::kOptimised ? "optimised" : "baseline";
+}
+std::string to_string(CoverMode cover) {
+  return cover == CoverMode::kBbox ? "bbox" : "footprint";
 }
 std::string to_string(SplitMode split) {
   switch (split) {

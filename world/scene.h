@@ -108,10 +108,21 @@ struct MeshSource {
   /// Optional regex with one capture group: meshes whose names give the same capture form one
   /// building (Den Haag's "GUID_<building>_<n>" parts). Applied after `split`.
   std::optional<std::string> group;
+  /// The entry is ground, not buildings: its triangles become height-field columns.
+  bool terrain = false;
+};
+
+/// How each building becomes boxes.
+enum class CoverMode {
+  kBbox,       ///< its bounding box, or up to `boxes_per_building` boxes around its triangles
+  kFootprint,  ///< boxes that follow its solid within `max_error_m` (footprint_cover())
 };
 
 /// Obstacle-box extraction options: the scene file's `obstacles` object.
 struct ObstacleSettings {
+  CoverMode cover = CoverMode::kBbox;
+  double max_error_m = 1.0;        ///< `footprint`: every box point within this of the solid
+  double terrain_cell_m = 5.0;     ///< column width of the terrain's height field, m
   int boxes_per_building = 1;      ///< up to K boxes per building (decomposition when > 1)
   double excess_tolerance = 0.25;  ///< stop splitting when empty volume <= tol * box volume
   double ground_extension = 1.0;   ///< m below the map floor for boxes that stand on it
@@ -155,5 +166,6 @@ std::string to_string(LimitNorm norm);
 std::string to_string(Avoidance avoidance);
 std::string to_string(Formulation formulation);
 std::string to_string(SplitMode split);
+std::string to_string(CoverMode cover);
 
 }  // namespace uavrhc

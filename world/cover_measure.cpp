@@ -1,0 +1,213 @@
+#include "world/cover_measure.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numeric>
+#include <utility>
+#include <vector>
+
+namespace uavrhc {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+struct Raster {
+  double x0 = 0, y0 = 0, r = 1;
+  int nx = 0, ny = 0;
+  double cx(int i) const { return x0 + (i + 0.5) * r; }
+  double cy(int j) const { return y0 + (j + 0.5) * r; }
+  // First cell index whose centre is >= v (clamped to [0, n]).
+  int first_at_or_after(double v, double origin, int n) const {
+    const double k = std::ceil((v - origin) / r - 0.5);
+    return static_cast<int>(std::clamp(k, 0.0, static_cast<double>(n)));
+  }
+};
+
+int find(std::vector<int>* parent, int i) {
+  while ((*parent)[static_cast<std::size_t>(i)] != i) {
+    int& p = (*parent)[static_cast<std::size_t>(i)];
+    p = (*parent)[static_cast<std::size_t>(p)];
+    i = p;
+  }
+  return i;
+}
+
+// Marks the cells whose centre lies in the triangle's projection and below the triangle (its
+// height there >= z), and above `base`.
+void mark_under(const Vec3& a, const Vec3& b, const Vec3& c, double z, double base,
+                const Raster& g, std::vector<std::uint8_t>* cells) {
+  if (z < base) return;
+  const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
+  if (det == 0.0) return;
+  if (std::max({a.z(), b.z(), c.z()}) < z) return;
+  const int i0 = g.first_at_or_after(std::min({a.x(), b.x(), c.x()}), g.x0, g.nx);
+  const int i1 = g.first_at_or_after(std::max({a.x(), b.x(), c.x()}), g.x0, g.nx);
+  const int j0 = g.first_at_or_after(std::min({a.y(), b.y(), c.y()}), g.y0, g.ny);
+  const int j1 = g.first_at_or_after(std::max({a.y(), b.y(), c.y()}), g.y0, g.ny);
+  for (int j = j0; j < j1 + 1 && j < g.ny; ++j) {
+    for (int i = i0; i < i1 + 1 && i < g.nx; ++i) {
+      const double px = g.cx(i) - a.x();
+      const double py = g.cy(j) - a.y();
+      // Barycentric coordinates (u for b, v for c).
+      const double u = (px * (c.y() - a.y()) - py * (c.x() - a.x())) / det;
+      const double v = (py * (b.x() - a.x()) - px * (b.y() - a.y())) / det;
+      if (u < 0 || v < 0 || u + v > 1) continue;
+      const double h = a.z() + u * (b.z() - a.z()) + v * (c.z() - a.z());
+      if (h >= z) (*cells)[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) +
+                           static_cast<std::size_t>(i)] = 1;
+    }
+  }
+}
+
+}  // namespace
+
+AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
+                              const std::vector<Eigen::AlignedBox3d>& boxes,
+                              const Eigen::AlignedBox3d& region, double z, double cell_m) {
+  AltitudeCoverage out;
+  out.z = z;
+  out.cell_m = cell_m;
+  Raster g;
+  g.x0 = region.min().x();
+  g.y0 = region.min().y();
+  g.r = cell_m;
+  g.nx = std::max(0, static_cast<int>(std::floor(region.sizes().x() / cell_m)));
+  g.ny = std::max(0, static_cast<int>(std::floor(region.sizes().y() / cell_m)));
+  const std::size_t n = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny);
+  if (n == 0) return out;
+  std::vector<std::uint8_t> solid(n, 0);
+  std::vector<std::vector<double>> rows(static_cast<std::size_t>(g.ny));
+
+  for (const Building& b : buildings) {
+    const TriangleMesh& m = b.mesh;
+    if (m.empty()) continue;
+    const double base = b.terrain ? -INFINITY : m.bounds().min().z();
+    if (b.terrain) {
+      for (const auto& t : m.triangles) {
+        mark_under(m.vertices[static_cast<std::size_t>(t[0])],
+                   m.vertices[static_cast<std::size_t>(t[1])],
+                   m.vertices[static_cast<std::size_t>(t[2])], z, base, g, &solid);
+      }
+      continue;
+    }
+    // Components by shared vertex positions.
+    std::map<std::tuple<double, double, double>, int> weld;
+    std::vector<int> id(m.vertices.size());
+    for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+      const Vec3& p = m.vertices[v];
+      id[v] = weld.emplace(std::make_tuple(p.x(), p.y(), p.z()), static_cast<int>(weld.size()))
+                  .first->second;
+    }
+    std::vector<int> parent(weld.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    for (const auto& t : m.triangles) {
+      const int r0 = find(&parent, id[static_cast<std::size_t>(t[0])]);
+      for (int k = 1; k < 3; ++k) {
+        const int rk = find(&parent, id[static_cast<std::size_t>(t[k])]);
+        if (rk != r0) parent[static_cast<std::size_t>(rk)] = r0;
+      }
+    }
+    std::map<int, std::vector<std::size_t>> components;
+    for (std::size_t ti = 0; ti < m.triangles.size(); ++ti) {
+      components[find(&parent, id[static_cast<std::size_t>(m.triangles[ti][0])])].push_back(ti);
+    }
+    for (const auto& [root, tris] : components) {
+      std::map<std::pair<int, int>, int> edge_count;
+      for (std::size_t ti : tris) {
+        const auto& t = m.triangles[ti];
+        for (int k = 0; k < 3; ++k) {
+          const int a = id[static_cast<std::size_t>(t[k])];
+          const int c = id[static_cast<std::size_t>(t[(k + 1) % 3])];
+          ++edge_count[{std::min(a, c), std::max(a, c)}];
+        }
+      }
+      bool closed = true;
+      for (const auto& [e, count] : edge_count) closed = closed && count % 2 == 0;
+      if (!closed) {
+        for (std::size_t ti : tris) {
+          const auto& t = m.triangles[ti];
+          mark_under(m.vertices[static_cast<std::size_t>(t[0])],
+                     m.vertices[static_cast<std::size_t>(t[1])],
+                     m.vertices[static_cast<std::size_t>(t[2])], z, base, g, &solid);
+        }
+        continue;
+      }
+      // Plane sections: a vertex is above when its z > plane.
+      for (auto& row : rows) row.clear();
+      int jmin = g.ny, jmax = -1;
+      for (std::size_t ti : tris) {
+        const auto& t = m.triangles[ti];
+        Vec3 v[3];
+        for (int k = 0; k < 3; ++k) v[k] = m.vertices[static_cast<std::size_t>(t[k])];
+        Vec3 ends[2];
+        int found = 0;
+        for (int k = 0; k < 3; ++k) {
+          const Vec3& p = v[k];
+          const Vec3& q = v[(k + 1) % 3];
+          if ((p.z() > z) != (q.z() > z)) ends[found++] = p + (z - p.z()) / (q.z() - p.z()) * (q - p);
+        }
+        if (found != 2) continue;
+        const Vec3& p = ends[0];
+        const Vec3& q = ends[1];
+        if (p.y() == q.y()) continue;
+        const double ylo = std::min(p.y(), q.y());
+        const double yhi = std::max(p.y(), q.y());
+        // Rows whose centre y lies in [ylo, yhi).
+        const int ja = g.first_at_or_after(ylo, g.y0, g.ny);
+        const int jb = g.first_at_or_after(yhi, g.y0, g.ny);
+        for (int j = ja; j < jb; ++j) {
+          const double y = g.cy(j);
+          rows[static_cast<std::size_t>(j)].push_back(p.x() + (y - p.y()) / (q.y() - p.y()) *
+                                                                  (q.x() - p.x()));
+        }
+        if (ja < jb) {
+          jmin = std::min(jmin, ja);
+          jmax = std::max(jmax, jb - 1);
+        }
+      }
+      for (int j = jmin; j <= jmax; ++j) {
+        std::vector<double>& xs = rows[static_cast<std::size_t>(j)];
+        std::sort(xs.begin(), xs.end());
+        for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+          const int ia = g.first_at_or_after(xs[k], g.x0, g.nx);
+          const int ib = g.first_at_or_after(xs[k + 1], g.x0, g.nx);
+          for (int i = ia; i < ib; ++i) {
+            solid[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) +
+                  static_cast<std::size_t>(i)] = 1;
+          }
+        }
+      }
+    }
+  }
+
+  std::vector<std::uint8_t> boxed(n, 0);
+  for (const auto& box : boxes) {
+    if (box.isEmpty() || z < box.min().z() || z > box.max().z()) continue;
+    const int ia = g.first_at_or_after(box.min().x(), g.x0, g.nx);
+    const int ib = g.first_at_or_after(std::nextafter(box.max().x(), INFINITY), g.x0, g.nx);
+    const int ja = g.first_at_or_after(box.min().y(), g.y0, g.ny);
+    const int jb = g.first_at_or_after(std::nextafter(box.max().y(), INFINITY), g.y0, g.ny);
+    for (int j = ja; j < jb; ++j) {
+      std::fill(boxed.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * g.nx + ia),
+                boxed.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * g.nx + ib),
+                std::uint8_t{1});
+    }
+  }
+  std::size_t s = 0, blocked = 0, uncovered = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    s += solid[k];
+    if (boxed[k] && !solid[k]) ++blocked;
+    if (solid[k] && !boxed[k]) ++uncovered;
+  }
+  const double a = cell_m * cell_m;
+  out.region_m2 = static_cast<double>(n) * a;
+  out.solid_m2 = static_cast<double>(s) * a;
+  out.free_air_m2 = out.region_m2 - out.solid_m2;
+  out.blocked_m2 = static_cast<double>(blocked) * a;
+  out.uncovered_m2 = static_cast<double>(uncovered) * a;
+  return out;
+}
+
+}  // namespace uavrhc

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "world/mesh.h"
+
+namespace uavrhc {
+
+/// Areas on one horizontal plane, from a raster of square cells sampled at their centres.
+struct AltitudeCoverage {
+  double z = 0.0;
+  double cell_m = 0.0;
+  double region_m2 = 0.0;     ///< the region's area on the plane
+  double solid_m2 = 0.0;      ///< real solid on the plane: buildings' cross-sections and the
+                              ///< ground under the terrain surface
+  double free_air_m2 = 0.0;   ///< region minus solid
+  double blocked_m2 = 0.0;    ///< free air inside some box (box area outside every real solid)
+  double uncovered_m2 = 0.0;  ///< real solid in no box
+  double blocked_fraction() const { return free_air_m2 > 0 ? blocked_m2 / free_air_m2 : 0.0; }
+  double uncovered_fraction() const { return solid_m2 > 0 ? uncovered_m2 / solid_m2 : 0.0; }
+};
+
+/// Measures boxes against the real triangles on the plane z = `z` over `region` (x, y), with
+/// a raster of `cell_m` cells. Independent of the covers' own code: each building is split
+/// into connected components; a closed component (every edge of an even number of triangles)
+/// is cut by the plane into segments that are filled scanline by scanline (even-odd), an open
+/// one counts where one of its triangles lies above the point and the building's base below
+/// it; terrain counts where its surface lies above the point.
+AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
+                              const std::vector<Eigen::AlignedBox3d>& boxes,
+                              const Eigen::AlignedBox3d& region, double z, double cell_m);
+
+}  // namespace uavrhc

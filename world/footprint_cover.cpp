@@ -1,0 +1,581 @@
+#include "world/footprint_cover.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <queue>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace uavrhc {
+namespace {
+
+using Box = Eigen::AlignedBox3d;
+using Vec3 = Eigen::Vector3d;
+using Polygon = std::vector<Vec3>;
+
+// Columns per building at most: a building larger than this gets wider columns (and a looser
+// error bound) rather than unbounded memory.
+constexpr double kMaxColumns = 2.0e6;
+
+// Vertices closer than this are one vertex for the topology (edges matched across cracks).
+constexpr double kWeldM = 1e-3;
+
+struct CellHash {
+  std::size_t operator()(const std::array<long long, 3>& k) const {
+    std::size_t h = 1469598103934665603ull;
+    for (long long v : k) h = (h ^ static_cast<std::size_t>(v)) * 1099511628211ull;
+    return h;
+  }
+};
+
+// Signed edge function of p against the line a -> b, computed with the endpoints in a fixed
+// order so that the two triangles sharing an edge get exactly opposite values.
+double edge_fn(double ax, double ay, double bx, double by, double px, double py) {
+  const bool swap = bx < ax || (bx == ax && by < ay);
+  if (swap) {
+    std::swap(ax, bx);
+    std::swap(ay, by);
+  }
+  const double d = (bx - ax) * (py - ay) - (by - ay) * (px - ax);
+  return swap ? -d : d;
+}
+
+// One non-vertical triangle as seen from above, counter-clockwise in projection.
+struct Projected {
+  Vec3 v[3];
+  int sign = 0;  // +1 when the original winding faces up (normal z > 0), -1 down
+};
+
+bool make_projected(const Vec3& a, const Vec3& b, const Vec3& c, Projected* out) {
+  const double area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+  if (area == 0.0) return false;
+  out->sign = area > 0 ? 1 : -1;
+  out->v[0] = a;
+  out->v[1] = area > 0 ? b : c;
+  out->v[2] = area > 0 ? c : b;
+  return true;
+}
+
+// Whether the vertical line through (x, y) passes through the projected triangle; points on
+// an edge belong to exactly one of two triangles that share it (a top-left rule), so a ray
+// along a shared edge is counted once. Sets *z to the triangle's height there.
+bool vertical_hit(const Projected& t, double x, double y, double* z) {
+  double w[3];
+  for (int k = 0; k < 3; ++k) {
+    const Vec3& a = t.v[k];
+    const Vec3& b = t.v[(k + 1) % 3];
+    const double e = edge_fn(a.x(), a.y(), b.x(), b.y(), x, y);
+    if (e < 0) return false;
+    if (e == 0) {
+      // Counter-clockwise: the interior is on the left. Keep edges that point "down or left".
+      const bool top_left = b.y() < a.y() || (b.y() == a.y() && b.x() < a.x());
+      if (!top_left) return false;
+    }
+    w[(k + 2) % 3] = e;
+  }
+  const double sum = w[0] + w[1] + w[2];
+  if (!(sum > 0)) return false;
+  *z = (w[0] * t.v[0].z() + w[1] * t.v[1].z() + w[2] * t.v[2].z()) / sum;
+  return true;
+}
+
+struct Crossing {
+  double z;
+  int sign;
+};
+
+// Solid intervals along a vertical line from its crossings (any order).
+void solid_intervals(std::vector<Crossing>* crossings, SolidRule rule, double base,
+                     std::vector<std::pair<double, double>>* out) {
+  out->clear();
+  if (crossings->empty()) return;
+  std::sort(crossings->begin(), crossings->end(),
+            [](const Crossing& a, const Crossing& b) { return a.z > b.z; });  // top down
+  if (rule == SolidRule::kUnderSurface) {
+    const double top = crossings->front().z;
+    out->emplace_back(std::min(base, top), top);
+    return;
+  }
+  int w = 0;  // winding number (or count) of the space above the current crossing
+  for (std::size_t i = 0; i < crossings->size(); ++i) {
+    w += rule == SolidRule::kWinding ? (*crossings)[i].sign : 1;
+    const bool inside = rule == SolidRule::kWinding ? w != 0 : (w % 2) != 0;
+    if (inside && i + 1 < crossings->size()) {
+      out->emplace_back((*crossings)[i + 1].z, (*crossings)[i].z);
+    }
+  }
+}
+
+// Sutherland-Hodgman against one axis-aligned half-space; points on the plane are set to it.
+void clip_axis(const Polygon& in, int axis, double plane, bool keep_low, Polygon* out) {
+  out->clear();
+  const std::size_t n = in.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& a = in[i];
+    const Vec3& b = in[(i + 1) % n];
+    const bool ia = keep_low ? a[axis] <= plane : a[axis] >= plane;
+    const bool ib = keep_low ? b[axis] <= plane : b[axis] >= plane;
+    if (ia) out->push_back(a);
+    if (ia != ib) {
+      Vec3 p = a + (plane - a[axis]) / (b[axis] - a[axis]) * (b - a);
+      p[axis] = plane;
+      out->push_back(p);
+    }
+  }
+}
+
+// The triangle clipped to a box's planes (only the axes listed); empty when it misses.
+bool clip_to(const Vec3& a, const Vec3& b, const Vec3& c, const Box& box, int axes,
+             Polygon* poly, Polygon* tmp) {
+  poly->assign({a, b, c});
+  for (int axis = 0; axis < axes; ++axis) {
+    clip_axis(*poly, axis, box.min()[axis], false, tmp);
+    if (tmp->empty()) return false;
+    clip_axis(*tmp, axis, box.max()[axis], true, poly);
+    if (poly->empty()) return false;
+  }
+  return true;
+}
+
+using Interval = std::pair<double, double>;
+
+// Sorts and merges overlapping (or touching) intervals in place.
+void merge_intervals(std::vector<Interval>* v) {
+  if (v->empty()) return;
+  std::sort(v->begin(), v->end());
+  std::size_t k = 0;
+  for (std::size_t i = 1; i < v->size(); ++i) {
+    if ((*v)[i].first <= (*v)[k].second) {
+      (*v)[k].second = std::max((*v)[k].second, (*v)[i].second);
+    } else {
+      (*v)[++k] = (*v)[i];
+    }
+  }
+  v->resize(k + 1);
+}
+
+// Per-column interval lists, stored flat.
+struct ColumnLists {
+  std::vector<std::size_t> start;  // size columns + 1
+  std::vector<Interval> items;
+  std::pair<const Interval*, const Interval*> at(std::size_t col) const {
+    return {items.data() + start[col], items.data() + start[col + 1]};
+  }
+};
+
+struct Grid {
+  double x0 = 0, y0 = 0, cell = 1;
+  int nx = 1, ny = 1;
+  std::size_t index(int i, int j) const {
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
+  }
+  int cell_x(double x) const {
+    return std::clamp(static_cast<int>(std::floor((x - x0) / cell)), 0, nx - 1);
+  }
+  int cell_y(double y) const {
+    return std::clamp(static_cast<int>(std::floor((y - y0) / cell)), 0, ny - 1);
+  }
+  double xa(int i) const { return x0 + i * cell; }
+  double ya(int j) const { return y0 + j * cell; }
+};
+
+}  // namespace
+
+MeshDefects analyse_mesh(const TriangleMesh& mesh, SolidRule* rule) {
+  MeshDefects d;
+  std::unordered_map<std::array<long long, 3>, int, CellHash> weld;
+  std::vector<int> canon(mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Vec3& p = mesh.vertices[i];
+    const std::array<long long, 3> key = {std::llround(p.x() / kWeldM),
+                                          std::llround(p.y() / kWeldM),
+                                          std::llround(p.z() / kWeldM)};
+    auto [it, fresh] = weld.emplace(key, static_cast<int>(weld.size()));
+    if (!fresh) ++d.duplicate_vertices;
+    canon[i] = it->second;
+  }
+  struct EdgeUse {
+    int count = 0;
+    int net = 0;  // uses low -> high minus uses high -> low
+  };
+  std::unordered_map<std::uint64_t, EdgeUse> edges;
+  edges.reserve(mesh.triangles.size() * 2);
+  for (const auto& t : mesh.triangles) {
+    const int v[3] = {canon[static_cast<std::size_t>(t[0])], canon[static_cast<std::size_t>(t[1])],
+                      canon[static_cast<std::size_t>(t[2])]};
+    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) {
+      ++d.collapsed_triangles;
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) {
+      const int a = v[k];
+      const int b = v[(k + 1) % 3];
+      const std::uint64_t key = (static_cast<std::uint64_t>(std::min(a, b)) << 32) |
+                                static_cast<std::uint32_t>(std::max(a, b));
+      EdgeUse& e = edges[key];
+      ++e.count;
+      e.net += a < b ? 1 : -1;
+    }
+  }
+  bool balanced = true;
+  bool even = true;
+  for (const auto& [key, e] : edges) {
+    if (e.count == 1) ++d.boundary_edges;
+    if (e.count >= 3) ++d.nonmanifold_edges;
+    if (e.count == 2 && e.net != 0) ++d.inconsistent_edges;
+    if (e.net != 0) balanced = false;
+    if (e.count % 2 != 0) even = false;
+  }
+  if (rule != nullptr) {
+    *rule = balanced ? SolidRule::kWinding : even ? SolidRule::kParity : SolidRule::kUnderSurface;
+  }
+  return d;
+}
+
+bool inside_solid(const TriangleMesh& mesh, SolidRule rule, const Eigen::Vector3d& p) {
+  std::vector<Crossing> crossings;
+  for (const auto& t : mesh.triangles) {
+    Projected pt;
+    if (!make_projected(mesh.vertices[static_cast<std::size_t>(t[0])],
+                        mesh.vertices[static_cast<std::size_t>(t[1])],
+                        mesh.vertices[static_cast<std::size_t>(t[2])], &pt)) {
+      continue;
+    }
+    double z = 0;
+    if (vertical_hit(pt, p.x(), p.y(), &z)) crossings.push_back({z, pt.sign});
+  }
+  std::vector<Interval> solid;
+  solid_intervals(&crossings, rule, mesh.bounds().min().z(), &solid);
+  for (const auto& [lo, hi] : solid) {
+    if (p.z() >= lo && p.z() <= hi) return true;
+  }
+  return false;
+}
+
+FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
+  FootprintCover out;
+  out.defects = analyse_mesh(mesh, &out.rule);
+  if (mesh.empty()) return out;
+  const Box bounds = mesh.bounds();
+  const double base = bounds.min().z();
+  const double e = max_error_m;
+
+  Grid g;
+  g.x0 = bounds.min().x();
+  g.y0 = bounds.min().y();
+  const double sx = std::max(bounds.sizes().x(), 1e-9);
+  const double sy = std::max(bounds.sizes().y(), 1e-9);
+  g.cell = std::max(e / 4.0, std::sqrt(sx * sy / kMaxColumns));
+  g.nx = std::max(1, static_cast<int>(std::ceil(sx / g.cell)));
+  g.ny = std::max(1, static_cast<int>(std::ceil(sy / g.cell)));
+  out.cell_m = g.cell;
+  const std::size_t columns = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny);
+
+  // 1. Heights the solid takes in each column: every triangle clipped to the column, and the
+  // solid intervals of the vertical ray through the column's centre.
+  struct Record {
+    std::size_t col;
+    double lo, hi;
+  };
+  std::vector<Record> records;
+  struct ColumnCrossing {
+    std::size_t col;
+    Crossing c;
+  };
+  std::vector<ColumnCrossing> crossings;
+  Polygon poly, tmp;
+  for (const auto& t : mesh.triangles) {
+    const Vec3& a = mesh.vertices[static_cast<std::size_t>(t[0])];
+    const Vec3& b = mesh.vertices[static_cast<std::size_t>(t[1])];
+    const Vec3& c = mesh.vertices[static_cast<std::size_t>(t[2])];
+    Projected pt;
+    const bool flat = !make_projected(a, b, c, &pt);
+    const int i0 = g.cell_x(std::min({a.x(), b.x(), c.x()}));
+    const int i1 = g.cell_x(std::max({a.x(), b.x(), c.x()}));
+    const int j0 = g.cell_y(std::min({a.y(), b.y(), c.y()}));
+    const int j1 = g.cell_y(std::max({a.y(), b.y(), c.y()}));
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        const Box cellbox(Vec3(g.xa(i), g.ya(j), 0), Vec3(g.xa(i + 1), g.ya(j + 1), 0));
+        if (!clip_to(a, b, c, cellbox, 2, &poly, &tmp)) continue;
+        double lo = poly[0].z();
+        double hi = lo;
+        for (const Vec3& p : poly) {
+          lo = std::min(lo, p.z());
+          hi = std::max(hi, p.z());
+        }
+        const std::size_t col = g.index(i, j);
+        records.push_back({col, lo, hi});
+        double z = 0;
+        if (!flat && vertical_hit(pt, g.xa(i) + 0.5 * g.cell, g.ya(j) + 0.5 * g.cell, &z)) {
+          crossings.push_back({col, {z, pt.sign}});
+        }
+      }
+    }
+  }
+  std::sort(crossings.begin(), crossings.end(),
+            [](const ColumnCrossing& x, const ColumnCrossing& y) { return x.col < y.col; });
+  std::vector<Crossing> line;
+  std::vector<Interval> solid;
+  for (std::size_t k = 0; k < crossings.size();) {
+    const std::size_t col = crossings[k].col;
+    line.clear();
+    for (; k < crossings.size() && crossings[k].col == col; ++k) line.push_back(crossings[k].c);
+    solid_intervals(&line, out.rule, base, &solid);
+    for (const auto& [lo, hi] : solid) records.push_back({col, lo, hi});
+  }
+  std::sort(records.begin(), records.end(), [](const Record& x, const Record& y) {
+    return x.col != y.col ? x.col < y.col : x.lo < y.lo;
+  });
+  ColumnLists must;
+  must.start.assign(columns + 1, 0);
+  {
+    std::vector<Interval> list;
+    std::size_t k = 0;
+    for (std::size_t col = 0; col < columns; ++col) {
+      must.start[col] = must.items.size();
+      list.clear();
+      for (; k < records.size() && records[k].col == col; ++k) {
+        list.emplace_back(records[k].lo, records[k].hi);
+      }
+      merge_intervals(&list);
+      must.items.insert(must.items.end(), list.begin(), list.end());
+    }
+    must.start[columns] = must.items.size();
+  }
+
+  // 2. Heights each column may carry: within e of a solid height of a nearby column. A point in
+  // column (i, j) and one in column (i + di, j + dj) are at most (|di| + 1) cell apart along x
+  // (and so for y), so an interval of that column dilated by sqrt(e^2 - dxy^2) is allowed.
+  struct Offset {
+    int di, dj;
+    double r;
+  };
+  std::vector<Offset> stencil;
+  const int reach = static_cast<int>(std::ceil(e / g.cell));
+  for (int dj = -reach; dj <= reach; ++dj) {
+    for (int di = -reach; di <= reach; ++di) {
+      const double dx = (std::abs(di) + 1) * g.cell;
+      const double dy = (std::abs(dj) + 1) * g.cell;
+      const double r2 = e * e - dx * dx - dy * dy;
+      if (r2 > 0) stencil.push_back({di, dj, std::sqrt(r2)});
+    }
+  }
+  ColumnLists allowed;
+  allowed.start.assign(columns + 1, 0);
+  {
+    std::vector<Interval> list;
+    for (int j = 0; j < g.ny; ++j) {
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t col = g.index(i, j);
+        allowed.start[col] = allowed.items.size();
+        list.clear();
+        for (const Offset& o : stencil) {
+          const int ii = i + o.di;
+          const int jj = j + o.dj;
+          if (ii < 0 || jj < 0 || ii >= g.nx || jj >= g.ny) continue;
+          auto [p, q] = must.at(g.index(ii, jj));
+          for (; p != q; ++p) list.emplace_back(p->first - o.r, p->second + o.r);
+        }
+        merge_intervals(&list);
+        allowed.items.insert(allowed.items.end(), list.begin(), list.end());
+      }
+    }
+    allowed.start[columns] = allowed.items.size();
+  }
+  const auto carries = [&](std::size_t col, double lo, double hi) {
+    auto [p, q] = allowed.at(col);
+    for (; p != q; ++p) {
+      if (p->first <= lo && hi <= p->second) return true;
+    }
+    return false;
+  };
+
+  // 3. Greedy cover: the highest uncovered interval seeds a box over its heights, grown into a
+  // maximal rectangle of columns that may carry it; the heights are then covered there.
+  std::vector<std::vector<Interval>> uncovered(columns);
+  std::priority_queue<std::pair<double, std::size_t>> seeds;
+  for (std::size_t col = 0; col < columns; ++col) {
+    auto [p, q] = must.at(col);
+    uncovered[col].assign(p, q);
+    if (p != q) seeds.emplace((q - 1)->second, col);
+  }
+  const auto row_ok_range = [&](int ia, int ib, int ja, int jb, double zlo, double zhi) {
+    for (int j = ja; j <= jb; ++j) {
+      for (int i = ia; i <= ib; ++i) {
+        if (!carries(g.index(i, j), zlo, zhi)) return false;
+      }
+    }
+    return true;
+  };
+  struct Cand {
+    int i0, i1, j0, j1;
+    double lo, hi;
+  };
+  std::vector<Cand> cands;
+  while (!seeds.empty()) {
+    const auto [top, col] = seeds.top();
+    seeds.pop();
+    if (uncovered[col].empty()) continue;
+    if (uncovered[col].back().second != top) {
+      seeds.emplace(uncovered[col].back().second, col);
+      continue;
+    }
+    double lo = uncovered[col].back().first;
+    const double hi = top;
+    int i0 = static_cast<int>(col % static_cast<std::size_t>(g.nx));
+    int j0 = static_cast<int>(col / static_cast<std::size_t>(g.nx));
+    int i1 = i0;
+    int j1 = j0;
+    const auto row_ok = [&](int ia, int ib, int ja, int jb) {
+      for (int j = ja; j <= jb; ++j) {
+        for (int i = ia; i <= ib; ++i) {
+          if (!carries(g.index(i, j), lo, hi)) return false;
+        }
+      }
+      return true;
+    };
+    bool grown = true;
+    while (grown) {
+      grown = false;
+      if (i1 + 1 < g.nx && row_ok(i1 + 1, i1 + 1, j0, j1)) ++i1, grown = true;
+      if (j1 + 1 < g.ny && row_ok(i0, i1, j1 + 1, j1 + 1)) ++j1, grown = true;
+      if (i0 > 0 && row_ok(i0 - 1, i0 - 1, j0, j1)) --i0, grown = true;
+      if (j0 > 0 && row_ok(i0, i1, j0 - 1, j0 - 1)) --j0, grown = true;
+    }
+    // Reach down to the lowest uncovered height that joins the box's, where every column may
+    // carry it (floors of grouped parts differ by centimetres: no slivers left below).
+    double low = lo;
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        for (const Interval& v : uncovered[g.index(i, j)]) {
+          if (v.second >= lo && v.first <= hi) low = std::min(low, v.first);
+        }
+      }
+    }
+    if (low < lo && row_ok_range(i0, i1, j0, j1, low, hi)) lo = low;
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        std::vector<Interval>& u = uncovered[g.index(i, j)];
+        std::vector<Interval> rest;
+        for (const Interval& v : u) {
+          if (v.second < lo || v.first > hi) {
+            rest.push_back(v);
+            continue;
+          }
+          if (v.first < lo) rest.emplace_back(v.first, lo);
+          if (v.second > hi) rest.emplace_back(hi, v.second);
+        }
+        u = std::move(rest);
+      }
+    }
+    cands.push_back({i0, i1, j0, j1, lo, hi});
+    if (!uncovered[col].empty()) seeds.emplace(uncovered[col].back().second, col);
+  }
+  // Greedy merging, first fit: a box absorbs a neighbour when their common bounding box may be
+  // carried by every column of it (a few passes; skipped for very fragmented buildings).
+  constexpr std::size_t kMaxMerge = 400;
+  for (int pass = 0; pass < 3 && cands.size() > 1 && cands.size() <= kMaxMerge; ++pass) {
+    bool changed = false;
+    for (std::size_t a = 0; a < cands.size(); ++a) {
+      for (std::size_t b = a + 1; b < cands.size();) {
+        const Cand& x = cands[a];
+        const Cand& y = cands[b];
+        const bool near = !(x.i0 > y.i1 + 1 || y.i0 > x.i1 + 1 || x.j0 > y.j1 + 1 ||
+                            y.j0 > x.j1 + 1) &&
+                          std::abs(x.hi - y.hi) <= 2 * e && std::abs(x.lo - y.lo) <= 2 * e;
+        const Cand u{std::min(x.i0, y.i0), std::max(x.i1, y.i1), std::min(x.j0, y.j0),
+                     std::max(x.j1, y.j1), std::min(x.lo, y.lo), std::max(x.hi, y.hi)};
+        if (near && row_ok_range(u.i0, u.i1, u.j0, u.j1, u.lo, u.hi)) {
+          cands[a] = u;
+          cands.erase(cands.begin() + static_cast<std::ptrdiff_t>(b));
+          changed = true;
+          b = a + 1;
+        } else {
+          ++b;
+        }
+      }
+    }
+    if (!changed) break;
+  }
+  std::vector<Box> boxes;
+  for (const Cand& c : cands) {
+    boxes.emplace_back(Vec3(g.xa(c.i0), g.ya(c.j0), c.lo), Vec3(g.xa(c.i1 + 1), g.ya(c.j1 + 1), c.hi));
+  }
+
+  // 4. Shrink every box to the bounds of the solid inside it (the union still contains the
+  // solid: each box keeps all of its own part of it).
+  for (const Box& box : boxes) {
+    Box tight;  // empty
+    for (const auto& t : mesh.triangles) {
+      const Vec3& a = mesh.vertices[static_cast<std::size_t>(t[0])];
+      const Vec3& b = mesh.vertices[static_cast<std::size_t>(t[1])];
+      const Vec3& c = mesh.vertices[static_cast<std::size_t>(t[2])];
+      Box tb;
+      tb.extend(a).extend(b).extend(c);
+      if (out.rule == SolidRule::kUnderSurface) {
+        // The solid under the surface: triangles above the box's bottom count over its
+        // footprint, up to the box's top.
+        Box prism = box;
+        prism.max().z() = std::max(box.max().z(), tb.max().z());
+        if (!prism.intersects(tb)) continue;
+        if (!clip_to(a, b, c, prism, 3, &poly, &tmp)) continue;
+        for (const Vec3& p : poly) {
+          tight.extend(Vec3(p.x(), p.y(), std::min(p.z(), box.max().z())));
+        }
+        continue;
+      }
+      if (!box.intersects(tb)) continue;
+      if (!clip_to(a, b, c, box, 3, &poly, &tmp)) continue;
+      for (const Vec3& p : poly) tight.extend(p);
+    }
+    if (out.rule == SolidRule::kUnderSurface) {
+      if (tight.isEmpty()) continue;
+      tight.min().z() = std::max(box.min().z(), base);
+      tight.max().z() = std::min(tight.max().z(), box.max().z());
+      if (tight.min().z() > tight.max().z()) continue;
+    } else {
+      // A face that no triangle reaches lies wholly inside or wholly outside the solid.
+      for (int axis = 0; axis < 3; ++axis) {
+        for (int side = 0; side < 2; ++side) {
+          const double plane = side == 0 ? box.min()[axis] : box.max()[axis];
+          if (!tight.isEmpty() && (side == 0 ? tight.min()[axis] <= plane
+                                             : tight.max()[axis] >= plane)) {
+            continue;
+          }
+          Vec3 centre = box.center();
+          centre[axis] = plane;
+          if (inside_solid(mesh, out.rule, centre)) {
+            Box face = box;
+            face.min()[axis] = plane;
+            face.max()[axis] = plane;
+            tight.extend(face);
+          }
+        }
+      }
+      if (tight.isEmpty()) continue;
+    }
+    out.boxes.push_back(tight);
+  }
+  // Drop boxes inside another (keep the first of identical ones).
+  std::vector<bool> drop(out.boxes.size(), false);
+  for (std::size_t i = 0; i < out.boxes.size(); ++i) {
+    for (std::size_t j = 0; j < out.boxes.size() && !drop[i]; ++j) {
+      if (i == j || drop[j] || !out.boxes[j].contains(out.boxes[i])) continue;
+      if (out.boxes[i].isApprox(out.boxes[j], 0.0) && j > i) continue;
+      drop[i] = true;
+    }
+  }
+  std::vector<Box> kept;
+  for (std::size_t i = 0; i < out.boxes.size(); ++i) {
+    if (!drop[i]) kept.push_back(out.boxes[i]);
+  }
+  out.boxes = std::move(kept);
+  return out;
+}
+
+}  // namespace uavrhc

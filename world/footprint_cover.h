@@ -1,0 +1,66 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "world/mesh.h"
+
+namespace uavrhc {
+
+/// How a building's solid is read from its triangles (chosen by analyse_mesh()).
+enum class SolidRule {
+  /// Every edge is used as often in one direction as in the other (a closed, consistently
+  /// wound surface, non-manifold edges allowed): inside where the winding number is not 0, so
+  /// overlapping closed parts form their union.
+  kWinding,
+  /// Every edge has an even number of triangles but some are wound inconsistently: inside where
+  /// a vertical ray crosses the surface an odd number of times.
+  kParity,
+  /// An open surface (some edge with an odd number of triangles): the volume under its
+  /// triangles down to the building's lowest point (its base).
+  kUnderSurface,
+};
+
+/// Defects of a building's surface as it came. The import already welds vertices at exactly
+/// the same position; for the topology, vertices that round to the same millimetre are one
+/// vertex too. None stops the cover: together they select a SolidRule (see there).
+struct MeshDefects {
+  int duplicate_vertices = 0;  ///< vertices on the millimetre of an earlier one (welded here)
+  int collapsed_triangles = 0;  ///< triangles with two corners welded together (skipped)
+  int boundary_edges = 0;       ///< edges of exactly one triangle: an open surface
+  int nonmanifold_edges = 0;    ///< edges of three or more triangles
+  int inconsistent_edges = 0;   ///< edges whose two triangles traverse them the same way
+};
+
+/// Welds the mesh's vertices to the millimetre, counts its defects and picks the solid rule.
+MeshDefects analyse_mesh(const TriangleMesh& mesh, SolidRule* rule);
+
+/// The result of footprint_cover().
+struct FootprintCover {
+  std::vector<Eigen::AlignedBox3d> boxes;
+  MeshDefects defects;
+  SolidRule rule = SolidRule::kWinding;
+  double cell_m = 0.0;  ///< the raster's column width used
+};
+
+/// Axis-aligned boxes whose union contains the building's solid (SolidRule) and every one of
+/// its triangles, with every box point within `max_error_m` of the solid (when the raster's
+/// cell, max_error_m / 4 unless the building is huge, is at most max_error_m / sqrt(2)).
+///
+/// Method: the building's bounds are cut into vertical columns of width max_error_m / 4; per
+/// column the exact set of heights the solid takes there (each triangle clipped to the column,
+/// plus the solid intervals of a vertical ray through its centre) is a list of intervals. A
+/// column may carry a box over [z0, z1] when every point of it is within max_error_m of a
+/// column's solid heights (a conservative bound from the columns' distance). Boxes are grown
+/// greedily (highest uncovered interval first, then a maximal rectangle of columns that may
+/// carry it), and each is finally shrunk to the exact bounds of the solid inside it.
+/// @pre max_error_m > 0.
+FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m);
+
+/// Whether point `p` lies in the solid of `mesh` under `rule` (vertical ray through p; the
+/// kUnderSurface base is the mesh's lowest point). Exposed for tests.
+bool inside_solid(const TriangleMesh& mesh, SolidRule rule, const Eigen::Vector3d& p);
+
+}  // namespace uavrhc
