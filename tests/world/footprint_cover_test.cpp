@@ -1,0 +1,334 @@
+// Footprint covers (issue 11): boxes that contain a building's solid and stay within max_error_m
+// of it. Expected values come from the solids' own closed forms (rotated boxes: inside tests and
+// distances in their local frames), not from the cover's raster.
+#include "world/footprint_cover.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "planner/planner.h"
+#include "world/collision_check.h"
+#include "world/cover_measure.h"
+#include "world/error.h"
+#include "world/obstacle_boxes.h"
+#include "world/scene.h"
+
+namespace fs = std::filesystem;
+using Eigen::AlignedBox3d;
+using Eigen::Vector3d;
+using namespace uavrhc;
+
+namespace {
+
+// A box in its own frame, turned by `angle` about +z and moved by `offset`.
+struct Piece {
+  AlignedBox3d local;
+  double angle = 0.0;
+  Vector3d offset = Vector3d::Zero();
+  Vector3d to_world(const Vector3d& q) const {
+    return Eigen::AngleAxisd(angle, Vector3d::UnitZ()) * q + offset;
+  }
+  Vector3d to_local(const Vector3d& p) const {
+    return Eigen::AngleAxisd(-angle, Vector3d::UnitZ()) * (p - offset);
+  }
+  double distance(const Vector3d& p) const {
+    const Vector3d q = to_local(p);
+    const Vector3d c = q.cwiseMax(local.min()).cwiseMin(local.max());
+    return (q - c).norm();
+  }
+  bool contains(const Vector3d& p, double tol = 0.0) const {
+    const Vector3d q = to_local(p);
+    return (q.array() >= local.min().array() - tol).all() &&
+           (q.array() <= local.max().array() + tol).all();
+  }
+  TriangleMesh mesh() const {
+    TriangleMesh m = box_mesh(local);
+    for (auto& v : m.vertices) v = to_world(v);
+    return m;
+  }
+};
+
+double distance(const std::vector<Piece>& solid, const Vector3d& p) {
+  double d = INFINITY;
+  for (const Piece& s : solid) d = std::min(d, s.distance(p));
+  return d;
+}
+
+bool in_union(const std::vector<AlignedBox3d>& boxes, const Vector3d& p, double tol = 1e-9) {
+  for (const auto& b : boxes) {
+    if ((p.array() >= b.min().array() - tol).all() && (p.array() <= b.max().array() + tol).all())
+      return true;
+  }
+  return false;
+}
+
+// Every point of the solid (a grid of `step` in each piece's frame, faces included) is in a box.
+void require_solid_covered(const std::vector<Piece>& solid, const std::vector<AlignedBox3d>& boxes,
+                           double step) {
+  int checked = 0;
+  for (const Piece& s : solid) {
+    const Vector3d size = s.local.sizes();
+    const int nx = static_cast<int>(std::ceil(size.x() / step));
+    const int ny = static_cast<int>(std::ceil(size.y() / step));
+    const int nz = static_cast<int>(std::ceil(size.z() / step));
+    for (int k = 0; k <= nz; ++k) {
+      for (int j = 0; j <= ny; ++j) {
+        for (int i = 0; i <= nx; ++i) {
+          const Vector3d q = s.local.min() + Vector3d(size.x() * i / nx, size.y() * j / ny,
+                                                      size.z() * k / nz);
+          const Vector3d p = s.to_world(q);
+          INFO("solid point " << p.transpose());
+          REQUIRE(in_union(boxes, p, 1e-7));
+          ++checked;
+        }
+      }
+    }
+  }
+  CHECK(checked > 1000);
+}
+
+// No box point farther than max_error from the solid: each box sampled on a grid of `step`
+// (corners included).
+void require_within(const std::vector<Piece>& solid, const std::vector<AlignedBox3d>& boxes,
+                    double max_error, double step) {
+  double worst = 0.0;
+  for (const auto& b : boxes) {
+    const Vector3d size = b.sizes();
+    const int nx = std::max(1, static_cast<int>(std::ceil(size.x() / step)));
+    const int ny = std::max(1, static_cast<int>(std::ceil(size.y() / step)));
+    const int nz = std::max(1, static_cast<int>(std::ceil(size.z() / step)));
+    for (int k = 0; k <= nz; ++k) {
+      for (int j = 0; j <= ny; ++j) {
+        for (int i = 0; i <= nx; ++i) {
+          const Vector3d p =
+              b.min() + Vector3d(size.x() * i / nx, size.y() * j / ny, size.z() * k / nz);
+          worst = std::max(worst, distance(solid, p));
+        }
+      }
+    }
+  }
+  INFO("farthest box point from the solid: " << worst << " m");
+  REQUIRE(worst <= max_error + 1e-9);
+}
+
+TriangleMesh union_mesh(const std::vector<Piece>& solid) {
+  TriangleMesh m;
+  for (const Piece& s : solid) m.append(s.mesh());
+  return m;
+}
+
+// An L-shaped prism as one closed manifold surface (the caps fanned from the reflex corner).
+TriangleMesh l_prism(double angle, const Vector3d& offset, double height) {
+  const std::vector<Eigen::Vector2d> poly = {{8, 8}, {8, 20}, {0, 20}, {0, 0}, {20, 0}, {20, 8}};
+  TriangleMesh m;
+  const Eigen::AngleAxisd rot(angle, Vector3d::UnitZ());
+  for (double z : {0.0, height}) {
+    for (const auto& p : poly) m.vertices.push_back(rot * Vector3d(p.x(), p.y(), z) + offset);
+  }
+  const int n = static_cast<int>(poly.size());
+  for (int i = 1; i + 1 < n; ++i) {
+    m.triangles.push_back({0, i + 1, i});          // bottom, facing down
+    m.triangles.push_back({n, n + i, n + i + 1});  // top, facing up
+  }
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    m.triangles.push_back({i, j, n + j});
+    m.triangles.push_back({i, n + j, n + i});
+  }
+  return m;
+}
+
+Scene street_scene(const std::vector<Piece>& slabs, CoverMode cover, const Vector3d& start,
+                   const Vector3d& goal) {
+  Scene s;
+  s.name = "rotated-street";
+  s.map = AlignedBox3d(Vector3d(-40, -5, 0), Vector3d(40, 45, 10));
+  for (std::size_t i = 0; i < slabs.size(); ++i) {
+    Building b;
+    b.name = "slab" + std::to_string(i);
+    b.mesh = slabs[i].mesh();
+    s.buildings.push_back(b);
+  }
+  s.obstacles.cover = cover;
+  s.start.position = start;
+  s.goal.position = goal;
+  s.planner.time_limit_s = 60;
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("a 45-degree slab: covered, within 1 m, and its street stays open", "[world][cover]") {
+  const double kAngle = M_PI / 4;
+  const Vector3d kOffset(0, 0, 0);
+  // Two 30 x 8 m slabs, 12 m high, with an 8 m street between them (local y in [8, 16]).
+  const Piece a{AlignedBox3d(Vector3d(0, 0, 0), Vector3d(30, 8, 12)), kAngle, kOffset};
+  const Piece b{AlignedBox3d(Vector3d(0, 16, 0), Vector3d(30, 24, 12)), kAngle, kOffset};
+  for (double max_error : {1.0, 0.5}) {
+    const FootprintCover cover = footprint_cover(a.mesh(), max_error);
+    INFO("max_error " << max_error << ": " << cover.boxes.size() << " boxes");
+    CHECK(cover.rule == SolidRule::kWinding);
+    REQUIRE(cover.boxes.size() >= 4);
+    require_solid_covered({a}, cover.boxes, 0.25);
+    require_within({a}, cover.boxes, max_error, 0.25);
+  }
+
+  const Vector3d start = a.to_world(Vector3d(8, 12, 3));
+  const Vector3d goal = a.to_world(Vector3d(26, 12, 3));
+  // The bounding box of slab a holds the whole street: with `bbox` the start is blocked.
+  const AlignedBox3d bbox_a = a.mesh().bounds();
+  REQUIRE(bbox_a.contains(start));
+  const Scene blocked = street_scene({a, b}, CoverMode::kBbox, start, goal);
+  REQUIRE_THROWS_AS(validate_query(blocked, extract_obstacles(blocked)), Error);
+
+  const Scene open = street_scene({a, b}, CoverMode::kFootprint, start, goal);
+  const ObstacleSet obstacles = extract_obstacles(open);
+  REQUIRE_NOTHROW(validate_query(open, obstacles));
+  RunOptions options;
+  options.strategy = StrategyKind::kFull;
+  const RunResult run = run_strategy(open, obstacles, options);
+  REQUIRE(run.reached);
+  const CollisionChecker checker(open.buildings);
+  VerificationOptions vo;
+  vo.radius = open.vehicle.radius;
+  const VerificationReport report = checker.verify(run.trajectory, vo);
+  CHECK(report.collision_free);
+  // It flew down the street: every sample between the slabs (local y in (8, 16)).
+  for (const auto& sample : run.trajectory.samples) {
+    const Vector3d q = a.to_local(sample.position);
+    CHECK(q.y() > 8.0);
+    CHECK(q.y() < 16.0);
+  }
+}
+
+TEST_CASE("a courtyard building and an L: solid covered, courtyard open", "[world][cover]") {
+  const double kAngle = 30.0 * M_PI / 180.0;
+  const Vector3d kOffset(100, 50, 2);
+  // A 30 x 30 m ring around a 14 x 14 m courtyard, as four closed bars that touch.
+  const std::vector<Piece> ring = {
+      {AlignedBox3d(Vector3d(0, 0, 0), Vector3d(30, 8, 15)), kAngle, kOffset},
+      {AlignedBox3d(Vector3d(0, 22, 0), Vector3d(30, 30, 15)), kAngle, kOffset},
+      {AlignedBox3d(Vector3d(0, 8, 0), Vector3d(8, 22, 15)), kAngle, kOffset},
+      {AlignedBox3d(Vector3d(22, 8, 0), Vector3d(30, 22, 15)), kAngle, kOffset}};
+  const FootprintCover cover = footprint_cover(union_mesh(ring), 1.0);
+  CHECK(cover.rule == SolidRule::kWinding);
+  require_solid_covered(ring, cover.boxes, 0.5);
+  require_within(ring, cover.boxes, 1.0, 0.5);
+  // The courtyard: every point more than 1 m from the bars is in no box.
+  int open_points = 0;
+  for (double x = 8; x <= 22; x += 0.5) {
+    for (double y = 8; y <= 22; y += 0.5) {
+      for (double z : {0.5, 7.0, 14.5}) {
+        const Vector3d p = ring[0].to_world(Vector3d(x, y, z));
+        if (distance(ring, p) <= 1.0) continue;
+        ++open_points;
+        INFO("courtyard point " << p.transpose());
+        REQUIRE_FALSE(in_union(cover.boxes, p));
+      }
+    }
+  }
+  CHECK(open_points > 300);
+
+  // The L as one manifold surface, turned by 20 degrees; its inner corner stays open.
+  const TriangleMesh l = l_prism(20.0 * M_PI / 180.0, Vector3d(-50, 10, 0), 9.0);
+  const std::vector<Piece> l_solid = {
+      {AlignedBox3d(Vector3d(0, 0, 0), Vector3d(20, 8, 9)), 20.0 * M_PI / 180.0, {-50, 10, 0}},
+      {AlignedBox3d(Vector3d(0, 8, 0), Vector3d(8, 20, 9)), 20.0 * M_PI / 180.0, {-50, 10, 0}}};
+  const FootprintCover lc = footprint_cover(l, 1.0);
+  CHECK(lc.rule == SolidRule::kWinding);
+  CHECK(lc.defects.boundary_edges == 0);
+  require_solid_covered(l_solid, lc.boxes, 0.25);
+  require_within(l_solid, lc.boxes, 1.0, 0.25);
+  const Vector3d corner = l_solid[0].to_world(Vector3d(15, 15, 4));
+  CHECK_FALSE(in_union(lc.boxes, corner));
+
+  // The same L wound inconsistently (parity) and without its bottom (open): still covered.
+  TriangleMesh flipped = l;
+  std::swap(flipped.triangles[3][1], flipped.triangles[3][2]);
+  const FootprintCover fc = footprint_cover(flipped, 1.0);
+  CHECK(fc.rule == SolidRule::kParity);
+  CHECK(fc.defects.inconsistent_edges == 3);
+  require_solid_covered(l_solid, fc.boxes, 0.5);
+  require_within(l_solid, fc.boxes, 1.0, 0.5);
+  TriangleMesh open = l;
+  open.triangles.clear();
+  for (std::size_t t = 0; t < l.triangles.size(); ++t) {
+    if (t % 2 != 0 || t >= 8) open.triangles.push_back(l.triangles[t]);  // drop the bottom
+  }
+  const FootprintCover oc = footprint_cover(open, 1.0);
+  CHECK(oc.rule == SolidRule::kUnderSurface);
+  CHECK(oc.defects.boundary_edges == 6);
+  require_solid_covered(l_solid, oc.boxes, 0.5);
+  require_within(l_solid, oc.boxes, 1.0, 0.5);
+}
+
+TEST_CASE("footprint covers of the real tiles hold every triangle point", "[world][cover][city]") {
+  const fs::path cities = fs::path(UAVRHC_SHARED_DATA_DIR) / "cities";
+  if (!fs::exists(cities)) {
+    std::cerr << "real city data absent (" << cities.string() << "): skipped\n";
+    std::exit(77);  // ctest's SKIP_RETURN_CODE for this binary
+  }
+  for (const char* file : {"cities/fuerth.json", "cities/delft.json", "cities/denhaag.json"}) {
+    Scene scene = load_scene(fs::path(UAVRHC_SCENES_DIR) / file);
+    int buildings = 0;
+    long points = 0;
+    std::vector<AlignedBox3d> all;
+    for (const Building& b : scene.buildings) {
+      if (b.terrain) continue;
+      const FootprintCover cover = footprint_cover(b.mesh, 1.0);
+      ++buildings;
+      for (const auto& t : b.mesh.triangles) {
+        const Vector3d& p0 = b.mesh.vertices[static_cast<std::size_t>(t[0])];
+        const Vector3d& p1 = b.mesh.vertices[static_cast<std::size_t>(t[1])];
+        const Vector3d& p2 = b.mesh.vertices[static_cast<std::size_t>(t[2])];
+        constexpr int kSub = 6;
+        for (int i = 0; i <= kSub; ++i) {
+          for (int j = 0; i + j <= kSub; ++j) {
+            const Vector3d p = p0 + (p1 - p0) * i / kSub + (p2 - p0) * j / kSub;
+            ++points;
+            if (!in_union(cover.boxes, p, 1e-6)) {
+              FAIL(file << ": building '" << b.name << "': triangle point " << p.transpose()
+                        << " in none of its " << cover.boxes.size() << " boxes");
+            }
+          }
+        }
+      }
+      all.insert(all.end(), cover.boxes.begin(), cover.boxes.end());
+    }
+    INFO(file << ": " << buildings << " buildings, " << points << " triangle points");
+    CHECK(buildings > 100);
+    CHECK(points > 90000);
+    // The solid's cross-section at 5 m (an independent rasteriser) lies in the boxes.
+    AlignedBox3d tile;
+    for (const Building& b : scene.buildings) tile.extend(b.mesh.bounds());
+    const AltitudeCoverage at = measure_at_z(scene.buildings, all, tile, 5.0, 0.2);
+    CHECK(at.solid_m2 > 1000);
+    CHECK(at.uncovered_m2 == 0.0);
+  }
+}
+
+TEST_CASE("the measurement rasteriser against closed forms", "[world][cover]") {
+  // A 20 x 10 slab turned by 30 degrees, its bounding box as the only box.
+  const Piece slab{AlignedBox3d(Vector3d(0, 0, 0), Vector3d(20, 10, 12)), M_PI / 6, {50, 50, 0}};
+  Building b;
+  b.name = "slab";
+  b.mesh = slab.mesh();
+  const AlignedBox3d bbox = b.mesh.bounds();
+  const AlignedBox3d region(Vector3d(30, 40, 0), Vector3d(80, 80, 20));
+  const AltitudeCoverage at = measure_at_z({b}, {bbox}, region, 5.0, 0.05);
+  const double slab_area = 200.0;
+  const double bbox_area = bbox.sizes().x() * bbox.sizes().y();
+  CHECK(at.region_m2 == Approx(2000.0));
+  CHECK(at.solid_m2 == Approx(slab_area).epsilon(0.01));
+  CHECK(at.blocked_m2 == Approx(bbox_area - slab_area).epsilon(0.01));
+  CHECK(at.uncovered_m2 == 0.0);
+  // Above the slab nothing is solid; an empty box list leaves the whole slab uncovered.
+  CHECK(measure_at_z({b}, {bbox}, region, 13.0, 0.05).solid_m2 == 0.0);
+  CHECK(measure_at_z({b}, {}, region, 5.0, 0.05).uncovered_fraction() == Approx(1.0));
+}
