@@ -28,6 +28,7 @@ test: build
 
 bench: build
 	$(BUILD_DIR)/bench/load_bench
+	$(BUILD_DIR)/bench/cover_bench
 	$(BUILD_DIR)/bench/verify_bench
 	$(BUILD_DIR)/bench/render_bench
 	$(BUILD_DIR)/bench/planner_bench --out output/bench

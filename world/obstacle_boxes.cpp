@@ -380,7 +380,12 @@ ObstacleSet extract_obstacles(const Scene& scene) {
     }
     set.building_bounds.extend(b.mesh.bounds());
     std::vector<Box> boxes;
-    if (scene.obstacles.cover == CoverMode::kFootprint) {
+    if (scene.obstacles.cover == CoverMode::kFootprint && !b.mesh.empty() &&
+        !b.mesh.bounds().intersects(map)) {
+      // Wholly outside the map: counted as one dropped box, without computing its cover.
+      ++set.dropped_outside_map;
+      stats.defects = analyse_mesh(b.mesh, &stats.rule);
+    } else if (scene.obstacles.cover == CoverMode::kFootprint) {
       FootprintCover cover = footprint_cover(b.mesh, scene.obstacles.max_error_m);
       boxes = std::move(cover.boxes);
       stats.rule = cover.rule;
