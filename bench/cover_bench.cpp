@@ -5,6 +5,8 @@
 // shipped (terrain included): load + cover time.
 //
 //   cover_bench [--repeat N]
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -12,8 +14,6 @@
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "world/cover_measure.h"
 #include "world/error.h"
@@ -46,8 +46,9 @@ int main(int argc, char** argv) {
                         {"boxes_per_building 8", uavrhc::CoverMode::kBbox, 8},
                         {"footprint, max_error 1", uavrhc::CoverMode::kFootprint, 1}};
   fmt::print("## Obstacle covers on whole tiles (z = 5 m, 0.1 m raster; best of {})\n\n", repeat);
-  fmt::print("| tile | cover | buildings | boxes | boxes / building | blocked free air at 5 m | "
-             "uncovered real solid | cover CPU s |\n|---|---|---|---|---|---|---|---|\n");
+  fmt::print(
+      "| tile | cover | buildings | boxes | boxes / building | blocked free air at 5 m | "
+      "uncovered real solid | cover CPU s |\n|---|---|---|---|---|---|---|---|\n");
   for (const char* file : {"cities/denhaag.json", "cities/delft.json", "cities/fuerth.json"}) {
     uavrhc::Scene scene;
     try {
@@ -87,15 +88,17 @@ int main(int argc, char** argv) {
                  100.0 * at.blocked_fraction(), 100.0 * at.uncovered_fraction(), at.uncovered_m2,
                  best);
     }
-    fmt::print("| {} | extent of the buildings | min [{:.1f}, {:.1f}, {:.1f}] max [{:.1f}, {:.1f}, "
-               "{:.1f}] | | | | | |\n",
-               scene.name, tile.min().x(), tile.min().y(), tile.min().z(), tile.max().x(),
-               tile.max().y(), tile.max().z());
+    fmt::print(
+        "| {} | extent of the buildings | min [{:.1f}, {:.1f}, {:.1f}] max [{:.1f}, {:.1f}, "
+        "{:.1f}] | | | | | |\n",
+        scene.name, tile.min().x(), tile.min().y(), tile.min().z(), tile.max().x(), tile.max().y(),
+        tile.max().z());
   }
 
   fmt::print("\n## Den Haag as shipped, terrain included: load + cover (best of {})\n\n", repeat);
-  fmt::print("| scene | cover | boxes | terrain columns | load CPU s | cover CPU s | total wall s "
-             "|\n|---|---|---|---|---|---|---|\n");
+  fmt::print(
+      "| scene | cover | boxes | terrain columns | load CPU s | cover CPU s | total wall s "
+      "|\n|---|---|---|---|---|---|---|\n");
   for (const Mode& m : {modes[0], modes[3]}) {
     for (const char* map : {"scene map", "whole tile"}) {
       double best_load = 1e9, best_cover = 1e9, best_wall = 1e9;

@@ -36,8 +36,8 @@ int find(std::vector<int>* parent, int i) {
 
 // Marks the cells whose centre lies in the triangle's projection and below the triangle (its
 // height there >= z), and above `base`.
-void mark_under(const Vec3& a, const Vec3& b, const Vec3& c, double z, double base,
-                const Raster& g, std::vector<std::uint8_t>* cells) {
+void mark_under(const Vec3& a, const Vec3& b, const Vec3& c, double z, double base, const Raster& g,
+                std::vector<std::uint8_t>* cells) {
   if (z < base) return;
   const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
   if (det == 0.0) return;
@@ -55,8 +55,9 @@ void mark_under(const Vec3& a, const Vec3& b, const Vec3& c, double z, double ba
       const double v = (py * (b.x() - a.x()) - px * (b.y() - a.y())) / det;
       if (u < 0 || v < 0 || u + v > 1) continue;
       const double h = a.z() + u * (b.z() - a.z()) + v * (c.z() - a.z());
-      if (h >= z) (*cells)[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) +
-                           static_cast<std::size_t>(i)] = 1;
+      if (h >= z)
+        (*cells)[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) +
+                 static_cast<std::size_t>(i)] = 1;
     }
   }
 }
@@ -146,7 +147,8 @@ AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
         for (int k = 0; k < 3; ++k) {
           const Vec3& p = v[k];
           const Vec3& q = v[(k + 1) % 3];
-          if ((p.z() > z) != (q.z() > z)) ends[found++] = p + (z - p.z()) / (q.z() - p.z()) * (q - p);
+          if ((p.z() > z) != (q.z() > z))
+            ends[found++] = p + (z - p.z()) / (q.z() - p.z()) * (q - p);
         }
         if (found != 2) continue;
         const Vec3& p = ends[0];
@@ -190,9 +192,10 @@ AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
     const int ja = g.first_at_or_after(box.min().y(), g.y0, g.ny);
     const int jb = g.first_at_or_after(std::nextafter(box.max().y(), INFINITY), g.y0, g.ny);
     for (int j = ja; j < jb; ++j) {
-      std::fill(boxed.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * g.nx + ia),
-                boxed.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * g.nx + ib),
-                std::uint8_t{1});
+      std::fill(
+          boxed.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * g.nx + ia),
+          boxed.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * g.nx + ib),
+          std::uint8_t{1});
     }
   }
   std::size_t s = 0, blocked = 0, uncovered = 0;

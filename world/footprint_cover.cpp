@@ -129,8 +129,8 @@ void clip_axis(const Polygon& in, int axis, double plane, bool keep_low, Polygon
 }
 
 // The triangle clipped to a box's planes (only the axes listed); empty when it misses.
-bool clip_to(const Vec3& a, const Vec3& b, const Vec3& c, const Box& box, int axes,
-             Polygon* poly, Polygon* tmp) {
+bool clip_to(const Vec3& a, const Vec3& b, const Vec3& c, const Box& box, int axes, Polygon* poly,
+             Polygon* tmp) {
   poly->assign({a, b, c});
   for (int axis = 0; axis < axes; ++axis) {
     clip_axis(*poly, axis, box.min()[axis], false, tmp);
@@ -191,9 +191,8 @@ MeshDefects analyse_mesh(const TriangleMesh& mesh, SolidRule* rule) {
   std::vector<int> canon(mesh.vertices.size());
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Vec3& p = mesh.vertices[i];
-    const std::array<long long, 3> key = {std::llround(p.x() / kWeldM),
-                                          std::llround(p.y() / kWeldM),
-                                          std::llround(p.z() / kWeldM)};
+    const std::array<long long, 3> key = {
+        std::llround(p.x() / kWeldM), std::llround(p.y() / kWeldM), std::llround(p.z() / kWeldM)};
     auto [it, fresh] = weld.emplace(key, static_cast<int>(weld.size()));
     if (!fresh) ++d.duplicate_vertices;
     canon[i] = it->second;
@@ -485,9 +484,9 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
       for (std::size_t b = a + 1; b < cands.size();) {
         const Cand& x = cands[a];
         const Cand& y = cands[b];
-        const bool near = !(x.i0 > y.i1 + 1 || y.i0 > x.i1 + 1 || x.j0 > y.j1 + 1 ||
-                            y.j0 > x.j1 + 1) &&
-                          std::abs(x.hi - y.hi) <= 2 * e && std::abs(x.lo - y.lo) <= 2 * e;
+        const bool near =
+            !(x.i0 > y.i1 + 1 || y.i0 > x.i1 + 1 || x.j0 > y.j1 + 1 || y.j0 > x.j1 + 1) &&
+            std::abs(x.hi - y.hi) <= 2 * e && std::abs(x.lo - y.lo) <= 2 * e;
         const Cand u{std::min(x.i0, y.i0), std::max(x.i1, y.i1), std::min(x.j0, y.j0),
                      std::max(x.j1, y.j1), std::min(x.lo, y.lo), std::max(x.hi, y.hi)};
         if (near && row_ok_range(u.i0, u.i1, u.j0, u.j1, u.lo, u.hi)) {
@@ -504,7 +503,8 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
   }
   std::vector<Box> boxes;
   for (const Cand& c : cands) {
-    boxes.emplace_back(Vec3(g.xa(c.i0), g.ya(c.j0), c.lo), Vec3(g.xa(c.i1 + 1), g.ya(c.j1 + 1), c.hi));
+    boxes.emplace_back(Vec3(g.xa(c.i0), g.ya(c.j0), c.lo),
+                       Vec3(g.xa(c.i1 + 1), g.ya(c.j1 + 1), c.hi));
   }
 
   // 4. Shrink every box to the bounds of the solid inside it (the union still contains the
@@ -543,8 +543,8 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
       for (int axis = 0; axis < 3; ++axis) {
         for (int side = 0; side < 2; ++side) {
           const double plane = side == 0 ? box.min()[axis] : box.max()[axis];
-          if (!tight.isEmpty() && (side == 0 ? tight.min()[axis] <= plane
-                                             : tight.max()[axis] >= plane)) {
+          if (!tight.isEmpty() &&
+              (side == 0 ? tight.min()[axis] <= plane : tight.max()[axis] >= plane)) {
             continue;
           }
           Vec3 centre = box.center();

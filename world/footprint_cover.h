@@ -1,9 +1,8 @@
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "world/mesh.h"
 
@@ -27,7 +26,7 @@ enum class SolidRule {
 /// the same position; for the topology, vertices that round to the same millimetre are one
 /// vertex too. None stops the cover: together they select a SolidRule (see there).
 struct MeshDefects {
-  int duplicate_vertices = 0;  ///< vertices on the millimetre of an earlier one (welded here)
+  int duplicate_vertices = 0;   ///< vertices on the millimetre of an earlier one (welded here)
   int collapsed_triangles = 0;  ///< triangles with two corners welded together (skipped)
   int boundary_edges = 0;       ///< edges of exactly one triangle: an open surface
   int nonmanifold_edges = 0;    ///< edges of three or more triangles

@@ -80,8 +80,8 @@ std::vector<Eigen::AlignedBox3d> terrain_columns(const std::vector<const Triangl
   };
   std::vector<bool> used(top.size(), false);
   const auto open = [&](int i, int j) {
-    const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) +
-                          static_cast<std::size_t>(i);
+    const std::size_t k =
+        static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
     return !used[k] && top[k] > none && top[k] > settings.min_top_z;
   };
   const double tol = settings.merge_tolerance_m;
@@ -91,8 +91,8 @@ std::vector<Eigen::AlignedBox3d> terrain_columns(const std::vector<const Triangl
       double lo = at(i, j);
       double hi = lo;
       int i1 = i;
-      while (i1 + 1 < nx && open(i1 + 1, j) && std::max(hi, at(i1 + 1, j)) -
-                                                       std::min(lo, at(i1 + 1, j)) <= tol) {
+      while (i1 + 1 < nx && open(i1 + 1, j) &&
+             std::max(hi, at(i1 + 1, j)) - std::min(lo, at(i1 + 1, j)) <= tol) {
         ++i1;
         lo = std::min(lo, at(i1, j));
         hi = std::max(hi, at(i1, j));
@@ -122,8 +122,9 @@ std::vector<Eigen::AlignedBox3d> terrain_columns(const std::vector<const Triangl
                static_cast<std::size_t>(ii)] = true;
         }
       }
-      out.emplace_back(Vec3(cell_edge_x(i), cell_edge_y(j), settings.bottom_z),
-                       Vec3(cell_edge_x(i1 + 1), cell_edge_y(j1 + 1), std::max(hi, settings.bottom_z)));
+      out.emplace_back(
+          Vec3(cell_edge_x(i), cell_edge_y(j), settings.bottom_z),
+          Vec3(cell_edge_x(i1 + 1), cell_edge_y(j1 + 1), std::max(hi, settings.bottom_z)));
     }
   }
   return out;

@@ -1,9 +1,8 @@
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "world/mesh.h"
 
@@ -11,9 +10,9 @@ namespace uavrhc {
 
 /// Ground as the planner sees it: a height field of vertical columns.
 struct TerrainColumnSettings {
-  double cell_m = 5.0;            ///< column width (square cells aligned to the region's min)
-  double bottom_z = -1.0;         ///< every column starts here (below the map floor)
-  double min_top_z = 0.0;         ///< cells whose terrain stays below this get no column
+  double cell_m = 5.0;             ///< column width (square cells aligned to the region's min)
+  double bottom_z = -1.0;          ///< every column starts here (below the map floor)
+  double min_top_z = 0.0;          ///< cells whose terrain stays below this get no column
   double merge_tolerance_m = 1.0;  ///< neighbours merge when their tops differ by at most this
 };
 

@@ -6,9 +6,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
-#include <iostream>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -80,8 +80,8 @@ void require_solid_covered(const std::vector<Piece>& solid, const std::vector<Al
     for (int k = 0; k <= nz; ++k) {
       for (int j = 0; j <= ny; ++j) {
         for (int i = 0; i <= nx; ++i) {
-          const Vector3d q = s.local.min() + Vector3d(size.x() * i / nx, size.y() * j / ny,
-                                                      size.z() * k / nz);
+          const Vector3d q =
+              s.local.min() + Vector3d(size.x() * i / nx, size.y() * j / ny, size.z() * k / nz);
           const Vector3d p = s.to_world(q);
           INFO("solid point " << p.transpose());
           REQUIRE(in_union(boxes, p, 1e-7));
