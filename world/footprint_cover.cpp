@@ -286,7 +286,7 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
     Crossing c;
   };
   std::vector<ColumnCrossing> crossings;
-  Polygon poly, tmp;
+  Polygon poly, tmp, band;
   for (const auto& t : mesh.triangles) {
     const Vec3& a = mesh.vertices[static_cast<std::size_t>(t[0])];
     const Vec3& b = mesh.vertices[static_cast<std::size_t>(t[1])];
@@ -298,9 +298,23 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
     const int j0 = g.cell_y(std::min({a.y(), b.y(), c.y()}));
     const int j1 = g.cell_y(std::max({a.y(), b.y(), c.y()}));
     for (int j = j0; j <= j1; ++j) {
-      for (int i = i0; i <= i1; ++i) {
-        const Box cellbox(Vec3(g.xa(i), g.ya(j), 0), Vec3(g.xa(i + 1), g.ya(j + 1), 0));
-        if (!clip_to(a, b, c, cellbox, 2, &poly, &tmp)) continue;
+      // The triangle clipped to the row's band once; then each cell of the band's x-range.
+      band.assign({a, b, c});
+      clip_axis(band, 1, g.ya(j), false, &tmp);
+      if (tmp.empty()) continue;
+      clip_axis(tmp, 1, g.ya(j + 1), true, &band);
+      if (band.empty()) continue;
+      double bx0 = band[0].x();
+      double bx1 = bx0;
+      for (const Vec3& p : band) {
+        bx0 = std::min(bx0, p.x());
+        bx1 = std::max(bx1, p.x());
+      }
+      for (int i = std::max(i0, g.cell_x(bx0)); i <= std::min(i1, g.cell_x(bx1)); ++i) {
+        clip_axis(band, 0, g.xa(i), false, &tmp);
+        if (tmp.empty()) continue;
+        clip_axis(tmp, 0, g.xa(i + 1), true, &poly);
+        if (poly.empty()) continue;
         double lo = poly[0].z();
         double hi = lo;
         for (const Vec3& p : poly) {
@@ -308,7 +322,10 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
           hi = std::max(hi, p.z());
         }
         const std::size_t col = g.index(i, j);
-        records.push_back({col, lo, hi});
+        // Under an open surface everything down to the base is solid, also in the columns its
+        // edge only clips (where the ray through the centre misses it).
+        records.push_back(
+            {col, out.rule == SolidRule::kUnderSurface ? std::min(base, lo) : lo, hi});
         double z = 0;
         if (!flat && vertical_hit(pt, g.xa(i) + 0.5 * g.cell, g.ya(j) + 0.5 * g.cell, &z)) {
           crossings.push_back({col, {z, pt.sign}});
@@ -364,32 +381,31 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
       if (r2 > 0) stencil.push_back({di, dj, std::sqrt(r2)});
     }
   }
-  ColumnLists allowed;
-  allowed.start.assign(columns + 1, 0);
-  {
-    std::vector<Interval> list;
-    for (int j = 0; j < g.ny; ++j) {
-      for (int i = 0; i < g.nx; ++i) {
-        const std::size_t col = g.index(i, j);
-        allowed.start[col] = allowed.items.size();
-        list.clear();
-        for (const Offset& o : stencil) {
-          const int ii = i + o.di;
-          const int jj = j + o.dj;
-          if (ii < 0 || jj < 0 || ii >= g.nx || jj >= g.ny) continue;
-          auto [p, q] = must.at(g.index(ii, jj));
-          for (; p != q; ++p) list.emplace_back(p->first - o.r, p->second + o.r);
-        }
-        merge_intervals(&list);
-        allowed.items.insert(allowed.items.end(), list.begin(), list.end());
-      }
+  // Computed on first use: columns the greedy never reaches (the empty parts of a rotated
+  // building's bounds) cost nothing.
+  std::vector<std::vector<Interval>> allowed(columns);
+  std::vector<bool> allowed_done(columns, false);
+  std::vector<Interval> list;
+  const auto allowed_at = [&](std::size_t col) -> const std::vector<Interval>& {
+    if (allowed_done[col]) return allowed[col];
+    allowed_done[col] = true;
+    const int i = static_cast<int>(col % static_cast<std::size_t>(g.nx));
+    const int j = static_cast<int>(col / static_cast<std::size_t>(g.nx));
+    list.clear();
+    for (const Offset& o : stencil) {
+      const int ii = i + o.di;
+      const int jj = j + o.dj;
+      if (ii < 0 || jj < 0 || ii >= g.nx || jj >= g.ny) continue;
+      auto [p, q] = must.at(g.index(ii, jj));
+      for (; p != q; ++p) list.emplace_back(p->first - o.r, p->second + o.r);
     }
-    allowed.start[columns] = allowed.items.size();
-  }
+    merge_intervals(&list);
+    allowed[col] = list;
+    return allowed[col];
+  };
   const auto carries = [&](std::size_t col, double lo, double hi) {
-    auto [p, q] = allowed.at(col);
-    for (; p != q; ++p) {
-      if (p->first <= lo && hi <= p->second) return true;
+    for (const Interval& v : allowed_at(col)) {
+      if (v.first <= lo && hi <= v.second) return true;
     }
     return false;
   };
@@ -438,14 +454,60 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
       }
       return true;
     };
-    bool grown = true;
-    while (grown) {
-      grown = false;
-      if (i1 + 1 < g.nx && row_ok(i1 + 1, i1 + 1, j0, j1)) ++i1, grown = true;
-      if (j1 + 1 < g.ny && row_ok(i0, i1, j1 + 1, j1 + 1)) ++j1, grown = true;
-      if (i0 > 0 && row_ok(i0 - 1, i0 - 1, j0, j1)) --i0, grown = true;
-      if (j0 > 0 && row_ok(i0, i1, j0 - 1, j0 - 1)) --j0, grown = true;
+    // Three growth orders (x first, y first, alternating); the rectangle that covers the most
+    // columns with uncovered heights in [lo, hi] wins (ties: the earlier order).
+    const int si = i0;
+    const int sj = j0;
+    int best_gain = -1;
+    int bi0 = si, bi1 = si, bj0 = sj, bj1 = sj;
+    for (int order = 0; order < 3; ++order) {
+      int a0 = si, a1 = si, c0 = sj, c1 = sj;
+      const auto grow_x = [&]() {
+        bool any = false;
+        if (a1 + 1 < g.nx && row_ok(a1 + 1, a1 + 1, c0, c1)) ++a1, any = true;
+        if (a0 > 0 && row_ok(a0 - 1, a0 - 1, c0, c1)) --a0, any = true;
+        return any;
+      };
+      const auto grow_y = [&]() {
+        bool any = false;
+        if (c1 + 1 < g.ny && row_ok(a0, a1, c1 + 1, c1 + 1)) ++c1, any = true;
+        if (c0 > 0 && row_ok(a0, a1, c0 - 1, c0 - 1)) --c0, any = true;
+        return any;
+      };
+      if (order == 0) {
+        while (grow_x()) {
+        }
+        while (grow_y()) {
+        }
+      } else if (order == 1) {
+        while (grow_y()) {
+        }
+        while (grow_x()) {
+        }
+      } else {
+        for (bool any = true; any;) {
+          const bool gx = grow_x();
+          const bool gy = grow_y();
+          any = gx || gy;
+        }
+      }
+      int gain = 0;
+      for (int j = c0; j <= c1; ++j) {
+        for (int i = a0; i <= a1; ++i) {
+          for (const Interval& v : uncovered[g.index(i, j)]) {
+            if (v.second >= lo && v.first <= hi) {
+              ++gain;
+              break;
+            }
+          }
+        }
+      }
+      if (gain > best_gain) {
+        best_gain = gain;
+        bi0 = a0, bi1 = a1, bj0 = c0, bj1 = c1;
+      }
     }
+    i0 = bi0, i1 = bi1, j0 = bj0, j1 = bj1;
     // Reach down to the lowest uncovered height that joins the box's, where every column may
     // carry it (floors of grouped parts differ by centimetres: no slivers left below).
     double low = lo;

@@ -299,15 +299,30 @@ TEST_CASE("footprint covers of the real tiles hold every triangle point", "[worl
           }
         }
       }
+      // Per building, on its own raster (offsets differ from the tile's), at three heights.
+      AlignedBox3d own = b.mesh.bounds();
+      own.extend(own.min() - Vector3d(2, 2, 0)).extend(own.max() + Vector3d(2, 2, 0));
+      for (double z : {2.0, 5.0, 8.0}) {
+        const AltitudeCoverage mine = measure_at_z({b}, cover.boxes, own, z, 0.2);
+        if (mine.uncovered_m2 > 0) {
+          FAIL(file << ": building '" << b.name << "': " << mine.uncovered_m2
+                    << " m^2 of its solid at z = " << z << " in no box");
+        }
+      }
       all.insert(all.end(), cover.boxes.begin(), cover.boxes.end());
     }
     INFO(file << ": " << buildings << " buildings, " << points << " triangle points");
     CHECK(buildings > 100);
     CHECK(points > 90000);
     // The solid's cross-section at 5 m (an independent rasteriser) lies in the boxes.
+    std::vector<Building> only_buildings;
     AlignedBox3d tile;
-    for (const Building& b : scene.buildings) tile.extend(b.mesh.bounds());
-    const AltitudeCoverage at = measure_at_z(scene.buildings, all, tile, 5.0, 0.2);
+    for (const Building& b : scene.buildings) {
+      if (b.terrain) continue;
+      only_buildings.push_back(b);
+      tile.extend(b.mesh.bounds());
+    }
+    const AltitudeCoverage at = measure_at_z(only_buildings, all, tile, 5.0, 0.2);
     CHECK(at.solid_m2 > 1000);
     CHECK(at.uncovered_m2 == 0.0);
   }

@@ -247,9 +247,14 @@ TEST_CASE("box invariants on every shipped scene", "[world][boxes][scenes]") {
     REQUIRE_FALSE(scene.buildings.empty());
     if (city) {
       ++checked_cities;
-      CHECK(scene.buildings.size() == expected_buildings.at(file.filename().string()));
+      // Terrain entries (Den Haag's ground) are not buildings.
+      const auto buildings = std::count_if(scene.buildings.begin(), scene.buildings.end(),
+                                           [](const Building& b) { return !b.terrain; });
+      CHECK(static_cast<std::size_t>(buildings) ==
+            expected_buildings.at(file.filename().string()));
     }
     for (const Building& b : scene.buildings) {
+      if (b.terrain) continue;
       INFO(b.name);
       const auto boxes = uavrhc::decompose_building(b.mesh, scene.obstacles);
       REQUIRE(static_cast<int>(boxes.size()) <= std::max(1, scene.obstacles.boxes_per_building));
