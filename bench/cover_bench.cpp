@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
   const Mode modes[] = {{"bbox", uavrhc::CoverMode::kBbox, 1},
                         {"boxes_per_building 4", uavrhc::CoverMode::kBbox, 4},
                         {"boxes_per_building 8", uavrhc::CoverMode::kBbox, 8},
-                        {"footprint, max_error 1", uavrhc::CoverMode::kFootprint, 1}};
+                        {"footprint, max_error 1", uavrhc::CoverMode::kFootprint, 1},
+                        {"footprint, max_error 2", uavrhc::CoverMode::kFootprint, 1}};
   fmt::print("## Obstacle covers on whole tiles (z = 5 m, 0.1 m raster; best of {})\n\n", repeat);
   fmt::print(
       "| tile | cover | buildings | boxes | boxes / building | blocked free air at 5 m | "
@@ -70,7 +71,8 @@ int main(int argc, char** argv) {
     for (const Mode& m : modes) {
       scene.obstacles.cover = m.cover;
       scene.obstacles.boxes_per_building = m.boxes_per_building;
-      scene.obstacles.max_error_m = 1.0;
+      scene.obstacles.max_error_m =
+          std::string(m.label).find("max_error 2") != std::string::npos ? 2.0 : 1.0;
       double best = 1e9;
       uavrhc::ObstacleSet set;
       for (int r = 0; r < repeat; ++r) {

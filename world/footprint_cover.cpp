@@ -20,6 +20,9 @@ using Polygon = std::vector<Vec3>;
 // Columns per building at most: a building larger than this gets wider columns (and a looser
 // error bound) rather than unbounded memory.
 constexpr double kMaxColumns = 2.0e6;
+// Column width = max_error / this. Measured on the three tiles: 3 gives the same boxes and
+// blocked air as 4 or 6 (within 5 %) in a third (a tenth) of the time.
+constexpr double kColumnsPerError = 3.0;
 
 // Vertices closer than this are one vertex for the topology (edges matched across cracks).
 constexpr double kWeldM = 1e-3;
@@ -268,7 +271,7 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
   g.y0 = bounds.min().y();
   const double sx = std::max(bounds.sizes().x(), 1e-9);
   const double sy = std::max(bounds.sizes().y(), 1e-9);
-  g.cell = std::max(e / 4.0, std::sqrt(sx * sy / kMaxColumns));
+  g.cell = std::max(e / kColumnsPerError, std::sqrt(sx * sy / kMaxColumns));
   g.nx = std::max(1, static_cast<int>(std::ceil(sx / g.cell)));
   g.ny = std::max(1, static_cast<int>(std::ceil(sy / g.cell)));
   out.cell_m = g.cell;

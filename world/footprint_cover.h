@@ -46,9 +46,9 @@ struct FootprintCover {
 
 /// Axis-aligned boxes whose union contains the building's solid (SolidRule) and every one of
 /// its triangles, with every box point within `max_error_m` of the solid (when the raster's
-/// cell, max_error_m / 4 unless the building is huge, is at most max_error_m / sqrt(2)).
+/// cell, max_error_m / 3 unless the building is huge, is at most max_error_m / sqrt(2)).
 ///
-/// Method: the building's bounds are cut into vertical columns of width max_error_m / 4; per
+/// Method: the building's bounds are cut into vertical columns of width max_error_m / 3; per
 /// column the exact set of heights the solid takes there (each triangle clipped to the column,
 /// plus the solid intervals of a vertical ray through its centre) is a list of intervals. A
 /// column may carry a box over [z0, z1] when every point of it is within max_error_m of a
