@@ -8,3 +8,8 @@ add_test(NAME install_consumer_find_package
          COMMAND ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_test.sh
                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(install_consumer_find_package PROPERTIES TIMEOUT 600)
+
+# `uavrhc boxes` bounds, defects and --at-z (issue 11).
+uavrhc_add_test(app_boxes_cli_test SOURCES boxes_cli_test.cpp LIBS uavrhc::world nlohmann_json::nlohmann_json)
+target_compile_definitions(app_boxes_cli_test PRIVATE UAVRHC_EXE="$<TARGET_FILE:uavrhc>")
+add_dependencies(app_boxes_cli_test uavrhc)
