@@ -38,7 +38,7 @@ int find(std::vector<int>* parent, int i) {
 // height there >= z), and above `base`.
 void mark_under(const Vec3& a, const Vec3& b, const Vec3& c, double z, double base, const Raster& g,
                 std::vector<std::uint8_t>* cells) {
-  if (z < base) return;
+  if (z < base || !a.allFinite() || !b.allFinite() || !c.allFinite()) return;
   const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
   if (det == 0.0) return;
   if (std::max({a.z(), b.z(), c.z()}) < z) return;
@@ -153,7 +153,7 @@ AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
         if (found != 2) continue;
         const Vec3& p = ends[0];
         const Vec3& q = ends[1];
-        if (p.y() == q.y()) continue;
+        if (!p.allFinite() || !q.allFinite() || p.y() == q.y()) continue;
         const double ylo = std::min(p.y(), q.y());
         const double yhi = std::max(p.y(), q.y());
         // Rows whose centre y lies in [ylo, yhi).
@@ -186,7 +186,10 @@ AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
 
   std::vector<std::uint8_t> boxed(n, 0);
   for (const auto& box : boxes) {
-    if (box.isEmpty() || z < box.min().z() || z > box.max().z()) continue;
+    if (box.isEmpty() || !(z >= box.min().z() && z <= box.max().z()) || !box.min().allFinite() ||
+        !box.max().allFinite()) {
+      continue;
+    }
     const int ia = g.first_at_or_after(box.min().x(), g.x0, g.nx);
     const int ib = g.first_at_or_after(std::nextafter(box.max().x(), INFINITY), g.x0, g.nx);
     const int ja = g.first_at_or_after(box.min().y(), g.y0, g.ny);

@@ -263,6 +263,10 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
   out.defects = analyse_mesh(mesh, &out.rule);
   if (mesh.empty()) return out;
   const Box bounds = mesh.bounds();
+  if (!bounds.min().allFinite() || !bounds.max().allFinite()) {
+    out.boxes.push_back(bounds);  // nothing to raster: the bounds, as `bbox` would give
+    return out;
+  }
   const double base = bounds.min().z();
   const double e = max_error_m;
 
@@ -294,6 +298,7 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
     const Vec3& a = mesh.vertices[static_cast<std::size_t>(t[0])];
     const Vec3& b = mesh.vertices[static_cast<std::size_t>(t[1])];
     const Vec3& c = mesh.vertices[static_cast<std::size_t>(t[2])];
+    if (!a.allFinite() || !b.allFinite() || !c.allFinite()) continue;  // cannot be rastered
     Projected pt;
     const bool flat = !make_projected(a, b, c, &pt);
     const int i0 = g.cell_x(std::min({a.x(), b.x(), c.x()}));

@@ -54,7 +54,10 @@ std::vector<Eigen::AlignedBox3d> terrain_columns(const std::vector<const Triangl
       const double xmax = std::max({a.x(), b.x(), d.x()});
       const double ymin = std::min({a.y(), b.y(), d.y()});
       const double ymax = std::max({a.y(), b.y(), d.y()});
-      if (xmax < x0 || ymax < y0 || xmin > region.max().x() || ymin > region.max().y()) continue;
+      if (!(xmax >= x0 && ymax >= y0 && xmin <= region.max().x() && ymin <= region.max().y()) ||
+          !a.allFinite() || !b.allFinite() || !d.allFinite()) {
+        continue;  // outside the region, or not finite (NaN fails every comparison)
+      }
       const int i0 = std::clamp(static_cast<int>(std::floor((xmin - x0) / c)), 0, nx - 1);
       const int i1 = std::clamp(static_cast<int>(std::floor((xmax - x0) / c)), 0, nx - 1);
       const int j0 = std::clamp(static_cast<int>(std::floor((ymin - y0) / c)), 0, ny - 1);
