@@ -251,7 +251,8 @@ bool inside_solid(const TriangleMesh& mesh, SolidRule rule, const Eigen::Vector3
     if (vertical_hit(pt, p.x(), p.y(), &z)) crossings.push_back({z, pt.sign});
   }
   std::vector<Interval> solid;
-  solid_intervals(&crossings, rule, mesh.bounds().min().z(), &solid);
+  const double base = rule == SolidRule::kUnderSurface ? mesh.bounds().min().z() : 0.0;
+  solid_intervals(&crossings, rule, base, &solid);
   for (const auto& [lo, hi] : solid) {
     if (p.z() >= lo && p.z() <= hi) return true;
   }
@@ -259,15 +260,37 @@ bool inside_solid(const TriangleMesh& mesh, SolidRule rule, const Eigen::Vector3
 }
 
 FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
+  return footprint_cover(std::vector<const TriangleMesh*>{&mesh}, max_error_m);
+}
+
+FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, double max_error_m) {
   FootprintCover out;
-  out.defects = analyse_mesh(mesh, &out.rule);
-  if (mesh.empty()) return out;
-  const Box bounds = mesh.bounds();
+  std::vector<SolidRule> rules(meshes.size());
+  std::vector<double> bases(meshes.size(), 0.0);
+  Box bounds;
+  bool any_open = false, any_parity = false;
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const MeshDefects d = analyse_mesh(*meshes[m], &rules[m]);
+    out.defects.duplicate_vertices += d.duplicate_vertices;
+    out.defects.collapsed_triangles += d.collapsed_triangles;
+    out.defects.boundary_edges += d.boundary_edges;
+    out.defects.nonmanifold_edges += d.nonmanifold_edges;
+    out.defects.inconsistent_edges += d.inconsistent_edges;
+    any_open = any_open || rules[m] == SolidRule::kUnderSurface;
+    any_parity = any_parity || rules[m] == SolidRule::kParity;
+    if (meshes[m]->empty()) continue;
+    const Box mb = meshes[m]->bounds();
+    bases[m] = mb.min().z();
+    bounds.extend(mb);
+  }
+  out.rule = any_open     ? SolidRule::kUnderSurface
+             : any_parity ? SolidRule::kParity
+                          : SolidRule::kWinding;
+  if (bounds.isEmpty()) return out;
   if (!bounds.min().allFinite() || !bounds.max().allFinite()) {
     out.boxes.push_back(bounds);  // nothing to raster: the bounds, as `bbox` would give
     return out;
   }
-  const double base = bounds.min().z();
   const double e = max_error_m;
 
   Grid g;
@@ -290,66 +313,76 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
   std::vector<Record> records;
   struct ColumnCrossing {
     std::size_t col;
+    std::size_t mesh;
     Crossing c;
   };
   std::vector<ColumnCrossing> crossings;
   Polygon poly, tmp, band;
-  for (const auto& t : mesh.triangles) {
-    const Vec3& a = mesh.vertices[static_cast<std::size_t>(t[0])];
-    const Vec3& b = mesh.vertices[static_cast<std::size_t>(t[1])];
-    const Vec3& c = mesh.vertices[static_cast<std::size_t>(t[2])];
-    if (!a.allFinite() || !b.allFinite() || !c.allFinite()) continue;  // cannot be rastered
-    Projected pt;
-    const bool flat = !make_projected(a, b, c, &pt);
-    const int i0 = g.cell_x(std::min({a.x(), b.x(), c.x()}));
-    const int i1 = g.cell_x(std::max({a.x(), b.x(), c.x()}));
-    const int j0 = g.cell_y(std::min({a.y(), b.y(), c.y()}));
-    const int j1 = g.cell_y(std::max({a.y(), b.y(), c.y()}));
-    for (int j = j0; j <= j1; ++j) {
-      // The triangle clipped to the row's band once; then each cell of the band's x-range.
-      band.assign({a, b, c});
-      clip_axis(band, 1, g.ya(j), false, &tmp);
-      if (tmp.empty()) continue;
-      clip_axis(tmp, 1, g.ya(j + 1), true, &band);
-      if (band.empty()) continue;
-      double bx0 = band[0].x();
-      double bx1 = bx0;
-      for (const Vec3& p : band) {
-        bx0 = std::min(bx0, p.x());
-        bx1 = std::max(bx1, p.x());
-      }
-      for (int i = std::max(i0, g.cell_x(bx0)); i <= std::min(i1, g.cell_x(bx1)); ++i) {
-        clip_axis(band, 0, g.xa(i), false, &tmp);
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const TriangleMesh& mesh = *meshes[m];
+    const SolidRule rule = rules[m];
+    const double base = bases[m];
+    for (const auto& t : mesh.triangles) {
+      const Vec3& a = mesh.vertices[static_cast<std::size_t>(t[0])];
+      const Vec3& b = mesh.vertices[static_cast<std::size_t>(t[1])];
+      const Vec3& c = mesh.vertices[static_cast<std::size_t>(t[2])];
+      if (!a.allFinite() || !b.allFinite() || !c.allFinite()) continue;  // cannot be rastered
+      Projected pt;
+      const bool flat = !make_projected(a, b, c, &pt);
+      const int i0 = g.cell_x(std::min({a.x(), b.x(), c.x()}));
+      const int i1 = g.cell_x(std::max({a.x(), b.x(), c.x()}));
+      const int j0 = g.cell_y(std::min({a.y(), b.y(), c.y()}));
+      const int j1 = g.cell_y(std::max({a.y(), b.y(), c.y()}));
+      for (int j = j0; j <= j1; ++j) {
+        // The triangle clipped to the row's band once; then each cell of the band's x-range.
+        band.assign({a, b, c});
+        clip_axis(band, 1, g.ya(j), false, &tmp);
         if (tmp.empty()) continue;
-        clip_axis(tmp, 0, g.xa(i + 1), true, &poly);
-        if (poly.empty()) continue;
-        double lo = poly[0].z();
-        double hi = lo;
-        for (const Vec3& p : poly) {
-          lo = std::min(lo, p.z());
-          hi = std::max(hi, p.z());
+        clip_axis(tmp, 1, g.ya(j + 1), true, &band);
+        if (band.empty()) continue;
+        double bx0 = band[0].x();
+        double bx1 = bx0;
+        for (const Vec3& p : band) {
+          bx0 = std::min(bx0, p.x());
+          bx1 = std::max(bx1, p.x());
         }
-        const std::size_t col = g.index(i, j);
-        // Under an open surface everything down to the base is solid, also in the columns its
-        // edge only clips (where the ray through the centre misses it).
-        records.push_back(
-            {col, out.rule == SolidRule::kUnderSurface ? std::min(base, lo) : lo, hi});
-        double z = 0;
-        if (!flat && vertical_hit(pt, g.xa(i) + 0.5 * g.cell, g.ya(j) + 0.5 * g.cell, &z)) {
-          crossings.push_back({col, {z, pt.sign}});
+        for (int i = std::max(i0, g.cell_x(bx0)); i <= std::min(i1, g.cell_x(bx1)); ++i) {
+          clip_axis(band, 0, g.xa(i), false, &tmp);
+          if (tmp.empty()) continue;
+          clip_axis(tmp, 0, g.xa(i + 1), true, &poly);
+          if (poly.empty()) continue;
+          double lo = poly[0].z();
+          double hi = lo;
+          for (const Vec3& p : poly) {
+            lo = std::min(lo, p.z());
+            hi = std::max(hi, p.z());
+          }
+          const std::size_t col = g.index(i, j);
+          // Under an open surface everything down to the base is solid, also in the columns its
+          // edge only clips (where the ray through the centre misses it).
+          records.push_back({col, rule == SolidRule::kUnderSurface ? std::min(base, lo) : lo, hi});
+          double z = 0;
+          if (!flat && vertical_hit(pt, g.xa(i) + 0.5 * g.cell, g.ya(j) + 0.5 * g.cell, &z)) {
+            crossings.push_back({col, m, {z, pt.sign}});
+          }
         }
       }
     }
   }
   std::sort(crossings.begin(), crossings.end(),
-            [](const ColumnCrossing& x, const ColumnCrossing& y) { return x.col < y.col; });
+            [](const ColumnCrossing& x, const ColumnCrossing& y) {
+              return x.col != y.col ? x.col < y.col : x.mesh < y.mesh;
+            });
   std::vector<Crossing> line;
   std::vector<Interval> solid;
   for (std::size_t k = 0; k < crossings.size();) {
     const std::size_t col = crossings[k].col;
+    const std::size_t m = crossings[k].mesh;
     line.clear();
-    for (; k < crossings.size() && crossings[k].col == col; ++k) line.push_back(crossings[k].c);
-    solid_intervals(&line, out.rule, base, &solid);
+    for (; k < crossings.size() && crossings[k].col == col && crossings[k].mesh == m; ++k) {
+      line.push_back(crossings[k].c);
+    }
+    solid_intervals(&line, rules[m], bases[m], &solid);
     for (const auto& [lo, hi] : solid) records.push_back({col, lo, hi});
   }
   std::sort(records.begin(), records.end(), [](const Record& x, const Record& y) {
@@ -580,56 +613,62 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
   // 4. Shrink every box to the bounds of the solid inside it (the union still contains the
   // solid: each box keeps all of its own part of it).
   for (const Box& box : boxes) {
-    Box tight;  // empty
-    for (const auto& t : mesh.triangles) {
-      const Vec3& a = mesh.vertices[static_cast<std::size_t>(t[0])];
-      const Vec3& b = mesh.vertices[static_cast<std::size_t>(t[1])];
-      const Vec3& c = mesh.vertices[static_cast<std::size_t>(t[2])];
-      Box tb;
-      tb.extend(a).extend(b).extend(c);
-      if (out.rule == SolidRule::kUnderSurface) {
-        // The solid under the surface: triangles above the box's bottom count over its
-        // footprint, up to the box's top.
-        Box prism = box;
-        prism.max().z() = std::max(box.max().z(), tb.max().z());
-        if (!prism.intersects(tb)) continue;
-        if (!clip_to(a, b, c, prism, 3, &poly, &tmp)) continue;
-        for (const Vec3& p : poly) {
-          tight.extend(Vec3(p.x(), p.y(), std::min(p.z(), box.max().z())));
-        }
-        continue;
-      }
-      if (!box.intersects(tb)) continue;
-      if (!clip_to(a, b, c, box, 3, &poly, &tmp)) continue;
-      for (const Vec3& p : poly) tight.extend(p);
-    }
-    if (out.rule == SolidRule::kUnderSurface) {
-      if (tight.isEmpty()) continue;
-      tight.min().z() = std::max(box.min().z(), base);
-      tight.max().z() = std::min(tight.max().z(), box.max().z());
-      if (tight.min().z() > tight.max().z()) continue;
-    } else {
-      // A face that no triangle reaches lies wholly inside or wholly outside the solid.
-      for (int axis = 0; axis < 3; ++axis) {
-        for (int side = 0; side < 2; ++side) {
-          const double plane = side == 0 ? box.min()[axis] : box.max()[axis];
-          if (!tight.isEmpty() &&
-              (side == 0 ? tight.min()[axis] <= plane : tight.max()[axis] >= plane)) {
-            continue;
+    Box all;  // empty: the union over the meshes of the bounds of their solid in the box
+    for (std::size_t m = 0; m < meshes.size(); ++m) {
+      const TriangleMesh& mesh = *meshes[m];
+      const bool open = rules[m] == SolidRule::kUnderSurface;
+      Box tight;
+      for (const auto& t : mesh.triangles) {
+        const Vec3& a = mesh.vertices[static_cast<std::size_t>(t[0])];
+        const Vec3& b = mesh.vertices[static_cast<std::size_t>(t[1])];
+        const Vec3& c = mesh.vertices[static_cast<std::size_t>(t[2])];
+        Box tb;
+        tb.extend(a).extend(b).extend(c);
+        if (open) {
+          // The solid under the surface: triangles above the box's bottom count over its
+          // footprint, up to the box's top.
+          Box prism = box;
+          prism.max().z() = std::max(box.max().z(), tb.max().z());
+          if (!prism.intersects(tb)) continue;
+          if (!clip_to(a, b, c, prism, 3, &poly, &tmp)) continue;
+          for (const Vec3& p : poly) {
+            tight.extend(Vec3(p.x(), p.y(), std::min(p.z(), box.max().z())));
           }
-          Vec3 centre = box.center();
-          centre[axis] = plane;
-          if (inside_solid(mesh, out.rule, centre)) {
-            Box face = box;
-            face.min()[axis] = plane;
-            face.max()[axis] = plane;
-            tight.extend(face);
+          continue;
+        }
+        if (!box.intersects(tb)) continue;
+        if (!clip_to(a, b, c, box, 3, &poly, &tmp)) continue;
+        for (const Vec3& p : poly) tight.extend(p);
+      }
+      if (open) {
+        if (tight.isEmpty()) continue;
+        tight.min().z() = std::max(box.min().z(), bases[m]);
+        tight.max().z() = std::min(tight.max().z(), box.max().z());
+        if (tight.min().z() > tight.max().z()) continue;
+      } else {
+        // A face that no triangle reaches lies wholly inside or wholly outside the solid.
+        for (int axis = 0; axis < 3; ++axis) {
+          for (int side = 0; side < 2; ++side) {
+            const double plane = side == 0 ? box.min()[axis] : box.max()[axis];
+            if (!tight.isEmpty() &&
+                (side == 0 ? tight.min()[axis] <= plane : tight.max()[axis] >= plane)) {
+              continue;
+            }
+            Vec3 centre = box.center();
+            centre[axis] = plane;
+            if (inside_solid(mesh, rules[m], centre)) {
+              Box face = box;
+              face.min()[axis] = plane;
+              face.max()[axis] = plane;
+              tight.extend(face);
+            }
           }
         }
+        if (tight.isEmpty()) continue;
       }
-      if (tight.isEmpty()) continue;
+      all.extend(tight);
     }
-    out.boxes.push_back(tight);
+    if (!all.isEmpty()) out.boxes.push_back(all);
   }
   // Drop boxes inside another (keep the first of identical ones).
   std::vector<bool> drop(out.boxes.size(), false);

@@ -365,6 +365,74 @@ ObstacleSet extract_obstacles(const Scene& scene) {
     candidates.push_back(ob);
     owner_stats.push_back(set.buildings.size());
   };
+  // Footprint covers per cluster of touching buildings (their bounds within 5 cm; at most
+  // kClusterMembers buildings and kClusterArea m^2 of bounds each), so that the walls they share
+  // need no staircase; each box goes to the member whose bounds hold most of it.
+  const bool footprint = scene.obstacles.cover == CoverMode::kFootprint;
+  const std::size_t n = scene.buildings.size();
+  std::vector<std::vector<Box>> assigned(n);
+  if (footprint) {
+    constexpr int kClusterMembers = 16;
+    constexpr double kClusterArea = 80.0 * 80.0;
+    std::vector<std::size_t> parent(n);
+    std::vector<Box> cluster_bounds(n);
+    std::vector<int> members(n, 1);
+    std::vector<bool> active(n, false);
+    std::vector<Box> own(n);  // each building's bounds, computed once
+    for (std::size_t i = 0; i < n; ++i) {
+      parent[i] = i;
+      const Building& b = scene.buildings[i];
+      own[i] = b.mesh.bounds();
+      active[i] = !b.terrain && !b.mesh.empty() && own[i].intersects(map);
+      if (active[i]) cluster_bounds[i] = own[i];
+    }
+    const auto root = [&](std::size_t i) {
+      while (parent[i] != i) i = parent[i] = parent[parent[i]];
+      return i;
+    };
+    const Eigen::Vector3d touch = Eigen::Vector3d::Constant(0.05);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!active[i]) continue;
+      const Box grown(own[i].min() - touch, own[i].max() + touch);
+      for (std::size_t j = i + 1; j < n; ++j) {
+        if (!active[j] || !grown.intersects(own[j])) continue;
+        const std::size_t ri = root(i);
+        const std::size_t rj = root(j);
+        if (ri == rj) continue;
+        const Box merged = Box(cluster_bounds[ri]).extend(cluster_bounds[rj]);
+        if (members[ri] + members[rj] > kClusterMembers ||
+            merged.sizes().x() * merged.sizes().y() > kClusterArea) {
+          continue;
+        }
+        const std::size_t lo = std::min(ri, rj);
+        const std::size_t hi = std::max(ri, rj);
+        parent[hi] = lo;
+        cluster_bounds[lo] = merged;
+        members[lo] += members[hi];
+      }
+    }
+    std::vector<std::vector<std::size_t>> clusters(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (active[i]) clusters[root(i)].push_back(i);
+    }
+    for (const auto& c : clusters) {
+      if (c.empty()) continue;
+      std::vector<const TriangleMesh*> meshes;
+      for (std::size_t i : c) meshes.push_back(&scene.buildings[i].mesh);
+      for (const Box& box : footprint_cover(meshes, scene.obstacles.max_error_m).boxes) {
+        std::size_t owner = c.front();
+        double best = -1.0;
+        for (std::size_t i : c) {
+          const double v = volume(box.intersection(own[i]));
+          if (v > best) {
+            best = v;
+            owner = i;
+          }
+        }
+        assigned[owner].push_back(box);
+      }
+    }
+  }
   for (std::size_t i = 0; i < scene.buildings.size(); ++i) {
     const Building& b = scene.buildings[i];
     BuildingBoxStats stats;
@@ -385,11 +453,9 @@ ObstacleSet extract_obstacles(const Scene& scene) {
       // Wholly outside the map: counted as one dropped box, without computing its cover.
       ++set.dropped_outside_map;
       stats.defects = analyse_mesh(b.mesh, &stats.rule);
-    } else if (scene.obstacles.cover == CoverMode::kFootprint) {
-      FootprintCover cover = footprint_cover(b.mesh, scene.obstacles.max_error_m);
-      boxes = std::move(cover.boxes);
-      stats.rule = cover.rule;
-      stats.defects = cover.defects;
+    } else if (footprint) {
+      boxes = std::move(assigned[i]);
+      stats.defects = analyse_mesh(b.mesh, &stats.rule);
     } else {
       boxes = decompose_building(b.mesh, scene.obstacles);
       stats.defects = analyse_mesh(b.mesh, &stats.rule);
@@ -444,8 +510,10 @@ ObstacleSet extract_obstacles(const Scene& scene) {
   Box all;
   for (const ObstacleBox& c : candidates) all.extend(c.raw);
   constexpr double kBucketM = 16.0;
-  const int bx = all.isEmpty() ? 1 : std::max(1, static_cast<int>(std::ceil(all.sizes().x() / kBucketM)));
-  const int by = all.isEmpty() ? 1 : std::max(1, static_cast<int>(std::ceil(all.sizes().y() / kBucketM)));
+  const int bx =
+      all.isEmpty() ? 1 : std::max(1, static_cast<int>(std::ceil(all.sizes().x() / kBucketM)));
+  const int by =
+      all.isEmpty() ? 1 : std::max(1, static_cast<int>(std::ceil(all.sizes().y() / kBucketM)));
   const auto bucket = [&](double v, int axis, int n) {
     return std::clamp(static_cast<int>(std::floor((v - all.min()[axis]) / kBucketM)), 0, n - 1);
   };
@@ -466,9 +534,9 @@ ObstacleSet extract_obstacles(const Scene& scene) {
     const std::size_t i = order[oi];
     const Box& bi = candidates[i].raw;
     const Eigen::Vector3d c = bi.center();
-    const auto& list = buckets[static_cast<std::size_t>(bucket(c.y(), 1, by)) *
-                                   static_cast<std::size_t>(bx) +
-                               static_cast<std::size_t>(bucket(c.x(), 0, bx))];
+    const auto& list =
+        buckets[static_cast<std::size_t>(bucket(c.y(), 1, by)) * static_cast<std::size_t>(bx) +
+                static_cast<std::size_t>(bucket(c.x(), 0, bx))];
     for (const std::size_t j : list) {
       const Box& bj = candidates[j].raw;
       if (bj.min().x() > bi.min().x()) break;  // cannot contain bi

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -220,6 +221,13 @@ TEST_CASE("a courtyard building and an L: solid covered, courtyard open", "[worl
   CHECK(cover.rule == SolidRule::kWinding);
   require_solid_covered(ring, cover.boxes, 0.5);
   require_within(ring, cover.boxes, 1.0, 0.5);
+  // The bars as four buildings covered together: the same guarantees.
+  std::vector<TriangleMesh> bars;
+  for (const Piece& p : ring) bars.push_back(p.mesh());
+  const FootprintCover together = footprint_cover(
+      std::vector<const TriangleMesh*>{&bars[0], &bars[1], &bars[2], &bars[3]}, 1.0);
+  require_solid_covered(ring, together.boxes, 0.5);
+  require_within(ring, together.boxes, 1.0, 0.5);
   // The courtyard: every point more than 1 m from the bars is in no box.
   int open_points = 0;
   for (double x = 8; x <= 22; x += 0.5) {
@@ -325,6 +333,48 @@ TEST_CASE("footprint covers of the real tiles hold every triangle point", "[worl
     const AltitudeCoverage at = measure_at_z(only_buildings, all, tile, 5.0, 0.2);
     CHECK(at.solid_m2 > 1000);
     CHECK(at.uncovered_m2 == 0.0);
+
+    // The planner's boxes (touching buildings covered together) over the whole tile.
+    scene.obstacles.cover = CoverMode::kFootprint;
+    scene.map = AlignedBox3d(tile.min() - Vector3d(1, 1, 1), tile.max() + Vector3d(1, 1, 1));
+    const ObstacleSet set = extract_obstacles(scene);
+    REQUIRE(set.boxes.size() > 500);
+    constexpr double kBucket = 10.0;
+    const auto key = [&](double x, double y) {
+      return std::make_pair(static_cast<int>(std::floor((x - tile.min().x()) / kBucket)),
+                            static_cast<int>(std::floor((y - tile.min().y()) / kBucket)));
+    };
+    std::map<std::pair<int, int>, std::vector<AlignedBox3d>> buckets;
+    for (const ObstacleBox& ob : set.boxes) {
+      const auto k0 = key(ob.raw.min().x(), ob.raw.min().y());
+      const auto k1 = key(ob.raw.max().x(), ob.raw.max().y());
+      for (int i = k0.first; i <= k1.first; ++i) {
+        for (int j = k0.second; j <= k1.second; ++j) buckets[{i, j}].push_back(ob.raw);
+      }
+    }
+    long planner_points = 0;
+    for (const Building& b : only_buildings) {
+      for (const auto& t : b.mesh.triangles) {
+        const Vector3d& p0 = b.mesh.vertices[static_cast<std::size_t>(t[0])];
+        const Vector3d& p1 = b.mesh.vertices[static_cast<std::size_t>(t[1])];
+        const Vector3d& p2 = b.mesh.vertices[static_cast<std::size_t>(t[2])];
+        constexpr int kSub = 3;
+        for (int i = 0; i <= kSub; ++i) {
+          for (int j = 0; i + j <= kSub; ++j) {
+            const Vector3d p = p0 + (p1 - p0) * i / kSub + (p2 - p0) * j / kSub;
+            ++planner_points;
+            if (!in_union(buckets[key(p.x(), p.y())], p, 1e-6)) {
+              FAIL(file << ": building '" << b.name << "': triangle point " << p.transpose()
+                        << " in none of the planner's boxes");
+            }
+          }
+        }
+      }
+    }
+    CHECK(planner_points > 20000);
+    std::vector<AlignedBox3d> raw;
+    for (const ObstacleBox& ob : set.boxes) raw.push_back(ob.raw);
+    CHECK(measure_at_z(only_buildings, raw, tile, 5.0, 0.2).uncovered_m2 == 0.0);
   }
 }
 
