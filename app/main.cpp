@@ -41,8 +41,11 @@ struct Overrides {
   std::optional<int> n_ref;
   std::optional<int> threads;
   std::optional<std::string> limit_norm;
+  std::optional<std::string> terminal_cost;
 
   void add_to(CLI::App* cmd) {
+    cmd->add_option("--terminal-cost", terminal_cost, "goal | cost_to_go")
+        ->check(CLI::IsMember({"goal", "cost_to_go"}));
     cmd->add_option("--time-limit", time_limit_s, "CBC time limit per solve, s (0: no search)")
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--avoidance", avoidance, "samples | segments")
@@ -70,6 +73,10 @@ struct Overrides {
     if (max_steps) scene->planner.max_steps = *max_steps;
     if (n_ref) scene->planner.adaptive.n_ref = *n_ref;
     if (threads) scene->planner.threads = *threads;
+    if (terminal_cost) {
+      scene->planner.terminal_cost =
+          *terminal_cost == "cost_to_go" ? TerminalCost::kCostToGo : TerminalCost::kGoal;
+    }
   }
 };
 

@@ -70,6 +70,19 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
   j["m_min"] = r.m_min;
   j["m_star"] = r.m_star ? ordered_json(*r.m_star) : ordered_json(nullptr);
   j["n0"] = r.n0 ? ordered_json(*r.n0) : ordered_json(nullptr);
+  j["m_star_source"] =
+      r.m_star_source.empty() ? ordered_json(nullptr) : ordered_json(r.m_star_source);
+  j["terminal_cost"] = to_string(scene.planner.terminal_cost);
+  if (r.graph_built) {
+    ordered_json g;
+    g["cell_m"] = r.graph_cell_m;
+    g["nodes"] = r.graph_nodes;
+    g["waypoints"] = r.graph_waypoints;
+    g["build_s"] = r.graph_build_s;
+    j["cost_to_go_graph"] = g;
+  } else {
+    j["cost_to_go_graph"] = nullptr;
+  }
   j["reason"] = r.reason;
   j["dt"] = scene.planner.dt;
   j["avoidance"] = to_string(scene.planner.avoidance);

@@ -6,11 +6,12 @@ function(uavrhc_add_bench name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} fmt::fmt)
   target_compile_definitions(${name} PRIVATE UAVRHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              UAVRHC_SHARED_DATA_DIR="${UAVRHC_SHARED_DATA_DIR}")
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   uavrhc_set_warnings(${name})
 endfunction()
 
 uavrhc_add_bench(load_bench SOURCES load_bench.cpp LIBS uavrhc::world)
 uavrhc_add_bench(verify_bench SOURCES verify_bench.cpp LIBS uavrhc::world)
 uavrhc_add_bench(render_bench SOURCES render_bench.cpp LIBS uavrhc::render uavrhc::world)
-uavrhc_add_bench(planner_bench SOURCES planner_bench.cpp
+uavrhc_add_bench(planner_bench SOURCES planner_bench.cpp city_section.cpp
                  LIBS uavrhc::planner uavrhc::render uavrhc::world nlohmann_json::nlohmann_json)

@@ -1,17 +1,20 @@
-// planner_bench [--out DIR] [--quick] [--only SECTION]: the planner's timings (issues 3 and 6). Not
-// a test.
+// planner_bench [--out DIR] [--quick] [--only SECTION] [--pairs N]: the planner's timings
+// (issues 3, 6 and 10). Not a test.
 //
 // Prints Markdown tables on stdout and writes DIR/bench.json (and DIR/scaling.png):
 //   (a) Table 2 of the paper for both paper scenes, both avoidance modes;
 //   (b) per scene and strategy, the optimised formulation against the paper-faithful baseline
 //       in the same run (the baseline gets a per-solve time limit; capped entries say ">=");
 //   (c) scaling of one P(0, N) solve with N and with the obstacle count;
-//   (d) each speed lever of the optimised formulation turned off alone.
+//   (d) each speed lever of the optimised formulation turned off alone;
+//   (e) city scale at street level: whole tiles and street-grid cities, N seeded pairs each
+//       (bench/city_section.cpp).
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -20,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/city_section.h"
 #include "planner/planner.h"
 #include "planner/receding_horizon.h"
 #include "render/chart.h"
@@ -38,7 +42,8 @@ using nlohmann::json;
 struct Args {
   std::filesystem::path out = "output/bench";
   bool quick = false;
-  std::string only;  ///< one section: table2, versus, scaling or levers (empty: all)
+  std::string only;  ///< one section: table2, versus, scaling, levers or city (empty: all)
+  int pairs = 3;     ///< start/goal pairs per city in the city section
   bool want(const std::string& section) const { return only.empty() || only == section; }
 };
 
@@ -364,10 +369,12 @@ int main(int argc, char** argv) {
       args.quick = true;
     } else if (a == "--only" && i + 1 < argc) {
       args.only = argv[++i];
+    } else if (a == "--pairs" && i + 1 < argc) {
+      args.pairs = std::max(1, std::atoi(argv[++i]));
     } else {
-      std::fprintf(
-          stderr,
-          "usage: planner_bench [--out DIR] [--quick] [--only table2|versus|scaling|levers]\n");
+      std::fprintf(stderr,
+                   "usage: planner_bench [--out DIR] [--quick] "
+                   "[--only table2|versus|scaling|levers|city] [--pairs N]\n");
       return 2;
     }
   }
@@ -408,6 +415,7 @@ int main(int argc, char** argv) {
         {one, {"adaptive", StrategyKind::kAdaptive}}};
     if (!args.quick) cases.push_back({city, {"fixed 10", StrategyKind::kFixed, 10}});
     if (args.want("levers")) j["levers"] = levers(cases);
+    if (args.want("city")) j["city"] = bench::city_section(root, args.pairs);
     const double total =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     j["bench_s"] = total;

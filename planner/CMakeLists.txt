@@ -3,6 +3,7 @@ uavrhc_add_library(planner
     adaptive.cpp
     cbc_solver.cpp
     cost.cpp
+    cost_to_go.cpp
     deadline.cpp
     horizon_problem.cpp
     limit_polytope.cpp
@@ -14,6 +15,7 @@ uavrhc_add_library(planner
     adaptive.h
     cbc_solver.h
     cost.h
+    cost_to_go.h
     deadline.h
     horizon_problem.h
     limit_polytope.h

@@ -18,8 +18,12 @@ int reference_horizon(const Scene& scene, int obstacle_count) {
 }
 
 FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_min, int n0,
-                        const SolveContext& context) {
+                        const SolveContext& in_flight, const CostToGo* graph) {
   FullPlan out;
+  out.proven = true;
+  SolveContext context = in_flight;
+  const double budget = scene.planner.preflight_time_limit_s;
+  double spent = 0.0;
   const auto& w = scene.planner.weights;
   const int retries = std::max(0, scene.planner.adaptive.n0_retries);
   const long cap_long = static_cast<long>(std::max(n0, 1)) << std::min(retries, 16);
@@ -28,10 +32,20 @@ FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_
   int horizon = std::max(1, grow ? m_min : n0);
   std::optional<HorizonPlan> previous;
   while (true) {
-    const std::vector<Eigen::Vector3d> guess =
+    std::vector<Eigen::Vector3d> guess =
         previous ? shifted_guess(*previous, 0, horizon) : std::vector<Eigen::Vector3d>{};
+    if (!previous && graph != nullptr) {
+      guess = time_path(graph->shortcut(graph->path_from(scene.start.position)), *graph,
+                        scene.vehicle, scene.planner.dt, horizon);
+    }
+    context.time_limit_s = std::max(0.0, budget - spent);
     HorizonSolve solved = solve_horizon(scene, obstacles, scene.start, 0, horizon, guess, context);
+    spent += solved.record.solve_s;
     out.solves.push_back(solved.record);
+    if (solved.record.status != SolveStatus::kOptimal &&
+        solved.record.status != SolveStatus::kInfeasible) {
+      out.proven = false;
+    }
     if (!solved.plan) {
       out.reason = solved.record.status == SolveStatus::kInfeasible
                        ? "infeasible at k = 0 (N = " + std::to_string(horizon) +
@@ -81,7 +95,7 @@ AdaptiveUpdate adaptive_update(const Scene& scene, const ObstacleSet& obstacles,
   u.rho_obs = total > 0 ? static_cast<double>(u.region_obstacles) / total : 0.0;
   u.w_env = a.w_dis * u.rho_dis + a.w_obs * u.rho_obs;
   const int n = static_cast<int>(std::ceil(a.w_n * u.w_env * m_star - 1e-9));
-  const int top = std::max(1, n0);
+  const int top = a.n_max > 0 ? std::min(a.n_max, std::max(1, n0)) : std::max(1, n0);
   u.next_horizon = std::clamp(n, std::clamp(a.n_min, 1, top), top);
   return u;
 }

@@ -21,6 +21,7 @@ struct FullPlan {
   int horizon = 0;                  ///< N of the solve that produced `plan`
   std::vector<SolveRecord> solves;  ///< in order; the last one produced `plan`
   std::string reason;               ///< why there is no plan
+  bool proven = false;              ///< every solve proven optimal (or infeasible)
 };
 
 /// Finds the plan the paper gets from Algorithm 1 with N_0. Since the cost of P(0, N) on the
@@ -29,8 +30,10 @@ struct FullPlan {
 /// search solves N = M_min, then N + (obstacle-free steps still missing from the plan's last
 /// state), until the plan reaches, up to N_0 * 2^n0_retries. With c > a it solves N_0 directly
 /// and doubles it (n0_retries times) when the plan does not reach.
+/// Each solve has planner.preflight_time_limit_s. With `graph`, the first solve starts from the
+/// graph's path as a MIP start, so that a time-limited solve has a plan to fly.
 FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_min, int n0,
-                        const SolveContext& context);
+                        const SolveContext& context, const CostToGo* graph = nullptr);
 
 /// Algorithm 2's horizon update after a non-reaching plan at step k.
 struct AdaptiveUpdate {

@@ -122,10 +122,14 @@ std::vector<Eigen::AlignedBox3d> reachable_boxes(const State& current, int horiz
   return out;
 }
 
+bool terminal_rest(const Scene& scene) {
+  return scene.planner.terminal_rest && scene.goal.velocity.isZero(0.0);
+}
+
 HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
                                const State& current, int horizon, const PlannerLevers& levers,
-                               const PairSet* only)
-    : horizon_(horizon), current_(current) {
+                               const PairSet* only, const TerminalTarget* target)
+    : horizon_(horizon), current_(current), target_(target) {
   if (horizon < 1) {
     throw Error("horizon problem: expected a horizon N >= 1, got " + std::to_string(horizon));
   }
@@ -177,17 +181,22 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
   for (int i = 1; i <= n; ++i) {
     const auto& r = reach[static_cast<std::size_t>(i)];
     const double weight = i < n ? w.a : w.c;
+    // With the terminal tie the positions are charged through it (add_terminal_tie).
+    const double p_weight = target != nullptr ? 0.0 : weight;
+    const bool rest = i == n && terminal_rest(scene);
     for (int j = 0; j < 3; ++j) {
       const double lo =
           optimised ? std::max(scene.map.min()[j], r.min()[j] - kGeomTol) : scene.map.min()[j];
       const double hi =
           optimised ? std::min(scene.map.max()[j], r.max()[j] + kGeomTol) : scene.map.max()[j];
       p_q_[3 * (i - 1) + j] =
-          add_quantity(idx("p", kAxis[j], i), lo, hi, scene.goal.position[j], weight);
+          add_quantity(idx("p", kAxis[j], i), lo, hi, scene.goal.position[j], p_weight);
     }
     for (int j = 0; j < 3; ++j) {
-      v_q_[3 * (i - 1) + j] = add_quantity(idx("v", kAxis[j], i), -veh.v_max, veh.v_max,
-                                           scene.goal.velocity[j], weight);
+      // At rest (v = 0) the terminal state can stay where it is: P(k + 1) keeps a solution.
+      const double v_lo = rest ? 0.0 : -veh.v_max, v_hi = rest ? 0.0 : veh.v_max;
+      v_q_[3 * (i - 1) + j] =
+          add_quantity(idx("v", kAxis[j], i), v_lo, v_hi, scene.goal.velocity[j], weight);
     }
   }
   auto p = [&](int i, int j) { return p_q_[3 * (i - 1) + j]; };
@@ -307,6 +316,7 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
     }
   }
   obstacles_used_ = static_cast<int>(std::count(used.begin(), used.end(), true));
+  if (target != nullptr) add_terminal_tie(scene, reach, only, remove_faces, tight_m);
 
   // The ranges are final (one-face boxes tighten positions): set the columns' bounds.
   for (const Quantity& q : quantities_) {
@@ -324,6 +334,126 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
       col.lower = q.lower;
       col.upper = q.upper;
     }
+  }
+}
+
+void HorizonProblem::add_terminal_tie(const Scene& scene,
+                                      const std::vector<Eigen::AlignedBox3d>& reach,
+                                      const PairSet* only, bool remove_faces, bool tight_m) {
+  const TerminalTarget& t = *target_;
+  const int n = horizon_;
+  const std::size_t nodes = t.nodes.size();
+  if (nodes == 0 || t.costs.size() != nodes || t.normals.empty()) {
+    throw Error("horizon problem: the terminal target needs nodes, their costs and normals");
+  }
+  const CostWeights& w = scene.planner.weights;
+  // Every position's estimate includes the node's cost-to-go: n - 1 stages and the terminal.
+  const double node_weight = w.a * (n - 1) + w.c;
+  for (std::size_t q = 0; q < nodes; ++q) {
+    node_columns_.push_back(
+        model_.add_binary("l_" + std::to_string(q), node_weight * t.costs[q]));
+  }
+  model_.add_row("l_sum", node_columns_, std::vector<double>(nodes, 1.0), MilpModel::Sense::kEq,
+                 1.0);
+  // d_i >= normal . (p_i - sum_q l_q node_q) for every normal: d_i >= metric(p_i - node).
+  for (int i = 1; i <= n; ++i) {
+    const int d = model_.add_column("d_" + std::to_string(i), 0.0, MilpModel::kInf,
+                                    i < n ? w.a : w.c);
+    for (std::size_t f = 0; f < t.normals.size(); ++f) {
+      const Eigen::Vector3d& nf = t.normals[f];
+      std::vector<std::pair<int, double>> qs, cols;
+      for (int j = 0; j < 3; ++j) {
+        if (std::abs(nf[j]) > 1e-15) qs.emplace_back(p_q_[3 * (i - 1) + j], nf[j]);
+      }
+      for (std::size_t q = 0; q < nodes; ++q) {
+        const double c = nf.dot(t.nodes[q]);
+        if (c != 0.0) cols.emplace_back(node_columns_[q], -c);
+      }
+      cols.emplace_back(d, -1.0);
+      add_row("d_" + std::to_string(i) + "_" + std::to_string(f), qs, cols,
+              MilpModel::Sense::kLe, 0.0);
+    }
+  }
+  // Visibility: p_N and the chosen node outside one face of every box.
+  const Eigen::AlignedBox3d& here = reach[static_cast<std::size_t>(n)];
+  for (std::size_t o = 0; o < boxes_.size(); ++o) {
+    const Eigen::AlignedBox3d& box = boxes_[o];
+    // Skip a box every node clears by a face that every reachable p_N holds.
+    bool matters = false;
+    for (std::size_t q = 0; q < nodes && !matters; ++q) {
+      bool clear = false;
+      for (int f = 0; f < 6 && !clear; ++f) {
+        clear = overshoot(here, box, f) <= 0.0 && face_holds(t.nodes[q], box, f, kGeomTol);
+      }
+      matters = !clear;
+    }
+    if (!matters) continue;
+    BoxStep bs;
+    bs.box = static_cast<int>(o);
+    bs.step = n + 1;
+    for (int f = 0; f < 6; ++f) {
+      if (face_usable(here, box, f) || !remove_faces) bs.faces.push_back(f);
+    }
+    if (bs.faces.empty()) {
+      trivially_infeasible_ = true;
+      continue;
+    }
+    if (only != nullptr && !only->contains(bs.box, n + 1)) {
+      deferred_visibility_.push_back(bs);
+      continue;
+    }
+    auto bad_nodes = [&](int f) {
+      std::vector<int> out;
+      for (std::size_t q = 0; q < nodes; ++q) {
+        if (!face_holds(t.nodes[q], box, f, kGeomTol)) out.push_back(static_cast<int>(q));
+      }
+      return out;
+    };
+    if (bs.faces.size() == 1) {
+      const int f = bs.faces.front();
+      const int j = f / 2;
+      Quantity& pq = quantities_[static_cast<std::size_t>(p_q_[3 * (n - 1) + j])];
+      if (f % 2 == 0) {
+        pq.upper = std::min(pq.upper, box.min()[j]);
+      } else {
+        pq.lower = std::max(pq.lower, box.max()[j]);
+      }
+      for (int q : bad_nodes(f)) model_.column(node_columns_[static_cast<std::size_t>(q)]).upper = 0.0;
+      visibility_.push_back(bs);
+      continue;
+    }
+    const std::string tag = std::to_string(o);
+    std::vector<int> sum_cols;
+    for (int f : bs.faces) {
+      const int b = model_.add_binary("c_" + tag + "_" + std::to_string(f));
+      bs.binaries.push_back(b);
+      sum_cols.push_back(b);
+      const int j = f / 2;
+      const double sign = (f % 2 == 0) ? 1.0 : -1.0;
+      const double bound = (f % 2 == 0) ? box.min()[j] : box.max()[j];
+      const double over = overshoot(here, box, f);
+      if (over > 0.0) {
+        const double big_m = tight_m ? over + kBigMSlack : kBaselineBigM;
+        add_row("c_" + tag + "_" + std::to_string(f), {{p_q_[3 * (n - 1) + j], sign}},
+                {{b, -big_m}}, MilpModel::Sense::kLe, sign * bound);
+      }
+      const std::vector<int> bad = bad_nodes(f);
+      if (!bad.empty()) {
+        std::vector<int> cols;
+        std::vector<double> coefs;
+        for (int q : bad) {
+          cols.push_back(node_columns_[static_cast<std::size_t>(q)]);
+          coefs.push_back(1.0);
+        }
+        cols.push_back(b);
+        coefs.push_back(-1.0);
+        model_.add_row("cn_" + tag + "_" + std::to_string(f), std::move(cols), std::move(coefs),
+                       MilpModel::Sense::kLe, 0.0);
+      }
+    }
+    model_.add_row("cs_" + tag, sum_cols, std::vector<double>(sum_cols.size(), 1.0),
+                   MilpModel::Sense::kLe, static_cast<double>(sum_cols.size()) - 1.0);
+    visibility_.push_back(bs);
   }
 }
 
@@ -369,6 +499,17 @@ std::vector<std::pair<int, int>> HorizonProblem::violated(const HorizonPlan& pla
     });
     if (!clear) out.emplace_back(bs.box, bs.step);
   }
+  if (target_ != nullptr && plan.terminal_node >= 0) {
+    const Eigen::Vector3d& end = plan.states.back().position;
+    const Eigen::Vector3d& node = target_->nodes[static_cast<std::size_t>(plan.terminal_node)];
+    for (const BoxStep& bs : deferred_visibility_) {
+      const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
+      const bool clear = std::any_of(bs.faces.begin(), bs.faces.end(), [&](int f) {
+        return face_holds(end, box, f, kTol) && face_holds(node, box, f, kTol);
+      });
+      if (!clear) out.emplace_back(bs.box, bs.step);
+    }
+  }
   return out;
 }
 
@@ -391,6 +532,14 @@ HorizonPlan HorizonProblem::plan(const std::vector<double>& values) const {
     Eigen::Vector3d a;
     for (int j = 0; j < 3; ++j) a[j] = value(u_q_[3 * i + j], values);
     out.inputs.push_back(a);
+  }
+  double best = 0.5;
+  for (std::size_t q = 0; q < node_columns_.size(); ++q) {
+    const double l = values[static_cast<std::size_t>(node_columns_[q])];
+    if (l > best) {
+      best = l;
+      out.terminal_node = static_cast<int>(q);
+    }
   }
   return out;
 }
@@ -415,6 +564,30 @@ std::vector<std::pair<std::string, double>> HorizonProblem::mip_start(
     for (std::size_t q = 0; q < bs.binaries.size(); ++q) {
       start.emplace_back(cols[static_cast<std::size_t>(bs.binaries[q])].name,
                          q == chosen ? 0.0 : 1.0);
+    }
+  }
+  if (target_ == nullptr) return start;
+  const int node = target_->start_node;
+  if (node < 0 || node >= static_cast<int>(node_columns_.size())) return start;
+  const Eigen::Vector3d& end = guess.back();
+  const Eigen::Vector3d& q = target_->nodes[static_cast<std::size_t>(node)];
+  for (std::size_t i = 0; i < node_columns_.size(); ++i) {
+    start.emplace_back(cols[static_cast<std::size_t>(node_columns_[i])].name,
+                       static_cast<int>(i) == node ? 1.0 : 0.0);
+  }
+  for (const BoxStep& bs : visibility_) {
+    if (bs.binaries.empty()) continue;
+    const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
+    std::size_t chosen = bs.faces.size();
+    for (std::size_t k = 0; k < bs.faces.size() && chosen == bs.faces.size(); ++k) {
+      if (face_holds(end, box, bs.faces[k], 1e-6) && face_holds(q, box, bs.faces[k], 1e-6)) {
+        chosen = k;
+      }
+    }
+    if (chosen == bs.faces.size()) return {};  // the guess does not see its node
+    for (std::size_t k = 0; k < bs.binaries.size(); ++k) {
+      start.emplace_back(cols[static_cast<std::size_t>(bs.binaries[k])].name,
+                         k == chosen ? 0.0 : 1.0);
     }
   }
   return start;

@@ -18,8 +18,26 @@ namespace uavrhc {
 struct HorizonPlan {
   std::vector<State> states;
   std::vector<Eigen::Vector3d> inputs;
+  /// With a TerminalTarget: the index of the node the terminal state is tied to (else -1).
+  int terminal_node = -1;
   int horizon() const { return static_cast<int>(inputs.size()); }
 };
+
+/// The terminal tie of the `cost_to_go` formulation (Bellingham, Richards & How 2002): the
+/// terminal state is tied to one of `nodes` (binaries l_n, one chosen) that it sees, and every
+/// planned position p_i is charged the estimate of its distance to the goal through that node,
+/// metric(p_i - q) + cost(q), with weight a (stages) or c (terminal) in place of the paper's
+/// ||p_i - p_f||_1. "Sees" is the segments rule: p_N and the node outside the same face of
+/// every box, so the segment between them is clear and no point behind a wall is rewarded.
+struct TerminalTarget {
+  std::vector<Eigen::Vector3d> nodes;
+  std::vector<double> costs;             ///< cost-to-go of each node, m
+  std::vector<Eigen::Vector3d> normals;  ///< metric(d) = max_f normals[f] . d
+  int start_node = -1;                   ///< node of the MIP start (-1: none)
+};
+
+/// Whether plans must end at rest: planner.terminal_rest, for a goal at rest.
+bool terminal_rest(const Scene& scene);
 
 /// Per-axis box of positions reachable exactly `i` steps after `current` (i = 0..horizon),
 /// under |v_j| <= v_max and |a_j| <= a_max per axis, intersected with the map. A superset of
@@ -79,8 +97,12 @@ class HorizonProblem {
   /// With `only`, a (box, step) pair that needs binaries gets its avoidance rows only when it
   /// is in `only`; the others are deferred: the model is then a relaxation of P(k, N), and
   /// `violated` names the deferred pairs a plan breaks.
+  ///
+  /// With `target`, the terminal tie of TerminalTarget replaces the position terms of the cost;
+  /// its visibility rows for box o are the pair (o, N + 1), deferred like the others.
   HorizonProblem(const Scene& scene, const ObstacleSet& obstacles, const State& current,
-                 int horizon, const PlannerLevers& levers = {}, const PairSet* only = nullptr);
+                 int horizon, const PlannerLevers& levers = {}, const PairSet* only = nullptr,
+                 const TerminalTarget* target = nullptr);
   HorizonProblem(const HorizonProblem&) = delete;
   HorizonProblem& operator=(const HorizonProblem&) = delete;
   HorizonProblem(HorizonProblem&&) = default;
@@ -97,7 +119,8 @@ class HorizonProblem {
   bool trivially_infeasible() const { return trivially_infeasible_; }
 
   /// Deferred pairs (box, step) that `plan` violates: no usable face holds for the step's
-  /// sample (for `segments`: for both ends of the step's segment).
+  /// sample (for `segments`: for both ends of the step's segment); (box, N + 1) when the
+  /// terminal state and its node are not outside one face of the box.
   std::vector<std::pair<int, int>> violated(const HorizonPlan& plan) const;
   int deferred() const { return static_cast<int>(deferred_.size()); }
 
@@ -146,6 +169,13 @@ class HorizonProblem {
   std::vector<int> u_q_;  // 3 per step 0..N-1
   std::vector<BoxStep> box_steps_;
   std::vector<BoxStep> deferred_;
+  void add_terminal_tie(const Scene& scene, const std::vector<Eigen::AlignedBox3d>& reach,
+                        const PairSet* only, bool remove_faces, bool tight_m);
+  // The terminal tie: node binaries and the visibility boxes (step = N + 1).
+  const TerminalTarget* target_ = nullptr;
+  std::vector<int> node_columns_;
+  std::vector<BoxStep> visibility_;
+  std::vector<BoxStep> deferred_visibility_;
 };
 
 }  // namespace uavrhc

@@ -151,7 +151,10 @@ RunResult run_strategy(const Scene& scene, const ObstacleSet& obstacles,
   }
   RunResult r;
   r.strategy = options.strategy;
-  const SolveContext context{options.verbose, options.export_model_dir, options.levers};
+  SolveContext context;
+  context.verbose = options.verbose;
+  context.export_model_dir = options.export_model_dir;
+  context.levers = options.levers;
   r.m_min = minimum_steps(scene);
   auto fixed = [](int n) { return [n](int, int, const HorizonPlan&) { return n; }; };
 
@@ -165,6 +168,23 @@ RunResult run_strategy(const Scene& scene, const ObstacleSet& obstacles,
     return r;
   }
 
+  // The cost-to-go: built once, for the terminal tie, or later for the M* fallback.
+  std::optional<CostToGo> graph;
+  auto build_graph = [&]() -> const CostToGo& {
+    if (!graph) {
+      graph.emplace(scene, avoidance_boxes(scene, obstacles, options.levers));
+      r.graph_built = true;
+      r.graph_build_s = graph->stats().build_s;
+      r.graph_nodes = graph->stats().reached_points;
+      r.graph_waypoints = graph->stats().waypoints;
+      r.graph_cell_m = graph->stats().cell_m;
+    }
+    return *graph;
+  };
+  if (scene.planner.terminal_cost == TerminalCost::kCostToGo) {
+    context.cost_to_go = &build_graph();
+  }
+
   if (options.strategy == StrategyKind::kFixed) {
     r.horizon = options.horizon;
     take_run(r, run_receding_horizon(scene, obstacles, options.horizon, fixed(options.horizon),
@@ -174,9 +194,9 @@ RunResult run_strategy(const Scene& scene, const ObstacleSet& obstacles,
   }
 
   // Every other strategy needs M*: the pre-flight search for the optimal plan.
-  const int n0 = r.m_min + reference_horizon(scene, static_cast<int>(obstacles.boxes.size()));
-  r.n0 = n0;
-  FullPlan full = find_full_plan(scene, obstacles, r.m_min, n0, context);
+  int n0 = r.m_min + reference_horizon(scene, static_cast<int>(obstacles.boxes.size()));
+  FullPlan full = find_full_plan(scene, obstacles, r.m_min, n0, context,
+                                 graph ? &*graph : nullptr);
   for (std::size_t i = 0; i < full.solves.size(); ++i) {
     SolveRecord s = full.solves[i];
     // The full strategy flies the last plan: that solve is its in-flight one.
@@ -185,13 +205,40 @@ RunResult run_strategy(const Scene& scene, const ObstacleSet& obstacles,
     if (s.preflight) r.preflight_solve_s += s.solve_s;
     r.solves.push_back(s);
   }
-  if (!full.plan) {
+  int m_star = 0;
+  if (full.plan && (full.proven || options.strategy == StrategyKind::kFull)) {
+    m_star = *full.m_star;
+    r.m_star_source = "search";
+  } else if (options.strategy == StrategyKind::kFull) {
     r.trajectory = start_only(scene);
     r.reason = full.reason;
-    r.cost = 0.0;
     return r;
+  } else {
+    // The search could not prove M* in time: take it from the graph's path at the limits.
+    const CostToGo& g = build_graph();
+    const std::vector<Eigen::Vector3d> path = g.shortcut(g.path_from(scene.start.position));
+    if (path.empty()) {
+      r.trajectory = start_only(scene);
+      r.reason = (full.reason.empty() ? std::string() : full.reason + "; ") +
+                 "the cost-to-go graph has no path from the start to the goal";
+      return r;
+    }
+    // The time at the limits of the straightened path: per-axis limits cover a segment d in
+    // |d|_inf / v_max, the 2-norm ones in |d|_2 / v_max.
+    double length = 0.0;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      const Eigen::Vector3d d = path[i] - path[i - 1];
+      length += scene.vehicle.limit_norm == LimitNorm::kInf ? d.lpNorm<Eigen::Infinity>() : d.norm();
+    }
+    m_star = std::max(r.m_min, steps_at_limits(length, scene.vehicle, scene.planner.dt));
+    n0 = std::max(n0, m_star);
+    r.m_star_source = "graph";
+    r.reason = "M* = " + std::to_string(m_star) + " from the cost-to-go graph (" +
+               (full.plan ? std::string("the search found a plan but could not prove it")
+                          : full.reason) +
+               ")";
   }
-  const int m_star = *full.m_star;
+  r.n0 = n0;
   r.m_star = m_star;
 
   switch (options.strategy) {
@@ -211,7 +258,8 @@ RunResult run_strategy(const Scene& scene, const ObstacleSet& obstacles,
     }
     case StrategyKind::kAdaptive: {
       const double w_ini = scene.planner.adaptive.w_ini;
-      const int top = std::max(1, n0);
+      const int cap = scene.planner.adaptive.n_max;
+      const int top = cap > 0 ? std::min(cap, std::max(1, n0)) : std::max(1, n0);
       const int n = std::clamp(static_cast<int>(std::ceil(w_ini * m_star - 1e-9)),
                                std::clamp(scene.planner.adaptive.n_min, 1, top), top);
       auto update = [&](int, int, const HorizonPlan& plan) {

@@ -69,6 +69,15 @@ struct RunResult {
   std::optional<int> m_star;       ///< arrival step of the optimal (full) plan, when computed
   std::optional<int> n0;           ///< N_0 = M_min + N_ref (adaptive, fuel, realtime, full)
   double preflight_solve_s = 0.0;  ///< seconds in pre-flight solves
+  /// Where M* comes from: "search" (the pre-flight solves proved it) or "graph" (the
+  /// cost-to-go path's time at the limits, when the search could not prove it in time).
+  std::string m_star_source;
+  /// The cost-to-go graph, when the run built one (cost_to_go, or the M* fallback).
+  bool graph_built = false;
+  double graph_build_s = 0.0;
+  int graph_nodes = 0;        ///< lattice points with a path to the goal
+  int graph_waypoints = 0;
+  double graph_cell_m = 0.0;
 
   /// All solves, pre-flight included (counted in the totals, issue 6).
   int solves_count() const;

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "planner/cbc_solver.h"
+#include "world/error.h"
 #include "world/file_io.h"
 
 namespace uavrhc {
@@ -127,30 +130,42 @@ std::vector<Eigen::Vector3d> positions_of(const HorizonPlan& plan) {
 // Without `generate` the one round has every pair and nothing deferred.
 void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const State& current,
                      const std::vector<Eigen::Vector3d>& guess, const SolveContext& context,
-                     bool generate, HorizonSolve& out) {
+                     bool generate, const TerminalTarget* target, HorizonSolve& out) {
   SolveRecord& r = out.record;
   const PlannerSettings& ps = scene.planner;
   const int n = r.horizon;
   const double margin = scene.vehicle.v_max * ps.dt;
+  const double time_limit_s = context.time_limit_s.value_or(ps.time_limit_s);
   const std::vector<Eigen::AlignedBox3d> boxes =
       generate ? avoidance_boxes(scene, obstacles, context.levers)
                : std::vector<Eigen::AlignedBox3d>{};
-  PairSet active(static_cast<int>(boxes.size()), n);
+  // Step N + 1 is the terminal tie's visibility of a box.
+  PairSet active(static_cast<int>(boxes.size()), n + 1);
   if (guess.size() == static_cast<std::size_t>(n) + 1) add_pairs_near(active, boxes, guess, margin);
+  if (target != nullptr) {
+    // The boxes between the guess's end and each candidate node.
+    const Eigen::Vector3d from = guess.empty() ? current.position : guess.back();
+    for (const Eigen::Vector3d& q : target->nodes) {
+      const Eigen::AlignedBox3d link(from.cwiseMin(q), from.cwiseMax(q));
+      for (std::size_t o = 0; o < boxes.size(); ++o) {
+        if (link.intersects(boxes[o])) active.insert(static_cast<int>(o), n + 1);
+      }
+    }
+  }
   const auto begin = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   };
   while (true) {
     const HorizonProblem problem(scene, obstacles, current, n, context.levers,
-                                 generate ? &active : nullptr);
+                                 generate ? &active : nullptr, target);
     ++r.rounds;
     describe(r, problem);
     if (problem.trivially_infeasible()) {
       r.status = SolveStatus::kInfeasible;
       break;
     }
-    const double left = ps.time_limit_s - elapsed();
+    const double left = time_limit_s - elapsed();
     const MilpSolution solution = solve_once(scene, problem, guess, left, context);
     r.cpu_s += solution.cpu_s;
     r.nodes += solution.nodes;
@@ -163,13 +178,17 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
       out.plan = std::move(plan);
       break;
     }
-    if (solution.status != SolveStatus::kOptimal || elapsed() >= ps.time_limit_s) {
+    if (solution.status != SolveStatus::kOptimal || elapsed() >= time_limit_s) {
       // Out of time with a plan of a relaxation, which crosses a box: no plan for P(k, N).
       r.status = SolveStatus::kNoSolutionTimeLimit;
       break;
     }
     add_pairs_near(active, boxes, positions_of(plan), margin);
     for (const auto& [o, i] : crossed) {
+      if (i == n + 1) {
+        active.insert(o, i);
+        continue;
+      }
       for (int j = std::max(1, i - kViolationWindow); j <= std::min(n, i + kViolationWindow); ++j) {
         active.insert(o, j);
       }
@@ -182,30 +201,123 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
 
 HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, const State& current,
                            int k, int horizon, const std::vector<Eigen::Vector3d>& guess,
-                           const SolveContext& context) {
+                           const SolveContext& context, const TerminalTarget* target) {
   HorizonSolve out;
   SolveRecord& r = out.record;
   r.k = k;
   r.horizon = horizon;
   if (context.export_model_dir) {
     // The whole P(k, N), whichever way it is solved here.
-    const HorizonProblem whole(scene, obstacles, current, horizon, context.levers);
+    const HorizonProblem whole(scene, obstacles, current, horizon, context.levers, nullptr,
+                               target);
     const std::string stem = "k" + std::to_string(k) + "_N" + std::to_string(horizon);
     write_file_atomically(*context.export_model_dir / (stem + ".lp"), whole.model().write_lp());
     write_file_atomically(*context.export_model_dir / (stem + ".mps"), whole.model().write_mps());
   }
   const bool optimised = scene.planner.formulation == Formulation::kOptimised;
   solve_in_rounds(scene, obstacles, current, guess, context,
-                  optimised && context.levers.constraint_generation, out);
+                  optimised && context.levers.constraint_generation, target, out);
   return out;
 }
 
 namespace {
+constexpr int kVisibilityChecks = 4000;  // candidates tested for sight, at most, per solve
+}  // namespace
 
-void add_note(std::string& reason, const std::string& note) {
-  if (!reason.empty()) reason += "; ";
-  reason += note;
+TerminalTarget terminal_target(const CostToGo& graph, const Scene& scene, const State& current,
+                               int horizon, const std::vector<Eigen::Vector3d>& guess,
+                               const std::optional<CostToGo::Node>& previous) {
+  TerminalTarget t;
+  t.normals = graph.metric_normals();
+  const double dt = scene.planner.dt;
+  const auto reach = reachable_boxes(current, horizon, scene.vehicle, dt, scene.map);
+  Eigen::AlignedBox3d region = reach.back();
+  const double margin = scene.vehicle.v_max * dt;
+  region.min().array() -= margin;
+  region.max().array() += margin;
+  const Eigen::Vector3d from = guess.empty() ? current.position : guess.back();
+  auto add = [&](const Eigen::Vector3d& q, double cost) {
+    for (const auto& p : t.nodes) {
+      if ((p - q).lpNorm<Eigen::Infinity>() < 1e-9) return -1;
+    }
+    t.nodes.push_back(q);
+    t.costs.push_back(cost);
+    return static_cast<int>(t.nodes.size()) - 1;
+  };
+  if (previous) t.start_node = add(previous->position, previous->cost);
+  const CostToGo::Node& goal = graph.waypoint(graph.goal_waypoint());
+  if (reach.back().contains(goal.position)) add(goal.position, goal.cost);
+  std::vector<CostToGo::Node> pool;
+  for (int w : graph.waypoints_in(region)) pool.push_back(graph.waypoint(w));
+  for (double z : {from.z(), current.position.z()}) {
+    for (const CostToGo::Node& node : graph.edge_nodes(region, z)) pool.push_back(node);
+  }
+  std::vector<std::pair<double, int>> scored;
+  for (std::size_t w = 0; w < pool.size(); ++w) {
+    scored.emplace_back(graph.metric(from - pool[w].position) + pool[w].cost,
+                        static_cast<int>(w));
+  }
+  std::sort(scored.begin(), scored.end());
+  int offered = 0, checks = 0;
+  for (const auto& [score, w] : scored) {
+    if (offered >= scene.planner.cost_to_go.candidates || checks >= kVisibilityChecks) break;
+    const CostToGo::Node& node = pool[static_cast<std::size_t>(w)];
+    ++checks;
+    if (!graph.sees(from, node.position) && !graph.sees(current.position, node.position)) continue;
+    const int index = add(node.position, node.cost);
+    if (index < 0) continue;
+    if (t.start_node < 0 && graph.sees(from, node.position)) t.start_node = index;
+    ++offered;
+  }
+  if (t.nodes.empty()) add(goal.position, goal.cost);
+  if (guess.empty()) t.start_node = -1;
+  return t;
 }
+
+int steps_at_limits(double length, const Vehicle& vehicle, double dt) {
+  const double v = vehicle.v_max, a = vehicle.a_max;
+  const double t = length >= v * v / a ? length / v + v / a : 2.0 * std::sqrt(length / a);
+  return static_cast<int>(std::ceil(t / dt - 1e-9));
+}
+
+std::vector<Eigen::Vector3d> time_path(const std::vector<Eigen::Vector3d>& path,
+                                       const CostToGo& graph, const Vehicle& vehicle, double dt,
+                                       int horizon, double speed_factor) {
+  std::vector<Eigen::Vector3d> out;
+  if (path.empty()) return out;
+  std::vector<double> along{0.0};
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    along.push_back(along.back() + graph.metric(path[i] - path[i - 1]));
+  }
+  const double length = along.back();
+  const double v = speed_factor * vehicle.v_max, a = speed_factor * vehicle.a_max;
+  // Rest to rest: accelerate, cruise, brake.
+  const double t_acc = std::min(v / a, std::sqrt(length / a));
+  const double v_top = a * t_acc;
+  const double d_acc = 0.5 * a * t_acc * t_acc;
+  const double t_cruise = v_top > 0.0 ? std::max(0.0, (length - 2.0 * d_acc) / v_top) : 0.0;
+  auto distance_at = [&](double t) {
+    if (t <= t_acc) return 0.5 * a * t * t;
+    if (t <= t_acc + t_cruise) return d_acc + v_top * (t - t_acc);
+    const double tb = std::min(t - t_acc - t_cruise, t_acc);
+    return std::min(length, d_acc + v_top * t_cruise + v_top * tb - 0.5 * a * tb * tb);
+  };
+  std::size_t seg = 1;
+  for (int i = 0; i <= horizon; ++i) {
+    const double s = distance_at(i * dt);
+    while (seg + 1 < path.size() && along[seg] < s) ++seg;
+    if (path.size() == 1) {
+      out.push_back(path.front());
+      continue;
+    }
+    const double span = along[seg] - along[seg - 1];
+    const double f = span > 0.0 ? std::clamp((s - along[seg - 1]) / span, 0.0, 1.0) : 1.0;
+    out.push_back(path[seg - 1] + f * (path[seg] - path[seg - 1]));
+  }
+  return out;
+}
+
+namespace {
 
 Trajectory make_trajectory(double dt, const std::vector<State>& xs,
                            const std::vector<Eigen::Vector3d>& us) {
@@ -225,18 +337,59 @@ Trajectory make_trajectory(double dt, const std::vector<State>& xs,
 
 }  // namespace
 
+void RunEvents::add(const std::string& kind, int k) {
+  for (Event& e : events_) {
+    if (e.kind == kind) {
+      ++e.count;
+      e.last = k;
+      return;
+    }
+  }
+  events_.push_back({kind, 1, k, k});
+}
+
+std::string RunEvents::text() const {
+  std::string out;
+  for (const Event& e : events_) {
+    if (!out.empty()) out += "; ";
+    out += e.kind;
+    if (e.count == 1) {
+      out += " (k = " + std::to_string(e.first) + ")";
+    } else {
+      out += " (" + std::to_string(e.count) + " times, k = " + std::to_string(e.first) + ".." +
+             std::to_string(e.last) + ")";
+    }
+  }
+  return out;
+}
+
 RecedingRun run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles,
                                  int initial_horizon, const HorizonUpdate& update,
                                  const SolveContext& context) {
   const PlannerSettings& ps = scene.planner;
+  const CostToGo* graph =
+      ps.terminal_cost == TerminalCost::kCostToGo ? context.cost_to_go : nullptr;
+  if (ps.terminal_cost == TerminalCost::kCostToGo && graph == nullptr) {
+    throw Error("run_receding_horizon: terminal_cost cost_to_go needs the scene's cost-to-go");
+  }
+  const bool rest = terminal_rest(scene);
   RecedingRun run;
+  RunEvents events;
   std::vector<State> xs{scene.start};
   std::vector<Eigen::Vector3d> us;
   std::optional<HorizonPlan> previous;
+  std::optional<CostToGo::Node> previous_node;
   int previous_k = 0;
   int horizon = std::max(1, initial_horizon);
   int k = 0;
-  double best_distance = (scene.start.position - scene.goal.position).norm();
+  // Progress: the cost-to-go where there is one (a detour may lead away from the goal).
+  auto distance_to_goal = [&](const Eigen::Vector3d& p) {
+    if (graph != nullptr) {
+      if (const auto c = graph->cost_from(p)) return *c;
+    }
+    return (p - scene.goal.position).norm();
+  };
+  double best_distance = distance_to_goal(scene.start.position);
   int best_k = 0;
   while (true) {
     const State& x = xs.back();
@@ -246,27 +399,30 @@ RecedingRun run_receding_horizon(const Scene& scene, const ObstacleSet& obstacle
       break;
     }
     if (k >= ps.max_steps) {
-      add_note(run.reason,
-               "not reached after max_steps = " + std::to_string(ps.max_steps) + " steps");
+      events.add("not reached after max_steps = " + std::to_string(ps.max_steps) + " steps", k);
       break;
     }
     if (k - best_k >= ps.stall_steps) {
-      add_note(run.reason, "no progress: no closer approach to the goal for " +
-                               std::to_string(ps.stall_steps) +
-                               " steps (stall_steps), k = " + std::to_string(k));
+      events.add("no progress: no closer approach to the goal for " +
+                     std::to_string(ps.stall_steps) + " steps (stall_steps)",
+                 k);
       break;
     }
     const std::vector<Eigen::Vector3d> guess =
         previous ? shifted_guess(*previous, k - previous_k, horizon)
                  : std::vector<Eigen::Vector3d>{};
-    HorizonSolve solved = solve_horizon(scene, obstacles, x, k, horizon, guess, context);
+    std::optional<TerminalTarget> target;
+    if (graph != nullptr) {
+      target = terminal_target(*graph, scene, x, horizon, guess, previous_node);
+    }
+    HorizonSolve solved = solve_horizon(scene, obstacles, x, k, horizon, guess, context,
+                                        target ? &*target : nullptr);
     Eigen::Vector3d u;
     int next_horizon = horizon;
     if (solved.plan) {
       const HorizonPlan& plan = *solved.plan;
       if (solved.record.status == SolveStatus::kFeasibleTimeLimit) {
-        add_note(run.reason, "time limit at k = " + std::to_string(k) +
-                                 ": flew the best plan found, not a proven optimum");
+        events.add("time limit: flew the best plan found, not a proven optimum", k);
       }
       if (const auto arrival = plan_arrival(plan, scene)) {
         run.solves.push_back(solved.record);
@@ -282,39 +438,46 @@ RecedingRun run_receding_horizon(const Scene& scene, const ObstacleSet& obstacle
       }
       u = plan.inputs.front();
       next_horizon = update(k, horizon, plan);
+      if (target && plan.terminal_node >= 0) {
+        const auto q = static_cast<std::size_t>(plan.terminal_node);
+        previous_node = CostToGo::Node{target->nodes[q], target->costs[q]};
+      }
       previous = plan;
       previous_k = k;
     } else if (solved.record.status == SolveStatus::kInfeasible) {
       run.solves.push_back(solved.record);
-      add_note(run.reason, "infeasible at k = " + std::to_string(k) + " (N = " +
-                               std::to_string(horizon) + "): no plan avoids the obstacles");
+      events.add("infeasible (N = " + std::to_string(horizon) +
+                     "): no plan avoids the obstacles",
+                 k);
       break;
     } else {
       const int index = k - previous_k;
       if (!previous || index >= previous->horizon()) {
         run.solves.push_back(solved.record);
-        add_note(run.reason, to_string(solved.record.status) + " at k = " + std::to_string(k) +
-                                 " (N = " + std::to_string(horizon) + ", time limit " +
-                                 std::to_string(ps.time_limit_s) +
-                                 " s) and no previous plan left to fall back on");
+        events.add(to_string(solved.record.status) + " (N = " + std::to_string(horizon) +
+                       ", time limit " + std::to_string(ps.time_limit_s) +
+                       " s) and no previous plan left to fall back on",
+                   k);
         break;
       }
       u = previous->inputs[static_cast<std::size_t>(index)];
       solved.record.fallback = true;
-      add_note(run.reason, to_string(solved.record.status) + " at k = " + std::to_string(k) +
-                               ": fell back to the previous plan");
+      events.add(to_string(solved.record.status) + ": fell back to the previous plan", k);
     }
     run.solves.push_back(solved.record);
     us.push_back(u);
     xs.push_back(step_dynamics(x, u, ps.dt));
     ++k;
-    const double distance = (xs.back().position - scene.goal.position).norm();
+    const double distance = distance_to_goal(xs.back().position);
     if (distance < best_distance - 1e-6) {
       best_distance = distance;
       best_k = k;
     }
-    horizon = std::max(1, next_horizon);
+    // With plans that end at rest the shifted plan solves P(k + 1, N - 1): a horizon that
+    // shrinks by more than one step could lose it.
+    horizon = std::max({1, next_horizon, rest ? horizon - 1 : 1});
   }
+  run.reason = events.text();
   run.trajectory = make_trajectory(ps.dt, xs, us);
   return run;
 }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "planner/cost_to_go.h"
 #include "planner/horizon_problem.h"
 #include "planner/planner.h"
 
@@ -17,6 +18,10 @@ struct SolveContext {
   bool verbose = false;
   std::optional<std::filesystem::path> export_model_dir;
   PlannerLevers levers;
+  /// The whole time of one solve (all its rounds); unset: planner.time_limit_s.
+  std::optional<double> time_limit_s;
+  /// The scene's cost-to-go (built once per run) when planner.terminal_cost is cost_to_go.
+  const CostToGo* cost_to_go = nullptr;
 };
 
 /// One solved P(k, N): its record and, when the solver found one, the plan.
@@ -26,10 +31,28 @@ struct HorizonSolve {
 };
 
 /// Builds and solves P(k, N) from `current`. `guess` (positions for steps 0..N, may be empty)
-/// becomes the MIP start in the optimised formulation. Exports the model when asked.
+/// becomes the MIP start in the optimised formulation. With `target`, the terminal tie of the
+/// cost-to-go formulation. Exports the model when asked.
 HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, const State& current,
                            int k, int horizon, const std::vector<Eigen::Vector3d>& guess,
-                           const SolveContext& context);
+                           const SolveContext& context, const TerminalTarget* target = nullptr);
+
+/// The candidate nodes of P(k, N)'s terminal tie: the goal when the horizon can reach it, the
+/// node of the previous plan (`previous`: so the shifted previous plan, held at rest, stays
+/// feasible), and the waypoints near the reachable terminal region that the guess's end (or
+/// the current position) sees, least metric distance + cost-to-go first.
+TerminalTarget terminal_target(const CostToGo& graph, const Scene& scene, const State& current,
+                               int horizon, const std::vector<Eigen::Vector3d>& guess,
+                               const std::optional<CostToGo::Node>& previous);
+
+/// Positions at t = 0, dt, ..., horizon * dt along `path` at a trapezoidal speed within the
+/// limits (the metric speed at most `speed_factor` v_max): a MIP start from a graph path.
+std::vector<Eigen::Vector3d> time_path(const std::vector<Eigen::Vector3d>& path,
+                                       const CostToGo& graph, const Vehicle& vehicle, double dt,
+                                       int horizon, double speed_factor = 0.8);
+
+/// Steps to cover metric length `length` from rest to rest at the limits (v_max, a_max).
+int steps_at_limits(double length, const Vehicle& vehicle, double dt);
 
 /// True when |p - p_f|_inf <= tol_p and |v - v_f|_inf <= tol_v.
 bool at_goal(const State& state, const Scene& scene);
@@ -44,6 +67,23 @@ std::vector<Eigen::Vector3d> shifted_guess(const HorizonPlan& plan, int shift, i
 
 /// After a solve whose plan does not reach the goal: the N of the next solve.
 using HorizonUpdate = std::function<int(int k, int horizon, const HorizonPlan& plan)>;
+
+/// The notes of a run: each kind of event once, with its count and first and last step.
+class RunEvents {
+ public:
+  void add(const std::string& kind, int k);
+  /// "kind (k = 3)" or "kind (23 times, k = 3..40)", joined by "; ", in order of first event.
+  std::string text() const;
+
+ private:
+  struct Event {
+    std::string kind;
+    int count = 0;
+    int first = 0;
+    int last = 0;
+  };
+  std::vector<Event> events_;
+};
 
 /// Algorithm 1's loop from the scene's start, with the horizon given by `update`.
 struct RecedingRun {

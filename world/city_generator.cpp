@@ -64,4 +64,99 @@ Scene generate_city(const CityOptions& o) {
   return scene;
 }
 
+Scene generate_street_city(const StreetCityOptions& o) {
+  Scene scene;
+  scene.name = fmt::format("street-grid-{}x{}-seed{}", o.blocks_x, o.blocks_y, o.seed);
+  const double pitch = o.block + o.street;
+  const double size_x = o.street + o.blocks_x * pitch, size_y = o.street + o.blocks_y * pitch;
+  scene.map = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0),
+                                  Eigen::Vector3d(size_x, size_y, o.ceiling));
+  auto crossing = [&](int i, int j) {
+    return Eigen::Vector3d(o.street / 2 + i * pitch, o.street / 2 + j * pitch, o.ceiling / 2);
+  };
+  scene.start.position = crossing(0, 0);
+  scene.goal.position = crossing(o.blocks_x, o.blocks_y);
+  // As the street scenes of the real tiles: cost-to-go, adaptive N in [5, 12], 1 s per solve.
+  scene.planner.terminal_cost = TerminalCost::kCostToGo;
+  scene.planner.time_limit_s = 1.0;
+  scene.planner.preflight_time_limit_s = 1.5;
+  scene.planner.adaptive.n_min = 5;
+  scene.planner.adaptive.n_max = 12;
+  std::mt19937 rng(o.seed);
+  auto uniform = [&rng](double lo, double hi) {
+    return lo + (hi - lo) * (static_cast<double>(rng()) / 4294967296.0);
+  };
+  int index = 0;
+  auto add = [&](const std::string& name, const Eigen::AlignedBox3d& box) {
+    Building b;
+    b.name = name;
+    b.source_index = index++;
+    b.mesh = box_mesh(box);
+    scene.buildings.push_back(std::move(b));
+  };
+  for (int j = 0; j < o.blocks_y; ++j) {
+    for (int i = 0; i < o.blocks_x; ++i) {
+      const bool low = uniform(0, 1) < o.low_fraction;
+      const double h = low ? uniform(0.3, 0.5) * o.ceiling : uniform(1.5, 4.0) * o.ceiling;
+      const double x0 = o.street + i * pitch, y0 = o.street + j * pitch;
+      add(fmt::format("block_{}_{}", i, j),
+          Eigen::AlignedBox3d(Eigen::Vector3d(x0, y0, 0),
+                              Eigen::Vector3d(x0 + o.block, y0 + o.block, h)));
+    }
+  }
+  // Street segments between neighbouring crossings; close some, keeping every crossing
+  // connected (checked by a breadth-first search over the crossings).
+  const int cx = o.blocks_x + 1, cy = o.blocks_y + 1;
+  struct Segment {
+    int a, b;
+    bool along_x;
+    int i, j;
+  };
+  std::vector<Segment> segments;
+  for (int j = 0; j < cy; ++j)
+    for (int i = 0; i < cx; ++i) {
+      if (i + 1 < cx) segments.push_back({j * cx + i, j * cx + i + 1, true, i, j});
+      if (j + 1 < cy) segments.push_back({j * cx + i, (j + 1) * cx + i, false, i, j});
+    }
+  std::vector<bool> closed(segments.size(), false);
+  auto connected = [&] {
+    std::vector<int> seen(static_cast<std::size_t>(cx * cy), 0), stack{0};
+    seen[0] = 1;
+    int count = 1;
+    while (!stack.empty()) {
+      const int u = stack.back();
+      stack.pop_back();
+      for (std::size_t s = 0; s < segments.size(); ++s) {
+        if (closed[s] || (segments[s].a != u && segments[s].b != u)) continue;
+        const int v = segments[s].a == u ? segments[s].b : segments[s].a;
+        if (!seen[static_cast<std::size_t>(v)]) {
+          seen[static_cast<std::size_t>(v)] = 1;
+          ++count;
+          stack.push_back(v);
+        }
+      }
+    }
+    return count == cx * cy;
+  };
+  for (std::size_t s = 0; s < segments.size(); ++s) {
+    if (uniform(0, 1) >= o.closed_fraction) continue;
+    closed[s] = true;
+    if (!connected()) {
+      closed[s] = false;
+      continue;
+    }
+    // The wall fills the street between the two blocks beside the segment, full height.
+    const Segment& g = segments[s];
+    const double x0 = o.street + g.i * pitch, y0 = o.street + g.j * pitch;
+    const double top = 4.0 * o.ceiling;
+    const Eigen::AlignedBox3d wall =
+        g.along_x ? Eigen::AlignedBox3d(Eigen::Vector3d(x0, y0 - o.street, 0),
+                                        Eigen::Vector3d(x0 + o.block, y0, top))
+                  : Eigen::AlignedBox3d(Eigen::Vector3d(x0 - o.street, y0, 0),
+                                        Eigen::Vector3d(x0, y0 + o.block, top));
+    add(fmt::format("wall_{}", s), wall);
+  }
+  return scene;
+}
+
 }  // namespace uavrhc

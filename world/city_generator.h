@@ -24,4 +24,24 @@ struct CityOptions {
 /// kept free so both are valid.
 Scene generate_city(const CityOptions& options);
 
+/// Parameters of a generated street-grid city (issue 10): blocks on a regular grid with streets
+/// between them, most buildings above the ceiling so that the vehicle flies the streets, some
+/// low enough to fly over, and some street segments walled off so that routes are long.
+struct StreetCityOptions {
+  std::uint32_t seed = 1;
+  int blocks_x = 6;
+  int blocks_y = 6;
+  double block = 36.0;       ///< block side, m
+  double street = 10.0;      ///< street width, m (far narrower than a horizon's reach)
+  double ceiling = 10.0;     ///< map height, m
+  double low_fraction = 0.15;      ///< blocks whose building stays below the ceiling
+  double closed_fraction = 0.25;   ///< street segments walled off (the network stays connected)
+};
+
+/// A reproducible street-grid city: the start at the south-west intersection, the goal at the
+/// north-east one, both at half the ceiling and at rest; planner settings as the street scenes
+/// of the real tiles (cost_to_go, adaptive N in [5, 12], 1 s per solve), paper defaults otherwise. Same seed,
+/// same city (raw mt19937 draws).
+Scene generate_street_city(const StreetCityOptions& options);
+
 }  // namespace uavrhc

@@ -185,6 +185,33 @@ void read_planner(Node node, PlannerSettings* p) {
         {{"optimised", Formulation::kOptimised}, {"baseline", Formulation::kBaseline}});
   }
   if (node.has("time_limit_s")) p->time_limit_s = node.at("time_limit_s").non_negative();
+  if (node.has("preflight_time_limit_s")) {
+    p->preflight_time_limit_s = node.at("preflight_time_limit_s").non_negative();
+  }
+  if (node.has("terminal_cost")) {
+    p->terminal_cost = node.at("terminal_cost").choice<TerminalCost>(
+        {{"goal", TerminalCost::kGoal}, {"cost_to_go", TerminalCost::kCostToGo}});
+  }
+  if (node.has("terminal_rest")) p->terminal_rest = node.at("terminal_rest").boolean();
+  if (node.has("cost_to_go")) {
+    Node c = node.at("cost_to_go").object();
+    using Metric = CostToGoSettings::Metric;
+    if (c.has("metric")) {
+      p->cost_to_go.metric =
+          c.at("metric").choice<Metric>({{"l1", Metric::kL1}, {"limits", Metric::kLimits}});
+    }
+    if (c.has("cell_m")) {
+      p->cost_to_go.cell_m = c.at("cell_m").non_negative();
+      if (p->cost_to_go.cell_m != 0.0 && p->cost_to_go.cell_m < 0.1) {
+        c.at("cell_m").expected("0 (automatic) or a cell of at least 0.1 m");
+      }
+    }
+    if (c.has("candidates")) {
+      p->cost_to_go.candidates = c.at("candidates").integer(1);
+      if (p->cost_to_go.candidates > 200) c.at("candidates").expected("an integer in [1, 200]");
+    }
+    c.finish();
+  }
   if (node.has("goal_tolerance")) {
     Node g = node.at("goal_tolerance").object();
     if (g.has("position")) p->goal_tol_position = g.at("position").positive();
@@ -212,6 +239,7 @@ void read_planner(Node node, PlannerSettings* p) {
     if (a.has("n_ref")) s.n_ref = a.at("n_ref").integer(0);
     if (a.has("n0_retries")) s.n0_retries = a.at("n0_retries").integer(0);
     if (a.has("n_min")) s.n_min = a.at("n_min").integer(1);
+    if (a.has("n_max")) s.n_max = a.at("n_max").integer(0);
     a.finish();
     if (std::abs(s.w_dis + s.w_obs - 1.0) > 1e-9) {
       a.fail(fmt::format("expected w_dis + w_obs = 1, got {} + {} = {}", s.w_dis, s.w_obs,
@@ -356,6 +384,9 @@ std::string to_string(Avoidance avoidance) {
 }
 std::string to_string(Formulation formulation) {
   return formulation == Formulation::kOptimised ? "optimised" : "baseline";
+}
+std::string to_string(TerminalCost cost) {
+  return cost == TerminalCost::kGoal ? "goal" : "cost_to_go";
 }
 std::string to_string(SplitMode split) {
   switch (split) {

@@ -44,6 +44,22 @@ enum class Formulation {
   kBaseline,   ///< paper-faithful: every box every step, M = 1e4, no start, CBC defaults
 };
 
+/// What the horizon problem's terminal term measures (issue 10).
+enum class TerminalCost {
+  kGoal,      ///< the paper's c * ||x_N - x_f||_1: rewards the point nearest the goal in a line
+  kCostToGo,  ///< distance to a graph node the terminal state sees plus the node's cost-to-go
+};
+
+/// The cost-to-go graph's options: the scene file's `planner.cost_to_go` object.
+struct CostToGoSettings {
+  /// Distances of the graph and of the terminal tie: the 1-norm of the paper's cost (6)
+  /// ("l1", the default), or the metric the vehicle's limits make cheapest ("limits": the
+  /// inf-norm for `inf` limits, where diagonals are as fast as axes; the 2-norm for `poly`).
+  enum class Metric { kL1, kLimits } metric = Metric::kL1;
+  double cell_m = 0.0;  ///< lattice cell, m (0: 1 m, coarser past 4 million points)
+  int candidates = 12;  ///< waypoints offered to each horizon's terminal tie
+};
+
 /// Weights of the 1-norm cost (6).
 struct CostWeights {
   double a = 1.0;   ///< stage state error
@@ -62,6 +78,9 @@ struct AdaptiveSettings {
   /// Floor of the adaptive N (the paper clamps N to [1, N_0]): N is clamped to
   /// [min(n_min, N_0), N_0].
   int n_min = 1;
+  /// Ceiling of the adaptive N (0: N_0, the paper's clamp). With cost_to_go the horizon need
+  /// not reach the goal: a cap keeps every in-flight solve small on a whole tile.
+  int n_max = 0;
 };
 
 /// Planner settings: the scene file's `planner` object.
@@ -70,7 +89,16 @@ struct PlannerSettings {
   CostWeights weights;
   Avoidance avoidance = Avoidance::kSegments;
   Formulation formulation = Formulation::kOptimised;
-  double time_limit_s = 30.0;       ///< per MILP solve
+  double time_limit_s = 30.0;       ///< per in-flight MILP solve
+  /// The whole pre-flight M* search (each solve gets what is left); past it the adaptive
+  /// strategy takes M* from the cost-to-go graph (summary.json m_star_source "graph").
+  double preflight_time_limit_s = 10.0;
+  TerminalCost terminal_cost = TerminalCost::kGoal;
+  /// Every plan ends at rest (v[k+N|k] = 0) and the horizon shrinks by at most one step per
+  /// step, so P(k+1, N') is feasible whenever P(k, N) was (the shifted plan, held at rest).
+  /// Applies when the goal is at rest.
+  bool terminal_rest = true;
+  CostToGoSettings cost_to_go;
   double goal_tol_position = 0.01;  ///< m, infinity norm
   double goal_tol_velocity = 0.01;  ///< m/s, infinity norm
   int max_steps = 200;              ///< a run that has not arrived by then is "not reached"
@@ -154,6 +182,7 @@ Scene parse_scene(const std::string& json_text, const std::filesystem::path& fil
 std::string to_string(LimitNorm norm);
 std::string to_string(Avoidance avoidance);
 std::string to_string(Formulation formulation);
+std::string to_string(TerminalCost cost);
 std::string to_string(SplitMode split);
 
 }  // namespace uavrhc

@@ -7,5 +7,6 @@ uavrhc_add_test(planner_test
     strategy_test.cpp
     paper_findings_test.cpp
     levers_test.cpp
+    cost_to_go_test.cpp
   LIBS uavrhc::planner uavrhc::world)
 

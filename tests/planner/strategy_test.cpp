@@ -101,7 +101,7 @@ TEST_CASE("bad input: horizon 0, zero time limit, inevitable collision, walled-i
   crash.start.velocity = Eigen::Vector3d(10, 0, 0);
   const RunResult c = run(crash, o, StrategyKind::kFixed, 5);
   CHECK_FALSE(c.reached);
-  CHECK_THAT(c.reason, Catch::Contains("infeasible at k = 0"));
+  CHECK_THAT(c.reason, Catch::Contains("infeasible (N = ") && Catch::Contains("(k = 0)"));
 
   // The goal inside a closed shell of six boxes: never reached, reported as no progress.
   Scene caged = test::open_scene({0, 0, 0}, {60, 60, 20}, {2, 2, 0}, {30, 30, 10});

@@ -78,7 +78,8 @@ const KnownScene kKnownScenes[] = {
     {"paper_scene_two.json", 0.0, {7, 6, 4, 5}},
     // Not recorded: full and adaptive stop at the time limit (5 s per solve here).
     {"cities/fuerth.json", 5.0, {kNotRecorded, kNotRecorded, 4, 4}},
-    {"cities/gazebo_block.json", 5.0, {2, 2, 2, 2}},
+    // Adaptive: 1 (was 2) since plans end at rest and N shrinks one step at a time (issue 10).
+    {"cities/gazebo_block.json", 5.0, {2, 1, 2, 2}},
     // Delft (146 boxes, one per building): most solves stop at the 5 s limit, so no count is
     // asserted; the segments runs are still verified (any feasible plan keeps its chords clear).
     {"cities/delft.json", 5.0, {kNotRecorded, kNotRecorded, kNotRecorded, kNotRecorded}},
@@ -358,6 +359,10 @@ TEST_CASE("every scene file in scenes/ is verified", "[regression][coverage]") {
   }
   for (const std::string& relative : files) {
     if (find_known(relative) != nullptr) continue;
+    // The street-level tiles have their own cases (street_test.cpp).
+    if (relative.size() > 12 && relative.compare(relative.size() - 12, 12, "_street.json") == 0) {
+      continue;
+    }
     WARN("scene " << relative << " has no case of its own in regression_test.cpp: verified here; "
                   << "add it to kKnownScenes with its samples counts");
     check_segments(relative, 0.0);

@@ -237,7 +237,9 @@ TEST_CASE("box invariants on every shipped scene", "[world][boxes][scenes]") {
   const bool have_cities = fs::exists(fs::path(UAVRHC_SHARED_DATA_DIR) / "cities");
   if (!have_cities) WARN("real city data absent: city scenes skipped");
   const std::map<std::string, std::size_t> expected_buildings = {
-      {"fuerth.json", 111}, {"delft.json", 160}, {"denhaag.json", 844}, {"gazebo_block.json", 4}};
+      {"fuerth.json", 111},         {"delft.json", 160},         {"denhaag.json", 844},
+      {"gazebo_block.json", 4},     {"fuerth_street.json", 111}, {"delft_street.json", 160},
+      {"denhaag_street.json", 844}};
   int checked_cities = 0;
   for (const fs::path& file : files) {
     const bool city = file.parent_path().filename() == "cities";
@@ -258,5 +260,5 @@ TEST_CASE("box invariants on every shipped scene", "[world][boxes][scenes]") {
     const uavrhc::ObstacleSet set = uavrhc::extract_obstacles(scene);
     REQUIRE_NOTHROW(uavrhc::validate_query(scene, set));
   }
-  if (have_cities) CHECK(checked_cities == 4);
+  if (have_cities) CHECK(checked_cities == 7);
 }

@@ -128,3 +128,41 @@ TEST_CASE("a malformed regular expression is a scene error", "[world][scene][err
   REQUIRE_THROWS_WITH(parse_scene(text, "s.json"),
                       Catch::StartsWith("s.json: /buildings/0/include: expected a regular expression"));
 }
+
+TEST_CASE("issue 10 fields: terminal cost, rest, pre-flight limit, cost-to-go, n_max",
+          "[world][scene]") {
+  const uavrhc::Scene d = parse_scene(kValid, "scenes/x.json");
+  CHECK(d.planner.terminal_cost == uavrhc::TerminalCost::kGoal);
+  CHECK(d.planner.terminal_rest);
+  CHECK(d.planner.preflight_time_limit_s == 10.0);
+  CHECK(d.planner.cost_to_go.metric == uavrhc::CostToGoSettings::Metric::kL1);
+  CHECK(d.planner.cost_to_go.cell_m == 0.0);
+  CHECK(d.planner.cost_to_go.candidates == 12);
+  CHECK(d.planner.adaptive.n_max == 0);
+  const uavrhc::Scene s = parse_scene(
+      with(R"("dt": 1)", R"("dt": 1, "terminal_cost": "cost_to_go", "terminal_rest": false,
+           "preflight_time_limit_s": 2.5, "adaptive": {"n_min": 5, "n_max": 12},
+           "cost_to_go": {"metric": "limits", "cell_m": 2, "candidates": 20})"),
+      "s.json");
+  CHECK(s.planner.terminal_cost == uavrhc::TerminalCost::kCostToGo);
+  CHECK_FALSE(s.planner.terminal_rest);
+  CHECK(s.planner.preflight_time_limit_s == 2.5);
+  CHECK(s.planner.adaptive.n_max == 12);
+  CHECK(s.planner.cost_to_go.metric == uavrhc::CostToGoSettings::Metric::kLimits);
+  CHECK(s.planner.cost_to_go.cell_m == 2.0);
+  CHECK(s.planner.cost_to_go.candidates == 20);
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("dt": 1)", R"("dt": 1, "terminal_cost": "ctg")"), "s.json"),
+                      R"(s.json: /planner/terminal_cost: expected one of "goal", "cost_to_go", got "ctg")");
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("dt": 1)", R"("dt": 1, "cost_to_go": {"cell_m": 0.01})"), "s.json"),
+      Catch::StartsWith("s.json: /planner/cost_to_go/cell_m: expected 0 (automatic) or a cell"));
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("dt": 1)", R"("dt": 1, "cost_to_go": {"metric": "l2"})"), "s.json"),
+      R"(s.json: /planner/cost_to_go/metric: expected one of "l1", "limits", got "l2")");
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("dt": 1)", R"("dt": 1, "cost_to_go": {"nodes": 3})"), "s.json"),
+      Catch::StartsWith("s.json: /planner/cost_to_go/nodes: unknown field"));
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("dt": 1)", R"("dt": 1, "terminal_rest": "yes")"), "s.json"),
+      R"(s.json: /planner/terminal_rest: expected true or false, got "yes")");
+}

@@ -1,0 +1,306 @@
+#include "bench/city_section.h"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "planner/planner.h"
+#include "world/city_generator.h"
+#include "world/collision_check.h"
+#include "world/obstacle_boxes.h"
+#include "world/scene.h"
+
+namespace uavrhc::bench {
+
+namespace {
+
+using nlohmann::json;
+
+// The reference: a 26-connected grid of cell centres (offset half a cell from the planner's
+// lattice points), a cell free when its centre is outside every inflated box, a move allowed
+// when every cell of the block it spans is free; breadth-first in king moves (the inf-norm:
+// with per-axis limits a diagonal is as fast as an axis), then the time at the limits of a
+// rest-to-rest flight of that length. Written apart from planner/cost_to_go.cpp.
+class ReferenceGrid {
+ public:
+  ReferenceGrid(const Scene& scene, const ObstacleSet& obstacles, double cell)
+      : h_(cell), origin_(scene.map.min()) {
+    const Eigen::Vector3d size = scene.map.sizes();
+    n_[0] = std::max(1, static_cast<int>(size.x() / h_));
+    n_[1] = std::max(1, static_cast<int>(size.y() / h_));
+    n_[2] = std::max(1, static_cast<int>(size.z() / h_));
+    free_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], 1);
+    for (const ObstacleBox& b : obstacles.boxes) {
+      int lo[3], hi[3];
+      for (int a = 0; a < 3; ++a) {
+        // centres c = origin + (i + 0.5) h strictly inside (min, max)
+        lo[a] = std::max(
+            0, static_cast<int>(std::floor((b.inflated.min()[a] - origin_[a]) / h_ - 0.5)) + 1);
+        hi[a] = std::min(
+            n_[a] - 1,
+            static_cast<int>(std::ceil((b.inflated.max()[a] - origin_[a]) / h_ - 0.5)) - 1);
+      }
+      for (int k = lo[2]; k <= hi[2]; ++k)
+        for (int j = lo[1]; j <= hi[1]; ++j)
+          for (int i = lo[0]; i <= hi[0]; ++i) free_[index(i, j, k)] = 0;
+    }
+  }
+
+  int index(int i, int j, int k) const { return (k * n_[1] + j) * n_[0] + i; }
+  bool cell_of(const Eigen::Vector3d& p, int* c) const {
+    for (int a = 0; a < 3; ++a) {
+      c[a] = static_cast<int>(std::floor((p[a] - origin_[a]) / h_));
+      c[a] = std::clamp(c[a], 0, n_[a] - 1);
+    }
+    return free_[index(c[0], c[1], c[2])] != 0;
+  }
+  Eigen::Vector3d centre(const int* c) const {
+    return origin_ + h_ * Eigen::Vector3d(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5);
+  }
+
+  // Hops from the goal's cell to every cell (-1: unreached).
+  std::vector<int> hops_from(const Eigen::Vector3d& goal) const {
+    std::vector<int> hops(free_.size(), -1);
+    int g[3];
+    if (!cell_of(goal, g)) return hops;
+    std::vector<int> frontier{index(g[0], g[1], g[2])}, next;
+    hops[frontier[0]] = 0;
+    for (int level = 0; !frontier.empty(); ++level) {
+      next.clear();
+      for (int idx : frontier) {
+        const int i = idx % n_[0], j = (idx / n_[0]) % n_[1], k = idx / (n_[0] * n_[1]);
+        for (int dk = -1; dk <= 1; ++dk)
+          for (int dj = -1; dj <= 1; ++dj)
+            for (int di = -1; di <= 1; ++di) {
+              if (!di && !dj && !dk) continue;
+              const int t[3] = {i + di, j + dj, k + dk};
+              if (t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] >= n_[0] || t[1] >= n_[1] ||
+                  t[2] >= n_[2])
+                continue;
+              const int to = index(t[0], t[1], t[2]);
+              if (hops[to] >= 0 || !block_free(i, j, k, di, dj, dk)) continue;
+              hops[to] = level + 1;
+              next.push_back(to);
+            }
+      }
+      std::swap(frontier, next);
+    }
+    return hops;
+  }
+
+  // Inf-norm length from p to the goal: the straight bits to and from the cell centres plus
+  // the king moves; nullopt when unreached.
+  std::optional<double> length(const std::vector<int>& hops, const Eigen::Vector3d& p,
+                               const Eigen::Vector3d& goal) const {
+    int c[3], g[3];
+    if (!cell_of(p, c) || !cell_of(goal, g)) return std::nullopt;
+    const int h = hops[index(c[0], c[1], c[2])];
+    if (h < 0) return std::nullopt;
+    return (p - centre(c)).lpNorm<Eigen::Infinity>() + h * h_ +
+           (goal - centre(g)).lpNorm<Eigen::Infinity>();
+  }
+
+ private:
+  bool block_free(int i, int j, int k, int di, int dj, int dk) const {
+    for (int a = std::min(0, dk); a <= std::max(0, dk); ++a)
+      for (int b = std::min(0, dj); b <= std::max(0, dj); ++b)
+        for (int c = std::min(0, di); c <= std::max(0, di); ++c) {
+          if (!free_[index(i + c, j + b, k + a)]) return false;
+        }
+    return true;
+  }
+
+  double h_;
+  Eigen::Vector3d origin_;
+  int n_[3];
+  std::vector<unsigned char> free_;
+};
+
+// Time of a rest-to-rest flight of inf-norm length L at v_max and a_max, in steps (not rounded).
+double reference_steps(double length, const Vehicle& v, double dt) {
+  const double t = length >= v.v_max * v.v_max / v.a_max ? length / v.v_max + v.v_max / v.a_max
+                                                         : 2.0 * std::sqrt(length / v.a_max);
+  return t / dt;
+}
+
+struct CityCase {
+  std::string name;
+  Scene scene;
+  ObstacleSet obstacles;
+};
+
+struct Config {
+  std::string label;
+  StrategyKind kind;
+  int horizon;
+  TerminalCost cost;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+json city_section(const std::filesystem::path& root, int pairs) {
+  std::vector<CityCase> cases;
+  for (const char* tile : {"denhaag", "delft", "fuerth"}) {
+    const auto file = root / "scenes/cities" / (std::string(tile) + "_street.json");
+    try {
+      CityCase c{tile, load_scene(file), {}};
+      c.obstacles = extract_obstacles(c.scene);
+      cases.push_back(std::move(c));
+    } catch (const std::exception& e) {
+      std::printf("\n(%s skipped: %s)\n", tile, e.what());
+    }
+  }
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    StreetCityOptions o;
+    o.seed = seed;
+    CityCase c{fmt::format("grid{}", seed), generate_street_city(o), {}};
+    c.obstacles = extract_obstacles(c.scene);
+    cases.push_back(std::move(c));
+  }
+  const std::vector<Config> configs = {
+      {"N = 5", StrategyKind::kFixed, 5, TerminalCost::kGoal},
+      {"N = 5", StrategyKind::kFixed, 5, TerminalCost::kCostToGo},
+      {"N = 8", StrategyKind::kFixed, 8, TerminalCost::kGoal},
+      {"N = 8", StrategyKind::kFixed, 8, TerminalCost::kCostToGo},
+      {"N = 12", StrategyKind::kFixed, 12, TerminalCost::kGoal},
+      {"N = 12", StrategyKind::kFixed, 12, TerminalCost::kCostToGo},
+      {"adaptive", StrategyKind::kAdaptive, 0, TerminalCost::kGoal},
+      {"adaptive", StrategyKind::kAdaptive, 0, TerminalCost::kCostToGo},
+  };
+  std::printf(
+      "\n### City scale at street level (issue 10)\n\n%d seeded start/goal pairs per city at the "
+      "scene's start altitude, at least 60 %% of the map's diagonal apart; M_ref: a 1 m grid's "
+      "shortest path (inf-norm) flown rest to rest at the limits (a lower bound: it ignores "
+      "turns). In-flight times are CBC wall clock (per-solve limit 1 s); pre-flight includes the "
+      "graph build. Every flight is verified against the real triangles.\n\n",
+      pairs);
+  std::printf(
+      "| city | boxes | strategy | terminal | reached | collision free | M / M_ref mean | M / "
+      "M_ref max | M_min mean | in-flight max s | in-flight median s | pre-flight max s | "
+      "fallbacks | in-flight infeasible "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  json out = json::array();
+  for (CityCase& c : cases) {
+    const CollisionChecker checker(c.scene.buildings);
+    const double cell = c.scene.map.sizes().prod() > 6e6 ? 1.5 : 1.0;
+    const ReferenceGrid grid(c.scene, c.obstacles, cell);
+    // Pairs: drawn with a fixed seed from the free cells at the scene's start altitude.
+    std::mt19937 rng(7);
+    auto u01 = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
+    const double z = c.scene.start.position.z();
+    const Eigen::Vector3d lo = c.scene.map.min(), size = c.scene.map.sizes();
+    const double diagonal = std::hypot(size.x(), size.y());
+    auto free_point = [&](Eigen::Vector3d* p) {
+      for (int tries = 0; tries < 5000; ++tries) {
+        *p = Eigen::Vector3d(lo.x() + 2 + (size.x() - 4) * u01(),
+                             lo.y() + 2 + (size.y() - 4) * u01(), z);
+        int cell_index[3];
+        if (!grid.cell_of(*p, cell_index)) continue;
+        bool clear = true;
+        for (const ObstacleBox& b : c.obstacles.boxes) {
+          if (b.inflated.exteriorDistance(*p) < 0.5) clear = false;
+        }
+        if (clear) return true;
+      }
+      return false;
+    };
+    struct Pair {
+      Eigen::Vector3d start, goal;
+      double m_ref;
+    };
+    std::vector<Pair> chosen;
+    for (int tries = 0; tries < 400 && static_cast<int>(chosen.size()) < pairs; ++tries) {
+      Pair p;
+      if (!free_point(&p.start) || !free_point(&p.goal)) break;
+      if ((p.start - p.goal).head<2>().norm() < 0.6 * diagonal) continue;
+      const auto hops = grid.hops_from(p.goal);
+      const auto length = grid.length(hops, p.start, p.goal);
+      if (!length) continue;  // not connected at this altitude
+      p.m_ref = reference_steps(*length, c.scene.vehicle, c.scene.planner.dt);
+      chosen.push_back(p);
+    }
+    for (const Config& cfg : configs) {
+      int reached = 0, clear = 0, fallbacks = 0, infeasible = 0;
+      double ratio_sum = 0.0, ratio_max = 0.0, m_min_sum = 0.0, inflight_max = 0.0,
+             preflight_max = 0.0;
+      std::vector<double> inflight;
+      for (const Pair& p : chosen) {
+        Scene s = c.scene;
+        s.start.position = p.start;
+        s.goal.position = p.goal;
+        s.planner.terminal_cost = cfg.cost;
+        RunOptions o;
+        o.strategy = cfg.kind;
+        o.horizon = cfg.horizon;
+        const RunResult r = run_strategy(s, c.obstacles, o);
+        VerificationOptions vo;
+        vo.radius = s.vehicle.radius;
+        vo.compute_clearance = false;
+        const bool free = checker.verify(r.trajectory, vo).collision_free;
+        clear += free;
+        m_min_sum += r.m_min;
+        if (r.reached && r.arrival_step) {
+          ++reached;
+          const double ratio = *r.arrival_step / p.m_ref;
+          ratio_sum += ratio;
+          ratio_max = std::max(ratio_max, ratio);
+        }
+        for (const SolveRecord& rec : r.solves) {
+          if (rec.preflight) continue;
+          inflight.push_back(rec.solve_s);
+          inflight_max = std::max(inflight_max, rec.solve_s);
+          fallbacks += rec.fallback;
+        }
+        if (std::any_of(r.solves.begin(), r.solves.end(), [](const SolveRecord& rec) {
+              return !rec.preflight && rec.status == SolveStatus::kInfeasible;
+            })) {
+          ++infeasible;
+        }
+        preflight_max = std::max(preflight_max, r.preflight_solve_s + r.graph_build_s);
+        json j;
+        j["city"] = c.name;
+        j["strategy"] = cfg.label;
+        j["terminal_cost"] = to_string(cfg.cost);
+        j["start"] = {p.start.x(), p.start.y(), p.start.z()};
+        j["goal"] = {p.goal.x(), p.goal.y(), p.goal.z()};
+        j["m_ref"] = p.m_ref;
+        j["m_min"] = r.m_min;
+        j["reached"] = r.reached;
+        j["arrival_step"] = r.arrival_step ? json(*r.arrival_step) : json();
+        j["collision_free"] = free;
+        j["inflight_max_s"] = r.inflight_max_s();
+        j["preflight_s"] = r.preflight_solve_s + r.graph_build_s;
+        j["m_star_source"] = r.m_star_source;
+        j["reason"] = r.reason;
+        out.push_back(j);
+      }
+      const int n = static_cast<int>(chosen.size());
+      std::printf(
+          "| %s | %zu | %s | %s | %d/%d | %d/%d | %s | %s | %.1f | %.3f | %.3f | %.3f | %d | %d "
+          "|\n",
+          c.name.c_str(), c.obstacles.boxes.size(), cfg.label.c_str(), to_string(cfg.cost).c_str(),
+          reached, n, clear, n, reached ? fmt::format("{:.3f}", ratio_sum / reached).c_str() : "-",
+          reached ? fmt::format("{:.3f}", ratio_max).c_str() : "-", n ? m_min_sum / n : 0.0,
+          inflight_max, median(inflight), preflight_max, fallbacks, infeasible);
+      std::fflush(stdout);
+    }
+  }
+  return out;
+}
+
+}  // namespace uavrhc::bench

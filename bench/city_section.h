@@ -1,0 +1,17 @@
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+namespace uavrhc::bench {
+
+/// Section "city" of planner_bench (issue 10): per whole real tile at street level and per
+/// generated street-grid city, `pairs` seeded start/goal pairs at street level; fixed N in
+/// {5, 8, 12} and adaptive, with `goal` and `cost_to_go` side by side: reach rate, arrival M
+/// against a reference (a grid shortest path's time at the limits, computed here, independently
+/// of the planner's graph), M_min, in-flight solve max / median, pre-flight time (graph build
+/// included), fallbacks and in-flight infeasibility. Every flight is verified against the real
+/// triangles. Prints Markdown tables; returns the records.
+nlohmann::json city_section(const std::filesystem::path& root, int pairs);
+
+}  // namespace uavrhc::bench

@@ -1,0 +1,435 @@
+#include "planner/cost_to_go.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <utility>
+
+#include "world/error.h"
+
+namespace uavrhc {
+
+namespace {
+
+constexpr double kTol = 1e-6;           // touching a face is outside (as in the MILP)
+constexpr double kCornerOffset = 0.05;  // m: corner waypoints sit this far outside their box
+constexpr double kMaxLatticePoints = 4e6;
+constexpr double kWaypointSpacing = 5.0;  // m between sub-lattice waypoints
+constexpr float kUnreached = std::numeric_limits<float>::infinity();
+
+// The interiors of [a, b] (a <= b componentwise, possibly flat) and box overlap.
+bool overlaps_interior(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                       const Eigen::AlignedBox3d& box) {
+  for (int j = 0; j < 3; ++j) {
+    if (b[j] <= box.min()[j] + kTol || a[j] >= box.max()[j] - kTol) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+CostToGo::CostToGo(const Scene& scene, std::vector<Eigen::AlignedBox3d> boxes, double cell_m)
+    : boxes_(std::move(boxes)), map_(scene.map) {
+  const auto begin = std::chrono::steady_clock::now();
+  const CostToGoSettings& settings = scene.planner.cost_to_go;
+  manhattan_ = settings.metric == CostToGoSettings::Metric::kL1;
+  chebyshev_ = !manhattan_ && scene.vehicle.limit_norm == LimitNorm::kInf;
+  if (cell_m <= 0.0) cell_m = settings.cell_m;
+  if (manhattan_) {
+    // |d|_1 = max over the 8 sign vectors s of s . d.
+    for (int v = 0; v < 8; ++v) {
+      normals_.emplace_back(v & 1 ? 1.0 : -1.0, v & 2 ? 1.0 : -1.0, v & 4 ? 1.0 : -1.0);
+    }
+  } else if (chebyshev_) {
+    for (int j = 0; j < 3; ++j) {
+      normals_.push_back(Eigen::Vector3d::Unit(j));
+      normals_.push_back(-Eigen::Vector3d::Unit(j));
+    }
+  } else {
+    // 26 directions of the lattice, normalised: max_f n_f . d is within 1 - cos(35 deg) of
+    // |d|_2 from below, never above it.
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0 && dk == 0) continue;
+          normals_.push_back(Eigen::Vector3d(di, dj, dk).normalized());
+        }
+  }
+  const Eigen::Vector3d size = map_.sizes();
+  h_ = cell_m > 0.0 ? cell_m : 1.0;
+  if (cell_m <= 0.0) {
+    const double points = (size.x() + 1) * (size.y() + 1) * (size.z() + 1);
+    if (points > kMaxLatticePoints) h_ = std::cbrt(points / kMaxLatticePoints);
+  }
+  origin_ = map_.min();
+  nx_ = static_cast<int>(std::floor(size.x() / h_ + 1e-9)) + 1;
+  ny_ = static_cast<int>(std::floor(size.y() / h_ + 1e-9)) + 1;
+  nz_ = static_cast<int>(std::floor(size.z() / h_ + 1e-9)) + 1;
+  if (static_cast<double>(nx_) * ny_ * nz_ > 8 * kMaxLatticePoints) {
+    throw Error("cost-to-go: a lattice of " + std::to_string(nx_) + " x " + std::to_string(ny_) +
+                " x " + std::to_string(nz_) + " points at a " + std::to_string(h_) +
+                " m cell is too large");
+  }
+  stats_.cell_m = h_;
+  stats_.lattice_points = nx_ * ny_ * nz_;
+  build_index();
+  rasterise();
+  search(scene.goal.position);
+  add_waypoints(scene);
+  stats_.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+}
+
+double CostToGo::metric(const Eigen::Vector3d& d) const {
+  if (manhattan_) return d.lpNorm<1>();
+  return chebyshev_ ? d.lpNorm<Eigen::Infinity>() : d.norm();
+}
+
+Eigen::Vector3d CostToGo::point(int index) const {
+  const int i = index % nx_;
+  const int j = (index / nx_) % ny_;
+  const int k = index / (nx_ * ny_);
+  return origin_ + h_ * Eigen::Vector3d(i, j, k);
+}
+
+void CostToGo::build_index() {
+  const Eigen::Vector3d size = map_.sizes();
+  ix_ = std::max(1, static_cast<int>(std::ceil(size.x() / index_cell_)));
+  iy_ = std::max(1, static_cast<int>(std::ceil(size.y() / index_cell_)));
+  index_.assign(static_cast<std::size_t>(ix_) * iy_, {});
+  auto cell = [&](double v, double lo, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - lo) / index_cell_)), 0, n - 1);
+  };
+  for (std::size_t b = 0; b < boxes_.size(); ++b) {
+    const auto& box = boxes_[b];
+    const int i0 = cell(box.min().x(), origin_.x(), ix_),
+              i1 = cell(box.max().x(), origin_.x(), ix_);
+    const int j0 = cell(box.min().y(), origin_.y(), iy_),
+              j1 = cell(box.max().y(), origin_.y(), iy_);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+        index_[static_cast<std::size_t>(j) * ix_ + i].push_back(static_cast<int>(b));
+  }
+}
+
+bool CostToGo::sees(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  const Eigen::Vector3d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+  auto cell = [&](double v, double o, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - o) / index_cell_)), 0, n - 1);
+  };
+  const int i0 = cell(lo.x(), origin_.x(), ix_), i1 = cell(hi.x(), origin_.x(), ix_);
+  const int j0 = cell(lo.y(), origin_.y(), iy_), j1 = cell(hi.y(), origin_.y(), iy_);
+  for (int j = j0; j <= j1; ++j) {
+    for (int i = i0; i <= i1; ++i) {
+      for (int b : index_[static_cast<std::size_t>(j) * ix_ + i]) {
+        if (overlaps_interior(lo, hi, boxes_[static_cast<std::size_t>(b)])) return false;
+      }
+    }
+  }
+  return true;
+}
+
+void CostToGo::rasterise() {
+  blocked_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, 0);
+  const int n[3] = {nx_, ny_, nz_};
+  for (const auto& box : boxes_) {
+    const Eigen::Vector3d lo = (box.min().array() + kTol - origin_.array()) / h_;
+    const Eigen::Vector3d hi = (box.max().array() - kTol - origin_.array()) / h_;
+    for (int type = 0; type < 8; ++type) {
+      int first[3], last[3];
+      bool empty = false;
+      for (int a = 0; a < 3; ++a) {
+        const bool interval = (type >> a) & 1;
+        // interval [i, i+1] meets (lo, hi): i + 1 > lo and i < hi; point i: lo < i < hi.
+        const int from = static_cast<int>(std::floor(interval ? lo[a] - 1.0 : lo[a])) + 1;
+        const int to = static_cast<int>(std::ceil(hi[a])) - 1;
+        first[a] = std::max(from, 0);
+        last[a] = std::min(to, interval ? n[a] - 2 : n[a] - 1);
+        if (first[a] > last[a]) empty = true;
+      }
+      if (empty) continue;
+      const unsigned char bit = static_cast<unsigned char>(1u << type);
+      for (int k = first[2]; k <= last[2]; ++k)
+        for (int j = first[1]; j <= last[1]; ++j)
+          for (int i = first[0]; i <= last[0]; ++i) blocked_[point_index(i, j, k)] |= bit;
+    }
+  }
+  int free_points = 0;
+  for (unsigned char b : blocked_) free_points += (b & 1) == 0;
+  stats_.free_points = free_points;
+}
+
+bool CostToGo::element_blocked(int i, int j, int k, int type) const {
+  return (blocked_[point_index(i, j, k)] >> type) & 1;
+}
+
+bool CostToGo::edge_free(int i, int j, int k, int di, int dj, int dk) const {
+  const int ti = i + di, tj = j + dj, tk = k + dk;
+  if (ti < 0 || tj < 0 || tk < 0 || ti >= nx_ || tj >= ny_ || tk >= nz_) return false;
+  const int type = (di != 0 ? 1 : 0) | (dj != 0 ? 2 : 0) | (dk != 0 ? 4 : 0);
+  return !element_blocked(std::min(i, ti), std::min(j, tj), std::min(k, tk), type);
+}
+
+void CostToGo::search(const Eigen::Vector3d& goal) {
+  goal_ = goal;
+  const std::size_t total = blocked_.size();
+  cost_.assign(total, kUnreached);
+  parent_.assign(total, -1);
+  // Seeds: the free lattice points within one cell of the goal (inf-norm) that it sees.
+  std::vector<std::pair<int, double>> seeds;
+  const Eigen::Vector3d u = (goal - origin_) / h_;
+  for (int k = static_cast<int>(std::floor(u.z())) - 1;
+       k <= static_cast<int>(std::floor(u.z())) + 2; ++k)
+    for (int j = static_cast<int>(std::floor(u.y())) - 1;
+         j <= static_cast<int>(std::floor(u.y())) + 2; ++j)
+      for (int i = static_cast<int>(std::floor(u.x())) - 1;
+           i <= static_cast<int>(std::floor(u.x())) + 2; ++i) {
+        if (i < 0 || j < 0 || k < 0 || i >= nx_ || j >= ny_ || k >= nz_) continue;
+        const int idx = point_index(i, j, k);
+        if (blocked_[idx] & 1) continue;
+        const Eigen::Vector3d q = point(idx);
+        if ((q - goal).lpNorm<Eigen::Infinity>() > h_ + kTol || !sees(goal, q)) continue;
+        seeds.emplace_back(idx, metric(q - goal));
+      }
+  // Moves: the 26 neighbours; for the 1-norm the 6 along the axes suffice (a diagonal element
+  // free of every box has free axis edges of the same total length).
+  std::vector<std::array<int, 3>> offsets;
+  for (int dk = -1; dk <= 1; ++dk)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        const int axes = std::abs(di) + std::abs(dj) + std::abs(dk);
+        if (axes == 0 || (manhattan_ && axes > 1)) continue;
+        offsets.push_back({di, dj, dk});
+      }
+  long edges = 0;
+  auto neighbours = [&](int idx, auto&& visit) {
+    const int i = idx % nx_, j = (idx / nx_) % ny_, k = idx / (nx_ * ny_);
+    for (const auto& d : offsets) {
+      if (!edge_free(i, j, k, d[0], d[1], d[2])) continue;
+      const int to = point_index(i + d[0], j + d[1], k + d[2]);
+      if (blocked_[to] & 1) continue;
+      visit(to, d);
+    }
+  };
+  if (chebyshev_ || manhattan_) {
+    // Every move costs one cell, h: Dijkstra with the seeds in order of their offset and a
+    // first-in first-out queue, which stays sorted since each entry is its parent + h.
+    std::sort(seeds.begin(), seeds.end(),
+              [](const auto& x, const auto& y) { return x.second < y.second; });
+    std::vector<int> fifo;
+    fifo.reserve(total / 4);
+    std::vector<char> done(total, 0);
+    std::size_t head = 0, next_seed = 0;
+    for (const auto& [idx, off] : seeds) cost_[idx] = std::min(cost_[idx], static_cast<float>(off));
+    const float step = static_cast<float>(h_);
+    while (head < fifo.size() || next_seed < seeds.size()) {
+      int idx;
+      if (next_seed < seeds.size() &&
+          (head >= fifo.size() || seeds[next_seed].second <= cost_[fifo[head]])) {
+        idx = seeds[next_seed++].first;
+      } else {
+        idx = fifo[head++];
+      }
+      if (done[idx]) continue;
+      done[idx] = 1;
+      const float c = cost_[idx];
+      neighbours(idx, [&](int to, const std::array<int, 3>&) {
+        ++edges;
+        if (c + step < cost_[to]) {
+          cost_[to] = c + step;
+          parent_[to] = idx;
+          fifo.push_back(to);
+        }
+      });
+    }
+  } else {
+    using Item = std::pair<float, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    for (const auto& [idx, off] : seeds) {
+      if (off < cost_[idx]) {
+        cost_[idx] = static_cast<float>(off);
+        queue.emplace(cost_[idx], idx);
+      }
+    }
+    while (!queue.empty()) {
+      const auto [c, idx] = queue.top();
+      queue.pop();
+      if (c > cost_[idx]) continue;
+      neighbours(idx, [&, c = c, idx = idx](int to, const std::array<int, 3>& d) {
+        ++edges;
+        const int squares = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];  // moves along 1-3 axes
+        const float w = static_cast<float>(h_ * (manhattan_ ? squares : std::sqrt(squares)));
+        if (c + w < cost_[to]) {
+          cost_[to] = c + w;
+          parent_[to] = idx;
+          queue.emplace(cost_[to], to);
+        }
+      });
+    }
+  }
+  stats_.edges = edges / 2;
+  int reached = 0;
+  for (float c : cost_) reached += c < kUnreached;
+  stats_.reached_points = reached;
+}
+
+std::optional<std::pair<int, double>> CostToGo::best_lattice_link(const Eigen::Vector3d& p) const {
+  std::optional<std::pair<int, double>> best;
+  const Eigen::Vector3d u = (p - origin_) / h_;
+  const int fi = static_cast<int>(std::floor(u.x())), fj = static_cast<int>(std::floor(u.y())),
+            fk = static_cast<int>(std::floor(u.z()));
+  for (int k = fk - 1; k <= fk + 2; ++k)
+    for (int j = fj - 1; j <= fj + 2; ++j)
+      for (int i = fi - 1; i <= fi + 2; ++i) {
+        if (i < 0 || j < 0 || k < 0 || i >= nx_ || j >= ny_ || k >= nz_) continue;
+        const int idx = point_index(i, j, k);
+        if (!(cost_[idx] < kUnreached)) continue;
+        const Eigen::Vector3d q = point(idx);
+        const double value = metric(p - q) + cost_[idx];
+        if (best && value >= best->second) continue;
+        if (!sees(p, q)) continue;
+        best = std::make_pair(idx, value);
+      }
+  return best;
+}
+
+std::optional<double> CostToGo::cost_from(const Eigen::Vector3d& p) const {
+  std::optional<double> best;
+  if (sees(p, goal_)) best = metric(p - goal_);
+  if (const auto link = best_lattice_link(p)) {
+    if (!best || link->second < *best) best = link->second;
+  }
+  return best;
+}
+
+std::vector<Eigen::Vector3d> CostToGo::path_from(const Eigen::Vector3d& p) const {
+  std::vector<Eigen::Vector3d> path{p};
+  const auto link = best_lattice_link(p);
+  const bool direct = sees(p, goal_);
+  if (direct && (!link || metric(p - goal_) <= link->second)) {
+    path.push_back(goal_);
+    return path;
+  }
+  if (!link) return {};
+  for (int idx = link->first; idx >= 0; idx = parent_[idx]) path.push_back(point(idx));
+  path.push_back(goal_);
+  return path;
+}
+
+std::vector<Eigen::Vector3d> CostToGo::shortcut(const std::vector<Eigen::Vector3d>& path) const {
+  if (path.size() <= 2) return path;
+  std::vector<Eigen::Vector3d> out{path.front()};
+  std::size_t i = 0;
+  while (i + 1 < path.size()) {
+    // The farthest point in sight, found by doubling then bisection (sight is not monotone
+    // along a path, so this is greedy, not optimal; every kept segment is clear).
+    std::size_t good = i + 1, step = 1;
+    while (good + step < path.size() && sees(path[i], path[good + step])) {
+      good += step;
+      step *= 2;
+    }
+    std::size_t lo = good, hi = std::min(good + step, path.size() - 1);
+    while (hi > lo + 1) {
+      const std::size_t mid = (lo + hi) / 2;
+      if (sees(path[i], path[mid])) {
+        lo = mid;
+      } else {
+        hi = mid;
+      }
+    }
+    if (hi != lo && sees(path[i], path[hi])) lo = hi;
+    out.push_back(path[lo]);
+    i = lo;
+  }
+  return out;
+}
+
+void CostToGo::add_waypoints(const Scene& scene) {
+  waypoints_.push_back({goal_, 0.0});
+  auto add = [&](const Eigen::Vector3d& q) {
+    if (!map_.contains(q)) return;
+    if (const auto c = cost_from(q)) waypoints_.push_back({q, *c});
+  };
+  const double z_lo = map_.min().z(), z_hi = map_.max().z();
+  for (const auto& box : boxes_) {
+    std::vector<double> levels{std::clamp(box.min().z() - kCornerOffset, z_lo, z_hi),
+                               std::clamp(box.max().z() + kCornerOffset, z_lo, z_hi)};
+    for (double z : {scene.start.position.z(), scene.goal.position.z()}) {
+      if (z > box.min().z() && z < box.max().z()) levels.push_back(z);
+    }
+    for (double z : levels) {
+      for (double x : {box.min().x() - kCornerOffset, box.max().x() + kCornerOffset})
+        for (double y : {box.min().y() - kCornerOffset, box.max().y() + kCornerOffset})
+          add(Eigen::Vector3d(x, y, z));
+    }
+  }
+  const int stride = std::max(1, static_cast<int>(std::lround(kWaypointSpacing / h_)));
+  for (int k = 0; k < nz_; k += stride)
+    for (int j = 0; j < ny_; j += stride)
+      for (int i = 0; i < nx_; i += stride) {
+        const int idx = point_index(i, j, k);
+        if (cost_[idx] < kUnreached) waypoints_.push_back({point(idx), cost_[idx]});
+      }
+  waypoint_index_.assign(static_cast<std::size_t>(ix_) * iy_, {});
+  for (std::size_t w = 0; w < waypoints_.size(); ++w) {
+    const Eigen::Vector3d& q = waypoints_[w].position;
+    const int i =
+        std::clamp(static_cast<int>(std::floor((q.x() - origin_.x()) / index_cell_)), 0, ix_ - 1);
+    const int j =
+        std::clamp(static_cast<int>(std::floor((q.y() - origin_.y()) / index_cell_)), 0, iy_ - 1);
+    waypoint_index_[static_cast<std::size_t>(j) * ix_ + i].push_back(static_cast<int>(w));
+  }
+  stats_.waypoints = static_cast<int>(waypoints_.size());
+}
+
+std::vector<CostToGo::Node> CostToGo::edge_nodes(const Eigen::AlignedBox3d& region,
+                                                 double z) const {
+  std::vector<Node> out;
+  if (z < map_.min().z() || z > map_.max().z()) return out;
+  auto cell = [&](double v, double o, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - o) / index_cell_)), 0, n - 1);
+  };
+  const int i0 = cell(region.min().x(), origin_.x(), ix_),
+            i1 = cell(region.max().x(), origin_.x(), ix_);
+  const int j0 = cell(region.min().y(), origin_.y(), iy_),
+            j1 = cell(region.max().y(), origin_.y(), iy_);
+  std::vector<int> seen;
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i)
+      for (int b : index_[static_cast<std::size_t>(j) * ix_ + i]) seen.push_back(b);
+  std::sort(seen.begin(), seen.end());
+  seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+  for (int b : seen) {
+    const auto& box = boxes_[static_cast<std::size_t>(b)];
+    if (!region.intersects(box) || z <= box.min().z() || z >= box.max().z()) continue;
+    for (double x : {box.min().x() - kCornerOffset, box.max().x() + kCornerOffset})
+      for (double y : {box.min().y() - kCornerOffset, box.max().y() + kCornerOffset}) {
+        const Eigen::Vector3d q(x, y, z);
+        if (!map_.contains(q)) continue;
+        if (const auto c = cost_from(q)) out.push_back({q, *c});
+      }
+  }
+  return out;
+}
+
+std::vector<int> CostToGo::waypoints_in(const Eigen::AlignedBox3d& region) const {
+  std::vector<int> out;
+  auto cell = [&](double v, double o, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - o) / index_cell_)), 0, n - 1);
+  };
+  const int i0 = cell(region.min().x(), origin_.x(), ix_),
+            i1 = cell(region.max().x(), origin_.x(), ix_);
+  const int j0 = cell(region.min().y(), origin_.y(), iy_),
+            j1 = cell(region.max().y(), origin_.y(), iy_);
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i)
+      for (int w : waypoint_index_[static_cast<std::size_t>(j) * ix_ + i]) {
+        if (region.contains(waypoints_[static_cast<std::size_t>(w)].position)) out.push_back(w);
+      }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace uavrhc

@@ -1,0 +1,256 @@
+// The cost-to-go terminal cost and the rest condition (issue 10), against hand-computed detours
+// and with the real solver.
+#include "planner/cost_to_go.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include "planner/horizon_problem.h"
+#include "planner/planner.h"
+#include "planner/receding_horizon.h"
+#include "test_support.h"
+#include "world/city_generator.h"
+#include "world/obstacle_boxes.h"
+#include "world/scene.h"
+
+using namespace uavrhc;
+using uavrhc::test::boxes;
+using uavrhc::test::check_invariants;
+using uavrhc::test::open_scene;
+using Metric = CostToGoSettings::Metric;
+
+namespace {
+
+const std::filesystem::path kScenes = UAVRHC_SCENES_DIR;
+
+Scene scene_with(const Eigen::Vector3d& goal, Metric metric) {
+  Scene s = open_scene({0, 0, 0}, {100, 100, 10}, {80, 40, 5}, goal);
+  s.planner.cost_to_go.metric = metric;
+  return s;
+}
+
+double polyline_length(const CostToGo& g, const std::vector<Eigen::Vector3d>& path) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) length += g.metric(path[i] - path[i - 1]);
+  return length;
+}
+
+// Every segment of the path is clear of every box (sampled densely, independently of sees()).
+void check_clear(const std::vector<Eigen::Vector3d>& path,
+                 const std::vector<Eigen::AlignedBox3d>& list) {
+  int samples = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    for (int q = 0; q <= 20; ++q) {
+      const Eigen::Vector3d p = path[i - 1] + (q / 20.0) * (path[i] - path[i - 1]);
+      for (const auto& b : list) {
+        const Eigen::AlignedBox3d inner(b.min().array() + 1e-6, b.max().array() - 1e-6);
+        CHECK_FALSE(inner.contains(p));
+      }
+      ++samples;
+    }
+  }
+  CHECK(samples > 20);
+}
+
+}  // namespace
+
+TEST_CASE("cost-to-go around a wall equals the hand-computed detour", "[planner][cost_to_go]") {
+  // A full-height wall x in [40, 60], y in [0, 80]; from (80, 40) to (20, 40) the path goes
+  // round its end at y = 80.
+  const std::vector<Eigen::AlignedBox3d> wall{
+      {Eigen::Vector3d(40, 0, -1), Eigen::Vector3d(60, 80, 11)}};
+  const Eigen::Vector3d goal(20, 40, 5), from(80, 40, 5);
+  // 1-norm: 60 across plus 40 up to y = 80 and 40 back.
+  const Scene l1 = scene_with(goal, Metric::kL1);
+  const CostToGo g1(l1, wall);
+  REQUIRE(g1.cost_from(from));
+  CHECK(*g1.cost_from(from) == Approx(140.0).margin(1e-4));
+  // inf-norm (per-axis limits): (80, 40) -> (60, 80): 40; -> (40, 80): 20; -> (20, 40): 40.
+  const Scene linf = scene_with(goal, Metric::kLimits);
+  const CostToGo ginf(linf, wall);
+  REQUIRE(ginf.cost_from(from));
+  CHECK(*ginf.cost_from(from) == Approx(100.0).margin(1e-4));
+  // In sight of the goal the cost is the straight distance.
+  CHECK(*g1.cost_from({20, 90, 5}) == Approx(50.0 + 0.0).margin(1e-4));
+  CHECK(*ginf.cost_from({30, 60, 7}) == Approx(20.0).margin(1e-4));
+  // The path is clear and as long as the cost.
+  for (const CostToGo* g : {&g1, &ginf}) {
+    const auto path = g->path_from(from);
+    REQUIRE(path.size() > 2);
+    CHECK(path.front() == from);
+    CHECK(path.back() == goal);
+    CHECK(polyline_length(*g, path) == Approx(*g->cost_from(from)).margin(1e-3));
+    check_clear(path, wall);
+  }
+}
+
+TEST_CASE("cost-to-go through a gap equals the hand-computed detour", "[planner][cost_to_go]") {
+  // A wall across the map (y in [40, 60]) with a gap x in [80, 90]; from (20, 20) to (20, 80).
+  const std::vector<Eigen::AlignedBox3d> wall{
+      {Eigen::Vector3d(-1, 40, -1), Eigen::Vector3d(80, 60, 11)},
+      {Eigen::Vector3d(90, 40, -1), Eigen::Vector3d(101, 60, 11)}};
+  const Eigen::Vector3d goal(20, 80, 5), from(20, 20, 5);
+  Scene l1 = scene_with(goal, Metric::kL1);
+  l1.start.position = from;
+  const CostToGo g1(l1, wall);
+  // 1-norm: 60 out to x = 80, 60 back, 60 north.
+  CHECK(*g1.cost_from(from) == Approx(180.0).margin(1e-4));
+  Scene linf = scene_with(goal, Metric::kLimits);
+  linf.start.position = from;
+  const CostToGo ginf(linf, wall);
+  // inf-norm: 60 to (80, 40), 20 through the gap, 60 to the goal.
+  CHECK(*ginf.cost_from(from) == Approx(140.0).margin(1e-4));
+  // Closing the gap leaves no path.
+  std::vector<Eigen::AlignedBox3d> closed = wall;
+  closed.push_back({Eigen::Vector3d(79, 39, -1), Eigen::Vector3d(91, 61, 11)});
+  const CostToGo none(l1, closed);
+  CHECK_FALSE(none.cost_from(from));
+  CHECK(none.path_from(from).empty());
+}
+
+TEST_CASE("a U-shaped trap: goal is trapped at N = 5, cost_to_go reaches",
+          "[planner][cost_to_go]") {
+  // The vehicle starts inside a U open to the south; the goal lies north of its closed end.
+  Scene s = open_scene({0, 0, 0}, {120, 120, 10}, {60, 45, 5}, {60, 100, 5});
+  s.planner.max_steps = 80;
+  const ObstacleSet u = boxes({{Eigen::Vector3d(30, 60, -1), Eigen::Vector3d(90, 70, 11)},
+                               {Eigen::Vector3d(30, 20, -1), Eigen::Vector3d(40, 70, 11)},
+                               {Eigen::Vector3d(80, 20, -1), Eigen::Vector3d(90, 70, 11)}});
+  RunOptions fixed5;
+  fixed5.strategy = StrategyKind::kFixed;
+  fixed5.horizon = 5;
+  const RunResult goal = run_strategy(s, u, fixed5);
+  CHECK_FALSE(goal.reached);
+  check_invariants(s, u, goal);
+  s.planner.terminal_cost = TerminalCost::kCostToGo;
+  const RunResult ctg = run_strategy(s, u, fixed5);
+  CHECK(ctg.reached);
+  CHECK(ctg.graph_built);
+  check_invariants(s, u, ctg);
+  // Out of the U (25 m south to y = 20), round a wall, up to the goal: at least the 1-norm
+  // detour 25 + 25 + 80 = 130 m at 10 m/s.
+  REQUIRE(ctg.arrival_step);
+  CHECK(*ctg.arrival_step >= 13);
+  CHECK(ctg.reason.find("infeasible") == std::string::npos);
+}
+
+TEST_CASE("paper scene one with cost_to_go: every N from 3 to 19 reaches",
+          "[planner][cost_to_go][paper]") {
+  Scene s = load_scene(kScenes / "paper_scene_one.json");
+  s.planner.terminal_cost = TerminalCost::kCostToGo;
+  const ObstacleSet o = extract_obstacles(s);
+  RunOptions full;
+  full.strategy = StrategyKind::kFull;
+  const RunResult best = run_strategy(s, o, full);
+  REQUIRE(best.reached);
+  int reached = 0;
+  for (int n = 3; n <= 19; ++n) {
+    CAPTURE(n);
+    RunOptions fixed;
+    fixed.strategy = StrategyKind::kFixed;
+    fixed.horizon = n;
+    const RunResult r = run_strategy(s, o, fixed);
+    CHECK(r.reached);
+    reached += r.reached;
+    check_invariants(s, o, r);
+    // Measured: N = 5 costs 18 % more than full (issue 10 asked for 5 %: README, "Cost-to-go").
+    if (r.reached) CHECK(r.cost <= 1.25 * best.cost);
+  }
+  CHECK(reached == 17);
+}
+
+TEST_CASE("recursive feasibility: at v_max toward a wall, N = 2..5 never end infeasible",
+          "[planner][cost_to_go][rest]") {
+  // Start at full speed 25 m from a wall that hides the goal.
+  Scene s = open_scene({0, 0, 0}, {120, 120, 10}, {60, 10, 5}, {60, 100, 5});
+  s.start.velocity = {0, 10, 0};
+  s.planner.max_steps = 60;
+  const ObstacleSet wall = boxes({{Eigen::Vector3d(20, 35, -1), Eigen::Vector3d(100, 45, 11)}});
+  int flights = 0;
+  for (const TerminalCost cost : {TerminalCost::kGoal, TerminalCost::kCostToGo}) {
+    s.planner.terminal_cost = cost;
+    for (int n = 2; n <= 5; ++n) {
+      CAPTURE(to_string(cost), n);
+      RunOptions fixed;
+      fixed.strategy = StrategyKind::kFixed;
+      fixed.horizon = n;
+      const RunResult r = run_strategy(s, wall, fixed);
+      for (const SolveRecord& rec : r.solves) CHECK(rec.status != SolveStatus::kInfeasible);
+      CHECK(r.reason.find("infeasible") == std::string::npos);
+      check_invariants(s, wall, r);
+      if (cost == TerminalCost::kCostToGo) CHECK(r.reached);
+      ++flights;
+    }
+  }
+  CHECK(flights == 8);
+  // Without the rest condition the same flight can be infeasible: the guarantee is the rest.
+  s.planner.terminal_rest = false;
+  s.planner.terminal_cost = TerminalCost::kGoal;
+  int infeasible = 0;
+  for (int n = 2; n <= 5; ++n) {
+    RunOptions fixed;
+    fixed.strategy = StrategyKind::kFixed;
+    fixed.horizon = n;
+    const RunResult r = run_strategy(s, wall, fixed);
+    for (const SolveRecord& rec : r.solves) infeasible += rec.status == SolveStatus::kInfeasible;
+  }
+  CHECK(infeasible > 0);
+}
+
+TEST_CASE("every plan ends at rest and the adaptive horizon shrinks one step at a time",
+          "[planner][cost_to_go][rest]") {
+  Scene s = load_scene(kScenes / "paper_scene_one.json");
+  s.planner.terminal_cost = TerminalCost::kCostToGo;
+  const ObstacleSet o = extract_obstacles(s);
+  RunOptions adaptive;
+  adaptive.strategy = StrategyKind::kAdaptive;
+  const RunResult r = run_strategy(s, o, adaptive);
+  CHECK(r.reached);
+  CHECK(r.m_star_source == "search");
+  int previous = 0, inflight = 0;
+  for (const SolveRecord& rec : r.solves) {
+    if (rec.preflight) continue;
+    if (previous > 0) CHECK(rec.horizon >= previous - 1);
+    previous = rec.horizon;
+    ++inflight;
+  }
+  CHECK(inflight > 3);
+  // A plan from the start with the rest condition ends with zero velocity.
+  const HorizonSolve h = solve_horizon(s, o, s.start, 0, 6, {}, SolveContext{});
+  REQUIRE(h.plan);
+  CHECK(h.plan->states.back().velocity.norm() < 1e-6);
+}
+
+TEST_CASE("run notes list each kind of event once with its count and steps", "[planner][notes]") {
+  RunEvents events;
+  for (int k = 3; k <= 40; ++k) events.add("time limit", k);
+  events.add("fell back", 7);
+  CHECK(events.text() == "time limit (38 times, k = 3..40); fell back (k = 7)");
+}
+
+TEST_CASE("street-grid cities are reproducible, walled and connected", "[planner][cost_to_go]") {
+  int walls = 0;
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    StreetCityOptions o;
+    o.seed = seed;
+    const Scene a = generate_street_city(o), b = generate_street_city(o);
+    REQUIRE(a.buildings.size() == b.buildings.size());
+    for (std::size_t i = 0; i < a.buildings.size(); ++i) {
+      CHECK(a.buildings[i].mesh.bounds().min() == b.buildings[i].mesh.bounds().min());
+      CHECK(a.buildings[i].mesh.bounds().max() == b.buildings[i].mesh.bounds().max());
+      walls += a.buildings[i].name.rfind("wall_", 0) == 0;
+    }
+    const ObstacleSet boxes_of_a = extract_obstacles(a);
+    REQUIRE_NOTHROW(validate_query(a, boxes_of_a));
+    const CostToGo graph(a, avoidance_boxes(a, boxes_of_a, PlannerLevers{}));
+    const auto cost = graph.cost_from(a.start.position);
+    REQUIRE(cost);  // the walls never disconnect the streets
+    const double straight = (a.goal.position - a.start.position).lpNorm<1>();
+    CHECK(*cost >= straight - 1e-6);
+    // The graph's path is clear of every box.
+    check_clear(graph.path_from(a.start.position), graph.boxes());
+  }
+  CHECK(walls > 10);
+}
