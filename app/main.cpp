@@ -15,6 +15,7 @@
 
 #include "app/figures.h"
 #include "app/report.h"
+#include "app/viewer_output.h"
 #include "planner/planner.h"
 #include "world/collision_check.h"
 #include "world/error.h"
@@ -110,7 +111,7 @@ int outcome_status(const app::StrategyOutcome& o) {
 
 int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::string& strategy,
             int horizon, std::optional<fs::path> out, bool no_render, bool quiet, bool verbose,
-            std::optional<fs::path> export_dir) {
+            std::optional<fs::path> export_dir, bool no_viewer) {
   Scene scene = load_scene(scene_file);
   overrides.apply(&scene);
   const ObstacleSet obstacles = extract_obstacles(scene);
@@ -130,6 +131,7 @@ int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::s
   if (!no_render) {
     app::write_run_figures(scene, obstacles, o, dir);
   }
+  if (!no_viewer) app::write_run_viewer(scene, obstacles, o, dir);
   if (!quiet) {
     std::cout << app::human_summary(scene, o) << "  outputs in " << dir.string() << "\n";
   }
@@ -157,7 +159,7 @@ std::vector<int> parse_horizons(const std::string& text) {
 
 int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
                 const std::string& horizons_text, std::optional<fs::path> out, bool no_render,
-                bool quiet, bool verbose) {
+                bool quiet, bool verbose, bool no_viewer) {
   const std::vector<int> horizons = parse_horizons(horizons_text);
   Scene scene = load_scene(scene_file);
   overrides.apply(&scene);
@@ -198,6 +200,7 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
   const std::string table = app::table_markdown(scene, outcomes);
   write_file_atomically(dir / "table.md", table);
   if (!no_render) app::write_compare_figures(scene, obstacles, outcomes, dir);
+  if (!no_viewer) app::write_compare_viewer(scene, obstacles, outcomes, dir);
   if (!quiet) std::cout << table << "\noutputs in " << dir.string() << "\n";
   // compare succeeds when every planned trajectory is collision free; strategies that do not
   // reach the goal (small N) are a finding of the comparison, not a failure.
@@ -315,6 +318,22 @@ int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajecto
   return kExitOk;
 }
 
+int cmd_view(const fs::path& scene_file, const std::vector<fs::path>& trajectories,
+             std::optional<fs::path> out, bool opaque, std::optional<std::string> title) {
+  const Scene scene = load_scene(scene_file);
+  std::vector<std::pair<Trajectory, std::string>> paths;
+  for (const fs::path& t : trajectories) {
+    std::string label = t.parent_path().filename().string();
+    if (label.empty()) label = t.stem().string();
+    paths.emplace_back(read_trajectory_csv(t), label);
+  }
+  const fs::path file = out.value_or(default_out(scene_file, "") / "viewer.html");
+  app::write_view(scene, extract_obstacles(scene), paths, !opaque, title.value_or(scene.name),
+                  file);
+  std::cout << file.string() << "\n";
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -327,7 +346,7 @@ int main(int argc, char** argv) {
   int horizon = 0;
   std::optional<std::string> out, export_dir, title;
   bool no_render = false, quiet = false, verbose = false, as_json = false, boxes_too = false,
-       show_boxes = false, opaque = false;
+       show_boxes = false, opaque = false, no_viewer = false;
   std::string trajectory_file;
   std::vector<std::string> trajectory_files;
   Overrides overrides;
@@ -339,6 +358,7 @@ int main(int argc, char** argv) {
   run->add_option("--horizon", horizon, "N for --strategy fixed");
   run->add_option("--out", out, "output folder (default output/<scene>_<strategy>)");
   run->add_flag("--no-render", no_render, "do not write the PNG figures");
+  run->add_flag("--no-viewer", no_viewer, "do not write viewer.html");
   run->add_flag("--quiet", quiet, "print nothing on success");
   run->add_flag("--verbose", verbose, "show CBC's log");
   run->add_option("--export-model", export_dir, "write every horizon MILP as .lp and .mps here");
@@ -350,6 +370,7 @@ int main(int argc, char** argv) {
   compare->add_option("--horizons", horizons, "fixed horizons, comma-separated");
   compare->add_option("--out", out, "output folder (default output/<scene>)");
   compare->add_flag("--no-render", no_render, "do not write the PNG figures");
+  compare->add_flag("--no-viewer", no_viewer, "do not write viewer.html");
   compare->add_flag("--quiet", quiet, "print nothing on success");
   compare->add_flag("--verbose", verbose, "show CBC's log");
   overrides.add_to(compare);
@@ -370,6 +391,13 @@ int main(int argc, char** argv) {
   render->add_flag("--boxes", show_boxes, "draw the planner's boxes as wireframes");
   render->add_flag("--opaque", opaque, "opaque buildings (default translucent)");
   render->add_option("--title", title, "figure title (default the scene name)");
+
+  CLI::App* view_cmd = cli.add_subcommand("view", "write an interactive 3-D viewer (one HTML file)");
+  view_cmd->add_option("SCENE", scene_file, "scene file (JSON)")->required();
+  view_cmd->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
+  view_cmd->add_option("--out", out, "HTML file (default output/<scene>/viewer.html)");
+  view_cmd->add_flag("--opaque", opaque, "opaque buildings at start (default translucent)");
+  view_cmd->add_option("--title", title, "page title (default the scene name)");
 
   CLI::App* boxes = cli.add_subcommand("boxes", "the planner's obstacle boxes");
   boxes->add_option("SCENE", scene_file, "scene file (JSON)")->required();
@@ -392,14 +420,18 @@ int main(int argc, char** argv) {
     };
     if (run->parsed()) {
       return cmd_run(scene_file, overrides, strategy, horizon, opt_path(out), no_render, quiet,
-                     verbose, opt_path(export_dir));
+                     verbose, opt_path(export_dir), no_viewer);
     }
     if (compare->parsed()) {
       return cmd_compare(scene_file, overrides, horizons, opt_path(out), no_render, quiet,
-                         verbose);
+                         verbose, no_viewer);
     }
     if (verify->parsed()) return cmd_verify(scene_file, trajectory_file, boxes_too, quiet);
     if (boxes->parsed()) return cmd_boxes(scene_file, as_json);
+    if (view_cmd->parsed()) {
+      std::vector<fs::path> files(trajectory_files.begin(), trajectory_files.end());
+      return cmd_view(scene_file, files, opt_path(out), opaque, title);
+    }
     if (render->parsed()) {
       std::vector<fs::path> files(trajectory_files.begin(), trajectory_files.end());
       return cmd_render(scene_file, files, view, size, opt_path(out), show_boxes, opaque, title);

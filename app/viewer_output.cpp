@@ -1,0 +1,50 @@
+#include "app/viewer_output.h"
+
+#include <fmt/format.h>
+
+#include "render/viewer_html.h"
+
+namespace uavrhc::app {
+namespace {
+
+// The terrain layer stays empty until scene files can mark terrain meshes (issue 11).
+ViewerRequest request_for(const Scene& scene, const ObstacleSet& obstacles) {
+  ViewerRequest request;
+  request.scene = &scene;
+  request.boxes = &obstacles;
+  request.translucent_buildings = true;
+  return request;
+}
+
+}  // namespace
+
+void write_run_viewer(const Scene& scene, const ObstacleSet& obstacles,
+                      const StrategyOutcome& outcome, const std::filesystem::path& dir) {
+  ViewerRequest request = request_for(scene, obstacles);
+  request.paths = {PathInput{outcome.result.trajectory, strategy_label(outcome.result), {}}};
+  request.title = fmt::format("{}: {}", scene.name, strategy_label(outcome.result));
+  write_viewer_html(dir / "viewer.html", request);
+}
+
+void write_compare_viewer(const Scene& scene, const ObstacleSet& obstacles,
+                          const std::vector<StrategyOutcome>& outcomes,
+                          const std::filesystem::path& dir) {
+  ViewerRequest request = request_for(scene, obstacles);
+  for (const StrategyOutcome& o : outcomes) {
+    request.paths.push_back(PathInput{o.result.trajectory, strategy_label(o.result), {}});
+  }
+  request.title = fmt::format("{}: all strategies", scene.name);
+  write_viewer_html(dir / "viewer.html", request);
+}
+
+void write_view(const Scene& scene, const ObstacleSet& obstacles,
+                const std::vector<std::pair<Trajectory, std::string>>& paths, bool translucent,
+                const std::string& title, const std::filesystem::path& file) {
+  ViewerRequest request = request_for(scene, obstacles);
+  for (const auto& [trajectory, label] : paths) request.paths.push_back({trajectory, label, {}});
+  request.translucent_buildings = translucent;
+  request.title = title;
+  write_viewer_html(file, request);
+}
+
+}  // namespace uavrhc::app

@@ -1,0 +1,335 @@
+#include "render/viewer_html.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string_view>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "world/error.h"
+#include "world/file_io.h"
+
+namespace uavrhc {
+namespace render_detail {
+// Defined in the generated viewer_assets.cpp (render/tools/embed_files.cpp).
+std::string_view viewer_template_html();
+std::string_view viewer_js();
+std::string_view three_license();
+std::string_view three_min_js();
+std::string_view orbit_controls_js();
+}  // namespace render_detail
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+std::string base64(const std::string& bytes) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const std::uint32_t v = static_cast<std::uint8_t>(bytes[i]) << 16 |
+                            static_cast<std::uint8_t>(bytes[i + 1]) << 8 |
+                            static_cast<std::uint8_t>(bytes[i + 2]);
+    out += kAlphabet[v >> 18];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  const std::size_t rest = bytes.size() - i;
+  if (rest > 0) {
+    std::uint32_t v = static_cast<std::uint8_t>(bytes[i]) << 16;
+    if (rest == 2) v |= static_cast<std::uint8_t>(bytes[i + 1]) << 8;
+    out += kAlphabet[v >> 18];
+    out += kAlphabet[(v >> 12) & 63];
+    out += rest == 2 ? kAlphabet[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+// Little-endian binary writers (the page reads the buffers as typed arrays: every browser
+// platform is little-endian).
+void put_u32(std::string* out, std::uint32_t v) {
+  for (int b = 0; b < 4; ++b) out->push_back(static_cast<char>((v >> (8 * b)) & 0xff));
+}
+void put_f64(std::string* out, double d) {
+  std::uint64_t v;
+  std::memcpy(&v, &d, sizeof v);
+  for (int b = 0; b < 8; ++b) out->push_back(static_cast<char>((v >> (8 * b)) & 0xff));
+}
+
+Json vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+Json rgb(const Rgb& c) { return Json::array({c[0], c[1], c[2]}); }
+
+struct QuantKey {
+  std::int64_t x, y, z;
+  bool operator==(const QuantKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+struct QuantKeyHash {
+  std::size_t operator()(const QuantKey& k) const {
+    std::size_t h = 1469598103934665603ull;
+    for (std::int64_t v : {k.x, k.y, k.z}) h = (h ^ static_cast<std::size_t>(v)) * 1099511628211ull;
+    return h;
+  }
+};
+
+// One layer of triangles (buildings or terrain) as one indexed mesh: positions snapped to the
+// quantum grid, vertices shared by position (first occurrence order, so deterministic),
+// triangles that collapse on the grid dropped.
+Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
+                const std::string& what) {
+  std::vector<QuantKey> vertices;
+  std::vector<std::uint32_t> indices;
+  std::unordered_map<QuantKey, std::uint32_t, QuantKeyHash> index_of;
+  const double limit = 9.0e15;
+  auto snap = [&](const Eigen::Vector3d& p) {
+    QuantKey k{};
+    std::int64_t* out[3] = {&k.x, &k.y, &k.z};
+    for (int i = 0; i < 3; ++i) {
+      const double q = std::round(p[i] / quantum);
+      if (!std::isfinite(q) || std::abs(q) > limit) {
+        throw Error(fmt::format("viewer: {} vertex ({}, {}, {}) is not finite or too far from the "
+                                "origin for a {} m grid",
+                                what, p.x(), p.y(), p.z(), quantum));
+      }
+      *out[i] = static_cast<std::int64_t>(q);
+    }
+    return k;
+  };
+  for (const TriangleMesh* mesh : meshes) {
+    for (const auto& tri : mesh->triangles) {
+      std::uint32_t id[3];
+      for (int c = 0; c < 3; ++c) {
+        const QuantKey key = snap(mesh->vertices[tri[c]]);
+        auto [it, added] = index_of.emplace(key, static_cast<std::uint32_t>(vertices.size()));
+        if (added) vertices.push_back(key);
+        id[c] = it->second;
+      }
+      if (id[0] == id[1] || id[1] == id[2] || id[0] == id[2]) continue;
+      indices.insert(indices.end(), id, id + 3);
+    }
+  }
+  if (indices.empty()) return nullptr;
+  QuantKey lo{std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::max(),
+              std::numeric_limits<std::int64_t>::max()};
+  QuantKey hi{std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::min(),
+              std::numeric_limits<std::int64_t>::min()};
+  for (const QuantKey& v : vertices) {
+    lo = {std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z)};
+    hi = {std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
+  }
+  const std::int64_t span = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  if (span > std::numeric_limits<std::int32_t>::max()) {
+    throw Error(fmt::format("viewer: {} spans {} m: too large for int32 positions on a {} m grid",
+                            what, span * quantum, quantum));
+  }
+  std::string positions;
+  positions.reserve(vertices.size() * 12);
+  for (const QuantKey& v : vertices) {
+    put_u32(&positions, static_cast<std::uint32_t>(v.x - lo.x));
+    put_u32(&positions, static_cast<std::uint32_t>(v.y - lo.y));
+    put_u32(&positions, static_cast<std::uint32_t>(v.z - lo.z));
+  }
+  std::string index_bytes;
+  index_bytes.reserve(indices.size() * 4);
+  for (std::uint32_t i : indices) put_u32(&index_bytes, i);
+  Json j;
+  j["origin"] = Json::array({lo.x, lo.y, lo.z});
+  j["vertices"] = vertices.size();
+  j["triangles"] = indices.size() / 3;
+  j["positions"] = base64(positions);
+  j["indices"] = base64(index_bytes);
+  return j;
+}
+
+void check_request(const ViewerRequest& request) {
+  if (request.scene == nullptr) throw Error("viewer request: scene is null: expected a Scene");
+  if (!(request.quantum_m > 0.0) || !std::isfinite(request.quantum_m)) {
+    throw Error(fmt::format("viewer request: quantum_m {}: expected a positive number of metres",
+                            request.quantum_m));
+  }
+  if (request.scene->map.isEmpty()) {
+    throw Error(fmt::format("viewer request: scene \"{}\" has an empty map box",
+                            request.scene->name));
+  }
+  for (std::size_t i = 0; i < request.paths.size(); ++i) {
+    const PathInput& p = request.paths[i];
+    if (p.trajectory.empty()) {
+      throw Error(fmt::format("viewer request: path {} (\"{}\") has no samples", i, p.label));
+    }
+    if (!(p.trajectory.dt > 0.0) || !std::isfinite(p.trajectory.dt)) {
+      throw Error(fmt::format("viewer request: path {} (\"{}\"): dt {}: expected a positive "
+                              "number of seconds",
+                              i, p.label, p.trajectory.dt));
+    }
+  }
+}
+
+// Fills the template's markers in one pass over the template (a value is never searched for
+// markers); each marker must occur exactly once (a template defect otherwise).
+std::string fill(std::string_view text,
+                 const std::vector<std::pair<std::string_view, std::string_view>>& values) {
+  std::vector<std::pair<std::size_t, std::size_t>> at;  // position in text, index in values
+  std::size_t size = text.size();
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const std::string_view marker = values[i].first;
+    const std::size_t pos = text.find(marker);
+    if (pos == std::string_view::npos ||
+        text.find(marker, pos + marker.size()) != std::string_view::npos) {
+      throw Error(fmt::format("viewer template: marker {} must occur exactly once", marker));
+    }
+    at.emplace_back(pos, i);
+    size += values[i].second.size();
+  }
+  std::sort(at.begin(), at.end());
+  std::string out;
+  out.reserve(size);
+  std::size_t from = 0;
+  for (const auto& [pos, i] : at) {
+    out.append(text.substr(from, pos - from));
+    out.append(values[i].second);
+    from = pos + values[i].first.size();
+  }
+  out.append(text.substr(from));
+  return out;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string viewer_html(const ViewerRequest& request) {
+  check_request(request);
+  const Scene& scene = *request.scene;
+  const double q = request.quantum_m;
+
+  // The page draws in a frame centred on the map (float32 vertices stay precise for
+  // georeferenced scenes); the centre is a multiple of the quantum.
+  Eigen::Vector3d centre = scene.map.center();
+  for (int i = 0; i < 3; ++i) centre[i] = std::round(centre[i] / q) * q;
+
+  Eigen::AlignedBox3d frame = scene.map;
+  frame.extend(scene.start.position);
+  frame.extend(scene.goal.position);
+  for (const PathInput& p : request.paths) {
+    for (const auto& point : path_points(p.trajectory, 4)) frame.extend(point);
+  }
+
+  Json data;
+  data["format"] = 1;
+  data["title"] = request.title.empty() ? scene.name : request.title;
+  data["scene"] = scene.name;
+  data["quantum"] = q;
+  data["centre"] = vec(centre);
+  data["map"] = {{"min", vec(scene.map.min())}, {"max", vec(scene.map.max())}};
+  data["frame"] = {{"min", vec(frame.min())}, {"max", vec(frame.max())}};
+  data["start"] = vec(scene.start.position);
+  data["goal"] = vec(scene.goal.position);
+  data["radius"] = scene.vehicle.radius;
+  data["translucent"] = request.translucent_buildings;
+  data["colors"] = {{"building", rgb(building_color())},
+                    {"start", rgb(start_color())},
+                    {"goal", rgb(goal_color())}};
+
+  std::vector<const TriangleMesh*> buildings;
+  for (const Building& b : scene.buildings) buildings.push_back(&b.mesh);
+  data["buildings"] = mesh_layer(buildings, q, "building");
+  data["building_count"] = scene.buildings.size();
+  std::vector<const TriangleMesh*> terrain;
+  for (const TriangleMesh& m : request.terrain) terrain.push_back(&m);
+  data["terrain"] = mesh_layer(terrain, q, "terrain");
+
+  if (request.boxes != nullptr && !request.boxes->boxes.empty()) {
+    std::string bytes;
+    for (const ObstacleBox& b : request.boxes->boxes) {
+      for (int i = 0; i < 3; ++i) put_f64(&bytes, b.inflated.min()[i]);
+      for (int i = 0; i < 3; ++i) put_f64(&bytes, b.inflated.max()[i]);
+    }
+    data["boxes"] = {{"count", request.boxes->boxes.size()},
+                     {"inflation", request.boxes->inflation},
+                     {"data", base64(bytes)}};
+  } else {
+    data["boxes"] = nullptr;
+  }
+
+  Json paths = Json::array();
+  for (std::size_t i = 0; i < request.paths.size(); ++i) {
+    const PathInput& p = request.paths[i];
+    std::string bytes;
+    bytes.reserve(p.trajectory.samples.size() * 80);
+    for (const TrajectorySample& s : p.trajectory.samples) {
+      put_f64(&bytes, s.t);
+      for (int a = 0; a < 3; ++a) put_f64(&bytes, s.position[a]);
+      for (int a = 0; a < 3; ++a) put_f64(&bytes, s.velocity[a]);
+      for (int a = 0; a < 3; ++a) put_f64(&bytes, s.acceleration[a]);
+    }
+    paths.push_back({{"label", p.label.empty() ? fmt::format("Path {}", i + 1) : p.label},
+                     {"color", rgb(p.color.value_or(path_palette(static_cast<int>(i))))},
+                     {"dt", p.trajectory.dt},
+                     {"first_k", p.trajectory.samples.front().k},
+                     {"samples", p.trajectory.samples.size()},
+                     {"data", base64(bytes)}});
+  }
+  data["paths"] = paths;
+
+  // "</" only occurs inside JSON strings, where "<\/" means the same: the script element
+  // cannot be closed by a label.
+  std::string json = data.dump();
+  for (std::size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 3)) {
+    json.replace(at, 2, "<\\/");
+  }
+
+  std::string three;
+  three.reserve(render_detail::three_min_js().size() + render_detail::orbit_controls_js().size() +
+                64);
+  three += "<script>\n";
+  three += render_detail::three_min_js();
+  three += "\n</script>\n<script>\n";
+  three += render_detail::orbit_controls_js();
+  three += "\n</script>";
+  const std::string title = html_escape(data["title"].get<std::string>());
+  std::string html = fill(render_detail::viewer_template_html(),
+                          {{"{{TITLE}}", title},
+                           {"{{THREE_LICENSE}}", render_detail::three_license()},
+                           {"<!--{{THREE}}-->", three},
+                           {"/*{{DATA}}*/", json},
+                           {"/*{{VIEWER_JS}}*/", render_detail::viewer_js()}});
+  return html;
+}
+
+void write_viewer_html(const std::filesystem::path& file, const ViewerRequest& request) {
+  write_file_atomically(file, viewer_html(request));
+}
+
+}  // namespace uavrhc
