@@ -233,9 +233,14 @@ class Page:
                 raise CdpError(f"the viewer was not ready within {timeout} s")
             time.sleep(0.02)
 
-    def screenshot(self):
-        """The page as (width, height, rows of RGB tuples)."""
-        data = base64.b64decode(self.send("Page.captureScreenshot", {"format": "png"})["data"])
+    def screenshot(self, clip=None, scale=1):
+        """The page, or the rectangle clip = (x, y, width, height) of it scaled by `scale`, as
+        (width, height, rows of RGB tuples)."""
+        params = {"format": "png"}
+        if clip:
+            x, y, w, h = clip
+            params["clip"] = {"x": x, "y": y, "width": w, "height": h, "scale": scale}
+        data = base64.b64decode(self.send("Page.captureScreenshot", params)["data"])
         return decode_png(data)
 
     def click(self, x, y):
