@@ -30,6 +30,7 @@ bench: build
 	$(BUILD_DIR)/bench/load_bench
 	$(BUILD_DIR)/bench/verify_bench
 	$(BUILD_DIR)/bench/render_bench
+	$(BUILD_DIR)/bench/viewer_bench --out output/bench/viewer
 	$(BUILD_DIR)/bench/planner_bench --out output/bench
 
 clean:

@@ -14,3 +14,8 @@ uavrhc_add_bench(verify_bench SOURCES verify_bench.cpp LIBS uavrhc::world)
 uavrhc_add_bench(render_bench SOURCES render_bench.cpp LIBS uavrhc::render uavrhc::world)
 uavrhc_add_bench(planner_bench SOURCES planner_bench.cpp
                  LIBS uavrhc::planner uavrhc::render uavrhc::world nlohmann_json::nlohmann_json)
+uavrhc_add_bench(viewer_bench SOURCES viewer_bench.cpp LIBS uavrhc::render uavrhc::world)
+if(TARGET uavrhc)
+  target_compile_definitions(viewer_bench PRIVATE UAVRHC_EXE="$<TARGET_FILE:uavrhc>")
+  add_dependencies(viewer_bench uavrhc)
+endif()

@@ -83,11 +83,55 @@ struct QuantKeyHash {
   }
 };
 
+// The edges drawn as lines (as the PNG figures draw them): where the two faces meet at more
+// than 30 degrees, boundary and non-manifold edges. Orientation-free (|n1 . n2|), as field
+// meshes are not consistently wound. Pairs of vertex indices, in first-occurrence order.
+std::vector<std::uint32_t> feature_edges(const std::vector<QuantKey>& vertices,
+                                         const std::vector<std::uint32_t>& indices,
+                                         double quantum) {
+  struct EdgeFaces {
+    Eigen::Vector3d normal;
+    int count = 0;
+    bool feature = false;
+  };
+  std::unordered_map<std::uint64_t, std::size_t> slot;
+  std::vector<std::pair<std::uint64_t, EdgeFaces>> edges;
+  const double cos_feature = std::cos(30.0 * 3.14159265358979323846 / 180.0);
+  auto point = [&](std::uint32_t i) {
+    return Eigen::Vector3d(vertices[i].x * quantum, vertices[i].y * quantum,
+                           vertices[i].z * quantum);
+  };
+  for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+    const Eigen::Vector3d a = point(indices[t]), b = point(indices[t + 1]),
+                          c = point(indices[t + 2]);
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    if (n.norm() > 0) n.normalize();
+    for (int e = 0; e < 3; ++e) {
+      std::uint32_t u = indices[t + e], v = indices[t + (e + 1) % 3];
+      if (u > v) std::swap(u, v);
+      const std::uint64_t key = static_cast<std::uint64_t>(u) << 32 | v;
+      auto [it, added] = slot.emplace(key, edges.size());
+      if (added) edges.push_back({key, EdgeFaces{n, 0, false}});
+      EdgeFaces& f = edges[it->second].second;
+      if (f.count == 1 && std::abs(f.normal.dot(n)) < cos_feature) f.feature = true;
+      ++f.count;
+    }
+  }
+  std::vector<std::uint32_t> out;
+  for (const auto& [key, f] : edges) {
+    if (f.feature || f.count != 2) {
+      out.push_back(static_cast<std::uint32_t>(key >> 32));
+      out.push_back(static_cast<std::uint32_t>(key & 0xffffffffu));
+    }
+  }
+  return out;
+}
+
 // One layer of triangles (buildings or terrain) as one indexed mesh: positions snapped to the
 // quantum grid, vertices shared by position (first occurrence order, so deterministic),
 // triangles that collapse on the grid dropped.
 Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
-                const std::string& what) {
+                const std::string& what, bool with_edges) {
   std::vector<QuantKey> vertices;
   std::vector<std::uint32_t> indices;
   std::unordered_map<QuantKey, std::uint32_t, QuantKeyHash> index_of;
@@ -143,12 +187,18 @@ Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
   std::string index_bytes;
   index_bytes.reserve(indices.size() * 4);
   for (std::uint32_t i : indices) put_u32(&index_bytes, i);
+  const std::vector<std::uint32_t> edges =
+      with_edges ? feature_edges(vertices, indices, quantum) : std::vector<std::uint32_t>{};
+  std::string edge_bytes;
+  edge_bytes.reserve(edges.size() * 4);
+  for (std::uint32_t i : edges) put_u32(&edge_bytes, i);
   Json j;
   j["origin"] = Json::array({lo.x, lo.y, lo.z});
   j["vertices"] = vertices.size();
   j["triangles"] = indices.size() / 3;
   j["positions"] = base64(positions);
   j["indices"] = base64(index_bytes);
+  if (with_edges) j["edges"] = base64(edge_bytes);
   return j;
 }
 
@@ -264,11 +314,11 @@ std::string viewer_html(const ViewerRequest& request) {
 
   std::vector<const TriangleMesh*> buildings;
   for (const Building& b : scene.buildings) buildings.push_back(&b.mesh);
-  data["buildings"] = mesh_layer(buildings, q, "building");
+  data["buildings"] = mesh_layer(buildings, q, "building", true);
   data["building_count"] = scene.buildings.size();
   std::vector<const TriangleMesh*> terrain;
   for (const TriangleMesh& m : request.terrain) terrain.push_back(&m);
-  data["terrain"] = mesh_layer(terrain, q, "terrain");
+  data["terrain"] = mesh_layer(terrain, q, "terrain", false);
 
   if (request.boxes != nullptr && !request.boxes->boxes.empty()) {
     std::string bytes;

@@ -13,6 +13,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev
   libpng-dev libstb-dev fonts-dejavu-core
   glpk-utils
+  libjs-three chromium
 )
 
 missing=()

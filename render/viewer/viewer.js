@@ -162,12 +162,18 @@
   let buildings = null, buildingEdges = null;
   if (D.buildings) {
     const g = meshGeometry(D.buildings);
+    mark('buildings');
     buildings = new THREE.Mesh(g, buildingMaterial);
     buildings.renderOrder = 2;
     scene.add(buildings);
-    buildingEdges = new THREE.LineSegments(new THREE.EdgesGeometry(g, 30), edgeMaterial);
+    // Feature edges, computed by the writer: index pairs into the same vertices.
+    const eg = new THREE.BufferGeometry();
+    eg.setAttribute('position', g.getAttribute('position'));
+    eg.setIndex(new THREE.BufferAttribute(new Uint32Array(bytes(D.buildings.edges)), 1));
+    buildingEdges = new THREE.LineSegments(eg, edgeMaterial);
     buildingEdges.renderOrder = 2;
     scene.add(buildingEdges);
+    mark('edges');
   }
   function setTranslucent(on) {
     buildingMaterial.transparent = on;
@@ -258,9 +264,10 @@
     ctx.fillText(text, 128, 32);
     const t = new THREE.CanvasTexture(c);
     t.minFilter = THREE.LinearFilter;
-    const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: t, transparent: true, depthWrite: false }));
+    const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: t, transparent: true, depthWrite: false, depthTest: false }));
     s.position.copy(p);
     s.scale.set(size * 4, size, 1);
+    s.renderOrder = 4;  // labels over the terrain and buildings
     guides.add(s);
   }
   {
@@ -296,7 +303,7 @@
   startMesh.position.copy(localOf(D.start));
   scene.add(startMesh);
   const goalMesh = new THREE.Mesh(new THREE.OctahedronBufferGeometry(tubeRadius * 4.0),
-                                  new THREE.MeshPhongMaterial({ color: colorOf(D.colors.goal), specular: 0, flatShading: true }));
+                                  new THREE.MeshPhongMaterial({ color: colorOf(D.colors.goal), specular: 0 }));
   goalMesh.position.copy(localOf(D.goal));
   scene.add(goalMesh);
 
@@ -330,7 +337,7 @@
   }
 
   // A tube along points (parallel-transported frames, no twist).
-  function tubeGeometry(points, radius, sides) {
+  function tubeGeometry(points, radius, sides, dots, dotRadius) {
     const pts = [];
     for (const p of points) if (!pts.length || p.distanceTo(pts[pts.length - 1]) > 1e-6) pts.push(p);
     if (pts.length < 2) pts.push(pts[0].clone().add(new THREE.Vector3(1e-3, 0, 0)));
@@ -361,6 +368,15 @@
         idx.push(a, a + sides, b, b, a + sides, b + sides);
       }
     }
+    // Dots: octahedra subdivided once (a coarse sphere) at each sample.
+    const unitDot = new THREE.OctahedronBufferGeometry(1, 1).getAttribute('position').array;  // non-indexed
+    for (const c of dots) {
+      const base = pos.length / 3;
+      for (let i = 0; i < unitDot.length; i += 3) {
+        pos.push(c.x + dotRadius * unitDot[i], c.y + dotRadius * unitDot[i + 1], c.z + dotRadius * unitDot[i + 2]);
+        idx.push(base + i / 3);
+      }
+    }
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.Float32BufferAttribute(pos, 3));
     g.setIndex(idx);
@@ -383,17 +399,10 @@
     }
     pts.push(localOf(s[s.length - 1].p));
     const material = new THREE.MeshBasicMaterial({ color: colorOf(path.color) });
-    path.tube = new THREE.Mesh(tubeGeometry(pts, tubeRadius, 8), material);
+    // The tube and a dot per sample (as the PNGs draw them) in one geometry: one draw call.
+    path.tube = new THREE.Mesh(tubeGeometry(pts, tubeRadius, 8, s.map((q) => localOf(q.p)), tubeRadius * 1.6), material);
     path.tube.renderOrder = 1;
     scene.add(path.tube);
-    // Sample dots, as the PNGs' one dot per step.
-    const dotGeometry = new THREE.SphereBufferGeometry(tubeRadius * 1.6, 8, 6);
-    // Its own material: three r111 would reuse an instancing program for the tube.
-    path.dots = new THREE.InstancedMesh(dotGeometry, new THREE.MeshBasicMaterial({ color: colorOf(path.color) }), s.length);
-    const m = new THREE.Matrix4();
-    s.forEach((q, i) => { m.makeTranslation(q.p[0] - C[0], q.p[1] - C[1], q.p[2] - C[2]); path.dots.setMatrixAt(i, m); });
-    path.dots.instanceMatrix.needsUpdate = true;
-    scene.add(path.dots);
     path.marker = new THREE.Mesh(new THREE.SphereBufferGeometry(tubeRadius * 3.0, 24, 16),
                                  new THREE.MeshPhongMaterial({ color: colorOf(path.color), specular: 0x333333, shininess: 30 }));
     path.marker.renderOrder = 3;
@@ -449,7 +458,7 @@
   function setPathVisible(i, on) {
     const path = paths[i];
     path.visible = on;
-    path.tube.visible = path.dots.visible = path.marker.visible = on;
+    path.tube.visible = path.marker.visible = on;
     path.entry.classList.toggle('off', !on);
     requestRender();
   }

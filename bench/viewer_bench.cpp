@@ -1,0 +1,150 @@
+// Viewer benchmark (issue 15): writes the interactive viewer for the Den Haag LoD2 tile with
+// its terrain (the tile's tin_* meshes, bench/scenes/denhaag_terrain.json, as the terrain
+// layer) and seven paths, and for scene one's comparison (`uavrhc compare`), prints their
+// sizes and write times, then the first frame in headless Chromium
+// (bench/viewer_first_frame.py). Targets: Den Haag <= 20 MB and first frame < 3 s; scene one's
+// comparison <= 2 MB.
+//
+//   viewer_bench [--out DIR] [--repeat N]
+
+#include <fmt/format.h>
+
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "render/viewer_html.h"
+#include "world/error.h"
+#include "world/file_io.h"
+#include "world/obstacle_boxes.h"
+#include "world/scene.h"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// The seven paths of render_bench: a double-integrator (PD law, 2-norm acceleration limit,
+// exact integration) through waypoints, so the parabolas are flown ones.
+uavrhc::Trajectory fly_through(const std::vector<Eigen::Vector3d>& waypoints) {
+  uavrhc::Trajectory t;
+  t.dt = 1.0;
+  Eigen::Vector3d p = waypoints.front(), v = Eigen::Vector3d::Zero();
+  std::size_t target = 1;
+  for (int k = 0; k < 400; ++k) {
+    const bool final_leg = target + 1 == waypoints.size();
+    const Eigen::Vector3d goal = waypoints[target];
+    Eigen::Vector3d a = 0.5 * (goal - p) - 1.3 * v;
+    if (a.norm() > 4.0) a *= 4.0 / a.norm();
+    const bool arrived = final_leg && (goal - p).norm() < 0.05 && v.norm() < 0.05;
+    if (arrived) a.setZero();
+    t.samples.push_back({k, k * t.dt, p, v, a});
+    if (arrived) break;
+    p += v * t.dt + 0.5 * a * t.dt * t.dt;
+    v += a * t.dt;
+    if (!final_leg && (goal - p).norm() < 8.0) ++target;
+  }
+  return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path out_dir = "output/bench/viewer";
+  int repeat = 3;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--out" && i + 1 < argc) {
+      out_dir = argv[++i];
+    } else if (arg == "--repeat" && i + 1 < argc) {
+      repeat = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: viewer_bench [--out DIR] [--repeat N]\n");
+      return 2;
+    }
+  }
+  const fs::path source = UAVRHC_SOURCE_DIR;
+  const fs::path denhaag = source / "scenes" / "cities" / "denhaag.json";
+  const fs::path terrain_scene = source / "bench" / "scenes" / "denhaag_terrain.json";
+  std::vector<fs::path> files;
+  fmt::print("## Viewer (viewer.html)\n\n");
+  fmt::print("| file | buildings | triangles (buildings + terrain) | paths | MB | write s |\n");
+  fmt::print("|---|---|---|---|---|---|\n");
+  try {
+    if (fs::exists(denhaag) && fs::exists(terrain_scene)) {
+      const uavrhc::Scene scene = uavrhc::load_scene(denhaag);
+      const uavrhc::Scene terrain = uavrhc::load_scene(terrain_scene);
+      const uavrhc::ObstacleSet boxes = uavrhc::extract_obstacles(scene);
+      uavrhc::ViewerRequest request;
+      request.scene = &scene;
+      request.boxes = &boxes;
+      for (const auto& b : terrain.buildings) request.terrain.push_back(b.mesh);
+      const Eigen::Vector3d s = scene.start.position, g = scene.goal.position;
+      const Eigen::Vector3d d = g - s;
+      const Eigen::Vector3d side = Eigen::Vector3d(-d.y(), d.x(), 0.0).normalized();
+      const char* labels[] = {"N = 5", "N = 8", "N = 10", "N = 14", "N = 19", "Adaptive", "Full"};
+      for (int i = 0; i < 7; ++i) {
+        const double offset = (i - 3) * 0.12 * d.norm();
+        const double altitude = 12.0 + 3.0 * i;
+        const Eigen::Vector3d lift(0, 0, altitude - s.z());
+        request.paths.push_back({fly_through({s, s + 0.35 * d + side * offset + lift,
+                                              s + 0.7 * d + side * (0.6 * offset) + lift, g}),
+                                 labels[i], std::nullopt});
+      }
+      request.title = "Den Haag LoD2 with terrain: seven paths";
+      std::size_t triangles = 0, terrain_triangles = 0;
+      for (const auto& b : scene.buildings) triangles += b.mesh.triangles.size();
+      for (const auto& m : request.terrain) terrain_triangles += m.triangles.size();
+      const auto t0 = Clock::now();
+      const std::string html = uavrhc::viewer_html(request);
+      const fs::path file = out_dir / "denhaag_terrain.html";
+      uavrhc::write_file_atomically(file, html);
+      fmt::print("| {} | {} | {} + {} | 7 | {:.2f} | {:.3f} |\n", file.filename().string(),
+                 scene.buildings.size(), triangles, terrain_triangles, html.size() / 1e6,
+                 seconds_since(t0));
+      files.push_back(file);
+    } else {
+      fmt::print("| Den Haag | skipped: {} not found | | | | |\n", denhaag.string());
+    }
+    // Scene one's comparison, written by the program itself (default horizons).
+    const fs::path compare_dir = out_dir / "paper_scene_one";
+    const std::string command = fmt::format(
+        "\"{}\" compare \"{}\" --no-render --quiet --out \"{}\" > /dev/null", UAVRHC_EXE,
+        (source / "scenes" / "paper_scene_one.json").string(), compare_dir.string());
+    const auto t1 = Clock::now();
+    if (std::system(command.c_str()) != 0) {
+      std::fprintf(stderr, "viewer_bench: failed: %s\n", command.c_str());
+      return 1;
+    }
+    const double compare_s = seconds_since(t1);
+    const fs::path file = compare_dir / "viewer.html";
+    const uavrhc::Scene one = uavrhc::load_scene(source / "scenes" / "paper_scene_one.json");
+    std::size_t triangles = 0;
+    for (const auto& b : one.buildings) triangles += b.mesh.triangles.size();
+    fmt::print("| paper_scene_one/viewer.html (`uavrhc compare`) | {} | {} + 0 | 9 | {:.2f} | "
+               "(whole compare {:.1f}) |\n",
+               one.buildings.size(), triangles, fs::file_size(file) / 1e6, compare_s);
+    files.push_back(file);
+  } catch (const uavrhc::Error& e) {
+    std::fprintf(stderr, "viewer_bench: %s\n", e.what());
+    return 2;
+  }
+  fmt::print("\nFirst frame in headless Chromium (SwiftShader, 1600 x 1000, network offline):\n\n");
+  std::fflush(stdout);
+  std::string command =
+      fmt::format("python3 \"{}\" --repeat {}", (source / "bench" / "viewer_first_frame.py").string(),
+                  repeat);
+  for (const auto& f : files) command += fmt::format(" \"{}\"", f.string());
+  const int status = std::system(command.c_str());
+  fmt::print("\nFiles in {}\n\n", out_dir.string());
+  return status == 0 || WEXITSTATUS(status) == 77 ? 0 : 1;
+}
