@@ -6,8 +6,12 @@ uavrhc_add_test(render_test
 # The interactive viewer in a real browser (headless Chromium, SwiftShader WebGL): a fixture
 # writes scene one's comparison once; each case starts Chromium (~3 s) and reports skipped
 # (exit 77) when Chromium is not installed.
-find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
+# Debian's python3 first (standard library only; a pyenv shim on PATH needs its own set-up).
+find_program(UAVRHC_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT UAVRHC_PYTHON3)
+  find_program(UAVRHC_PYTHON3 NAMES python3)
+endif()
+if(UAVRHC_PYTHON3)
   set(_viewer_dir "${CMAKE_CURRENT_BINARY_DIR}/viewer_compare")
   set(_scene "${PROJECT_SOURCE_DIR}/scenes/paper_scene_one.json")
   add_test(NAME viewer_browser_fixture
@@ -17,7 +21,7 @@ if(Python3_Interpreter_FOUND)
                                                          TIMEOUT 300)
   foreach(_case offline screenshot marker legend cli)
     add_test(NAME viewer_browser_${_case}
-             COMMAND Python3::Interpreter
+             COMMAND "${UAVRHC_PYTHON3}"
                      "${CMAKE_CURRENT_SOURCE_DIR}/viewer_browser_test.py" ${_case}
                      --exe $<TARGET_FILE:uavrhc> --source "${PROJECT_SOURCE_DIR}"
                      --dir "${_viewer_dir}" --scene "${_scene}")

@@ -307,7 +307,10 @@ def case_screenshot(args):
     data = json.load(open(os.path.join(args.dir, "fixed_N8", "summary.json")))
     check(data["scene"], "summary.json without scene")
     browser, page = open_viewer(args)
-    page.evaluate("window.uavrhcViewer.setTranslucent(false); window.uavrhcViewer.render()")
+    # Opaque buildings; the grid, axes and their labels off (labels are drawn over everything,
+    # they could cover a point under test).
+    page.evaluate("window.uavrhcViewer.setTranslucent(false); document.getElementById('grid').click();"
+                  "window.uavrhcViewer.render()")
     settle(page)
     cam = page.evaluate("window.uavrhcViewer.camera()")
     rects = page.evaluate("window.uavrhcViewer.panels()")
@@ -401,7 +404,7 @@ def case_legend(args):
     paths = compare_paths(args.dir)
     boxes = raw_boxes(args)
     browser, page = open_viewer(args)
-    page.evaluate("window.uavrhcViewer.setTranslucent(false)")
+    page.evaluate("window.uavrhcViewer.setTranslucent(false); document.getElementById('grid').click()")
     settle(page)
     proj = Projector(page.evaluate("window.uavrhcViewer.camera()"))
     rects = page.evaluate("window.uavrhcViewer.panels()")
