@@ -3,9 +3,11 @@
 
     viewer_first_frame.py [--repeat N] FILE.html [FILE.html ...]
 
-Per file and run: the wall time from starting Chromium to the viewer's first frame, and the
+Per file and run: the wall time from starting Chromium to the viewer's first frame, the
 page's own clock (performance.now(), from navigation start) at the end of its first frame
-(after gl.finish()), with where the page spent it. Prints a Markdown table (best and median
+(after gl.finish()), with where the page spent it, the CPU seconds all of Chromium's
+processes used until then (less sensitive to a loaded machine than wall times), and the
+machine's load average. Prints a Markdown table (best and median
 of N runs). Exit 77 when Chromium is absent.
 """
 import argparse
@@ -25,11 +27,12 @@ def one_run(chromium, path):
         page = browser.open("file://" + os.path.abspath(path))
         state = page.wait_ready(timeout=120)
         wall = time.monotonic() - t0
+        cpu = browser.cpu_seconds()
         if state is not True or page.problems:
             raise SystemExit(f"{path}: viewer not ready ({state}), problems: {page.problems}")
         first = page.evaluate("window.uavrhcViewer.firstFrameMs") / 1000.0
         marks = page.evaluate("window.uavrhcViewer.timings")
-        return {"wall": wall, "first": first, "marks": marks, "launch": started}
+        return {"wall": wall, "first": first, "marks": marks, "launch": started, "cpu": cpu}
 
 
 def main():
@@ -42,22 +45,25 @@ def main():
         print("viewer_first_frame: chromium not found: first-frame times skipped")
         return 77
     print("| file | MB | runs | page first frame s (best / median) | Chromium start to "
-          "first frame s (best / median) | page: three.js parsed / WebGL context / geometry / "
-          "shaders / frame, s (median run) |")
-    print("|---|---|---|---|---|---|")
+          "first frame s (best / median) | Chromium CPU s to first frame (median) | page: "
+          "three.js parsed / WebGL context / geometry / shaders / frame, s (median run) | "
+          "load average |")
+    print("|---|---|---|---|---|---|---|---|")
     for path in args.files:
         runs = [one_run(chromium, path) for _ in range(args.repeat)]
         firsts = sorted(r["first"] for r in runs)
         walls = sorted(r["wall"] for r in runs)
+        runs.sort(key=lambda r: r["first"])
         if not runs:
             continue
-        mid = sorted(runs, key=lambda r: r["first"])[len(runs) // 2]["marks"]
+        mid = runs[len(runs) // 2]["marks"]
         stages = " / ".join(f"{mid[k] / 1000:.2f}" for k in ("script", "webgl", "geometry",
                                                              "compile", "frame"))
         print(f"| {os.path.basename(os.path.dirname(path)) or path}/{os.path.basename(path)} | "
               f"{os.path.getsize(path) / 1e6:.2f} | {len(runs)} | {firsts[0]:.2f} / "
               f"{statistics.median(firsts):.2f} | {walls[0]:.2f} / {statistics.median(walls):.2f} | "
-              f"{stages} |")
+              f"{statistics.median(r['cpu'] for r in runs):.2f} | {stages} | "
+              f"{os.getloadavg()[0]:.1f} |")
     return 0
 
 

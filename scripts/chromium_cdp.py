@@ -127,6 +127,30 @@ class Browser:
             raise CdpError(f"{method}: {reply['error']}")
         return reply.get("result", {})
 
+    def cpu_seconds(self):
+        """CPU seconds (user + system) used so far by Chromium's processes (its process tree,
+        from /proc; Linux only)."""
+        ticks = os.sysconf("SC_CLK_TCK")
+        parent, cpu = {}, {}
+        for entry in os.listdir("/proc"):
+            if not entry.isdigit():
+                continue
+            try:
+                with open(f"/proc/{entry}/stat") as f:
+                    fields = f.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            parent[int(entry)] = int(fields[1])
+            cpu[int(entry)] = (int(fields[11]) + int(fields[12])) / ticks
+        total = 0.0
+        for pid in cpu:
+            p = pid
+            while p > 1 and p != self.proc.pid:
+                p = parent.get(p, 0)
+            if p == self.proc.pid:
+                total += cpu[pid]
+        return total
+
     def open(self, url, timeout=60.0):
         """Opens `url` in a new tab with the network offline; returns a Page once loaded."""
         target = self.send("Target.createTarget", {"url": "about:blank"})["targetId"]

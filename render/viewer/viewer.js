@@ -104,7 +104,7 @@
         x0 = Math.min(x0, q.x); x1 = Math.max(x1, q.x);
         y0 = Math.min(y0, q.y); y1 = Math.max(y1, q.y);
       }
-      const half = 1.08 * Math.max(0.5 * (y1 - y0), 0.5 * (x1 - x0) / aspect(), 1.0);
+      const half = 1.15 * Math.max(0.5 * (y1 - y0), 0.5 * (x1 - x0) / aspect(), 1.0);
       ortho.userData.half = half;
       updateOrtho();
     } else {
