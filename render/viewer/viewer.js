@@ -31,6 +31,10 @@
 
   // ---- Renderer, cameras, controls ------------------------------------------------------
   const canvas = document.getElementById('view');
+  // The drawing buffer gets its size before the context exists: resizing it later costs a
+  // reallocation (slow under SwiftShader).
+  canvas.width = Math.round(window.innerWidth * (window.devicePixelRatio || 1));
+  canvas.height = Math.round(window.innerHeight * (window.devicePixelRatio || 1));
   let renderer;
   try {
     renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: true });
@@ -253,22 +257,33 @@
     grid.renderOrder = -1;
     guides.add(grid);
   }
-  function label(text, p, size, color) {
-    const c = document.createElement('canvas');
-    c.width = 256; c.height = 64;
-    const ctx = c.getContext('2d');
-    ctx.font = '36px "DejaVu Sans", sans-serif';
-    ctx.fillStyle = color || '#333333';
-    ctx.textAlign = 'center';
-    ctx.textBaseline = 'middle';
-    ctx.fillText(text, 128, 32);
-    const t = new THREE.CanvasTexture(c);
-    t.minFilter = THREE.LinearFilter;
-    const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: t, transparent: true, depthWrite: false, depthTest: false }));
-    s.position.copy(p);
-    s.scale.set(size * 4, size, 1);
-    s.renderOrder = 4;  // labels over the terrain and buildings
-    guides.add(s);
+  // Labels are HTML elements placed over the canvas at their anchors' projections (textures
+  // drawn from 2-D canvases cost seconds at the first frame under SwiftShader).
+  const labelLayer = document.getElementById('labels');
+  const labels = [];
+  function label(text, p, kind, color) {
+    const e = document.createElement('div');
+    e.className = 'label ' + kind;
+    e.textContent = text;
+    if (color) e.style.color = color;
+    labelLayer.appendChild(e);
+    labels.push({ element: e, anchor: p });
+  }
+  function placeLabels() {
+    labelLayer.style.display = guides.visible ? '' : 'none';
+    if (!guides.visible) return;
+    const w = canvas.clientWidth, h = canvas.clientHeight;
+    const q = new THREE.Vector3();
+    camera.updateMatrixWorld();  // render() would update it only after the labels
+    for (const l of labels) {
+      q.copy(l.anchor).project(camera);
+      const shown = q.z > -1 && q.z < 1 && Math.abs(q.x) < 1.2 && Math.abs(q.y) < 1.2;
+      l.element.style.display = shown ? '' : 'none';
+      if (shown) {
+        l.element.style.transform = 'translate(' + ((q.x + 1) / 2 * w).toFixed(1) + 'px, ' +
+                                    ((1 - q.y) / 2 * h).toFixed(1) + 'px) translate(-50%, -50%)';
+      }
+    }
   }
   {
     // Axes along the map's edges, with ticks in metres: East and North from its low corner,
@@ -283,14 +298,14 @@
       const g = new THREE.BufferGeometry().setFromPoints([localOf(o), localOf(end)]);
       guides.add(new THREE.Line(g, new THREE.LineBasicMaterial({ color: colors[a] })));
       const l = end.slice(); l[a] += len[a] * 0.04;
-      label(names[a], localOf(l), size, '#' + colors[a].toString(16).padStart(6, '0'));
+      label(names[a], localOf(l), 'axis', '#' + colors[a].toString(16).padStart(6, '0'));
       const s = a === 2 ? zStep : step;
       for (let v = Math.ceil(o[a] / s) * s; v <= o[a] + len[a] + 1e-9; v += s) {
         const p = o.slice(); p[a] = v;
         if (a === 0) p[1] -= size * 1.2;
         if (a === 1) p[0] -= size * 2.0;
         if (a === 2) { p[0] -= size * 1.5; p[1] += size * 1.5; }
-        label(String(Math.round(v * 100) / 100), localOf(p), size * 0.8);
+        label(String(Math.round(v * 100) / 100), localOf(p), 'tick');
       }
     }
   }
@@ -539,6 +554,11 @@
     requestRender();
   });
 
+  function draw() {
+    placeLabels();
+    renderer.render(scene, camera);
+  }
+
   let last = null;
   function frame(now) {
     if (playing) {
@@ -551,7 +571,7 @@
     }
     if (needsRender) {
       needsRender = false;
-      renderer.render(scene, camera);
+      draw();
     }
     requestAnimationFrame(frame);
   }
@@ -563,7 +583,7 @@
   mark('setup');
   renderer.compile(scene, camera);
   mark('compile');
-  renderer.render(scene, camera);
+  draw();
   renderer.getContext().finish();
   mark('frame');
   needsRender = false;
@@ -589,7 +609,7 @@
     setPlaying: (on) => setPlaying(!!on),
     playing: () => playing,
     // Renders now (a screenshot then shows the current state).
-    render: () => { renderer.render(scene, camera); renderer.getContext().finish(); needsRender = false; },
+    render: () => { draw(); renderer.getContext().finish(); needsRender = false; },
     // What a test needs to project a world point to the canvas on its own.
     camera: () => {
       camera.updateMatrixWorld(true);
