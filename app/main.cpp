@@ -392,7 +392,8 @@ int main(int argc, char** argv) {
   render->add_flag("--opaque", opaque, "opaque buildings (default translucent)");
   render->add_option("--title", title, "figure title (default the scene name)");
 
-  CLI::App* view_cmd = cli.add_subcommand("view", "write an interactive 3-D viewer (one HTML file)");
+  CLI::App* view_cmd =
+      cli.add_subcommand("view", "write an interactive 3-D viewer (one HTML file)");
   view_cmd->add_option("SCENE", scene_file, "scene file (JSON)")->required();
   view_cmd->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
   view_cmd->add_option("--out", out, "HTML file (default output/<scene>/viewer.html)");

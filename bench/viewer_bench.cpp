@@ -8,7 +8,6 @@
 //   viewer_bench [--out DIR] [--repeat N]
 
 #include <fmt/format.h>
-
 #include <sys/wait.h>
 
 #include <chrono>
@@ -130,9 +129,10 @@ int main(int argc, char** argv) {
     const uavrhc::Scene one = uavrhc::load_scene(source / "scenes" / "paper_scene_one.json");
     std::size_t triangles = 0;
     for (const auto& b : one.buildings) triangles += b.mesh.triangles.size();
-    fmt::print("| paper_scene_one/viewer.html (`uavrhc compare`) | {} | {} + 0 | 9 | {:.2f} | "
-               "(whole compare {:.1f}) |\n",
-               one.buildings.size(), triangles, fs::file_size(file) / 1e6, compare_s);
+    fmt::print(
+        "| paper_scene_one/viewer.html (`uavrhc compare`) | {} | {} + 0 | 9 | {:.2f} | "
+        "(whole compare {:.1f}) |\n",
+        one.buildings.size(), triangles, fs::file_size(file) / 1e6, compare_s);
     files.push_back(file);
   } catch (const uavrhc::Error& e) {
     std::fprintf(stderr, "viewer_bench: %s\n", e.what());
@@ -140,9 +140,8 @@ int main(int argc, char** argv) {
   }
   fmt::print("\nFirst frame in headless Chromium (SwiftShader, 1600 x 1000, network offline):\n\n");
   std::fflush(stdout);
-  std::string command =
-      fmt::format("python3 \"{}\" --repeat {}", (source / "bench" / "viewer_first_frame.py").string(),
-                  repeat);
+  std::string command = fmt::format("python3 \"{}\" --repeat {}",
+                                    (source / "bench" / "viewer_first_frame.py").string(), repeat);
   for (const auto& f : files) command += fmt::format(" \"{}\"", f.string());
   const int status = std::system(command.c_str());
   fmt::print("\nFiles in {}\n\n", out_dir.string());

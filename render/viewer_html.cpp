@@ -142,9 +142,10 @@ Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
     for (int i = 0; i < 3; ++i) {
       const double q = std::round(p[i] / quantum);
       if (!std::isfinite(q) || std::abs(q) > limit) {
-        throw Error(fmt::format("viewer: {} vertex ({}, {}, {}) is not finite or too far from the "
-                                "origin for a {} m grid",
-                                what, p.x(), p.y(), p.z(), quantum));
+        throw Error(
+            fmt::format("viewer: {} vertex ({}, {}, {}) is not finite or too far from the "
+                        "origin for a {} m grid",
+                        what, p.x(), p.y(), p.z(), quantum));
       }
       *out[i] = static_cast<std::int64_t>(q);
     }
@@ -209,8 +210,8 @@ void check_request(const ViewerRequest& request) {
                             request.quantum_m));
   }
   if (request.scene->map.isEmpty()) {
-    throw Error(fmt::format("viewer request: scene \"{}\" has an empty map box",
-                            request.scene->name));
+    throw Error(
+        fmt::format("viewer request: scene \"{}\" has an empty map box", request.scene->name));
   }
   for (std::size_t i = 0; i < request.paths.size(); ++i) {
     const PathInput& p = request.paths[i];
@@ -218,9 +219,10 @@ void check_request(const ViewerRequest& request) {
       throw Error(fmt::format("viewer request: path {} (\"{}\") has no samples", i, p.label));
     }
     if (!(p.trajectory.dt > 0.0) || !std::isfinite(p.trajectory.dt)) {
-      throw Error(fmt::format("viewer request: path {} (\"{}\"): dt {}: expected a positive "
-                              "number of seconds",
-                              i, p.label, p.trajectory.dt));
+      throw Error(
+          fmt::format("viewer request: path {} (\"{}\"): dt {}: expected a positive "
+                      "number of seconds",
+                      i, p.label, p.trajectory.dt));
     }
   }
 }

@@ -20,8 +20,8 @@ struct ViewerRequest {
   const ObstacleSet* boxes = nullptr;  ///< when set, the inflated boxes (a toggle, off at start)
   /// A terrain layer drawn apart from the buildings (a toggle, on at start when not empty).
   std::vector<TriangleMesh> terrain;
-  std::string title;                   ///< empty: the scene name
-  bool translucent_buildings = true;   ///< initial state of the "translucent" toggle
+  std::string title;                  ///< empty: the scene name
+  bool translucent_buildings = true;  ///< initial state of the "translucent" toggle
   /// Grid step of the embedded vertex positions, m (1 mm: Den Haag's millimetre data is exact).
   double quantum_m = 0.001;
 };

@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    out << "\n// " << file << "\nstd::string_view " << name << "() {\n  static const char kData[] =\n    \"";
+    out << "\n// " << file << "\nstd::string_view " << name
+        << "() {\n  static const char kData[] =\n    \"";
     int column = 0;
     for (unsigned char c : bytes) {
       if (column >= 100) {
@@ -57,7 +58,8 @@ int main(int argc, char** argv) {
   {
     std::ifstream old(argv[1], std::ios::binary);
     if (old) {
-      const std::string prev((std::istreambuf_iterator<char>(old)), std::istreambuf_iterator<char>());
+      const std::string prev((std::istreambuf_iterator<char>(old)),
+                             std::istreambuf_iterator<char>());
       if (prev == text) return 0;
     }
   }

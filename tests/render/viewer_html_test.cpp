@@ -76,13 +76,13 @@ TEST_CASE("viewer_html embeds the scene, deterministically and self-contained",
   request.scene = &scene;
   request.paths.push_back(
       {uavrhc::test::fly(scene.start.position, scene.goal.position), "Straight", std::nullopt});
-  uavrhc::TriangleMesh ground = uavrhc::box_mesh(
-      Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(100, 80, 0)));
+  uavrhc::TriangleMesh ground =
+      uavrhc::box_mesh(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(100, 80, 0)));
   request.terrain = {ground};
 
   const std::string html = uavrhc::viewer_html(request);
   CHECK(uavrhc::viewer_html(request) == html);
-  CHECK(html.find("{{") == std::string::npos);          // every template marker filled
+  CHECK(html.find("{{") == std::string::npos);                // every template marker filled
   CHECK(html.find("REVISION=\"111\"") != std::string::npos);  // three.js r111 inlined
   CHECK(html.find("OrbitControls") != std::string::npos);
   CHECK(html.find("Permission is hereby granted") != std::string::npos);  // its licence
