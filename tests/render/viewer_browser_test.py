@@ -220,11 +220,21 @@ class Shot:
         return out
 
 
+# The PNG figures' palette (render/scene_view.cpp, path_palette(): Okabe & Ito without yellow,
+# then dark extras): path i of a comparison must be drawn in colour i.
+PALETTE = [(0.000, 0.447, 0.698), (0.835, 0.369, 0.000), (0.000, 0.620, 0.451),
+           (0.800, 0.475, 0.655), (0.902, 0.624, 0.000), (0.337, 0.706, 0.914),
+           (0.150, 0.150, 0.150), (0.550, 0.340, 0.160), (0.580, 0.404, 0.741)]
+
+
 def path_colour(page, i):
-    """The colour of path i's legend swatch (the page's palette, as the PNG figures')."""
+    """Path i's colour in 8 bits, from the palette; its legend swatch must show the same."""
+    ref = tuple(round(255 * v) for v in PALETTE[i])
     c = page.evaluate(f"getComputedStyle(document.querySelectorAll('#legend .swatch')[{i}])"
                       ".backgroundColor")
-    return tuple(int(v) for v in c.strip("rgb()").split(","))
+    swatch = tuple(int(v) for v in c.strip("rgb()").split(","))
+    check(close_to(swatch, ref, 1), f"legend swatch {i} is {swatch}, the palette says {ref}")
+    return ref
 
 
 def show_only(page, n, index):
@@ -286,9 +296,15 @@ def case_offline(args):
     check(n == len(compare_paths(args.dir)), f"page shows {n} paths, table.csv has "
           f"{len(compare_paths(args.dir))}")
     check(page.requests == [page.url], f"requests: {page.requests}")
-    # Exercise the interface a user touches: every view, follow, play, the toggles.
-    for v in ("top", "front", "side", "iso"):
-        page.evaluate(f"window.uavrhcViewer.setView('{v}')")
+    # Every view looks along the PNG figures' direction (render/scene_view.cpp), with the
+    # camera the PNGs use: perspective iso, orthographic top, front and side.
+    views = {"top": ((0, 0, -1), "orthographic"), "front": ((0, 1, 0), "orthographic"),
+             "side": ((-1, 0, 0), "orthographic"), "iso": (unit([0.55, 1.0, -0.78]), "perspective")}
+    for v, (forward, kind) in views.items():
+        cam = page.evaluate(f"window.uavrhcViewer.setView('{v}'); window.uavrhcViewer.camera()")
+        look = unit(sub(cam["target"], cam["position"]))
+        check(cam["type"] == kind and dot(look, forward) > 0.9999,
+              f"view {v}: a {cam['type']} camera looking along {look}, expected {kind} {forward}")
     page.evaluate("window.uavrhcViewer.setFollow(0); window.uavrhcViewer.setPlaying(true)")
     settle(page)
     page.evaluate("document.getElementById('boxes').click(); document.getElementById('grid').click();"
@@ -392,6 +408,15 @@ def case_marker(args):
             compared += 1
             if all(abs(t - s["t"]) > 1e-9 for s in samples) and t < samples[-1]["t"]:
                 between += 1
+    # "Follow": the camera's target stays on the followed marker as time moves.
+    for i in (0, len(paths) - 1):
+        page.evaluate(f"window.uavrhcViewer.setFollow({i})")
+        for t in (1.25, 4.5, 7.75):
+            target, marker = page.evaluate(f"(v => {{ v.setTime({t}); return [v.camera().target, "
+                                           f"v.markerPosition({i})]; }})(window.uavrhcViewer)")
+            check(max(abs(a - b) for a, b in zip(target, marker)) < 1e-6,
+                  f"following path {i} at t = {t}: camera target {target}, marker {marker}")
+    page.evaluate("window.uavrhcViewer.setFollow(-1)")
     slider = page.evaluate("window.uavrhcViewer.setTime(3.3); document.getElementById('time').value")
     check(abs(float(slider) - 3.3) < 0.01, f"slider shows {slider} after setTime(3.3)")
     check(compared > 60 and between > 30, f"only {compared} comparisons ({between} between samples)")
