@@ -25,7 +25,9 @@ namespace {
 using nlohmann::json;
 
 // The reference: a 26-connected grid of cell centres (offset half a cell from the planner's
-// lattice points), a cell free when its centre is outside every inflated box, a move allowed
+// lattice points), a cell free when its centre is outside every inflated box shrunk by one
+// cell (so that the slots between touching inflated boxes, where the vehicle's centre may fly
+// at exactly its clearance, stay open: the reference errs short, not long), a move allowed
 // when every cell of the block it spans is free; breadth-first in king moves (the inf-norm:
 // with per-axis limits a diagonal is as fast as an axis), then the time at the limits of a
 // rest-to-rest flight of that length. Written apart from planner/cost_to_go.cpp.
@@ -41,12 +43,11 @@ class ReferenceGrid {
     for (const ObstacleBox& b : obstacles.boxes) {
       int lo[3], hi[3];
       for (int a = 0; a < 3; ++a) {
-        // centres c = origin + (i + 0.5) h strictly inside (min, max)
-        lo[a] = std::max(
-            0, static_cast<int>(std::floor((b.inflated.min()[a] - origin_[a]) / h_ - 0.5)) + 1);
-        hi[a] = std::min(
-            n_[a] - 1,
-            static_cast<int>(std::ceil((b.inflated.max()[a] - origin_[a]) / h_ - 0.5)) - 1);
+        // centres c = origin + (i + 0.5) h strictly inside (min + h, max - h)
+        const double from = b.inflated.min()[a] + h_, to = b.inflated.max()[a] - h_;
+        lo[a] = std::max(0, static_cast<int>(std::floor((from - origin_[a]) / h_ - 0.5)) + 1);
+        hi[a] = std::min(n_[a] - 1,
+                         static_cast<int>(std::ceil((to - origin_[a]) / h_ - 0.5)) - 1);
       }
       for (int k = lo[2]; k <= hi[2]; ++k)
         for (int j = lo[1]; j <= hi[1]; ++j)
@@ -153,9 +154,10 @@ double median(std::vector<double> v) {
 
 }  // namespace
 
-json city_section(const std::filesystem::path& root, int pairs) {
+json city_section(const std::filesystem::path& root, int pairs, const std::string& only) {
   std::vector<CityCase> cases;
   for (const char* tile : {"denhaag", "delft", "fuerth"}) {
+    if (!only.empty() && only != tile) continue;
     const auto file = root / "scenes/cities" / (std::string(tile) + "_street.json");
     try {
       CityCase c{tile, load_scene(file), {}};
@@ -166,6 +168,7 @@ json city_section(const std::filesystem::path& root, int pairs) {
     }
   }
   for (std::uint32_t seed : {1u, 2u, 3u}) {
+    if (!only.empty() && only != fmt::format("grid{}", seed)) continue;
     StreetCityOptions o;
     o.seed = seed;
     CityCase c{fmt::format("grid{}", seed), generate_street_city(o), {}};
@@ -184,8 +187,8 @@ json city_section(const std::filesystem::path& root, int pairs) {
   };
   std::printf(
       "\n### City scale at street level (issue 10)\n\n%d seeded start/goal pairs per city at the "
-      "scene's start altitude, at least 60 %% of the map's diagonal apart; M_ref: a 1 m grid's "
-      "shortest path (inf-norm) flown rest to rest at the limits (a lower bound: it ignores "
+      "scene's start altitude, at least 60 %% of the map's diagonal apart; M_ref: a grid's (0.5-2 m "
+      "cells) shortest path (inf-norm) flown rest to rest at the limits (a lower bound: it ignores "
       "turns). In-flight times are CBC wall clock (per-solve limit 1 s); pre-flight includes the "
       "graph build. Every flight is verified against the real triangles.\n\n",
       pairs);
@@ -197,7 +200,8 @@ json city_section(const std::filesystem::path& root, int pairs) {
   json out = json::array();
   for (CityCase& c : cases) {
     const CollisionChecker checker(c.scene.buildings);
-    const double cell = c.scene.map.sizes().prod() > 6e6 ? 1.5 : 1.0;
+    // About 3 million cells: 0.5 m on Delft and Fuerth, 1.25 m on Den Haag.
+    const double cell = std::clamp(std::cbrt(c.scene.map.sizes().prod() / 3e6), 0.5, 2.0);
     const ReferenceGrid grid(c.scene, c.obstacles, cell);
     // Pairs: drawn with a fixed seed from the free cells at the scene's start altitude.
     std::mt19937 rng(7);
@@ -224,15 +228,24 @@ json city_section(const std::filesystem::path& root, int pairs) {
       double m_ref;
     };
     std::vector<Pair> chosen;
+    int far_enough = 0, unconnected = 0;
     for (int tries = 0; tries < 400 && static_cast<int>(chosen.size()) < pairs; ++tries) {
       Pair p;
       if (!free_point(&p.start) || !free_point(&p.goal)) break;
       if ((p.start - p.goal).head<2>().norm() < 0.6 * diagonal) continue;
+      ++far_enough;
       const auto hops = grid.hops_from(p.goal);
       const auto length = grid.length(hops, p.start, p.goal);
-      if (!length) continue;  // not connected at this altitude
+      if (!length) {
+        ++unconnected;  // not connected at this altitude
+        continue;
+      }
       p.m_ref = reference_steps(*length, c.scene.vehicle, c.scene.planner.dt);
       chosen.push_back(p);
+    }
+    if (static_cast<int>(chosen.size()) < pairs) {
+      std::printf("| %s: %zu of %d pairs found (%d far enough apart, %d of them unconnected) |\n",
+                  c.name.c_str(), chosen.size(), pairs, far_enough, unconnected);
     }
     for (const Config& cfg : configs) {
       int reached = 0, clear = 0, fallbacks = 0, infeasible = 0;

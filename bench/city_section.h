@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <nlohmann/json.hpp>
 
 namespace uavrhc::bench {
@@ -12,6 +13,8 @@ namespace uavrhc::bench {
 /// of the planner's graph), M_min, in-flight solve max / median, pre-flight time (graph build
 /// included), fallbacks and in-flight infeasibility. Every flight is verified against the real
 /// triangles. Prints Markdown tables; returns the records.
-nlohmann::json city_section(const std::filesystem::path& root, int pairs);
+/// `only`: one city by name (denhaag, delft, fuerth, grid1, grid2, grid3); empty: all.
+nlohmann::json city_section(const std::filesystem::path& root, int pairs,
+                            const std::string& only = "");
 
 }  // namespace uavrhc::bench

@@ -44,6 +44,7 @@ struct Args {
   bool quick = false;
   std::string only;  ///< one section: table2, versus, scaling, levers or city (empty: all)
   int pairs = 3;     ///< start/goal pairs per city in the city section
+  std::string city;  ///< one city of the city section (empty: all)
   bool want(const std::string& section) const { return only.empty() || only == section; }
 };
 
@@ -369,12 +370,14 @@ int main(int argc, char** argv) {
       args.quick = true;
     } else if (a == "--only" && i + 1 < argc) {
       args.only = argv[++i];
+    } else if (a == "--city" && i + 1 < argc) {
+      args.city = argv[++i];
     } else if (a == "--pairs" && i + 1 < argc) {
       args.pairs = std::max(1, std::atoi(argv[++i]));
     } else {
       std::fprintf(stderr,
                    "usage: planner_bench [--out DIR] [--quick] "
-                   "[--only table2|versus|scaling|levers|city] [--pairs N]\n");
+                   "[--only table2|versus|scaling|levers|city] [--pairs N] [--city NAME]\n");
       return 2;
     }
   }
@@ -415,7 +418,7 @@ int main(int argc, char** argv) {
         {one, {"adaptive", StrategyKind::kAdaptive}}};
     if (!args.quick) cases.push_back({city, {"fixed 10", StrategyKind::kFixed, 10}});
     if (args.want("levers")) j["levers"] = levers(cases);
-    if (args.want("city")) j["city"] = bench::city_section(root, args.pairs);
+    if (args.want("city")) j["city"] = bench::city_section(root, args.pairs, args.city);
     const double total =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     j["bench_s"] = total;

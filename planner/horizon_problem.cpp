@@ -75,25 +75,121 @@ std::optional<Eigen::AlignedBox3d> box_union(const Eigen::AlignedBox3d& a,
 
 }  // namespace
 
+namespace {
+
+// The boxes whose closed bounds meet a query box, over an x-y grid (boxes grow when merged:
+// they are re-inserted, and stale entries are filtered by the caller's own test).
+class BoxGrid {
+ public:
+  explicit BoxGrid(const std::vector<Eigen::AlignedBox3d>& boxes) {
+    for (const auto& b : boxes) bounds_.extend(b);
+    const double area = std::max(1.0, bounds_.sizes().head<2>().prod());
+    cell_ = std::max(1.0, std::sqrt(area / std::max<std::size_t>(1, boxes.size())) * 2.0);
+    nx_ = std::max(1, std::min(4096, static_cast<int>(bounds_.sizes().x() / cell_) + 1));
+    ny_ = std::max(1, std::min(4096, static_cast<int>(bounds_.sizes().y() / cell_) + 1));
+    cells_.assign(static_cast<std::size_t>(nx_) * ny_, {});
+    for (std::size_t i = 0; i < boxes.size(); ++i) insert(static_cast<int>(i), boxes[i]);
+  }
+  void insert(int id, const Eigen::AlignedBox3d& b) {
+    visit(b, [&](std::vector<int>& cell) { cell.push_back(id); });
+  }
+  // Ids (ascending, unique) of the boxes inserted over cells that `b` meets.
+  std::vector<int> near(const Eigen::AlignedBox3d& b) {
+    std::vector<int> out;
+    visit(b, [&](std::vector<int>& cell) { out.insert(out.end(), cell.begin(), cell.end()); });
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+
+ private:
+  template <typename F>
+  void visit(const Eigen::AlignedBox3d& b, F&& f) {
+    auto cell = [&](double v, double o, int n) {
+      return std::clamp(static_cast<int>(std::floor((v - o) / cell_)), 0, n - 1);
+    };
+    const int i0 = cell(b.min().x(), bounds_.min().x(), nx_);
+    const int i1 = cell(b.max().x(), bounds_.min().x(), nx_);
+    const int j0 = cell(b.min().y(), bounds_.min().y(), ny_);
+    const int j1 = cell(b.max().y(), bounds_.min().y(), ny_);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) f(cells_[static_cast<std::size_t>(j) * nx_ + i]);
+  }
+  Eigen::AlignedBox3d bounds_;
+  double cell_ = 1.0;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::vector<int>> cells_;
+};
+
+bool touch(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
+  constexpr double kTol = 1e-9;
+  for (int j = 0; j < 3; ++j) {
+    if (a.max()[j] < b.min()[j] - kTol || b.max()[j] < a.min()[j] - kTol) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 std::vector<Eigen::AlignedBox3d> avoidance_boxes(const Scene& scene, const ObstacleSet& obstacles,
                                                  const PlannerLevers& levers) {
   std::vector<Eigen::AlignedBox3d> boxes;
   for (const ObstacleBox& b : obstacles.boxes) boxes.push_back(b.inflated);
   if (scene.planner.formulation != Formulation::kOptimised || !levers.merge_boxes) return boxes;
-  for (bool merged = true; merged;) {
-    merged = false;
-    for (std::size_t i = 0; i < boxes.size() && !merged; ++i) {
-      for (std::size_t j = i + 1; j < boxes.size(); ++j) {
-        if (const auto u = box_union(boxes[i], boxes[j])) {
-          boxes[i] = *u;
-          boxes.erase(boxes.begin() + static_cast<std::ptrdiff_t>(j));
-          merged = true;
-          break;
+  // Repeatedly merge the first pair (i, j), i < j in list order, whose union is a box, into i.
+  // Only boxes that touch can merge, so candidates come from a grid; after a merge into i the
+  // only pairs that can have become mergeable involve i, so the scan resumes with the rows
+  // before i that touch it, then row i, and goes on: the same merges in the same order as a
+  // scan that restarts from the first pair after each merge, in O(n k) instead of O(n^3).
+  const int n = static_cast<int>(boxes.size());
+  std::vector<char> alive(static_cast<std::size_t>(n), 1);
+  BoxGrid grid(boxes);
+  // The first j > i (alive) whose union with i is a box, or -1.
+  auto partner_after = [&](int i) {
+    for (int j : grid.near(boxes[static_cast<std::size_t>(i)])) {
+      if (j <= i || !alive[static_cast<std::size_t>(j)]) continue;
+      if (!touch(boxes[static_cast<std::size_t>(i)], boxes[static_cast<std::size_t>(j)])) continue;
+      if (box_union(boxes[static_cast<std::size_t>(i)], boxes[static_cast<std::size_t>(j)])) {
+        return j;
+      }
+    }
+    return -1;
+  };
+  auto merge = [&](int i, int j) {
+    boxes[static_cast<std::size_t>(i)] =
+        *box_union(boxes[static_cast<std::size_t>(i)], boxes[static_cast<std::size_t>(j)]);
+    alive[static_cast<std::size_t>(j)] = 0;
+    grid.insert(i, boxes[static_cast<std::size_t>(i)]);
+  };
+  for (int i = 0; i < n; ++i) {
+    if (!alive[static_cast<std::size_t>(i)]) continue;
+    int row = i;
+    for (int j = partner_after(row); j >= 0; j = partner_after(row)) {
+      merge(row, j);
+      // A row before `row` that now merges with it comes first.
+      for (bool earlier = true; earlier;) {
+        earlier = false;
+        for (int r : grid.near(boxes[static_cast<std::size_t>(row)])) {
+          if (r >= row || !alive[static_cast<std::size_t>(r)]) continue;
+          if (!touch(boxes[static_cast<std::size_t>(r)], boxes[static_cast<std::size_t>(row)])) {
+            continue;
+          }
+          if (box_union(boxes[static_cast<std::size_t>(r)], boxes[static_cast<std::size_t>(row)])) {
+            merge(r, row);
+            row = r;
+            earlier = true;
+            break;
+          }
         }
       }
     }
+    // Rows between `row` and i are unchanged: their pairs were already found non-mergeable.
   }
-  return boxes;
+  std::vector<Eigen::AlignedBox3d> out;
+  for (int i = 0; i < n; ++i) {
+    if (alive[static_cast<std::size_t>(i)]) out.push_back(boxes[static_cast<std::size_t>(i)]);
+  }
+  return out;
 }
 
 std::vector<Eigen::AlignedBox3d> reachable_boxes(const State& current, int horizon,
