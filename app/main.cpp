@@ -43,8 +43,26 @@ struct Overrides {
   std::optional<std::string> limit_norm;
 
   void add_to(CLI::App* cmd) {
+    // The scene table's ranges (CLI::Range and NonNegativeNumber let NaN through).
+    const auto range = [](double lo, double hi) {
+      return CLI::Validator(
+          [lo, hi](std::string& text) -> std::string {
+            std::size_t used = 0;
+            double x = 0;
+            try {
+              x = std::stod(text, &used);
+            } catch (const std::exception&) {
+              used = 0;
+            }
+            if (used == 0 || used != text.size() || !(x >= lo && x <= hi)) {
+              return fmt::format("expected a number in [{:g}, {:g}], got '{}'", lo, hi, text);
+            }
+            return {};
+          },
+          fmt::format("in [{:g}, {:g}]", lo, hi));
+    };
     cmd->add_option("--time-limit", time_limit_s, "CBC time limit per solve, s (0: no search)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(range(0, 86400));
     cmd->add_option("--avoidance", avoidance, "samples | segments")
         ->check(CLI::IsMember({"samples", "segments"}));
     cmd->add_option("--formulation", formulation, "optimised | baseline")
@@ -52,10 +70,10 @@ struct Overrides {
     cmd->add_option("--limit-norm", limit_norm, "inf | poly")
         ->check(CLI::IsMember({"inf", "poly"}));
     cmd->add_option("--max-steps", max_steps, "steps before a run ends as not reached")
-        ->check(CLI::PositiveNumber);
+        ->check(range(1, 10000));
     cmd->add_option("--n-ref", n_ref, "N_ref of the adaptive strategy (overrides Table 1)")
-        ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--threads", threads, "CBC threads")->check(CLI::PositiveNumber);
+        ->check(range(0, 1000));
+    cmd->add_option("--threads", threads, "CBC threads")->check(range(1, 64));
   }
   void apply(Scene* scene) const {
     if (time_limit_s) scene->planner.time_limit_s = *time_limit_s;
@@ -85,6 +103,18 @@ fs::path default_out(const fs::path& scene_file, const std::string& suffix) {
   return fs::path("output") / (scene_file.stem().string() + suffix);
 }
 
+// The vehicle's sphere against the buildings, then the map and the speed limit.
+VerificationReport verify_flight(const CollisionChecker& checker, const Scene& scene,
+                                 const Trajectory& trajectory) {
+  VerificationOptions vo;
+  vo.radius = scene.vehicle.radius;
+  VerificationReport report = checker.verify(trajectory, vo);
+  check_flight_limits(trajectory,
+                      {scene.map, scene.vehicle.v_max, scene.vehicle.limit_norm == LimitNorm::kPoly},
+                      &report);
+  return report;
+}
+
 // Plans one strategy and verifies what the planner returned against the real triangles.
 app::StrategyOutcome plan_and_verify(const Scene& scene, const ObstacleSet& obstacles,
                                      const CollisionChecker& checker, const RunOptions& options,
@@ -92,9 +122,7 @@ app::StrategyOutcome plan_and_verify(const Scene& scene, const ObstacleSet& obst
   app::StrategyOutcome o;
   o.folder = std::move(folder);
   o.result = run_strategy(scene, obstacles, options);
-  VerificationOptions vo;
-  vo.radius = scene.vehicle.radius;
-  o.verification = checker.verify(o.result.trajectory, vo);
+  o.verification = verify_flight(checker, scene, o.result.trajectory);
   return o;
 }
 
@@ -105,7 +133,9 @@ void write_outcome(const Scene& scene, const app::StrategyOutcome& o, const fs::
 }
 
 int outcome_status(const app::StrategyOutcome& o) {
-  return o.result.reached && o.verification.collision_free ? kExitOk : kExitFailed;
+  return o.result.reached && o.verification.collision_free && o.verification.within_limits
+             ? kExitOk
+             : kExitFailed;
 }
 
 int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::string& strategy,
@@ -124,8 +154,9 @@ int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::s
     throw Error("--horizon: expected a positive integer with --strategy fixed, e.g. --horizon 8");
   }
   const CollisionChecker checker(scene.buildings);
-  const app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, options, "");
   const fs::path dir = out.value_or(default_out(scene_file, "_" + strategy));
+  const FolderLock lock(dir);  // one run owns the folder
+  const app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, options, "");
   write_outcome(scene, o, dir);
   if (!no_render) {
     app::write_run_figures(scene, obstacles, o, dir);
@@ -165,6 +196,7 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
   validate_query(scene, obstacles);
   const CollisionChecker checker(scene.buildings);
   const fs::path dir = out.value_or(default_out(scene_file, ""));
+  const FolderLock lock(dir);  // one run owns the folder and its strategy folders
 
   std::vector<std::pair<RunOptions, std::string>> jobs;
   for (int n : horizons) {
@@ -212,12 +244,17 @@ int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool
   const Scene scene = load_scene(scene_file);
   const Trajectory trajectory = read_trajectory_csv(trajectory_file);
   const CollisionChecker checker(scene.buildings);
+  const VerificationReport report = verify_flight(checker, scene, trajectory);
   VerificationOptions vo;
   vo.radius = scene.vehicle.radius;
-  const VerificationReport report = checker.verify(trajectory, vo);
   std::cout << fmt::format("{}: {} steps against {} buildings (radius {} m): ", trajectory_file.string(),
                            trajectory.steps(), scene.buildings.size(), vo.radius);
-  if (report.collision_free) {
+  if (!report.within_limits) {
+    // Never "collision free": the vehicle cannot fly it (it leaves the map or the speed limit).
+    std::cout << fmt::format("OUTSIDE THE LIMITS: {}; {}\n", report.limit_violation,
+                             report.collision_free ? "no building contact"
+                                                   : "and it collides with a building");
+  } else if (report.collision_free) {
     std::cout << fmt::format("collision free; min clearance {:.3f} m at step {} (t = {:.3f} s) "
                              "near '{}'\n",
                              report.min_clearance_m, report.min_clearance_k,
@@ -236,7 +273,7 @@ int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool
                              box_report.collision_free ? "collision free" : "COLLISION");
   }
   (void)quiet;
-  return report.collision_free ? kExitOk : kExitFailed;
+  return report.collision_free && report.within_limits ? kExitOk : kExitFailed;
 }
 
 int cmd_boxes(const fs::path& scene_file, bool as_json) {
@@ -292,14 +329,31 @@ int cmd_boxes(const fs::path& scene_file, bool as_json) {
   return kExitOk;
 }
 
+// WIDTHxHEIGHT, digits only, each in [16, 16384] (sscanf wrapped 4294968896 to 1600 and
+// accepted trailing junk).
+bool parse_size(const std::string& text, int* width, int* height) {
+  const std::size_t x = text.find('x');
+  if (x == std::string::npos) return false;
+  const auto number = [](const std::string& digits, int* out) {
+    if (digits.empty() || digits.size() > 5) return false;
+    for (char c : digits) {
+      if (c < '0' || c > '9') return false;
+    }
+    *out = std::stoi(digits);
+    return *out >= 16 && *out <= 16384;
+  };
+  return number(text.substr(0, x), width) && number(text.substr(x + 1), height);
+}
+
 int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajectories,
                const std::string& view, const std::string& size, std::optional<fs::path> out,
                bool show_boxes, bool opaque, std::optional<std::string> title) {
   const Scene scene = load_scene(scene_file);
-  int width = 1600, height = 1200;
-  if (std::sscanf(size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 ||
-      width > 16384 || height > 16384) {
-    throw Error(fmt::format("--size: expected WIDTHxHEIGHT such as 1600x1200, got '{}'", size));
+  int width = 0, height = 0;
+  if (!parse_size(size, &width, &height)) {
+    throw Error(fmt::format("--size: expected WIDTHxHEIGHT with each in [16, 16384] such as "
+                            "1600x1200, got '{}'",
+                            size));
   }
   std::vector<std::pair<Trajectory, std::string>> paths;
   for (const fs::path& t : trajectories) {
@@ -318,6 +372,7 @@ int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajecto
 }  // namespace
 
 int main(int argc, char** argv) {
+  remove_temporary_files_on_signal();
   CLI::App cli{"uavrhc: UAV path planning by receding-horizon MILP (Zhang et al., CCDC 2017)"};
   cli.require_subcommand(1);
   cli.set_version_flag("--version", "uavrhc 0.1.0");
@@ -404,6 +459,9 @@ int main(int argc, char** argv) {
       std::vector<fs::path> files(trajectory_files.begin(), trajectory_files.end());
       return cmd_render(scene_file, files, view, size, opt_path(out), show_boxes, opaque, title);
     }
+  } catch (const SolverFailure& e) {
+    std::cerr << "uavrhc: solver failure: " << e.what() << "\n";
+    return kExitFailed;
   } catch (const Error& e) {
     std::cerr << "uavrhc: error: " << e.what() << "\n";
     return kExitBadInput;

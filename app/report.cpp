@@ -78,6 +78,8 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
   const VerificationReport& v = outcome.verification;
   ordered_json ver;
   ver["collision_free"] = v.collision_free;
+  ver["within_limits"] = v.within_limits;
+  ver["limit_violation"] = v.limit_violation;
   ver["min_clearance_m"] = v.min_clearance_m;
   ver["min_clearance_at"] = {{"k", v.min_clearance_k},
                              {"t", v.min_clearance_t},

@@ -36,5 +36,7 @@ function(uavrhc_add_test name)
     UAVRHC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     UAVRHC_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
     UAVRHC_SHARED_DATA_DIR="${UAVRHC_SHARED_DATA_DIR}")
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 900)
+  # Exit 77: every case run skipped (tests/support/skip.h); ctest shows it as skipped.
+  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES TIMEOUT 900
+                       SKIP_RETURN_CODE 77)
 endfunction()

@@ -173,7 +173,9 @@ MilpSolution decode(const std::string& bytes) {
   MilpSolution s;
   std::size_t at = 0;
   auto get = [&](void* p, std::size_t n) {
-    if (at + n > bytes.size()) throw Error("solver: truncated result from the solver process");
+    if (at + n > bytes.size()) {
+      throw SolverFailure("solver: truncated result from the solver process");
+    }
     std::memcpy(p, bytes.data() + at, n);
     at += n;
   };

@@ -33,12 +33,14 @@ bool write_all(int fd, const char* data, std::size_t size) {
 std::optional<std::string> run_with_deadline(const std::function<std::string()>& work,
                                              double seconds) {
   int fds[2];
-  if (::pipe(fds) != 0) throw Error(std::string("solver: cannot create a pipe: ") + std::strerror(errno));
+  if (::pipe(fds) != 0) {
+    throw SolverFailure(std::string("solver: cannot create a pipe: ") + std::strerror(errno));
+  }
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);
     ::close(fds[1]);
-    throw Error(std::string("solver: cannot fork: ") + std::strerror(errno));
+    throw SolverFailure(std::string("solver: cannot fork: ") + std::strerror(errno));
   }
   if (pid == 0) {
     ::close(fds[0]);
@@ -84,7 +86,8 @@ std::optional<std::string> run_with_deadline(const std::function<std::string()>&
   }
   if (timed_out) return std::nullopt;
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw Error("solver: the solver process failed (status " + std::to_string(status) + ")");
+    throw SolverFailure("solver: the solver process failed (status " + std::to_string(status) +
+                        ")");
   }
   return out;
 }

@@ -15,7 +15,7 @@ namespace uavrhc {
 /// state behind, so the limit holds whatever CBC is doing.
 /// @pre seconds > 0. `work` must not rely on threads of the parent (only the calling thread
 ///      exists in the child).
-/// @throws Error when the process cannot be forked or the child fails without a result.
+/// @throws SolverFailure when the process cannot be forked or the child fails without a result.
 std::optional<std::string> run_with_deadline(const std::function<std::string()>& work,
                                              double seconds);
 

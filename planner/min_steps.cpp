@@ -7,6 +7,7 @@
 #include "planner/limit_polytope.h"
 #include "planner/milp_model.h"
 #include "world/error.h"
+#include "world/kinematics.h"
 
 namespace uavrhc {
 
@@ -73,23 +74,37 @@ bool feasible_in(int m, const State& from, const State& to, const Vehicle& veh, 
 }  // namespace
 
 int minimum_steps_between(const State& from, const State& to, const Vehicle& vehicle, double dt,
-                          const Eigen::AlignedBox3d& map) {
+                          const Eigen::AlignedBox3d& map, int max_steps) {
   const double dp = (to.position - from.position).lpNorm<Eigen::Infinity>();
   const double dv = (to.velocity - from.velocity).lpNorm<Eigen::Infinity>();
   if (dp == 0.0 && dv == 0.0) return 0;
   // Every step moves at most v_max * dt per axis.
-  const int lower = std::max(1, static_cast<int>(std::ceil(dp / (vehicle.v_max * dt) - 1e-9)));
-  for (int m = lower; m <= lower + 1000; ++m) {
+  const double by_speed = std::ceil(dp / (vehicle.v_max * dt) - 1e-9);
+  const int cap = max_steps > 0 ? max_steps : 1000000;
+  if (!(by_speed <= cap)) {
+    throw Error("minimum_steps: at v_max the goal is more than max_steps = " +
+                std::to_string(cap) + " steps away");
+  }
+  const int lower = std::max(1, static_cast<int>(by_speed));
+  // The kinematic bound (acceleration too) is cheap: start the LP scan there.
+  const int bound = steps_lower_bound(from, to, vehicle, dt, cap);
+  if (bound > cap) {
+    throw Error("minimum_steps: under the vehicle's limits the goal state needs more than " +
+                std::to_string(cap) + " steps (planner.max_steps)");
+  }
+  const int first = std::max(lower, bound - 1);
+  const int last = max_steps > 0 ? max_steps : lower + 1000;
+  for (int m = first; m <= last; ++m) {
     if (feasible_in(m, from, to, vehicle, dt, map)) return m;
   }
   throw Error("minimum_steps: no obstacle-free trajectory reaches the goal state within " +
-              std::to_string(lower + 1000) +
+              std::to_string(last) +
               " steps; check goal.velocity against vehicle.v_max and the map bounds");
 }
 
 int minimum_steps(const Scene& scene) {
   return minimum_steps_between(scene.start, scene.goal, scene.vehicle, scene.planner.dt,
-                               scene.map);
+                               scene.map, scene.planner.max_steps);
 }
 
 }  // namespace uavrhc

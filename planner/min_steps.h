@@ -9,13 +9,14 @@ namespace uavrhc {
 /// M_min of PAPER.md section 4: the fewest steps from `from` to exactly `to` (position and
 /// velocity) ignoring obstacles, under the vehicle's limits (either norm), the sample time and
 /// the map bounds. Exact for the discrete model: the smallest M whose obstacle-free LP is
-/// feasible, scanned upwards from the bound ceil(|dp|_inf / (v_max dt)).
-/// @throws Error when no M up to that bound + 1000 is feasible (e.g. a goal velocity beyond
-///         the limits).
+/// feasible, scanned upwards from the kinematic bound steps_lower_bound() (never below
+/// ceil(|dp|_inf / (v_max dt))).
+/// @throws Error when no M up to `max_steps` (when > 0; else that bound + 1000) is feasible
+///         (e.g. a goal velocity beyond the limits), checked by the bound before any LP.
 int minimum_steps_between(const State& from, const State& to, const Vehicle& vehicle, double dt,
-                          const Eigen::AlignedBox3d& map);
+                          const Eigen::AlignedBox3d& map, int max_steps = 0);
 
-/// M_min from the scene's start to its goal.
+/// M_min from the scene's start to its goal, at most planner.max_steps.
 int minimum_steps(const Scene& scene);
 
 }  // namespace uavrhc

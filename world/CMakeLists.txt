@@ -3,6 +3,9 @@ uavrhc_add_library(world
     city_generator.cpp
     collision_check.cpp
     file_io.cpp
+    internal/gltf_reader.cpp
+    internal/json_limits.cpp
+    kinematics.cpp
     mesh.cpp
     mesh_import.cpp
     obstacle_boxes.cpp
@@ -13,6 +16,7 @@ uavrhc_add_library(world
     collision_check.h
     error.h
     file_io.h
+    kinematics.h
     mesh.h
     mesh_import.h
     obstacle_boxes.h

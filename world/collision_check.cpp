@@ -79,6 +79,10 @@
 namespace uavrhc {
 namespace {
 
+constexpr double kMaxCoordinate = 1e7;               // m
+constexpr double kMaxTrajectorySpeed = 1e5;          // m/s
+constexpr double kMaxTrajectoryAcceleration = 1e6;   // m/s^2
+
 using Vec3 = Eigen::Vector3d;
 using MeshBvh = fcl::BVHModel<fcl::OBBRSSd>;
 
@@ -428,6 +432,16 @@ CollisionChecker::CollisionChecker(const std::vector<Building>& buildings)
         }
       }
     }
+    for (std::size_t v = 0; v < building.mesh.vertices.size(); ++v) {
+      // Checked before FCL sees them: NaN vertices crashed its AABB tree and hid triangles.
+      if (!(building.mesh.vertices[v].cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
+        throw Error(fmt::format("collision check: building '{}' vertex {} is ({}, {}, {}): "
+                                "expected finite coordinates within +-{:g} m",
+                                building.name, v, building.mesh.vertices[v].x(),
+                                building.mesh.vertices[v].y(), building.mesh.vertices[v].z(),
+                                kMaxCoordinate));
+      }
+    }
     Obstacle obstacle;
     obstacle.name = building.name;
     obstacle.bounds = building.mesh.bounds();
@@ -498,6 +512,16 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
   for (const TrajectorySample& s : trajectory.samples) {
     if (!s.position.allFinite() || !s.velocity.allFinite() || !s.acceleration.allFinite()) {
       throw Error(fmt::format("collision check: trajectory sample k = {} is not finite", s.k));
+    }
+    // Beyond these the capsule arithmetic loses the precision of the verdict (a 1e18 m/s
+    // trajectory through a wall was "collision free").
+    if (!(s.position.cwiseAbs().maxCoeff() <= kMaxCoordinate) ||
+        !(s.velocity.cwiseAbs().maxCoeff() <= kMaxTrajectorySpeed) ||
+        !(s.acceleration.cwiseAbs().maxCoeff() <= kMaxTrajectoryAcceleration)) {
+      throw Error(fmt::format("collision check: trajectory sample k = {} lies beyond +-{:g} m, "
+                              "+-{:g} m/s or +-{:g} m/s^2",
+                              s.k, kMaxCoordinate, kMaxTrajectorySpeed,
+                              kMaxTrajectoryAcceleration));
     }
   }
 
@@ -750,6 +774,64 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
   }
   report.min_clearance_m = std::min(lower_bound, best_upper);
   return report;
+}
+
+void check_flight_limits(const Trajectory& trajectory, const FlightLimits& limits,
+                         VerificationReport* report) {
+  report->within_limits = true;
+  report->limit_violation.clear();
+  const double dt = trajectory.dt;
+  const auto& samples = trajectory.samples;
+  for (std::size_t k = 0; k < samples.size() && report->within_limits; ++k) {
+    const TrajectorySample& s = samples[k];
+    const double v_max = limits.v_max;
+    const double speed =
+        limits.speed_norm_2 ? s.velocity.norm() : s.velocity.lpNorm<Eigen::Infinity>();
+    // Velocity is linear in time between samples: its norm peaks at a sample.
+    if (speed > v_max * (1 + 1e-6) + 1e-9) {
+      report->within_limits = false;
+      report->limit_violation =
+          fmt::format("speed {:.6g} m/s at step {} (t = {:.3f} s) exceeds v_max = {} m/s ({})",
+                      speed, k, s.t, v_max, limits.speed_norm_2 ? "2-norm" : "per axis");
+    }
+    if (report->within_limits) {
+      const Eigen::AlignedBox3d& map = limits.map;
+      const bool last = k + 1 == samples.size();
+      for (int j = 0; j < 3 && report->within_limits; ++j) {
+        // Extremes of p_j(tau) = p + v tau + a tau^2 / 2 on [0, dt] (the sample alone on the
+        // last row). Samples must lie in the map; the parabola may bulge out of it by its
+        // largest distance from the chord, |a| dt^2 / 8, as the planner's (its map
+        // constraints hold at the samples).
+        double lo = s.position[j];
+        double hi = lo;
+        double slack = 1e-6;
+        if (!last) {
+          const double p1 = s.position[j] + s.velocity[j] * dt + 0.5 * s.acceleration[j] * dt * dt;
+          lo = std::min(lo, p1);
+          hi = std::max(hi, p1);
+          if (s.acceleration[j] != 0.0) {
+            const double tau = -s.velocity[j] / s.acceleration[j];
+            if (tau > 0 && tau < dt) {
+              const double pe = s.position[j] + s.velocity[j] * tau +
+                                0.5 * s.acceleration[j] * tau * tau;
+              lo = std::min(lo, pe);
+              hi = std::max(hi, pe);
+            }
+          }
+          slack += std::abs(s.acceleration[j]) * dt * dt / 8;
+        }
+        const bool sample_out = s.position[j] < map.min()[j] - 1e-6 ||
+                                s.position[j] > map.max()[j] + 1e-6;
+        if (sample_out || lo < map.min()[j] - slack || hi > map.max()[j] + slack) {
+          report->within_limits = false;
+          report->limit_violation = fmt::format(
+              "the trajectory leaves the map at step {} (t = {:.3f} s): {} {:.6g} .. {:.6g} "
+              "outside [{}, {}]",
+              k, s.t, "xyz"[j], lo, hi, map.min()[j], map.max()[j]);
+        }
+      }
+    }
+  }
 }
 
 CollisionChecker raw_box_checker(const std::vector<ObstacleBox>& boxes) {

@@ -31,8 +31,23 @@ struct VerificationOptions {
   int max_contacts = 100;   ///< stop listing contacts after this many (the verdict is exact)
 };
 
+/// What a flown trajectory must respect besides the buildings.
+struct FlightLimits {
+  /// The samples must lie in this box, and the parabola between them within it grown by
+  /// |a_j| dt^2 / 8 per axis (the planner's constraints hold at the samples).
+  Eigen::AlignedBox3d map;
+  /// |v| <= v_max (1 + 1e-6) at every sample (velocity is linear between samples), per axis or
+  /// in the 2-norm with `speed_norm_2`.
+  double v_max = 0.0;
+  bool speed_norm_2 = false;
+};
+
+/// The verdict on a trajectory. Its samples must lie within +-1e7 m, +-1e5 m/s, +-1e6 m/s^2
+/// (CollisionChecker::verify throws Error beyond).
 struct VerificationReport {
   bool collision_free = true;
+  bool within_limits = true;    ///< set by check_flight_limits(): inside the map, under v_max
+  std::string limit_violation;  ///< the first limit violation, when not within_limits
   std::vector<Contact> contacts;
   bool touches_only_at_start = false;  ///< every contact is at t = 0 (the start state)
   double min_clearance_m = 0.0;  ///< min over the motion of the distance between the sphere
@@ -74,6 +89,11 @@ class CollisionChecker {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// Sets `report->within_limits` and `limit_violation` (the first violation in step order):
+/// `verify` of the program reports such a trajectory, never as "collision free".
+void check_flight_limits(const Trajectory& trajectory, const FlightLimits& limits,
+                         VerificationReport* report);
 
 /// A checker against the planner's raw boxes (each named by its building): the second check,
 /// beside the real triangles.

@@ -13,4 +13,11 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The solver itself failed (crashed, aborted, returned garbage): not bad input. The program
+/// reports it as a failed run (exit 1).
+class SolverFailure : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace uavrhc

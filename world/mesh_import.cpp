@@ -14,7 +14,6 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <numeric>
 #include <regex>
 #include <set>
@@ -24,35 +23,14 @@
 #include <utility>
 
 #include "world/error.h"
+#include "world/internal/gltf_reader.h"
+#include "world/internal/mesh_parts.h"
 
 namespace uavrhc {
 namespace {
 
-using json = nlohmann::json;
-
-// One primitive set of one mesh referenced by one node, in the file's frame before the node
-// transform. Readers (assimp, glTF) produce these; everything after is format independent.
-struct Part {
-  int node = 0;  // node index in traversal order
-  std::string node_name;
-  std::string mesh_name;
-  int mesh_id = 0;  // parts with the same (node, mesh_id) are one mesh instance
-  int material = 0;
-  Eigen::Matrix4d world = Eigen::Matrix4d::Identity();
-  std::vector<Eigen::Vector3d> positions;
-  std::vector<std::array<int, 3>> triangles;
-  int points = 0;
-  int lines = 0;
-};
-
-struct FileContent {
-  std::vector<Part> parts;
-  double applied_unit = 1.0;   // unit scale the reader already applied (COLLADA <unit meter>)
-  bool declares_unit = false;  // the format defines its unit (COLLADA, glTF)
-};
-
-// Thrown by the glTF reader for features it does not decode; assimp reads those files.
-struct UnsupportedGltf {};
+using Part = internal::MeshPart;
+using FileContent = internal::MeshFileContent;
 
 std::string lower_extension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
@@ -78,306 +56,39 @@ std::string read_binary(const std::filesystem::path& path, std::size_t max_bytes
 }
 
 // ---------------------------------------------------------------------------------------------
-// glTF 2.0 reader (positions, indices, node transforms, names, materials).
-//
-// assimp 5.2's glTF importer copies a primitive's whole POSITION accessor into its aiMesh. The
-// Dutch tiles share one vertex accessor among all meshes, so Den Haag becomes 1,991 x 22,997 =
-// 45.8 million vertices (560 MB, ~1.9 s before any post-processing; JoinIdenticalVertices then
-// takes another ~6 s and `assimp info`'s extra steps the rest of its 33 s). Reading only the
-// referenced vertices takes tens of milliseconds. Files with features this reader does not
-// decode (sparse or quantised accessors, compression extensions) go to assimp.
-
-std::vector<std::uint8_t> decode_base64(const std::string& text) {
-  static const std::array<int, 256> kTable = [] {
-    std::array<int, 256> t{};
-    t.fill(-1);
-    const char* chars = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    for (int i = 0; i < 64; ++i) t[static_cast<unsigned char>(chars[i])] = i;
-    t['-'] = 62;
-    t['_'] = 63;
-    return t;
-  }();
-  std::vector<std::uint8_t> out;
-  out.reserve(text.size() * 3 / 4);
-  int bits = 0;
-  int value = 0;
-  for (unsigned char c : text) {
-    if (c == '=') break;
-    const int v = kTable[c];
-    if (v < 0) continue;
-    value = (value << 6) | v;
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out.push_back(static_cast<std::uint8_t>((value >> bits) & 0xff));
-    }
-  }
-  return out;
-}
-
-std::string percent_decode(const std::string& uri) {
-  std::string out;
-  for (std::size_t i = 0; i < uri.size(); ++i) {
-    if (uri[i] == '%' && i + 2 < uri.size()) {
-      out.push_back(static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16)));
-      i += 2;
-    } else {
-      out.push_back(uri[i]);
-    }
-  }
-  return out;
-}
-
-class GltfReader {
- public:
-  explicit GltfReader(const std::filesystem::path& path) : path_(path) {}
-
-  FileContent read() {
-    const std::string data = read_binary(path_);
-    std::vector<std::uint8_t> glb_bin;
-    std::string json_text;
-    if (data.size() >= 12 && std::memcmp(data.data(), "glTF", 4) == 0) {
-      std::size_t offset = 12;
-      while (offset + 8 <= data.size()) {
-        std::uint32_t length = 0;
-        std::uint32_t type = 0;
-        std::memcpy(&length, data.data() + offset, 4);
-        std::memcpy(&type, data.data() + offset + 4, 4);
-        if (offset + 8 + length > data.size()) fail("truncated GLB chunk");
-        if (type == 0x4E4F534Au) json_text.assign(data.data() + offset + 8, length);
-        if (type == 0x004E4942u) {
-          glb_bin.assign(data.begin() + static_cast<std::ptrdiff_t>(offset + 8),
-                         data.begin() + static_cast<std::ptrdiff_t>(offset + 8 + length));
-        }
-        offset += 8 + ((length + 3u) & ~3u);
-      }
-    } else {
-      json_text = data;
-    }
-    try {
-      doc_ = json::parse(json_text);
-    } catch (const json::parse_error& e) {
-      fail(fmt::format("not valid glTF JSON: {}", e.what()));
-    }
-    if (doc_.contains("extensionsRequired") && !doc_["extensionsRequired"].empty()) {
-      throw UnsupportedGltf{};
-    }
-    for (const json& buffer : doc_.value("buffers", json::array())) {
-      if (!buffer.contains("uri")) {
-        buffers_.push_back(glb_bin);
-        continue;
-      }
-      const std::string uri = buffer["uri"].get<std::string>();
-      if (uri.rfind("data:", 0) == 0) {
-        const std::size_t comma = uri.find(',');
-        if (comma == std::string::npos || uri.find(";base64") > comma) throw UnsupportedGltf{};
-        buffers_.push_back(decode_base64(uri.substr(comma + 1)));
-      } else {
-        const std::filesystem::path file = path_.parent_path() / percent_decode(uri);
-        if (!std::filesystem::exists(file)) {
-          fail(fmt::format("its buffer file {} is missing", file.string()));
-        }
-        const std::string bytes = read_binary(file);
-        buffers_.emplace_back(bytes.begin(), bytes.end());
-      }
-    }
-
-    FileContent content;
-    content.declares_unit = true;  // glTF is metres by definition
-    const json& nodes = doc_.value("nodes", json::array());
-    std::vector<int> roots;
-    if (doc_.contains("scenes") && !doc_["scenes"].empty()) {
-      const std::size_t scene = doc_.value("scene", 0);
-      for (const json& n : doc_["scenes"].at(scene).value("nodes", json::array())) {
-        roots.push_back(n.get<int>());
-      }
-    } else {
-      std::vector<bool> is_child(nodes.size(), false);
-      for (const json& n : nodes) {
-        for (const json& c : n.value("children", json::array())) is_child.at(c.get<int>()) = true;
-      }
-      for (std::size_t i = 0; i < nodes.size(); ++i) {
-        if (!is_child[i]) roots.push_back(static_cast<int>(i));
-      }
-    }
-    int order = 0;
-    std::function<void(int, const Eigen::Matrix4d&, int)> walk =
-        [&](int index, const Eigen::Matrix4d& parent, int depth) {
-          if (depth > 256) fail("node hierarchy too deep (a cycle?)");
-          const json& node = nodes.at(static_cast<std::size_t>(index));
-          const Eigen::Matrix4d world = parent * local_transform(node);
-          const int node_order = order++;
-          if (node.contains("mesh")) {
-            read_mesh(node["mesh"].get<int>(), node_order, node.value("name", std::string()), world,
-                      &content.parts);
-          }
-          for (const json& c : node.value("children", json::array())) {
-            walk(c.get<int>(), world, depth + 1);
-          }
-        };
-    for (int r : roots) walk(r, Eigen::Matrix4d::Identity(), 0);
-    return content;
-  }
-
- private:
-  [[noreturn]] void fail(const std::string& what) const {
-    throw Error(fmt::format("{}: {}", path_.string(), what));
-  }
-
-  static Eigen::Matrix4d local_transform(const json& node) {
-    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-    if (node.contains("matrix")) {
-      const json& a = node["matrix"];
-      for (int c = 0; c < 4; ++c) {
-        for (int r = 0; r < 4; ++r)
-          m(r, c) = a.at(static_cast<std::size_t>(c * 4 + r)).get<double>();
-      }
-      return m;
-    }
-    Eigen::Affine3d t = Eigen::Affine3d::Identity();
-    if (node.contains("translation")) {
-      const json& v = node["translation"];
-      t.translate(
-          Eigen::Vector3d(v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>()));
-    }
-    if (node.contains("rotation")) {
-      const json& q = node["rotation"];  // x, y, z, w
-      t.rotate(Eigen::Quaterniond(q.at(3).get<double>(), q.at(0).get<double>(),
-                                  q.at(1).get<double>(), q.at(2).get<double>())
-                   .normalized());
-    }
-    if (node.contains("scale")) {
-      const json& s = node["scale"];
-      t.scale(Eigen::Vector3d(s.at(0).get<double>(), s.at(1).get<double>(), s.at(2).get<double>()));
-    }
-    return t.matrix();
-  }
-
-  // The bytes of accessor `index` and its element stride.
-  std::pair<const std::uint8_t*, std::size_t> accessor_data(const json& accessor,
-                                                            std::size_t element_size) const {
-    if (accessor.contains("sparse") || !accessor.contains("bufferView")) throw UnsupportedGltf{};
-    const json& view = doc_.at("bufferViews").at(accessor["bufferView"].get<std::size_t>());
-    const std::size_t buffer = view.at("buffer").get<std::size_t>();
-    if (buffer >= buffers_.size()) fail("accessor refers to a missing buffer");
-    const std::size_t stride = view.value("byteStride", element_size);
-    const std::size_t offset =
-        view.value("byteOffset", std::size_t{0}) + accessor.value("byteOffset", std::size_t{0});
-    const std::size_t count = accessor.at("count").get<std::size_t>();
-    if (count > 0 && offset + stride * (count - 1) + element_size > buffers_[buffer].size()) {
-      fail("accessor runs past the end of its buffer");
-    }
-    return {buffers_[buffer].data() + offset, stride};
-  }
-
-  void read_mesh(int mesh_index, int node_order, const std::string& node_name,
-                 const Eigen::Matrix4d& world, std::vector<Part>* parts) {
-    const json& mesh = doc_.at("meshes").at(static_cast<std::size_t>(mesh_index));
-    for (const json& prim : mesh.value("primitives", json::array())) {
-      if (prim.contains("extensions")) throw UnsupportedGltf{};
-      Part part;
-      part.node = node_order;
-      part.node_name = node_name;
-      part.mesh_name = mesh.value("name", std::string());
-      part.mesh_id = mesh_index;
-      part.material = prim.value("material", 0);
-      part.world = world;
-      const int mode = prim.value("mode", 4);
-      const json& attributes = prim.at("attributes");
-      if (!attributes.contains("POSITION")) continue;
-      const json& pos = doc_.at("accessors").at(attributes["POSITION"].get<std::size_t>());
-      if (pos.value("componentType", 0) != 5126 || pos.value("type", "") != "VEC3") {
-        throw UnsupportedGltf{};  // quantised positions
-      }
-      const std::size_t vertex_count = pos.at("count").get<std::size_t>();
-      const auto [pos_bytes, pos_stride] = accessor_data(pos, 12);
-
-      std::vector<std::uint32_t> indices;
-      if (prim.contains("indices")) {
-        const json& acc = doc_.at("accessors").at(prim["indices"].get<std::size_t>());
-        const int type = acc.value("componentType", 0);
-        const std::size_t size = type == 5121 ? 1 : type == 5123 ? 2 : type == 5125 ? 4 : 0;
-        if (size == 0) fail("index accessor has an invalid component type");
-        const auto [bytes, stride] = accessor_data(acc, size);
-        const std::size_t n = acc.at("count").get<std::size_t>();
-        indices.resize(n);
-        for (std::size_t i = 0; i < n; ++i) {
-          const std::uint8_t* p = bytes + i * stride;
-          if (size == 1) indices[i] = *p;
-          if (size == 2) {
-            std::uint16_t v = 0;
-            std::memcpy(&v, p, 2);
-            indices[i] = v;
-          }
-          if (size == 4) std::memcpy(&indices[i], p, 4);
-          if (indices[i] >= vertex_count) fail("an index exceeds the vertex count");
-        }
-      } else {
-        indices.resize(vertex_count);
-        std::iota(indices.begin(), indices.end(), 0u);
-      }
-      const std::size_t n = indices.size();
-      std::vector<std::array<std::uint32_t, 3>> tris;
-      if (mode == 0) part.points += static_cast<int>(n);
-      if (mode == 1) part.lines += static_cast<int>(n / 2);
-      if (mode == 2 && n >= 2) part.lines += static_cast<int>(n);
-      if (mode == 3 && n >= 2) part.lines += static_cast<int>(n - 1);
-      if (mode == 4) {
-        for (std::size_t i = 0; i + 2 < n; i += 3)
-          tris.push_back({indices[i], indices[i + 1], indices[i + 2]});
-      }
-      if (mode == 5) {
-        for (std::size_t i = 0; i + 2 < n; ++i) {
-          if (i % 2 == 0)
-            tris.push_back({indices[i], indices[i + 1], indices[i + 2]});
-          else
-            tris.push_back({indices[i + 1], indices[i], indices[i + 2]});
-        }
-      }
-      if (mode == 6) {
-        for (std::size_t i = 1; i + 1 < n; ++i)
-          tris.push_back({indices[0], indices[i], indices[i + 1]});
-      }
-      // Only the referenced vertices: the Dutch tiles share one accessor among all meshes.
-      std::unordered_map<std::uint32_t, int> local;
-      local.reserve(tris.size() * 2);
-      for (const auto& t : tris) {
-        std::array<int, 3> tri{};
-        for (int k = 0; k < 3; ++k) {
-          auto [it, inserted] = local.emplace(t[k], static_cast<int>(part.positions.size()));
-          if (inserted) {
-            float xyz[3];
-            std::memcpy(xyz, pos_bytes + t[k] * pos_stride, 12);
-            part.positions.emplace_back(xyz[0], xyz[1], xyz[2]);
-          }
-          tri[k] = it->second;
-        }
-        part.triangles.push_back(tri);
-      }
-      parts->push_back(std::move(part));
-    }
-  }
-
-  std::filesystem::path path_;
-  json doc_;
-  std::vector<std::vector<std::uint8_t>> buffers_;
-};
-
-// ---------------------------------------------------------------------------------------------
 // assimp reader: OBJ, STL, PLY, COLLADA and everything else assimp knows.
 
 // COLLADA's <asset><unit meter="..."/>: assimp applies it on the root node but does not report
 // it, and there is no switch to turn it off, so read it to know what was applied.
 double collada_unit(const std::filesystem::path& path) {
+  // Searched by hand, not with std::regex: its matcher recurses once per character of
+  // `[^>]*`, and a hostile file overflowed the stack.
   const std::string head = read_binary(path, 1 << 16);
-  static const std::regex kUnit(R"re(<unit\b[^>]*\bmeter\s*=\s*"([^"]+)")re");
-  std::smatch m;
-  if (std::regex_search(head, m, kUnit)) {
-    try {
-      const double unit = std::stod(m[1].str());
-      if (unit > 0.0) return unit;
-    } catch (const std::exception&) {
+  const auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+  for (std::size_t at = head.find("<unit"); at != std::string::npos;
+       at = head.find("<unit", at + 1)) {
+    const std::size_t after = at + 5;
+    if (after >= head.size() || !(is_space(head[after]) || head[after] == '/')) continue;
+    const std::size_t end = std::min(head.find('>', after), head.size());
+    const std::string tag = head.substr(after, end - after);
+    for (std::size_t m = tag.find("meter"); m != std::string::npos; m = tag.find("meter", m + 1)) {
+      if (m == 0 || !is_space(tag[m - 1])) continue;
+      std::size_t i = m + 5;
+      while (i < tag.size() && is_space(tag[i])) ++i;
+      if (i >= tag.size() || tag[i] != '=') continue;
+      ++i;
+      while (i < tag.size() && is_space(tag[i])) ++i;
+      if (i >= tag.size() || tag[i] != '"') continue;
+      const std::size_t close = tag.find('"', i + 1);
+      if (close == std::string::npos) continue;
+      try {
+        const double unit = std::stod(tag.substr(i + 1, close - i - 1));
+        if (unit > 0.0 && std::isfinite(unit)) return unit;
+      } catch (const std::exception&) {
+      }
+      return 1.0;
     }
+    return 1.0;
   }
   return 1.0;
 }
@@ -453,6 +164,21 @@ FileContent read_with_assimp(const std::filesystem::path& path) {
   }
   return content;
 }
+
+// Chooses the reader without exceptions for control flow: a glTF file is validated whole by
+// the glTF reader, which says whether it decodes the file itself or assimp must.
+FileContent read_content(const std::filesystem::path& path) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".gltf" || ext == ".glb") {
+    const internal::GltfFile gltf = internal::GltfFile::open(path);
+    if (gltf.route() == internal::GltfRoute::kOwnReader) return gltf.read_parts();
+  }
+  return read_with_assimp(path);
+}
+
+// Largest coordinate magnitude accepted after the transform, m (FCL and the MILP lose their
+// precision far beyond; no map is that large).
+constexpr double kMaxCoordinate = 1e7;
 
 // ---------------------------------------------------------------------------------------------
 // Format-independent part: filters, transform, welding, splitting, grouping, names.
@@ -570,9 +296,15 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
   ImportStats local_stats;
   ImportStats& st = stats != nullptr ? *stats : local_stats;
   const std::filesystem::path& path = source.path;
-  if (!std::filesystem::is_regular_file(path)) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
     throw Error(fmt::format("mesh file not found: {}{}", path.string(), file_unit_hint(path)));
   }
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw Error(fmt::format("{}: not a regular file (a FIFO, device or folder is not read)",
+                            path.string()));
+  }
+  const ImportStats before = st;
   std::optional<std::regex> include;
   std::optional<std::regex> exclude;
   std::optional<std::regex> group;
@@ -588,17 +320,7 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
                             *source.group));
   }
 
-  FileContent content;
-  const std::string ext = lower_extension(path);
-  bool done = false;
-  if (ext == ".gltf" || ext == ".glb") {
-    try {
-      content = GltfReader(path).read();
-      done = true;
-    } catch (const UnsupportedGltf&) {
-    }
-  }
-  if (!done) content = read_with_assimp(path);
+  const FileContent content = read_content(path);
 
   double unit_factor = source.scale / content.applied_unit;
   if (source.units_from_file) {
@@ -618,6 +340,9 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
   const Eigen::Matrix3d linear = rz * up * unit_factor;
   const Eigen::Vector3d offset = source.translate - rz * source.origin;
 
+  const auto base_name = [](const auto& i) {
+    return !i.mesh_name.empty() ? i.mesh_name : i.node_name;
+  };
   // Mesh instances in file order: (node, mesh id) -> index.
   std::vector<Instance> instances;
   std::map<std::pair<int, int>, std::size_t> instance_of;
@@ -627,6 +352,14 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
     st.point_primitives += part.points;
     st.line_primitives += part.lines;
     if (part.triangles.empty()) continue;
+    for (const std::string* name : {&part.mesh_name, &part.node_name}) {
+      if (name->size() > internal::kMaxMeshNameLength) {
+        throw Error(fmt::format("{}: a mesh or node name of {} characters (\"{}...\"): expected "
+                                "at most {}",
+                                path.string(), name->size(), name->substr(0, 20),
+                                internal::kMaxMeshNameLength));
+      }
+    }
     const auto matches = [&](const std::regex& re) {
       return std::regex_search(part.mesh_name, re) || std::regex_search(part.node_name, re);
     };
@@ -651,7 +384,20 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
     const Eigen::Vector3d b = linear * part.world.topRightCorner<3, 1>() + offset;
     std::vector<int> index_of(part.positions.size());
     for (std::size_t v = 0; v < part.positions.size(); ++v) {
+      if (!part.positions[v].allFinite()) {
+        throw Error(fmt::format("{}: mesh '{}': vertex {} is ({}, {}, {}): expected finite "
+                                "numbers",
+                                path.string(), base_name(part), v, part.positions[v].x(),
+                                part.positions[v].y(), part.positions[v].z()));
+      }
       const Eigen::Vector3d p = a * part.positions[v] + b;
+      if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
+        throw Error(fmt::format("{}: mesh '{}': vertex {} lies at ({:g}, {:g}, {:g}) after the "
+                                "transform (scale {}, origin, translate): expected coordinates "
+                                "within +-{:g} m",
+                                path.string(), base_name(part), v, p.x(), p.y(), p.z(),
+                                unit_factor, kMaxCoordinate));
+      }
       auto [w, fresh] = weld.emplace(p, static_cast<int>(inst.mesh.vertices.size()));
       if (fresh) inst.mesh.vertices.push_back(p);
       index_of[v] = w->second;
@@ -674,9 +420,6 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
 
   // Split into pieces (buildings before grouping).
   std::vector<Piece> pieces;
-  const auto base_name = [](const Instance& i) {
-    return !i.mesh_name.empty() ? i.mesh_name : i.node_name;
-  };
   if (source.split == SplitMode::kNode) {
     std::map<int, std::size_t> piece_of_node;
     for (Instance& inst : instances) {
@@ -751,6 +494,14 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
     b.mesh = std::move(pieces[i].mesh);
     compact(&b.mesh);
     buildings.push_back(std::move(b));
+  }
+  if (buildings.empty()) {
+    throw Error(fmt::format("{}: no triangles to build a building from ({} meshes read, {} removed "
+                            "by include/exclude/materials, {} zero-area triangles): expected a "
+                            "mesh file with at least one triangle",
+                            path.string(), st.meshes_read - before.meshes_read,
+                            st.meshes_filtered - before.meshes_filtered,
+                            st.degenerate_triangles - before.degenerate_triangles));
   }
   return buildings;
 }

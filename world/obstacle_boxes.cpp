@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "world/error.h"
+#include "world/kinematics.h"
 
 namespace uavrhc {
 namespace {
@@ -421,6 +422,28 @@ void validate_query(const Scene& scene, const ObstacleSet& obstacles) {
   if (!(scene.vehicle.radius >= 0.0)) {
     throw Error(fmt::format("{}: /vehicle/radius: expected a non-negative number, got {}", file,
                             scene.vehicle.radius));
+  }
+  // Cheap checks before any planning (a start velocity over v_max took 80 s of M_min scans).
+  for (const auto& [state, pointer] : {std::pair{&scene.start, "/start/velocity"},
+                                       std::pair{&scene.goal, "/goal/velocity"}}) {
+    const bool two_norm = scene.vehicle.limit_norm == LimitNorm::kPoly;
+    const double speed = two_norm ? state->velocity.norm()
+                                  : state->velocity.lpNorm<Eigen::Infinity>();
+    if (!(speed <= scene.vehicle.v_max)) {
+      throw Error(fmt::format("{}: {}: {} has speed {} m/s ({}), above /vehicle/v_max = {}", file,
+                              pointer, point_text(state->velocity), speed,
+                              two_norm ? "2-norm" : "largest component", scene.vehicle.v_max));
+    }
+  }
+  const int max_steps = scene.planner.max_steps;
+  const int bound =
+      steps_lower_bound(scene.start, scene.goal, scene.vehicle, scene.planner.dt, max_steps);
+  if (bound > max_steps) {
+    throw Error(fmt::format("{}: /goal: the goal state needs more than /planner/max_steps = {} "
+                            "steps from the start under /vehicle/v_max = {}, /vehicle/a_max = {} "
+                            "and /planner/dt = {}",
+                            file, max_steps, scene.vehicle.v_max, scene.vehicle.a_max,
+                            scene.planner.dt));
   }
   const Box& map = scene.map;
   const std::pair<const State*, const char*> queries[] = {{&scene.start, "/start/position"},

@@ -12,12 +12,20 @@
 
 #include "world/error.h"
 #include "world/file_io.h"
+#include "world/internal/json_limits.h"
 #include "world/mesh_import.h"
 
 namespace uavrhc {
 namespace {
 
 using nlohmann::json;
+
+// Limits of the scene table (README): coordinates, names, regular expressions.
+constexpr double kMaxCoordinate = 1e6;        // m, map, boxes, start and goal
+constexpr double kMaxMeshOffset = 1e7;        // m, a mesh entry's origin and translate
+constexpr double kMaxSpeedComponent = 1e3;    // m/s, start and goal velocity components
+constexpr std::size_t kMaxNameLength = 1024;  // characters
+constexpr std::size_t kMaxRegexLength = 256;  // characters
 
 // Shows a JSON value in a message the way the user wrote it, shortened.
 std::string show(const json& value) {
@@ -48,9 +56,16 @@ class Node {
     if (!value_.is_object()) expected("an object");
     return *this;
   }
+  // An optional field: absent gives the default; null is an error (it used to mean the default
+  // silently).
   bool has(const std::string& key) {
     known_.insert(key);
-    return value_.contains(key) && !value_[key].is_null();
+    if (!value_.contains(key)) return false;
+    if (value_.at(key).is_null()) {
+      Node(value_.at(key), file_, pointer_ + "/" + key)
+          .fail("null is not a value here (omit the field for its default)");
+    }
+    return true;
   }
   Node at(const std::string& key) {
     known_.insert(key);
@@ -91,26 +106,40 @@ class Node {
       expected("a non-negative number");
     return value_.get<double>();
   }
-  int integer(int min_value) const {
-    if (!value_.is_number_integer() && !(value_.is_number() && std::floor(value_.get<double>()) ==
-                                                                   value_.get<double>()))
-      expected(fmt::format("an integer >= {}", min_value));
+  // A number in [lo, hi] (the README's scene table gives each field's range).
+  double in_range(double lo, double hi) const {
+    const std::string what = fmt::format("a number in [{:g}, {:g}]", lo, hi);
+    if (!value_.is_number()) expected(what);
     const double x = value_.get<double>();
-    if (x < min_value || x > 1e9) expected(fmt::format("an integer >= {}", min_value));
+    if (!(x >= lo && x <= hi)) expected(what);
+    return x;
+  }
+  int integer(int min_value, int max_value) const {
+    const std::string what = fmt::format("an integer in [{}, {}]", min_value, max_value);
+    if (!value_.is_number() || std::floor(value_.get<double>()) != value_.get<double>())
+      expected(what);
+    const double x = value_.get<double>();
+    if (!(x >= min_value && x <= max_value)) expected(what);
     return static_cast<int>(x);
   }
-  std::string string() const {
+  std::string string(std::size_t max_length = kMaxNameLength) const {
     if (!value_.is_string()) expected("a string");
-    return value_.get<std::string>();
+    std::string s = value_.get<std::string>();
+    if (s.size() > max_length) {
+      fail(fmt::format("expected a string of at most {} characters, got {}", max_length,
+                       s.size()));
+    }
+    return s;
   }
   bool boolean() const {
     if (!value_.is_boolean()) expected("true or false");
     return value_.get<bool>();
   }
-  Eigen::Vector3d vec3() const {
+  // [x, y, z], each in [-limit, limit].
+  Eigen::Vector3d vec3(double limit = kMaxCoordinate) const {
     if (!value_.is_array() || value_.size() != 3) expected("an array of 3 numbers [x, y, z]");
     Eigen::Vector3d v;
-    for (std::size_t i = 0; i < 3; ++i) v[static_cast<int>(i)] = element(i).number();
+    for (std::size_t i = 0; i < 3; ++i) v[static_cast<int>(i)] = element(i).in_range(-limit, limit);
     return v;
   }
   template <typename Enum>
@@ -148,32 +177,32 @@ State read_state(Node node) {
   node.object();
   State state;
   state.position = node.at("position").vec3();
-  if (node.has("velocity")) state.velocity = node.at("velocity").vec3();
+  if (node.has("velocity")) state.velocity = node.at("velocity").vec3(kMaxSpeedComponent);
   node.finish();
   return state;
 }
 
 void read_vehicle(Node node, Vehicle* vehicle) {
   node.object();
-  if (node.has("radius")) vehicle->radius = node.at("radius").non_negative();
-  if (node.has("v_max")) vehicle->v_max = node.at("v_max").positive();
-  if (node.has("a_max")) vehicle->a_max = node.at("a_max").positive();
+  if (node.has("radius")) vehicle->radius = node.at("radius").in_range(0, 100);
+  if (node.has("v_max")) vehicle->v_max = node.at("v_max").in_range(1e-2, 1e3);
+  if (node.has("a_max")) vehicle->a_max = node.at("a_max").in_range(1e-2, 1e3);
   if (node.has("limit_norm")) {
     vehicle->limit_norm = node.at("limit_norm").choice<LimitNorm>(
         {{"inf", LimitNorm::kInf}, {"poly", LimitNorm::kPoly}});
   }
-  if (node.has("poly_facets")) vehicle->poly_facets = node.at("poly_facets").integer(4);
+  if (node.has("poly_facets")) vehicle->poly_facets = node.at("poly_facets").integer(4, 64);
   node.finish();
 }
 
 void read_planner(Node node, PlannerSettings* p) {
   node.object();
-  if (node.has("dt")) p->dt = node.at("dt").positive();
+  if (node.has("dt")) p->dt = node.at("dt").in_range(1e-3, 100);
   if (node.has("weights")) {
     Node w = node.at("weights").object();
-    if (w.has("a")) p->weights.a = w.at("a").non_negative();
-    if (w.has("b")) p->weights.b = w.at("b").non_negative();
-    if (w.has("c")) p->weights.c = w.at("c").non_negative();
+    if (w.has("a")) p->weights.a = w.at("a").in_range(0, 1e6);
+    if (w.has("b")) p->weights.b = w.at("b").in_range(0, 1e6);
+    if (w.has("c")) p->weights.c = w.at("c").in_range(0, 1e6);
     w.finish();
   }
   if (node.has("avoidance")) {
@@ -184,18 +213,18 @@ void read_planner(Node node, PlannerSettings* p) {
     p->formulation = node.at("formulation").choice<Formulation>(
         {{"optimised", Formulation::kOptimised}, {"baseline", Formulation::kBaseline}});
   }
-  if (node.has("time_limit_s")) p->time_limit_s = node.at("time_limit_s").non_negative();
+  if (node.has("time_limit_s")) p->time_limit_s = node.at("time_limit_s").in_range(0, 86400);
   if (node.has("goal_tolerance")) {
     Node g = node.at("goal_tolerance").object();
-    if (g.has("position")) p->goal_tol_position = g.at("position").positive();
-    if (g.has("velocity")) p->goal_tol_velocity = g.at("velocity").positive();
+    if (g.has("position")) p->goal_tol_position = g.at("position").in_range(1e-6, 1e3);
+    if (g.has("velocity")) p->goal_tol_velocity = g.at("velocity").in_range(1e-6, 1e3);
     g.finish();
   }
-  if (node.has("max_steps")) p->max_steps = node.at("max_steps").integer(1);
-  if (node.has("margin")) p->margin = node.at("margin").non_negative();
-  if (node.has("relative_gap")) p->relative_gap = node.at("relative_gap").non_negative();
-  if (node.has("threads")) p->threads = node.at("threads").integer(1);
-  if (node.has("stall_steps")) p->stall_steps = node.at("stall_steps").integer(1);
+  if (node.has("max_steps")) p->max_steps = node.at("max_steps").integer(1, 10000);
+  if (node.has("margin")) p->margin = node.at("margin").in_range(0, 100);
+  if (node.has("relative_gap")) p->relative_gap = node.at("relative_gap").in_range(0, 1);
+  if (node.has("threads")) p->threads = node.at("threads").integer(1, 64);
+  if (node.has("stall_steps")) p->stall_steps = node.at("stall_steps").integer(1, 10000);
   if (node.has("adaptive")) {
     Node a = node.at("adaptive").object();
     AdaptiveSettings& s = p->adaptive;
@@ -203,15 +232,15 @@ void read_planner(Node node, PlannerSettings* p) {
       s.w_ini = a.at("w_ini").positive();
       if (s.w_ini > 0.5) a.at("w_ini").expected("a number in (0, 0.5]");
     }
-    if (a.has("w_dis")) s.w_dis = a.at("w_dis").non_negative();
-    if (a.has("w_obs")) s.w_obs = a.at("w_obs").non_negative();
+    if (a.has("w_dis")) s.w_dis = a.at("w_dis").in_range(0, 1);
+    if (a.has("w_obs")) s.w_obs = a.at("w_obs").in_range(0, 1);
     if (a.has("w_n")) {
       s.w_n = a.at("w_n").positive();
       if (s.w_n <= 0.5 || s.w_n > 1) a.at("w_n").expected("a number in (0.5, 1]");
     }
-    if (a.has("n_ref")) s.n_ref = a.at("n_ref").integer(0);
-    if (a.has("n0_retries")) s.n0_retries = a.at("n0_retries").integer(0);
-    if (a.has("n_min")) s.n_min = a.at("n_min").integer(1);
+    if (a.has("n_ref")) s.n_ref = a.at("n_ref").integer(0, 1000);
+    if (a.has("n0_retries")) s.n0_retries = a.at("n0_retries").integer(0, 10);
+    if (a.has("n_min")) s.n_min = a.at("n_min").integer(1, 1000);
     a.finish();
     if (std::abs(s.w_dis + s.w_obs - 1.0) > 1e-9) {
       a.fail(fmt::format("expected w_dis + w_obs = 1, got {} + {} = {}", s.w_dis, s.w_obs,
@@ -223,15 +252,15 @@ void read_planner(Node node, PlannerSettings* p) {
 
 void read_obstacles(Node node, ObstacleSettings* o) {
   node.object();
-  if (node.has("boxes_per_building")) o->boxes_per_building = node.at("boxes_per_building").integer(1);
-  if (node.has("excess_tolerance")) o->excess_tolerance = node.at("excess_tolerance").non_negative();
-  if (node.has("ground_extension")) o->ground_extension = node.at("ground_extension").non_negative();
-  if (node.has("ground_tolerance")) o->ground_tolerance = node.at("ground_tolerance").non_negative();
+  if (node.has("boxes_per_building")) o->boxes_per_building = node.at("boxes_per_building").integer(1, 64);
+  if (node.has("excess_tolerance")) o->excess_tolerance = node.at("excess_tolerance").in_range(0, 1);
+  if (node.has("ground_extension")) o->ground_extension = node.at("ground_extension").in_range(0, 1000);
+  if (node.has("ground_tolerance")) o->ground_tolerance = node.at("ground_tolerance").in_range(0, 1000);
   node.finish();
 }
 
 std::string checked_regex(Node node) {
-  const std::string pattern = node.string();
+  const std::string pattern = node.string(kMaxRegexLength);
   try {
     std::regex re(pattern, std::regex::ECMAScript);
   } catch (const std::regex_error& e) {
@@ -249,7 +278,7 @@ MeshSource read_mesh_source(Node node, const std::filesystem::path& scene_dir) {
   const bool has_scale = node.has("scale");
   const bool has_units = node.has("units");
   if (has_scale && has_units) node.fail("give either \"scale\" or \"units\", not both");
-  if (has_scale) src.scale = node.at("scale").positive();
+  if (has_scale) src.scale = node.at("scale").in_range(1e-6, 1e6);
   if (has_units) {
     const std::string u = node.at("units").string();
     static const std::map<std::string, double> kUnits = {
@@ -265,16 +294,16 @@ MeshSource read_mesh_source(Node node, const std::filesystem::path& scene_dir) {
   if (node.has("up_axis")) {
     src.up_axis = node.at("up_axis").choice<char>({{"z", 'z'}, {"y", 'y'}});
   }
-  if (node.has("origin")) src.origin = node.at("origin").vec3();
-  if (node.has("translate")) src.translate = node.at("translate").vec3();
-  if (node.has("rotate_z_deg")) src.rotate_z_deg = node.at("rotate_z_deg").number();
+  if (node.has("origin")) src.origin = node.at("origin").vec3(kMaxMeshOffset);
+  if (node.has("translate")) src.translate = node.at("translate").vec3(kMaxMeshOffset);
+  if (node.has("rotate_z_deg")) src.rotate_z_deg = node.at("rotate_z_deg").in_range(-3600, 3600);
   if (node.has("include")) src.include = checked_regex(node.at("include"));
   if (node.has("exclude")) src.exclude = checked_regex(node.at("exclude"));
   if (node.has("group")) src.group = checked_regex(node.at("group"));
   if (node.has("materials")) {
     Node m = node.at("materials");
     if (!m.value().is_array()) m.expected("an array of material indices");
-    for (std::size_t i = 0; i < m.value().size(); ++i) src.materials.push_back(m.element(i).integer(0));
+    for (std::size_t i = 0; i < m.value().size(); ++i) src.materials.push_back(m.element(i).integer(0, 1000000));
   }
   if (node.has("split")) {
     src.split = node.at("split").choice<SplitMode>(
@@ -288,10 +317,11 @@ MeshSource read_mesh_source(Node node, const std::filesystem::path& scene_dir) {
 
 Scene parse_scene(const std::string& json_text, const std::filesystem::path& file) {
   const std::string file_name = file.string();
+  internal::check_json_depth(json_text, file_name);
   json root;
   try {
     root = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e400
     throw Error(fmt::format("{}: not valid JSON: {}", file_name, e.what()));
   }
   Scene scene;

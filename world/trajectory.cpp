@@ -15,6 +15,12 @@ namespace {
 
 constexpr const char* kHeader = "k,t,x,y,z,vx,vy,vz,ax,ay,az";
 constexpr int kColumns = 11;
+// Ranges of the columns (README, Output files): beyond them FCL's and the MILP's arithmetic
+// lose the precision a verdict needs.
+constexpr double kMaxTime = 1e7;          // s
+constexpr double kMaxPosition = 1e6;      // m
+constexpr double kMaxVelocity = 1e4;      // m/s
+constexpr double kMaxAcceleration = 1e5;  // m/s^2
 
 std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> fields;
@@ -70,11 +76,14 @@ void write_trajectory_csv(const std::filesystem::path& file, const Trajectory& t
 }
 
 Trajectory read_trajectory_csv(const std::filesystem::path& file, double dynamics_tol) {
-  const std::string text = read_file(file);
+  return parse_trajectory_csv(read_file(file), file.string(), dynamics_tol);
+}
+
+Trajectory parse_trajectory_csv(std::string text, const std::string& name, double dynamics_tol) {
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);  // a UTF-8 byte order mark
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
-  const std::string name = file.string();
   if (!std::getline(in, line)) throw Error(fmt::format("{}: empty file, expected the header {}", name, kHeader));
   ++line_no;
   if (trim(line) != kHeader) {
@@ -108,11 +117,21 @@ Trajectory read_trajectory_csv(const std::filesystem::path& file, double dynamic
       }
     }
     TrajectorySample s;
-    s.k = static_cast<int>(values[0]);
     const int expected_k = static_cast<int>(trajectory.samples.size());
     if (values[0] != expected_k) {
       throw Error(fmt::format("{}: line {}: column 'k': expected {} (rows are consecutive steps "
                               "from 0), got {}", name, line_no, expected_k, fields[0]));
+    }
+    s.k = expected_k;
+    for (int c = 1; c < kColumns; ++c) {
+      const double limit = c == 1 ? kMaxTime : c <= 4 ? kMaxPosition : c <= 7 ? kMaxVelocity
+                                                                          : kMaxAcceleration;
+      if (!(std::abs(values[c]) <= limit)) {
+        throw Error(fmt::format("{}: line {}: column '{}': expected a number in [{:g}, {:g}], "
+                                "got {}",
+                                name, line_no, split_csv(kHeader)[static_cast<std::size_t>(c)],
+                                -limit, limit, trim(fields[static_cast<std::size_t>(c)])));
+      }
     }
     s.t = values[1];
     s.position = {values[2], values[3], values[4]};
@@ -126,8 +145,10 @@ Trajectory read_trajectory_csv(const std::filesystem::path& file, double dynamic
   const auto& samples = trajectory.samples;
   if (samples.size() >= 2) {
     trajectory.dt = samples[1].t - samples[0].t;
-    if (!(trajectory.dt > 0)) {
-      throw Error(fmt::format("{}: line 3: column 't': expected t to increase (dt > 0)", name));
+    if (!(trajectory.dt >= 1e-6)) {
+      throw Error(fmt::format("{}: line 3: column 't': expected t to increase by at least 1e-6 s "
+                              "per row (dt), got dt = {}",
+                              name, trajectory.dt));
     }
     for (std::size_t i = 1; i < samples.size(); ++i) {
       const double expected = samples[0].t + static_cast<double>(i) * trajectory.dt;

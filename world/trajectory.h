@@ -38,10 +38,16 @@ struct Trajectory {
 /// rename). @throws Error when the file cannot be written.
 void write_trajectory_csv(const std::filesystem::path& file, const Trajectory& trajectory);
 
-/// Reads a trajectory CSV in the format above; `dt` is taken from the t column.
-/// @throws Error naming the file, the row and what was expected: wrong header, malformed
-///         number, non-uniform t, or dynamics that do not hold between two rows (tolerance
-///         `dynamics_tol`, infinity norm).
+/// Reads a trajectory CSV in the format above; `dt` is taken from the t column. A UTF-8 byte
+/// order mark is skipped. Ranges: |t| <= 1e7 s, positions within +-1e6 m, velocities
+/// +-1e4 m/s, accelerations +-1e5 m/s^2, dt >= 1e-6 s.
+/// @throws Error naming the file, the row and what was expected: wrong header, malformed or
+///         out-of-range number, non-uniform t, or dynamics that do not hold between two rows
+///         (tolerance `dynamics_tol`, infinity norm); a FIFO or device instead of a file.
 Trajectory read_trajectory_csv(const std::filesystem::path& file, double dynamics_tol = 1e-4);
+
+/// The same from text in memory; `name` labels the messages.
+Trajectory parse_trajectory_csv(std::string text, const std::string& name,
+                                double dynamics_tol = 1e-4);
 
 }  // namespace uavrhc

@@ -96,7 +96,9 @@ TEST_CASE("bad input exits 2 with the file and the field, and writes nothing",
   const fs::path out = scratch() / "bad_out";
   const CliResult r = run_cli("run " + bad.string() + " --out " + out.string());
   CHECK(r.status == 2);
-  CHECK_THAT(r.err, Catch::Contains(bad.string() + ": /vehicle/v_max: expected a positive number, got \"ten\""));
+  CHECK_THAT(r.err, Catch::Contains(bad.string() +
+                                    ": /vehicle/v_max: expected a number in [0.01, 1000], got "
+                                    "\"ten\""));
   CHECK(!fs::exists(out));
 
   CHECK(run_cli("run " + scene("paper_scene_one.json") + " --strategy fixed --horizon 0 --out " +

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "skip.h"
 #include "planner/planner.h"
 #include "world/collision_check.h"
 #include "world/obstacle_boxes.h"
@@ -222,10 +223,11 @@ void check_flown(const std::string& context, const Scene& scene, const Outcome& 
   CHECK(o.result.trajectory.first_dynamics_violation(1e-6, &max_error) == -1);
 }
 
-// Returns false (after a WARN naming the path) when a city scene's data is missing.
+// Returns false when a city scene's data is missing, after marking the test case skipped
+// (ctest shows it as skipped; under UAVRHC_REQUIRE_DATA=1 it fails).
 bool data_present(const std::string& relative) {
   if (is_city(relative) && !fs::is_directory(kCitiesData)) {
-    WARN("skipping " << relative << ": city data not found at " << kCitiesData.string());
+    uavrhc::test::skip(relative + ": city data not found at " + kCitiesData.string());
     return false;
   }
   return true;

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "skip.h"
 #include "world/error.h"
 #include "world/scene.h"
 
@@ -50,7 +51,7 @@ fs::path cities_dir() { return fs::path(UAVRHC_SHARED_DATA_DIR) / "cities"; }
 
 bool have_cities() {
   if (fs::exists(cities_dir())) return true;
-  WARN("real city data absent (" << cities_dir().string() << "): skipped");
+  uavrhc::test::skip("real city data absent (" + cities_dir().string() + ")");
   return false;
 }
 

@@ -1,3 +1,4 @@
+#include "skip.h"
 #include "world/obstacle_boxes.h"
 
 #include <algorithm>
@@ -235,7 +236,7 @@ TEST_CASE("box invariants on every shipped scene", "[world][boxes][scenes]") {
   }
   std::sort(files.begin(), files.end());
   const bool have_cities = fs::exists(fs::path(UAVRHC_SHARED_DATA_DIR) / "cities");
-  if (!have_cities) WARN("real city data absent: city scenes skipped");
+  if (!have_cities) uavrhc::test::note_partial("real city data absent: city scenes not loaded");
   const std::map<std::string, std::size_t> expected_buildings = {
       {"fuerth.json", 111}, {"delft.json", 160}, {"denhaag.json", 844}, {"gazebo_block.json", 4}};
   int checked_cities = 0;

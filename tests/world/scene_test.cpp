@@ -65,16 +65,17 @@ TEST_CASE("the shipped paper scenes load", "[world][scene]") {
 
 TEST_CASE("scene errors name the file, the JSON pointer and what was expected",
           "[world][scene][errors]") {
-  REQUIRE_THROWS_WITH(parse_scene(with(R"("v_max": 10)", R"("v_max": "ten")"), "scenes/x.json"),
-                      R"(scenes/x.json: /vehicle/v_max: expected a positive number, got "ten")");
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("v_max": 10)", R"("v_max": "ten")"), "scenes/x.json"),
+      R"(scenes/x.json: /vehicle/v_max: expected a number in [0.01, 1000], got "ten")");
   REQUIRE_THROWS_WITH(parse_scene(with(R"("v_max": 10)", R"("v_max": -1)"), "scenes/x.json"),
-                      "scenes/x.json: /vehicle/v_max: expected a positive number, got -1");
+                      "scenes/x.json: /vehicle/v_max: expected a number in [0.01, 1000], got -1");
   REQUIRE_THROWS_WITH(parse_scene(with(R"("radius")", R"("radius_m")"), "s.json"),
                       Catch::StartsWith("s.json: /vehicle/radius_m: unknown field"));
   REQUIRE_THROWS_WITH(parse_scene(with(R"("name": "t",)", R"("nmae": "t",)"), "s.json"),
                       Catch::StartsWith("s.json: /nmae: unknown field"));
   REQUIRE_THROWS_WITH(parse_scene(with(R"("dt": 1)", R"("dt": 0)"), "s.json"),
-                      "s.json: /planner/dt: expected a positive number, got 0");
+                      "s.json: /planner/dt: expected a number in [0.001, 100], got 0");
   REQUIRE_THROWS_WITH(
       parse_scene(with(R"("limit_norm": "inf")", R"("limit_norm": "two")"), "s.json"),
       R"(s.json: /vehicle/limit_norm: expected one of "inf", "poly", got "two")");
@@ -92,7 +93,7 @@ TEST_CASE("scene errors name the file, the JSON pointer and what was expected",
                                   "s.json"),
                       Catch::StartsWith("s.json: /buildings/0: expected exactly one of"));
   REQUIRE_THROWS_WITH(parse_scene(with(R"("a": 1,)", R"("a": "1",)"), "s.json"),
-                      R"(s.json: /planner/weights/a: expected a non-negative number, got "1")");
+                      R"(s.json: /planner/weights/a: expected a number in [0, 1e+06], got "1")");
   REQUIRE_THROWS_WITH(parse_scene("{\"map\": ", "s.json"),
                       Catch::StartsWith("s.json: not valid JSON"));
   REQUIRE_THROWS_WITH(parse_scene(with(R"("dt": 1)", R"("dt": 1, "adaptive": {"w_dis": 0.5})"),
@@ -100,7 +101,7 @@ TEST_CASE("scene errors name the file, the JSON pointer and what was expected",
                       "s.json: /planner/adaptive: expected w_dis + w_obs = 1, got 0.5 + 0.4 = 0.9");
   REQUIRE_THROWS_WITH(parse_scene(with(R"("dt": 1)", R"("dt": 1, "adaptive": {"n_min": 0})"),
                                   "s.json"),
-                      Catch::StartsWith("s.json: /planner/adaptive/n_min: expected an integer >= 1"));
+                      Catch::StartsWith("s.json: /planner/adaptive/n_min: expected an integer in [1, 1000]"));
   CHECK(parse_scene(with(R"("dt": 1)", R"("dt": 1, "adaptive": {"n_min": 5})"), "s.json")
             .planner.adaptive.n_min == 5);
   REQUIRE_THROWS_WITH(uavrhc::load_scene("no/such/scene.json"),

@@ -1,0 +1,181 @@
+// Issue 13 end to end: the uavrhc program on hostile inputs; exit status and message.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <string>
+
+#include "hardening_support.h"
+#include "world/file_io.h"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using hardening::scratch;
+using hardening::write;
+using nlohmann::json;
+
+namespace {
+
+struct CliResult {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs the program (killed after 60 s so that a regression fails instead of hanging the suite).
+CliResult run_cli(const std::string& args) {
+  const fs::path err_file = scratch() / "stderr.txt";
+  const std::string command =
+      "timeout -s KILL 60 " + std::string(UAVRHC_EXE) + " " + args + " 2>" + err_file.string();
+  CliResult r;
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.err = uavrhc::read_file(err_file);
+  return r;
+}
+
+// A 100 m wall across x in [49, 51] in a 100 x 100 x 50 map.
+fs::path wall_scene(const json& patch = json::object()) {
+  json s = {
+      {"map", {{"min", {0, 0, 0}}, {"max", {100, 100, 50}}}},
+      {"buildings",
+       json::array({{{"name", "wall"}, {"box", {{"min", {49, 0, 0}}, {"max", {51, 100, 100}}}}}})},
+      {"start", {{"position", {10, 50, 10}}}},
+      {"goal", {{"position", {90, 50, 10}}}},
+      {"planner", {{"time_limit_s", 5}}}};
+  s.merge_patch(patch);
+  static int n = 0;
+  return write("scene" + std::to_string(++n) + ".json", s.dump());
+}
+
+const std::string kHeader = "k,t,x,y,z,vx,vy,vz,ax,ay,az\n";
+
+}  // namespace
+
+TEST_CASE("verify: 1e18 m/s through a wall is bad input, not collision free",
+          "[hardening][cli][verify]") {
+  const fs::path csv = write(
+      "fast.csv", kHeader + "0,0,0,50,10,1e18,0,0,0,0,0\n" + "1,1,1e18,50,10,1e18,0,0,0,0,0\n");
+  const CliResult r = run_cli("verify " + wall_scene().string() + " " + csv.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("fast.csv: line 2: column 'vx'") && Contains("[-10000, 10000]"));
+  CHECK_THAT(r.out, !Contains("collision free"));
+}
+
+TEST_CASE("verify: a trajectory over the speed limit or out of the map exits 1",
+          "[hardening][cli][verify]") {
+  // 20 m/s (v_max 10) above the wall's top? The wall is 100 m high, the map 50: it goes round
+  // the wall's end instead, at y = 105, outside the map; and over the speed limit.
+  const fs::path fast =
+      write("fast20.csv", kHeader + "0,0,10,50,10,20,0,0,0,0,0\n" + "1,1,30,50,10,20,0,0,0,0,0\n");
+  CliResult r = run_cli("verify " + wall_scene().string() + " " + fast.string());
+  CHECK(r.status == 1);
+  CHECK_THAT(r.out, Contains("OUTSIDE THE LIMITS: speed 20 m/s at step 0"));
+  CHECK_THAT(r.out, !Contains("collision free"));
+  const fs::path out =
+      write("out.csv", kHeader + "0,0,45,99,10,0,5,0,0,0,0\n" + "1,1,45,104,10,0,5,0,0,0,0\n");
+  r = run_cli("verify " + wall_scene().string() + " " + out.string());
+  CHECK(r.status == 1);
+  CHECK_THAT(r.out, Contains("leaves the map at step 0") && Contains("no building contact"));
+  // The same flight inside the map: collision free, exit 0 (the check is not vacuous).
+  const fs::path in =
+      write("in.csv", kHeader + "0,0,45,90,10,0,5,0,0,0,0\n" + "1,1,45,95,10,0,5,0,0,0,0\n");
+  r = run_cli("verify " + wall_scene().string() + " " + in.string());
+  CHECK(r.status == 0);
+  CHECK_THAT(r.out, Contains("collision free"));
+}
+
+TEST_CASE("verify: an OBJ cube with a NaN vertex is bad input (it hid the cube)",
+          "[hardening][cli][verify]") {
+  std::string cube;
+  for (int i = 0; i < 8; ++i) {
+    cube += "v " + std::to_string(40 + 20 * (i & 1)) + " " +
+            std::to_string(40 + 20 * ((i >> 1) & 1)) + " " + std::to_string(30 * ((i >> 2) & 1)) +
+            "\n";
+  }
+  cube += "v nan nan nan\n";
+  cube += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\nf 1 2 9\n";
+  write("nancube.obj", cube);
+  const fs::path scene = wall_scene({{"buildings", json::array({{{"mesh", "nancube.obj"}}})}});
+  const fs::path csv =
+      write("through.csv", kHeader + "0,0,10,50,10,10,0,0,0,0,0\n" + "1,1,20,50,10,10,0,0,0,0,0\n" +
+                               "2,2,30,50,10,10,0,0,0,0,0\n" + "3,3,40,50,10,10,0,0,0,0,0\n" +
+                               "4,4,50,50,10,10,0,0,0,0,0\n");
+  const CliResult r = run_cli("verify " + scene.string() + " " + csv.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("nancube.obj") && Contains("expected finite numbers"));
+}
+
+TEST_CASE("command-line numbers are parsed strictly", "[hardening][cli]") {
+  const std::string scene = wall_scene().string();
+  const fs::path out = scratch() / "never";
+  for (const std::string bad : {"--time-limit nan", "--time-limit 1e9", "--time-limit 5x",
+                                "--threads 1000", "--max-steps 0"}) {
+    INFO(bad);
+    const CliResult r = run_cli("run " + scene + " " + bad + " --no-render --out " + out.string());
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Contains(bad.substr(0, bad.find(' '))));
+  }
+  for (const std::string size :
+       {"4294968896x1200", "1600x1200junk", "1600x", "x1200", "+1600x1200", "1600x8"}) {
+    INFO(size);
+    const CliResult r =
+        run_cli("render " + scene + " --size " + size + " --out " + (out / "x.png").string());
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Contains("--size: expected WIDTHxHEIGHT"));
+  }
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("run: bad limits and start velocities are named before planning",
+          "[hardening][cli][run]") {
+  const fs::path out = scratch() / "never";
+  // Above v_max: took 80 s and blamed the goal.
+  CliResult r = run_cli("run " + wall_scene({{"start", {{"velocity", {12, 0, 0}}}}}).string() +
+                        " --strategy fixed --horizon 5 --no-render --out " + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("/start/velocity") && Contains("above /vehicle/v_max = 10"));
+  // v_max 1e-3: the M_min scan ran 590 s.
+  r = run_cli("run " + wall_scene({{"vehicle", {{"v_max", 1e-3}}}}).string() +
+              " --strategy fixed --horizon 5 --no-render --out " + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("/vehicle/v_max: expected a number in [0.01, 1000]"));
+  // A goal the kinematics cannot reach within max_steps: from rest at a_max 0.01 m/s^2 the
+  // 80 m need at least 127 steps (0.005 m^2 per step^2).
+  r = run_cli(
+      "run " +
+      wall_scene({{"vehicle", {{"a_max", 0.01}}}, {"planner", {{"max_steps", 100}}}}).string() +
+      " --strategy fixed --horizon 5 --no-render --out " + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("/goal") && Contains("more than /planner/max_steps = 100"));
+  CHECK_FALSE(fs::exists(out));
+}
+
+TEST_CASE("glTF errors name the file and the field, never the JSON library",
+          "[hardening][cli][gltf]") {
+  json doc = hardening::triangle_gltf("t.bin");
+  doc["nodes"][0]["mesh"] = "zero";
+  hardening::write_gltf("typed", doc);
+  const fs::path scene = wall_scene({{"buildings", json::array({{{"mesh", "typed.gltf"}}})}});
+  const CliResult r = run_cli("boxes " + scene.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("typed.gltf: /nodes/0/mesh: expected an integer"));
+  CHECK_THAT(r.err, !Contains("internal error") && !Contains("json.exception"));
+}
+
+TEST_CASE("one run owns its output folder", "[hardening][cli][run]") {
+  const fs::path dir = scratch() / "owned";
+  const uavrhc::FolderLock held(dir);  // as if another run were writing there
+  const CliResult r =
+      run_cli("run " + wall_scene().string() +
+              " --strategy fixed --horizon 8 --no-render --quiet --out " + dir.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("another uavrhc run is writing into this output folder"));
+  CHECK_FALSE(fs::exists(dir / "trajectory.csv"));
+  CHECK_FALSE(fs::exists(dir / "summary.json"));
+}
