@@ -15,6 +15,20 @@ option(UAVRHC_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(UAVRHC_BUILD_TESTS "Build the tests" ${UAVRHC_TOP_LEVEL})
 option(UAVRHC_BUILD_BENCH "Build the benchmarks" ${UAVRHC_TOP_LEVEL})
 option(UAVRHC_BUILD_APP "Build the uavrhc command-line program" ON)
+# Sanitizer builds (`make sanitize`, `make fuzz`): "address,undefined" or "thread"; FUZZ adds
+# the libFuzzer harnesses of tests/fuzz (clang).
+set(UAVRHC_SANITIZE "" CACHE STRING "Build everything with -fsanitize=<this>")
+option(UAVRHC_FUZZ "Build the libFuzzer harnesses (clang; with coverage instrumentation)" OFF)
+if(UAVRHC_SANITIZE)
+  add_compile_options(-fsanitize=${UAVRHC_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${UAVRHC_SANITIZE})
+  if(UAVRHC_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+endif()
+if(UAVRHC_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 set(UAVRHC_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
     CACHE PATH "Where the real city meshes live (tests and benchmarks skip them when absent)")
 
@@ -55,6 +69,9 @@ if(UAVRHC_BUILD_TESTS)
 endif()
 if(UAVRHC_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(UAVRHC_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installed CMake package: find_package(uavrhc) gives uavrhc::world, uavrhc::planner,

@@ -176,7 +176,7 @@ MilpSolution decode(const std::string& bytes) {
     if (at + n > bytes.size()) {
       throw SolverFailure("solver: truncated result from the solver process");
     }
-    std::memcpy(p, bytes.data() + at, n);
+    if (n > 0) std::memcpy(p, bytes.data() + at, n);  // values.data() is null when empty (UB)
     at += n;
   };
   int status = 0;

@@ -13,6 +13,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev
   libpng-dev libstb-dev fonts-dejavu-core
   glpk-utils
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev
 )
 
 missing=()

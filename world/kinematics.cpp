@@ -19,7 +19,8 @@ int steps_lower_bound(const State& from, const State& to, const Vehicle& vehicle
     bound = std::max(bound, static_cast<int>(by_velocity));
     // Distance: step i moves (v_i + v_{i+1}) dt / 2 with |v_i| <= min(v_max, |v_0| + i a dt).
     const double v0 = std::abs(from.velocity[j]);
-    const auto speed = [&](int i) { return std::min(v_max, v0 + i * dv_step); };
+    // v_0 is given (it may exceed v_max by the solver's tolerance); v_i, i >= 1, obeys v_max.
+    const auto speed = [&](int i) { return i == 0 ? v0 : std::min(v_max, v0 + i * dv_step); };
     double reach = 0.0;
     int m = 0;
     while (reach < dp * (1 - 1e-12) - 1e-12) {

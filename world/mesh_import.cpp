@@ -169,6 +169,18 @@ FileContent read_with_assimp(const std::filesystem::path& path) {
 // the glTF reader, which says whether it decodes the file itself or assimp must.
 FileContent read_content(const std::filesystem::path& path) {
   const std::string ext = lower_extension(path);
+  if (ext == ".ply") {
+    // assimp 5.2's PLY reader loops forever on a header without end_header (found by
+    // assimp_fuzz): checked here first.
+    const std::string head = read_binary(path, 1 << 16);
+    const std::size_t end = head.find("end_header");
+    if (head.rfind("ply", 0) != 0 || end == std::string::npos ||
+        (end > 0 && head[end - 1] != '\n' && head[end - 1] != '\r')) {
+      throw Error(fmt::format("{}: expected a PLY file: \"ply\" then a header ending in an "
+                              "\"end_header\" line within the first 64 KiB",
+                              path.string()));
+    }
+  }
   if (ext == ".gltf" || ext == ".glb") {
     const internal::GltfFile gltf = internal::GltfFile::open(path);
     if (gltf.route() == internal::GltfRoute::kOwnReader) return gltf.read_parts();

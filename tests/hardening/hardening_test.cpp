@@ -547,3 +547,20 @@ TEST_CASE("a crashed solver process is a SolverFailure (exit 1), not bad input",
   // The ordinary path still works.
   CHECK(uavrhc::run_with_deadline([] { return std::string("ok"); }, 5.0).value() == "ok");
 }
+
+TEST_CASE("fuzz finding: a PLY header without end_header is an error, not an endless loop",
+          "[hardening][mesh][fuzz]") {
+  // tests/fuzz/corpus/assimp/regression_ply_no_end_header (assimp_fuzz: assimp 5.2's PLY
+  // reader never returned); its first byte picks the format in the harness.
+  std::string bytes = uavrhc::read_file(std::string(UAVRHC_SOURCE_DIR) +
+                                        "/tests/fuzz/corpus/assimp/regression_ply_no_end_header");
+  REQUIRE(bytes.size() > 1);
+  const fs::path ply = write("no_end_header.ply", bytes.substr(1));
+  CHECK_THROWS_WITH(import(ply), Contains("no_end_header.ply") && Contains("end_header"));
+  // The same header with end_header reads as one triangle.
+  const std::string good = bytes.substr(1).replace(bytes.find("eUnd_header") - 1, 11,
+                                                   "end_header");
+  const auto b = import(write("good.ply", good));
+  REQUIRE(b.size() == 1);
+  CHECK(b[0].mesh.triangles.size() == 1);
+}
