@@ -57,8 +57,9 @@ asan-build: deps
 
 # The whole suite but the install test (a consumer project built without the sanitizer
 # runtime cannot link the instrumented libraries).
+ASAN_EXCLUDE ?= install_consumer
 asan: asan-build
-	cd $(ASAN_DIR) && ctest --output-on-failure --no-tests=error -j$(JOBS) -E install_consumer
+	cd $(ASAN_DIR) && ctest --output-on-failure --no-tests=error -j$(JOBS) -E "$(ASAN_EXCLUDE)"
 
 tsan: deps
 	cmake -S . -B $(TSAN_DIR) $(SAN_CMAKE) -DUAVRHC_SANITIZE=thread
