@@ -165,6 +165,75 @@ FileContent read_with_assimp(const std::filesystem::path& path) {
   return content;
 }
 
+// An ASCII PLY body walked against its header: every element's properties present (a list
+// holds as many entries as its count says) and face indices below the vertex count. assimp
+// 5.2 aborts in its Triangulate step on a face shorter than its count (found by assimp_fuzz).
+void check_ascii_ply(const std::filesystem::path& path, const std::string& header) {
+  std::istringstream h(header);
+  std::string line;
+  struct Element {
+    std::string name;
+    long long count = 0;
+    std::vector<bool> is_list;
+  };
+  std::vector<Element> elements;
+  bool ascii = false;
+  while (std::getline(h, line)) {
+    std::istringstream words(line);
+    std::string word;
+    words >> word;
+    if (word == "format") {
+      std::string f;
+      words >> f;
+      ascii = f == "ascii";
+    } else if (word == "element") {
+      Element e;
+      words >> e.name >> e.count;
+      if (!words || e.count < 0) {
+        throw Error(fmt::format("{}: PLY header line \"{}\": expected \"element NAME COUNT\"",
+                                path.string(), line.substr(0, 60)));
+      }
+      elements.push_back(e);
+    } else if (word == "property" && !elements.empty()) {
+      std::string type;
+      words >> type;
+      elements.back().is_list.push_back(type == "list");
+    }
+  }
+  if (!ascii) return;
+  const std::string text = read_binary(path);
+  std::istringstream body(text.substr(std::min(text.size(), text.find("end_header") + 10)));
+  long long vertices = 0;
+  for (const Element& e : elements) {
+    if (e.name == "vertex") vertices = e.count;
+    for (long long i = 0; i < e.count; ++i) {
+      for (bool list : e.is_list) {
+        double n = 0;
+        if (!(body >> n)) {
+          throw Error(fmt::format("{}: PLY body ends inside element '{}' {} of {}",
+                                  path.string(), e.name, i, e.count));
+        }
+        if (!list) continue;
+        if (!(n >= 0 && n <= 1e6 && std::floor(n) == n)) {
+          throw Error(fmt::format("{}: PLY element '{}' {}: list count {} is not a count",
+                                  path.string(), e.name, i, n));
+        }
+        for (long long k = 0; k < static_cast<long long>(n); ++k) {
+          double index = 0;
+          if (!(body >> index)) {
+            throw Error(fmt::format("{}: PLY element '{}' {}: its list of {} ends early",
+                                    path.string(), e.name, i, n));
+          }
+          if (e.name == "face" && !(index >= 0 && index < static_cast<double>(vertices))) {
+            throw Error(fmt::format("{}: PLY face {}: index {} is not below the {} vertices",
+                                    path.string(), i, index, vertices));
+          }
+        }
+      }
+    }
+  }
+}
+
 // Chooses the reader without exceptions for control flow: a glTF file is validated whole by
 // the glTF reader, which says whether it decodes the file itself or assimp must.
 FileContent read_content(const std::filesystem::path& path) {
@@ -180,6 +249,7 @@ FileContent read_content(const std::filesystem::path& path) {
                               "\"end_header\" line within the first 64 KiB",
                               path.string()));
     }
+    check_ascii_ply(path, head.substr(0, end));
   }
   if (ext == ".gltf" || ext == ".glb") {
     const internal::GltfFile gltf = internal::GltfFile::open(path);

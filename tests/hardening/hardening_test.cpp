@@ -564,3 +564,22 @@ TEST_CASE("fuzz finding: a PLY header without end_header is an error, not an end
   REQUIRE(b.size() == 1);
   CHECK(b[0].mesh.triangles.size() == 1);
 }
+
+TEST_CASE("fuzz finding: a PLY face shorter than its count is an error, not an assimp abort",
+          "[hardening][mesh][fuzz]") {
+  // tests/data/fuzz_findings/assimp_ply_short_face_abort (assimp_fuzz: assimp 5.2 aborted in
+  // its Triangulate step); the first byte picks the format in the harness.
+  const std::string bytes = uavrhc::read_file(
+      std::string(UAVRHC_SOURCE_DIR) + "/tests/data/fuzz_findings/assimp_ply_short_face_abort");
+  REQUIRE(bytes.size() > 1);
+  CHECK_THROWS_WITH(import(write("short_face.ply", bytes.substr(1))),
+                    Contains("short_face.ply") && Contains("PLY"));
+  // A face index past the vertices, too; a well-formed file reads.
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n";
+  CHECK_THROWS_WITH(import(write("far_index.ply", header + "3 0 1 7\n")),
+                    Contains("index 7 is not below the 3 vertices"));
+  CHECK(import(write("ok.ply", header + "3 0 1 2\n")).size() == 1);
+}
