@@ -182,6 +182,12 @@ void check_ascii_ply(const std::filesystem::path& path, const std::string& heade
     std::istringstream words(line);
     std::string word;
     words >> word;
+    if (word != "ply" && word != "format" && word != "comment" && word != "obj_info" &&
+        word != "element" && word != "property" && !word.empty()) {
+      throw Error(fmt::format("{}: PLY header line \"{}\": expected ply, format, comment, "
+                              "obj_info, element or property",
+                              path.string(), line.substr(0, 60)));
+    }
     if (word == "format") {
       std::string f;
       words >> f;

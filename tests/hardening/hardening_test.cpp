@@ -574,6 +574,12 @@ TEST_CASE("fuzz finding: a PLY face shorter than its count is an error, not an a
   REQUIRE(bytes.size() > 1);
   CHECK_THROWS_WITH(import(write("short_face.ply", bytes.substr(1))),
                     Contains("short_face.ply") && Contains("PLY"));
+  // The second finding: a misspelt header keyword (assimp aborted the same way).
+  const std::string bad = uavrhc::read_file(
+      std::string(UAVRHC_SOURCE_DIR) + "/tests/data/fuzz_findings/assimp_ply_bad_header_abort");
+  REQUIRE(bad.size() > 1);
+  CHECK_THROWS_WITH(import(write("bad_header.ply", bad.substr(1))),
+                    Contains("PLY header line \"proper1ty float y\""));
   // A face index past the vertices, too; a well-formed file reads.
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
