@@ -5,6 +5,9 @@ uavrhc_add_library(world
     cover_measure.cpp
     file_io.cpp
     footprint_cover.cpp
+    internal/gltf_reader.cpp
+    internal/json_limits.cpp
+    kinematics.cpp
     mesh.cpp
     mesh_import.cpp
     obstacle_boxes.cpp
@@ -18,6 +21,7 @@ uavrhc_add_library(world
     error.h
     file_io.h
     footprint_cover.h
+    kinematics.h
     mesh.h
     mesh_import.h
     obstacle_boxes.h

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "planner/planner.h"
+#include "skip.h"
 #include "world/city_generator.h"
 #include "world/collision_check.h"
 #include "world/obstacle_boxes.h"
@@ -58,7 +59,7 @@ void fly_and_verify(const std::string& name, Scene scene) {
 
 void tile(const std::string& file) {
   if (!fs::is_directory(kCitiesData)) {
-    WARN("skipping " << file << ": city data not found at " << kCitiesData.string());
+    uavrhc::test::skip(file + ": city data not found at " + kCitiesData.string());
     return;
   }
   const Scene scene = load_scene(kScenesDir / "cities" / file);
