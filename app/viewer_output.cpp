@@ -7,12 +7,15 @@
 namespace uavrhc::app {
 namespace {
 
-// The terrain layer stays empty until scene files can mark terrain meshes (issue 11).
+// The scene's terrain entries (`"terrain": true`) are the terrain layer.
 ViewerRequest request_for(const Scene& scene, const ObstacleSet& obstacles) {
   ViewerRequest request;
   request.scene = &scene;
   request.boxes = &obstacles;
   request.translucent_buildings = true;
+  for (const Building& b : scene.buildings) {
+    if (b.terrain) request.terrain.push_back(b.mesh);
+  }
   return request;
 }
 

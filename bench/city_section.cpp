@@ -46,8 +46,7 @@ class ReferenceGrid {
         // centres c = origin + (i + 0.5) h strictly inside (min + h, max - h)
         const double from = b.inflated.min()[a] + h_, to = b.inflated.max()[a] - h_;
         lo[a] = std::max(0, static_cast<int>(std::floor((from - origin_[a]) / h_ - 0.5)) + 1);
-        hi[a] = std::min(n_[a] - 1,
-                         static_cast<int>(std::ceil((to - origin_[a]) / h_ - 0.5)) - 1);
+        hi[a] = std::min(n_[a] - 1, static_cast<int>(std::ceil((to - origin_[a]) / h_ - 0.5)) - 1);
       }
       for (int k = lo[2]; k <= hi[2]; ++k)
         for (int j = lo[1]; j <= hi[1]; ++j)
@@ -187,7 +186,8 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
   };
   std::printf(
       "\n### City scale at street level (issue 10)\n\n%d seeded start/goal pairs per city at the "
-      "scene's start altitude, at least 60 %% of the map's diagonal apart; M_ref: a grid's (0.5-2 m "
+      "scene's start altitude, at least 60 %% of the map's diagonal apart; M_ref: a grid's (0.5-2 "
+      "m "
       "cells) shortest path (inf-norm) flown rest to rest at the limits (a lower bound: it ignores "
       "turns). In-flight times are CBC wall clock (per-solve limit 1 s); pre-flight includes the "
       "graph build. Every flight is verified against the real triangles.\n\n",

@@ -43,7 +43,7 @@ struct Args {
   std::filesystem::path out = "output/bench";
   bool quick = false;
   std::string only;  ///< one section: table2, versus, scaling, levers or city (empty: all)
-  int pairs = 3;     ///< start/goal pairs per city in the city section
+  int pairs = 2;     ///< start/goal pairs per city in the city section
   std::string city;  ///< one city of the city section (empty: all)
   bool want(const std::string& section) const { return only.empty() || only == section; }
 };

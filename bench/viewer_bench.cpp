@@ -1,5 +1,5 @@
 // Viewer benchmark (issue 15): writes the interactive viewer for the Den Haag LoD2 tile with
-// its terrain (the tile's tin_* meshes, bench/scenes/denhaag_terrain.json, as the terrain
+// its terrain (the `"terrain": true` entry of scenes/cities/denhaag.json, as the terrain
 // layer) and seven paths, and for scene one's comparison (`uavrhc compare`), prints their
 // sizes and write times, then the first frame in headless Chromium
 // (bench/viewer_first_frame.py). Targets: Den Haag <= 20 MB and first frame < 3 s; scene one's
@@ -73,20 +73,21 @@ int main(int argc, char** argv) {
   }
   const fs::path source = UAVRHC_SOURCE_DIR;
   const fs::path denhaag = source / "scenes" / "cities" / "denhaag.json";
-  const fs::path terrain_scene = source / "bench" / "scenes" / "denhaag_terrain.json";
   std::vector<fs::path> files;
   fmt::print("## Viewer (viewer.html)\n\n");
   fmt::print("| file | buildings | triangles (buildings + terrain) | paths | MB | write s |\n");
   fmt::print("|---|---|---|---|---|---|\n");
   try {
-    if (fs::exists(denhaag) && fs::exists(terrain_scene)) {
+    if (fs::exists(denhaag)) {
+      // denhaag.json has the terrain as its `"terrain": true` entry (issue 11).
       const uavrhc::Scene scene = uavrhc::load_scene(denhaag);
-      const uavrhc::Scene terrain = uavrhc::load_scene(terrain_scene);
       const uavrhc::ObstacleSet boxes = uavrhc::extract_obstacles(scene);
       uavrhc::ViewerRequest request;
       request.scene = &scene;
       request.boxes = &boxes;
-      for (const auto& b : terrain.buildings) request.terrain.push_back(b.mesh);
+      for (const auto& b : scene.buildings) {
+        if (b.terrain) request.terrain.push_back(b.mesh);
+      }
       const Eigen::Vector3d s = scene.start.position, g = scene.goal.position;
       const Eigen::Vector3d d = g - s;
       const Eigen::Vector3d side = Eigen::Vector3d(-d.y(), d.x(), 0.0).normalized();

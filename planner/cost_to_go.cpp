@@ -384,32 +384,60 @@ void CostToGo::add_waypoints(const Scene& scene) {
   stats_.waypoints = static_cast<int>(waypoints_.size());
 }
 
-std::vector<CostToGo::Node> CostToGo::edge_nodes(const Eigen::AlignedBox3d& region,
-                                                 double z) const {
-  std::vector<Node> out;
-  if (z < map_.min().z() || z > map_.max().z()) return out;
+std::vector<int> CostToGo::boxes_meeting(const Eigen::AlignedBox3d& region) const {
   auto cell = [&](double v, double o, int n) {
     return std::clamp(static_cast<int>(std::floor((v - o) / index_cell_)), 0, n - 1);
   };
-  const int i0 = cell(region.min().x(), origin_.x(), ix_),
-            i1 = cell(region.max().x(), origin_.x(), ix_);
-  const int j0 = cell(region.min().y(), origin_.y(), iy_),
-            j1 = cell(region.max().y(), origin_.y(), iy_);
+  const int i0 = cell(region.min().x(), origin_.x(), ix_);
+  const int i1 = cell(region.max().x(), origin_.x(), ix_);
+  const int j0 = cell(region.min().y(), origin_.y(), iy_);
+  const int j1 = cell(region.max().y(), origin_.y(), iy_);
   std::vector<int> seen;
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i)
       for (int b : index_[static_cast<std::size_t>(j) * ix_ + i]) seen.push_back(b);
   std::sort(seen.begin(), seen.end());
   seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+  std::vector<int> out;
   for (int b : seen) {
+    if (region.intersects(boxes_[static_cast<std::size_t>(b)])) out.push_back(b);
+  }
+  return out;
+}
+
+std::vector<CostToGo::Node> CostToGo::edge_nodes(const Eigen::AlignedBox3d& region,
+                                                 double z) const {
+  std::vector<Node> out;
+  if (z < map_.min().z() || z > map_.max().z()) return out;
+  for (int b : boxes_meeting(region)) {
     const auto& box = boxes_[static_cast<std::size_t>(b)];
-    if (!region.intersects(box) || z <= box.min().z() || z >= box.max().z()) continue;
+    if (z <= box.min().z() || z >= box.max().z()) continue;
     for (double x : {box.min().x() - kCornerOffset, box.max().x() + kCornerOffset})
       for (double y : {box.min().y() - kCornerOffset, box.max().y() + kCornerOffset}) {
         const Eigen::Vector3d q(x, y, z);
         if (!map_.contains(q)) continue;
         if (const auto c = cost_from(q)) out.push_back({q, *c});
       }
+  }
+  return out;
+}
+
+std::vector<CostToGo::Node> CostToGo::top_edge_nodes(const Eigen::AlignedBox3d& region,
+                                                     const Eigen::Vector3d& from) const {
+  std::vector<Node> out;
+  for (int b : boxes_meeting(region)) {
+    const auto& box = boxes_[static_cast<std::size_t>(b)];
+    const double z = box.max().z() + kCornerOffset;
+    if (z > map_.max().z()) continue;
+    const double x = std::clamp(from.x(), box.min().x(), box.max().x());
+    const double y = std::clamp(from.y(), box.min().y(), box.max().y());
+    for (const Eigen::Vector3d& q : {Eigen::Vector3d(x, box.min().y() - kCornerOffset, z),
+                                     Eigen::Vector3d(x, box.max().y() + kCornerOffset, z),
+                                     Eigen::Vector3d(box.min().x() - kCornerOffset, y, z),
+                                     Eigen::Vector3d(box.max().x() + kCornerOffset, y, z)}) {
+      if (!map_.contains(q)) continue;
+      if (const auto c = cost_from(q)) out.push_back({q, *c});
+    }
   }
   return out;
 }

@@ -81,6 +81,10 @@ class CostToGo {
   /// edge spans it), with their cost-to-go: a horizon's terminal state at that altitude can
   /// round a corner without a detour to the static corner levels.
   std::vector<Node> edge_nodes(const Eigen::AlignedBox3d& region, double z) const;
+  /// Nodes on the top edges of the boxes that meet `region`, nearest to `from` along each edge,
+  /// with their cost-to-go: the way over a low building from where the vehicle is.
+  std::vector<Node> top_edge_nodes(const Eigen::AlignedBox3d& region,
+                                   const Eigen::Vector3d& from) const;
   int goal_waypoint() const { return 0; }
 
   const Stats& stats() const { return stats_; }
@@ -96,6 +100,7 @@ class CostToGo {
   void search(const Eigen::Vector3d& goal);
   std::optional<std::pair<int, double>> best_lattice_link(const Eigen::Vector3d& p) const;
   void add_waypoints(const Scene& scene);
+  std::vector<int> boxes_meeting(const Eigen::AlignedBox3d& region) const;
 
   std::vector<Eigen::AlignedBox3d> boxes_;
   Eigen::AlignedBox3d map_;

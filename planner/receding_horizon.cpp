@@ -252,6 +252,9 @@ TerminalTarget terminal_target(const CostToGo& graph, const Scene& scene, const 
   for (double z : {from.z(), current.position.z()}) {
     for (const CostToGo::Node& node : graph.edge_nodes(region, z)) pool.push_back(node);
   }
+  for (const Eigen::Vector3d& p : {from, current.position}) {
+    for (const CostToGo::Node& node : graph.top_edge_nodes(region, p)) pool.push_back(node);
+  }
   std::vector<std::pair<double, int>> scored;
   for (std::size_t w = 0; w < pool.size(); ++w) {
     scored.emplace_back(graph.metric(from - pool[w].position) + pool[w].cost,

@@ -314,10 +314,16 @@ std::string viewer_html(const ViewerRequest& request) {
                     {"start", rgb(start_color())},
                     {"goal", rgb(goal_color())}};
 
+  // Terrain entries (`"terrain": true`) are the terrain layer, not buildings.
   std::vector<const TriangleMesh*> buildings;
-  for (const Building& b : scene.buildings) buildings.push_back(&b.mesh);
+  std::size_t building_count = 0;
+  for (const Building& b : scene.buildings) {
+    if (b.terrain) continue;
+    buildings.push_back(&b.mesh);
+    ++building_count;
+  }
   data["buildings"] = mesh_layer(buildings, q, "building", true);
-  data["building_count"] = scene.buildings.size();
+  data["building_count"] = building_count;
   std::vector<const TriangleMesh*> terrain;
   for (const TriangleMesh& m : request.terrain) terrain.push_back(&m);
   data["terrain"] = mesh_layer(terrain, q, "terrain", false);
