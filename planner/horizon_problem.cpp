@@ -81,6 +81,7 @@ namespace {
 // they are re-inserted, and stale entries are filtered by the caller's own test).
 class BoxGrid {
  public:
+  /// @pre boxes is not empty.
   explicit BoxGrid(const std::vector<Eigen::AlignedBox3d>& boxes) {
     for (const auto& b : boxes) bounds_.extend(b);
     const double area = std::max(1.0, bounds_.sizes().head<2>().prod());
@@ -142,6 +143,7 @@ std::vector<Eigen::AlignedBox3d> avoidance_boxes(const Scene& scene, const Obsta
   // before i that touch it, then row i, and goes on: the same merges in the same order as a
   // scan that restarts from the first pair after each merge, in O(n k) instead of O(n^3).
   const int n = static_cast<int>(boxes.size());
+  if (n < 2) return boxes;  // nothing to merge (and no bounds to grid)
   std::vector<char> alive(static_cast<std::size_t>(n), 1);
   BoxGrid grid(boxes);
   // The first j > i (alive) whose union with i is a box, or -1.
