@@ -31,6 +31,13 @@ Scene scene_with(const Eigen::Vector3d& goal, Metric metric) {
   return s;
 }
 
+RunOptions fixed_horizon(int n) {
+  RunOptions o;
+  o.strategy = StrategyKind::kFixed;
+  o.horizon = n;
+  return o;
+}
+
 double polyline_length(const CostToGo& g, const std::vector<Eigen::Vector3d>& path) {
   double length = 0.0;
   for (std::size_t i = 1; i < path.size(); ++i) length += g.metric(path[i] - path[i - 1]);
@@ -118,9 +125,7 @@ TEST_CASE("a U-shaped trap: goal is trapped at N = 5, cost_to_go reaches",
   const ObstacleSet u = boxes({{Eigen::Vector3d(30, 60, -1), Eigen::Vector3d(90, 70, 11)},
                                {Eigen::Vector3d(30, 20, -1), Eigen::Vector3d(40, 70, 11)},
                                {Eigen::Vector3d(80, 20, -1), Eigen::Vector3d(90, 70, 11)}});
-  RunOptions fixed5;
-  fixed5.strategy = StrategyKind::kFixed;
-  fixed5.horizon = 5;
+  const RunOptions fixed5 = fixed_horizon(5);
   const RunResult goal = run_strategy(s, u, fixed5);
   CHECK_FALSE(goal.reached);
   check_invariants(s, u, goal);
@@ -148,10 +153,7 @@ TEST_CASE("paper scene one with cost_to_go: every N from 3 to 19 reaches",
   int reached = 0;
   for (int n = 3; n <= 19; ++n) {
     CAPTURE(n);
-    RunOptions fixed;
-    fixed.strategy = StrategyKind::kFixed;
-    fixed.horizon = n;
-    const RunResult r = run_strategy(s, o, fixed);
+    const RunResult r = run_strategy(s, o, fixed_horizon(n));
     CHECK(r.reached);
     reached += r.reached;
     check_invariants(s, o, r);
@@ -173,10 +175,7 @@ TEST_CASE("recursive feasibility: at v_max toward a wall, N = 2..5 never end inf
     s.planner.terminal_cost = cost;
     for (int n = 2; n <= 5; ++n) {
       CAPTURE(to_string(cost), n);
-      RunOptions fixed;
-      fixed.strategy = StrategyKind::kFixed;
-      fixed.horizon = n;
-      const RunResult r = run_strategy(s, wall, fixed);
+      const RunResult r = run_strategy(s, wall, fixed_horizon(n));
       for (const SolveRecord& rec : r.solves) CHECK(rec.status != SolveStatus::kInfeasible);
       CHECK(r.reason.find("infeasible") == std::string::npos);
       check_invariants(s, wall, r);
@@ -190,10 +189,7 @@ TEST_CASE("recursive feasibility: at v_max toward a wall, N = 2..5 never end inf
   s.planner.terminal_cost = TerminalCost::kGoal;
   int infeasible = 0;
   for (int n = 2; n <= 5; ++n) {
-    RunOptions fixed;
-    fixed.strategy = StrategyKind::kFixed;
-    fixed.horizon = n;
-    const RunResult r = run_strategy(s, wall, fixed);
+    const RunResult r = run_strategy(s, wall, fixed_horizon(n));
     for (const SolveRecord& rec : r.solves) infeasible += rec.status == SolveStatus::kInfeasible;
   }
   CHECK(infeasible > 0);
