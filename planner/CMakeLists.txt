@@ -10,6 +10,7 @@ uavrhc_add_library(planner
     milp_model.cpp
     min_steps.cpp
     planner.cpp
+    internal/terminal_target.cpp
     receding_horizon.cpp
   HEADERS
     adaptive.h

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "planner/internal/terminal_target.h"
 #include "planner/min_steps.h"
 
 namespace uavrhc {

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "planner/adaptive.h"
+#include "planner/internal/terminal_target.h"
 #include "planner/receding_horizon.h"
 #include "world/error.h"
 

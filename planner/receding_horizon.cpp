@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "planner/cbc_solver.h"
+#include "planner/internal/terminal_target.h"
 #include "world/error.h"
 #include "world/file_io.h"
 
@@ -217,106 +218,6 @@ HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, con
   const bool optimised = scene.planner.formulation == Formulation::kOptimised;
   solve_in_rounds(scene, obstacles, current, guess, context,
                   optimised && context.levers.constraint_generation, target, out);
-  return out;
-}
-
-namespace {
-constexpr int kVisibilityChecks = 4000;  // candidates tested for sight, at most, per solve
-}  // namespace
-
-TerminalTarget terminal_target(const CostToGo& graph, const Scene& scene, const State& current,
-                               int horizon, const std::vector<Eigen::Vector3d>& guess,
-                               const std::optional<CostToGo::Node>& previous) {
-  TerminalTarget t;
-  t.normals = graph.metric_normals();
-  const double dt = scene.planner.dt;
-  const auto reach = reachable_boxes(current, horizon, scene.vehicle, dt, scene.map);
-  Eigen::AlignedBox3d region = reach.back();
-  const double margin = scene.vehicle.v_max * dt;
-  region.min().array() -= margin;
-  region.max().array() += margin;
-  const Eigen::Vector3d from = guess.empty() ? current.position : guess.back();
-  auto add = [&](const Eigen::Vector3d& q, double cost) {
-    for (const auto& p : t.nodes) {
-      if ((p - q).lpNorm<Eigen::Infinity>() < 1e-9) return -1;
-    }
-    t.nodes.push_back(q);
-    t.costs.push_back(cost);
-    return static_cast<int>(t.nodes.size()) - 1;
-  };
-  if (previous) t.start_node = add(previous->position, previous->cost);
-  const CostToGo::Node& goal = graph.waypoint(graph.goal_waypoint());
-  if (reach.back().contains(goal.position)) add(goal.position, goal.cost);
-  std::vector<CostToGo::Node> pool;
-  for (int w : graph.waypoints_in(region)) pool.push_back(graph.waypoint(w));
-  for (double z : {from.z(), current.position.z()}) {
-    for (const CostToGo::Node& node : graph.edge_nodes(region, z)) pool.push_back(node);
-  }
-  for (const Eigen::Vector3d& p : {from, current.position}) {
-    for (const CostToGo::Node& node : graph.top_edge_nodes(region, p)) pool.push_back(node);
-  }
-  std::vector<std::pair<double, int>> scored;
-  for (std::size_t w = 0; w < pool.size(); ++w) {
-    scored.emplace_back(graph.metric(from - pool[w].position) + pool[w].cost,
-                        static_cast<int>(w));
-  }
-  std::sort(scored.begin(), scored.end());
-  int offered = 0, checks = 0;
-  for (const auto& [score, w] : scored) {
-    if (offered >= scene.planner.cost_to_go.candidates || checks >= kVisibilityChecks) break;
-    const CostToGo::Node& node = pool[static_cast<std::size_t>(w)];
-    ++checks;
-    if (!graph.sees(from, node.position) && !graph.sees(current.position, node.position)) continue;
-    const int index = add(node.position, node.cost);
-    if (index < 0) continue;
-    if (t.start_node < 0 && graph.sees(from, node.position)) t.start_node = index;
-    ++offered;
-  }
-  if (t.nodes.empty()) add(goal.position, goal.cost);
-  if (guess.empty()) t.start_node = -1;
-  return t;
-}
-
-int steps_at_limits(double length, const Vehicle& vehicle, double dt) {
-  const double v = vehicle.v_max, a = vehicle.a_max;
-  const double t = length >= v * v / a ? length / v + v / a : 2.0 * std::sqrt(length / a);
-  return static_cast<int>(std::ceil(t / dt - 1e-9));
-}
-
-std::vector<Eigen::Vector3d> time_path(const std::vector<Eigen::Vector3d>& path,
-                                       const CostToGo& graph, const Vehicle& vehicle, double dt,
-                                       int horizon, double speed_factor) {
-  std::vector<Eigen::Vector3d> out;
-  if (path.empty()) return out;
-  std::vector<double> along{0.0};
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    along.push_back(along.back() + graph.metric(path[i] - path[i - 1]));
-  }
-  const double length = along.back();
-  const double v = speed_factor * vehicle.v_max, a = speed_factor * vehicle.a_max;
-  // Rest to rest: accelerate, cruise, brake.
-  const double t_acc = std::min(v / a, std::sqrt(length / a));
-  const double v_top = a * t_acc;
-  const double d_acc = 0.5 * a * t_acc * t_acc;
-  const double t_cruise = v_top > 0.0 ? std::max(0.0, (length - 2.0 * d_acc) / v_top) : 0.0;
-  auto distance_at = [&](double t) {
-    if (t <= t_acc) return 0.5 * a * t * t;
-    if (t <= t_acc + t_cruise) return d_acc + v_top * (t - t_acc);
-    const double tb = std::min(t - t_acc - t_cruise, t_acc);
-    return std::min(length, d_acc + v_top * t_cruise + v_top * tb - 0.5 * a * tb * tb);
-  };
-  std::size_t seg = 1;
-  for (int i = 0; i <= horizon; ++i) {
-    const double s = distance_at(i * dt);
-    while (seg + 1 < path.size() && along[seg] < s) ++seg;
-    if (path.size() == 1) {
-      out.push_back(path.front());
-      continue;
-    }
-    const double span = along[seg] - along[seg - 1];
-    const double f = span > 0.0 ? std::clamp((s - along[seg - 1]) / span, 0.0, 1.0) : 1.0;
-    out.push_back(path[seg - 1] + f * (path[seg] - path[seg - 1]));
-  }
   return out;
 }
 

@@ -1,0 +1,31 @@
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "planner/cost_to_go.h"
+#include "planner/horizon_problem.h"
+#include "world/scene.h"
+
+namespace uavrhc {
+
+/// The candidate nodes of P(k, N)'s terminal tie: the goal when the horizon can reach it, the
+/// node of the previous plan (`previous`: so the shifted previous plan, held at rest, stays
+/// feasible), and the waypoints near the reachable terminal region that the guess's end (or
+/// the current position) sees, least metric distance + cost-to-go first.
+TerminalTarget terminal_target(const CostToGo& graph, const Scene& scene, const State& current,
+                               int horizon, const std::vector<Eigen::Vector3d>& guess,
+                               const std::optional<CostToGo::Node>& previous);
+
+/// Positions at t = 0, dt, ..., horizon * dt along `path` at a trapezoidal speed within the
+/// limits (the metric speed at most `speed_factor` v_max): a MIP start from a graph path.
+std::vector<Eigen::Vector3d> time_path(const std::vector<Eigen::Vector3d>& path,
+                                       const CostToGo& graph, const Vehicle& vehicle, double dt,
+                                       int horizon, double speed_factor = 0.8);
+
+/// Steps to cover metric length `length` from rest to rest at the limits (v_max, a_max).
+int steps_at_limits(double length, const Vehicle& vehicle, double dt);
+
+}  // namespace uavrhc
