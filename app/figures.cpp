@@ -62,7 +62,7 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
   const StrategyOutcome* adaptive = nullptr;
   int adaptive_index = 0;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    if (outcomes[i].result.strategy == StrategyKind::kAdaptive) {
+    if (outcomes[i].result.strategy == "adaptive") {
       adaptive = &outcomes[i];
       adaptive_index = static_cast<int>(i);
     }
@@ -70,7 +70,7 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
   if (adaptive != nullptr) {
     for (std::size_t i = 0; i < outcomes.size(); ++i) {
       const RunResult& r = outcomes[i].result;
-      if (r.strategy != StrategyKind::kFixed) continue;
+      if (r.strategy != "fixed") continue;
       request.paths = {PathInput{r.trajectory, strategy_label(r), path_palette(static_cast<int>(i))},
                        PathInput{adaptive->result.trajectory, "Adaptive",
                                  path_palette(adaptive_index)}};
@@ -88,8 +88,8 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
     // Short labels so that eleven categories fit side by side; "*" marks a run that did not
     // reach the goal (explained in the title).
     std::string label = strategy_label(r);
-    if (r.strategy == StrategyKind::kFuel) label = "Fuel";
-    if (r.strategy == StrategyKind::kRealtime) label = "Real-time";
+    if (r.strategy == "fuel") label = "Fuel";
+    if (r.strategy == "realtime") label = "Real-time";
     if (!r.reached) {
       label += "*";
       any_not_reached = true;

@@ -18,6 +18,7 @@
 #include "app/report.h"
 #include "app/viewer_output.h"
 #include "planner/planner.h"
+#include "planner/strategy.h"
 #include "world/collision_check.h"
 #include "world/cover_measure.h"
 #include "world/error.h"
@@ -101,12 +102,11 @@ struct Overrides {
   }
 };
 
-StrategyKind parse_strategy(const std::string& name) {
-  if (name == "full") return StrategyKind::kFull;
-  if (name == "fixed") return StrategyKind::kFixed;
-  if (name == "fuel") return StrategyKind::kFuel;
-  if (name == "realtime") return StrategyKind::kRealtime;
-  return StrategyKind::kAdaptive;
+// "full | fixed | adaptive | fuel | realtime": the registry's names.
+std::string strategy_list() {
+  std::string out;
+  for (const std::string& name : strategy_names()) out += (out.empty() ? "" : " | ") + name;
+  return out;
 }
 
 fs::path default_out(const fs::path& scene_file, const std::string& suffix) {
@@ -127,11 +127,11 @@ VerificationReport verify_flight(const CollisionChecker& checker, const Scene& s
 
 // Plans one strategy and verifies what the planner returned against the real triangles.
 app::StrategyOutcome plan_and_verify(const Scene& scene, const ObstacleSet& obstacles,
-                                     const CollisionChecker& checker, const RunOptions& options,
-                                     std::string folder) {
+                                     const CollisionChecker& checker, const Strategy& strategy,
+                                     const RunOptions& options, std::string folder) {
   app::StrategyOutcome o;
   o.folder = std::move(folder);
-  o.result = run_strategy(scene, obstacles, options);
+  o.result = strategy.run(scene, obstacles, options);
   o.verification = verify_flight(checker, scene, o.result.trajectory);
   return o;
 }
@@ -151,22 +151,18 @@ int outcome_status(const app::StrategyOutcome& o) {
 int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::string& strategy,
             int horizon, std::optional<fs::path> out, bool no_render, bool quiet, bool verbose,
             std::optional<fs::path> export_dir, bool no_viewer) {
+  const std::unique_ptr<Strategy> planner = make_strategy({strategy, horizon});
   Scene scene = load_scene(scene_file);
   overrides.apply(&scene);
   const ObstacleSet obstacles = extract_obstacles(scene);
   validate_query(scene, obstacles);
   RunOptions options;
-  options.strategy = parse_strategy(strategy);
-  options.horizon = horizon;
   options.verbose = verbose;
   options.export_model_dir = export_dir;
-  if (options.strategy == StrategyKind::kFixed && horizon < 1) {
-    throw Error("--horizon: expected a positive integer with --strategy fixed, e.g. --horizon 8");
-  }
   const CollisionChecker checker(scene.buildings);
   const fs::path dir = out.value_or(default_out(scene_file, "_" + strategy));
   const FolderLock lock(dir);  // one run owns the folder
-  const app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, options, "");
+  const app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, *planner, options, "");
   write_outcome(scene, o, dir);
   if (!no_render) {
     app::write_run_figures(scene, obstacles, o, dir);
@@ -209,25 +205,17 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
   const fs::path dir = out.value_or(default_out(scene_file, ""));
   const FolderLock lock(dir);  // one run owns the folder and its strategy folders
 
-  std::vector<std::pair<RunOptions, std::string>> jobs;
-  for (int n : horizons) {
-    RunOptions o;
-    o.strategy = StrategyKind::kFixed;
-    o.horizon = n;
-    jobs.emplace_back(o, fmt::format("fixed_N{}", n));
+  // The fixed horizons, then the strategies that derive N from M*, each in its own folder.
+  std::vector<std::pair<std::unique_ptr<Strategy>, std::string>> jobs;
+  for (int n : horizons) jobs.emplace_back(make_strategy({"fixed", n}), fmt::format("fixed_N{}", n));
+  for (const char* name : {"fuel", "realtime", "adaptive", "full"}) {
+    jobs.emplace_back(make_strategy({name}), name);
   }
-  for (auto [kind, folder] : {std::pair{StrategyKind::kFuel, "fuel"},
-                              std::pair{StrategyKind::kRealtime, "realtime"},
-                              std::pair{StrategyKind::kAdaptive, "adaptive"},
-                              std::pair{StrategyKind::kFull, "full"}}) {
-    RunOptions o;
-    o.strategy = kind;
-    jobs.emplace_back(o, folder);
-  }
+  RunOptions options;
+  options.verbose = verbose;
   std::vector<app::StrategyOutcome> outcomes;
-  for (auto& [options, folder] : jobs) {
-    options.verbose = verbose;
-    app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, options, folder);
+  for (const auto& [strategy, folder] : jobs) {
+    app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, *strategy, options, folder);
     write_outcome(scene, o, dir / folder);
     if (!quiet) {
       std::cerr << fmt::format("  {:<18} {}\n", app::strategy_label(o.result),
@@ -485,8 +473,7 @@ int main(int argc, char** argv) {
 
   CLI::App* run = cli.add_subcommand("run", "plan one strategy, verify it, write its outputs");
   run->add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  run->add_option("--strategy", strategy, "adaptive | fixed | full | fuel | realtime")
-      ->check(CLI::IsMember({"adaptive", "fixed", "full", "fuel", "realtime"}));
+  run->add_option("--strategy", strategy, "one of: " + strategy_list());
   run->add_option("--horizon", horizon, "N for --strategy fixed");
   run->add_option("--out", out, "output folder (default output/<scene>_<strategy>)");
   run->add_flag("--no-render", no_render, "do not write the PNG figures");

@@ -38,14 +38,13 @@ double clean(double x) { return std::abs(x) < 1e-12 ? 0.0 : x; }
 }  // namespace
 
 std::string strategy_label(const RunResult& r) {
-  switch (r.strategy) {
-    case StrategyKind::kFixed: return fmt::format("N = {}", r.horizon.value_or(0));
-    case StrategyKind::kAdaptive: return "Adaptive";
-    case StrategyKind::kFull: return "Full";
-    case StrategyKind::kFuel: return fmt::format("Fuel (N = {})", r.horizon.value_or(0));
-    case StrategyKind::kRealtime: return fmt::format("Real-time (N = {})", r.horizon.value_or(0));
-  }
-  return "?";
+  const int n = r.horizon.value_or(0);
+  if (r.strategy == "fixed") return fmt::format("N = {}", n);
+  if (r.strategy == "adaptive") return "Adaptive";
+  if (r.strategy == "full") return "Full";
+  if (r.strategy == "fuel") return fmt::format("Fuel (N = {})", n);
+  if (r.strategy == "realtime") return fmt::format("Real-time (N = {})", n);
+  return r.strategy;
 }
 
 std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
@@ -54,7 +53,7 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
   ordered_json j;
   j["scene"] = scene.name;
   j["scene_file"] = scene.file.string();
-  j["strategy"] = to_string(r.strategy);
+  j["strategy"] = r.strategy;
   j["horizon"] = r.horizon ? ordered_json(*r.horizon) : ordered_json(nullptr);
   j["reached"] = r.reached;
   j["arrival_step"] = r.arrival_step ? ordered_json(*r.arrival_step) : ordered_json(nullptr);
@@ -132,9 +131,9 @@ std::string table_csv(const std::vector<StrategyOutcome>& outcomes) {
   for (const StrategyOutcome& o : outcomes) {
     const RunResult& r = o.result;
     const SolveFigures f = figures(r);
-    const bool fixed_like = r.strategy == StrategyKind::kFixed;
+    const bool fixed_like = r.strategy == "fixed";
     out += fmt::format("{},{},{},{:.6f},{:.6f},{:.6f},{},{:.6f},{},{:.6f},{},{},{},{},{:.4f}\n",
-                       to_string(r.strategy),
+                       r.strategy,
                        fixed_like && r.horizon ? std::to_string(*r.horizon) : "", f.solves,
                        f.total_s, f.mean_s, f.max_s,
                        r.arrival_step ? std::to_string(*r.arrival_step) : "", clean(r.cost),

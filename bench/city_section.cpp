@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "planner/planner.h"
+#include "planner/strategy.h"
 #include "world/city_generator.h"
 #include "world/collision_check.h"
 #include "world/obstacle_boxes.h"
@@ -139,8 +140,7 @@ struct CityCase {
 
 struct Config {
   std::string label;
-  StrategyKind kind;
-  int horizon;
+  StrategySpec spec;
   TerminalCost cost;
 };
 
@@ -175,14 +175,14 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
     cases.push_back(std::move(c));
   }
   const std::vector<Config> configs = {
-      {"N = 5", StrategyKind::kFixed, 5, TerminalCost::kGoal},
-      {"N = 5", StrategyKind::kFixed, 5, TerminalCost::kCostToGo},
-      {"N = 8", StrategyKind::kFixed, 8, TerminalCost::kGoal},
-      {"N = 8", StrategyKind::kFixed, 8, TerminalCost::kCostToGo},
-      {"N = 12", StrategyKind::kFixed, 12, TerminalCost::kGoal},
-      {"N = 12", StrategyKind::kFixed, 12, TerminalCost::kCostToGo},
-      {"adaptive", StrategyKind::kAdaptive, 0, TerminalCost::kGoal},
-      {"adaptive", StrategyKind::kAdaptive, 0, TerminalCost::kCostToGo},
+      {"N = 5", StrategySpec{"fixed", 5}, TerminalCost::kGoal},
+      {"N = 5", StrategySpec{"fixed", 5}, TerminalCost::kCostToGo},
+      {"N = 8", StrategySpec{"fixed", 8}, TerminalCost::kGoal},
+      {"N = 8", StrategySpec{"fixed", 8}, TerminalCost::kCostToGo},
+      {"N = 12", StrategySpec{"fixed", 12}, TerminalCost::kGoal},
+      {"N = 12", StrategySpec{"fixed", 12}, TerminalCost::kCostToGo},
+      {"adaptive", StrategySpec{"adaptive"}, TerminalCost::kGoal},
+      {"adaptive", StrategySpec{"adaptive"}, TerminalCost::kCostToGo},
   };
   std::printf(
       "\n### City scale at street level (issue 10)\n\n%d seeded start/goal pairs per city at the "
@@ -257,10 +257,7 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
         s.start.position = p.start;
         s.goal.position = p.goal;
         s.planner.terminal_cost = cfg.cost;
-        RunOptions o;
-        o.strategy = cfg.kind;
-        o.horizon = cfg.horizon;
-        const RunResult r = run_strategy(s, c.obstacles, o);
+        const RunResult r = run_strategy(cfg.spec, s, c.obstacles);
         VerificationOptions vo;
         vo.radius = s.vehicle.radius;
         vo.compute_clearance = false;

@@ -26,6 +26,7 @@
 #include "bench/city_section.h"
 #include "planner/planner.h"
 #include "planner/receding_horizon.h"
+#include "planner/strategy.h"
 #include "render/chart.h"
 #include "render/image.h"
 #include "world/city_generator.h"
@@ -67,18 +68,15 @@ struct NamedScene {
   ObstacleSet obstacles;
 };
 
-struct Strategy {
+struct BenchStrategy {
   std::string label;
-  StrategyKind kind;
-  int horizon = 0;
+  StrategySpec spec;
 };
 
-RunResult run(const NamedScene& s, const Strategy& st, const PlannerLevers& levers = {}) {
+RunResult run(const NamedScene& s, const BenchStrategy& st, const PlannerLevers& levers = {}) {
   RunOptions o;
-  o.strategy = st.kind;
-  o.horizon = st.horizon;
   o.levers = levers;
-  return run_strategy(s.scene, s.obstacles, o);
+  return run_strategy(st.spec, s.scene, s.obstacles, o);
 }
 
 double median_inflight(const RunResult& r) {
@@ -112,7 +110,7 @@ std::string secs(double s, bool at_least = false) {
 
 json record(const RunResult& r) {
   json j;
-  j["strategy"] = to_string(r.strategy);
+  j["strategy"] = r.strategy;
   j["horizon"] = r.horizon ? json(*r.horizon) : json();
   j["solves"] = r.solves_count();
   j["total_solve_s"] = r.total_solve_s();
@@ -141,11 +139,11 @@ std::string arrival(const RunResult& r) {
 // (a) Table 2.
 json table2(const std::vector<NamedScene>& paper) {
   json out = json::array();
-  const std::vector<Strategy> strategies = {
-      {"5", StrategyKind::kFixed, 5},   {"8", StrategyKind::kFixed, 8},
-      {"10", StrategyKind::kFixed, 10}, {"14", StrategyKind::kFixed, 14},
-      {"19", StrategyKind::kFixed, 19}, {"adaptive", StrategyKind::kAdaptive},
-      {"full", StrategyKind::kFull}};
+  const std::vector<BenchStrategy> strategies = {
+      {"5", StrategySpec{"fixed", 5}},   {"8", StrategySpec{"fixed", 8}},
+      {"10", StrategySpec{"fixed", 10}}, {"14", StrategySpec{"fixed", 14}},
+      {"19", StrategySpec{"fixed", 19}}, {"adaptive", StrategySpec{"adaptive"}},
+      {"full", StrategySpec{"full"}}};
   for (const NamedScene& base : paper) {
     for (Avoidance mode : {Avoidance::kSamples, Avoidance::kSegments}) {
       NamedScene s = base;
@@ -154,10 +152,10 @@ json table2(const std::vector<NamedScene>& paper) {
       std::printf(
           "| N | total time (s) | mean time (s) | max time (s) | pre-flight (s) | M | cost |"
           " nodes | reached | total CPU (s) |\n|---|---|---|---|---|---|---|---|---|---|\n");
-      for (const Strategy& st : strategies) {
+      for (const BenchStrategy& st : strategies) {
         const RunResult r = run(s, st);
-        const std::string n = st.kind == StrategyKind::kFixed ? st.label
-                              : st.kind == StrategyKind::kFull
+        const std::string n = st.spec.name == "fixed" ? st.label
+                              : st.spec.name == "full"
                                   ? fmt::format("full (M* = {})", r.m_star.value_or(-1))
                                   : "adaptive";
         std::printf("| %s | %.3f | %.3f | %.3f | %.3f | %s | %.2f | %ld | %s | %.3f |\n", n.c_str(),
@@ -178,10 +176,10 @@ json table2(const std::vector<NamedScene>& paper) {
 // (b) optimised against baseline.
 json versus(const std::vector<NamedScene>& scenes, double baseline_limit_s) {
   json out = json::array();
-  const std::vector<Strategy> strategies = {
-      {"full", StrategyKind::kFull},    {"adaptive", StrategyKind::kAdaptive},
-      {"5", StrategyKind::kFixed, 5},   {"8", StrategyKind::kFixed, 8},
-      {"10", StrategyKind::kFixed, 10}, {"14", StrategyKind::kFixed, 14}};
+  const std::vector<BenchStrategy> strategies = {
+      {"full", StrategySpec{"full"}},    {"adaptive", StrategySpec{"adaptive"}},
+      {"5", StrategySpec{"fixed", 5}},   {"8", StrategySpec{"fixed", 8}},
+      {"10", StrategySpec{"fixed", 10}}, {"14", StrategySpec{"fixed", 14}}};
   for (const NamedScene& s : scenes) {
     const CollisionChecker checker(s.scene.buildings);
     std::printf(
@@ -195,9 +193,9 @@ json versus(const std::vector<NamedScene>& scenes, double baseline_limit_s) {
         " CPU speed-up |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     double full_cost = 0.0;
-    for (const Strategy& st : strategies) {
+    for (const BenchStrategy& st : strategies) {
       const RunResult r = run(s, st);
-      if (st.kind == StrategyKind::kFull) full_cost = r.cost;
+      if (st.spec.name == "full") full_cost = r.cost;
       NamedScene b = s;
       b.scene.planner.formulation = Formulation::kBaseline;
       b.scene.planner.time_limit_s = baseline_limit_s;
@@ -314,7 +312,7 @@ json scaling(const NamedScene& one, bool quick, double limit_s,
 }
 
 // (d) levers.
-json levers(const std::vector<std::pair<NamedScene, Strategy>>& cases) {
+json levers(const std::vector<std::pair<NamedScene, BenchStrategy>>& cases) {
   json out = json::array();
   using Set = std::function<void(PlannerLevers&)>;
   const std::vector<std::pair<std::string, Set>> rows = {
@@ -414,9 +412,9 @@ int main(int argc, char** argv) {
       j["scaling"] = scaling(one, args.quick, args.quick ? 5.0 : 10.0, args.out);
     // The adaptive run of scene one, and a larger instance that stays affordable with every
     // lever off: fixed N = 10 on the generated city.
-    std::vector<std::pair<NamedScene, Strategy>> cases = {
-        {one, {"adaptive", StrategyKind::kAdaptive}}};
-    if (!args.quick) cases.push_back({city, {"fixed 10", StrategyKind::kFixed, 10}});
+    std::vector<std::pair<NamedScene, BenchStrategy>> cases = {
+        {one, {"adaptive", StrategySpec{"adaptive"}}}};
+    if (!args.quick) cases.push_back({city, {"fixed 10", StrategySpec{"fixed", 10}}});
     if (args.want("levers")) j["levers"] = levers(cases);
     if (args.want("city")) j["city"] = bench::city_section(root, args.pairs, args.city);
     const double total =

@@ -10,6 +10,7 @@ uavrhc_add_library(planner
     milp_model.cpp
     min_steps.cpp
     planner.cpp
+    strategy.cpp
     internal/terminal_target.cpp
     receding_horizon.cpp
   HEADERS
@@ -24,6 +25,7 @@ uavrhc_add_library(planner
     min_steps.h
     planner.h
     planner_types.h
+    strategy.h
     receding_horizon.h
   PUBLIC_DEPS uavrhc::world Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::CBC)

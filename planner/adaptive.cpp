@@ -19,7 +19,8 @@ int reference_horizon(const Scene& scene, int obstacle_count) {
 }
 
 FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_min, int n0,
-                        const SolveContext& in_flight, const CostToGo* graph) {
+                        const SolveContext& in_flight, const CostToGo* graph,
+                        std::vector<SolveRecord>& solves) {
   FullPlan out;
   out.proven = true;
   SolveContext context = in_flight;
@@ -42,7 +43,8 @@ FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_
     context.time_limit_s = std::max(0.0, budget - spent);
     HorizonSolve solved = solve_horizon(scene, obstacles, scene.start, 0, horizon, guess, context);
     spent += solved.record.solve_s;
-    out.solves.push_back(solved.record);
+    solved.record.preflight = true;
+    solves.push_back(solved.record);
     if (solved.record.status != SolveStatus::kOptimal &&
         solved.record.status != SolveStatus::kInfeasible) {
       out.proven = false;

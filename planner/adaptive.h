@@ -19,7 +19,6 @@ struct FullPlan {
   std::optional<HorizonPlan> plan;  ///< the reaching plan, when found
   std::optional<int> m_star;
   int horizon = 0;                  ///< N of the solve that produced `plan`
-  std::vector<SolveRecord> solves;  ///< in order; the last one produced `plan`
   std::string reason;               ///< why there is no plan
   bool proven = false;              ///< every solve proven optimal (or infeasible)
 };
@@ -31,9 +30,11 @@ struct FullPlan {
 /// state), until the plan reaches, up to N_0 * 2^n0_retries. With c > a it solves N_0 directly
 /// and doubles it (n0_retries times) when the plan does not reach.
 /// Each solve has planner.preflight_time_limit_s. With `graph`, the first solve starts from the
-/// graph's path as a MIP start, so that a time-limited solve has a plan to fly.
+/// graph's path as a MIP start, so that a time-limited solve has a plan to fly. Every solve is
+/// appended to `solves`, flagged pre-flight; the last one produced `plan`.
 FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_min, int n0,
-                        const SolveContext& context, const CostToGo* graph = nullptr);
+                        const SolveContext& context, const CostToGo* graph,
+                        std::vector<SolveRecord>& solves);
 
 /// Algorithm 2's horizon update after a non-reaching plan at step k.
 struct AdaptiveUpdate {

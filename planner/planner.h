@@ -14,18 +14,6 @@
 
 namespace uavrhc {
 
-/// The horizon strategies of PAPER.md sections 3-4.
-enum class StrategyKind {
-  kFull,      ///< one solve whose horizon reaches the goal (the paper's N = M*, the optimum)
-  kFixed,     ///< Algorithm 1 with RunOptions::horizon
-  kAdaptive,  ///< Algorithm 2
-  kFuel,      ///< Algorithm 1 with N = ceil(M* / 2)
-  kRealtime,  ///< Algorithm 1 with N = ceil(M* / 3)
-};
-
-/// "full", "fixed", "adaptive", "fuel", "realtime".
-std::string to_string(StrategyKind strategy);
-
 /// One MILP solved during a run (a row of steps.csv).
 struct SolveRecord {
   int k = 0;          ///< step at which P(k, N) was solved
@@ -44,9 +32,8 @@ struct SolveRecord {
   bool fallback = false;   ///< no solution: the rest of the previous plan was applied
 };
 
+/// How a run is carried out (the strategy itself is planner/strategy.h's).
 struct RunOptions {
-  StrategyKind strategy = StrategyKind::kAdaptive;
-  int horizon = 0;       ///< N for kFixed (>= 1); ignored otherwise
   bool verbose = false;  ///< CBC's log on stdout
   /// Writes every P(k, N) as k<k>_N<N>.lp and k<k>_N<N>.mps into this folder.
   std::optional<std::filesystem::path> export_model_dir;
@@ -54,8 +41,9 @@ struct RunOptions {
   PlannerLevers levers;
 };
 
+/// What every strategy returns (Strategy::run()).
 struct RunResult {
-  StrategyKind strategy = StrategyKind::kAdaptive;
+  std::string strategy;  ///< the strategy's registry name
   /// fixed N; the N used by fuel and realtime; for full the N of the solve whose plan is flown.
   std::optional<int> horizon;
   /// Executed closed loop, k = 0..arrival (or the last step reached).
@@ -93,11 +81,5 @@ struct RunResult {
   long total_nodes() const;
   double total_cpu_s() const;  ///< CPU seconds of all solves
 };
-
-/// Runs one strategy on a scene: validates the query, computes M_min (and M* where needed),
-/// and flies the receding-horizon loop. Expected failures (not reached, infeasible, no
-/// solution within the time limit) are in the result, not exceptions.
-/// @throws Error for misuse: a fixed horizon < 1, a bad scene (validate_query()).
-RunResult run_strategy(const Scene& scene, const ObstacleSet& obstacles, const RunOptions& options);
 
 }  // namespace uavrhc

@@ -267,9 +267,9 @@ std::string RunEvents::text() const {
   return out;
 }
 
-RecedingRun run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles,
-                                 int initial_horizon, const HorizonUpdate& update,
-                                 const SolveContext& context) {
+void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int initial_horizon,
+                          const HorizonUpdate& update, const SolveContext& context,
+                          RunResult& run) {
   const PlannerSettings& ps = scene.planner;
   const CostToGo* graph =
       ps.terminal_cost == TerminalCost::kCostToGo ? context.cost_to_go : nullptr;
@@ -277,7 +277,6 @@ RecedingRun run_receding_horizon(const Scene& scene, const ObstacleSet& obstacle
     throw Error("run_receding_horizon: terminal_cost cost_to_go needs the scene's cost-to-go");
   }
   const bool rest = terminal_rest(scene);
-  RecedingRun run;
   RunEvents events;
   std::vector<State> xs{scene.start};
   std::vector<Eigen::Vector3d> us;
@@ -381,9 +380,9 @@ RecedingRun run_receding_horizon(const Scene& scene, const ObstacleSet& obstacle
     // shrinks by more than one step could lose it.
     horizon = std::max({1, next_horizon, rest ? horizon - 1 : 1});
   }
-  run.reason = events.text();
+  const std::string notes = events.text();
+  if (!notes.empty()) run.reason += (run.reason.empty() ? "" : "; ") + notes;
   run.trajectory = make_trajectory(ps.dt, xs, us);
-  return run;
 }
 
 }  // namespace uavrhc

@@ -68,22 +68,14 @@ class RunEvents {
   std::vector<Event> events_;
 };
 
-/// Algorithm 1's loop from the scene's start, with the horizon given by `update`.
-struct RecedingRun {
-  Trajectory trajectory;
-  bool reached = false;
-  std::optional<int> arrival_step;
-  std::string reason;
-  std::vector<SolveRecord> solves;
-};
-
 /// Flies Algorithm 1: solve P(k, N); when the plan reaches, execute it and stop; otherwise
 /// apply its first input. Stops as not reached after `max_steps`, after `stall_steps` without
 /// a new closest approach, or on an infeasible problem; a solve without a solution falls back
-/// to the previous plan's next input while one is left.
-RecedingRun run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles,
-                                 int initial_horizon, const HorizonUpdate& update,
-                                 const SolveContext& context);
+/// to the previous plan's next input while one is left. Sets the result's trajectory, reached
+/// and arrival_step; appends its solves and its events (to `reason`).
+void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int initial_horizon,
+                          const HorizonUpdate& update, const SolveContext& context,
+                          RunResult& result);
 
 /// Applies x[k+1] = A x[k] + B u[k] exactly.
 State step_dynamics(const State& x, const Eigen::Vector3d& u, double dt);

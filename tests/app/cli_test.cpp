@@ -105,6 +105,12 @@ TEST_CASE("bad input exits 2 with the file and the field, and writes nothing",
                 out.string()).status == 2);
   CHECK(!fs::exists(out));
   CHECK(run_cli("run no_such_scene.json").status == 2);
+  const CliResult unknown = run_cli("run " + scene("paper_scene_one.json") +
+                                    " --strategy adaptiv --out " + out.string());
+  CHECK(unknown.status == 2);
+  CHECK_THAT(unknown.err, Catch::Contains("unknown strategy 'adaptiv': expected one of full, "
+                                          "fixed, adaptive, fuel, realtime"));
+  CHECK(!fs::exists(out));
   CHECK(run_cli("frobnicate").status == 2);
   CHECK(run_cli("compare " + scene("paper_scene_one.json") + " --horizons 5,x").status == 2);
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "planner/planner.h"
+#include "planner/strategy.h"
 #include "world/obstacle_boxes.h"
 #include "world/scene.h"
 
@@ -38,10 +39,7 @@ struct Job {
 std::string plan(const Job& job) {
   const uavrhc::Scene scene = uavrhc::load_scene(std::string(UAVRHC_SCENES_DIR) + "/" + job.scene);
   const uavrhc::ObstacleSet boxes = uavrhc::extract_obstacles(scene);
-  uavrhc::RunOptions options;
-  options.strategy = uavrhc::StrategyKind::kFixed;
-  options.horizon = job.horizon;
-  const uavrhc::RunResult r = uavrhc::run_strategy(scene, boxes, options);
+  const uavrhc::RunResult r = uavrhc::run_strategy({"fixed", job.horizon}, scene, boxes);
   REQUIRE(r.reached);  // not vacuous: a real flight of many solves
   REQUIRE(r.trajectory.samples.size() > 10);
   return bytes_of(r.trajectory);
@@ -66,10 +64,8 @@ TEST_CASE("two planners in two threads fly byte-identical trajectories to sequen
         const uavrhc::Scene scene =
             uavrhc::load_scene(std::string(UAVRHC_SCENES_DIR) + "/" + jobs[i].scene);
         const uavrhc::ObstacleSet boxes = uavrhc::extract_obstacles(scene);
-        uavrhc::RunOptions options;
-        options.strategy = uavrhc::StrategyKind::kFixed;
-        options.horizon = jobs[i].horizon;
-        threaded[i] = bytes_of(uavrhc::run_strategy(scene, boxes, options).trajectory);
+        threaded[i] =
+            bytes_of(uavrhc::run_strategy({"fixed", jobs[i].horizon}, scene, boxes).trajectory);
       } catch (const std::exception& e) {
         errors[i] = e.what();
       }

@@ -9,6 +9,7 @@
 
 #include "planner/horizon_problem.h"
 #include "planner/planner.h"
+#include "planner/strategy.h"
 #include "planner/receding_horizon.h"
 #include "test_support.h"
 #include "world/city_generator.h"
@@ -31,12 +32,7 @@ Scene scene_with(const Eigen::Vector3d& goal, Metric metric) {
   return s;
 }
 
-RunOptions fixed_horizon(int n) {
-  RunOptions o;
-  o.strategy = StrategyKind::kFixed;
-  o.horizon = n;
-  return o;
-}
+StrategySpec fixed_horizon(int n) { return {"fixed", n}; }
 
 double polyline_length(const CostToGo& g, const std::vector<Eigen::Vector3d>& path) {
   double length = 0.0;
@@ -125,12 +121,12 @@ TEST_CASE("a U-shaped trap: goal is trapped at N = 5, cost_to_go reaches",
   const ObstacleSet u = boxes({{Eigen::Vector3d(30, 60, -1), Eigen::Vector3d(90, 70, 11)},
                                {Eigen::Vector3d(30, 20, -1), Eigen::Vector3d(40, 70, 11)},
                                {Eigen::Vector3d(80, 20, -1), Eigen::Vector3d(90, 70, 11)}});
-  const RunOptions fixed5 = fixed_horizon(5);
-  const RunResult goal = run_strategy(s, u, fixed5);
+  const StrategySpec fixed5 = fixed_horizon(5);
+  const RunResult goal = run_strategy(fixed5, s, u);
   CHECK_FALSE(goal.reached);
   check_invariants(s, u, goal);
   s.planner.terminal_cost = TerminalCost::kCostToGo;
-  const RunResult ctg = run_strategy(s, u, fixed5);
+  const RunResult ctg = run_strategy(fixed5, s, u);
   CHECK(ctg.reached);
   CHECK(ctg.graph_built);
   check_invariants(s, u, ctg);
@@ -146,14 +142,12 @@ TEST_CASE("paper scene one with cost_to_go: every N from 3 to 19 reaches",
   Scene s = load_scene(kScenes / "paper_scene_one.json");
   s.planner.terminal_cost = TerminalCost::kCostToGo;
   const ObstacleSet o = extract_obstacles(s);
-  RunOptions full;
-  full.strategy = StrategyKind::kFull;
-  const RunResult best = run_strategy(s, o, full);
+  const RunResult best = run_strategy({"full"}, s, o);
   REQUIRE(best.reached);
   int reached = 0;
   for (int n = 3; n <= 19; ++n) {
     CAPTURE(n);
-    const RunResult r = run_strategy(s, o, fixed_horizon(n));
+    const RunResult r = run_strategy(fixed_horizon(n), s, o);
     CHECK(r.reached);
     reached += r.reached;
     check_invariants(s, o, r);
@@ -175,7 +169,7 @@ TEST_CASE("recursive feasibility: at v_max toward a wall, N = 2..5 never end inf
     s.planner.terminal_cost = cost;
     for (int n = 2; n <= 5; ++n) {
       CAPTURE(to_string(cost), n);
-      const RunResult r = run_strategy(s, wall, fixed_horizon(n));
+      const RunResult r = run_strategy(fixed_horizon(n), s, wall);
       for (const SolveRecord& rec : r.solves) CHECK(rec.status != SolveStatus::kInfeasible);
       CHECK(r.reason.find("infeasible") == std::string::npos);
       check_invariants(s, wall, r);
@@ -189,7 +183,7 @@ TEST_CASE("recursive feasibility: at v_max toward a wall, N = 2..5 never end inf
   s.planner.terminal_cost = TerminalCost::kGoal;
   int infeasible = 0;
   for (int n = 2; n <= 5; ++n) {
-    const RunResult r = run_strategy(s, wall, fixed_horizon(n));
+    const RunResult r = run_strategy(fixed_horizon(n), s, wall);
     for (const SolveRecord& rec : r.solves) infeasible += rec.status == SolveStatus::kInfeasible;
   }
   CHECK(infeasible > 0);
@@ -200,9 +194,7 @@ TEST_CASE("every plan ends at rest and the adaptive horizon shrinks one step at 
   Scene s = load_scene(kScenes / "paper_scene_one.json");
   s.planner.terminal_cost = TerminalCost::kCostToGo;
   const ObstacleSet o = extract_obstacles(s);
-  RunOptions adaptive;
-  adaptive.strategy = StrategyKind::kAdaptive;
-  const RunResult r = run_strategy(s, o, adaptive);
+  const RunResult r = run_strategy({"adaptive"}, s, o);
   CHECK(r.reached);
   CHECK(r.m_star_source == "search");
   int previous = 0, inflight = 0;

@@ -60,7 +60,6 @@ TEST_CASE("solve statuses are values with the documented names", "[planner][milp
   CHECK(to_string(SolveStatus::kInfeasible) == "infeasible");
   CHECK(to_string(SolveStatus::kNoSolutionTimeLimit) == "no_solution_time_limit");
   CHECK(to_string(SolveStatus::kError) == "error");
-  CHECK(to_string(StrategyKind::kRealtime) == "realtime");
 }
 
 TEST_CASE("LP and MPS exports read back in glpsol with the same optimum", "[planner][milp][glpk]") {

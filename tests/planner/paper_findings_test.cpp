@@ -28,7 +28,7 @@ int max_inflight_binaries(const RunResult& r) {
 TEST_CASE("paper scene one: the paper's qualitative findings", "[planner][paper]") {
   const Scene s = load_scene(std::filesystem::path(UAVRHC_SCENES_DIR) / "paper_scene_one.json");
   const ObstacleSet o = extract_obstacles(s);
-  const RunResult full = run(s, o, StrategyKind::kFull);
+  const RunResult full = run(s, o, "full");
   REQUIRE(full.reached);
   REQUIRE(full.m_star);
   CHECK(full.m_min == 13);  // PAPER.md: v_max 10, a_max 5, inf norm
@@ -38,7 +38,7 @@ TEST_CASE("paper scene one: the paper's qualitative findings", "[planner][paper]
 
   const std::vector<int> horizons = {3, 5, 8, 10, 14};
   std::map<int, RunResult> fixed;
-  for (int n : horizons) fixed.emplace(n, run(s, o, StrategyKind::kFixed, n));
+  for (int n : horizons) fixed.emplace(n, run(s, o, "fixed", n));
 
   // (Plain blocks, not SECTIONs: a SECTION would rerun every solve above once per section.)
   {  // A small N is trapped and reported as not reached.
@@ -79,7 +79,7 @@ TEST_CASE("paper scene one: the paper's qualitative findings", "[planner][paper]
   }
 
   {  // Adaptive reaches within 2 % of full with smaller problems than the full solve.
-    const RunResult adaptive = run(s, o, StrategyKind::kAdaptive);
+    const RunResult adaptive = run(s, o, "adaptive");
     REQUIRE(adaptive.reached);
     test::check_invariants(s, o, adaptive);
     CAPTURE(adaptive.cost, full.cost);

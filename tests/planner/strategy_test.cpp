@@ -5,6 +5,7 @@
 #include <map>
 
 #include "planner/planner.h"
+#include "planner/strategy.h"
 #include "test_support.h"
 
 using namespace uavrhc;
@@ -29,7 +30,7 @@ TEST_CASE("executed trajectories satisfy dynamics, limits, bounds and avoidance;
   for (Avoidance mode : {Avoidance::kSegments, Avoidance::kSamples}) {
     auto [s, o] = blocked_scene();
     s.planner.avoidance = mode;
-    const RunResult full = run(s, o, StrategyKind::kFull);
+    const RunResult full = run(s, o, "full");
     REQUIRE(full.reached);
     REQUIRE(full.m_star);
     CHECK(*full.arrival_step == *full.m_star);
@@ -37,7 +38,7 @@ TEST_CASE("executed trajectories satisfy dynamics, limits, bounds and avoidance;
     test::check_invariants(s, o, full);
     for (int n : {3, 5, 8}) {
       INFO(to_string(mode) << " N = " << n);
-      const RunResult fixed = run(s, o, StrategyKind::kFixed, n);
+      const RunResult fixed = run(s, o, "fixed", n);
       test::check_invariants(s, o, fixed);
       if (fixed.reached) {
         CHECK(full.cost <= fixed.cost + 1e-6 * full.cost);
@@ -45,11 +46,11 @@ TEST_CASE("executed trajectories satisfy dynamics, limits, bounds and avoidance;
       }
     }
     // A fixed horizon at least the one that reached in one solve reproduces full.
-    const RunResult longer = run(s, o, StrategyKind::kFixed, *full.horizon + 2);
+    const RunResult longer = run(s, o, "fixed", *full.horizon + 2);
     REQUIRE(longer.reached);
     CHECK(longer.solves_count() == 1);
     CHECK(longer.cost == Approx(full.cost).epsilon(1e-6));
-    const RunResult adaptive = run(s, o, StrategyKind::kAdaptive);
+    const RunResult adaptive = run(s, o, "adaptive");
     test::check_invariants(s, o, adaptive);
     CHECK(adaptive.reached);
   }
@@ -57,7 +58,7 @@ TEST_CASE("executed trajectories satisfy dynamics, limits, bounds and avoidance;
 
 TEST_CASE("the adaptive horizon never drops below n_min", "[planner][strategy][adaptive]") {
   auto [s, o] = blocked_scene();
-  const RunResult paper = run(s, o, StrategyKind::kAdaptive);
+  const RunResult paper = run(s, o, "adaptive");
   REQUIRE(paper.reached);
   int smallest = 1 << 20;
   for (const SolveRecord& r : paper.solves) {
@@ -65,7 +66,7 @@ TEST_CASE("the adaptive horizon never drops below n_min", "[planner][strategy][a
   }
   // A floor above the paper run's smallest N changes the horizons it plans with.
   s.planner.adaptive.n_min = smallest + 2;
-  const RunResult floored = run(s, o, StrategyKind::kAdaptive);
+  const RunResult floored = run(s, o, "adaptive");
   test::check_invariants(s, o, floored);
   CHECK(floored.reached);
   for (const SolveRecord& r : floored.solves) {
@@ -76,20 +77,39 @@ TEST_CASE("the adaptive horizon never drops below n_min", "[planner][strategy][a
 TEST_CASE("segments cost at least as much as samples", "[planner][strategy]") {
   auto [s, o] = blocked_scene();
   s.planner.avoidance = Avoidance::kSamples;
-  const double samples = run(s, o, StrategyKind::kFull).cost;
+  const double samples = run(s, o, "full").cost;
   s.planner.avoidance = Avoidance::kSegments;
-  const double segments = run(s, o, StrategyKind::kFull).cost;
+  const double segments = run(s, o, "full").cost;
   CHECK(segments >= samples - 1e-6);
+}
+
+TEST_CASE("the strategy registry makes every listed strategy and rejects unknown names",
+          "[planner][strategy][registry]") {
+  const std::vector<std::string> expected{"full", "fixed", "adaptive", "fuel", "realtime"};
+  REQUIRE(strategy_names() == expected);
+  for (const std::string& name : strategy_names()) {
+    CAPTURE(name);
+    const auto strategy = make_strategy({name, 4});
+    CHECK(strategy->name() == name);
+    CHECK(strategy->fixed_horizon() == (name == "fixed" ? std::optional<int>(4) : std::nullopt));
+  }
+  REQUIRE_THROWS_WITH(make_strategy({"adaptiv"}),
+                      "unknown strategy 'adaptiv': expected one of full, fixed, adaptive, fuel, "
+                      "realtime");
+  REQUIRE_THROWS_WITH(make_strategy({"fixed", 0}), Catch::Contains("horizon N >= 1"));
+  // The result names the strategy that flew it.
+  auto [s, o] = blocked_scene();
+  CHECK(run(s, o, "fixed", 6).strategy == "fixed");
 }
 
 TEST_CASE("bad input: horizon 0, zero time limit, inevitable collision, walled-in goal",
           "[planner][strategy][errors]") {
   auto [s, o] = blocked_scene();
-  REQUIRE_THROWS_WITH(run(s, o, StrategyKind::kFixed, 0), Catch::Contains("horizon N >= 1"));
+  REQUIRE_THROWS_WITH(run(s, o, "fixed", 0), Catch::Contains("horizon N >= 1"));
 
   Scene zero = s;
   zero.planner.time_limit_s = 0.0;
-  const RunResult z = run(zero, o, StrategyKind::kFixed, 5);
+  const RunResult z = run(zero, o, "fixed", 5);
   CHECK_FALSE(z.reached);
   REQUIRE(z.solves.size() == 1);
   CHECK(z.solves[0].status == SolveStatus::kNoSolutionTimeLimit);
@@ -99,7 +119,7 @@ TEST_CASE("bad input: horizon 0, zero time limit, inevitable collision, walled-i
   Scene crash = s;
   crash.start.position = Eigen::Vector3d(11, 25, 5);
   crash.start.velocity = Eigen::Vector3d(10, 0, 0);
-  const RunResult c = run(crash, o, StrategyKind::kFixed, 5);
+  const RunResult c = run(crash, o, "fixed", 5);
   CHECK_FALSE(c.reached);
   CHECK_THAT(c.reason, Catch::Contains("infeasible (N = ") && Catch::Contains("(k = 0)"));
 
@@ -117,7 +137,7 @@ TEST_CASE("bad input: horizon 0, zero time limit, inevitable collision, walled-i
     shell.emplace_back(a, b);
   }
   caged.planner.stall_steps = 8;
-  const RunResult g = run(caged, test::boxes(shell), StrategyKind::kFixed, 6);
+  const RunResult g = run(caged, test::boxes(shell), "fixed", 6);
   CHECK_FALSE(g.reached);
   CHECK_THAT(g.reason, Catch::Contains("no progress"));
 }
@@ -127,10 +147,8 @@ TEST_CASE("export writes every P(k, N) as LP and MPS", "[planner][strategy][expo
   const auto dir = std::filesystem::temp_directory_path() / "uavrhc_export_test";
   std::filesystem::remove_all(dir);
   RunOptions options;
-  options.strategy = StrategyKind::kFixed;
-  options.horizon = 6;
   options.export_model_dir = dir;
-  const RunResult r = run_strategy(s, o, options);
+  const RunResult r = run_strategy({"fixed", 6}, s, o, options);
   for (const auto& rec : r.solves) {
     const std::string stem = "k" + std::to_string(rec.k) + "_N" + std::to_string(rec.horizon);
     CHECK(std::filesystem::exists(dir / (stem + ".lp")));

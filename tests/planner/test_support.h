@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "planner/planner.h"
+#include "planner/strategy.h"
 #include "world/obstacle_boxes.h"
 #include "world/scene.h"
 
@@ -93,11 +94,9 @@ inline void check_invariants(const Scene& s, const ObstacleSet& o, const RunResu
 }
 
 /// Runs one strategy with default options (N for fixed).
-inline RunResult run(const Scene& s, const ObstacleSet& o, StrategyKind k, int n = 0) {
-  RunOptions options;
-  options.strategy = k;
-  options.horizon = n;
-  return run_strategy(s, o, options);
+inline RunResult run(const Scene& s, const ObstacleSet& o, const std::string& strategy,
+                     int n = 0) {
+  return run_strategy({strategy, n}, s, o);
 }
 
 }  // namespace uavrhc::test

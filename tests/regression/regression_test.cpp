@@ -24,6 +24,7 @@
 
 #include "skip.h"
 #include "planner/planner.h"
+#include "planner/strategy.h"
 #include "world/collision_check.h"
 #include "world/obstacle_boxes.h"
 #include "world/scene.h"
@@ -40,24 +41,7 @@ const fs::path kCitiesData = fs::path(UAVRHC_SHARED_DATA_DIR) / "cities";
 const char* const kStrategies[] = {"full", "adaptive", "fixed_N8", "fixed_N14"};
 constexpr int kStrategyCount = 4;
 
-RunOptions strategy_options(int index) {
-  RunOptions options;
-  switch (index) {
-    case 0:
-      options.strategy = StrategyKind::kFull;
-      break;
-    case 1:
-      options.strategy = StrategyKind::kAdaptive;
-      break;
-    case 2:
-      options.strategy = StrategyKind::kFixed, options.horizon = 8;
-      break;
-    default:
-      options.strategy = StrategyKind::kFixed, options.horizon = 14;
-      break;
-  }
-  return options;
-}
+const StrategySpec kSpecs[] = {{"full"}, {"adaptive"}, {"fixed", 8}, {"fixed", 14}};
 
 // Contacts against the real triangles with `samples` avoidance, per strategy (kStrategies
 // order): the evidence for the default `segments`. Obtained by running the `samples` cases of
@@ -171,7 +155,7 @@ SceneRuns plan_and_verify(const std::string& relative, Avoidance avoidance, doub
     Outcome o;
     o.strategy = kStrategies[i];
     auto t0 = std::chrono::steady_clock::now();
-    o.result = run_strategy(scene, obstacles, strategy_options(i));
+    o.result = run_strategy(kSpecs[i], scene, obstacles);
     o.plan_s = seconds_since(t0);
     for (const SolveRecord& r : o.result.solves) {
       if (r.status == SolveStatus::kFeasibleTimeLimit ||

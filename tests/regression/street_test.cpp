@@ -7,6 +7,7 @@
 #include <string>
 
 #include "planner/planner.h"
+#include "planner/strategy.h"
 #include "skip.h"
 #include "world/city_generator.h"
 #include "world/collision_check.h"
@@ -34,10 +35,8 @@ void fly_and_verify(const std::string& name, Scene scene) {
   vo.radius = scene.vehicle.radius;
   int flights = 0;
   for (const bool adaptive : {false, true}) {
-    RunOptions o;
-    o.strategy = adaptive ? StrategyKind::kAdaptive : StrategyKind::kFixed;
-    o.horizon = 8;
-    const RunResult r = run_strategy(scene, obstacles, o);
+    const RunResult r =
+        run_strategy({adaptive ? "adaptive" : "fixed", 8}, scene, obstacles);
     const VerificationReport v = checker.verify(r.trajectory, vo);
     const std::string label = name + (adaptive ? ", adaptive" : ", fixed N = 8");
     std::cout << "  [" << label << "] reached " << r.reached

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "planner/planner.h"
+#include "planner/strategy.h"
 #include "world/collision_check.h"
 #include "world/cover_measure.h"
 #include "world/error.h"
@@ -192,8 +193,7 @@ TEST_CASE("a 45-degree slab: covered, within 1 m, and its street stays open", "[
   const ObstacleSet obstacles = extract_obstacles(open);
   REQUIRE_NOTHROW(validate_query(open, obstacles));
   RunOptions options;
-  options.strategy = StrategyKind::kFull;
-  const RunResult run = run_strategy(open, obstacles, options);
+  const RunResult run = run_strategy({"full"}, open, obstacles, options);
   REQUIRE(run.reached);
   const CollisionChecker checker(open.buildings);
   VerificationOptions vo;

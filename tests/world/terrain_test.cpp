@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "planner/planner.h"
+#include "planner/strategy.h"
 #include "world/collision_check.h"
 #include "world/footprint_cover.h"
 #include "world/obstacle_boxes.h"
@@ -150,8 +151,7 @@ TEST_CASE("a plan over a terrain hill never goes under it", "[world][terrain]") 
   CHECK(obstacles.terrain_boxes == static_cast<int>(obstacles.boxes.size()));
   REQUIRE_NOTHROW(validate_query(scene, obstacles));
   RunOptions options;
-  options.strategy = StrategyKind::kFull;
-  const RunResult run = run_strategy(scene, obstacles, options);
+  const RunResult run = run_strategy({"full"}, scene, obstacles, options);
   REQUIRE(run.reached);
   const CollisionChecker checker(scene.buildings);
   VerificationOptions vo;

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <optional>
+
+#include "planner/adaptive.h"
+#include "planner/cost_to_go.h"
+#include "planner/receding_horizon.h"
+#include "planner/strategy.h"
+
+namespace uavrhc {
+
+/// One run of one strategy: the query, the shared solve settings, the cost-to-go (built at
+/// most once) and the result the strategy writes. Strategy::run() makes it, fly() uses it.
+struct Strategy::Flight {
+  const Scene& scene;
+  const ObstacleSet& obstacles;
+  const RunOptions& options;
+  SolveContext context;
+  RunResult result;
+  std::optional<CostToGo> graph;
+  bool grounded = false;  ///< no M*: the vehicle never took off (the reason says why)
+
+  /// The cost-to-go, built on first use (its build statistics go into the result).
+  const CostToGo& cost_to_go();
+
+  /// Flies Algorithm 1 from the start with `initial_horizon`, then `update`.
+  void fly(int initial_horizon, const HorizonUpdate& update);
+
+  /// The pre-flight search for the optimal plan: sets m_star, n0 and m_star_source of the
+  /// result and records its solves as pre-flight. With `graph_fallback`, M* comes from the
+  /// cost-to-go graph where the search cannot prove it; without, any plan the search found
+  /// gives M*. Returns the search's outcome, or nothing (grounded; the result's reason says
+  /// why) when there is no M*.
+  std::optional<FullPlan> optimum(bool graph_fallback);
+};
+
+}  // namespace uavrhc

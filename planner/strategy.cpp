@@ -1,0 +1,252 @@
+#include "planner/strategy.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "planner/internal/flight.h"
+#include "planner/internal/terminal_target.h"
+#include "planner/min_steps.h"
+#include "world/error.h"
+
+namespace uavrhc {
+
+namespace {
+
+Trajectory execute_plan(const Scene& scene, const HorizonPlan& plan, int steps) {
+  Trajectory t;
+  t.dt = scene.planner.dt;
+  State x = scene.start;
+  for (int k = 0; k <= steps; ++k) {
+    TrajectorySample s;
+    s.k = k;
+    s.t = k * t.dt;
+    s.position = x.position;
+    s.velocity = x.velocity;
+    if (k < steps) {
+      s.acceleration = plan.inputs[static_cast<std::size_t>(k)];
+      x = step_dynamics(x, s.acceleration, t.dt);
+    }
+    t.samples.push_back(s);
+  }
+  return t;
+}
+
+Trajectory start_only(const Scene& scene) {
+  Trajectory t;
+  t.dt = scene.planner.dt;
+  TrajectorySample s;
+  s.position = scene.start.position;
+  s.velocity = scene.start.velocity;
+  t.samples.push_back(s);
+  return t;
+}
+
+HorizonUpdate constant(int n) {
+  return [n](int, int, const HorizonPlan&) { return n; };
+}
+
+void add_reason(RunResult& r, const std::string& text) {
+  if (text.empty()) return;
+  if (!r.reason.empty()) r.reason += "; ";
+  r.reason += text;
+}
+
+// The time at the limits of a straightened graph path: per-axis limits cover a segment d in
+// |d|_inf / v_max, the 2-norm ones in |d|_2 / v_max.
+int graph_steps(const std::vector<Eigen::Vector3d>& path, const Scene& scene) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Eigen::Vector3d d = path[i] - path[i - 1];
+    length +=
+        scene.vehicle.limit_norm == LimitNorm::kInf ? d.lpNorm<Eigen::Infinity>() : d.norm();
+  }
+  return steps_at_limits(length, scene.vehicle, scene.planner.dt);
+}
+
+// Algorithm 1 with N = options.horizon.
+class FixedHorizon final : public Strategy {
+ public:
+  explicit FixedHorizon(int n) : n_(n) {}
+  std::string name() const override { return "fixed"; }
+  std::optional<int> fixed_horizon() const override { return n_; }
+
+ private:
+  void fly(Flight& f) const override {
+    f.result.horizon = n_;
+    f.fly(n_, constant(n_));
+  }
+  int n_;
+};
+
+// One solve whose horizon reaches the goal: the paper's N = M*, the optimum.
+class FullHorizon final : public Strategy {
+ public:
+  std::string name() const override { return "full"; }
+
+ private:
+  void fly(Flight& f) const override {
+    RunResult& r = f.result;
+    // Without a plan of its own the full strategy has nothing to fly (a graph M* is no plan).
+    const std::optional<FullPlan> full = f.optimum(/*graph_fallback=*/false);
+    if (!full) return;
+    // The full strategy flies the search's last plan: that solve is its in-flight one.
+    r.solves.back().preflight = false;
+    r.horizon = full->horizon;
+    r.trajectory = execute_plan(f.scene, *full->plan, *r.m_star);
+    r.reached = true;
+    r.arrival_step = r.m_star;
+  }
+};
+
+// Algorithm 1 with N = ceil(M* / divisor): `fuel` (2) and `realtime` (3).
+class FractionOfOptimum final : public Strategy {
+ public:
+  FractionOfOptimum(std::string name, int divisor) : name_(std::move(name)), divisor_(divisor) {}
+  std::string name() const override { return name_; }
+
+ private:
+  void fly(Flight& f) const override {
+    if (!f.optimum(/*graph_fallback=*/true)) return;
+    const int n = std::max(1, (*f.result.m_star + divisor_ - 1) / divisor_);
+    f.result.horizon = n;
+    f.fly(n, constant(n));
+  }
+  std::string name_;
+  int divisor_;
+};
+
+// Algorithm 2: N_0 from M*, then N from the environment after every step.
+class AdaptiveHorizon final : public Strategy {
+ public:
+  std::string name() const override { return "adaptive"; }
+
+ private:
+  void fly(Flight& f) const override {
+    if (!f.optimum(/*graph_fallback=*/true)) return;
+    const AdaptiveSettings& a = f.scene.planner.adaptive;
+    const int m_star = *f.result.m_star, n0 = *f.result.n0;
+    const int top = a.n_max > 0 ? std::min(a.n_max, std::max(1, n0)) : std::max(1, n0);
+    const int n = std::clamp(static_cast<int>(std::ceil(a.w_ini * m_star - 1e-9)),
+                             std::clamp(a.n_min, 1, top), top);
+    f.fly(n, [&](int, int, const HorizonPlan& plan) {
+      return adaptive_update(f.scene, f.obstacles, plan, m_star, n0).next_horizon;
+    });
+  }
+};
+
+}  // namespace
+
+const CostToGo& Strategy::Flight::cost_to_go() {
+  if (!graph) {
+    graph.emplace(scene, avoidance_boxes(scene, obstacles, options.levers));
+    result.graph_built = true;
+    result.graph_build_s = graph->stats().build_s;
+    result.graph_nodes = graph->stats().reached_points;
+    result.graph_waypoints = graph->stats().waypoints;
+    result.graph_cell_m = graph->stats().cell_m;
+  }
+  return *graph;
+}
+
+void Strategy::Flight::fly(int initial_horizon, const HorizonUpdate& update) {
+  run_receding_horizon(scene, obstacles, initial_horizon, update, context, result);
+}
+
+std::optional<FullPlan> Strategy::Flight::optimum(bool graph_fallback) {
+  RunResult& r = result;
+  int n0 = r.m_min + reference_horizon(scene, static_cast<int>(obstacles.boxes.size()));
+  FullPlan full = find_full_plan(scene, obstacles, r.m_min, n0, context,
+                                 graph ? &*graph : nullptr, r.solves);
+  if (full.plan && (full.proven || !graph_fallback)) {
+    r.m_star = full.m_star;
+    r.m_star_source = "search";
+  } else if (!graph_fallback) {
+    add_reason(r, full.reason);
+    grounded = true;
+    return std::nullopt;
+  } else {
+    // The search could not prove M* in time: take it from the graph's path at the limits.
+    const CostToGo& g = cost_to_go();
+    const std::vector<Eigen::Vector3d> path = g.shortcut(g.path_from(scene.start.position));
+    if (path.empty()) {
+      add_reason(r, full.reason);
+      add_reason(r, "the cost-to-go graph has no path from the start to the goal");
+      grounded = true;
+      return std::nullopt;
+    } else {
+      r.m_star = std::max(r.m_min, graph_steps(path, scene));
+      n0 = std::max(n0, *r.m_star);
+      r.m_star_source = "graph";
+      add_reason(r, "M* = " + std::to_string(*r.m_star) + " from the cost-to-go graph (" +
+                        (full.plan ? std::string("the search found a plan but could not prove it")
+                                   : full.reason) +
+                        ")");
+    }
+  }
+  r.n0 = n0;
+  return full;
+}
+
+RunResult Strategy::run(const Scene& scene, const ObstacleSet& obstacles,
+                        const RunOptions& options) const {
+  validate_query(scene, obstacles);
+  Flight f{scene, obstacles, options, SolveContext{}, RunResult{}, std::nullopt, false};
+  f.context.verbose = options.verbose;
+  f.context.export_model_dir = options.export_model_dir;
+  f.context.levers = options.levers;
+  RunResult& r = f.result;
+  r.strategy = name();
+  r.m_min = minimum_steps(scene);
+  if (at_goal(scene.start, scene)) {
+    r.trajectory = start_only(scene);
+    r.reached = true;
+    r.arrival_step = 0;
+    r.m_star = 0;
+    r.horizon = fixed_horizon();
+    r.reason = "the start is already at the goal";
+    return std::move(f.result);
+  }
+  if (scene.planner.terminal_cost == TerminalCost::kCostToGo) {
+    f.context.cost_to_go = &f.cost_to_go();
+  }
+  fly(f);
+  for (const SolveRecord& s : r.solves) {
+    if (s.preflight) r.preflight_solve_s += s.solve_s;
+  }
+  if (f.grounded) {
+    r.trajectory = start_only(scene);
+  } else {
+    r.cost = trajectory_cost(r.trajectory, scene.goal, scene.planner.weights);
+  }
+  return std::move(f.result);
+}
+
+const std::vector<std::string>& strategy_names() {
+  static const std::vector<std::string> kNames{"full", "fixed", "adaptive", "fuel", "realtime"};
+  return kNames;
+}
+
+std::unique_ptr<Strategy> make_strategy(const StrategySpec& spec) {
+  if (spec.name == "full") return std::make_unique<FullHorizon>();
+  if (spec.name == "fixed") {
+    if (spec.horizon < 1) {
+      throw Error("strategy fixed: needs a horizon N >= 1 (--horizon), got " +
+                  std::to_string(spec.horizon));
+    }
+    return std::make_unique<FixedHorizon>(spec.horizon);
+  }
+  if (spec.name == "adaptive") return std::make_unique<AdaptiveHorizon>();
+  if (spec.name == "fuel") return std::make_unique<FractionOfOptimum>("fuel", 2);
+  if (spec.name == "realtime") return std::make_unique<FractionOfOptimum>("realtime", 3);
+  std::string known;
+  for (const std::string& n : strategy_names()) known += (known.empty() ? "" : ", ") + n;
+  throw Error("unknown strategy '" + spec.name + "': expected one of " + known);
+}
+
+RunResult run_strategy(const StrategySpec& spec, const Scene& scene, const ObstacleSet& obstacles,
+                       const RunOptions& options) {
+  return make_strategy(spec)->run(scene, obstacles, options);
+}
+
+}  // namespace uavrhc
