@@ -27,14 +27,15 @@ void write_run_figures(const Scene& scene, const ObstacleSet& obstacles,
                        const StrategyOutcome& outcome, const std::filesystem::path& dir) {
   (void)obstacles;
   RenderRequest request;
-  request.scene = &scene;
+  request.world = &scene.world;
+  request.mission = &scene.mission;
   request.paths = {path_of(outcome)};
   request.width = kWidth;
   request.height = kHeight;
   request.translucent_buildings = true;
   for (View view : {View::kIso, View::kTop, View::kFront}) {
     request.view = view;
-    request.title = fmt::format("{}: {} ({} view)", scene.name, strategy_label(outcome.result),
+    request.title = fmt::format("{}: {} ({} view)", scene.world.name, strategy_label(outcome.result),
                                 to_string(view));
     render_to(request, dir / (to_string(view) + ".png"));
   }
@@ -45,7 +46,8 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
                            const std::filesystem::path& dir) {
   (void)obstacles;
   RenderRequest request;
-  request.scene = &scene;
+  request.world = &scene.world;
+  request.mission = &scene.mission;
   request.width = kWidth;
   request.height = kHeight;
   request.translucent_buildings = true;
@@ -54,7 +56,7 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
   for (const StrategyOutcome& o : outcomes) request.paths.push_back(path_of(o));
   for (View view : {View::kIso, View::kTop}) {
     request.view = view;
-    request.title = fmt::format("{}: all strategies ({} view)", scene.name, to_string(view));
+    request.title = fmt::format("{}: all strategies ({} view)", scene.world.name, to_string(view));
     render_to(request, dir / fmt::format("paths_{}.png", to_string(view)));
   }
 
@@ -75,7 +77,7 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
                        PathInput{adaptive->result.trajectory, "Adaptive",
                                  path_palette(adaptive_index)}};
       request.view = View::kIso;
-      request.title = fmt::format("{}: adaptive against N = {}", scene.name, r.horizon.value_or(0));
+      request.title = fmt::format("{}: adaptive against N = {}", scene.world.name, r.horizon.value_or(0));
       render_to(request, dir / fmt::format("adaptive_vs_N{}.png", r.horizon.value_or(0)));
     }
   }
@@ -98,7 +100,7 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
     chart.bar_values.push_back(r.cost);
     chart.line_values.push_back(figures(r).mean_s);
   }
-  chart.title = fmt::format("{}: cost and mean in-flight solve time per strategy{}", scene.name,
+  chart.title = fmt::format("{}: cost and mean in-flight solve time per strategy{}", scene.world.name,
                             any_not_reached ? " (* goal not reached)" : "");
   write_png(dir / "chart.png", render_bar_line_chart(chart, kWidth, 1000));
 }
@@ -108,7 +110,8 @@ void write_render(const Scene& scene, const std::optional<ObstacleSet>& boxes,
                   const std::string& view, int width, int height, bool translucent,
                   const std::string& title, const std::filesystem::path& file) {
   RenderRequest request;
-  request.scene = &scene;
+  request.world = &scene.world;
+  request.mission = &scene.mission;
   for (const auto& [trajectory, label] : paths) request.paths.push_back({trajectory, label, {}});
   request.view = parse_view(view);
   request.width = width;

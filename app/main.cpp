@@ -1,6 +1,6 @@
 // uavrhc: the command-line program. Thin: parse, call the modules, write the outputs.
-// Exit status: 0 success; 1 the run completed but failed (goal not reached, collision found,
-// solver gave up); 2 bad input or usage.
+// Exit status: 0 success; 1 the run failed (goal not reached, collision found, the solver
+// failed, an internal error); 2 bad input or usage (an Error naming the file and field).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -24,7 +24,7 @@
 #include "world/error.h"
 #include "world/file_io.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace fs = std::filesystem;
@@ -35,6 +35,23 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
+
+// An enum's names from its table, for CLI11's IsMember check and the help text.
+template <typename Enum, std::size_t N>
+std::vector<std::string> names_of(const EnumName<Enum> (&table)[N]) {
+  std::vector<std::string> out;
+  for (const auto& entry : table) out.emplace_back(entry.second);
+  return out;
+}
+
+template <typename Enum, std::size_t N>
+void add_enum_option(CLI::App* cmd, const std::string& flag, std::optional<std::string>& value,
+                     const EnumName<Enum> (&table)[N]) {
+  const std::vector<std::string> names = names_of(table);
+  std::string help;
+  for (const std::string& n : names) help += (help.empty() ? "" : " | ") + n;
+  cmd->add_option(flag, value, help)->check(CLI::IsMember(names));
+}
 
 // Planner settings that the command line may override (unset: the scene file's value).
 struct Overrides {
@@ -66,16 +83,12 @@ struct Overrides {
           },
           fmt::format("in [{:g}, {:g}]", lo, hi));
     };
-    cmd->add_option("--terminal-cost", terminal_cost, "goal | cost_to_go")
-        ->check(CLI::IsMember({"goal", "cost_to_go"}));
+    add_enum_option(cmd, "--terminal-cost", terminal_cost, kTerminalCostNames);
     cmd->add_option("--time-limit", time_limit_s, "CBC time limit per solve, s (0: no search)")
         ->check(range(0, 86400));
-    cmd->add_option("--avoidance", avoidance, "samples | segments")
-        ->check(CLI::IsMember({"samples", "segments"}));
-    cmd->add_option("--formulation", formulation, "optimised | baseline")
-        ->check(CLI::IsMember({"optimised", "baseline"}));
-    cmd->add_option("--limit-norm", limit_norm, "inf | poly")
-        ->check(CLI::IsMember({"inf", "poly"}));
+    add_enum_option(cmd, "--avoidance", avoidance, kAvoidanceNames);
+    add_enum_option(cmd, "--formulation", formulation, kFormulationNames);
+    add_enum_option(cmd, "--limit-norm", limit_norm, kLimitNormNames);
     cmd->add_option("--max-steps", max_steps, "steps before a run ends as not reached")
         ->check(range(1, 10000));
     cmd->add_option("--n-ref", n_ref, "N_ref of the adaptive strategy (overrides Table 1)")
@@ -84,21 +97,14 @@ struct Overrides {
   }
   void apply(Scene* scene) const {
     if (time_limit_s) scene->planner.time_limit_s = *time_limit_s;
-    if (avoidance) {
-      scene->planner.avoidance = *avoidance == "samples" ? Avoidance::kSamples : Avoidance::kSegments;
-    }
-    if (formulation) {
-      scene->planner.formulation =
-          *formulation == "baseline" ? Formulation::kBaseline : Formulation::kOptimised;
-    }
-    if (limit_norm) scene->vehicle.limit_norm = *limit_norm == "poly" ? LimitNorm::kPoly : LimitNorm::kInf;
+    // The values passed IsMember on the same tables: value_named() finds them.
+    if (avoidance) scene->planner.avoidance = *value_named(kAvoidanceNames, *avoidance);
+    if (formulation) scene->planner.formulation = *value_named(kFormulationNames, *formulation);
+    if (limit_norm) scene->mission.vehicle.limit_norm = *value_named(kLimitNormNames, *limit_norm);
     if (max_steps) scene->planner.max_steps = *max_steps;
     if (n_ref) scene->planner.adaptive.n_ref = *n_ref;
     if (threads) scene->planner.threads = *threads;
-    if (terminal_cost) {
-      scene->planner.terminal_cost =
-          *terminal_cost == "cost_to_go" ? TerminalCost::kCostToGo : TerminalCost::kGoal;
-    }
+    if (terminal_cost) scene->planner.terminal_cost = *value_named(kTerminalCostNames, *terminal_cost);
   }
 };
 
@@ -117,10 +123,10 @@ fs::path default_out(const fs::path& scene_file, const std::string& suffix) {
 VerificationReport verify_flight(const CollisionChecker& checker, const Scene& scene,
                                  const Trajectory& trajectory) {
   VerificationOptions vo;
-  vo.radius = scene.vehicle.radius;
+  vo.radius = scene.mission.vehicle.radius;
   VerificationReport report = checker.verify(trajectory, vo);
   check_flight_limits(trajectory,
-                      {scene.map, scene.vehicle.v_max, scene.vehicle.limit_norm == LimitNorm::kPoly},
+                      {scene.world.map, scene.mission.vehicle.v_max, scene.mission.vehicle.limit_norm == LimitNorm::kPoly},
                       &report);
   return report;
 }
@@ -159,7 +165,7 @@ int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::s
   RunOptions options;
   options.verbose = verbose;
   options.export_model_dir = export_dir;
-  const CollisionChecker checker(scene.buildings);
+  const CollisionChecker checker(scene.world.buildings);
   const fs::path dir = out.value_or(default_out(scene_file, "_" + strategy));
   const FolderLock lock(dir);  // one run owns the folder
   const app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, *planner, options, "");
@@ -201,7 +207,7 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
   overrides.apply(&scene);
   const ObstacleSet obstacles = extract_obstacles(scene);
   validate_query(scene, obstacles);
-  const CollisionChecker checker(scene.buildings);
+  const CollisionChecker checker(scene.world.buildings);
   const fs::path dir = out.value_or(default_out(scene_file, ""));
   const FolderLock lock(dir);  // one run owns the folder and its strategy folders
 
@@ -243,12 +249,12 @@ int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool
                bool quiet) {
   const Scene scene = load_scene(scene_file);
   const Trajectory trajectory = read_trajectory_csv(trajectory_file);
-  const CollisionChecker checker(scene.buildings);
+  const CollisionChecker checker(scene.world.buildings);
   const VerificationReport report = verify_flight(checker, scene, trajectory);
   VerificationOptions vo;
-  vo.radius = scene.vehicle.radius;
+  vo.radius = scene.mission.vehicle.radius;
   std::cout << fmt::format("{}: {} steps against {} buildings (radius {} m): ", trajectory_file.string(),
-                           trajectory.steps(), scene.buildings.size(), vo.radius);
+                           trajectory.steps(), scene.world.buildings.size(), vo.radius);
   if (!report.within_limits) {
     // Never "collision free": the vehicle cannot fly it (it leaves the map or the speed limit).
     std::cout << fmt::format("OUTSIDE THE LIMITS: {}; {}\n", report.limit_violation,
@@ -295,12 +301,12 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
     if (!std::isfinite(*at_z)) throw Error("--at-z: expected a finite altitude in metres");
     std::vector<Eigen::AlignedBox3d> raw;
     for (const ObstacleBox& b : set.boxes) raw.push_back(b.raw);
-    at = measure_at_z(scene.buildings, raw, scene.map, *at_z, kAtZCell);
+    at = measure_at_z(scene.world.buildings, raw, scene.world.map, *at_z, kAtZCell);
   }
   const MeshDefects& d = set.defects;
   if (as_json) {
     nlohmann::ordered_json j;
-    j["scene"] = scene.name;
+    j["scene"] = scene.world.name;
     j["inflation_m"] = set.inflation;
     j["avoidance"] = to_string(scene.planner.avoidance);
     auto box = [](const Eigen::AlignedBox3d& b) {
@@ -317,7 +323,7 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
     j["boxes"] = list;
     j["dropped_outside_map"] = set.dropped_outside_map;
     j["removed_contained"] = set.removed_contained;
-    j["cover"] = to_string(scene.obstacles.cover);
+    j["cover"] = to_string(scene.world.obstacles.cover);
     if (!set.building_bounds.isEmpty()) j["building_bounds"] = box(set.building_bounds);
     if (!set.terrain_bounds.isEmpty()) j["terrain_bounds"] = box(set.terrain_bounds);
     j["terrain_boxes"] = set.terrain_boxes;
@@ -342,7 +348,7 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
-  const ImportStats& s = scene.import_stats;
+  const ImportStats& s = scene.world.import_stats;
   int triangles = 0;
   double excess = 0.0, boxes_volume = 0.0;
   for (const auto& b : set.buildings) {
@@ -350,36 +356,36 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
     excess += b.excess_volume;
     boxes_volume += b.boxes_volume;
   }
-  std::cout << fmt::format("{} ({})\n", scene.name, scene.file.string());
+  std::cout << fmt::format("{} ({})\n", scene.world.name, scene.world.file.string());
   std::cout << fmt::format("| buildings | triangles | boxes | dropped outside map | contained removed "
                            "| skipped points | skipped lines | skipped zero-area | excess volume m^3 "
                            "| excess % |\n|---|---|---|---|---|---|---|---|---|---|\n");
   std::cout << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.0f} | {:.1f} |\n",
-                           scene.buildings.size(), triangles, set.boxes.size(),
+                           scene.world.buildings.size(), triangles, set.boxes.size(),
                            set.dropped_outside_map, set.removed_contained, s.point_primitives,
                            s.line_primitives, s.degenerate_triangles, excess,
                            boxes_volume > 0 ? 100.0 * excess / boxes_volume : 0.0);
   std::cout << fmt::format("boxes inflated by {:.3f} m per side (radius {} + margin {}{}); `--json` "
                            "prints them\n",
-                           set.inflation, scene.vehicle.radius, scene.planner.margin,
+                           set.inflation, scene.mission.vehicle.radius, scene.planner.margin,
                            scene.planner.avoidance == Avoidance::kSegments
                                ? fmt::format(" + a_max dt^2/8 = {:.3f}",
-                                             scene.vehicle.a_max * scene.planner.dt *
+                                             scene.mission.vehicle.a_max * scene.planner.dt *
                                                  scene.planner.dt / 8)
                                : "");
   std::cout << fmt::format("cover: {}\n",
-                           scene.obstacles.cover == CoverMode::kFootprint
-                               ? fmt::format("footprint, max error {} m", scene.obstacles.max_error_m)
+                           scene.world.obstacles.cover == CoverMode::kFootprint
+                               ? fmt::format("footprint, max error {} m", scene.world.obstacles.max_error_m)
                                : fmt::format("bbox, up to {} box(es) per building",
-                                             scene.obstacles.boxes_per_building));
+                                             scene.world.obstacles.boxes_per_building));
   std::cout << fmt::format("buildings' bounds before clipping: {}\n",
                            bounds_text(set.building_bounds));
   if (!set.terrain_bounds.isEmpty()) {
     std::cout << fmt::format("terrain bounds: {}; {} height-field columns ({} m cells)\n",
                              bounds_text(set.terrain_bounds), set.terrain_boxes,
-                             scene.obstacles.terrain_cell_m);
+                             scene.world.obstacles.terrain_cell_m);
   }
-  std::cout << fmt::format("map: {}\n", bounds_text(scene.map));
+  std::cout << fmt::format("map: {}\n", bounds_text(scene.world.map));
   std::cout << fmt::format(
       "mesh defects: {} duplicate vertices (welded), {} collapsed triangles (skipped), {} "
       "boundary edges, {} non-manifold edges, {} inconsistently wound edges; solids: {} by "
@@ -432,7 +438,7 @@ int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajecto
   const fs::path file = out.value_or(default_out(scene_file, "") / fmt::format("{}.png", view));
   app::write_render(scene, show_boxes ? std::optional<ObstacleSet>(extract_obstacles(scene))
                                       : std::nullopt,
-                    paths, view, width, height, !opaque, title.value_or(scene.name), file);
+                    paths, view, width, height, !opaque, title.value_or(scene.world.name), file);
   std::cout << file.string() << "\n";
   return kExitOk;
 }
@@ -447,7 +453,7 @@ int cmd_view(const fs::path& scene_file, const std::vector<fs::path>& trajectori
     paths.emplace_back(read_trajectory_csv(t), label);
   }
   const fs::path file = out.value_or(default_out(scene_file, "") / "viewer.html");
-  app::write_view(scene, extract_obstacles(scene), paths, !opaque, title.value_or(scene.name),
+  app::write_view(scene, extract_obstacles(scene), paths, !opaque, title.value_or(scene.world.name),
                   file);
   std::cout << file.string() << "\n";
   return kExitOk;
@@ -567,8 +573,9 @@ int main(int argc, char** argv) {
     std::cerr << "uavrhc: error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
+    // Not a diagnosis of the input: an internal failure (a bug, memory, the file system).
     std::cerr << "uavrhc: internal error: " << e.what() << "\n";
-    return kExitBadInput;
+    return kExitFailed;
   }
   return kExitBadInput;
 }

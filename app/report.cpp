@@ -51,8 +51,8 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
   const RunResult& r = outcome.result;
   const SolveFigures f = figures(r);
   ordered_json j;
-  j["scene"] = scene.name;
-  j["scene_file"] = scene.file.string();
+  j["scene"] = scene.world.name;
+  j["scene_file"] = scene.world.file.string();
   j["strategy"] = r.strategy;
   j["horizon"] = r.horizon ? ordered_json(*r.horizon) : ordered_json(nullptr);
   j["reached"] = r.reached;
@@ -86,7 +86,7 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
   j["dt"] = scene.planner.dt;
   j["avoidance"] = to_string(scene.planner.avoidance);
   j["formulation"] = to_string(scene.planner.formulation);
-  j["limit_norm"] = to_string(scene.vehicle.limit_norm);
+  j["limit_norm"] = to_string(scene.mission.vehicle.limit_norm);
   const VerificationReport& v = outcome.verification;
   ordered_json ver;
   ver["collision_free"] = v.collision_free;
@@ -152,9 +152,9 @@ std::string table_markdown(const Scene& scene, const std::vector<StrategyOutcome
       "`{}`. Times are CBC wall-clock seconds on this machine; mean and max are over the "
       "in-flight solves (the adaptive strategy's pre-flight M* solve is its own column and "
       "counts in the total).\n\n",
-      scene.name, scene.planner.dt, scene.planner.weights.a, scene.planner.weights.b,
+      scene.world.name, scene.planner.dt, scene.planner.weights.a, scene.planner.weights.b,
       scene.planner.weights.c, to_string(scene.planner.avoidance),
-      to_string(scene.planner.formulation), to_string(scene.vehicle.limit_norm));
+      to_string(scene.planner.formulation), to_string(scene.mission.vehicle.limit_norm));
   out +=
       "| strategy | N | solves | total time s | mean time s | max time s | pre-flight s | M | "
       "cost | reached | collision free | min clearance m |\n"
@@ -183,7 +183,7 @@ std::string table_markdown(const Scene& scene, const std::vector<StrategyOutcome
 std::string human_summary(const Scene& scene, const StrategyOutcome& o) {
   const RunResult& r = o.result;
   const SolveFigures f = figures(r);
-  std::string out = fmt::format("{}: {} — ", scene.name, strategy_label(r));
+  std::string out = fmt::format("{}: {} — ", scene.world.name, strategy_label(r));
   if (r.reached) {
     out += fmt::format("reached the goal at step M = {} (t = {:g} s), cost {:.2f}\n",
                        *r.arrival_step, *r.arrival_step * scene.planner.dt, r.cost);
@@ -199,7 +199,7 @@ std::string human_summary(const Scene& scene, const StrategyOutcome& o) {
   if (v.collision_free) {
     out += fmt::format("  verified collision free against {} buildings; min clearance {:.3f} m "
                        "(step {}, near '{}')\n",
-                       scene.buildings.size(), v.min_clearance_m, v.min_clearance_k,
+                       scene.world.buildings.size(), v.min_clearance_m, v.min_clearance_k,
                        v.min_clearance_obstacle);
   } else {
     const Contact& c = v.contacts.front();

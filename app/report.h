@@ -6,7 +6,7 @@
 
 #include "planner/planner.h"
 #include "world/collision_check.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace uavrhc::app {
 

@@ -10,10 +10,11 @@ namespace {
 // The scene's terrain entries (`"terrain": true`) are the terrain layer.
 ViewerRequest request_for(const Scene& scene, const ObstacleSet& obstacles) {
   ViewerRequest request;
-  request.scene = &scene;
+  request.world = &scene.world;
+  request.mission = &scene.mission;
   request.boxes = &obstacles;
   request.translucent_buildings = true;
-  for (const Building& b : scene.buildings) {
+  for (const Building& b : scene.world.buildings) {
     if (b.terrain) request.terrain.push_back(b.mesh);
   }
   return request;
@@ -25,7 +26,7 @@ void write_run_viewer(const Scene& scene, const ObstacleSet& obstacles,
                       const StrategyOutcome& outcome, const std::filesystem::path& dir) {
   ViewerRequest request = request_for(scene, obstacles);
   request.paths = {PathInput{outcome.result.trajectory, strategy_label(outcome.result), {}}};
-  request.title = fmt::format("{}: {}", scene.name, strategy_label(outcome.result));
+  request.title = fmt::format("{}: {}", scene.world.name, strategy_label(outcome.result));
   write_viewer_html(dir / "viewer.html", request);
 }
 
@@ -36,7 +37,7 @@ void write_compare_viewer(const Scene& scene, const ObstacleSet& obstacles,
   for (const StrategyOutcome& o : outcomes) {
     request.paths.push_back(PathInput{o.result.trajectory, strategy_label(o.result), {}});
   }
-  request.title = fmt::format("{}: all strategies", scene.name);
+  request.title = fmt::format("{}: all strategies", scene.world.name);
   write_viewer_html(dir / "viewer.html", request);
 }
 

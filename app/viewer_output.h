@@ -7,7 +7,7 @@
 
 #include "app/report.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace uavrhc::app {

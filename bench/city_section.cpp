@@ -14,10 +14,10 @@
 
 #include "planner/planner.h"
 #include "planner/strategy.h"
-#include "world/city_generator.h"
+#include "planner/city_generator.h"
 #include "world/collision_check.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace uavrhc::bench {
 
@@ -35,8 +35,8 @@ using nlohmann::json;
 class ReferenceGrid {
  public:
   ReferenceGrid(const Scene& scene, const ObstacleSet& obstacles, double cell)
-      : h_(cell), origin_(scene.map.min()) {
-    const Eigen::Vector3d size = scene.map.sizes();
+      : h_(cell), origin_(scene.world.map.min()) {
+    const Eigen::Vector3d size = scene.world.map.sizes();
     n_[0] = std::max(1, static_cast<int>(size.x() / h_));
     n_[1] = std::max(1, static_cast<int>(size.y() / h_));
     n_[2] = std::max(1, static_cast<int>(size.z() / h_));
@@ -199,15 +199,15 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   json out = json::array();
   for (CityCase& c : cases) {
-    const CollisionChecker checker(c.scene.buildings);
+    const CollisionChecker checker(c.scene.world.buildings);
     // About 3 million cells: 0.5 m on Delft and Fuerth, 1.25 m on Den Haag.
-    const double cell = std::clamp(std::cbrt(c.scene.map.sizes().prod() / 3e6), 0.5, 2.0);
+    const double cell = std::clamp(std::cbrt(c.scene.world.map.sizes().prod() / 3e6), 0.5, 2.0);
     const ReferenceGrid grid(c.scene, c.obstacles, cell);
     // Pairs: drawn with a fixed seed from the free cells at the scene's start altitude.
     std::mt19937 rng(7);
     auto u01 = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
-    const double z = c.scene.start.position.z();
-    const Eigen::Vector3d lo = c.scene.map.min(), size = c.scene.map.sizes();
+    const double z = c.scene.mission.start.position.z();
+    const Eigen::Vector3d lo = c.scene.world.map.min(), size = c.scene.world.map.sizes();
     const double diagonal = std::hypot(size.x(), size.y());
     auto free_point = [&](Eigen::Vector3d* p) {
       for (int tries = 0; tries < 5000; ++tries) {
@@ -240,7 +240,7 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
         ++unconnected;  // not connected at this altitude
         continue;
       }
-      p.m_ref = reference_steps(*length, c.scene.vehicle, c.scene.planner.dt);
+      p.m_ref = reference_steps(*length, c.scene.mission.vehicle, c.scene.planner.dt);
       chosen.push_back(p);
     }
     if (static_cast<int>(chosen.size()) < pairs) {
@@ -254,12 +254,12 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       std::vector<double> inflight;
       for (const Pair& p : chosen) {
         Scene s = c.scene;
-        s.start.position = p.start;
-        s.goal.position = p.goal;
+        s.mission.start.position = p.start;
+        s.mission.goal.position = p.goal;
         s.planner.terminal_cost = cfg.cost;
         const RunResult r = run_strategy(cfg.spec, s, c.obstacles);
         VerificationOptions vo;
-        vo.radius = s.vehicle.radius;
+        vo.radius = s.mission.vehicle.radius;
         vo.compute_clearance = false;
         const bool free = checker.verify(r.trajectory, vo).collision_free;
         clear += free;

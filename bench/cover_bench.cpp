@@ -18,7 +18,7 @@
 #include "world/cover_measure.h"
 #include "world/error.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -60,18 +60,18 @@ int main(int argc, char** argv) {
     }
     // Buildings only (the whole-tile comparison of the covers); the map becomes their bounds.
     std::vector<uavrhc::Building> buildings;
-    for (const auto& b : scene.buildings) {
+    for (const auto& b : scene.world.buildings) {
       if (!b.terrain) buildings.push_back(b);
     }
-    scene.buildings = buildings;
+    scene.world.buildings = buildings;
     Eigen::AlignedBox3d tile;
     for (const auto& b : buildings) tile.extend(b.mesh.bounds());
-    scene.map = Eigen::AlignedBox3d(tile.min() - Eigen::Vector3d(1, 1, 1),
+    scene.world.map = Eigen::AlignedBox3d(tile.min() - Eigen::Vector3d(1, 1, 1),
                                     tile.max() + Eigen::Vector3d(1, 1, 1));
     for (const Mode& m : modes) {
-      scene.obstacles.cover = m.cover;
-      scene.obstacles.boxes_per_building = m.boxes_per_building;
-      scene.obstacles.max_error_m =
+      scene.world.obstacles.cover = m.cover;
+      scene.world.obstacles.boxes_per_building = m.boxes_per_building;
+      scene.world.obstacles.max_error_m =
           std::string(m.label).find("max_error 2") != std::string::npos ? 2.0 : 1.0;
       double best = 1e9;
       uavrhc::ObstacleSet set;
@@ -83,9 +83,9 @@ int main(int argc, char** argv) {
       std::vector<Eigen::AlignedBox3d> raw;
       for (const auto& b : set.boxes) raw.push_back(b.raw);
       const uavrhc::AltitudeCoverage at =
-          uavrhc::measure_at_z(scene.buildings, raw, scene.map, 5.0, 0.1);
+          uavrhc::measure_at_z(scene.world.buildings, raw, scene.world.map, 5.0, 0.1);
       fmt::print("| {} | {} | {} | {} | {:.1f} | {:.2f} % | {:.3f} % ({:.1f} m^2) | {:.2f} |\n",
-                 scene.name, m.label, buildings.size(), set.boxes.size(),
+                 scene.world.name, m.label, buildings.size(), set.boxes.size(),
                  static_cast<double>(set.boxes.size()) / static_cast<double>(buildings.size()),
                  100.0 * at.blocked_fraction(), 100.0 * at.uncovered_fraction(), at.uncovered_m2,
                  best);
@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
     fmt::print(
         "| {} | extent of the buildings | min [{:.1f}, {:.1f}, {:.1f}] max [{:.1f}, {:.1f}, "
         "{:.1f}] | | | | | |\n",
-        scene.name, tile.min().x(), tile.min().y(), tile.min().z(), tile.max().x(), tile.max().y(),
+        scene.world.name, tile.min().x(), tile.min().y(), tile.min().z(), tile.max().x(), tile.max().y(),
         tile.max().z());
   }
 
@@ -111,11 +111,11 @@ int main(int argc, char** argv) {
           const double t0 = cpu_now();
           uavrhc::Scene scene = uavrhc::load_scene(scenes / "cities/denhaag.json");
           const double t1 = cpu_now();
-          scene.obstacles.cover = m.cover;
+          scene.world.obstacles.cover = m.cover;
           if (std::string(map) == "whole tile") {
             Eigen::AlignedBox3d all;
-            for (const auto& b : scene.buildings) all.extend(b.mesh.bounds());
-            scene.map = Eigen::AlignedBox3d(Eigen::Vector3d(all.min().x(), all.min().y(), 0),
+            for (const auto& b : scene.world.buildings) all.extend(b.mesh.bounds());
+            scene.world.map = Eigen::AlignedBox3d(Eigen::Vector3d(all.min().x(), all.min().y(), 0),
                                             Eigen::Vector3d(all.max().x(), all.max().y(), 40));
           }
           set = uavrhc::extract_obstacles(scene);

@@ -13,7 +13,7 @@
 
 #include "world/error.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -43,10 +43,10 @@ int main(int argc, char** argv) {
         const auto t2 = Clock::now();
         best_load = std::min(best_load, std::chrono::duration<double>(t1 - t0).count());
         best_boxes = std::min(best_boxes, std::chrono::duration<double>(t2 - t1).count());
-        buildings = scene.buildings.size();
+        buildings = scene.world.buildings.size();
         boxes = set.boxes.size();
         triangles = 0;
-        for (const auto& b : scene.buildings) triangles += b.mesh.triangles.size();
+        for (const auto& b : scene.world.buildings) triangles += b.mesh.triangles.size();
       }
     } catch (const uavrhc::Error& e) {
       fmt::print("| {} | skipped: {} | | | | | |\n", file.filename().string(), e.what());

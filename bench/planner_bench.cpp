@@ -29,11 +29,11 @@
 #include "planner/strategy.h"
 #include "render/chart.h"
 #include "render/image.h"
-#include "world/city_generator.h"
+#include "planner/city_generator.h"
 #include "world/collision_check.h"
 #include "world/file_io.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace {
 
@@ -181,7 +181,7 @@ json versus(const std::vector<NamedScene>& scenes, double baseline_limit_s) {
       {"5", StrategySpec{"fixed", 5}},   {"8", StrategySpec{"fixed", 8}},
       {"10", StrategySpec{"fixed", 10}}, {"14", StrategySpec{"fixed", 14}}};
   for (const NamedScene& s : scenes) {
-    const CollisionChecker checker(s.scene.buildings);
+    const CollisionChecker checker(s.scene.world.buildings);
     std::printf(
         "\n### %s: %zu boxes, optimised vs baseline (baseline capped at %.0f s a solve)"
         "\n\n",
@@ -201,7 +201,7 @@ json versus(const std::vector<NamedScene>& scenes, double baseline_limit_s) {
       b.scene.planner.time_limit_s = baseline_limit_s;
       const RunResult rb = run(b, st);
       VerificationOptions vo;
-      vo.radius = s.scene.vehicle.radius;
+      vo.radius = s.scene.mission.vehicle.radius;
       vo.compute_clearance = false;
       const bool free = r.reached && checker.verify(r.trajectory, vo).collision_free;
       const bool cap = capped(rb);
@@ -236,7 +236,7 @@ json versus(const std::vector<NamedScene>& scenes, double baseline_limit_s) {
 
 // One cold P(0, N) solve from the start, as the planner does it (no MIP start).
 SolveRecord solve_once(const NamedScene& s, int n) {
-  return solve_horizon(s.scene, s.obstacles, s.scene.start, 0, n, {}, SolveContext{}).record;
+  return solve_horizon(s.scene, s.obstacles, s.scene.mission.start, 0, n, {}, SolveContext{}).record;
 }
 
 // (c) scaling.

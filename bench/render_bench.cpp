@@ -15,9 +15,9 @@
 #include "render/image.h"
 #include "render/offscreen_context.h"
 #include "render/scene_view.h"
-#include "world/city_generator.h"
+#include "planner/city_generator.h"
 #include "world/error.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -85,22 +85,23 @@ int main(int argc, char** argv) {
     }
     const double load_s = seconds_since(t_load);
     // The whole tile, not just the part the scene plans in: the figure frames the map box.
-    Eigen::AlignedBox3d all = scene.map;
-    for (const auto& b : scene.buildings) all.extend(b.mesh.bounds());
-    scene.map = all;
+    Eigen::AlignedBox3d all = scene.world.map;
+    for (const auto& b : scene.world.buildings) all.extend(b.mesh.bounds());
+    scene.world.map = all;
     std::size_t triangles = 0;
-    for (const auto& b : scene.buildings) triangles += b.mesh.triangles.size();
+    for (const auto& b : scene.world.buildings) triangles += b.mesh.triangles.size();
 
-    const Eigen::Vector3d s = scene.start.position, g = scene.goal.position;
+    const Eigen::Vector3d s = scene.mission.start.position, g = scene.mission.goal.position;
     const Eigen::Vector3d d = g - s;
     const Eigen::Vector3d side = Eigen::Vector3d(-d.y(), d.x(), 0.0).normalized();
     const char* labels[] = {"N = 5", "N = 8", "N = 10", "N = 14", "N = 19", "Adaptive", "Full"};
     uavrhc::RenderRequest request;
-    request.scene = &scene;
+    request.world = &scene.world;
+    request.mission = &scene.mission;
     request.view = uavrhc::View::kIso;
     request.width = 1600;
     request.height = 1200;
-    request.title = fmt::format("{}: seven strategies", scene.name);
+    request.title = fmt::format("{}: seven strategies", scene.world.name);
     for (int i = 0; i < 7; ++i) {
       const double offset = (i - 3) * 0.12 * d.norm();
       const double altitude = 12.0 + 3.0 * i;
@@ -113,7 +114,7 @@ int main(int argc, char** argv) {
     }
 
     fmt::print("## Rendering: {} ({} buildings, {} triangles; scene loaded in {:.2f} s)\n\n",
-               source, scene.buildings.size(), triangles, load_s);
+               source, scene.world.buildings.size(), triangles, load_s);
     fmt::print(
         "Seven paths, 4x multisampling. The first figure of a process pays Mesa's\n"
         "start-up; target for the iso view: render + PNG write < 2 s.\n\n");

@@ -19,7 +19,7 @@
 #include "world/error.h"
 #include "world/mesh.h"
 #include "world/mesh_import.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace fs = std::filesystem;

@@ -21,7 +21,7 @@
 #include "world/error.h"
 #include "world/file_io.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -83,12 +83,13 @@ int main(int argc, char** argv) {
       const uavrhc::Scene scene = uavrhc::load_scene(denhaag);
       const uavrhc::ObstacleSet boxes = uavrhc::extract_obstacles(scene);
       uavrhc::ViewerRequest request;
-      request.scene = &scene;
+      request.world = &scene.world;
+      request.mission = &scene.mission;
       request.boxes = &boxes;
-      for (const auto& b : scene.buildings) {
+      for (const auto& b : scene.world.buildings) {
         if (b.terrain) request.terrain.push_back(b.mesh);
       }
-      const Eigen::Vector3d s = scene.start.position, g = scene.goal.position;
+      const Eigen::Vector3d s = scene.mission.start.position, g = scene.mission.goal.position;
       const Eigen::Vector3d d = g - s;
       const Eigen::Vector3d side = Eigen::Vector3d(-d.y(), d.x(), 0.0).normalized();
       const char* labels[] = {"N = 5", "N = 8", "N = 10", "N = 14", "N = 19", "Adaptive", "Full"};
@@ -102,14 +103,14 @@ int main(int argc, char** argv) {
       }
       request.title = "Den Haag LoD2 with terrain: seven paths";
       std::size_t triangles = 0, terrain_triangles = 0;
-      for (const auto& b : scene.buildings) triangles += b.mesh.triangles.size();
+      for (const auto& b : scene.world.buildings) triangles += b.mesh.triangles.size();
       for (const auto& m : request.terrain) terrain_triangles += m.triangles.size();
       const auto t0 = Clock::now();
       const std::string html = uavrhc::viewer_html(request);
       const fs::path file = out_dir / "denhaag_terrain.html";
       uavrhc::write_file_atomically(file, html);
       fmt::print("| {} | {} | {} + {} | 7 | {:.2f} | {:.3f} |\n", file.filename().string(),
-                 scene.buildings.size(), triangles, terrain_triangles, html.size() / 1e6,
+                 scene.world.buildings.size(), triangles, terrain_triangles, html.size() / 1e6,
                  seconds_since(t0));
       files.push_back(file);
     } else {
@@ -129,11 +130,11 @@ int main(int argc, char** argv) {
     const fs::path file = compare_dir / "viewer.html";
     const uavrhc::Scene one = uavrhc::load_scene(source / "scenes" / "paper_scene_one.json");
     std::size_t triangles = 0;
-    for (const auto& b : one.buildings) triangles += b.mesh.triangles.size();
+    for (const auto& b : one.world.buildings) triangles += b.mesh.triangles.size();
     fmt::print(
         "| paper_scene_one/viewer.html (`uavrhc compare`) | {} | {} + 0 | 9 | {:.2f} | "
         "(whole compare {:.1f}) |\n",
-        one.buildings.size(), triangles, fs::file_size(file) / 1e6, compare_s);
+        one.world.buildings.size(), triangles, fs::file_size(file) / 1e6, compare_s);
     files.push_back(file);
   } catch (const uavrhc::Error& e) {
     std::fprintf(stderr, "viewer_bench: %s\n", e.what());

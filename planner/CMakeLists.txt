@@ -2,20 +2,24 @@ uavrhc_add_library(planner
   SOURCES
     adaptive.cpp
     cbc_solver.cpp
+    city_generator.cpp
     cost.cpp
     cost_to_go.cpp
     deadline.cpp
     horizon_problem.cpp
+    internal/terminal_target.cpp
     limit_polytope.cpp
     milp_model.cpp
     min_steps.cpp
     planner.cpp
-    strategy.cpp
-    internal/terminal_target.cpp
     receding_horizon.cpp
+    scene.cpp
+    scene_file.cpp
+    strategy.cpp
   HEADERS
     adaptive.h
     cbc_solver.h
+    city_generator.h
     cost.h
     cost_to_go.h
     deadline.h
@@ -24,8 +28,10 @@ uavrhc_add_library(planner
     milp_model.h
     min_steps.h
     planner.h
+    planner_settings.h
     planner_types.h
-    strategy.h
     receding_horizon.h
+    scene.h
+    strategy.h
   PUBLIC_DEPS uavrhc::world Eigen3::Eigen
-  PRIVATE_DEPS PkgConfig::CBC)
+  PRIVATE_DEPS PkgConfig::CBC nlohmann_json::nlohmann_json fmt::fmt)

@@ -11,7 +11,7 @@ namespace uavrhc {
 
 int reference_horizon(const Scene& scene, int obstacle_count) {
   if (scene.planner.adaptive.n_ref) return *scene.planner.adaptive.n_ref;
-  const double side = scene.map.sizes().maxCoeff();
+  const double side = scene.world.map.sizes().maxCoeff();
   const int size = side <= 1000.0 ? 0 : side <= 5000.0 ? 1 : 2;
   static const int kTable[3][3] = {{20, 50, 100}, {50, 100, 200}, {100, 200, 500}};
   const int row = obstacle_count <= 5 ? 0 : obstacle_count <= 10 ? 1 : 2;
@@ -37,11 +37,11 @@ FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_
     std::vector<Eigen::Vector3d> guess =
         previous ? shifted_guess(*previous, 0, horizon) : std::vector<Eigen::Vector3d>{};
     if (!previous && graph != nullptr) {
-      guess = time_path(graph->shortcut(graph->path_from(scene.start.position)), *graph,
-                        scene.vehicle, scene.planner.dt, horizon);
+      guess = time_path(graph->shortcut(graph->path_from(scene.mission.start.position)), *graph,
+                        scene.mission.vehicle, scene.planner.dt, horizon);
     }
     context.time_limit_s = std::max(0.0, budget - spent);
-    HorizonSolve solved = solve_horizon(scene, obstacles, scene.start, 0, horizon, guess, context);
+    HorizonSolve solved = solve_horizon(scene, obstacles, scene.mission.start, 0, horizon, guess, context);
     spent += solved.record.solve_s;
     solved.record.preflight = true;
     solves.push_back(solved.record);
@@ -72,8 +72,8 @@ FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_
     int next = 2 * horizon;
     if (grow) {
       const State& last = solved.plan->states.back();
-      const int missing = minimum_steps_between(last, scene.goal, scene.vehicle,
-                                                scene.planner.dt, scene.map);
+      const int missing = minimum_steps_between(last, scene.mission.goal, scene.mission.vehicle,
+                                                scene.planner.dt, scene.world.map);
       next = horizon + std::max(1, missing);
     }
     horizon = std::min(next, cap);
@@ -85,11 +85,11 @@ AdaptiveUpdate adaptive_update(const Scene& scene, const ObstacleSet& obstacles,
                                const HorizonPlan& plan, int m_star, int n0) {
   AdaptiveUpdate u;
   const AdaptiveSettings& a = scene.planner.adaptive;
-  const double dis = (scene.goal.position - scene.start.position).norm();
+  const double dis = (scene.mission.goal.position - scene.mission.start.position).norm();
   const Eigen::Vector3d p = plan.states.front().position;
   const Eigen::Vector3d q = plan.states.back().position;
   u.rho_dis = dis > 0.0 ? (p - q).norm() / dis : 0.0;
-  const double half = plan.horizon() * scene.planner.dt * scene.vehicle.v_max;
+  const double half = plan.horizon() * scene.planner.dt * scene.mission.vehicle.v_max;
   const Eigen::AlignedBox3d region(p.array() - half, p.array() + half);
   for (const ObstacleBox& b : obstacles.boxes) {
     if (region.intersects(b.inflated)) ++u.region_obstacles;

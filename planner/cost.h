@@ -1,6 +1,6 @@
 #pragma once
 
-#include "world/scene.h"
+#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace uavrhc {

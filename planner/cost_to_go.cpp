@@ -32,11 +32,11 @@ bool overlaps_interior(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 }  // namespace
 
 CostToGo::CostToGo(const Scene& scene, std::vector<Eigen::AlignedBox3d> boxes, double cell_m)
-    : boxes_(std::move(boxes)), map_(scene.map) {
+    : boxes_(std::move(boxes)), map_(scene.world.map) {
   const auto begin = std::chrono::steady_clock::now();
   const CostToGoSettings& settings = scene.planner.cost_to_go;
   manhattan_ = settings.metric == CostToGoSettings::Metric::kL1;
-  chebyshev_ = !manhattan_ && scene.vehicle.limit_norm == LimitNorm::kInf;
+  chebyshev_ = !manhattan_ && scene.mission.vehicle.limit_norm == LimitNorm::kInf;
   if (cell_m <= 0.0) cell_m = settings.cell_m;
   if (manhattan_) {
     // |d|_1 = max over the 8 sign vectors s of s . d.
@@ -77,7 +77,7 @@ CostToGo::CostToGo(const Scene& scene, std::vector<Eigen::AlignedBox3d> boxes, d
   stats_.lattice_points = nx_ * ny_ * nz_;
   build_index();
   rasterise();
-  search(scene.goal.position);
+  search(scene.mission.goal.position);
   add_waypoints(scene);
   stats_.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
 }
@@ -356,7 +356,7 @@ void CostToGo::add_waypoints(const Scene& scene) {
   for (const auto& box : boxes_) {
     std::vector<double> levels{std::clamp(box.min().z() - kCornerOffset, z_lo, z_hi),
                                std::clamp(box.max().z() + kCornerOffset, z_lo, z_hi)};
-    for (double z : {scene.start.position.z(), scene.goal.position.z()}) {
+    for (double z : {scene.mission.start.position.z(), scene.mission.goal.position.z()}) {
       if (z > box.min().z() && z < box.max().z()) levels.push_back(z);
     }
     for (double z : levels) {

@@ -5,7 +5,7 @@
 #include <optional>
 #include <vector>
 
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace uavrhc {
 

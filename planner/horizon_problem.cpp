@@ -221,7 +221,7 @@ std::vector<Eigen::AlignedBox3d> reachable_boxes(const State& current, int horiz
 }
 
 bool terminal_rest(const Scene& scene) {
-  return scene.planner.terminal_rest && scene.goal.velocity.isZero(0.0);
+  return scene.planner.terminal_rest && scene.mission.goal.velocity.isZero(0.0);
 }
 
 HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
@@ -232,7 +232,7 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
     throw Error("horizon problem: expected a horizon N >= 1, got " + std::to_string(horizon));
   }
   const PlannerSettings& ps = scene.planner;
-  const Vehicle& veh = scene.vehicle;
+  const Vehicle& veh = scene.mission.vehicle;
   const double dt = ps.dt;
   const bool optimised = ps.formulation == Formulation::kOptimised;
   const bool prune = optimised && levers.reach_pruning;
@@ -242,7 +242,7 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
   const int n = horizon;
   boxes_ = avoidance_boxes(scene, obstacles, levers);
 
-  const auto reach = reachable_boxes(current, n, veh, dt, scene.map);
+  const auto reach = reachable_boxes(current, n, veh, dt, scene.world.map);
   const CostWeights& w = ps.weights;
   split_ = optimised && levers.split_variables;
   // Every state and input component x with a cost weight |x - target|: with split variables
@@ -284,17 +284,17 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
     const bool rest = i == n && terminal_rest(scene);
     for (int j = 0; j < 3; ++j) {
       const double lo =
-          optimised ? std::max(scene.map.min()[j], r.min()[j] - kGeomTol) : scene.map.min()[j];
+          optimised ? std::max(scene.world.map.min()[j], r.min()[j] - kGeomTol) : scene.world.map.min()[j];
       const double hi =
-          optimised ? std::min(scene.map.max()[j], r.max()[j] + kGeomTol) : scene.map.max()[j];
+          optimised ? std::min(scene.world.map.max()[j], r.max()[j] + kGeomTol) : scene.world.map.max()[j];
       p_q_[3 * (i - 1) + j] =
-          add_quantity(idx("p", kAxis[j], i), lo, hi, scene.goal.position[j], p_weight);
+          add_quantity(idx("p", kAxis[j], i), lo, hi, scene.mission.goal.position[j], p_weight);
     }
     for (int j = 0; j < 3; ++j) {
       // At rest (v = 0) the terminal state can stay where it is: P(k + 1) keeps a solution.
       const double v_lo = rest ? 0.0 : -veh.v_max, v_hi = rest ? 0.0 : veh.v_max;
       v_q_[3 * (i - 1) + j] =
-          add_quantity(idx("v", kAxis[j], i), v_lo, v_hi, scene.goal.velocity[j], weight);
+          add_quantity(idx("v", kAxis[j], i), v_lo, v_hi, scene.mission.goal.velocity[j], weight);
     }
   }
   auto p = [&](int i, int j) { return p_q_[3 * (i - 1) + j]; };

@@ -9,7 +9,7 @@
 #include "planner/milp_model.h"
 #include "planner/planner_types.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace uavrhc {
 

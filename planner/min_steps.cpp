@@ -103,8 +103,8 @@ int minimum_steps_between(const State& from, const State& to, const Vehicle& veh
 }
 
 int minimum_steps(const Scene& scene) {
-  return minimum_steps_between(scene.start, scene.goal, scene.vehicle, scene.planner.dt,
-                               scene.map, scene.planner.max_steps);
+  return minimum_steps_between(scene.mission.start, scene.mission.goal, scene.mission.vehicle, scene.planner.dt,
+                               scene.world.map, scene.planner.max_steps);
 }
 
 }  // namespace uavrhc

@@ -2,7 +2,7 @@
 
 #include <Eigen/Geometry>
 
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace uavrhc {
 

@@ -9,7 +9,7 @@
 #include "planner/min_steps.h"
 #include "planner/planner_types.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace uavrhc {

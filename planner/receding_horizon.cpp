@@ -22,9 +22,9 @@ State step_dynamics(const State& x, const Eigen::Vector3d& u, double dt) {
 }
 
 bool at_goal(const State& state, const Scene& scene) {
-  return (state.position - scene.goal.position).lpNorm<Eigen::Infinity>() <=
+  return (state.position - scene.mission.goal.position).lpNorm<Eigen::Infinity>() <=
              scene.planner.goal_tol_position &&
-         (state.velocity - scene.goal.velocity).lpNorm<Eigen::Infinity>() <=
+         (state.velocity - scene.mission.goal.velocity).lpNorm<Eigen::Infinity>() <=
              scene.planner.goal_tol_velocity;
 }
 
@@ -135,7 +135,7 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
   SolveRecord& r = out.record;
   const PlannerSettings& ps = scene.planner;
   const int n = r.horizon;
-  const double margin = scene.vehicle.v_max * ps.dt;
+  const double margin = scene.mission.vehicle.v_max * ps.dt;
   const double time_limit_s = context.time_limit_s.value_or(ps.time_limit_s);
   const std::vector<Eigen::AlignedBox3d> boxes =
       generate ? avoidance_boxes(scene, obstacles, context.levers)
@@ -278,7 +278,7 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
   }
   const bool rest = terminal_rest(scene);
   RunEvents events;
-  std::vector<State> xs{scene.start};
+  std::vector<State> xs{scene.mission.start};
   std::vector<Eigen::Vector3d> us;
   std::optional<HorizonPlan> previous;
   std::optional<CostToGo::Node> previous_node;
@@ -290,9 +290,9 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
     if (graph != nullptr) {
       if (const auto c = graph->cost_from(p)) return *c;
     }
-    return (p - scene.goal.position).norm();
+    return (p - scene.mission.goal.position).norm();
   };
-  double best_distance = distance_to_goal(scene.start.position);
+  double best_distance = distance_to_goal(scene.mission.start.position);
   int best_k = 0;
   while (true) {
     const State& x = xs.back();

@@ -16,7 +16,7 @@ namespace {
 Trajectory execute_plan(const Scene& scene, const HorizonPlan& plan, int steps) {
   Trajectory t;
   t.dt = scene.planner.dt;
-  State x = scene.start;
+  State x = scene.mission.start;
   for (int k = 0; k <= steps; ++k) {
     TrajectorySample s;
     s.k = k;
@@ -36,8 +36,8 @@ Trajectory start_only(const Scene& scene) {
   Trajectory t;
   t.dt = scene.planner.dt;
   TrajectorySample s;
-  s.position = scene.start.position;
-  s.velocity = scene.start.velocity;
+  s.position = scene.mission.start.position;
+  s.velocity = scene.mission.start.velocity;
   t.samples.push_back(s);
   return t;
 }
@@ -59,9 +59,9 @@ int graph_steps(const std::vector<Eigen::Vector3d>& path, const Scene& scene) {
   for (std::size_t i = 1; i < path.size(); ++i) {
     const Eigen::Vector3d d = path[i] - path[i - 1];
     length +=
-        scene.vehicle.limit_norm == LimitNorm::kInf ? d.lpNorm<Eigen::Infinity>() : d.norm();
+        scene.mission.vehicle.limit_norm == LimitNorm::kInf ? d.lpNorm<Eigen::Infinity>() : d.norm();
   }
-  return steps_at_limits(length, scene.vehicle, scene.planner.dt);
+  return steps_at_limits(length, scene.mission.vehicle, scene.planner.dt);
 }
 
 // Algorithm 1 with N = options.horizon.
@@ -168,7 +168,7 @@ std::optional<FullPlan> Strategy::Flight::optimum(bool graph_fallback) {
   } else {
     // The search could not prove M* in time: take it from the graph's path at the limits.
     const CostToGo& g = cost_to_go();
-    const std::vector<Eigen::Vector3d> path = g.shortcut(g.path_from(scene.start.position));
+    const std::vector<Eigen::Vector3d> path = g.shortcut(g.path_from(scene.mission.start.position));
     if (path.empty()) {
       add_reason(r, full.reason);
       add_reason(r, "the cost-to-go graph has no path from the start to the goal");
@@ -198,7 +198,7 @@ RunResult Strategy::run(const Scene& scene, const ObstacleSet& obstacles,
   RunResult& r = f.result;
   r.strategy = name();
   r.m_min = minimum_steps(scene);
-  if (at_goal(scene.start, scene)) {
+  if (at_goal(scene.mission.start, scene)) {
     r.trajectory = start_only(scene);
     r.reached = true;
     r.arrival_step = 0;
@@ -217,7 +217,7 @@ RunResult Strategy::run(const Scene& scene, const ObstacleSet& obstacles,
   if (f.grounded) {
     r.trajectory = start_only(scene);
   } else {
-    r.cost = trajectory_cost(r.trajectory, scene.goal, scene.planner.weights);
+    r.cost = trajectory_cost(r.trajectory, scene.mission.goal, scene.planner.weights);
   }
   return std::move(f.result);
 }

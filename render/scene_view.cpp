@@ -95,7 +95,9 @@ double unit_scale(int width, int height) {
 }
 
 void check_request(const RenderRequest& request) {
-  if (request.scene == nullptr) throw Error("render request: scene is null: expected a Scene");
+  if (request.world == nullptr || request.mission == nullptr) {
+    throw Error("render request: world or mission is null: expected both");
+  };
   if (request.width <= 0 || request.height <= 0) {
     throw Error(fmt::format("render request: size {}x{}: expected positive width and height",
                             request.width, request.height));
@@ -106,9 +108,9 @@ void check_request(const RenderRequest& request) {
                               request.paths[i].label));
     }
   }
-  if (request.scene->map.isEmpty()) {
+  if (request.world->map.isEmpty()) {
     throw Error(
-        fmt::format("render request: scene \"{}\" has an empty map box", request.scene->name));
+        fmt::format("render request: scene \"{}\" has an empty map box", request.world->name));
   }
 }
 
@@ -119,10 +121,10 @@ bool touches_map_xy(const Eigen::AlignedBox3d& b, const Eigen::AlignedBox3d& map
 
 // Buildings drawn: those that touch the map's ground rectangle (a scene over part of a city
 // tile shows its own part).
-std::vector<int> drawn_buildings(const Scene& scene) {
+std::vector<int> drawn_buildings(const World& world) {
   std::vector<int> kept;
-  for (std::size_t i = 0; i < scene.buildings.size(); ++i) {
-    if (touches_map_xy(scene.buildings[i].mesh.bounds(), scene.map)) {
+  for (std::size_t i = 0; i < world.buildings.size(); ++i) {
+    if (touches_map_xy(world.buildings[i].mesh.bounds(), world.map)) {
       kept.push_back(static_cast<int>(i));
     }
   }
@@ -130,14 +132,15 @@ std::vector<int> drawn_buildings(const Scene& scene) {
 }
 
 Eigen::AlignedBox3d framed_box(const RenderRequest& request, const std::vector<int>& kept) {
-  const Scene& scene = *request.scene;
-  Eigen::AlignedBox3d box = scene.map;
-  for (int i : kept) box.extend(scene.buildings[i].mesh.bounds());
+  const World& world = *request.world;
+  const Mission& mission = *request.mission;
+  Eigen::AlignedBox3d box = world.map;
+  for (int i : kept) box.extend(world.buildings[i].mesh.bounds());
   for (const auto& path : request.paths) {
     for (const auto& p : path_points(path.trajectory, 4)) box.extend(p);
   }
-  box.extend(scene.start.position);
-  box.extend(scene.goal.position);
+  box.extend(mission.start.position);
+  box.extend(mission.goal.position);
   return box;
 }
 
@@ -362,7 +365,7 @@ struct BuildingGeometry {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> edges;  // feature edges
 };
 
-BuildingGeometry building_geometry(const Scene& scene, const std::vector<int>& kept,
+BuildingGeometry building_geometry(const World& world, const std::vector<int>& kept,
                                    const Camera& cam, const Eigen::Vector3d& forward) {
   BuildingGeometry g;
   // Light from above, a little from the south-east: roofs brightest, south walls medium,
@@ -380,7 +383,7 @@ BuildingGeometry building_geometry(const Scene& scene, const std::vector<int>& k
   };
   const double cos_feature = std::cos(25.0 * kPi / 180.0);
   for (int index : kept) {
-    const TriangleMesh& mesh = scene.buildings[index].mesh;
+    const TriangleMesh& mesh = world.buildings[index].mesh;
     for (const auto& tri : mesh.triangles) {
       const Eigen::Vector3d& a = mesh.vertices[tri[0]];
       const Eigen::Vector3d& b = mesh.vertices[tri[1]];
@@ -671,7 +674,7 @@ void draw_legend(Canvas& canvas, const RenderRequest& request, const Layout& l) 
 
 Camera camera_for(const RenderRequest& request) {
   check_request(request);
-  const auto kept = drawn_buildings(*request.scene);
+  const auto kept = drawn_buildings(*request.world);
   const Layout layout = layout_figure(request);
   check_room(request, layout);
   return make_camera(request, framed_box(request, kept), layout);
@@ -694,8 +697,9 @@ Image render_scene(OffscreenContext& context, const RenderRequest& request) {
     throw Error(fmt::format("render_scene: context is {}x{} but the request is {}x{}",
                             context.width(), context.height(), request.width, request.height));
   }
-  const Scene& scene = *request.scene;
-  const auto kept = drawn_buildings(scene);
+  const World& world = *request.world;
+  const Mission& mission = *request.mission;
+  const auto kept = drawn_buildings(world);
   const Eigen::AlignedBox3d box = framed_box(request, kept);
   const Layout layout = layout_figure(request);
   check_room(request, layout);
@@ -715,12 +719,12 @@ Image render_scene(OffscreenContext& context, const RenderRequest& request) {
   if (iso) {
     draw_iso_background(canvas, cam, layout, box);
   } else {
-    draw_ortho_grid(canvas, layout, OrthoAxes(cam, layout, ax, ay, scene.map), scene.map);
+    draw_ortho_grid(canvas, layout, OrthoAxes(cam, layout, ax, ay, world.map), world.map);
   }
   canvas.flush({false, false, true, false, scissor});
 
   // 2. Buildings, opaque: faces pushed back so their edges and paths on them win ties.
-  const BuildingGeometry geometry = building_geometry(scene, kept, cam, view_forward(request.view));
+  const BuildingGeometry geometry = building_geometry(world, kept, cam, view_forward(request.view));
   const Rgb base = building_color();
   auto face_color = [&](const Face& f, float alpha) {
     return Rgba{base[0] * f.intensity, base[1] * f.intensity, base[2] * f.intensity, alpha};
@@ -805,8 +809,8 @@ Image render_scene(OffscreenContext& context, const RenderRequest& request) {
 
   // 6. Overlay: markers, axes, legend, title.
   const Rgba ink = grey(0.12f);
-  const Eigen::Vector2d s = project(cam, scene.start.position);
-  const Eigen::Vector2d g = project(cam, scene.goal.position);
+  const Eigen::Vector2d s = project(cam, mission.start.position);
+  const Eigen::Vector2d g = project(cam, mission.goal.position);
   canvas.circle(s.x(), s.y(), 4.6 * u, ink);
   canvas.circle(s.x(), s.y(), 3.8 * u, rgba(start_color()));
   canvas.star(g.x(), g.y(), 7.0 * u, 3.2 * u, ink);
@@ -815,7 +819,7 @@ Image render_scene(OffscreenContext& context, const RenderRequest& request) {
   if (iso) {
     draw_iso_labels(canvas, cam, layout, box);
   } else {
-    draw_ortho_axes(canvas, layout, OrthoAxes(cam, layout, ax, ay, scene.map));
+    draw_ortho_axes(canvas, layout, OrthoAxes(cam, layout, ax, ay, world.map));
   }
   draw_legend(canvas, request, layout);
   if (!request.title.empty()) {

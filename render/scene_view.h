@@ -10,7 +10,8 @@
 
 #include "render/image.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "world/mission.h"
+#include "world/world.h"
 #include "world/trajectory.h"
 
 namespace uavrhc {
@@ -41,7 +42,8 @@ struct PathInput {
 
 /// What a scene figure shows.
 struct RenderRequest {
-  const Scene* scene = nullptr;  ///< required: map, buildings, start, goal
+  const World* world = nullptr;      ///< required: map, buildings
+  const Mission* mission = nullptr;  ///< required: start, goal (and the radius)
   std::vector<PathInput> paths;
   View view = View::kIso;
   int width = 1600;
@@ -88,7 +90,7 @@ std::vector<Eigen::Vector3d> path_points(const Trajectory& trajectory, int subdi
 /// from their meshes (flat-lit), optional box wireframes, paths as thick polylines with start
 /// and goal markers, a legend and a title. Text is DejaVu Sans (stb_truetype) when Debian's
 /// fonts-dejavu-core is installed, else stb_easy_font. Deterministic: the same request gives
-/// the same pixels on a machine (checked across llvmpipe thread counts). @throws Error when `scene` is null, the size is not positive, or a path is empty.
+/// the same pixels on a machine (checked across llvmpipe thread counts). @throws Error when `world` or `mission` is null, the size is not positive, or a path is empty.
 Image render_scene(const RenderRequest& request);
 /// As above, drawing into an existing context of the request's size (reuse saves the context
 /// set-up). @throws Error also when the context's size differs from the request's.

@@ -204,14 +204,16 @@ Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
 }
 
 void check_request(const ViewerRequest& request) {
-  if (request.scene == nullptr) throw Error("viewer request: scene is null: expected a Scene");
+  if (request.world == nullptr || request.mission == nullptr) {
+    throw Error("viewer request: world or mission is null: expected both");
+  };
   if (!(request.quantum_m > 0.0) || !std::isfinite(request.quantum_m)) {
     throw Error(fmt::format("viewer request: quantum_m {}: expected a positive number of metres",
                             request.quantum_m));
   }
-  if (request.scene->map.isEmpty()) {
+  if (request.world->map.isEmpty()) {
     throw Error(
-        fmt::format("viewer request: scene \"{}\" has an empty map box", request.scene->name));
+        fmt::format("viewer request: scene \"{}\" has an empty map box", request.world->name));
   }
   for (std::size_t i = 0; i < request.paths.size(); ++i) {
     const PathInput& p = request.paths[i];
@@ -283,32 +285,33 @@ std::string html_escape(const std::string& s) {
 
 std::string viewer_html(const ViewerRequest& request) {
   check_request(request);
-  const Scene& scene = *request.scene;
+  const World& world = *request.world;
+  const Mission& mission = *request.mission;
   const double q = request.quantum_m;
 
   // The page draws in a frame centred on the map (float32 vertices stay precise for
   // georeferenced scenes); the centre is a multiple of the quantum.
-  Eigen::Vector3d centre = scene.map.center();
+  Eigen::Vector3d centre = world.map.center();
   for (int i = 0; i < 3; ++i) centre[i] = std::round(centre[i] / q) * q;
 
-  Eigen::AlignedBox3d frame = scene.map;
-  frame.extend(scene.start.position);
-  frame.extend(scene.goal.position);
+  Eigen::AlignedBox3d frame = world.map;
+  frame.extend(mission.start.position);
+  frame.extend(mission.goal.position);
   for (const PathInput& p : request.paths) {
     for (const auto& point : path_points(p.trajectory, 4)) frame.extend(point);
   }
 
   Json data;
   data["format"] = 1;
-  data["title"] = request.title.empty() ? scene.name : request.title;
-  data["scene"] = scene.name;
+  data["title"] = request.title.empty() ? world.name : request.title;
+  data["scene"] = world.name;
   data["quantum"] = q;
   data["centre"] = vec(centre);
-  data["map"] = {{"min", vec(scene.map.min())}, {"max", vec(scene.map.max())}};
+  data["map"] = {{"min", vec(world.map.min())}, {"max", vec(world.map.max())}};
   data["frame"] = {{"min", vec(frame.min())}, {"max", vec(frame.max())}};
-  data["start"] = vec(scene.start.position);
-  data["goal"] = vec(scene.goal.position);
-  data["radius"] = scene.vehicle.radius;
+  data["start"] = vec(mission.start.position);
+  data["goal"] = vec(mission.goal.position);
+  data["radius"] = mission.vehicle.radius;
   data["translucent"] = request.translucent_buildings;
   data["colors"] = {{"building", rgb(building_color())},
                     {"start", rgb(start_color())},
@@ -317,7 +320,7 @@ std::string viewer_html(const ViewerRequest& request) {
   // Terrain entries (`"terrain": true`) are the terrain layer, not buildings.
   std::vector<const TriangleMesh*> buildings;
   std::size_t building_count = 0;
-  for (const Building& b : scene.buildings) {
+  for (const Building& b : world.buildings) {
     if (b.terrain) continue;
     buildings.push_back(&b.mesh);
     ++building_count;

@@ -7,13 +7,15 @@
 #include "render/scene_view.h"
 #include "world/mesh.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "world/mission.h"
+#include "world/world.h"
 
 namespace uavrhc {
 
 /// What an interactive viewer file shows.
 struct ViewerRequest {
-  const Scene* scene = nullptr;  ///< required: map, buildings, start, goal
+  const World* world = nullptr;      ///< required: map, buildings
+  const Mission* mission = nullptr;  ///< required: start, goal (and the radius)
   /// The paths (colours default to path_palette(i), as in the PNG figures); each gets a marker
   /// that the time slider moves along its flown parabola.
   std::vector<PathInput> paths;
@@ -33,7 +35,7 @@ struct ViewerRequest {
 /// buildings' translucency, boxes, terrain and each path (legend), and a time slider with
 /// play/pause/speed moving a marker per path along p_k + v_k t + a_k t^2 / 2.
 /// Deterministic: the same request gives the same bytes.
-/// @throws Error when `scene` is null, a path has no samples or its dt is not positive, or
+/// @throws Error when `world` or `mission` is null, a path has no samples or its dt is not positive, or
 ///         `quantum_m` is not positive and finite.
 std::string viewer_html(const ViewerRequest& request);
 

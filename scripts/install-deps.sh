@@ -14,7 +14,7 @@ packages=(
   libpng-dev libstb-dev fonts-dejavu-core
   glpk-utils
   libjs-three chromium
-  clang-14 libclang-rt-14-dev libfuzzer-14-dev
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev clang-format-14
 )
 
 missing=()

@@ -67,8 +67,8 @@ struct VerificationReport {
 /// Non-copyable (owns the BVHs), movable.
 ///
 /// @code
-/// CollisionChecker checker(scene.buildings);
-/// VerificationReport report = checker.verify(trajectory, {.radius = scene.vehicle.radius});
+/// CollisionChecker checker(world.buildings);
+/// VerificationReport report = checker.verify(trajectory, {.radius = mission.vehicle.radius});
 /// @endcode
 class CollisionChecker {
  public:

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "world/scene.h"
+#include "world/mission.h"
 
 namespace uavrhc {
 

@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "world/mesh.h"
-#include "world/scene.h"
+#include "world/world.h"
 
 namespace uavrhc {
 

@@ -258,14 +258,6 @@ double enclosed_volume(const TriangleMesh& mesh) {
   return std::clamp(std::abs(six_v) / 6.0, 0.0, volume(mesh.bounds()));
 }
 
-std::string file_label(const Scene& scene) {
-  return scene.file.empty() ? std::string("scene") : scene.file.string();
-}
-
-std::string point_text(const Eigen::Vector3d& p) {
-  return fmt::format("({}, {}, {})", p.x(), p.y(), p.z());
-}
-
 }  // namespace
 
 std::vector<Eigen::AlignedBox3d> decompose_building(const TriangleMesh& mesh,
@@ -331,18 +323,10 @@ std::vector<Eigen::AlignedBox3d> decompose_building(const TriangleMesh& mesh,
   return boxes;
 }
 
-double planner_inflation(const Scene& scene) {
-  double r = scene.vehicle.radius + scene.planner.margin;
-  if (scene.planner.avoidance == Avoidance::kSegments) {
-    r += scene.vehicle.a_max * scene.planner.dt * scene.planner.dt / 8.0;
-  }
-  return r;
-}
-
-ObstacleSet extract_obstacles(const Scene& scene) {
+ObstacleSet extract_obstacles(const World& world, double inflation) {
   ObstacleSet set;
-  set.inflation = planner_inflation(scene);
-  const Box& map = scene.map;
+  set.inflation = inflation;
+  const Box& map = world.map;
   std::vector<ObstacleBox> candidates;
   std::vector<std::size_t> owner_stats;  // index into set.buildings per candidate
   std::vector<const TriangleMesh*> terrain;
@@ -356,8 +340,8 @@ ObstacleSet extract_obstacles(const Scene& scene) {
     }
     box = box.intersection(map);
     // A bottom at the floor would let the planner slip under the building at z = floor.
-    if (box.min().z() - map.min().z() <= scene.obstacles.ground_tolerance) {
-      box.min().z() = map.min().z() - scene.obstacles.ground_extension;
+    if (box.min().z() - map.min().z() <= world.obstacles.ground_tolerance) {
+      box.min().z() = map.min().z() - world.obstacles.ground_extension;
     }
     ObstacleBox ob;
     ob.building = b.name;
@@ -369,8 +353,8 @@ ObstacleSet extract_obstacles(const Scene& scene) {
   // Footprint covers per cluster of touching buildings (their bounds within 5 cm; at most
   // kClusterMembers buildings and kClusterArea m^2 of bounds each), so that the walls they share
   // need no staircase; each box goes to the member whose bounds hold most of it.
-  const bool footprint = scene.obstacles.cover == CoverMode::kFootprint;
-  const std::size_t n = scene.buildings.size();
+  const bool footprint = world.obstacles.cover == CoverMode::kFootprint;
+  const std::size_t n = world.buildings.size();
   std::vector<std::vector<Box>> assigned(n);
   if (footprint) {
     constexpr int kClusterMembers = 16;
@@ -382,7 +366,7 @@ ObstacleSet extract_obstacles(const Scene& scene) {
     std::vector<Box> own(n);  // each building's bounds, computed once
     for (std::size_t i = 0; i < n; ++i) {
       parent[i] = i;
-      const Building& b = scene.buildings[i];
+      const Building& b = world.buildings[i];
       own[i] = b.mesh.bounds();
       active[i] = !b.terrain && !b.mesh.empty() && own[i].intersects(map);
       if (active[i]) cluster_bounds[i] = own[i];
@@ -419,8 +403,8 @@ ObstacleSet extract_obstacles(const Scene& scene) {
     for (const auto& c : clusters) {
       if (c.empty()) continue;
       std::vector<const TriangleMesh*> meshes;
-      for (std::size_t i : c) meshes.push_back(&scene.buildings[i].mesh);
-      for (const Box& box : footprint_cover(meshes, scene.obstacles.max_error_m).boxes) {
+      for (std::size_t i : c) meshes.push_back(&world.buildings[i].mesh);
+      for (const Box& box : footprint_cover(meshes, world.obstacles.max_error_m).boxes) {
         std::size_t owner = c.front();
         double best = -1.0;
         for (std::size_t i : c) {
@@ -434,8 +418,8 @@ ObstacleSet extract_obstacles(const Scene& scene) {
       }
     }
   }
-  for (std::size_t i = 0; i < scene.buildings.size(); ++i) {
-    const Building& b = scene.buildings[i];
+  for (std::size_t i = 0; i < world.buildings.size(); ++i) {
+    const Building& b = world.buildings[i];
     BuildingBoxStats stats;
     stats.name = b.name;
     stats.triangles = static_cast<int>(b.mesh.triangles.size());
@@ -449,7 +433,7 @@ ObstacleSet extract_obstacles(const Scene& scene) {
     }
     set.building_bounds.extend(b.mesh.bounds());
     std::vector<Box> boxes;
-    if (scene.obstacles.cover == CoverMode::kFootprint && !b.mesh.empty() &&
+    if (world.obstacles.cover == CoverMode::kFootprint && !b.mesh.empty() &&
         !b.mesh.bounds().intersects(map)) {
       // Wholly outside the map: counted as one dropped box, without computing its cover.
       ++set.dropped_outside_map;
@@ -458,7 +442,7 @@ ObstacleSet extract_obstacles(const Scene& scene) {
       boxes = std::move(assigned[i]);
       stats.defects = analyse_mesh(b.mesh, &stats.rule);
     } else {
-      boxes = decompose_building(b.mesh, scene.obstacles);
+      boxes = decompose_building(b.mesh, world.obstacles);
       stats.defects = analyse_mesh(b.mesh, &stats.rule);
     }
     MeshDefects& d = set.defects;
@@ -482,16 +466,16 @@ ObstacleSet extract_obstacles(const Scene& scene) {
     // One height field over the map for all terrain entries; its columns are named after the
     // first terrain building.
     TerrainColumnSettings ts;
-    ts.cell_m = scene.obstacles.terrain_cell_m;
-    ts.bottom_z = map.min().z() - scene.obstacles.ground_extension;
+    ts.cell_m = world.obstacles.terrain_cell_m;
+    ts.bottom_z = map.min().z() - world.obstacles.ground_extension;
     ts.min_top_z = map.min().z();
-    ts.merge_tolerance_m = scene.obstacles.max_error_m;
+    ts.merge_tolerance_m = world.obstacles.max_error_m;
     std::size_t first = 0;
-    while (!scene.buildings[first].terrain) ++first;
+    while (!world.buildings[first].terrain) ++first;
     const std::size_t owner = terrain_owner.front();
     for (const Box& box : terrain_columns(terrain, map, ts)) {
       ObstacleBox ob;
-      ob.building = scene.buildings[first].name;
+      ob.building = world.buildings[first].name;
       ob.building_index = static_cast<int>(first);
       ob.raw = box.intersection(map);
       ob.raw.min().z() = ts.bottom_z;
@@ -560,65 +544,6 @@ ObstacleSet extract_obstacles(const Scene& scene) {
     set.boxes.push_back(std::move(ob));
   }
   return set;
-}
-
-void validate_query(const Scene& scene, const ObstacleSet& obstacles) {
-  const std::string file = file_label(scene);
-  const auto positive = [&](double value, const char* pointer) {
-    if (!(value > 0.0)) {
-      throw Error(fmt::format("{}: {}: expected a positive number, got {}", file, pointer, value));
-    }
-  };
-  positive(scene.vehicle.v_max, "/vehicle/v_max");
-  positive(scene.vehicle.a_max, "/vehicle/a_max");
-  positive(scene.planner.dt, "/planner/dt");
-  if (!(scene.vehicle.radius >= 0.0)) {
-    throw Error(fmt::format("{}: /vehicle/radius: expected a non-negative number, got {}", file,
-                            scene.vehicle.radius));
-  }
-  // Cheap checks before any planning (a start velocity over v_max took 80 s of M_min scans).
-  for (const auto& [state, pointer] : {std::pair{&scene.start, "/start/velocity"},
-                                       std::pair{&scene.goal, "/goal/velocity"}}) {
-    const bool two_norm = scene.vehicle.limit_norm == LimitNorm::kPoly;
-    const double speed = two_norm ? state->velocity.norm()
-                                  : state->velocity.lpNorm<Eigen::Infinity>();
-    if (!(speed <= scene.vehicle.v_max)) {
-      throw Error(fmt::format("{}: {}: {} has speed {} m/s ({}), above /vehicle/v_max = {}", file,
-                              pointer, point_text(state->velocity), speed,
-                              two_norm ? "2-norm" : "largest component", scene.vehicle.v_max));
-    }
-  }
-  const int max_steps = scene.planner.max_steps;
-  const int bound =
-      steps_lower_bound(scene.start, scene.goal, scene.vehicle, scene.planner.dt, max_steps);
-  if (bound > max_steps) {
-    throw Error(fmt::format("{}: /goal: the goal state needs more than /planner/max_steps = {} "
-                            "steps from the start under /vehicle/v_max = {}, /vehicle/a_max = {} "
-                            "and /planner/dt = {}",
-                            file, max_steps, scene.vehicle.v_max, scene.vehicle.a_max,
-                            scene.planner.dt));
-  }
-  const Box& map = scene.map;
-  const std::pair<const State*, const char*> queries[] = {{&scene.start, "/start/position"},
-                                                          {&scene.goal, "/goal/position"}};
-  for (const auto& [state, pointer] : queries) {
-    const Eigen::Vector3d& p = state->position;
-    if (!map.contains(p)) {
-      throw Error(fmt::format("{}: {}: {} lies outside the map {} .. {}", file, pointer,
-                              point_text(p), point_text(map.min()), point_text(map.max())));
-    }
-    for (const ObstacleBox& box : obstacles.boxes) {
-      // The boundary of an inflated box is allowed: the MILP's constraints are closed.
-      const bool inside = (p.array() > box.inflated.min().array()).all() &&
-                          (p.array() < box.inflated.max().array()).all();
-      if (inside) {
-        throw Error(fmt::format(
-            "{}: {}: {} lies inside building '{}' (inflated by {} m); move it or shrink the "
-            "radius",
-            file, pointer, point_text(p), box.building, obstacles.inflation));
-      }
-    }
-  }
 }
 
 }  // namespace uavrhc

@@ -6,14 +6,14 @@
 #include <Eigen/Geometry>
 
 #include "world/footprint_cover.h"
-#include "world/scene.h"
+#include "world/world.h"
 
 namespace uavrhc {
 
 /// One obstacle box exactly as the planner uses it.
 struct ObstacleBox {
   std::string building;       ///< name of the building it covers
-  int building_index = -1;    ///< index into Scene::buildings (-1: not from a building)
+  int building_index = -1;    ///< index into World::buildings (-1: not from a building)
   Eigen::AlignedBox3d raw;    ///< covers the building's triangles (after clipping/extension)
   Eigen::AlignedBox3d inflated;  ///< raw grown by radius + margin on every side
 };
@@ -53,22 +53,12 @@ struct ObstacleSet {
 std::vector<Eigen::AlignedBox3d> decompose_building(const TriangleMesh& mesh,
                                                     const ObstacleSettings& settings);
 
-/// How much every box is grown on every side for the planner: `vehicle.radius + planner.margin`,
-/// plus `a_max * dt^2 / 8` with `segments` avoidance (the parabola's largest deviation from
-/// its chord, so the true motion is clear when the chords are).
-double planner_inflation(const Scene& scene);
-
 /// The planner's obstacle boxes: each building's cover (`obstacles.cover`: its bounding box or
 /// decomposition, or footprint_cover()), the terrain's height-field columns (terrain_columns()
 /// over the map, from ground_extension below the floor), clipping to the map, dropping boxes
 /// outside it, extending boxes that stand on the floor below it, removing contained boxes, and
-/// inflating by planner_inflation(scene). What `uavrhc boxes` prints and the planner uses: one mechanism.
-ObstacleSet extract_obstacles(const Scene& scene);
-
-/// Checks what must hold before any planning: positive limits and dt, start and goal inside
-/// the map and outside every inflated box.
-/// @throws Error naming the scene file, the field and, for a blocked start or goal, the
-///         building.
-void validate_query(const Scene& scene, const ObstacleSet& obstacles);
+/// inflating every box by `inflation` on every side (the planner's: planner_inflation()).
+/// What `uavrhc boxes` prints and the planner uses: one mechanism.
+ObstacleSet extract_obstacles(const World& world, double inflation);
 
 }  // namespace uavrhc

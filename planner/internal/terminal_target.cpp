@@ -19,9 +19,9 @@ TerminalTarget terminal_target(const CostToGo& graph, const Scene& scene, const 
   TerminalTarget t;
   t.normals = graph.metric_normals();
   const double dt = scene.planner.dt;
-  const auto reach = reachable_boxes(current, horizon, scene.vehicle, dt, scene.map);
+  const auto reach = reachable_boxes(current, horizon, scene.mission.vehicle, dt, scene.world.map);
   Eigen::AlignedBox3d region = reach.back();
-  const double margin = scene.vehicle.v_max * dt;
+  const double margin = scene.mission.vehicle.v_max * dt;
   region.min().array() -= margin;
   region.max().array() += margin;
   const Eigen::Vector3d from = guess.empty() ? current.position : guess.back();

@@ -7,7 +7,7 @@
 
 #include "planner/cost_to_go.h"
 #include "planner/horizon_problem.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace uavrhc {
 

@@ -1,5 +1,5 @@
 # End-to-end tests of the uavrhc program: exit codes, output files, error messages.
-uavrhc_add_test(app_cli_test SOURCES cli_test.cpp LIBS uavrhc::world nlohmann_json::nlohmann_json)
+uavrhc_add_test(app_cli_test SOURCES cli_test.cpp LIBS uavrhc::planner uavrhc::world nlohmann_json::nlohmann_json)
 target_compile_definitions(app_cli_test PRIVATE UAVRHC_EXE="$<TARGET_FILE:uavrhc>")
 add_dependencies(app_cli_test uavrhc)
 
@@ -10,6 +10,6 @@ add_test(NAME install_consumer_find_package
 set_tests_properties(install_consumer_find_package PROPERTIES TIMEOUT 600)
 
 # `uavrhc boxes` bounds, defects and --at-z (issue 11).
-uavrhc_add_test(app_boxes_cli_test SOURCES boxes_cli_test.cpp LIBS uavrhc::world nlohmann_json::nlohmann_json)
+uavrhc_add_test(app_boxes_cli_test SOURCES boxes_cli_test.cpp LIBS uavrhc::planner uavrhc::world nlohmann_json::nlohmann_json)
 target_compile_definitions(app_boxes_cli_test PRIVATE UAVRHC_EXE="$<TARGET_FILE:uavrhc>")
 add_dependencies(app_boxes_cli_test uavrhc)

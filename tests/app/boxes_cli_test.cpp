@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 
@@ -46,17 +46,17 @@ TEST_CASE("boxes --at-z measures scene one's boxes against its buildings", "[app
   const uavrhc::Scene scene = uavrhc::load_scene(kScene);
   Eigen::AlignedBox3d all;
   double solid = 0.0;
-  for (const auto& b : scene.buildings) {
+  for (const auto& b : scene.world.buildings) {
     const Eigen::AlignedBox3d box = b.mesh.bounds();
     all.extend(box);
     if (box.min().z() <= 5.0 && box.max().z() > 5.0) {
-      const Eigen::AlignedBox3d in_map = box.intersection(scene.map);
+      const Eigen::AlignedBox3d in_map = box.intersection(scene.world.map);
       solid += in_map.sizes().x() * in_map.sizes().y();
     }
   }
   REQUIRE(solid > 100.0);
-  for (const auto& other : scene.buildings) {  // no overlaps: the sum is the union
-    for (const auto& b : scene.buildings) {
+  for (const auto& other : scene.world.buildings) {  // no overlaps: the sum is the union
+    for (const auto& b : scene.world.buildings) {
       if (&b == &other) continue;
       const Eigen::AlignedBox3d x = b.mesh.bounds().intersection(other.mesh.bounds());
       REQUIRE((x.isEmpty() || x.sizes().x() * x.sizes().y() == 0.0));

@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "world/file_io.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace fs = std::filesystem;
@@ -166,7 +166,7 @@ TEST_CASE("verify exits 1 on a trajectory through a building and names it", "[ap
   // Straight through the scene's first building, north-bound at constant velocity, at half its
   // height: a collision whatever the layout.
   const uavrhc::Scene sc = uavrhc::load_scene(scene("paper_scene_one.json"));
-  const Eigen::AlignedBox3d box = sc.buildings.at(0).mesh.bounds();
+  const Eigen::AlignedBox3d box = sc.world.buildings.at(0).mesh.bounds();
   const Eigen::Vector3d c = box.center();
   const double half = box.sizes().y() / 2 + 6.0;
   uavrhc::Trajectory t;
@@ -183,7 +183,7 @@ TEST_CASE("verify exits 1 on a trajectory through a building and names it", "[ap
   uavrhc::write_trajectory_csv(file, t);
   const CliResult r = run_cli("verify " + scene("paper_scene_one.json") + " " + file.string());
   CHECK(r.status == 1);
-  CHECK_THAT(r.out, Catch::Contains("COLLISION") && Catch::Contains(sc.buildings[0].name));
+  CHECK_THAT(r.out, Catch::Contains("COLLISION") && Catch::Contains(sc.world.buildings[0].name));
 }
 
 TEST_CASE("an unreachable goal ends as not reached with exit 1", "[app][cli][run]") {

@@ -12,4 +12,4 @@ cmake -S "$source_dir/tests/consumer" -B "$scratch/build" -DCMAKE_PREFIX_PATH="$
 cmake --build "$scratch/build" -j2 > "$scratch/build.log"
 out=$("$scratch/build/consumer" "$source_dir/scenes/paper_scene_one.json")
 echo "$out"
-[ "$out" = "paper-scene-one: 6 buildings, 6 boxes" ]
+[ "$out" = "paper-scene-one: 6 buildings, 6 boxes; strategies: full fixed adaptive fuel realtime" ]

@@ -12,7 +12,7 @@
 
 #include "world/error.h"
 #include "world/mesh_import.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "world/error.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -2,7 +2,7 @@
 uavrhc_add_test(hardening_test SOURCES hardening_test.cpp
   LIBS uavrhc::planner uavrhc::world nlohmann_json::nlohmann_json)
 uavrhc_add_test(hardening_cli_test SOURCES hardening_cli_test.cpp
-  LIBS uavrhc::world nlohmann_json::nlohmann_json)
+  LIBS uavrhc::planner uavrhc::world nlohmann_json::nlohmann_json)
 target_compile_definitions(hardening_cli_test PRIVATE UAVRHC_EXE="$<TARGET_FILE:uavrhc>")
 add_dependencies(hardening_cli_test uavrhc)
 uavrhc_add_test(thread_test SOURCES thread_test.cpp LIBS uavrhc::planner uavrhc::world)

@@ -20,7 +20,7 @@
 #include "world/kinematics.h"
 #include "world/mesh_import.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace fs = std::filesystem;
@@ -136,7 +136,7 @@ TEST_CASE("a scene nested 100,000 deep is refused before the JSON library recurs
   // In a field, and brackets inside strings do not count.
   json ok = json::parse(scene_text());
   ok["name"] = std::string(500, '[');
-  CHECK(parse(ok.dump()).name.size() == 500);
+  CHECK(parse(ok.dump()).world.name.size() == 500);
 }
 
 TEST_CASE("1e400 names the file", "[hardening][scene]") {

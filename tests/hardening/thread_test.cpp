@@ -10,7 +10,7 @@
 #include "planner/planner.h"
 #include "planner/strategy.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace {
 

@@ -12,9 +12,9 @@
 #include "planner/strategy.h"
 #include "planner/receding_horizon.h"
 #include "test_support.h"
-#include "world/city_generator.h"
+#include "planner/city_generator.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 using namespace uavrhc;
 using uavrhc::test::boxes;
@@ -96,12 +96,12 @@ TEST_CASE("cost-to-go through a gap equals the hand-computed detour", "[planner]
       {Eigen::Vector3d(90, 40, -1), Eigen::Vector3d(101, 60, 11)}};
   const Eigen::Vector3d goal(20, 80, 5), from(20, 20, 5);
   Scene l1 = scene_with(goal, Metric::kL1);
-  l1.start.position = from;
+  l1.mission.start.position = from;
   const CostToGo g1(l1, wall);
   // 1-norm: 60 out to x = 80, 60 back, 60 north.
   CHECK(*g1.cost_from(from) == Approx(180.0).margin(1e-4));
   Scene linf = scene_with(goal, Metric::kLimits);
-  linf.start.position = from;
+  linf.mission.start.position = from;
   const CostToGo ginf(linf, wall);
   // inf-norm: 60 to (80, 40), 20 through the gap, 60 to the goal.
   CHECK(*ginf.cost_from(from) == Approx(140.0).margin(1e-4));
@@ -161,7 +161,7 @@ TEST_CASE("recursive feasibility: at v_max toward a wall, N = 2..5 never end inf
           "[planner][cost_to_go][rest]") {
   // Start at full speed 25 m from a wall that hides the goal.
   Scene s = open_scene({0, 0, 0}, {120, 120, 10}, {60, 10, 5}, {60, 100, 5});
-  s.start.velocity = {0, 10, 0};
+  s.mission.start.velocity = {0, 10, 0};
   s.planner.max_steps = 60;
   const ObstacleSet wall = boxes({{Eigen::Vector3d(20, 35, -1), Eigen::Vector3d(100, 45, 11)}});
   int flights = 0;
@@ -206,7 +206,7 @@ TEST_CASE("every plan ends at rest and the adaptive horizon shrinks one step at 
   }
   CHECK(inflight > 3);
   // A plan from the start with the rest condition ends with zero velocity.
-  const HorizonSolve h = solve_horizon(s, o, s.start, 0, 6, {}, SolveContext{});
+  const HorizonSolve h = solve_horizon(s, o, s.mission.start, 0, 6, {}, SolveContext{});
   REQUIRE(h.plan);
   CHECK(h.plan->states.back().velocity.norm() < 1e-6);
 }
@@ -224,21 +224,21 @@ TEST_CASE("street-grid cities are reproducible, walled and connected", "[planner
     StreetCityOptions o;
     o.seed = seed;
     const Scene a = generate_street_city(o), b = generate_street_city(o);
-    REQUIRE(a.buildings.size() == b.buildings.size());
-    for (std::size_t i = 0; i < a.buildings.size(); ++i) {
-      CHECK(a.buildings[i].mesh.bounds().min() == b.buildings[i].mesh.bounds().min());
-      CHECK(a.buildings[i].mesh.bounds().max() == b.buildings[i].mesh.bounds().max());
-      walls += a.buildings[i].name.rfind("wall_", 0) == 0;
+    REQUIRE(a.world.buildings.size() == b.world.buildings.size());
+    for (std::size_t i = 0; i < a.world.buildings.size(); ++i) {
+      CHECK(a.world.buildings[i].mesh.bounds().min() == b.world.buildings[i].mesh.bounds().min());
+      CHECK(a.world.buildings[i].mesh.bounds().max() == b.world.buildings[i].mesh.bounds().max());
+      walls += a.world.buildings[i].name.rfind("wall_", 0) == 0;
     }
     const ObstacleSet boxes_of_a = extract_obstacles(a);
     REQUIRE_NOTHROW(validate_query(a, boxes_of_a));
     const CostToGo graph(a, avoidance_boxes(a, boxes_of_a, PlannerLevers{}));
-    const auto cost = graph.cost_from(a.start.position);
+    const auto cost = graph.cost_from(a.mission.start.position);
     REQUIRE(cost);  // the walls never disconnect the streets
-    const double straight = (a.goal.position - a.start.position).lpNorm<1>();
+    const double straight = (a.mission.goal.position - a.mission.start.position).lpNorm<1>();
     CHECK(*cost >= straight - 1e-6);
     // The graph's path is clear of every box.
-    check_clear(graph.path_from(a.start.position), graph.boxes());
+    check_clear(graph.path_from(a.mission.start.position), graph.boxes());
   }
   CHECK(walls > 10);
 }

@@ -45,7 +45,7 @@ TEST_CASE("CBC's optimum of P(0, N) equals glpsol's on random scenes", "[planner
     for (Avoidance mode : {Avoidance::kSegments, Avoidance::kSamples}) {
       s.planner.avoidance = mode;
       const int n = 4 + static_cast<int>(seed % 5);  // N = 4..8 keeps glpsol fast
-      const HorizonProblem p(s, o, s.start, n);
+      const HorizonProblem p(s, o, s.mission.start, n);
       const MilpSolution r = solve_with_cbc(p.model(), CbcOptions{});
       REQUIRE(r.status == SolveStatus::kOptimal);
       const bool use_mps = seed % 2 == 1;
@@ -56,7 +56,7 @@ TEST_CASE("CBC's optimum of P(0, N) equals glpsol's on random scenes", "[planner
                    << p.binaries() << (use_mps ? " (MPS)" : " (LP)"));
       CHECK(r.objective == Approx(g).epsilon(1e-6));
       // The planner's path: constraint generation over the merged boxes, split variables.
-      const HorizonSolve h = solve_horizon(s, o, s.start, 0, n, {}, SolveContext{});
+      const HorizonSolve h = solve_horizon(s, o, s.mission.start, 0, n, {}, SolveContext{});
       REQUIRE(h.record.status == SolveStatus::kOptimal);
       CHECK(h.record.objective == Approx(g).epsilon(1e-6));
       ++compared;

@@ -12,7 +12,7 @@ using namespace uavrhc;
 namespace {
 
 double solve_optimum(const Scene& s, const ObstacleSet& o, int n) {
-  const HorizonProblem p(s, o, s.start, n);
+  const HorizonProblem p(s, o, s.mission.start, n);
   const MilpSolution r = solve_with_cbc(p.model(), CbcOptions{});
   REQUIRE(r.status == SolveStatus::kOptimal);
   return r.objective;
@@ -49,7 +49,7 @@ TEST_CASE("reachable boxes contain every simulated trajectory", "[planner][horiz
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   State x0;
   x0.velocity = Eigen::Vector3d(7, -3, 0);
-  const auto reach = reachable_boxes(x0, 10, s.vehicle, 1.0, s.map);
+  const auto reach = reachable_boxes(x0, 10, s.mission.vehicle, 1.0, s.world.map);
   for (int trial = 0; trial < 500; ++trial) {
     Eigen::Vector3d p = x0.position, v = x0.velocity;
     for (int i = 1; i <= 10; ++i) {
@@ -73,10 +73,10 @@ TEST_CASE("pruned optimised formulation has the baseline's optimum", "[planner][
       const int n = 5 + static_cast<int>(seed % 4);
       s.planner.formulation = Formulation::kOptimised;
       const double opt = solve_optimum(s, o, n);
-      const HorizonProblem pruned(s, o, s.start, n);
+      const HorizonProblem pruned(s, o, s.mission.start, n);
       s.planner.formulation = Formulation::kBaseline;
       const double base = solve_optimum(s, o, n);
-      const HorizonProblem full(s, o, s.start, n);
+      const HorizonProblem full(s, o, s.mission.start, n);
       INFO("seed " << seed << " mode " << to_string(mode) << " N " << n);
       CHECK(opt == Approx(base).epsilon(1e-6));
       CHECK(pruned.binaries() <= full.binaries());
@@ -88,13 +88,13 @@ TEST_CASE("segments keep chords clear and cost at least as much as samples",
           "[planner][horizon]") {
   // A thin wall the sample-only plan can cut a corner of.
   Scene s = test::open_scene({0, 0, 0}, {60, 60, 10}, {5, 5, 0}, {50, 50, 0});
-  s.map.max().z() = 0.0;  // planar
+  s.world.map.max().z() = 0.0;  // planar
   const ObstacleSet o = test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(20, 20, -5),
                                                          Eigen::Vector3d(30, 30, 5))});
   s.planner.avoidance = Avoidance::kSamples;
   const double samples = solve_optimum(s, o, 10);
   s.planner.avoidance = Avoidance::kSegments;
-  const HorizonProblem p(s, o, s.start, 10);
+  const HorizonProblem p(s, o, s.mission.start, 10);
   const MilpSolution r = solve_with_cbc(p.model(), CbcOptions{});
   REQUIRE(r.status == SolveStatus::kOptimal);
   CHECK(r.objective >= samples - 1e-6);
@@ -155,9 +155,9 @@ TEST_CASE("constraint generation defers pairs and reports the ones a plan crosse
   Scene s = test::open_scene({0, 0, 0}, {60, 60, 20}, {2, 2, 0}, {55, 52, 5});
   const ObstacleSet o = test::boxes({box(20, 15, -1, 35, 40, 25)});
   const int n = 12;
-  const HorizonProblem whole(s, o, s.start, n);
+  const HorizonProblem whole(s, o, s.mission.start, n);
   const PairSet none(1, n);
-  const HorizonProblem relaxed(s, o, s.start, n, PlannerLevers{}, &none);
+  const HorizonProblem relaxed(s, o, s.mission.start, n, PlannerLevers{}, &none);
   CHECK(relaxed.binaries() == 0);
   CHECK(relaxed.deferred() > 0);
   const MilpSolution free_flight = solve_with_cbc(relaxed.model(), CbcOptions{});

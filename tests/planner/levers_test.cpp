@@ -34,7 +34,7 @@ TEST_CASE("every speed lever leaves the optimum of P(k, N) unchanged", "[planner
       s.planner.avoidance = mode;
       const int n = 6 + static_cast<int>(seed % 3);
       // The second step of a run: P(1, N) with the shifted first plan as the MIP start.
-      const HorizonSolve first = solve_horizon(s, o, s.start, 0, n, {}, SolveContext{});
+      const HorizonSolve first = solve_horizon(s, o, s.mission.start, 0, n, {}, SolveContext{});
       REQUIRE(first.plan);
       const State x1 = first.plan->states[1];
       const auto guess = shifted_guess(*first.plan, 1, n);

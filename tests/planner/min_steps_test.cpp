@@ -43,8 +43,8 @@ TEST_CASE("1-D rest-to-rest M_min matches the bang-bang count", "[planner][min_s
     for (int trial = 0; trial < 8; ++trial) {
       const double d = dist(rng);
       Scene s = test::open_scene({-200, -10, -10}, {200, 10, 10}, {0, 0, 0}, {d, 0, 0});
-      s.vehicle.v_max = v_max;
-      s.vehicle.a_max = a_max;
+      s.mission.vehicle.v_max = v_max;
+      s.mission.vehicle.a_max = a_max;
       s.planner.dt = dt;
       INFO("d = " << d << " v_max = " << v_max << " a_max = " << a_max << " dt = " << dt);
       CHECK(minimum_steps(s) == brute_force_steps(d, v_max, a_max, dt));
@@ -54,7 +54,7 @@ TEST_CASE("1-D rest-to-rest M_min matches the bang-bang count", "[planner][min_s
   // 0,5,10,5,0 (m = 4) covers 2.5+7.5+7.5+2.5 = 20 m; m = 5: 0,5,10,10,5,0 covers 30 m.
   Scene s = test::open_scene({-50, -50, -50}, {50, 50, 50}, {0, 0, 0}, {30, 0, 0});
   CHECK(minimum_steps(s) == 5);
-  s.goal.position.x() = 30.5;
+  s.mission.goal.position.x() = 30.5;
   CHECK(minimum_steps(s) == 6);
 }
 
@@ -100,6 +100,6 @@ TEST_CASE("poly limits: the polytope is inscribed in the ball and contains its s
   // Poly is stricter than inf: at least as many steps.
   Scene s = test::open_scene({-70, -70, -70}, {70, 70, 70}, {0, 0, 0}, {40, 40, 0});
   const int inf_steps = minimum_steps(s);
-  s.vehicle.limit_norm = LimitNorm::kPoly;
+  s.mission.vehicle.limit_norm = LimitNorm::kPoly;
   CHECK(minimum_steps(s) >= inf_steps);
 }

@@ -47,7 +47,7 @@ TEST_CASE("paper scene one: the paper's qualitative findings", "[planner][paper]
     CHECK_FALSE(small.arrival_step);
     CHECK_THAT(small.reason, Catch::Contains("no progress"));
     // Trapped means it ends far from the goal, not just short of it.
-    CHECK((small.trajectory.samples.back().position - s.goal.position).norm() > 20.0);
+    CHECK((small.trajectory.samples.back().position - s.mission.goal.position).norm() > 20.0);
   }
 
   {  // Smaller N: higher cost and later arrival (never better, and strictly worse from the

@@ -117,8 +117,8 @@ TEST_CASE("bad input: horizon 0, zero time limit, inevitable collision, walled-i
 
   // Moving at v_max straight at a wall 3 m away: no input avoids it.
   Scene crash = s;
-  crash.start.position = Eigen::Vector3d(11, 25, 5);
-  crash.start.velocity = Eigen::Vector3d(10, 0, 0);
+  crash.mission.start.position = Eigen::Vector3d(11, 25, 5);
+  crash.mission.start.velocity = Eigen::Vector3d(10, 0, 0);
   const RunResult c = run(crash, o, "fixed", 5);
   CHECK_FALSE(c.reached);
   CHECK_THAT(c.reason, Catch::Contains("infeasible (N = ") && Catch::Contains("(k = 0)"));

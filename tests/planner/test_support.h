@@ -13,20 +13,20 @@
 #include "planner/planner.h"
 #include "planner/strategy.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace uavrhc::test {
 
 inline Scene open_scene(const Eigen::Vector3d& map_min, const Eigen::Vector3d& map_max,
                         const Eigen::Vector3d& start, const Eigen::Vector3d& goal) {
   Scene s;
-  s.name = "test";
-  s.map = Eigen::AlignedBox3d(map_min, map_max);
-  s.start.position = start;
-  s.goal.position = goal;
-  s.vehicle.v_max = 10.0;
-  s.vehicle.a_max = 5.0;
-  s.vehicle.radius = 0.5;
+  s.world.name = "test";
+  s.world.map = Eigen::AlignedBox3d(map_min, map_max);
+  s.mission.start.position = start;
+  s.mission.goal.position = goal;
+  s.mission.vehicle.v_max = 10.0;
+  s.mission.vehicle.a_max = 5.0;
+  s.mission.vehicle.radius = 0.5;
   s.planner.time_limit_s = 60.0;
   return s;
 }
@@ -52,7 +52,7 @@ inline std::pair<Scene, ObstacleSet> random_scene(unsigned seed) {
     const Eigen::Vector3d lo(5 + 40 * u01(rng), 5 + 40 * u01(rng), -1.0);
     const Eigen::Vector3d size(4 + 12 * u01(rng), 4 + 12 * u01(rng), 6 + 16 * u01(rng));
     const Eigen::AlignedBox3d b(lo, lo + size);
-    if (b.exteriorDistance(s.start.position) < 2.0 || b.exteriorDistance(s.goal.position) < 2.0) {
+    if (b.exteriorDistance(s.mission.start.position) < 2.0 || b.exteriorDistance(s.mission.goal.position) < 2.0) {
       continue;
     }
     list.push_back(b);
@@ -64,12 +64,12 @@ inline std::pair<Scene, ObstacleSet> random_scene(unsigned seed) {
 inline void check_invariants(const Scene& s, const ObstacleSet& o, const RunResult& r) {
   const auto& t = r.trajectory.samples;
   REQUIRE(!t.empty());
-  CHECK((t.front().position - s.start.position).norm() < 1e-12);
+  CHECK((t.front().position - s.mission.start.position).norm() < 1e-12);
   const double dt = s.planner.dt;
   for (std::size_t k = 0; k < t.size(); ++k) {
-    CHECK(t[k].velocity.lpNorm<Eigen::Infinity>() <= s.vehicle.v_max + 1e-6);
-    CHECK(t[k].acceleration.lpNorm<Eigen::Infinity>() <= s.vehicle.a_max + 1e-6);
-    CHECK(s.map.exteriorDistance(t[k].position) <= 1e-6);
+    CHECK(t[k].velocity.lpNorm<Eigen::Infinity>() <= s.mission.vehicle.v_max + 1e-6);
+    CHECK(t[k].acceleration.lpNorm<Eigen::Infinity>() <= s.mission.vehicle.a_max + 1e-6);
+    CHECK(s.world.map.exteriorDistance(t[k].position) <= 1e-6);
     if (k + 1 == t.size()) break;
     const Eigen::Vector3d p = t[k].position + dt * t[k].velocity + 0.5 * dt * dt * t[k].acceleration;
     const Eigen::Vector3d v = t[k].velocity + dt * t[k].acceleration;
@@ -86,11 +86,11 @@ inline void check_invariants(const Scene& s, const ObstacleSet& o, const RunResu
     }
   }
   if (r.reached) {
-    CHECK((t.back().position - s.goal.position).lpNorm<Eigen::Infinity>() <=
+    CHECK((t.back().position - s.mission.goal.position).lpNorm<Eigen::Infinity>() <=
           s.planner.goal_tol_position + 1e-9);
     CHECK(r.arrival_step == static_cast<int>(t.size()) - 1);
   }
-  CHECK(r.cost == Approx(trajectory_cost(r.trajectory, s.goal, s.planner.weights)));
+  CHECK(r.cost == Approx(trajectory_cost(r.trajectory, s.mission.goal, s.planner.weights)));
 }
 
 /// Runs one strategy with default options (N for fixed).

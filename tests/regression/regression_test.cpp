@@ -27,7 +27,7 @@
 #include "planner/strategy.h"
 #include "world/collision_check.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 using namespace uavrhc;
 namespace fs = std::filesystem;
@@ -145,10 +145,10 @@ SceneRuns plan_and_verify(const std::string& relative, Avoidance avoidance, doub
   const ObstacleSet obstacles = extract_obstacles(scene);
   validate_query(scene, obstacles);
 
-  const CollisionChecker real_checker(scene.buildings);
+  const CollisionChecker real_checker(scene.world.buildings);
   const CollisionChecker box_checker = raw_box_checker(obstacles.boxes);
   VerificationOptions vo;
-  vo.radius = scene.vehicle.radius;
+  vo.radius = scene.mission.vehicle.radius;
   vo.max_contacts = 1000000;  // count every contact, not only the first hundred
 
   for (int i = 0; i < kStrategyCount; ++i) {
@@ -181,7 +181,7 @@ SceneRuns plan_and_verify(const std::string& relative, Avoidance avoidance, doub
 void print_table(const std::string& relative, Avoidance avoidance, const SceneRuns& runs) {
   std::ostringstream s;
   s << "\n"
-    << relative << " (" << runs.scene.buildings.size() << " buildings), " << to_string(avoidance)
+    << relative << " (" << runs.scene.world.buildings.size() << " buildings), " << to_string(avoidance)
     << " avoidance, time limit " << runs.scene.planner.time_limit_s << " s/solve\n";
   s << "  strategy   reached  M    solves at_limit  contacts(real) contacts(boxes)  "
        "min_clear_m  plan_s  verify_s\n";
@@ -203,7 +203,7 @@ void print_table(const std::string& relative, Avoidance avoidance, const SceneRu
 void check_flown(const std::string& context, const Scene& scene, const Outcome& o) {
   INFO(context);
   REQUIRE(!o.result.trajectory.empty());
-  CHECK((o.result.trajectory.samples.front().position - scene.start.position).norm() < 1e-9);
+  CHECK((o.result.trajectory.samples.front().position - scene.mission.start.position).norm() < 1e-9);
   double max_error = 0.0;
   CHECK(o.result.trajectory.first_dynamics_violation(1e-6, &max_error) == -1);
 }

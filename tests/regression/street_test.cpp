@@ -9,10 +9,10 @@
 #include "planner/planner.h"
 #include "planner/strategy.h"
 #include "skip.h"
-#include "world/city_generator.h"
+#include "planner/city_generator.h"
 #include "world/collision_check.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 using namespace uavrhc;
 namespace fs = std::filesystem;
@@ -30,9 +30,9 @@ void fly_and_verify(const std::string& name, Scene scene) {
   scene.planner.time_limit_s = kTestTimeLimit;
   scene.planner.preflight_time_limit_s = kTestTimeLimit;
   const ObstacleSet obstacles = extract_obstacles(scene);
-  const CollisionChecker checker(scene.buildings);
+  const CollisionChecker checker(scene.world.buildings);
   VerificationOptions vo;
-  vo.radius = scene.vehicle.radius;
+  vo.radius = scene.mission.vehicle.radius;
   int flights = 0;
   for (const bool adaptive : {false, true}) {
     const RunResult r =
@@ -81,6 +81,6 @@ TEST_CASE("street level: generated street-grid cities", "[regression][street]") 
   for (std::uint32_t seed : {1u, 2u, 3u}) {
     StreetCityOptions o;
     o.seed = seed;
-    fly_and_verify(generate_street_city(o).name, generate_street_city(o));
+    fly_and_verify(generate_street_city(o).world.name, generate_street_city(o));
   }
 }

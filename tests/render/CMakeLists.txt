@@ -1,7 +1,7 @@
 uavrhc_add_test(render_test
   SOURCES image_test.cpp offscreen_context_test.cpp scene_view_test.cpp chart_test.cpp
           viewer_html_test.cpp
-  LIBS uavrhc::render uavrhc::world nlohmann_json::nlohmann_json)
+  LIBS uavrhc::render uavrhc::planner uavrhc::world nlohmann_json::nlohmann_json)
 
 # The interactive viewer in a real browser (headless Chromium, SwiftShader WebGL): a fixture
 # writes scene one's comparison once; each case starts Chromium (~3 s) and reports skipped

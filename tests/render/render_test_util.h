@@ -9,7 +9,7 @@
 
 #include "render/image.h"
 #include "world/mesh.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace uavrhc::test {
@@ -18,17 +18,17 @@ namespace uavrhc::test {
 /// start (5, 5, 10) to the goal (95, 75, 10).
 inline Scene two_building_scene() {
   Scene scene;
-  scene.name = "render-test";
-  scene.map = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(100, 80, 40));
+  scene.world.name = "render-test";
+  scene.world.map = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(100, 80, 40));
   Building a;
   a.name = "a";
   a.mesh = box_mesh(Eigen::AlignedBox3d(Eigen::Vector3d(55, 5, 0), Eigen::Vector3d(70, 25, 25)));
   Building b;
   b.name = "b";
   b.mesh = box_mesh(Eigen::AlignedBox3d(Eigen::Vector3d(20, 50, 0), Eigen::Vector3d(35, 70, 30)));
-  scene.buildings = {a, b};
-  scene.start.position = {5, 5, 10};
-  scene.goal.position = {95, 75, 10};
+  scene.world.buildings = {a, b};
+  scene.mission.start.position = {5, 5, 10};
+  scene.mission.goal.position = {95, 75, 10};
   return scene;
 }
 

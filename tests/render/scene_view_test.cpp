@@ -21,13 +21,14 @@ constexpr int kTol = 4;  // 8-bit rounding of the float colours, with margin
 
 RenderRequest request_for(const uavrhc::Scene& scene, View view, int w = 800, int h = 600) {
   RenderRequest request;
-  request.scene = &scene;
+  request.world = &scene.world;
+  request.mission = &scene.mission;
   request.view = view;
   request.width = w;
   request.height = h;
   request.title = "Render test";
   request.paths.push_back(
-      {uavrhc::test::fly(scene.start.position, scene.goal.position), "Straight", std::nullopt});
+      {uavrhc::test::fly(scene.mission.start.position, scene.mission.goal.position), "Straight", std::nullopt});
   return request;
 }
 
@@ -73,9 +74,9 @@ TEST_CASE("start, goal, path, building and background land where the camera says
   REQUIRE(image.width == 800);
   REQUIRE(image.height == 600);
 
-  CHECK(colour_distance(image, project(camera, scene.start.position), uavrhc::start_color()) <=
+  CHECK(colour_distance(image, project(camera, scene.mission.start.position), uavrhc::start_color()) <=
         kTol);
-  CHECK(colour_distance(image, project(camera, scene.goal.position), uavrhc::goal_color()) <= kTol);
+  CHECK(colour_distance(image, project(camera, scene.mission.goal.position), uavrhc::goal_color()) <= kTol);
   const auto& samples = request.paths[0].trajectory.samples;
   const auto& mid = samples[samples.size() / 2].position;
   CHECK(colour_distance(image, project(camera, mid), uavrhc::path_palette(0)) <= kTol);
@@ -157,8 +158,8 @@ TEST_CASE("render requests are checked", "[render][scene]") {
   const uavrhc::Scene scene = uavrhc::test::two_building_scene();
   RenderRequest request = request_for(scene, View::kTop);
   RenderRequest no_scene = request;
-  no_scene.scene = nullptr;
-  REQUIRE_THROWS_WITH(uavrhc::render_scene(no_scene), Catch::Contains("scene is null"));
+  no_scene.world = nullptr;
+  REQUIRE_THROWS_WITH(uavrhc::render_scene(no_scene), Catch::Contains("world or mission is null"));
   RenderRequest bad_size = request;
   bad_size.width = 0;
   REQUIRE_THROWS_WITH(uavrhc::render_scene(bad_size), Catch::Contains("expected positive"));

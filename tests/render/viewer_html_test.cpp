@@ -71,11 +71,12 @@ TEST_CASE("viewer_html embeds the scene, deterministically and self-contained",
           "[render][viewer]") {
   uavrhc::Scene scene = uavrhc::test::two_building_scene();
   // Vertices off the millimetre grid, to see the quantisation.
-  for (auto& v : scene.buildings[0].mesh.vertices) v += Eigen::Vector3d(0.00031, -0.00042, 0.0);
+  for (auto& v : scene.world.buildings[0].mesh.vertices) v += Eigen::Vector3d(0.00031, -0.00042, 0.0);
   ViewerRequest request;
-  request.scene = &scene;
+  request.world = &scene.world;
+  request.mission = &scene.mission;
   request.paths.push_back(
-      {uavrhc::test::fly(scene.start.position, scene.goal.position), "Straight", std::nullopt});
+      {uavrhc::test::fly(scene.mission.start.position, scene.mission.goal.position), "Straight", std::nullopt});
   uavrhc::TriangleMesh ground =
       uavrhc::box_mesh(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(100, 80, 0)));
   request.terrain = {ground};
@@ -110,7 +111,7 @@ TEST_CASE("viewer_html embeds the scene, deterministically and self-contained",
     }
     for (std::uint32_t i : indices) CHECK(i < decoded.size());
     int matched = 0;
-    for (const auto& b : scene.buildings) {
+    for (const auto& b : scene.world.buildings) {
       for (const auto& v : b.mesh.vertices) {
         double best = 1e9;
         for (const auto& w : decoded) best = std::min(best, (v - w).lpNorm<Eigen::Infinity>());
@@ -151,9 +152,10 @@ TEST_CASE("viewer_html keeps labels inside their script and rejects bad requests
           "[render][viewer]") {
   uavrhc::Scene scene = uavrhc::test::two_building_scene();
   ViewerRequest request;
-  request.scene = &scene;
+  request.world = &scene.world;
+  request.mission = &scene.mission;
   const std::string plain = uavrhc::viewer_html(request);
-  request.paths.push_back({uavrhc::test::fly(scene.start.position, scene.goal.position),
+  request.paths.push_back({uavrhc::test::fly(scene.mission.start.position, scene.mission.goal.position),
                            "</script><script>alert(1)</script>", std::nullopt});
   request.title = "<b>title</b> {{DATA}}";
   const std::string html = uavrhc::viewer_html(request);
@@ -162,8 +164,8 @@ TEST_CASE("viewer_html keeps labels inside their script and rejects bad requests
   CHECK(html.find("<title>&lt;b&gt;title&lt;/b&gt; {{DATA}}</title>") != std::string::npos);
 
   SECTION("no scene") {
-    request.scene = nullptr;
-    REQUIRE_THROWS_WITH(uavrhc::viewer_html(request), Catch::Contains("scene is null"));
+    request.world = nullptr;
+    REQUIRE_THROWS_WITH(uavrhc::viewer_html(request), Catch::Contains("world or mission is null"));
   }
   SECTION("an empty path") {
     request.paths.push_back({uavrhc::Trajectory{}, "empty", std::nullopt});

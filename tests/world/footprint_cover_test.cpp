@@ -19,7 +19,7 @@
 #include "world/cover_measure.h"
 #include "world/error.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Eigen::AlignedBox3d;
@@ -149,17 +149,17 @@ TriangleMesh l_prism(double angle, const Vector3d& offset, double height) {
 Scene street_scene(const std::vector<Piece>& slabs, CoverMode cover, const Vector3d& start,
                    const Vector3d& goal) {
   Scene s;
-  s.name = "rotated-street";
-  s.map = AlignedBox3d(Vector3d(-40, -5, 0), Vector3d(40, 45, 10));
+  s.world.name = "rotated-street";
+  s.world.map = AlignedBox3d(Vector3d(-40, -5, 0), Vector3d(40, 45, 10));
   for (std::size_t i = 0; i < slabs.size(); ++i) {
     Building b;
     b.name = "slab" + std::to_string(i);
     b.mesh = slabs[i].mesh();
-    s.buildings.push_back(b);
+    s.world.buildings.push_back(b);
   }
-  s.obstacles.cover = cover;
-  s.start.position = start;
-  s.goal.position = goal;
+  s.world.obstacles.cover = cover;
+  s.mission.start.position = start;
+  s.mission.goal.position = goal;
   s.planner.time_limit_s = 60;
   return s;
 }
@@ -195,9 +195,9 @@ TEST_CASE("a 45-degree slab: covered, within 1 m, and its street stays open", "[
   RunOptions options;
   const RunResult run = run_strategy({"full"}, open, obstacles, options);
   REQUIRE(run.reached);
-  const CollisionChecker checker(open.buildings);
+  const CollisionChecker checker(open.world.buildings);
   VerificationOptions vo;
-  vo.radius = open.vehicle.radius;
+  vo.radius = open.mission.vehicle.radius;
   const VerificationReport report = checker.verify(run.trajectory, vo);
   CHECK(report.collision_free);
   // It flew down the street: every sample between the slabs (local y in (8, 16)).
@@ -287,7 +287,7 @@ TEST_CASE("footprint covers of the real tiles hold every triangle point", "[worl
     int buildings = 0;
     long points = 0;
     std::vector<AlignedBox3d> all;
-    for (const Building& b : scene.buildings) {
+    for (const Building& b : scene.world.buildings) {
       if (b.terrain) continue;
       const FootprintCover cover = footprint_cover(b.mesh, 1.0);
       ++buildings;
@@ -325,7 +325,7 @@ TEST_CASE("footprint covers of the real tiles hold every triangle point", "[worl
     // The solid's cross-section at 5 m (an independent rasteriser) lies in the boxes.
     std::vector<Building> only_buildings;
     AlignedBox3d tile;
-    for (const Building& b : scene.buildings) {
+    for (const Building& b : scene.world.buildings) {
       if (b.terrain) continue;
       only_buildings.push_back(b);
       tile.extend(b.mesh.bounds());
@@ -335,8 +335,8 @@ TEST_CASE("footprint covers of the real tiles hold every triangle point", "[worl
     CHECK(at.uncovered_m2 == 0.0);
 
     // The planner's boxes (touching buildings covered together) over the whole tile.
-    scene.obstacles.cover = CoverMode::kFootprint;
-    scene.map = AlignedBox3d(tile.min() - Vector3d(1, 1, 1), tile.max() + Vector3d(1, 1, 1));
+    scene.world.obstacles.cover = CoverMode::kFootprint;
+    scene.world.map = AlignedBox3d(tile.min() - Vector3d(1, 1, 1), tile.max() + Vector3d(1, 1, 1));
     const ObstacleSet set = extract_obstacles(scene);
     REQUIRE(set.boxes.size() > 500);
     constexpr double kBucket = 10.0;

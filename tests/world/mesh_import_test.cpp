@@ -19,7 +19,7 @@
 
 #include "skip.h"
 #include "world/error.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;

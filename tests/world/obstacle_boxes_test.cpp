@@ -11,7 +11,7 @@
 
 #include "world/error.h"
 #include "world/mesh.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -157,14 +157,14 @@ TEST_CASE("decomposition is conservative on arbitrary triangles", "[world][boxes
 
 TEST_CASE("extract_obstacles clips, drops, extends, removes and inflates", "[world][boxes]") {
   Scene scene;
-  scene.file = "x.json";
-  scene.map = box(0, 0, 0, 100, 100, 50);
-  scene.vehicle.radius = 0.5;
-  scene.vehicle.a_max = 5.0;
+  scene.world.file = "x.json";
+  scene.world.map = box(0, 0, 0, 100, 100, 50);
+  scene.mission.vehicle.radius = 0.5;
+  scene.mission.vehicle.a_max = 5.0;
   scene.planner.dt = 1.0;
   scene.planner.margin = 0.25;
   scene.planner.avoidance = uavrhc::Avoidance::kSegments;
-  scene.buildings = {
+  scene.world.buildings = {
       building("a", box(10, 10, 0, 20, 20, 30)), building("b", box(150, 10, 0, 160, 20, 30)),
       building("c", box(90, 40, 5, 110, 60, 70)), building("d", box(12, 12, 0.3, 18, 18, 10)),
       building("e", box(40, 40, -5, 50, 50, 20))};
@@ -196,33 +196,33 @@ TEST_CASE("extract_obstacles clips, drops, extends, removes and inflates", "[wor
     CHECK(uavrhc::planner_inflation(scene) == Approx(0.75));
   }
   SECTION("validate_query") {
-    scene.start.position = Vector3d(5, 5, 5);
-    scene.goal.position = Vector3d(70, 70, 10);
+    scene.mission.start.position = Vector3d(5, 5, 5);
+    scene.mission.goal.position = Vector3d(70, 70, 10);
     REQUIRE_NOTHROW(uavrhc::validate_query(scene, set));
-    scene.start.position = Vector3d(8.625, 15, 5);  // on the inflated face: allowed
+    scene.mission.start.position = Vector3d(8.625, 15, 5);  // on the inflated face: allowed
     REQUIRE_NOTHROW(uavrhc::validate_query(scene, set));
     scene.planner.time_limit_s = 0.0;  // a solver status, not an input error
     REQUIRE_NOTHROW(uavrhc::validate_query(scene, set));
-    scene.start.position = Vector3d(9, 15, 0);
+    scene.mission.start.position = Vector3d(9, 15, 0);
     REQUIRE_THROWS_WITH(uavrhc::validate_query(scene, set),
                         "x.json: /start/position: (9, 15, 0) lies inside building 'a' (inflated "
                         "by 1.375 m); move it or shrink the radius");
-    scene.start.position = Vector3d(5, 5, 5);
-    scene.goal.position = Vector3d(70, 120, 10);
+    scene.mission.start.position = Vector3d(5, 5, 5);
+    scene.mission.goal.position = Vector3d(70, 120, 10);
     REQUIRE_THROWS_WITH(uavrhc::validate_query(scene, set),
                         Contains("x.json: /goal/position: (70, 120, 10) lies outside the map"));
-    scene.goal.position = Vector3d(70, 70, 10);
-    scene.vehicle.v_max = 0.0;
+    scene.mission.goal.position = Vector3d(70, 70, 10);
+    scene.mission.vehicle.v_max = 0.0;
     REQUIRE_THROWS_WITH(uavrhc::validate_query(scene, set),
                         "x.json: /vehicle/v_max: expected a positive number, got 0");
-    scene.vehicle.v_max = 10.0;
-    scene.vehicle.a_max = -1.0;
+    scene.mission.vehicle.v_max = 10.0;
+    scene.mission.vehicle.a_max = -1.0;
     REQUIRE_THROWS_WITH(uavrhc::validate_query(scene, set), Contains("/vehicle/a_max"));
-    scene.vehicle.a_max = 5.0;
+    scene.mission.vehicle.a_max = 5.0;
     scene.planner.dt = 0.0;
     REQUIRE_THROWS_WITH(uavrhc::validate_query(scene, set), Contains("/planner/dt"));
     scene.planner.dt = 1.0;
-    scene.vehicle.radius = -0.1;
+    scene.mission.vehicle.radius = -0.1;
     REQUIRE_THROWS_WITH(uavrhc::validate_query(scene, set), Contains("/vehicle/radius"));
   }
 }
@@ -247,20 +247,20 @@ TEST_CASE("box invariants on every shipped scene", "[world][boxes][scenes]") {
     if (city && !have_cities) continue;
     INFO(file.string());
     const Scene scene = uavrhc::load_scene(file);
-    REQUIRE_FALSE(scene.buildings.empty());
+    REQUIRE_FALSE(scene.world.buildings.empty());
     if (city) {
       ++checked_cities;
       // Terrain entries (Den Haag's ground) are not buildings.
-      const auto buildings = std::count_if(scene.buildings.begin(), scene.buildings.end(),
+      const auto buildings = std::count_if(scene.world.buildings.begin(), scene.world.buildings.end(),
                                            [](const Building& b) { return !b.terrain; });
       CHECK(static_cast<std::size_t>(buildings) ==
             expected_buildings.at(file.filename().string()));
     }
-    for (const Building& b : scene.buildings) {
+    for (const Building& b : scene.world.buildings) {
       if (b.terrain) continue;
       INFO(b.name);
-      const auto boxes = uavrhc::decompose_building(b.mesh, scene.obstacles);
-      REQUIRE(static_cast<int>(boxes.size()) <= std::max(1, scene.obstacles.boxes_per_building));
+      const auto boxes = uavrhc::decompose_building(b.mesh, scene.world.obstacles);
+      REQUIRE(static_cast<int>(boxes.size()) <= std::max(1, scene.world.obstacles.boxes_per_building));
       require_covers(b.mesh, boxes);
     }
     const uavrhc::ObstacleSet set = uavrhc::extract_obstacles(scene);

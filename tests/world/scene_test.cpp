@@ -5,7 +5,7 @@
 
 #include "world/error.h"
 #include "world/file_io.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using uavrhc::Error;
@@ -35,15 +35,15 @@ std::string with(const std::string& from, const std::string& to) {
 
 TEST_CASE("a valid scene parses with its defaults", "[world][scene]") {
   const uavrhc::Scene scene = parse_scene(kValid, "scenes/x.json");
-  CHECK(scene.name == "t");
-  CHECK(scene.map.min() == Eigen::Vector3d(0, 0, 0));
-  CHECK(scene.map.max() == Eigen::Vector3d(100, 100, 50));
-  REQUIRE(scene.buildings.size() == 1);
-  CHECK(scene.buildings[0].name == "tower");
-  CHECK(scene.buildings[0].mesh.triangles.size() == 12);
-  CHECK(scene.buildings[0].mesh.bounds().max() == Eigen::Vector3d(60, 60, 30));
-  CHECK(scene.goal.velocity == Eigen::Vector3d::Zero());
-  CHECK(scene.vehicle.limit_norm == uavrhc::LimitNorm::kInf);
+  CHECK(scene.world.name == "t");
+  CHECK(scene.world.map.min() == Eigen::Vector3d(0, 0, 0));
+  CHECK(scene.world.map.max() == Eigen::Vector3d(100, 100, 50));
+  REQUIRE(scene.world.buildings.size() == 1);
+  CHECK(scene.world.buildings[0].name == "tower");
+  CHECK(scene.world.buildings[0].mesh.triangles.size() == 12);
+  CHECK(scene.world.buildings[0].mesh.bounds().max() == Eigen::Vector3d(60, 60, 30));
+  CHECK(scene.mission.goal.velocity == Eigen::Vector3d::Zero());
+  CHECK(scene.mission.vehicle.limit_norm == uavrhc::LimitNorm::kInf);
   // Defaults documented in the README.
   CHECK(scene.planner.avoidance == uavrhc::Avoidance::kSegments);
   CHECK(scene.planner.formulation == uavrhc::Formulation::kOptimised);
@@ -52,14 +52,14 @@ TEST_CASE("a valid scene parses with its defaults", "[world][scene]") {
   CHECK(scene.planner.adaptive.w_dis == 0.6);
   CHECK(!scene.planner.adaptive.n_ref.has_value());
   CHECK(scene.planner.adaptive.n_min == 1);
-  CHECK(scene.obstacles.boxes_per_building == 1);
+  CHECK(scene.world.obstacles.boxes_per_building == 1);
 }
 
 TEST_CASE("the shipped paper scenes load", "[world][scene]") {
   for (const char* name : {"paper_scene_one.json", "paper_scene_two.json"}) {
     const uavrhc::Scene scene = uavrhc::load_scene(fs::path(UAVRHC_SCENES_DIR) / name);
     INFO(name);
-    CHECK(scene.buildings.size() == (std::string(name) == "paper_scene_one.json" ? 6u : 11u));
+    CHECK(scene.world.buildings.size() == (std::string(name) == "paper_scene_one.json" ? 6u : 11u));
   }
 }
 

@@ -15,7 +15,7 @@
 #include "world/collision_check.h"
 #include "world/footprint_cover.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Eigen::AlignedBox3d;
@@ -144,8 +144,8 @@ TEST_CASE("a plan over a terrain hill never goes under it", "[world][terrain]") 
     "planner": {"time_limit_s": 60}
   })";
   const Scene scene = load_scene(dir / "hill.json");
-  REQUIRE(scene.buildings.size() == 1);
-  REQUIRE(scene.buildings[0].terrain);
+  REQUIRE(scene.world.buildings.size() == 1);
+  REQUIRE(scene.world.buildings[0].terrain);
   const ObstacleSet obstacles = extract_obstacles(scene);
   REQUIRE(obstacles.terrain_boxes > 5);
   CHECK(obstacles.terrain_boxes == static_cast<int>(obstacles.boxes.size()));
@@ -153,9 +153,9 @@ TEST_CASE("a plan over a terrain hill never goes under it", "[world][terrain]") 
   RunOptions options;
   const RunResult run = run_strategy({"full"}, scene, obstacles, options);
   REQUIRE(run.reached);
-  const CollisionChecker checker(scene.buildings);
+  const CollisionChecker checker(scene.world.buildings);
   VerificationOptions vo;
-  vo.radius = scene.vehicle.radius;
+  vo.radius = scene.mission.vehicle.radius;
   CHECK(checker.verify(run.trajectory, vo).collision_free);
   // Every sample above the triangulated surface by more than the vehicle's radius; the samples
   // near the summit had to climb.
@@ -164,7 +164,7 @@ TEST_CASE("a plan over a terrain hill never goes under it", "[world][terrain]") 
     const std::optional<double> ground = surface_z(hill, s.position.x(), s.position.y());
     REQUIRE(ground.has_value());
     INFO("sample " << s.position.transpose() << ", ground " << *ground);
-    CHECK(s.position.z() > *ground + scene.vehicle.radius);
+    CHECK(s.position.z() > *ground + scene.mission.vehicle.radius);
     highest = std::max(highest, s.position.z());
   }
   CHECK(highest > 4.0);
@@ -180,8 +180,8 @@ TEST_CASE("malformed meshes load, with their defects counted", "[world][mesh]") 
       << " \"obstacles\": {\"cover\": \"footprint\"},"
       << " \"start\": {\"position\": [-5, 15, 5]}, \"goal\": {\"position\": [95, 15, 5]}}";
   const Scene scene = load_scene(dir / "malformed.json");
-  REQUIRE(scene.buildings.size() == 5);
-  CHECK(scene.import_stats.degenerate_triangles == 1);
+  REQUIRE(scene.world.buildings.size() == 5);
+  CHECK(scene.world.import_stats.degenerate_triangles == 1);
   const ObstacleSet set = extract_obstacles(scene);
   CHECK(set.defects.boundary_edges == 4);
   CHECK(set.defects.duplicate_vertices == 1);
@@ -191,8 +191,8 @@ TEST_CASE("malformed meshes load, with their defects counted", "[world][mesh]") 
   CHECK(set.solids_parity == 1);
   CHECK(set.solids_winding == 3);
   // Every building is covered: each vertex in one of its boxes.
-  for (std::size_t i = 0; i < scene.buildings.size(); ++i) {
-    const Building& b = scene.buildings[i];
+  for (std::size_t i = 0; i < scene.world.buildings.size(); ++i) {
+    const Building& b = scene.world.buildings[i];
     const FootprintCover cover = footprint_cover(b.mesh, 1.0);
     INFO("building " << b.name);
     REQUIRE_FALSE(cover.boxes.empty());
@@ -203,7 +203,7 @@ TEST_CASE("malformed meshes load, with their defects counted", "[world][mesh]") 
     }
   }
   // The open box (no bottom) is read as the volume under its roof down to its base.
-  CHECK(inside_solid(scene.buildings[0].mesh, SolidRule::kUnderSurface, Vector3d(3, 2.5, 2)));
+  CHECK(inside_solid(scene.world.buildings[0].mesh, SolidRule::kUnderSurface, Vector3d(3, 2.5, 2)));
 }
 
 TEST_CASE("obstacles fields: defaults and errors", "[world][scene]") {
@@ -211,15 +211,15 @@ TEST_CASE("obstacles fields: defaults and errors", "[world][scene]") {
       R"({"map": {"min": [0, 0, 0], "max": [10, 10, 10]}, "start": {"position": [1, 1, 1]},
           "goal": {"position": [9, 9, 9]})";
   const Scene d = parse_scene(base + "}", "s.json");
-  CHECK(d.obstacles.cover == CoverMode::kBbox);
-  CHECK(d.obstacles.max_error_m == 1.0);
-  CHECK(d.obstacles.terrain_cell_m == 5.0);
+  CHECK(d.world.obstacles.cover == CoverMode::kBbox);
+  CHECK(d.world.obstacles.max_error_m == 1.0);
+  CHECK(d.world.obstacles.terrain_cell_m == 5.0);
   const Scene f = parse_scene(
       base + R"(, "obstacles": {"cover": "footprint", "max_error_m": 0.5, "terrain_cell_m": 2}})",
       "s.json");
-  CHECK(f.obstacles.cover == CoverMode::kFootprint);
-  CHECK(f.obstacles.max_error_m == 0.5);
-  CHECK(f.obstacles.terrain_cell_m == 2.0);
+  CHECK(f.world.obstacles.cover == CoverMode::kFootprint);
+  CHECK(f.world.obstacles.max_error_m == 0.5);
+  CHECK(f.world.obstacles.terrain_cell_m == 2.0);
   REQUIRE_THROWS_WITH(parse_scene(base + R"(, "obstacles": {"cover": "hull"}})", "s.json"),
                       Catch::Matchers::Contains("s.json: /obstacles/cover: expected one of "
                                                 "\"bbox\", \"footprint\""));

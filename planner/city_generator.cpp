@@ -1,4 +1,4 @@
-#include "world/city_generator.h"
+#include "planner/city_generator.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,11 +12,11 @@ namespace uavrhc {
 
 Scene generate_city(const CityOptions& o) {
   Scene scene;
-  scene.name = fmt::format("city-{}-seed{}", o.buildings, o.seed);
-  scene.map = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0),
+  scene.world.name = fmt::format("city-{}-seed{}", o.buildings, o.seed);
+  scene.world.map = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0),
                                   Eigen::Vector3d(o.size_x, o.size_y, o.ceiling));
-  scene.start.position = {5, 5, 0};
-  scene.goal.position = {o.size_x - 5, o.size_y - 5, 20};
+  scene.mission.start.position = {5, 5, 0};
+  scene.mission.goal.position = {o.size_x - 5, o.size_y - 5, 20};
 
   // A grid with enough cells for the buildings plus the two kept free at the corners.
   const int cells_needed = o.buildings + 2;
@@ -58,7 +58,7 @@ Scene generate_city(const CityOptions& o) {
     b.name = fmt::format("g{:03d}", index);
     b.source_index = index;
     b.mesh = box_mesh(Eigen::AlignedBox3d(Eigen::Vector3d(x0, y0, 0), Eigen::Vector3d(x0 + w, y0 + d, h)));
-    scene.buildings.push_back(std::move(b));
+    scene.world.buildings.push_back(std::move(b));
     ++index;
   }
   return scene;
@@ -66,16 +66,16 @@ Scene generate_city(const CityOptions& o) {
 
 Scene generate_street_city(const StreetCityOptions& o) {
   Scene scene;
-  scene.name = fmt::format("street-grid-{}x{}-seed{}", o.blocks_x, o.blocks_y, o.seed);
+  scene.world.name = fmt::format("street-grid-{}x{}-seed{}", o.blocks_x, o.blocks_y, o.seed);
   const double pitch = o.block + o.street;
   const double size_x = o.street + o.blocks_x * pitch, size_y = o.street + o.blocks_y * pitch;
-  scene.map = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0),
+  scene.world.map = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0),
                                   Eigen::Vector3d(size_x, size_y, o.ceiling));
   auto crossing = [&](int i, int j) {
     return Eigen::Vector3d(o.street / 2 + i * pitch, o.street / 2 + j * pitch, o.ceiling / 2);
   };
-  scene.start.position = crossing(0, 0);
-  scene.goal.position = crossing(o.blocks_x, o.blocks_y);
+  scene.mission.start.position = crossing(0, 0);
+  scene.mission.goal.position = crossing(o.blocks_x, o.blocks_y);
   // As the street scenes of the real tiles: cost-to-go, adaptive N in [5, 12], 1 s per solve.
   scene.planner.terminal_cost = TerminalCost::kCostToGo;
   scene.planner.time_limit_s = 1.0;
@@ -92,7 +92,7 @@ Scene generate_street_city(const StreetCityOptions& o) {
     b.name = name;
     b.source_index = index++;
     b.mesh = box_mesh(box);
-    scene.buildings.push_back(std::move(b));
+    scene.world.buildings.push_back(std::move(b));
   };
   for (int j = 0; j < o.blocks_y; ++j) {
     for (int i = 0; i < o.blocks_x; ++i) {

@@ -2,7 +2,7 @@
 
 #include <cstdint>
 
-#include "world/scene.h"
+#include "planner/scene.h"
 
 namespace uavrhc {
 

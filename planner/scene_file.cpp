@@ -1,4 +1,4 @@
-#include "world/scene.h"
+#include "planner/scene.h"
 
 #include <cmath>
 #include <map>
@@ -142,14 +142,13 @@ class Node {
     for (std::size_t i = 0; i < 3; ++i) v[static_cast<int>(i)] = element(i).in_range(-limit, limit);
     return v;
   }
-  template <typename Enum>
-  Enum choice(const std::vector<std::pair<std::string, Enum>>& options) const {
-    std::string names;
-    for (const auto& [name, value] : options) {
-      names += (names.empty() ? "" : ", ") + ("\"" + name + "\"");
-      if (value_.is_string() && value_.get<std::string>() == name) return value;
+  // One of the enum's names (its table beside the enum).
+  template <typename Enum, std::size_t N>
+  Enum choice(const EnumName<Enum> (&table)[N]) const {
+    if (value_.is_string()) {
+      if (const auto e = value_named(table, value_.get<std::string>())) return *e;
     }
-    expected("one of " + names);
+    expected("one of " + quoted_names(table));
   }
 
  private:
@@ -188,8 +187,7 @@ void read_vehicle(Node node, Vehicle* vehicle) {
   if (node.has("v_max")) vehicle->v_max = node.at("v_max").in_range(1e-2, 1e3);
   if (node.has("a_max")) vehicle->a_max = node.at("a_max").in_range(1e-2, 1e3);
   if (node.has("limit_norm")) {
-    vehicle->limit_norm = node.at("limit_norm").choice<LimitNorm>(
-        {{"inf", LimitNorm::kInf}, {"poly", LimitNorm::kPoly}});
+    vehicle->limit_norm = node.at("limit_norm").choice(kLimitNormNames);
   }
   if (node.has("poly_facets")) vehicle->poly_facets = node.at("poly_facets").integer(4, 64);
   node.finish();
@@ -206,20 +204,17 @@ void read_planner(Node node, PlannerSettings* p) {
     w.finish();
   }
   if (node.has("avoidance")) {
-    p->avoidance = node.at("avoidance").choice<Avoidance>(
-        {{"segments", Avoidance::kSegments}, {"samples", Avoidance::kSamples}});
+    p->avoidance = node.at("avoidance").choice(kAvoidanceNames);
   }
   if (node.has("formulation")) {
-    p->formulation = node.at("formulation").choice<Formulation>(
-        {{"optimised", Formulation::kOptimised}, {"baseline", Formulation::kBaseline}});
+    p->formulation = node.at("formulation").choice(kFormulationNames);
   }
   if (node.has("time_limit_s")) p->time_limit_s = node.at("time_limit_s").in_range(0, 86400);
   if (node.has("preflight_time_limit_s")) {
     p->preflight_time_limit_s = node.at("preflight_time_limit_s").in_range(0, 86400);
   }
   if (node.has("terminal_cost")) {
-    p->terminal_cost = node.at("terminal_cost").choice<TerminalCost>(
-        {{"goal", TerminalCost::kGoal}, {"cost_to_go", TerminalCost::kCostToGo}});
+    p->terminal_cost = node.at("terminal_cost").choice(kTerminalCostNames);
   }
   if (node.has("terminal_rest")) p->terminal_rest = node.at("terminal_rest").boolean();
   if (node.has("cost_to_go")) {
@@ -227,7 +222,7 @@ void read_planner(Node node, PlannerSettings* p) {
     using Metric = CostToGoSettings::Metric;
     if (c.has("metric")) {
       p->cost_to_go.metric =
-          c.at("metric").choice<Metric>({{"l1", Metric::kL1}, {"limits", Metric::kLimits}});
+          c.at("metric").choice(CostToGoSettings::kMetricNames);
     }
     if (c.has("cell_m")) {
       p->cost_to_go.cell_m = c.at("cell_m").in_range(0, 100);
@@ -280,8 +275,7 @@ void read_planner(Node node, PlannerSettings* p) {
 void read_obstacles(Node node, ObstacleSettings* o) {
   node.object();
   if (node.has("cover")) {
-    o->cover = node.at("cover").choice<CoverMode>(
-        {{"bbox", CoverMode::kBbox}, {"footprint", CoverMode::kFootprint}});
+    o->cover = node.at("cover").choice(kCoverModeNames);
   }
   // Bounded below: the cover's raster and the height field grow with the inverse square.
   if (node.has("max_error_m")) {
@@ -334,7 +328,8 @@ MeshSource read_mesh_source(Node node, const std::filesystem::path& scene_dir) {
     }
   }
   if (node.has("up_axis")) {
-    src.up_axis = node.at("up_axis").choice<char>({{"z", 'z'}, {"y", 'y'}});
+    static constexpr EnumName<char> kUpAxes[] = {{'z', "z"}, {'y', "y"}};
+    src.up_axis = node.at("up_axis").choice(kUpAxes);
   }
   if (node.has("origin")) src.origin = node.at("origin").vec3(kMaxMeshOffset);
   if (node.has("translate")) src.translate = node.at("translate").vec3(kMaxMeshOffset);
@@ -349,11 +344,46 @@ MeshSource read_mesh_source(Node node, const std::filesystem::path& scene_dir) {
   }
   if (node.has("terrain")) src.terrain = node.at("terrain").boolean();
   if (node.has("split")) {
-    src.split = node.at("split").choice<SplitMode>(
-        {{"mesh", SplitMode::kMesh}, {"node", SplitMode::kNode}, {"component", SplitMode::kComponent}});
+    src.split = node.at("split").choice(kSplitModeNames);
   }
   node.finish();
   return src;
+}
+
+
+// The `buildings` list: boxes, and mesh entries imported (terrain entries flagged).
+void read_buildings(Node list, const std::filesystem::path& file, World* world) {
+  if (!list.value().is_array()) list.expected("an array of buildings");
+  const std::filesystem::path scene_dir = file.has_parent_path() ? file.parent_path() : ".";
+  for (std::size_t i = 0; i < list.value().size(); ++i) {
+    Node entry = list.element(i).object();
+    const bool is_mesh = entry.value().contains("mesh");
+    const bool is_box = entry.value().contains("box");
+    if (is_mesh == is_box) {
+      entry.fail("expected exactly one of \"mesh\" (a mesh file) or \"box\" ({\"min\", \"max\"})");
+    }
+    if (is_box) {
+      Building b;
+      b.name = entry.has("name") ? entry.at("name").string() : fmt::format("box{}", i);
+      b.mesh = box_mesh(read_box(entry.at("box")));
+      b.source_index = static_cast<int>(i);
+      entry.finish();
+      world->buildings.push_back(std::move(b));
+      continue;
+    }
+    const MeshSource src = read_mesh_source(entry, scene_dir);
+    std::vector<Building> imported;
+    try {
+      imported = import_mesh(src, &world->import_stats);
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: {}/mesh: {}", file.string(), entry.pointer(), e.what()));
+    }
+    for (Building& b : imported) {
+      b.source_index = static_cast<int>(i);
+      b.terrain = src.terrain;
+      world->buildings.push_back(std::move(b));
+    }
+  }
 }
 
 }  // namespace
@@ -368,51 +398,19 @@ Scene parse_scene(const std::string& json_text, const std::filesystem::path& fil
     throw Error(fmt::format("{}: not valid JSON: {}", file_name, e.what()));
   }
   Scene scene;
-  scene.file = file;
+  World& world = scene.world;
+  Mission& mission = scene.mission;
+  world.file = file;
   Node top(root, file_name, "");
   top.object();
-  scene.name = top.has("name") ? top.at("name").string() : file.stem().string();
-  scene.map = read_box(top.at("map"));
-  if (top.has("vehicle")) read_vehicle(top.at("vehicle"), &scene.vehicle);
-  scene.start = read_state(top.at("start"));
-  scene.goal = read_state(top.at("goal"));
+  world.name = top.has("name") ? top.at("name").string() : file.stem().string();
+  world.map = read_box(top.at("map"));
+  if (top.has("vehicle")) read_vehicle(top.at("vehicle"), &mission.vehicle);
+  mission.start = read_state(top.at("start"));
+  mission.goal = read_state(top.at("goal"));
   if (top.has("planner")) read_planner(top.at("planner"), &scene.planner);
-  if (top.has("obstacles")) read_obstacles(top.at("obstacles"), &scene.obstacles);
-
-  const std::filesystem::path scene_dir = file.has_parent_path() ? file.parent_path() : ".";
-  if (top.has("buildings")) {
-    Node list = top.at("buildings");
-    if (!list.value().is_array()) list.expected("an array of buildings");
-    for (std::size_t i = 0; i < list.value().size(); ++i) {
-      Node entry = list.element(i).object();
-      const bool is_mesh = entry.value().contains("mesh");
-      const bool is_box = entry.value().contains("box");
-      if (is_mesh == is_box) {
-        entry.fail("expected exactly one of \"mesh\" (a mesh file) or \"box\" ({\"min\", \"max\"})");
-      }
-      if (is_box) {
-        Building b;
-        b.name = entry.has("name") ? entry.at("name").string() : fmt::format("box{}", i);
-        b.mesh = box_mesh(read_box(entry.at("box")));
-        b.source_index = static_cast<int>(i);
-        entry.finish();
-        scene.buildings.push_back(std::move(b));
-        continue;
-      }
-      const MeshSource src = read_mesh_source(entry, scene_dir);
-      std::vector<Building> imported;
-      try {
-        imported = import_mesh(src, &scene.import_stats);
-      } catch (const Error& e) {
-        throw Error(fmt::format("{}: {}/mesh: {}", file_name, entry.pointer(), e.what()));
-      }
-      for (Building& b : imported) {
-        b.source_index = static_cast<int>(i);
-        b.terrain = src.terrain;
-        scene.buildings.push_back(std::move(b));
-      }
-    }
-  }
+  if (top.has("obstacles")) read_obstacles(top.at("obstacles"), &world.obstacles);
+  if (top.has("buildings")) read_buildings(top.at("buildings"), file, &world);
   top.finish();
   return scene;
 }
@@ -422,28 +420,6 @@ Scene load_scene(const std::filesystem::path& file) {
     throw Error(fmt::format("{}: scene file not found", file.string()));
   }
   return parse_scene(read_file(file), file);
-}
-
-std::string to_string(LimitNorm norm) { return norm == LimitNorm::kInf ? "inf" : "poly"; }
-std::string to_string(Avoidance avoidance) {
-  return avoidance == Avoidance::kSamples ? "samples" : "segments";
-}
-std::string to_string(Formulation formulation) {
-  return formulation == Formulation::kOptimised ? "optimised" : "baseline";
-}
-std::string to_string(CoverMode cover) {
-  return cover == CoverMode::kBbox ? "bbox" : "footprint";
-}
-std::string to_string(TerminalCost cost) {
-  return cost == TerminalCost::kGoal ? "goal" : "cost_to_go";
-}
-std::string to_string(SplitMode split) {
-  switch (split) {
-    case SplitMode::kMesh: return "mesh";
-    case SplitMode::kNode: return "node";
-    case SplitMode::kComponent: return "component";
-  }
-  return "mesh";
 }
 
 }  // namespace uavrhc
