@@ -79,9 +79,9 @@
 namespace uavrhc {
 namespace {
 
-constexpr double kMaxCoordinate = 1e7;               // m
-constexpr double kMaxTrajectorySpeed = 1e5;          // m/s
-constexpr double kMaxTrajectoryAcceleration = 1e6;   // m/s^2
+constexpr double kMaxCoordinate = 1e7;              // m
+constexpr double kMaxTrajectorySpeed = 1e5;         // m/s
+constexpr double kMaxTrajectoryAcceleration = 1e6;  // m/s^2
 
 using Vec3 = Eigen::Vector3d;
 using MeshBvh = fcl::BVHModel<fcl::OBBRSSd>;
@@ -435,11 +435,11 @@ CollisionChecker::CollisionChecker(const std::vector<Building>& buildings)
     for (std::size_t v = 0; v < building.mesh.vertices.size(); ++v) {
       // Checked before FCL sees them: NaN vertices crashed its AABB tree and hid triangles.
       if (!(building.mesh.vertices[v].cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
-        throw Error(fmt::format("collision check: building '{}' vertex {} is ({}, {}, {}): "
-                                "expected finite coordinates within +-{:g} m",
-                                building.name, v, building.mesh.vertices[v].x(),
-                                building.mesh.vertices[v].y(), building.mesh.vertices[v].z(),
-                                kMaxCoordinate));
+        throw Error(fmt::format(
+            "collision check: building '{}' vertex {} is ({}, {}, {}): "
+            "expected finite coordinates within +-{:g} m",
+            building.name, v, building.mesh.vertices[v].x(), building.mesh.vertices[v].y(),
+            building.mesh.vertices[v].z(), kMaxCoordinate));
       }
     }
     Obstacle obstacle;
@@ -518,10 +518,10 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
     if (!(s.position.cwiseAbs().maxCoeff() <= kMaxCoordinate) ||
         !(s.velocity.cwiseAbs().maxCoeff() <= kMaxTrajectorySpeed) ||
         !(s.acceleration.cwiseAbs().maxCoeff() <= kMaxTrajectoryAcceleration)) {
-      throw Error(fmt::format("collision check: trajectory sample k = {} lies beyond +-{:g} m, "
-                              "+-{:g} m/s or +-{:g} m/s^2",
-                              s.k, kMaxCoordinate, kMaxTrajectorySpeed,
-                              kMaxTrajectoryAcceleration));
+      throw Error(
+          fmt::format("collision check: trajectory sample k = {} lies beyond +-{:g} m, "
+                      "+-{:g} m/s or +-{:g} m/s^2",
+                      s.k, kMaxCoordinate, kMaxTrajectorySpeed, kMaxTrajectoryAcceleration));
     }
   }
 
@@ -812,16 +812,16 @@ void check_flight_limits(const Trajectory& trajectory, const FlightLimits& limit
           if (s.acceleration[j] != 0.0) {
             const double tau = -s.velocity[j] / s.acceleration[j];
             if (tau > 0 && tau < dt) {
-              const double pe = s.position[j] + s.velocity[j] * tau +
-                                0.5 * s.acceleration[j] * tau * tau;
+              const double pe =
+                  s.position[j] + s.velocity[j] * tau + 0.5 * s.acceleration[j] * tau * tau;
               lo = std::min(lo, pe);
               hi = std::max(hi, pe);
             }
           }
           slack += std::abs(s.acceleration[j]) * dt * dt / 8;
         }
-        const bool sample_out = s.position[j] < map.min()[j] - 1e-6 ||
-                                s.position[j] > map.max()[j] + 1e-6;
+        const bool sample_out =
+            s.position[j] < map.min()[j] - 1e-6 || s.position[j] > map.max()[j] + 1e-6;
         if (sample_out || lo < map.min()[j] - slack || hi > map.max()[j] + slack) {
           report->within_limits = false;
           report->limit_violation = fmt::format(

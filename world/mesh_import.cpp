@@ -184,9 +184,10 @@ void check_ascii_ply(const std::filesystem::path& path, const std::string& heade
     words >> word;
     if (word != "ply" && word != "format" && word != "comment" && word != "obj_info" &&
         word != "element" && word != "property" && !word.empty()) {
-      throw Error(fmt::format("{}: PLY header line \"{}\": expected ply, format, comment, "
-                              "obj_info, element or property",
-                              path.string(), line.substr(0, 60)));
+      throw Error(
+          fmt::format("{}: PLY header line \"{}\": expected ply, format, comment, "
+                      "obj_info, element or property",
+                      path.string(), line.substr(0, 60)));
     }
     if (word == "format") {
       std::string f;
@@ -216,8 +217,8 @@ void check_ascii_ply(const std::filesystem::path& path, const std::string& heade
       for (bool list : e.is_list) {
         double n = 0;
         if (!(body >> n)) {
-          throw Error(fmt::format("{}: PLY body ends inside element '{}' {} of {}",
-                                  path.string(), e.name, i, e.count));
+          throw Error(fmt::format("{}: PLY body ends inside element '{}' {} of {}", path.string(),
+                                  e.name, i, e.count));
         }
         if (!list) continue;
         if (!(n >= 0 && n <= 1e6 && std::floor(n) == n)) {
@@ -251,9 +252,10 @@ FileContent read_content(const std::filesystem::path& path) {
     const std::size_t end = head.find("end_header");
     if (head.rfind("ply", 0) != 0 || end == std::string::npos ||
         (end > 0 && head[end - 1] != '\n' && head[end - 1] != '\r')) {
-      throw Error(fmt::format("{}: expected a PLY file: \"ply\" then a header ending in an "
-                              "\"end_header\" line within the first 64 KiB",
-                              path.string()));
+      throw Error(
+          fmt::format("{}: expected a PLY file: \"ply\" then a header ending in an "
+                      "\"end_header\" line within the first 64 KiB",
+                      path.string()));
     }
     check_ascii_ply(path, head.substr(0, end));
   }
@@ -442,10 +444,10 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
     if (part.triangles.empty()) continue;
     for (const std::string* name : {&part.mesh_name, &part.node_name}) {
       if (name->size() > internal::kMaxMeshNameLength) {
-        throw Error(fmt::format("{}: a mesh or node name of {} characters (\"{}...\"): expected "
-                                "at most {}",
-                                path.string(), name->size(), name->substr(0, 20),
-                                internal::kMaxMeshNameLength));
+        throw Error(fmt::format(
+            "{}: a mesh or node name of {} characters (\"{}...\"): expected "
+            "at most {}",
+            path.string(), name->size(), name->substr(0, 20), internal::kMaxMeshNameLength));
       }
     }
     const auto matches = [&](const std::regex& re) {
@@ -473,18 +475,19 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
     std::vector<int> index_of(part.positions.size());
     for (std::size_t v = 0; v < part.positions.size(); ++v) {
       if (!part.positions[v].allFinite()) {
-        throw Error(fmt::format("{}: mesh '{}': vertex {} is ({}, {}, {}): expected finite "
-                                "numbers",
-                                path.string(), base_name(part), v, part.positions[v].x(),
-                                part.positions[v].y(), part.positions[v].z()));
+        throw Error(
+            fmt::format("{}: mesh '{}': vertex {} is ({}, {}, {}): expected finite "
+                        "numbers",
+                        path.string(), base_name(part), v, part.positions[v].x(),
+                        part.positions[v].y(), part.positions[v].z()));
       }
       const Eigen::Vector3d p = a * part.positions[v] + b;
       if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
-        throw Error(fmt::format("{}: mesh '{}': vertex {} lies at ({:g}, {:g}, {:g}) after the "
-                                "transform (scale {}, origin, translate): expected coordinates "
-                                "within +-{:g} m",
-                                path.string(), base_name(part), v, p.x(), p.y(), p.z(),
-                                unit_factor, kMaxCoordinate));
+        throw Error(fmt::format(
+            "{}: mesh '{}': vertex {} lies at ({:g}, {:g}, {:g}) after the "
+            "transform (scale {}, origin, translate): expected coordinates "
+            "within +-{:g} m",
+            path.string(), base_name(part), v, p.x(), p.y(), p.z(), unit_factor, kMaxCoordinate));
       }
       auto [w, fresh] = weld.emplace(p, static_cast<int>(inst.mesh.vertices.size()));
       if (fresh) inst.mesh.vertices.push_back(p);
@@ -584,12 +587,13 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
     buildings.push_back(std::move(b));
   }
   if (buildings.empty()) {
-    throw Error(fmt::format("{}: no triangles to build a building from ({} meshes read, {} removed "
-                            "by include/exclude/materials, {} zero-area triangles): expected a "
-                            "mesh file with at least one triangle",
-                            path.string(), st.meshes_read - before.meshes_read,
-                            st.meshes_filtered - before.meshes_filtered,
-                            st.degenerate_triangles - before.degenerate_triangles));
+    throw Error(
+        fmt::format("{}: no triangles to build a building from ({} meshes read, {} removed "
+                    "by include/exclude/materials, {} zero-area triangles): expected a "
+                    "mesh file with at least one triangle",
+                    path.string(), st.meshes_read - before.meshes_read,
+                    st.meshes_filtered - before.meshes_filtered,
+                    st.degenerate_triangles - before.degenerate_triangles));
   }
   return buildings;
 }

@@ -1,11 +1,11 @@
 #include "world/trajectory.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "world/error.h"
 #include "world/file_io.h"
@@ -53,8 +53,8 @@ int Trajectory::first_dynamics_violation(double tol, double* max_error) const {
     const TrajectorySample& n = samples[i + 1];
     const Eigen::Vector3d p = s.position + s.velocity * dt + 0.5 * s.acceleration * dt * dt;
     const Eigen::Vector3d v = s.velocity + s.acceleration * dt;
-    const double err = std::max((p - n.position).cwiseAbs().maxCoeff(),
-                                (v - n.velocity).cwiseAbs().maxCoeff());
+    const double err =
+        std::max((p - n.position).cwiseAbs().maxCoeff(), (v - n.velocity).cwiseAbs().maxCoeff());
     worst = std::max(worst, err);
     if (err > tol && first < 0) first = static_cast<int>(i + 1);
   }
@@ -84,11 +84,13 @@ Trajectory parse_trajectory_csv(std::string text, const std::string& name, doubl
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
-  if (!std::getline(in, line)) throw Error(fmt::format("{}: empty file, expected the header {}", name, kHeader));
+  if (!std::getline(in, line)) {
+    throw Error(fmt::format("{}: empty file, expected the header {}", name, kHeader));
+  }
   ++line_no;
   if (trim(line) != kHeader) {
-    throw Error(fmt::format("{}: line 1: expected the header '{}', got '{}'", name, kHeader,
-                            trim(line)));
+    throw Error(
+        fmt::format("{}: line 1: expected the header '{}', got '{}'", name, kHeader, trim(line)));
   }
   Trajectory trajectory;
   while (std::getline(in, line)) {
@@ -96,8 +98,8 @@ Trajectory parse_trajectory_csv(std::string text, const std::string& name, doubl
     if (trim(line).empty()) continue;
     const auto fields = split_csv(trim(line));
     if (static_cast<int>(fields.size()) != kColumns) {
-      throw Error(fmt::format("{}: line {}: expected {} comma-separated columns ({}), got {}",
-                              name, line_no, kColumns, kHeader, fields.size()));
+      throw Error(fmt::format("{}: line {}: expected {} comma-separated columns ({}), got {}", name,
+                              line_no, kColumns, kHeader, fields.size()));
     }
     double values[kColumns];
     for (int c = 0; c < kColumns; ++c) {
@@ -119,18 +121,23 @@ Trajectory parse_trajectory_csv(std::string text, const std::string& name, doubl
     TrajectorySample s;
     const int expected_k = static_cast<int>(trajectory.samples.size());
     if (values[0] != expected_k) {
-      throw Error(fmt::format("{}: line {}: column 'k': expected {} (rows are consecutive steps "
-                              "from 0), got {}", name, line_no, expected_k, fields[0]));
+      throw Error(
+          fmt::format("{}: line {}: column 'k': expected {} (rows are consecutive steps "
+                      "from 0), got {}",
+                      name, line_no, expected_k, fields[0]));
     }
     s.k = expected_k;
     for (int c = 1; c < kColumns; ++c) {
-      const double limit = c == 1 ? kMaxTime : c <= 4 ? kMaxPosition : c <= 7 ? kMaxVelocity
-                                                                          : kMaxAcceleration;
+      const double limit = c == 1   ? kMaxTime
+                           : c <= 4 ? kMaxPosition
+                           : c <= 7 ? kMaxVelocity
+                                    : kMaxAcceleration;
       if (!(std::abs(values[c]) <= limit)) {
-        throw Error(fmt::format("{}: line {}: column '{}': expected a number in [{:g}, {:g}], "
-                                "got {}",
-                                name, line_no, split_csv(kHeader)[static_cast<std::size_t>(c)],
-                                -limit, limit, trim(fields[static_cast<std::size_t>(c)])));
+        throw Error(
+            fmt::format("{}: line {}: column '{}': expected a number in [{:g}, {:g}], "
+                        "got {}",
+                        name, line_no, split_csv(kHeader)[static_cast<std::size_t>(c)], -limit,
+                        limit, trim(fields[static_cast<std::size_t>(c)])));
       }
     }
     s.t = values[1];
@@ -146,15 +153,18 @@ Trajectory parse_trajectory_csv(std::string text, const std::string& name, doubl
   if (samples.size() >= 2) {
     trajectory.dt = samples[1].t - samples[0].t;
     if (!(trajectory.dt >= 1e-6)) {
-      throw Error(fmt::format("{}: line 3: column 't': expected t to increase by at least 1e-6 s "
-                              "per row (dt), got dt = {}",
-                              name, trajectory.dt));
+      throw Error(
+          fmt::format("{}: line 3: column 't': expected t to increase by at least 1e-6 s "
+                      "per row (dt), got dt = {}",
+                      name, trajectory.dt));
     }
     for (std::size_t i = 1; i < samples.size(); ++i) {
       const double expected = samples[0].t + static_cast<double>(i) * trajectory.dt;
       if (std::abs(samples[i].t - expected) > 1e-6 * std::max(1.0, std::abs(expected))) {
-        throw Error(fmt::format("{}: line {}: column 't': expected {} (uniform steps of dt = {}), "
-                                "got {}", name, i + 2, expected, trajectory.dt, samples[i].t));
+        throw Error(
+            fmt::format("{}: line {}: column 't': expected {} (uniform steps of dt = {}), "
+                        "got {}",
+                        name, i + 2, expected, trajectory.dt, samples[i].t));
       }
     }
   }
@@ -169,8 +179,8 @@ Trajectory parse_trajectory_csv(std::string text, const std::string& name, doubl
         "{}: line {} (k = {}): the state does not follow from the previous row by the "
         "double-integrator dynamics (p' = p + v dt + a dt^2/2, v' = v + a dt): expected position "
         "({:.6g}, {:.6g}, {:.6g}), got ({:.6g}, {:.6g}, {:.6g}); tolerance {}",
-        name, bad + 2, s.k, pe.x(), pe.y(), pe.z(), s.position.x(), s.position.y(),
-        s.position.z(), dynamics_tol));
+        name, bad + 2, s.k, pe.x(), pe.y(), pe.z(), s.position.x(), s.position.y(), s.position.z(),
+        dynamics_tol));
   }
   return trajectory;
 }
