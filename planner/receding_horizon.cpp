@@ -11,13 +11,14 @@
 #include "planner/internal/terminal_target.h"
 #include "world/error.h"
 #include "world/file_io.h"
+#include "world/parabola.h"
 
 namespace uavrhc {
 
 State step_dynamics(const State& x, const Eigen::Vector3d& u, double dt) {
   State next;
-  next.position = x.position + dt * x.velocity + 0.5 * dt * dt * u;
-  next.velocity = x.velocity + dt * u;
+  next.position = parabola_position(x.position, x.velocity, u, dt);
+  next.velocity = parabola_velocity(x.velocity, u, dt);
   return next;
 }
 

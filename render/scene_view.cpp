@@ -11,6 +11,7 @@
 #include "render/internal/canvas.h"
 #include "render/offscreen_context.h"
 #include "world/error.h"
+#include "world/parabola.h"
 
 namespace uavrhc {
 
@@ -78,7 +79,7 @@ std::vector<Eigen::Vector3d> path_points(const Trajectory& trajectory, int subdi
   for (std::size_t k = 0; k + 1 < s.size(); ++k) {
     for (int j = 0; j < subdivisions; ++j) {
       const double tau = trajectory.dt * j / subdivisions;
-      points.push_back(s[k].position + s[k].velocity * tau + 0.5 * s[k].acceleration * tau * tau);
+      points.push_back(parabola_position(s[k].position, s[k].velocity, s[k].acceleration, tau));
     }
   }
   points.push_back(s.back().position);

@@ -25,6 +25,7 @@ uavrhc_add_library(world
     mesh.h
     mesh_import.h
     obstacle_boxes.h
+    parabola.h
     scene.h
     terrain.h
     trajectory.h

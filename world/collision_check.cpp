@@ -75,6 +75,7 @@
 #include <utility>
 
 #include "world/error.h"
+#include "world/parabola.h"
 
 namespace uavrhc {
 namespace {
@@ -96,10 +97,7 @@ struct Step {
   double t0 = 0.0;
   double dt = 1.0;
 
-  Vec3 at(double f) const {
-    const double tau = f * dt;
-    return p + v * tau + 0.5 * tau * tau * a;
-  }
+  Vec3 at(double f) const { return parabola_position(p, v, a, f * dt); }
   double deviation(double f0, double f1) const {
     const double h = (f1 - f0) * dt;
     return a.norm() * h * h / 8.0;
@@ -806,14 +804,13 @@ void check_flight_limits(const Trajectory& trajectory, const FlightLimits& limit
         double hi = lo;
         double slack = 1e-6;
         if (!last) {
-          const double p1 = s.position[j] + s.velocity[j] * dt + 0.5 * s.acceleration[j] * dt * dt;
+          const double p1 = parabola_position(s.position, s.velocity, s.acceleration, dt)[j];
           lo = std::min(lo, p1);
           hi = std::max(hi, p1);
           if (s.acceleration[j] != 0.0) {
             const double tau = -s.velocity[j] / s.acceleration[j];
             if (tau > 0 && tau < dt) {
-              const double pe =
-                  s.position[j] + s.velocity[j] * tau + 0.5 * s.acceleration[j] * tau * tau;
+              const double pe = parabola_position(s.position, s.velocity, s.acceleration, tau)[j];
               lo = std::min(lo, pe);
               hi = std::max(hi, pe);
             }

@@ -9,6 +9,7 @@
 
 #include "world/error.h"
 #include "world/file_io.h"
+#include "world/parabola.h"
 
 namespace uavrhc {
 namespace {
@@ -42,7 +43,7 @@ std::string trim(std::string s) {
 
 Eigen::Vector3d Trajectory::position_at(int k, double tau) const {
   const TrajectorySample& s = samples.at(static_cast<std::size_t>(k));
-  return s.position + s.velocity * tau + 0.5 * s.acceleration * tau * tau;
+  return parabola_position(s.position, s.velocity, s.acceleration, tau);
 }
 
 int Trajectory::first_dynamics_violation(double tol, double* max_error) const {
@@ -51,8 +52,8 @@ int Trajectory::first_dynamics_violation(double tol, double* max_error) const {
   for (std::size_t i = 0; i + 1 < samples.size(); ++i) {
     const TrajectorySample& s = samples[i];
     const TrajectorySample& n = samples[i + 1];
-    const Eigen::Vector3d p = s.position + s.velocity * dt + 0.5 * s.acceleration * dt * dt;
-    const Eigen::Vector3d v = s.velocity + s.acceleration * dt;
+    const Eigen::Vector3d p = parabola_position(s.position, s.velocity, s.acceleration, dt);
+    const Eigen::Vector3d v = parabola_velocity(s.velocity, s.acceleration, dt);
     const double err =
         std::max((p - n.position).cwiseAbs().maxCoeff(), (v - n.velocity).cwiseAbs().maxCoeff());
     worst = std::max(worst, err);
@@ -173,8 +174,8 @@ Trajectory parse_trajectory_csv(std::string text, const std::string& name, doubl
   if (bad >= 0) {
     const auto& s = samples[static_cast<std::size_t>(bad)];
     const auto& p = samples[static_cast<std::size_t>(bad - 1)];
-    const Eigen::Vector3d pe = p.position + p.velocity * trajectory.dt +
-                               0.5 * p.acceleration * trajectory.dt * trajectory.dt;
+    const Eigen::Vector3d pe =
+        parabola_position(p.position, p.velocity, p.acceleration, trajectory.dt);
     throw Error(fmt::format(
         "{}: line {} (k = {}): the state does not follow from the previous row by the "
         "double-integrator dynamics (p' = p + v dt + a dt^2/2, v' = v + a dt): expected position "
