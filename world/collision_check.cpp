@@ -415,6 +415,13 @@ struct CollisionChecker::Impl {
         });
     return best;
   }
+
+  /// The verdict's pieces that touch or lie inside a building, grouped into episodes.
+  std::vector<Episode> find_episodes(const std::vector<Step>& steps, double r,
+                                     double leaf_deviation, int* chords_checked) const;
+  /// Sets the report's minimum clearance of a collision-free motion (obstacles present).
+  void search_min_clearance(const std::vector<Step>& steps, double r, double eps,
+                            VerificationReport* report) const;
 };
 
 CollisionChecker::CollisionChecker(const std::vector<Building>& buildings)
@@ -494,8 +501,11 @@ CollisionChecker::~CollisionChecker() = default;
 CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
 CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = default;
 
-VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
-                                            const VerificationOptions& options) const {
+namespace {
+
+// --- Input checks. ----------------------------------------------------------------------------
+
+void check_verify_inputs(const Trajectory& trajectory, const VerificationOptions& options) {
   if (trajectory.empty()) throw Error("collision check: the trajectory has no samples");
   if (!(trajectory.dt > 0.0) || !std::isfinite(trajectory.dt)) {
     throw Error(fmt::format("collision check: trajectory dt is {} (expected a positive number)",
@@ -522,16 +532,11 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
                       s.k, kMaxCoordinate, kMaxTrajectorySpeed, kMaxTrajectoryAcceleration));
     }
   }
+}
 
-  const Impl& impl = *impl_;
-  const double r = options.radius;
-  const double eps = options.tolerance;
-  const double leaf_deviation = 0.5 * eps;
-  // Chord distances are measured with a capsule of this radius, added back: libccd's GJK
-  // returns wrong (too large) distances for a bare segment square to a face.
-  const double probe = r > 0.0 ? r : 0.5 * eps;
-
-  // A single sample is a motionless sphere; otherwise one Step per consecutive pair.
+/// The steps of the motion: a single sample is a motionless sphere; otherwise one Step per
+/// consecutive pair of samples.
+std::vector<Step> trajectory_steps(const Trajectory& trajectory) {
   std::vector<Step> steps;
   const int step_count = std::max(1, trajectory.steps());
   for (int k = 0; k < step_count; ++k) {
@@ -546,10 +551,154 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
     }
     steps.push_back(step);
   }
+  return steps;
+}
 
-  VerificationReport report;
+// --- Contacts: first contact time, witness, depth. ------------------------------------------
 
-  // --- Verdict: every piece whose swept sphere touches or lies inside a building. ----------
+/// The deepest point of all contacts: the clearance of a trajectory in collision.
+struct Deepest {
+  double signed_distance = kInf;
+  int k = 0;
+  double t = 0.0;
+  Vec3 point = Vec3::Zero();
+  int obstacle = -1;
+};
+
+struct ContactsFound {
+  std::vector<Contact> contacts;  // sorted by time, then building
+  bool all_at_start = true;       // every episode starts at the trajectory's start
+  Deepest deepest;
+};
+
+/// The fraction of dt at which the episode's first piece first touches the obstacle:
+/// bisection on the capsule from the piece's start (never later than the true first contact).
+double first_contact_fraction(const Obstacle& obstacle, const Step& step, const Piece& first,
+                              double r) {
+  if (first.inside) return first.f0;
+  auto touches_until = [&](double f) {
+    return touches(obstacle,
+                   make_sweep(step.at(first.f0), step.at(f), r + step.deviation(first.f0, f)));
+  };
+  if (touches_until(first.f0)) return first.f0;
+  double lo = first.f0;
+  double hi = first.f1;
+  while ((hi - lo) > 1e-9) {
+    const double mid = 0.5 * (lo + hi);
+    (touches_until(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+/// The least signed centre-to-surface distance (negative inside) over the episode, sampled at
+/// its first contact, at the ends of its span in each step and at a golden-section minimum
+/// within each span. Sets `contact->inside` and lowers `deepest`.
+double least_signed_distance(const Obstacle& obstacle, int obstacle_index,
+                             const std::vector<Step>& steps, const Episode& episode,
+                             double f_contact, Contact* contact, Deepest* deepest) {
+  double least = kInf;
+  auto consider = [&](double signed_distance, int k, double f, const Vec3& point) {
+    if (signed_distance < least) least = signed_distance;
+    if (signed_distance < deepest->signed_distance) {
+      *deepest = {signed_distance, k, steps[k].time(f), point, obstacle_index};
+    }
+  };
+  auto sample = [&](int k, double f) {
+    const Vec3 x = steps[k].at(f);
+    const Nearest n = point_distance(obstacle, x);
+    const bool in = is_inside(obstacle, x);
+    contact->inside = contact->inside || in;
+    consider(in ? -n.distance : n.distance, k, f, n.point);
+  };
+  sample(episode.pieces.front().k, f_contact);
+  // Per step, over the span of the episode's pieces in it: the ends, and a golden-section
+  // search for the deepest point (the signed distance to a convex building is convex along a
+  // line, so this is exact for convex buildings and nearly straight pieces; a sample
+  // otherwise).
+  for (size_t i = 0; i < episode.pieces.size();) {
+    const int k = episode.pieces[i].k;
+    const double span_lo = episode.pieces[i].f0;
+    double span_hi = episode.pieces[i].f1;
+    for (; i < episode.pieces.size() && episode.pieces[i].k == k; ++i) {
+      contact->inside = contact->inside || episode.pieces[i].inside;
+      span_hi = episode.pieces[i].f1;
+    }
+    sample(k, span_lo);
+    sample(k, span_hi);
+    constexpr double kGolden = 0.6180339887498949;
+    auto signed_at = [&](double f) {
+      const Vec3 x = steps[k].at(f);
+      const double d = point_distance(obstacle, x).distance;
+      return is_inside(obstacle, x) ? -d : d;
+    };
+    double lo = span_lo, hi = span_hi;
+    double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
+    double v1 = signed_at(x1), v2 = signed_at(x2);
+    for (int iteration = 0; iteration < 40; ++iteration) {
+      if (v1 < v2) {
+        hi = x2, x2 = x1, v2 = v1, x1 = hi - kGolden * (hi - lo), v1 = signed_at(x1);
+      } else {
+        lo = x1, x1 = x2, v1 = v2, x2 = lo + kGolden * (hi - lo), v2 = signed_at(x2);
+      }
+    }
+    sample(k, v1 < v2 ? x1 : x2);
+  }
+  return least;
+}
+
+/// One contact per episode (at most `max_contacts` listed; every episode counts for
+/// `all_at_start`, the listed ones for the deepest point).
+ContactsFound describe_contacts(const std::vector<Obstacle>& obstacles,
+                                const std::vector<Step>& steps,
+                                const std::vector<Episode>& episodes, double r, double start_time,
+                                int max_contacts) {
+  ContactsFound found;
+  for (const Episode& episode : episodes) {
+    const Obstacle& obstacle = obstacles[episode.obstacle];
+    const Piece& first = episode.pieces.front();
+    const Step& step = steps[first.k];
+    const double f_contact = first_contact_fraction(obstacle, step, first, r);
+    const bool at_start = first.k == 0 && f_contact == 0.0;
+    found.all_at_start = found.all_at_start && at_start;
+    if (static_cast<int>(found.contacts.size()) >= max_contacts) continue;
+
+    Contact contact;
+    contact.k = first.k;
+    contact.t = at_start ? start_time : step.time(f_contact);
+    contact.obstacle = obstacle.name;
+    const Vec3 centre = step.at(f_contact);
+    contact.point = point_distance(obstacle, centre).point;
+    const double least = least_signed_distance(obstacle, episode.obstacle, steps, episode,
+                                               f_contact, &contact, &found.deepest);
+    contact.depth = r - least;
+    found.contacts.push_back(contact);
+  }
+  std::stable_sort(found.contacts.begin(), found.contacts.end(),
+                   [](const Contact& a, const Contact& b) {
+                     return a.t < b.t || (a.t == b.t && a.obstacle < b.obstacle);
+                   });
+  return found;
+}
+
+/// A piece of the clearance search with a lower bound on its clearance.
+struct ClearanceNode {
+  double lower;
+  int k;
+  double f0;
+  double f1;
+  bool exact;  // lower from the chord's distance (else from bounding boxes only)
+  bool operator>(const ClearanceNode& o) const {
+    return lower > o.lower || (lower == o.lower && (k > o.k || (k == o.k && f0 > o.f0)));
+  }
+};
+
+}  // namespace
+
+// --- Verdict: every piece whose swept sphere touches or lies inside a building. ------------
+
+std::vector<Episode> CollisionChecker::Impl::find_episodes(const std::vector<Step>& steps, double r,
+                                                           double leaf_deviation,
+                                                           int* chords_checked) const {
   std::vector<Episode> episodes;
   std::unordered_map<int, int> open_episode;  // obstacle -> its latest episode
   auto add_piece = [&](int obstacle, const Piece& piece) {
@@ -564,7 +713,7 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
   std::vector<int> hits;
   std::vector<int> inside;
   // Explicit stack, right half pushed first, so pieces come out in time order.
-  for (int k = 0; k < step_count; ++k) {
+  for (int k = 0; k < static_cast<int>(steps.size()); ++k) {
     const Step& step = steps[k];
     std::vector<std::pair<double, double>> stack = {{0.0, 1.0}};
     while (!stack.empty()) {
@@ -572,8 +721,8 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
       stack.pop_back();
       const double deviation = step.deviation(f0, f1);
       const Vec3 p0 = step.at(f0);
-      impl.touched(make_sweep(p0, step.at(f1), r + deviation), &hits);
-      ++report.chords_checked;
+      touched(make_sweep(p0, step.at(f1), r + deviation), &hits);
+      ++*chords_checked;
       if (!hits.empty() && deviation > leaf_deviation) {
         const double fm = 0.5 * (f0 + f1);
         stack.push_back({fm, f1});
@@ -582,145 +731,31 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
       }
       for (int i : hits) add_piece(i, {k, f0, f1, false});
       // Touching no surface of a building, the piece is wholly inside it or wholly outside.
-      impl.containing(p0, &inside);
+      containing(p0, &inside);
       for (int i : inside) {
         if (!std::binary_search(hits.begin(), hits.end(), i)) add_piece(i, {k, f0, f1, true});
       }
     }
   }
+  return episodes;
+}
 
-  // --- Contacts: first contact time, witness, depth. --------------------------------------
-  struct Deepest {
-    double signed_distance = kInf;
-    int k = 0;
-    double t = 0.0;
-    Vec3 point = Vec3::Zero();
-    int obstacle = -1;
-  } deepest;
-  const double start_time = trajectory.samples.front().t;
-  bool all_at_start = true;
-  std::vector<Contact> contacts;
-  for (const Episode& episode : episodes) {
-    const Obstacle& obstacle = impl.obstacles[episode.obstacle];
-    const Piece& first = episode.pieces.front();
-    const Step& step = steps[first.k];
-    double f_contact = first.f0;
-    if (!first.inside) {
-      auto touches_until = [&](double f) {
-        return touches(obstacle,
-                       make_sweep(step.at(first.f0), step.at(f), r + step.deviation(first.f0, f)));
-      };
-      if (!touches_until(first.f0)) {
-        double lo = first.f0;
-        double hi = first.f1;
-        while ((hi - lo) > 1e-9) {
-          const double mid = 0.5 * (lo + hi);
-          (touches_until(mid) ? hi : lo) = mid;
-        }
-        f_contact = hi;
-      }
-    }
-    const bool at_start = first.k == 0 && f_contact == 0.0;
-    all_at_start = all_at_start && at_start;
-    if (static_cast<int>(contacts.size()) >= options.max_contacts) continue;
+// --- Minimum clearance: best-first branch and bound over pieces. ----------------------------
 
-    Contact contact;
-    contact.k = first.k;
-    contact.t = at_start ? start_time : step.time(f_contact);
-    contact.obstacle = obstacle.name;
-    const Vec3 centre = step.at(f_contact);
-    contact.point = point_distance(obstacle, centre).point;
-
-    double least = kInf;  // signed centre-to-surface distance, negative inside
-    auto consider = [&](double signed_distance, int k, double f, const Vec3& point) {
-      if (signed_distance < least) least = signed_distance;
-      if (signed_distance < deepest.signed_distance) {
-        deepest = {signed_distance, k, steps[k].time(f), point, episode.obstacle};
-      }
-    };
-    auto sample = [&](int k, double f) {
-      const Vec3 x = steps[k].at(f);
-      const Nearest n = point_distance(obstacle, x);
-      const bool in = is_inside(obstacle, x);
-      contact.inside = contact.inside || in;
-      consider(in ? -n.distance : n.distance, k, f, n.point);
-    };
-    sample(first.k, f_contact);
-    // Per step, over the span of the episode's pieces in it: the ends, and a golden-section
-    // search for the deepest point (the signed distance to a convex building is convex along a
-    // line, so this is exact for convex buildings and nearly straight pieces; a sample
-    // otherwise).
-    for (size_t i = 0; i < episode.pieces.size();) {
-      const int k = episode.pieces[i].k;
-      const double span_lo = episode.pieces[i].f0;
-      double span_hi = episode.pieces[i].f1;
-      for (; i < episode.pieces.size() && episode.pieces[i].k == k; ++i) {
-        contact.inside = contact.inside || episode.pieces[i].inside;
-        span_hi = episode.pieces[i].f1;
-      }
-      sample(k, span_lo);
-      sample(k, span_hi);
-      constexpr double kGolden = 0.6180339887498949;
-      auto signed_at = [&](double f) {
-        const Vec3 x = steps[k].at(f);
-        const double d = point_distance(obstacle, x).distance;
-        return is_inside(obstacle, x) ? -d : d;
-      };
-      double lo = span_lo, hi = span_hi;
-      double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
-      double v1 = signed_at(x1), v2 = signed_at(x2);
-      for (int iteration = 0; iteration < 40; ++iteration) {
-        if (v1 < v2) {
-          hi = x2, x2 = x1, v2 = v1, x1 = hi - kGolden * (hi - lo), v1 = signed_at(x1);
-        } else {
-          lo = x1, x1 = x2, v1 = v2, x2 = lo + kGolden * (hi - lo), v2 = signed_at(x2);
-        }
-      }
-      sample(k, v1 < v2 ? x1 : x2);
-    }
-    contact.depth = r - least;
-    contacts.push_back(contact);
-  }
-  std::stable_sort(contacts.begin(), contacts.end(), [](const Contact& a, const Contact& b) {
-    return a.t < b.t || (a.t == b.t && a.obstacle < b.obstacle);
-  });
-  report.collision_free = episodes.empty();
-  report.touches_only_at_start = !episodes.empty() && all_at_start;
-  report.contacts = std::move(contacts);
-
-  if (!report.collision_free) {
-    report.min_clearance_m = deepest.signed_distance - r;
-    report.min_clearance_k = deepest.k;
-    report.min_clearance_t = deepest.t;
-    report.min_clearance_obstacle = impl.obstacles[deepest.obstacle].name;
-    report.min_clearance_point = deepest.point;
-    return report;
-  }
-  if (!options.compute_clearance) return report;
-  if (impl.obstacles.empty()) {
-    report.min_clearance_m = kInf;
-    return report;
-  }
-
-  // --- Minimum clearance: best-first branch and bound over pieces. ------------------------
-  struct Node {
-    double lower;
-    int k;
-    double f0;
-    double f1;
-    bool exact;  // lower from the chord's distance (else from bounding boxes only)
-    bool operator>(const Node& o) const {
-      return lower > o.lower || (lower == o.lower && (k > o.k || (k == o.k && f0 > o.f0)));
-    }
-  };
-  std::priority_queue<Node, std::vector<Node>, std::greater<Node>> queue;
+void CollisionChecker::Impl::search_min_clearance(const std::vector<Step>& steps, double r,
+                                                  double eps, VerificationReport* report) const {
+  const double leaf_deviation = 0.5 * eps;
+  // Chord distances are measured with a capsule of this radius, added back: libccd's GJK
+  // returns wrong (too large) distances for a bare segment square to a face.
+  const double probe = r > 0.0 ? r : 0.5 * eps;
+  std::priority_queue<ClearanceNode, std::vector<ClearanceNode>, std::greater<ClearanceNode>> queue;
   double best_upper = kInf;
   auto evaluate = [&](int k, double f0, double f1) {
     const Step& step = steps[k];
     const Vec3 a = step.at(f0);
     const Vec3 b = step.at(f1);
     const double deviation = step.deviation(f0, f1);
-    Nearest n = impl.nearest(make_sweep(a, b, probe));
+    Nearest n = nearest(make_sweep(a, b, probe));
     if (n.obstacle < 0) return;  // nothing in reach (cannot happen with obstacles present)
     if (n.distance < 0.0) {      // the chord is within `probe` of a surface: a lower bound only
       queue.push({-r - deviation, k, f0, f1, true});
@@ -734,23 +769,23 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
       const double u = ab.squaredNorm() > 0.0
                            ? std::clamp((n.point - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
                            : 0.0;
-      report.min_clearance_k = k;
-      report.min_clearance_t = step.time(f0 + u * (f1 - f0));
-      report.min_clearance_obstacle = impl.obstacles[n.obstacle].name;
-      report.min_clearance_point = n.point;
+      report->min_clearance_k = k;
+      report->min_clearance_t = step.time(f0 + u * (f1 - f0));
+      report->min_clearance_obstacle = obstacles[n.obstacle].name;
+      report->min_clearance_point = n.point;
     }
     queue.push({n.distance - deviation - r, k, f0, f1, true});
   };
   // Whole steps start with the cheap bound (box to box), so steps far from every building never
   // need an exact distance.
-  for (int k = 0; k < step_count; ++k) {
+  for (int k = 0; k < static_cast<int>(steps.size()); ++k) {
     const Step& step = steps[k];
-    const double aabb = impl.aabb_distance(make_sweep(step.at(0.0), step.at(1.0), probe));
+    const double aabb = aabb_distance(make_sweep(step.at(0.0), step.at(1.0), probe));
     queue.push({aabb + probe - step.deviation(0.0, 1.0) - r, k, 0.0, 1.0, false});
   }
   double lower_bound = kInf;
   while (!queue.empty()) {
-    const Node node = queue.top();
+    const ClearanceNode node = queue.top();
     queue.pop();
     if (node.lower >= best_upper - eps) {
       lower_bound = node.lower;
@@ -770,7 +805,41 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
     evaluate(node.k, node.f0, fm);
     evaluate(node.k, fm, node.f1);
   }
-  report.min_clearance_m = std::min(lower_bound, best_upper);
+  report->min_clearance_m = std::min(lower_bound, best_upper);
+}
+
+VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
+                                            const VerificationOptions& options) const {
+  check_verify_inputs(trajectory, options);
+  const Impl& impl = *impl_;
+  const double r = options.radius;
+  const double eps = options.tolerance;
+  const std::vector<Step> steps = trajectory_steps(trajectory);
+
+  VerificationReport report;
+  const std::vector<Episode> episodes =
+      impl.find_episodes(steps, r, 0.5 * eps, &report.chords_checked);
+  ContactsFound found = describe_contacts(impl.obstacles, steps, episodes, r,
+                                          trajectory.samples.front().t, options.max_contacts);
+  report.collision_free = episodes.empty();
+  report.touches_only_at_start = !episodes.empty() && found.all_at_start;
+  report.contacts = std::move(found.contacts);
+
+  if (!report.collision_free) {
+    const Deepest& deepest = found.deepest;
+    report.min_clearance_m = deepest.signed_distance - r;
+    report.min_clearance_k = deepest.k;
+    report.min_clearance_t = deepest.t;
+    report.min_clearance_obstacle = impl.obstacles[deepest.obstacle].name;
+    report.min_clearance_point = deepest.point;
+    return report;
+  }
+  if (!options.compute_clearance) return report;
+  if (impl.obstacles.empty()) {
+    report.min_clearance_m = kInf;
+    return report;
+  }
+  impl.search_min_clearance(steps, r, eps, &report);
   return report;
 }
 
