@@ -15,6 +15,7 @@
 #include <functional>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -380,12 +381,17 @@ std::string file_unit_hint(const std::filesystem::path& path) {
   return "";
 }
 
-}  // namespace
+// ---------------------------------------------------------------------------------------------
+// import_mesh's stages.
 
-std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) {
-  ImportStats local_stats;
-  ImportStats& st = stats != nullptr ? *stats : local_stats;
-  const std::filesystem::path& path = source.path;
+// The entry's regular expressions, compiled once.
+struct Filters {
+  std::optional<std::regex> include;
+  std::optional<std::regex> exclude;
+  std::optional<std::regex> group;
+};
+
+void check_mesh_path(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
     throw Error(fmt::format("mesh file not found: {}{}", path.string(), file_unit_hint(path)));
@@ -394,72 +400,144 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
     throw Error(fmt::format("{}: not a regular file (a FIFO, device or folder is not read)",
                             path.string()));
   }
-  const ImportStats before = st;
-  std::optional<std::regex> include;
-  std::optional<std::regex> exclude;
-  std::optional<std::regex> group;
+}
+
+Filters compile_filters(const MeshSource& source) {
+  const std::filesystem::path& path = source.path;
+  Filters filters;
   try {
-    if (source.include) include.emplace(*source.include, std::regex::ECMAScript);
-    if (source.exclude) exclude.emplace(*source.exclude, std::regex::ECMAScript);
-    if (source.group) group.emplace(*source.group, std::regex::ECMAScript);
+    if (source.include) filters.include.emplace(*source.include, std::regex::ECMAScript);
+    if (source.exclude) filters.exclude.emplace(*source.exclude, std::regex::ECMAScript);
+    if (source.group) filters.group.emplace(*source.group, std::regex::ECMAScript);
   } catch (const std::regex_error& e) {
     throw Error(fmt::format("{}: malformed regular expression: {}", path.string(), e.what()));
   }
-  if (group && group->mark_count() < 1) {
+  if (filters.group && filters.group->mark_count() < 1) {
     throw Error(fmt::format("{}: the group regex \"{}\" needs one capture group", path.string(),
                             *source.group));
   }
+  return filters;
+}
 
-  const FileContent content = read_content(path);
+// p = R_z * (U * (unit * T_node * q) - origin) + translate, as p = linear * T_node * q + offset.
+struct SceneTransform {
+  double unit_factor = 1.0;
+  Eigen::Matrix3d linear = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+};
 
-  double unit_factor = source.scale / content.applied_unit;
+SceneTransform scene_transform(const MeshSource& source, const FileContent& content) {
+  SceneTransform transform;
+  transform.unit_factor = source.scale / content.applied_unit;
   if (source.units_from_file) {
     if (!content.declares_unit) {
       throw Error(
           fmt::format("{}: units \"file\": this format declares no unit; give \"units\" "
                       "or \"scale\"",
-                      path.string()));
+                      source.path.string()));
     }
-    unit_factor = 1.0;
+    transform.unit_factor = 1.0;
   }
-  // p = R_z * (U * (unit * T_node * q) - origin) + translate
   Eigen::Matrix3d up = Eigen::Matrix3d::Identity();
   if (source.up_axis == 'y') up << 1, 0, 0, 0, 0, -1, 0, 1, 0;  // +90 deg about x: y -> z
   const double yaw = source.rotate_z_deg * M_PI / 180.0;
   const Eigen::Matrix3d rz = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Matrix3d linear = rz * up * unit_factor;
-  const Eigen::Vector3d offset = source.translate - rz * source.origin;
+  transform.linear = rz * up * transform.unit_factor;
+  transform.offset = source.translate - rz * source.origin;
+  return transform;
+}
 
-  const auto base_name = [](const auto& i) {
-    return !i.mesh_name.empty() ? i.mesh_name : i.node_name;
+template <typename T>
+std::string base_name(const T& i) {
+  return !i.mesh_name.empty() ? i.mesh_name : i.node_name;
+}
+
+// Mesh and node names are checked before any regular expression sees them.
+void check_part_names(const std::filesystem::path& path, const Part& part) {
+  for (const std::string* name : {&part.mesh_name, &part.node_name}) {
+    if (name->size() > internal::kMaxMeshNameLength) {
+      throw Error(fmt::format(
+          "{}: a mesh or node name of {} characters (\"{}...\"): expected "
+          "at most {}",
+          path.string(), name->size(), name->substr(0, 20), internal::kMaxMeshNameLength));
+    }
+  }
+}
+
+bool part_kept(const Part& part, const MeshSource& source, const Filters& filters) {
+  const auto matches = [&](const std::regex& re) {
+    return std::regex_search(part.mesh_name, re) || std::regex_search(part.node_name, re);
   };
-  // Mesh instances in file order: (node, mesh id) -> index.
+  bool keep = (!filters.include || matches(*filters.include)) &&
+              !(filters.exclude && matches(*filters.exclude));
+  if (!source.materials.empty() && std::find(source.materials.begin(), source.materials.end(),
+                                             part.material) == source.materials.end()) {
+    keep = false;
+  }
+  return keep;
+}
+
+using Weld = std::unordered_map<Eigen::Vector3d, int, PositionHash, PositionEqual>;
+
+// The part's vertices, checked and transformed, welded into its instance; its triangles
+// without the degenerate ones.
+void add_part(const std::filesystem::path& path, const Part& part, const SceneTransform& transform,
+              Instance* inst, Weld* weld, ImportStats* st) {
+  const Eigen::Matrix3d a = transform.linear * part.world.topLeftCorner<3, 3>();
+  const Eigen::Vector3d b = transform.linear * part.world.topRightCorner<3, 1>() + transform.offset;
+  std::vector<int> index_of(part.positions.size());
+  for (std::size_t v = 0; v < part.positions.size(); ++v) {
+    if (!part.positions[v].allFinite()) {
+      throw Error(
+          fmt::format("{}: mesh '{}': vertex {} is ({}, {}, {}): expected finite "
+                      "numbers",
+                      path.string(), base_name(part), v, part.positions[v].x(),
+                      part.positions[v].y(), part.positions[v].z()));
+    }
+    const Eigen::Vector3d p = a * part.positions[v] + b;
+    if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
+      throw Error(
+          fmt::format("{}: mesh '{}': vertex {} lies at ({:g}, {:g}, {:g}) after the "
+                      "transform (scale {}, origin, translate): expected coordinates "
+                      "within +-{:g} m",
+                      path.string(), base_name(part), v, p.x(), p.y(), p.z(), transform.unit_factor,
+                      kMaxCoordinate));
+    }
+    auto [w, fresh] = weld->emplace(p, static_cast<int>(inst->mesh.vertices.size()));
+    if (fresh) inst->mesh.vertices.push_back(p);
+    index_of[v] = w->second;
+  }
+  for (const auto& t : part.triangles) {
+    const std::array<int, 3> tri = {index_of[static_cast<std::size_t>(t[0])],
+                                    index_of[static_cast<std::size_t>(t[1])],
+                                    index_of[static_cast<std::size_t>(t[2])]};
+    const auto& vs = inst->mesh.vertices;
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] ||
+        is_degenerate(vs[static_cast<std::size_t>(tri[0])], vs[static_cast<std::size_t>(tri[1])],
+                      vs[static_cast<std::size_t>(tri[2])])) {
+      ++st->degenerate_triangles;
+      continue;
+    }
+    inst->mesh.triangles.push_back(tri);
+    ++st->triangles;
+  }
+}
+
+// Mesh instances in file order, (node, mesh id) -> one instance, filtered and transformed.
+std::vector<Instance> collect_instances(const MeshSource& source, const FileContent& content,
+                                        const Filters& filters, const SceneTransform& transform,
+                                        ImportStats* st) {
   std::vector<Instance> instances;
   std::map<std::pair<int, int>, std::size_t> instance_of;
-  std::vector<std::unordered_map<Eigen::Vector3d, int, PositionHash, PositionEqual>> welds;
+  std::vector<Weld> welds;
   for (const Part& part : content.parts) {
-    ++st.meshes_read;
-    st.point_primitives += part.points;
-    st.line_primitives += part.lines;
+    ++st->meshes_read;
+    st->point_primitives += part.points;
+    st->line_primitives += part.lines;
     if (part.triangles.empty()) continue;
-    for (const std::string* name : {&part.mesh_name, &part.node_name}) {
-      if (name->size() > internal::kMaxMeshNameLength) {
-        throw Error(fmt::format(
-            "{}: a mesh or node name of {} characters (\"{}...\"): expected "
-            "at most {}",
-            path.string(), name->size(), name->substr(0, 20), internal::kMaxMeshNameLength));
-      }
-    }
-    const auto matches = [&](const std::regex& re) {
-      return std::regex_search(part.mesh_name, re) || std::regex_search(part.node_name, re);
-    };
-    bool keep = (!include || matches(*include)) && !(exclude && matches(*exclude));
-    if (!source.materials.empty() && std::find(source.materials.begin(), source.materials.end(),
-                                               part.material) == source.materials.end()) {
-      keep = false;
-    }
-    if (!keep) {
-      ++st.meshes_filtered;
+    check_part_names(source.path, part);
+    if (!part_kept(part, source, filters)) {
+      ++st->meshes_filtered;
       continue;
     }
     auto [it, inserted] =
@@ -468,50 +546,15 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
       instances.push_back({part.node, part.node_name, part.mesh_name, {}});
       welds.emplace_back();
     }
-    Instance& inst = instances[it->second];
-    auto& weld = welds[it->second];
-    const Eigen::Matrix3d a = linear * part.world.topLeftCorner<3, 3>();
-    const Eigen::Vector3d b = linear * part.world.topRightCorner<3, 1>() + offset;
-    std::vector<int> index_of(part.positions.size());
-    for (std::size_t v = 0; v < part.positions.size(); ++v) {
-      if (!part.positions[v].allFinite()) {
-        throw Error(
-            fmt::format("{}: mesh '{}': vertex {} is ({}, {}, {}): expected finite "
-                        "numbers",
-                        path.string(), base_name(part), v, part.positions[v].x(),
-                        part.positions[v].y(), part.positions[v].z()));
-      }
-      const Eigen::Vector3d p = a * part.positions[v] + b;
-      if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate)) {
-        throw Error(fmt::format(
-            "{}: mesh '{}': vertex {} lies at ({:g}, {:g}, {:g}) after the "
-            "transform (scale {}, origin, translate): expected coordinates "
-            "within +-{:g} m",
-            path.string(), base_name(part), v, p.x(), p.y(), p.z(), unit_factor, kMaxCoordinate));
-      }
-      auto [w, fresh] = weld.emplace(p, static_cast<int>(inst.mesh.vertices.size()));
-      if (fresh) inst.mesh.vertices.push_back(p);
-      index_of[v] = w->second;
-    }
-    for (const auto& t : part.triangles) {
-      const std::array<int, 3> tri = {index_of[static_cast<std::size_t>(t[0])],
-                                      index_of[static_cast<std::size_t>(t[1])],
-                                      index_of[static_cast<std::size_t>(t[2])]};
-      const auto& vs = inst.mesh.vertices;
-      if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] ||
-          is_degenerate(vs[static_cast<std::size_t>(tri[0])], vs[static_cast<std::size_t>(tri[1])],
-                        vs[static_cast<std::size_t>(tri[2])])) {
-        ++st.degenerate_triangles;
-        continue;
-      }
-      inst.mesh.triangles.push_back(tri);
-      ++st.triangles;
-    }
+    add_part(source.path, part, transform, &instances[it->second], &welds[it->second], st);
   }
+  return instances;
+}
 
-  // Split into pieces (buildings before grouping).
+// Split into pieces (buildings before grouping).
+std::vector<Piece> split_instances(std::vector<Instance> instances, SplitMode split) {
   std::vector<Piece> pieces;
-  if (source.split == SplitMode::kNode) {
+  if (split == SplitMode::kNode) {
     std::map<int, std::size_t> piece_of_node;
     for (Instance& inst : instances) {
       if (inst.mesh.empty()) continue;
@@ -521,45 +564,49 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
       }
       pieces[it->second].mesh.append(inst.mesh);
     }
-  } else {
-    for (Instance& inst : instances) {
-      if (inst.mesh.empty()) continue;
-      if (source.split == SplitMode::kComponent) {
-        std::vector<TriangleMesh> parts = connected_components(inst.mesh);
-        const std::string name = base_name(inst);
-        for (std::size_t c = 0; c < parts.size(); ++c) {
-          std::string n = name;
-          if (parts.size() > 1) n = fmt::format("{}#{}", name.empty() ? "part" : name, c + 1);
-          pieces.push_back({n, std::move(parts[c])});
-        }
-      } else {
-        pieces.push_back({base_name(inst), std::move(inst.mesh)});
+    return pieces;
+  }
+  for (Instance& inst : instances) {
+    if (inst.mesh.empty()) continue;
+    if (split == SplitMode::kComponent) {
+      std::vector<TriangleMesh> parts = connected_components(inst.mesh);
+      const std::string name = base_name(inst);
+      for (std::size_t c = 0; c < parts.size(); ++c) {
+        std::string n = name;
+        if (parts.size() > 1) n = fmt::format("{}#{}", name.empty() ? "part" : name, c + 1);
+        pieces.push_back({n, std::move(parts[c])});
       }
+    } else {
+      pieces.push_back({base_name(inst), std::move(inst.mesh)});
     }
   }
+  return pieces;
+}
 
-  if (group) {
-    std::vector<Piece> grouped;
-    std::map<std::string, std::size_t> by_key;
-    for (Piece& p : pieces) {
-      std::smatch m;
-      if (std::regex_search(p.name, m, *group) && m[1].matched) {
-        auto [it, inserted] = by_key.emplace(m[1].str(), grouped.size());
-        if (inserted) {
-          grouped.push_back({m[1].str(), std::move(p.mesh)});
-        } else {
-          grouped[it->second].mesh.append(p.mesh);
-        }
+// Pieces whose name the group regex matches are merged by its first capture.
+std::vector<Piece> group_pieces(std::vector<Piece> pieces, const std::regex& group) {
+  std::vector<Piece> grouped;
+  std::map<std::string, std::size_t> by_key;
+  for (Piece& p : pieces) {
+    std::smatch m;
+    if (std::regex_search(p.name, m, group) && m[1].matched) {
+      auto [it, inserted] = by_key.emplace(m[1].str(), grouped.size());
+      if (inserted) {
+        grouped.push_back({m[1].str(), std::move(p.mesh)});
       } else {
-        grouped.push_back(std::move(p));
+        grouped[it->second].mesh.append(p.mesh);
       }
+    } else {
+      grouped.push_back(std::move(p));
     }
-    pieces = std::move(grouped);
   }
+  return grouped;
+}
 
-  // Names: the piece's own name, prefixed by the entry's name when there are several; unnamed
-  // pieces get "<prefix>#i"; duplicates get "#2", "#3", ... in file order.
-  const std::string prefix = !source.name.empty() ? source.name : path.stem().string();
+// Names: the piece's own name, prefixed by the entry's name when there are several; unnamed
+// pieces get "<prefix>#i"; duplicates get "#2", "#3", ... in file order.
+std::vector<Building> name_buildings(std::vector<Piece> pieces, const MeshSource& source) {
+  const std::string prefix = !source.name.empty() ? source.name : source.path.stem().string();
   std::vector<Building> buildings;
   buildings.reserve(pieces.size());
   std::set<std::string> used;
@@ -586,6 +633,25 @@ std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) 
     compact(&b.mesh);
     buildings.push_back(std::move(b));
   }
+  return buildings;
+}
+
+}  // namespace
+
+std::vector<Building> import_mesh(const MeshSource& source, ImportStats* stats) {
+  ImportStats local_stats;
+  ImportStats& st = stats != nullptr ? *stats : local_stats;
+  const std::filesystem::path& path = source.path;
+  check_mesh_path(path);
+  const ImportStats before = st;
+  const Filters filters = compile_filters(source);
+
+  const FileContent content = read_content(path);
+  const SceneTransform transform = scene_transform(source, content);
+  std::vector<Piece> pieces =
+      split_instances(collect_instances(source, content, filters, transform, &st), source.split);
+  if (filters.group) pieces = group_pieces(std::move(pieces), *filters.group);
+  std::vector<Building> buildings = name_buildings(std::move(pieces), source);
   if (buildings.empty()) {
     throw Error(
         fmt::format("{}: no triangles to build a building from ({} meshes read, {} removed "
