@@ -668,6 +668,165 @@ void draw_legend(Canvas& canvas, const RenderRequest& request, const Layout& l) 
   }
 }
 
+// ---- render_scene's stages ---------------------------------------------------------------
+
+// What every drawing stage needs: the framing, the layout and the camera.
+struct Frame {
+  const RenderRequest& request;
+  const Scene& scene;
+  std::vector<int> kept;  // buildings drawn
+  Eigen::AlignedBox3d box;
+  Layout layout;
+  Camera cam;
+  bool iso = false;
+  int ax = 0, ay = 1;  // the screen axes of an orthographic view
+  std::optional<std::array<double, 4>> scissor;
+};
+
+Frame frame_for(const RenderRequest& request) {
+  const Scene& scene = *request.scene;
+  std::vector<int> kept = drawn_buildings(scene);
+  const Eigen::AlignedBox3d box = framed_box(request, kept);
+  const Layout layout = layout_figure(request);
+  check_room(request, layout);
+  const Camera cam = make_camera(request, box, layout);
+  const bool iso = request.view == View::kIso;
+  int ax = 0, ay = 1;
+  if (request.view == View::kFront) ay = 2;
+  if (request.view == View::kSide) ax = 1, ay = 2;
+  std::optional<std::array<double, 4>> scissor;
+  if (!iso) scissor = layout.plot;
+  return Frame{request, scene, std::move(kept), box, layout, cam, iso, ax, ay, scissor};
+}
+
+// 1. Background: grid (and in iso the floor and back walls), under everything.
+void draw_background(Canvas& canvas, const Frame& f) {
+  if (f.iso) {
+    draw_iso_background(canvas, f.cam, f.layout, f.box);
+  } else {
+    draw_ortho_grid(canvas, f.layout, OrthoAxes(f.cam, f.layout, f.ax, f.ay, f.scene.map),
+                    f.scene.map);
+  }
+  canvas.flush({false, false, true, false, f.scissor});
+}
+
+Rgba face_color(const Face& face, float alpha) {
+  const Rgb base = building_color();
+  return Rgba{base[0] * face.intensity, base[1] * face.intensity, base[2] * face.intensity, alpha};
+}
+
+void draw_building_edges(Canvas& canvas, const Frame& f, const BuildingGeometry& geometry) {
+  const Rgba edge_color{0.30f, 0.33f, 0.38f, f.request.translucent_buildings ? 0.3f : 0.9f};
+  const double edge_width = 0.45 * f.layout.u;
+  for (const auto& [a, b] : geometry.edges) {
+    canvas.segment(clip(f.cam, a), clip(f.cam, b), edge_width, edge_color);
+  }
+  canvas.flush({true, false, true, false, f.scissor});
+}
+
+// 2. Buildings, opaque: faces pushed back so their edges and paths on them win ties.
+void draw_opaque_buildings(Canvas& canvas, const Frame& f, const BuildingGeometry& geometry) {
+  for (const Face& face : geometry.faces) {
+    canvas.triangle(clip(f.cam, face.a), clip(f.cam, face.b), clip(f.cam, face.c),
+                    face_color(face, 1.0f));
+  }
+  canvas.flush({true, true, false, true, f.scissor});
+  draw_building_edges(canvas, f, geometry);
+}
+
+// 3. Planner boxes as wireframes.
+void draw_boxes(Canvas& canvas, const Frame& f) {
+  if (f.request.boxes == nullptr) return;
+  const Rgba wire{0.35f, 0.35f, 0.42f, 0.85f};
+  for (const auto& ob : f.request.boxes->boxes) {
+    const Eigen::AlignedBox3d& b = ob.inflated;
+    for (int i = 0; i < 8; ++i) {
+      for (int axis = 0; axis < 3; ++axis) {
+        if (i & (1 << axis)) continue;  // each edge once: from the corner with the bit clear
+        const auto c0 = b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
+        const auto c1 = b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i | (1 << axis)));
+        canvas.segment(clip(f.cam, c0), clip(f.cam, c1), 0.5 * f.layout.u, wire);
+      }
+    }
+  }
+  canvas.flush({true, false, true, false, f.scissor});
+}
+
+double path_width(const Frame& f) { return 1.5 * f.layout.u; }
+
+// 4a. In iso each path casts a faint shadow straight down on the floor, to read its altitude.
+void draw_path_shadows(Canvas& canvas, const Frame& f) {
+  for (std::size_t i = 0; i < f.request.paths.size(); ++i) {
+    const auto& path = f.request.paths[i];
+    const Rgb c = path.color.value_or(path_palette(static_cast<int>(i)));
+    std::vector<Eigen::Vector4d> points;
+    for (Eigen::Vector3d p : path_points(path.trajectory, 8)) {
+      p.z() = f.box.min().z();
+      points.push_back(clip(f.cam, p));
+    }
+    // Pre-mixed with the floor's grey rather than blended: the round joins overlap.
+    auto mix = [](float v) { return 0.3f * v + 0.7f * 0.955f; };
+    canvas.polyline(points, 0.6 * path_width(f), {mix(c[0]), mix(c[1]), mix(c[2]), 1.0f});
+  }
+  canvas.flush({true, false, false, false, f.scissor});
+}
+
+// 4b. Paths: thick ribbons with round joins, a dot at every sample (the discrete steps).
+void draw_paths(Canvas& canvas, const Frame& f) {
+  const double width = path_width(f);
+  for (std::size_t i = 0; i < f.request.paths.size(); ++i) {
+    const auto& path = f.request.paths[i];
+    const Rgba color = rgba(path.color.value_or(path_palette(static_cast<int>(i))));
+    std::vector<Eigen::Vector4d> points;
+    for (const auto& p : path_points(path.trajectory, 8)) points.push_back(clip(f.cam, p));
+    canvas.polyline(points, width, color);
+    for (const auto& s : path.trajectory.samples) {
+      canvas.disc(clip(f.cam, s.position), 1.15 * width, color);
+    }
+    // One draw per path: later paths sit on earlier ones where they overlap.
+    canvas.flush({true, true, false, false, f.scissor});
+  }
+}
+
+// 5. Translucent buildings over the paths, back to front, depth writes off.
+void draw_translucent_buildings(Canvas& canvas, const Frame& f, const BuildingGeometry& geometry) {
+  std::vector<const Face*> order;
+  order.reserve(geometry.faces.size());
+  for (const Face& face : geometry.faces) order.push_back(&face);
+  std::stable_sort(order.begin(), order.end(),
+                   [](const Face* x, const Face* y) { return x->depth > y->depth; });
+  for (const Face* face : order) {
+    canvas.triangle(clip(f.cam, face->a), clip(f.cam, face->b), clip(f.cam, face->c),
+                    face_color(*face, 0.35f));
+  }
+  canvas.flush({true, false, true, false, f.scissor});
+  draw_building_edges(canvas, f, geometry);
+}
+
+// 6. Overlay: start and goal markers, axes, legend, title.
+void draw_overlay(Canvas& canvas, const Frame& f) {
+  const double u = f.layout.u;
+  const Rgba ink = grey(0.12f);
+  const Eigen::Vector2d s = project(f.cam, f.scene.start.position);
+  const Eigen::Vector2d g = project(f.cam, f.scene.goal.position);
+  canvas.circle(s.x(), s.y(), 4.6 * u, ink);
+  canvas.circle(s.x(), s.y(), 3.8 * u, rgba(start_color()));
+  canvas.star(g.x(), g.y(), 7.0 * u, 3.2 * u, ink);
+  canvas.star(g.x(), g.y(), 5.8 * u, 2.6 * u, rgba(goal_color()));
+  canvas.flush({false, false, true, false, f.scissor});
+  if (f.iso) {
+    draw_iso_labels(canvas, f.cam, f.layout, f.box);
+  } else {
+    draw_ortho_axes(canvas, f.layout, OrthoAxes(f.cam, f.layout, f.ax, f.ay, f.scene.map));
+  }
+  draw_legend(canvas, f.request, f.layout);
+  if (!f.request.title.empty()) {
+    canvas.text(f.request.title, 0.5 * f.request.width, f.layout.title_y, f.layout.title_scale, ink,
+                HAlign::kCenter, VAlign::kTop);
+  }
+  canvas.flush({false, false, true, false, std::nullopt});
+}
+
 }  // namespace
 
 Camera camera_for(const RenderRequest& request) {
@@ -695,135 +854,18 @@ Image render_scene(OffscreenContext& context, const RenderRequest& request) {
     throw Error(fmt::format("render_scene: context is {}x{} but the request is {}x{}",
                             context.width(), context.height(), request.width, request.height));
   }
-  const Scene& scene = *request.scene;
-  const auto kept = drawn_buildings(scene);
-  const Eigen::AlignedBox3d box = framed_box(request, kept);
-  const Layout layout = layout_figure(request);
-  check_room(request, layout);
-  const Camera cam = make_camera(request, box, layout);
-  const double u = layout.u;
-  const bool iso = request.view == View::kIso;
-  int ax = 0, ay = 1;
-  if (request.view == View::kFront) ay = 2;
-  if (request.view == View::kSide) ax = 1, ay = 2;
-  std::optional<std::array<double, 4>> scissor;
-  if (!iso) scissor = layout.plot;
-
+  const Frame frame = frame_for(request);
   context.clear({1.0f, 1.0f, 1.0f, 1.0f});
   Canvas canvas(request.width, request.height);
-
-  // 1. Background: grid (and in iso the floor and back walls), under everything.
-  if (iso) {
-    draw_iso_background(canvas, cam, layout, box);
-  } else {
-    draw_ortho_grid(canvas, layout, OrthoAxes(cam, layout, ax, ay, scene.map), scene.map);
-  }
-  canvas.flush({false, false, true, false, scissor});
-
-  // 2. Buildings, opaque: faces pushed back so their edges and paths on them win ties.
-  const BuildingGeometry geometry = building_geometry(scene, kept, cam, view_forward(request.view));
-  const Rgb base = building_color();
-  auto face_color = [&](const Face& f, float alpha) {
-    return Rgba{base[0] * f.intensity, base[1] * f.intensity, base[2] * f.intensity, alpha};
-  };
-  const Rgba edge_color{0.30f, 0.33f, 0.38f, request.translucent_buildings ? 0.3f : 0.9f};
-  const double edge_width = 0.45 * u;
-  if (!request.translucent_buildings) {
-    for (const Face& f : geometry.faces) {
-      canvas.triangle(clip(cam, f.a), clip(cam, f.b), clip(cam, f.c), face_color(f, 1.0f));
-    }
-    canvas.flush({true, true, false, true, scissor});
-    for (const auto& [a, b] : geometry.edges) {
-      canvas.segment(clip(cam, a), clip(cam, b), edge_width, edge_color);
-    }
-    canvas.flush({true, false, true, false, scissor});
-  }
-
-  // 3. Planner boxes as wireframes.
-  if (request.boxes != nullptr) {
-    const Rgba wire{0.35f, 0.35f, 0.42f, 0.85f};
-    for (const auto& ob : request.boxes->boxes) {
-      const Eigen::AlignedBox3d& b = ob.inflated;
-      for (int i = 0; i < 8; ++i) {
-        for (int axis = 0; axis < 3; ++axis) {
-          if (i & (1 << axis)) continue;  // each edge once: from the corner with the bit clear
-          const auto c0 = b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
-          const auto c1 = b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i | (1 << axis)));
-          canvas.segment(clip(cam, c0), clip(cam, c1), 0.5 * u, wire);
-        }
-      }
-    }
-    canvas.flush({true, false, true, false, scissor});
-  }
-
-  // 4. Paths: thick ribbons with round joins, a dot at every sample (the discrete steps). In
-  // iso each path also casts a faint shadow straight down on the floor, to read its altitude.
-  const double path_width = 1.5 * u;
-  if (iso) {
-    for (std::size_t i = 0; i < request.paths.size(); ++i) {
-      const auto& path = request.paths[i];
-      const Rgb c = path.color.value_or(path_palette(static_cast<int>(i)));
-      std::vector<Eigen::Vector4d> points;
-      for (Eigen::Vector3d p : path_points(path.trajectory, 8)) {
-        p.z() = box.min().z();
-        points.push_back(clip(cam, p));
-      }
-      // Pre-mixed with the floor's grey rather than blended: the round joins overlap.
-      auto mix = [](float v) { return 0.3f * v + 0.7f * 0.955f; };
-      canvas.polyline(points, 0.6 * path_width, {mix(c[0]), mix(c[1]), mix(c[2]), 1.0f});
-    }
-    canvas.flush({true, false, false, false, scissor});
-  }
-  for (std::size_t i = 0; i < request.paths.size(); ++i) {
-    const auto& path = request.paths[i];
-    const Rgba color = rgba(path.color.value_or(path_palette(static_cast<int>(i))));
-    std::vector<Eigen::Vector4d> points;
-    for (const auto& p : path_points(path.trajectory, 8)) points.push_back(clip(cam, p));
-    canvas.polyline(points, path_width, color);
-    for (const auto& s : path.trajectory.samples) {
-      canvas.disc(clip(cam, s.position), 1.15 * path_width, color);
-    }
-    // One draw per path: later paths sit on earlier ones where they overlap.
-    canvas.flush({true, true, false, false, scissor});
-  }
-
-  // 5. Translucent buildings over the paths, back to front, depth writes off.
-  if (request.translucent_buildings) {
-    std::vector<const Face*> order;
-    order.reserve(geometry.faces.size());
-    for (const Face& f : geometry.faces) order.push_back(&f);
-    std::stable_sort(order.begin(), order.end(),
-                     [](const Face* x, const Face* y) { return x->depth > y->depth; });
-    for (const Face* f : order) {
-      canvas.triangle(clip(cam, f->a), clip(cam, f->b), clip(cam, f->c), face_color(*f, 0.35f));
-    }
-    canvas.flush({true, false, true, false, scissor});
-    for (const auto& [a, b] : geometry.edges) {
-      canvas.segment(clip(cam, a), clip(cam, b), edge_width, edge_color);
-    }
-    canvas.flush({true, false, true, false, scissor});
-  }
-
-  // 6. Overlay: markers, axes, legend, title.
-  const Rgba ink = grey(0.12f);
-  const Eigen::Vector2d s = project(cam, scene.start.position);
-  const Eigen::Vector2d g = project(cam, scene.goal.position);
-  canvas.circle(s.x(), s.y(), 4.6 * u, ink);
-  canvas.circle(s.x(), s.y(), 3.8 * u, rgba(start_color()));
-  canvas.star(g.x(), g.y(), 7.0 * u, 3.2 * u, ink);
-  canvas.star(g.x(), g.y(), 5.8 * u, 2.6 * u, rgba(goal_color()));
-  canvas.flush({false, false, true, false, scissor});
-  if (iso) {
-    draw_iso_labels(canvas, cam, layout, box);
-  } else {
-    draw_ortho_axes(canvas, layout, OrthoAxes(cam, layout, ax, ay, scene.map));
-  }
-  draw_legend(canvas, request, layout);
-  if (!request.title.empty()) {
-    canvas.text(request.title, 0.5 * request.width, layout.title_y, layout.title_scale, ink,
-                HAlign::kCenter, VAlign::kTop);
-  }
-  canvas.flush({false, false, true, false, std::nullopt});
+  draw_background(canvas, frame);
+  const BuildingGeometry geometry =
+      building_geometry(frame.scene, frame.kept, frame.cam, view_forward(request.view));
+  if (!request.translucent_buildings) draw_opaque_buildings(canvas, frame, geometry);
+  draw_boxes(canvas, frame);
+  if (frame.iso) draw_path_shadows(canvas, frame);
+  draw_paths(canvas, frame);
+  if (request.translucent_buildings) draw_translucent_buildings(canvas, frame, geometry);
+  draw_overlay(canvas, frame);
   return context.read_pixels();
 }
 
