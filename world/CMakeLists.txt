@@ -24,6 +24,7 @@ uavrhc_add_library(world
     mesh_import.h
     mission.h
     obstacle_boxes.h
+    parabola.h
     terrain.h
     trajectory.h
     world.h
