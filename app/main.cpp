@@ -1,6 +1,7 @@
 // uavrhc: the command-line program. Thin: parse, call the modules, write the outputs.
 // Exit status: 0 success; 1 the run completed but failed (goal not reached, collision found,
 // solver gave up); 2 bad input or usage.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -142,7 +143,21 @@ void write_outcome(const Scene& scene, const app::StrategyOutcome& o, const fs::
   write_file_atomically(dir / "summary.json", app::summary_json(scene, o));
 }
 
+// A solve that ended with the solver's error status (a crashed or failed solver): the run
+// failed, whatever the fallback plans reached (exit 1, never "bad input").
+int solver_failures(const app::StrategyOutcome& o) {
+  return static_cast<int>(std::count_if(o.result.solves.begin(), o.result.solves.end(),
+                                        [](const SolveRecord& s) {
+                                          return s.status == SolveStatus::kError;
+                                        }));
+}
+
 int outcome_status(const app::StrategyOutcome& o) {
+  if (const int failed = solver_failures(o); failed > 0) {
+    std::cerr << "uavrhc: solver failure: " << failed << " solve(s) ended with status error"
+              << (o.folder.empty() ? "" : " (" + o.folder + ")") << "\n";
+    return kExitFailed;
+  }
   return o.result.reached && o.verification.collision_free && o.verification.within_limits
              ? kExitOk
              : kExitFailed;

@@ -8,7 +8,9 @@
 //   (c) scaling of one P(0, N) solve with N and with the obstacle count;
 //   (d) each speed lever of the optimised formulation turned off alone;
 //   (e) city scale at street level: whole tiles and street-grid cities, N seeded pairs each
-//       (bench/city_section.cpp).
+//       (bench/city_section.cpp);
+//   (f) the solver's per-solve overhead: fork per solve, worker, in process
+//       (bench/solver_section.cpp; `--only solver`).
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -24,6 +26,7 @@
 #include <vector>
 
 #include "bench/city_section.h"
+#include "bench/solver_section.h"
 #include "planner/planner.h"
 #include "planner/receding_horizon.h"
 #include "render/chart.h"
@@ -42,7 +45,7 @@ using nlohmann::json;
 struct Args {
   std::filesystem::path out = "output/bench";
   bool quick = false;
-  std::string only;  ///< one section: table2, versus, scaling, levers or city (empty: all)
+  std::string only;  ///< one section: table2, versus, scaling, levers, city, solver (empty: all)
   int pairs = 2;     ///< start/goal pairs per city in the city section
   std::string city;  ///< one city of the city section (empty: all)
   bool want(const std::string& section) const { return only.empty() || only == section; }
@@ -377,7 +380,7 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: planner_bench [--out DIR] [--quick] "
-                   "[--only table2|versus|scaling|levers|city] [--pairs N] [--city NAME]\n");
+                   "[--only table2|versus|scaling|levers|city|solver] [--pairs N] [--city NAME]\n");
       return 2;
     }
   }
@@ -419,6 +422,7 @@ int main(int argc, char** argv) {
     if (!args.quick) cases.push_back({city, {"fixed 10", StrategyKind::kFixed, 10}});
     if (args.want("levers")) j["levers"] = levers(cases);
     if (args.want("city")) j["city"] = bench::city_section(root, args.pairs, args.city);
+    if (args.want("solver")) j["solver"] = bench::solver_section(root, args.quick);
     const double total =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     j["bench_s"] = total;

@@ -5,11 +5,12 @@
 #include <vector>
 
 #include "planner/milp_model.h"
+#include "planner/milp_solver.h"
 #include "planner/planner_types.h"
 
 namespace uavrhc {
 
-/// How CBC is driven for one solve.
+/// How CBC is driven for one solve (the options of solve_with_cbc()).
 struct CbcOptions {
   double time_limit_s = 30.0;  ///< <= 0: no solve at all, status no_solution_time_limit
   int threads = 1;
@@ -24,20 +25,12 @@ struct CbcOptions {
   std::vector<std::pair<std::string, double>> mip_start;
 };
 
-/// The outcome of one MILP solve.
-struct MilpSolution {
-  SolveStatus status = SolveStatus::kError;
-  double objective = 0.0;      ///< meaningful for optimal / feasible_time_limit
-  std::vector<double> values;  ///< one per column (empty without a solution)
-  long nodes = 0;              ///< branch-and-bound nodes
-  double solve_s = 0.0;        ///< wall-clock seconds in CBC (model hand-over included)
-  double cpu_s = 0.0;          ///< process CPU seconds of the same span (load-independent)
-  bool has_solution() const { return !values.empty(); }
-};
+/// The solver-neutral options of `options` (`tuned` becomes `-preprocess off`).
+SolveOptions to_solve_options(const CbcOptions& options);
 
-/// Solves `model` with CBC (CbcMain0/CbcMain1, the CBC solver's standard driver). The only
-/// place in the project that includes CBC headers. Never throws for solver outcomes: they are
-/// statuses.
+/// Solves `model` with this thread's CBC solver (make_cbc_solver() with the default
+/// configuration, created on the thread's first call and kept: one worker process per thread).
+/// Never throws for solver outcomes: they are statuses (a crashed worker is kError).
 MilpSolution solve_with_cbc(const MilpModel& model, const CbcOptions& options);
 
 }  // namespace uavrhc

@@ -68,6 +68,8 @@ bool feasible_in(int m, const State& from, const State& to, const Vehicle& veh, 
   CbcOptions options;
   options.time_limit_s = 60.0;
   const MilpSolution s = solve_with_cbc(model, options);
+  // A failed solver is not "no trajectory": it must not read as bad input (exit 2).
+  if (s.status == SolveStatus::kError) throw SolverFailure("minimum_steps: " + s.message);
   return s.status == SolveStatus::kOptimal;
 }
 

@@ -1,7 +1,9 @@
-// Loads a scene through the installed uavrhc::world and prints its size: proves that
-// find_package(uavrhc) gives a usable library without any third-party headers.
+// Loads a scene through the installed uavrhc::world and prints its size, then solves a small
+// MILP through the installed uavrhc::planner's solver (the installed worker process): proves
+// that find_package(uavrhc) gives usable libraries without any third-party headers.
 #include <iostream>
 
+#include <uavrhc/planner/milp_solver.h>
 #include <uavrhc/world/error.h>
 #include <uavrhc/world/obstacle_boxes.h>
 #include <uavrhc/world/scene.h>
@@ -20,5 +22,14 @@ int main(int argc, char** argv) {
     std::cerr << e.what() << "\n";
     return 2;
   }
-  return 0;
+  // max x + y s.t. x + 2y <= 3, x, y binary: x = y = 1, objective -2 (minimised).
+  uavrhc::MilpModel m;
+  const int x = m.add_binary("x", -1.0);
+  const int y = m.add_binary("y", -1.0);
+  m.add_row("r", {x, y}, {1.0, 2.0}, uavrhc::MilpModel::Sense::kLe, 3.0);
+  const auto solver = uavrhc::make_cbc_solver();
+  const uavrhc::MilpSolution s = solver->solve(m, uavrhc::SolveOptions{});
+  std::cerr << solver->describe() << "\n";
+  std::cout << "milp: " << uavrhc::to_string(s.status) << " " << s.objective << "\n";
+  return s.status == uavrhc::SolveStatus::kOptimal ? 0 : 1;
 }

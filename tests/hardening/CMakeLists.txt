@@ -8,3 +8,7 @@ add_dependencies(hardening_cli_test uavrhc)
 uavrhc_add_test(thread_test SOURCES thread_test.cpp LIBS uavrhc::planner uavrhc::world)
 find_package(Threads REQUIRED)
 target_link_libraries(thread_test PRIVATE Threads::Threads)
+# Issue 12: the solver worker (deadlines, crashes, the wire format).
+uavrhc_add_test(solver_worker_test SOURCES solver_worker_test.cpp LIBS uavrhc::planner)
+find_package(Threads REQUIRED)
+target_link_libraries(solver_worker_test PRIVATE Threads::Threads)

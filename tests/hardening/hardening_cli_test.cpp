@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "hardening_support.h"
@@ -178,4 +179,30 @@ TEST_CASE("one run owns its output folder", "[hardening][cli][run]") {
   CHECK_THAT(r.err, Contains("another uavrhc run is writing into this output folder"));
   CHECK_FALSE(fs::exists(dir / "trajectory.csv"));
   CHECK_FALSE(fs::exists(dir / "summary.json"));
+}
+
+TEST_CASE("run: a solver worker killed during a solve is a solver failure, exit 1",
+          "[hardening][cli][run][solver]") {
+  const std::string scene = std::string(UAVRHC_SCENES_DIR) + "/paper_scene_one.json";
+  const std::string args = "run " + scene + " --strategy fixed --horizon 8 --no-render --no-viewer"
+                           " --quiet --out ";
+  // The control: the same run without the crash reaches the goal (exit 0).
+  const CliResult ok = run_cli(args + (scratch() / "worker_ok").string());
+  CHECK(ok.status == 0);
+  CHECK(ok.err.empty());
+  // The worker's test hook: it kills itself (SIGKILL) on its N-th model (every new worker
+  // counts again). N = 1: the first solve (the M_min pre-flight) fails.
+  ::setenv("UAVRHC_SOLVER_WORKER_TEST_KILL_AT", "1", 1);
+  const CliResult first = run_cli(args + (scratch() / "worker_killed_1").string());
+  CHECK(first.status == 1);
+  CHECK_THAT(first.err, Contains("solver failure") && Contains("killed by signal 9"));
+  // N = 4: past the pre-flight (3 solves), a solve in flight fails (the run falls back and
+  // may even arrive: still exit 1, and steps.csv shows the error).
+  ::setenv("UAVRHC_SOLVER_WORKER_TEST_KILL_AT", "4", 1);
+  const CliResult later = run_cli(args + (scratch() / "worker_killed_4").string());
+  ::unsetenv("UAVRHC_SOLVER_WORKER_TEST_KILL_AT");
+  CHECK(later.status == 1);
+  CHECK_THAT(later.err, Contains("solver failure") && Contains("status error"));
+  const std::string steps = uavrhc::read_file(scratch() / "worker_killed_4" / "steps.csv");
+  CHECK_THAT(steps, Contains(",error,"));
 }

@@ -12,7 +12,6 @@
 #include <string>
 
 #include "hardening_support.h"
-#include "planner/deadline.h"
 #include "planner/min_steps.h"
 #include "world/collision_check.h"
 #include "world/error.h"
@@ -536,16 +535,6 @@ TEST_CASE("SIGTERM during a write leaves no temporary file", "[hardening][files]
     }
   }
   CHECK(saw_temp);  // the signal did land during a write
-}
-
-TEST_CASE("a crashed solver process is a SolverFailure (exit 1), not bad input",
-          "[hardening][solver]") {
-  CHECK_THROWS_AS(uavrhc::run_with_deadline([]() -> std::string { std::abort(); }, 5.0),
-                  uavrhc::SolverFailure);
-  CHECK_THROWS_WITH(uavrhc::run_with_deadline([]() -> std::string { std::abort(); }, 5.0),
-                    Contains("the solver process failed"));
-  // The ordinary path still works.
-  CHECK(uavrhc::run_with_deadline([] { return std::string("ok"); }, 5.0).value() == "ok");
 }
 
 TEST_CASE("fuzz finding: a PLY header without end_header is an error, not an endless loop",

@@ -1,0 +1,268 @@
+#include "bench/solver_section.h"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "planner/internal/cbc_in_process.h"
+#include "planner/internal/default_solver.h"
+#include "planner/internal/milp_wire.h"
+#include "planner/milp_solver.h"
+#include "planner/planner.h"
+#include "world/obstacle_boxes.h"
+#include "world/scene.h"
+
+namespace uavrhc::bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// The solve as it was before issue 12: a fork of this process per solve, the result through a
+// pipe, a kill at the limit + 20 % + 0.5 s (planner/deadline.cpp, deleted).
+class ForkPerSolve : public MilpSolver {
+ public:
+  MilpSolution solve(const MilpModel& model, const SolveOptions& options) override {
+    const auto start = Clock::now();
+    int fds[2];
+    if (::pipe(fds) != 0) return {};
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::close(fds[0]);
+      const std::string out =
+          internal::encode_solution(internal::solve_cbc_in_process(model, options));
+      const char* p = out.data();
+      std::size_t left = out.size();
+      while (left > 0) {
+        const ssize_t n = ::write(fds[1], p, left);
+        if (n <= 0) ::_exit(3);
+        p += n;
+        left -= static_cast<std::size_t>(n);
+      }
+      ::_exit(0);
+    }
+    ::close(fds[1]);
+    const double hard = options.time_limit_s * 1.2 + 0.5;
+    std::string out;
+    char buffer[1 << 16];
+    bool timed_out = false;
+    for (;;) {
+      const double left = hard - since(start);
+      if (left <= 0) {
+        timed_out = true;
+        break;
+      }
+      pollfd p{fds[0], POLLIN, 0};
+      if (::poll(&p, 1, static_cast<int>(left * 1000) + 1) <= 0) continue;
+      const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+      if (n <= 0) break;
+      out.append(buffer, static_cast<std::size_t>(n));
+    }
+    ::close(fds[0]);
+    if (timed_out) ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    MilpSolution s;
+    if (timed_out) {
+      s.status = SolveStatus::kNoSolutionTimeLimit;
+    } else {
+      s = internal::decode_solution(out);
+    }
+    s.solve_s = since(start);
+    return s;
+  }
+  std::string describe() const override { return "cbc (fork per solve)"; }
+};
+
+// Records every call's wall time and the solver's CPU seconds.
+class Recording : public MilpSolver {
+ public:
+  explicit Recording(std::unique_ptr<MilpSolver> inner) : inner_(std::move(inner)) {}
+  MilpSolution solve(const MilpModel& model, const SolveOptions& options) override {
+    const auto start = Clock::now();
+    MilpSolution s = inner_->solve(model, options);
+    wall.push_back(since(start));
+    cpu.push_back(s.cpu_s);
+    return s;
+  }
+  std::string describe() const override { return inner_->describe(); }
+  std::vector<double> wall, cpu;
+
+ private:
+  std::unique_ptr<MilpSolver> inner_;
+};
+
+struct Mode {
+  std::string name;
+  std::function<std::unique_ptr<MilpSolver>()> make;
+};
+
+std::vector<Mode> modes() {
+  CbcSolverConfig in_process;
+  in_process.isolation = CbcIsolation::kInProcess;
+  return {{"fork per solve (before)", [] { return std::make_unique<ForkPerSolve>(); }},
+          {"worker (default)", [] { return make_cbc_solver(); }},
+          {"in process", [in_process] { return make_cbc_solver(in_process); }}};
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+MilpModel trivial() {
+  MilpModel m;
+  const int b = m.add_binary("b", -1.0);
+  m.add_row("r", {b}, {1.0}, MilpModel::Sense::kLe, 1.0);
+  return m;
+}
+
+// As tests/hardening/solver_worker_test.cpp: 2000 items, 100 dense rows.
+MilpModel hard_knapsack() {
+  MilpModel m;
+  std::uint32_t s = 12345;
+  const auto next = [&s] {
+    s = s * 1664525u + 1013904223u;
+    return static_cast<double>(1 + (s >> 8) % 1000);
+  };
+  for (int j = 0; j < 2000; ++j) m.add_binary("x" + std::to_string(j), -next());
+  for (int i = 0; i < 100; ++i) {
+    std::vector<int> cols(2000);
+    std::vector<double> w(2000);
+    double total = 0;
+    for (int j = 0; j < 2000; ++j) {
+      cols[static_cast<std::size_t>(j)] = j;
+      w[static_cast<std::size_t>(j)] = next();
+      total += w[static_cast<std::size_t>(j)];
+    }
+    m.add_row("w" + std::to_string(i), cols, w, MilpModel::Sense::kLe, std::floor(total / 4));
+  }
+  return m;
+}
+
+std::string ms(double s) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", s * 1e3);
+  return b;
+}
+
+}  // namespace
+
+json solver_section(const std::filesystem::path& root, bool quick) {
+  json out;
+  const std::vector<Mode> all = modes();
+  const int repeats = quick ? 50 : 200;
+
+  std::printf("\n### Solver: per-solve overhead beyond CBC's own time (issue 12)\n\n");
+  std::printf("A trivial model (one binary, one row), %d solves each, after one warm-up:\n\n",
+              repeats);
+  std::printf(
+      "| mode | median wall (ms) | p90 wall (ms) | median wall - CPU (ms) |\n"
+      "|---|---|---|---|\n");
+  json jt = json::array();
+  const MilpModel t = trivial();
+  for (const Mode& mode : all) {
+    Recording rec(mode.make());
+    rec.solve(t, SolveOptions{});  // the worker starts here
+    rec.wall.clear();
+    rec.cpu.clear();
+    for (int i = 0; i < repeats; ++i) rec.solve(t, SolveOptions{});
+    std::vector<double> over(rec.wall.size());
+    for (std::size_t i = 0; i < over.size(); ++i) over[i] = rec.wall[i] - rec.cpu[i];
+    std::printf("| %s | %s | %s | %s |\n", mode.name.c_str(), ms(quantile(rec.wall, 0.5)).c_str(),
+                ms(quantile(rec.wall, 0.9)).c_str(), ms(quantile(over, 0.5)).c_str());
+    jt.push_back({{"mode", mode.name},
+                  {"median_wall_s", quantile(rec.wall, 0.5)},
+                  {"p90_wall_s", quantile(rec.wall, 0.9)},
+                  {"median_wall_minus_cpu_s", quantile(over, 0.5)}});
+  }
+  out["trivial"] = jt;
+
+  const Scene scene = load_scene(root / "scenes/paper_scene_one.json");
+  const ObstacleSet boxes = extract_obstacles(scene);
+  RunOptions ro;
+  ro.strategy = StrategyKind::kFixed;
+  ro.horizon = 8;
+  std::printf("\nA real receding run (paper scene one, fixed N = 8), every MILP solve:\n\n");
+  std::printf(
+      "| mode | solves | sum wall (s) | sum CPU (s) | median wall - CPU (ms) | "
+      "mean wall - CPU (ms) | same trajectory |\n|---|---|---|---|---|---|---|\n");
+  json jr = json::array();
+  std::vector<double> reference;
+  for (const Mode& mode : all) {
+    auto rec = std::make_unique<Recording>(mode.make());
+    Recording* r = rec.get();
+    auto previous = internal::replace_thread_default_solver(std::move(rec));
+    const RunResult run = run_strategy(scene, boxes, ro);
+    std::vector<double> xs;
+    for (const auto& s : run.trajectory.samples) {
+      for (int a = 0; a < 3; ++a) xs.push_back(s.position[a]);
+    }
+    if (reference.empty()) reference = xs;
+    std::vector<double> over(r->wall.size());
+    double wall = 0, cpu = 0, sum_over = 0;
+    for (std::size_t i = 0; i < over.size(); ++i) {
+      over[i] = r->wall[i] - r->cpu[i];
+      wall += r->wall[i];
+      cpu += r->cpu[i];
+      sum_over += over[i];
+    }
+    const double mean_over = over.empty() ? 0.0 : sum_over / static_cast<double>(over.size());
+    std::printf("| %s | %zu | %.3f | %.3f | %s | %s | %s |\n", mode.name.c_str(), over.size(), wall,
+                cpu, ms(quantile(over, 0.5)).c_str(), ms(mean_over).c_str(),
+                xs == reference ? "yes" : "NO");
+    jr.push_back({{"mode", mode.name},
+                  {"solves", over.size()},
+                  {"sum_wall_s", wall},
+                  {"sum_cpu_s", cpu},
+                  {"median_wall_minus_cpu_s", quantile(over, 0.5)},
+                  {"mean_wall_minus_cpu_s", mean_over},
+                  {"same_trajectory", xs == reference}});
+    internal::replace_thread_default_solver(std::move(previous));
+  }
+  out["receding"] = jr;
+
+  std::printf(
+      "\nA hard root (dense knapsack, 2000 binaries x 100 rows, `-preprocess off`, a "
+      "complete MIP start), limit 1 s:\n\n");
+  std::printf("| mode | returned after (s) | status | incumbent |\n|---|---|---|---|\n");
+  json jh = json::array();
+  const MilpModel hard = hard_knapsack();
+  SolveOptions ho;
+  ho.time_limit_s = 1.0;
+  ho.solver_arguments = {"-preprocess", "off"};
+  for (const auto& c : hard.columns()) ho.mip_start.emplace_back(c.name, 0.0);
+  for (const Mode& mode : all) {
+    const auto solver = mode.make();
+    const auto start = Clock::now();
+    const MilpSolution s = solver->solve(hard, ho);
+    const double wall = since(start);
+    std::printf("| %s | %.3f | %s | %s |\n", mode.name.c_str(), wall, to_string(s.status).c_str(),
+                s.has_solution() ? std::to_string(s.objective).c_str() : "none");
+    jh.push_back({{"mode", mode.name},
+                  {"returned_s", wall},
+                  {"status", to_string(s.status)},
+                  {"objective", s.has_solution() ? json(s.objective) : json(nullptr)}});
+  }
+  out["hard_root"] = jh;
+  return out;
+}
+
+}  // namespace uavrhc::bench
