@@ -2,7 +2,9 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include "planner/internal/cbc_in_process.h"
+#include "planner/internal/cbc_worker_solver.h"
 #include "planner/internal/default_solver.h"
 #include "planner/internal/milp_wire.h"
 #include "planner/milp_solver.h"
@@ -102,11 +105,34 @@ class Recording : public MilpSolver {
     return s;
   }
   std::string describe() const override { return inner_->describe(); }
+  const MilpSolver& inner() const { return *inner_; }
   std::vector<double> wall, cpu;
 
  private:
   std::unique_ptr<MilpSolver> inner_;
 };
+
+// CPU seconds spent anywhere on our behalf: this thread, reaped children (the forks), the
+// running worker (its /proc schedstat, nanoseconds).
+double cpu_everywhere(const MilpSolver& solver) {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  double s = static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  rusage r{};
+  ::getrusage(RUSAGE_CHILDREN, &r);
+  s += static_cast<double>(r.ru_utime.tv_sec + r.ru_stime.tv_sec) +
+       1e-6 * static_cast<double>(r.ru_utime.tv_usec + r.ru_stime.tv_usec);
+  if (const auto* w = dynamic_cast<const internal::CbcWorkerSolver*>(&solver);
+      w != nullptr && w->worker_pid() > 0) {
+    if (FILE* f =
+            std::fopen(("/proc/" + std::to_string(w->worker_pid()) + "/schedstat").c_str(), "r")) {
+      unsigned long long ns = 0;
+      if (std::fscanf(f, "%llu", &ns) == 1) s += 1e-9 * static_cast<double>(ns);
+      std::fclose(f);
+    }
+  }
+  return s;
+}
 
 struct Mode {
   std::string name;
@@ -134,7 +160,7 @@ MilpModel trivial() {
   return m;
 }
 
-// As tests/hardening/solver_worker_test.cpp: 2000 items, 100 dense rows.
+// As tests/hardening/solver_worker_test.cpp: 4000 items, 200 dense rows.
 MilpModel hard_knapsack() {
   MilpModel m;
   std::uint32_t s = 12345;
@@ -142,12 +168,12 @@ MilpModel hard_knapsack() {
     s = s * 1664525u + 1013904223u;
     return static_cast<double>(1 + (s >> 8) % 1000);
   };
-  for (int j = 0; j < 2000; ++j) m.add_binary("x" + std::to_string(j), -next());
-  for (int i = 0; i < 100; ++i) {
-    std::vector<int> cols(2000);
-    std::vector<double> w(2000);
+  for (int j = 0; j < 4000; ++j) m.add_binary("x" + std::to_string(j), -next());
+  for (int i = 0; i < 200; ++i) {
+    std::vector<int> cols(4000);
+    std::vector<double> w(4000);
     double total = 0;
-    for (int j = 0; j < 2000; ++j) {
+    for (int j = 0; j < 4000; ++j) {
       cols[static_cast<std::size_t>(j)] = j;
       w[static_cast<std::size_t>(j)] = next();
       total += w[static_cast<std::size_t>(j)];
@@ -174,8 +200,8 @@ json solver_section(const std::filesystem::path& root, bool quick) {
   std::printf("A trivial model (one binary, one row), %d solves each, after one warm-up:\n\n",
               repeats);
   std::printf(
-      "| mode | median wall (ms) | p90 wall (ms) | median wall - CPU (ms) |\n"
-      "|---|---|---|---|\n");
+      "| mode | median wall (ms) | p90 wall (ms) | median wall - CPU (ms) | CPU outside CBC per "
+      "solve (ms) |\n|---|---|---|---|---|\n");
   json jt = json::array();
   const MilpModel t = trivial();
   for (const Mode& mode : all) {
@@ -183,12 +209,18 @@ json solver_section(const std::filesystem::path& root, bool quick) {
     rec.solve(t, SolveOptions{});  // the worker starts here
     rec.wall.clear();
     rec.cpu.clear();
+    const double cpu0 = cpu_everywhere(rec.inner());
     for (int i = 0; i < repeats; ++i) rec.solve(t, SolveOptions{});
+    double solver_cpu = 0;
+    for (double c : rec.cpu) solver_cpu += c;
+    const double outside = (cpu_everywhere(rec.inner()) - cpu0 - solver_cpu) / repeats;
     std::vector<double> over(rec.wall.size());
     for (std::size_t i = 0; i < over.size(); ++i) over[i] = rec.wall[i] - rec.cpu[i];
-    std::printf("| %s | %s | %s | %s |\n", mode.name.c_str(), ms(quantile(rec.wall, 0.5)).c_str(),
-                ms(quantile(rec.wall, 0.9)).c_str(), ms(quantile(over, 0.5)).c_str());
+    std::printf("| %s | %s | %s | %s | %s |\n", mode.name.c_str(),
+                ms(quantile(rec.wall, 0.5)).c_str(), ms(quantile(rec.wall, 0.9)).c_str(),
+                ms(quantile(over, 0.5)).c_str(), ms(outside).c_str());
     jt.push_back({{"mode", mode.name},
+                  {"cpu_outside_cbc_per_solve_s", outside},
                   {"median_wall_s", quantile(rec.wall, 0.5)},
                   {"p90_wall_s", quantile(rec.wall, 0.9)},
                   {"median_wall_minus_cpu_s", quantile(over, 0.5)}});
@@ -240,7 +272,7 @@ json solver_section(const std::filesystem::path& root, bool quick) {
   out["receding"] = jr;
 
   std::printf(
-      "\nA hard root (dense knapsack, 2000 binaries x 100 rows, `-preprocess off`, a "
+      "\nA hard root (dense knapsack, 4000 binaries x 200 rows, `-preprocess off`, a "
       "complete MIP start), limit 1 s:\n\n");
   std::printf("| mode | returned after (s) | status | incumbent |\n|---|---|---|---|\n");
   json jh = json::array();

@@ -90,8 +90,8 @@ struct CbcSolverConfig {
   std::string worker_path;
 };
 
-/// CBC (CbcMain0/CbcMain1, the CBC solver's standard driver) behind MilpSolver.
-/// @throws Error when isolation is kWorker and no worker executable is found.
+/// CBC (CbcMain0/CbcMain1, the CBC solver's standard driver) behind MilpSolver. Never throws:
+/// without a worker executable, every solve is SolveStatus::kError with a message saying so.
 std::unique_ptr<MilpSolver> make_cbc_solver(const CbcSolverConfig& config = {});
 
 /// The worker executable make_cbc_solver() uses for `configured` (the lookup order of

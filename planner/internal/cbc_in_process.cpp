@@ -3,6 +3,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -243,8 +244,9 @@ MilpSolution solve_cbc_in_process(const MilpModel& model, const SolveOptions& op
   const auto start = Clock::now();
   const double cpu_start = cpu_seconds(options.threads);
   Deadline deadline;
+  // At most a billion seconds: a larger limit would overflow the clock's nanoseconds.
   deadline.at = start + std::chrono::duration_cast<Clock::duration>(
-                            std::chrono::duration<double>(options.time_limit_s));
+                            std::chrono::duration<double>(std::min(options.time_limit_s, 1e9)));
 
   report_complete_start(model, options, on_incumbent);
   OsiClpSolverInterface solver;

@@ -35,33 +35,47 @@ int high_fd(int fd) {
   return moved;
 }
 
-// Writes everything; SIGPIPE (a dead worker) is blocked in this thread and consumed, so it
-// becomes EPIPE instead of ending the program.
-bool write_all(int fd, const std::string& data) {
+enum class Wrote { kAll, kBroken, kDeadline };
+
+// Writes everything by `deadline` (the descriptor is non-blocking); SIGPIPE (a dead worker) is
+// blocked in this thread and consumed, so it becomes EPIPE instead of ending the program.
+Wrote write_all(int fd, const std::string& data, std::chrono::steady_clock::time_point deadline) {
   sigset_t pipe_set, old;
   sigemptyset(&pipe_set);
   sigaddset(&pipe_set, SIGPIPE);
   pthread_sigmask(SIG_BLOCK, &pipe_set, &old);
   const char* p = data.data();
   std::size_t left = data.size();
-  bool ok = true;
+  Wrote result = Wrote::kAll;
   while (left > 0) {
     const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      ok = false;
+    if (n >= 0) {
+      p += n;
+      left -= static_cast<std::size_t>(n);
+      continue;
+    }
+    if (errno == EINTR) continue;
+    if (errno != EAGAIN && errno != EWOULDBLOCK) {
+      result = Wrote::kBroken;
       break;
     }
-    p += n;
-    left -= static_cast<std::size_t>(n);
+    const auto us = std::chrono::duration_cast<std::chrono::microseconds>(
+                        deadline - std::chrono::steady_clock::now())
+                        .count();
+    if (us <= 0) {
+      result = Wrote::kDeadline;
+      break;
+    }
+    pollfd q{fd, POLLOUT, 0};
+    ::poll(&q, 1, static_cast<int>(std::min<long long>((us + 999) / 1000, 1 << 30)));
   }
-  if (!ok && errno == EPIPE) {
+  if (result == Wrote::kBroken && errno == EPIPE) {
     const timespec zero{0, 0};
     while (sigtimedwait(&pipe_set, nullptr, &zero) == SIGPIPE) {
     }
   }
   pthread_sigmask(SIG_SETMASK, &old, nullptr);
-  return ok;
+  return result;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
@@ -126,6 +140,8 @@ std::string CbcWorkerSolver::start_worker() {
     return "solver: cannot start the worker " + path_ + ": " + std::strerror(rc);
   }
   pid_.store(static_cast<int>(pid));
+  // Non-blocking: a model's hand-over must not outlast its deadline.
+  ::fcntl(request[1], F_SETFL, ::fcntl(request[1], F_GETFL) | O_NONBLOCK);
   to_worker_ = request[1];
   from_worker_ = reply[0];
   greeted_ = false;
@@ -233,14 +249,15 @@ MilpSolution CbcWorkerSolver::solve(const MilpModel& model, const SolveOptions& 
   const std::uint64_t length = request.size();
   std::string framed(reinterpret_cast<const char*>(&length), sizeof length);
   framed += request;
-  if (!write_all(to_worker_, framed)) return failure(reap_after_failure(), start);
+  const Wrote wrote = write_all(to_worker_, framed, deadline);
+  if (wrote == Wrote::kBroken) return failure(reap_after_failure(), start);
 
   std::vector<double> best;
   double best_objective = std::numeric_limits<double>::infinity();
   long nodes = 0;
   Frame frame;
   for (;;) {
-    const Read got = read_frame(frame, deadline);
+    const Read got = wrote == Wrote::kDeadline ? Read::kDeadline : read_frame(frame, deadline);
     if (got == Read::kDeadline) {
       stop_worker(false);  // the next solve starts a fresh worker
       MilpSolution stopped;

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
+#include <mutex>
 #include <string>
 
 #include "planner/internal/cbc_in_process.h"
@@ -69,8 +70,12 @@ int main() {
       MilpModel model;
       SolveOptions options;
       internal::decode_request(request, model, options);
+      // CBC with several threads may report from two at once: one frame at a time.
+      std::mutex writing;
       result = internal::solve_cbc_in_process(
-          model, options, [](const std::vector<double>& values, double objective, long nodes) {
+          model, options,
+          [&writing](const std::vector<double>& values, double objective, long nodes) {
+            const std::lock_guard<std::mutex> lock(writing);
             write_frame(FrameKind::kIncumbent,
                         internal::encode_incumbent(values, objective, nodes));
           });

@@ -22,10 +22,11 @@ using namespace uavrhc;
 
 namespace {
 
-// A dense multi-dimensional 0-1 knapsack (2000 items, 100 rows, each row's capacity a quarter
-// of its weights): max v'x s.t. W x <= c. CBC needs seconds of CPU for its root LP and root
-// cuts alone and far more to prove the optimum. x = 0 is feasible: a complete MIP start.
-MilpModel hard_knapsack(int items = 2000, int rows = 100) {
+// A dense multi-dimensional 0-1 knapsack (4000 items, 200 rows, each row's capacity a quarter
+// of its weights): max v'x s.t. W x <= c. Measured: CBC with `-sec 1` stayed in its root for
+// 3.5 s (the cbc program, `-preprocess off`, loaded machine). x = 0 is feasible: a complete MIP
+// start.
+MilpModel hard_knapsack(int items = 4000, int rows = 200) {
   MilpModel m;
   std::uint32_t s = 12345;
   const auto next = [&s] {
@@ -108,7 +109,10 @@ TEST_CASE("a hard root returns within the limit + 10 % + 50 ms, with the start's
           "[solver][worker][deadline]") {
   const MilpModel m = hard_knapsack();
   const auto solver = make_cbc_solver();
-  for (const double limit : {0.5, 2.0}) {
+  // A started worker (the start-up is not the subject here), and limits long enough for a
+  // loaded machine to hand over the 10 MB model before the deadline.
+  REQUIRE(solver->solve(small_ip(), SolveOptions{}).status == SolveStatus::kOptimal);
+  for (const double limit : {2.0, 4.0}) {
     SolveOptions options;
     options.time_limit_s = limit;
     options.solver_arguments = {"-preprocess", "off"};
@@ -127,10 +131,10 @@ TEST_CASE("a hard root returns within the limit + 10 % + 50 ms, with the start's
   }
   // Without a start: a time-limit status, no solution claimed unless it is a real one.
   SolveOptions cold;
-  cold.time_limit_s = 0.5;
+  cold.time_limit_s = 1.0;
   const auto start = std::chrono::steady_clock::now();
   const MilpSolution s = solver->solve(m, cold);
-  CHECK(seconds_since(start) <= 0.5 * 1.1 + 0.05);
+  CHECK(seconds_since(start) <= 1.0 * 1.1 + 0.05);
   CHECK((s.status == SolveStatus::kNoSolutionTimeLimit ||
          s.status == SolveStatus::kFeasibleTimeLimit));
   if (s.has_solution()) CHECK(m.max_violation(s.values) <= 1e-6);
