@@ -1,7 +1,10 @@
-// Loads a scene through the installed uavrhc::planner and prints its size and the strategies:
-// proves that find_package(uavrhc) gives usable libraries without any third-party headers.
+// Loads a scene through the installed uavrhc::planner, prints its size and the strategies of
+// the registry, then solves a small MILP through the installed solver (the installed worker
+// process): proves that find_package(uavrhc) gives usable libraries without any third-party
+// headers.
 #include <iostream>
 
+#include <uavrhc/planner/milp_solver.h>
 #include <uavrhc/planner/scene.h>
 #include <uavrhc/planner/strategy.h>
 #include <uavrhc/world/error.h>
@@ -25,5 +28,14 @@ int main(int argc, char** argv) {
     std::cerr << e.what() << "\n";
     return 2;
   }
-  return 0;
+  // max x + y s.t. x + 2y <= 3, x, y binary: x = y = 1, objective -2 (minimised).
+  uavrhc::MilpModel m;
+  const int x = m.add_binary("x", -1.0);
+  const int y = m.add_binary("y", -1.0);
+  m.add_row("r", {x, y}, {1.0, 2.0}, uavrhc::MilpModel::Sense::kLe, 3.0);
+  const auto solver = uavrhc::make_cbc_solver();
+  const uavrhc::MilpSolution s = solver->solve(m, uavrhc::SolveOptions{});
+  std::cerr << solver->describe() << "\n";
+  std::cout << "milp: " << uavrhc::to_string(s.status) << " " << s.objective << "\n";
+  return s.status == uavrhc::SolveStatus::kOptimal ? 0 : 1;
 }
