@@ -64,11 +64,10 @@ void mark_under(const Vec3& a, const Vec3& b, const Vec3& c, double z, double ba
 
 }  // namespace
 
-AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
-                              const std::vector<Eigen::AlignedBox3d>& boxes,
-                              const Eigen::AlignedBox3d& region, double z, double cell_m) {
-  AltitudeCoverage out;
-  out.z = z;
+AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
+                           const std::vector<Eigen::AlignedBox3d>& boxes,
+                           const Eigen::AlignedBox3d& region, double z, double cell_m) {
+  AltitudeRaster out;
   out.cell_m = cell_m;
   Raster g;
   g.x0 = region.min().x();
@@ -77,8 +76,12 @@ AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
   g.nx = std::max(0, static_cast<int>(std::floor(region.sizes().x() / cell_m)));
   g.ny = std::max(0, static_cast<int>(std::floor(region.sizes().y() / cell_m)));
   const std::size_t n = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny);
+  out.nx = g.nx;
+  out.ny = g.ny;
+  out.solid.assign(n, 0);
+  out.boxed.assign(n, 0);
   if (n == 0) return out;
-  std::vector<std::uint8_t> solid(n, 0);
+  std::vector<std::uint8_t>& solid = out.solid;
   std::vector<std::vector<double>> rows(static_cast<std::size_t>(g.ny));
 
   for (const Building& b : buildings) {
@@ -184,7 +187,7 @@ AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
     }
   }
 
-  std::vector<std::uint8_t> boxed(n, 0);
+  std::vector<std::uint8_t>& boxed = out.boxed;
   for (const auto& box : boxes) {
     if (box.isEmpty() || !(z >= box.min().z() && z <= box.max().z()) || !box.min().allFinite() ||
         !box.max().allFinite()) {
@@ -201,6 +204,20 @@ AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
           std::uint8_t{1});
     }
   }
+  return out;
+}
+
+AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
+                              const std::vector<Eigen::AlignedBox3d>& boxes,
+                              const Eigen::AlignedBox3d& region, double z, double cell_m) {
+  AltitudeCoverage out;
+  out.z = z;
+  out.cell_m = cell_m;
+  const AltitudeRaster r = raster_at_z(buildings, boxes, region, z, cell_m);
+  const std::vector<std::uint8_t>& solid = r.solid;
+  const std::vector<std::uint8_t>& boxed = r.boxed;
+  const std::size_t n = solid.size();
+  if (n == 0) return out;
   std::size_t s = 0, blocked = 0, uncovered = 0;
   for (std::size_t k = 0; k < n; ++k) {
     s += solid[k];

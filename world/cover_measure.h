@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <vector>
 
 #include "world/mesh.h"
@@ -21,6 +22,20 @@ struct AltitudeCoverage {
   double blocked_fraction() const { return free_air_m2 > 0 ? blocked_m2 / free_air_m2 : 0.0; }
   double uncovered_fraction() const { return solid_m2 > 0 ? uncovered_m2 / solid_m2 : 0.0; }
 };
+
+/// The raster behind measure_at_z(): cell (i, j) is at index j * nx + i, its centre at
+/// region.min() + ((i + 0.5) cell_m, (j + 0.5) cell_m).
+struct AltitudeRaster {
+  int nx = 0, ny = 0;
+  double cell_m = 0.0;
+  std::vector<std::uint8_t> solid;  ///< 1: the cell's centre is real solid on the plane
+  std::vector<std::uint8_t> boxed;  ///< 1: the cell's centre is in some box
+};
+
+/// The rasters measure_at_z() counts (see there).
+AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
+                           const std::vector<Eigen::AlignedBox3d>& boxes,
+                           const Eigen::AlignedBox3d& region, double z, double cell_m);
 
 /// Measures boxes against the real triangles on the plane z = `z` over `region` (x, y), with
 /// a raster of `cell_m` cells. Independent of the covers' own code: each building is split

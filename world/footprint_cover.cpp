@@ -161,6 +161,33 @@ void merge_intervals(std::vector<Interval>* v) {
   v->resize(k + 1);
 }
 
+// The lowest and highest point of [a, b] (a <= b) that no interval of `cover` (sorted, disjoint,
+// closed) contains; false when they cover it all.
+bool uncovered_span(double a, double b, const std::vector<Interval>& cover, double* first,
+                    double* last) {
+  double cur = a;     // [a, cur] is settled: covered or reported
+  bool held = false;  // whether the point cur itself is covered
+  bool any = false;
+  for (const Interval& v : cover) {
+    if (v.second < cur) continue;
+    if (v.first > cur) {  // [cur, v.first) is open (cur itself too unless held)
+      *first = any ? std::min(*first, cur) : cur;
+      *last = std::min(v.first, b);
+      any = true;
+      if (v.first > b) return true;
+    }
+    cur = std::max(cur, v.second);
+    held = true;
+    if (cur >= b) return any;
+  }
+  if (cur < b || !held) {
+    *first = any ? std::min(*first, cur) : cur;
+    *last = b;
+    return true;
+  }
+  return any;
+}
+
 // Per-column interval lists, stored flat.
 struct ColumnLists {
   std::vector<std::size_t> start;  // size columns + 1
@@ -603,6 +630,118 @@ FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, d
       }
     }
     if (!changed) break;
+  }
+  // Each box keeps only what it alone covers: shrunk to the bounds of the required heights
+  // (`must`) inside it that no other box covers, and dropped when there are none. Smallest
+  // first, each against the others as they are at that moment, so the union keeps covering every
+  // required height; a shrunk box lies inside the one it was, so it stays within the error.
+  if (cands.size() > 1) {
+    // The boxes over each column, flat (column `col` lists over_ids[over_start[col] ..
+    // over_start[col + 1]]).
+    std::vector<std::uint32_t> over_start(columns + 1, 0);
+    for (const Cand& c : cands) {
+      for (int j = c.j0; j <= c.j1; ++j) {
+        for (int i = c.i0; i <= c.i1; ++i) ++over_start[g.index(i, j) + 1];
+      }
+    }
+    for (std::size_t col = 0; col < columns; ++col) over_start[col + 1] += over_start[col];
+    std::vector<std::uint32_t> over_ids(over_start[columns]);
+    {
+      std::vector<std::uint32_t> fill(over_start.begin(), over_start.end() - 1);
+      for (std::size_t k = 0; k < cands.size(); ++k) {
+        const Cand& c = cands[k];
+        for (int j = c.j0; j <= c.j1; ++j) {
+          for (int i = c.i0; i <= c.i1; ++i) {
+            over_ids[fill[g.index(i, j)]++] = static_cast<std::uint32_t>(k);
+          }
+        }
+      }
+    }
+    const auto over = [&](std::size_t col) {
+      return std::make_pair(over_ids.data() + over_start[col],
+                            over_ids.data() + over_start[col + 1]);
+    };
+    std::vector<std::size_t> order(cands.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    const auto area = [&](const Cand& c) {
+      return static_cast<long long>(c.i1 - c.i0 + 1) * static_cast<long long>(c.j1 - c.j0 + 1);
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t x, std::size_t y) { return area(cands[x]) < area(cands[y]); });
+    std::vector<bool> alive(cands.size(), true);
+    std::vector<Interval> others;
+    for (const std::size_t k : order) {
+      const Cand c = cands[k];
+      // Whether column (i, j) holds a required height of [c.lo, c.hi] that no other box covers.
+      const auto residual = [&](int i, int j) {
+        const std::size_t col = g.index(i, j);
+        auto [p, q] = must.at(col);
+        bool gathered = false;
+        for (; p != q; ++p) {
+          const double a = std::max(p->first, c.lo);
+          const double b = std::min(p->second, c.hi);
+          if (a > b) continue;
+          bool held = false;  // one other box holds all of [a, b] here (the common case)
+          const auto [o0, o1] = over(col);
+          for (const std::uint32_t* op = o0; op != o1; ++op) {
+            const std::uint32_t o = *op;
+            const Cand& oc = cands[o];
+            if (o != k && alive[o] && oc.lo <= a && b <= oc.hi && i >= oc.i0 && i <= oc.i1 &&
+                j >= oc.j0 && j <= oc.j1) {
+              held = true;
+              break;
+            }
+          }
+          if (held) continue;
+          if (!gathered) {
+            gathered = true;
+            others.clear();
+            for (const std::uint32_t* op = o0; op != o1; ++op) {
+              const std::uint32_t o = *op;
+              if (o == k || !alive[o]) continue;
+              const Cand& oc = cands[o];
+              if (i < oc.i0 || i > oc.i1 || j < oc.j0 || j > oc.j1) continue;  // shrunk since
+              others.emplace_back(oc.lo, oc.hi);
+            }
+            merge_intervals(&others);
+          }
+          double first = 0, last = 0;
+          if (uncovered_span(a, b, others, &first, &last)) return true;
+        }
+        return false;
+      };
+      // The residual's bounds in x, then in y, scanned inwards from each side.
+      const auto line_x = [&](int i) {
+        for (int j = c.j0; j <= c.j1; ++j) {
+          if (residual(i, j)) return true;
+        }
+        return false;
+      };
+      int ri0 = c.i0;
+      while (ri0 <= c.i1 && !line_x(ri0)) ++ri0;
+      if (ri0 > c.i1) {
+        alive[k] = false;
+        continue;
+      }
+      int ri1 = c.i1;
+      while (ri1 > ri0 && !line_x(ri1)) --ri1;
+      const auto line_y = [&](int j) {
+        for (int i = ri0; i <= ri1; ++i) {
+          if (residual(i, j)) return true;
+        }
+        return false;
+      };
+      int rj0 = c.j0;
+      while (rj0 < c.j1 && !line_y(rj0)) ++rj0;
+      int rj1 = c.j1;
+      while (rj1 > rj0 && !line_y(rj1)) --rj1;
+      cands[k] = {ri0, ri1, rj0, rj1, c.lo, c.hi};
+    }
+    std::vector<Cand> kept_cands;
+    for (std::size_t k = 0; k < cands.size(); ++k) {
+      if (alive[k]) kept_cands.push_back(cands[k]);
+    }
+    cands = std::move(kept_cands);
   }
   std::vector<Box> boxes;
   for (const Cand& c : cands) {
