@@ -4,7 +4,10 @@
 // The map is widened to the buildings' bounds, so nothing is clipped. Then Den Haag's scene as
 // shipped (terrain included): load + cover time.
 //
-//   cover_bench [--repeat N]
+//   cover_bench [--repeat N] [--tile NAME] [--footprint-only] [--diagnose]
+//
+// --tile runs the tiles whose scene file names contain NAME (and skips the shipped-scene
+// timing); --diagnose prints, per footprint row, where the blocked air and the boxes come from.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -33,12 +36,94 @@ struct Mode {
   int boxes_per_building;
 };
 
+// Where the blocked air and the boxes come from: blocked cells at z over a roof lower than z
+// (the solid ends within max_error below: height excess) or beside a wall (staircases), and
+// the buildings with the most boxes and the most blocked air.
+void diagnose_tile(const uavrhc::Scene& scene, const uavrhc::ObstacleSet& set, double z,
+                   double max_error) {
+  std::vector<Eigen::AlignedBox3d> raw;
+  for (const auto& b : set.boxes) raw.push_back(b.raw);
+  const double cell = 0.1;
+  const uavrhc::AltitudeRaster at = uavrhc::raster_at_z(scene.buildings, raw, scene.map, z, cell);
+  const uavrhc::AltitudeRaster below =
+      uavrhc::raster_at_z(scene.buildings, {}, scene.map, z - max_error, cell);
+  const std::size_t n = at.solid.size();
+  std::vector<int> owner(n, -1);
+  std::vector<double> blocked(scene.buildings.size(), 0.0);
+  double over_roof = 0.0, beside_wall = 0.0;
+  const double a = cell * cell;
+  for (const auto& ob : set.boxes) {
+    if (!(z >= ob.raw.min().z() && z <= ob.raw.max().z())) continue;
+    const auto idx = [&](double v, double o, int lim) {
+      return std::clamp(static_cast<int>(std::ceil((v - o) / cell - 0.5)), 0, lim);
+    };
+    const int i0 = idx(ob.raw.min().x(), scene.map.min().x(), at.nx);
+    const int i1 = idx(ob.raw.max().x(), scene.map.min().x(), at.nx);
+    const int j0 = idx(ob.raw.min().y(), scene.map.min().y(), at.ny);
+    const int j1 = idx(ob.raw.max().y(), scene.map.min().y(), at.ny);
+    for (int j = j0; j < j1; ++j) {
+      for (int i = i0; i < i1; ++i) {
+        const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(at.nx) +
+                              static_cast<std::size_t>(i);
+        if (at.solid[k] || owner[k] >= 0) continue;
+        owner[k] = ob.building_index;
+        if (ob.building_index >= 0) blocked[static_cast<std::size_t>(ob.building_index)] += a;
+        (below.solid[k] ? over_roof : beside_wall) += a;
+      }
+    }
+  }
+  fmt::print(
+      "\n  blocked at {} m: {:.0f} m^2 over a roof within {} m below, {:.0f} m^2 beside "
+      "walls\n",
+      z, over_roof, max_error, beside_wall);
+  // Boxes that stand on their building's base and boxes that start higher up (roof parts).
+  int standing = 0, raised = 0;
+  for (const auto& ob : set.boxes) {
+    if (ob.building_index < 0) continue;
+    const double base =
+        scene.buildings[static_cast<std::size_t>(ob.building_index)].mesh.bounds().min().z();
+    (ob.raw.min().z() <= base + max_error ? standing : raised) += 1;
+  }
+  fmt::print("  boxes: {} stand on their building's base (within {} m), {} start higher\n",
+             standing, max_error, raised);
+  std::vector<std::size_t> order(scene.buildings.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return set.buildings[x].boxes > set.buildings[y].boxes;
+  });
+  fmt::print("  most boxes:");
+  for (std::size_t k = 0; k < 8 && k < order.size(); ++k) {
+    const auto& b = scene.buildings[order[k]];
+    const Eigen::Vector3d s = b.mesh.bounds().sizes();
+    fmt::print(" {} ({} boxes, {:.0f}x{:.0f}x{:.0f} m, {} tri);", b.name,
+               set.buildings[order[k]].boxes, s.x(), s.y(), s.z(), b.mesh.triangles.size());
+  }
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t x, std::size_t y) { return blocked[x] > blocked[y]; });
+  fmt::print("\n  most blocked air:");
+  for (std::size_t k = 0; k < 8 && k < order.size(); ++k) {
+    const auto& b = scene.buildings[order[k]];
+    const Eigen::Vector3d s = b.mesh.bounds().sizes();
+    fmt::print(" {} ({:.0f} m^2, {} boxes, {:.0f}x{:.0f}x{:.0f} m);", b.name, blocked[order[k]],
+               set.buildings[order[k]].boxes, s.x(), s.y(), s.z());
+  }
+  fmt::print("\n\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int repeat = 1;
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::string(argv[i]) == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
+  bool diagnose = false;
+  bool footprint_only = false;
+  std::string only_tile;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--repeat" && i + 1 < argc) {
+      repeat = std::max(1, std::atoi(argv[i + 1]));
+    }
+    if (std::string(argv[i]) == "--diagnose") diagnose = true;
+    if (std::string(argv[i]) == "--tile" && i + 1 < argc) only_tile = argv[i + 1];
+    if (std::string(argv[i]) == "--footprint-only") footprint_only = true;
   }
   const fs::path scenes = fs::path(UAVRHC_SOURCE_DIR) / "scenes";
   const Mode modes[] = {{"bbox", uavrhc::CoverMode::kBbox, 1},
@@ -50,7 +135,9 @@ int main(int argc, char** argv) {
   fmt::print(
       "| tile | cover | buildings | boxes | boxes / building | blocked free air at 5 m | "
       "uncovered real solid | cover CPU s |\n|---|---|---|---|---|---|---|---|\n");
-  for (const char* file : {"cities/denhaag.json", "cities/delft.json", "cities/fuerth.json"}) {
+  for (const char* file : {"cities/denhaag.json", "cities/delft.json", "cities/fuerth.json",
+                           "cities/gazebo_block.json"}) {
+    if (!only_tile.empty() && std::string(file).find(only_tile) == std::string::npos) continue;
     uavrhc::Scene scene;
     try {
       scene = uavrhc::load_scene(scenes / file);
@@ -69,6 +156,7 @@ int main(int argc, char** argv) {
     scene.map = Eigen::AlignedBox3d(tile.min() - Eigen::Vector3d(1, 1, 1),
                                     tile.max() + Eigen::Vector3d(1, 1, 1));
     for (const Mode& m : modes) {
+      if (footprint_only && m.cover != uavrhc::CoverMode::kFootprint) continue;
       scene.obstacles.cover = m.cover;
       scene.obstacles.boxes_per_building = m.boxes_per_building;
       scene.obstacles.max_error_m =
@@ -89,6 +177,9 @@ int main(int argc, char** argv) {
                  static_cast<double>(set.boxes.size()) / static_cast<double>(buildings.size()),
                  100.0 * at.blocked_fraction(), 100.0 * at.uncovered_fraction(), at.uncovered_m2,
                  best);
+      if (diagnose && m.cover == uavrhc::CoverMode::kFootprint) {
+        diagnose_tile(scene, set, 5.0, scene.obstacles.max_error_m);
+      }
     }
     fmt::print(
         "| {} | extent of the buildings | min [{:.1f}, {:.1f}, {:.1f}] max [{:.1f}, {:.1f}, "
@@ -97,6 +188,33 @@ int main(int argc, char** argv) {
         tile.max().z());
   }
 
+  // The street scenes (maps of 8 to 16 m ceilings): the boxes the planner gets per cover.
+  fmt::print(
+      "\n## Street scenes: the planner's boxes\n\n| scene | cover | boxes | of them terrain | "
+      "contained, removed | cover CPU s |\n|---|---|---|---|---|---|\n");
+  for (const char* file :
+       {"cities/denhaag_street.json", "cities/delft_street.json", "cities/fuerth_street.json"}) {
+    if (!only_tile.empty() && std::string(file).find(only_tile) == std::string::npos) continue;
+    uavrhc::Scene scene;
+    try {
+      scene = uavrhc::load_scene(scenes / file);
+    } catch (const uavrhc::Error& e) {
+      fmt::print("| {} | skipped: {} | | | | |\n", file, e.what());
+      continue;
+    }
+    for (const Mode& m : {modes[0], modes[3]}) {
+      if (footprint_only && m.cover != uavrhc::CoverMode::kFootprint) continue;
+      scene.obstacles.cover = m.cover;
+      scene.obstacles.boxes_per_building = 1;
+      scene.obstacles.max_error_m = 1.0;
+      const double t0 = cpu_now();
+      const uavrhc::ObstacleSet set = uavrhc::extract_obstacles(scene);
+      const double t1 = cpu_now();
+      fmt::print("| {} | {} | {} | {} | {} | {:.2f} |\n", scene.name, m.label, set.boxes.size(),
+                 set.terrain_boxes, set.removed_contained, t1 - t0);
+    }
+  }
+  if (!only_tile.empty()) return 0;
   fmt::print("\n## Den Haag as shipped, terrain included: load + cover (best of {})\n\n", repeat);
   fmt::print(
       "| scene | cover | boxes | terrain columns | load CPU s | cover CPU s | total wall s "

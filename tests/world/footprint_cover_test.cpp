@@ -178,6 +178,21 @@ TEST_CASE("a 45-degree slab: covered, within 1 m, and its street stays open", "[
     REQUIRE(cover.boxes.size() >= 4);
     require_solid_covered({a}, cover.boxes, 0.25);
     require_within({a}, cover.boxes, max_error, 0.25);
+    // Blocked air beside the walls (the independent rasteriser): a staircase whose teeth reach
+    // out to d from a wall blocks d / 2 per metre of it (each tooth a right triangle with its
+    // hypotenuse on the wall, its height d). Teeth at the full error would block
+    // max_error / 2 per metre of the 76 m perimeter; the cover's teeth reach only as far as
+    // covering needs.
+    Building slab;
+    slab.name = "slab";
+    slab.mesh = a.mesh();
+    const AlignedBox3d region(Vector3d(-10, -5, 0), Vector3d(30, 30, 15));
+    const AltitudeCoverage at = measure_at_z({slab}, cover.boxes, region, 6.0, 0.05);
+    INFO("blocked beside the slab at 6 m: " << at.blocked_m2 << " m^2");
+    CHECK(at.solid_m2 == Approx(240.0).epsilon(0.01));
+    CHECK(at.uncovered_m2 == 0.0);
+    CHECK(at.blocked_m2 > 0.0);
+    CHECK(at.blocked_m2 < 0.5 * max_error * 76.0);
   }
 
   const Vector3d start = a.to_world(Vector3d(8, 12, 3));
