@@ -631,14 +631,22 @@ FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, d
     }
     if (!changed) break;
   }
-  // Each box keeps only what it alone covers: shrunk to the bounds of the required heights
-  // (`must`) inside it that no other box covers, and dropped when there are none. Smallest
+  // Each box keeps only what it alone covers: shrunk in x and y to the columns where it holds a
+  // required height (`must`) that no other box covers, and dropped when there are none. Smallest
   // first, each against the others as they are at that moment, so the union keeps covering every
   // required height; a shrunk box lies inside the one it was, so it stays within the error.
-  if (cands.size() > 1) {
+  // Bounded memory: the lists of boxes over each column hold at most this many entries
+  // (pathological overlaps skip the step; the cover stays valid, only less tight).
+  constexpr std::size_t kMaxOverlap = 50'000'000;
+  std::size_t overlap = 0;
+  for (const Cand& c : cands) {
+    overlap +=
+        static_cast<std::size_t>(c.i1 - c.i0 + 1) * static_cast<std::size_t>(c.j1 - c.j0 + 1);
+  }
+  if (cands.size() > 1 && overlap <= kMaxOverlap) {
     // The boxes over each column, flat (column `col` lists over_ids[over_start[col] ..
     // over_start[col + 1]]).
-    std::vector<std::uint32_t> over_start(columns + 1, 0);
+    std::vector<std::size_t> over_start(columns + 1, 0);
     for (const Cand& c : cands) {
       for (int j = c.j0; j <= c.j1; ++j) {
         for (int i = c.i0; i <= c.i1; ++i) ++over_start[g.index(i, j) + 1];
@@ -647,7 +655,7 @@ FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, d
     for (std::size_t col = 0; col < columns; ++col) over_start[col + 1] += over_start[col];
     std::vector<std::uint32_t> over_ids(over_start[columns]);
     {
-      std::vector<std::uint32_t> fill(over_start.begin(), over_start.end() - 1);
+      std::vector<std::size_t> fill(over_start.begin(), over_start.end() - 1);
       for (std::size_t k = 0; k < cands.size(); ++k) {
         const Cand& c = cands[k];
         for (int j = c.j0; j <= c.j1; ++j) {

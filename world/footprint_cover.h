@@ -54,7 +54,9 @@ struct FootprintCover {
 /// column may carry a box over [z0, z1] when every point of it is within max_error_m of a
 /// column's solid heights (a conservative bound from the columns' distance). Boxes are grown
 /// greedily (highest uncovered interval first, then a maximal rectangle of columns that may
-/// carry it), and each is finally shrunk to the exact bounds of the solid inside it.
+/// carry it); each then shrinks to the columns where it alone holds required heights (or is
+/// dropped when there are none), and is finally shrunk to the exact bounds of the solid inside
+/// it.
 /// @pre max_error_m > 0.
 FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m);
 
