@@ -1,6 +1,31 @@
-add_executable(uavrhc main.cpp report.cpp figures.cpp viewer_output.cpp)
+find_package(SQLite3 REQUIRED)
+add_executable(uavrhc main.cpp report.cpp figures.cpp viewer_output.cpp sweep_plan.cpp
+                      sweep_collect.cpp sweep_run.cpp internal/sqlite_db.cpp)
 target_link_libraries(uavrhc PRIVATE uavrhc::planner uavrhc::render uavrhc::world CLI11::CLI11
-                                     fmt::fmt nlohmann_json::nlohmann_json)
+                                     fmt::fmt nlohmann_json::nlohmann_json
+                                     SQLite::SQLite3)
 target_include_directories(uavrhc PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(uavrhc PRIVATE
+  UAVRHC_SWEEP_SNAKEFILE="${PROJECT_SOURCE_DIR}/workflows/sweep.smk")
 uavrhc_set_warnings(uavrhc)
 install(TARGETS uavrhc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The OMPL peer (issue 14), built when Debian's libompl-dev (1.5.2) is found. OMPL's config
+# sets variables, not targets; its headers stay in this one program. Only libompl itself is
+# linked: the config also lists libboost_serialization.so, a file of libboost-serialization-dev,
+# which libompl-dev does not pull in (libompl.so links the Boost runtime itself).
+find_package(ompl QUIET)
+if(OMPL_FOUND)
+  list(GET OMPL_LIBRARIES 0 _ompl_library)
+  add_executable(uavrhc_ompl ompl_peer.cpp)
+  set_target_properties(uavrhc_ompl PROPERTIES OUTPUT_NAME uavrhc-ompl)
+  target_include_directories(uavrhc_ompl PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(uavrhc_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(uavrhc_ompl PRIVATE uavrhc::planner uavrhc::world CLI11::CLI11 fmt::fmt
+                                            nlohmann_json::nlohmann_json ${_ompl_library})
+  uavrhc_set_warnings(uavrhc_ompl)
+  install(TARGETS uavrhc_ompl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  message(STATUS "OMPL ${OMPL_VERSION}: building uavrhc-ompl")
+else()
+  message(STATUS "OMPL not found: uavrhc-ompl not built (Debian: libompl-dev)")
+endif()

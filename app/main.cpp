@@ -16,6 +16,7 @@
 
 #include "app/figures.h"
 #include "app/report.h"
+#include "app/sweep.h"
 #include "app/viewer_output.h"
 #include "planner/planner.h"
 #include "world/collision_check.h"
@@ -150,8 +151,9 @@ int outcome_status(const app::StrategyOutcome& o) {
 
 int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::string& strategy,
             int horizon, std::optional<fs::path> out, bool no_render, bool quiet, bool verbose,
-            std::optional<fs::path> export_dir, bool no_viewer) {
-  Scene scene = load_scene(scene_file);
+            std::optional<fs::path> export_dir, bool no_viewer,
+            const std::optional<fs::path>& patch_file) {
+  Scene scene = patch_file ? load_scene(scene_file, *patch_file) : load_scene(scene_file);
   overrides.apply(&scene);
   const ObstacleSet obstacles = extract_obstacles(scene);
   validate_query(scene, obstacles);
@@ -476,7 +478,7 @@ int main(int argc, char** argv) {
   std::string scene_file, strategy = "adaptive", horizons = "5,8,10,14,19", view = "iso",
                           size = "1600x1200";
   int horizon = 0;
-  std::optional<std::string> out, export_dir, title;
+  std::optional<std::string> out, export_dir, title, patch;
   bool no_render = false, quiet = false, verbose = false, as_json = false, boxes_too = false,
        show_boxes = false, opaque = false, no_viewer = false;
   std::string trajectory_file;
@@ -494,6 +496,7 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", quiet, "print nothing on success");
   run->add_flag("--verbose", verbose, "show CBC's log");
   run->add_option("--export-model", export_dir, "write every horizon MILP as .lp and .mps here");
+  run->add_option("--patch", patch, "JSON merge patch (RFC 7386) applied to the scene first");
   overrides.add_to(run);
 
   CLI::App* compare = cli.add_subcommand("compare", "fixed horizons, fuel, real-time, adaptive "
@@ -540,6 +543,34 @@ int main(int argc, char** argv) {
                     "measure the free air the raw boxes block at this altitude against the real "
                     "triangles");
 
+  // ---- sweep (issue 14): plan, collect, run ----
+  CLI::App* sweep = cli.add_subcommand("sweep", "grids of runs: plan, run (Snakemake), collect");
+  sweep->require_subcommand(1);
+  std::string sweep_spec, sweep_dir, sweep_snakefile = UAVRHC_SWEEP_SNAKEFILE;
+  std::optional<std::string> sweep_slurm;
+  int sweep_cores = 1, sweep_jobs = 8;
+  CLI::App* sweep_plan_cmd = sweep->add_subcommand("plan", "expand SPEC into DIR/runs.json");
+  sweep_plan_cmd->add_option("SPEC", sweep_spec, "sweep spec (JSON)")->required();
+  sweep_plan_cmd->add_option("--out", sweep_dir, "sweep folder")->required();
+  sweep_plan_cmd->add_flag("--quiet", quiet, "print nothing on success");
+  CLI::App* sweep_collect_cmd =
+      sweep->add_subcommand("collect", "merge DIR's runs into results.sqlite, .csv, figures");
+  sweep_collect_cmd->add_option("DIR", sweep_dir, "sweep folder")->required();
+  sweep_collect_cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
+  sweep_collect_cmd->add_flag("--quiet", quiet, "print nothing on success");
+  CLI::App* sweep_run_cmd = sweep->add_subcommand("run", "snakemake DIR's runs, then collect");
+  sweep_run_cmd->add_option("DIR", sweep_dir, "sweep folder (planned)")->required();
+  sweep_run_cmd->add_option("--cores", sweep_cores, "local cores")->check(CLI::Range(1, 1024));
+  sweep_run_cmd->add_option("--slurm", sweep_slurm,
+                            "submit each run with sbatch (value: extra sbatch arguments)")
+      ->expected(0, 1);
+  sweep_run_cmd->add_option("--jobs", sweep_jobs, "Slurm jobs in flight")
+      ->check(CLI::Range(1, 100000));
+  sweep_run_cmd->add_option("--snakefile", sweep_snakefile, "the workflow");
+  sweep_run_cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
+  sweep_run_cmd->add_flag("--quiet", quiet, "print nothing on success");
+  // ---- end sweep ----
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -557,7 +588,16 @@ int main(int argc, char** argv) {
     };
     if (run->parsed()) {
       return cmd_run(scene_file, overrides, strategy, horizon, opt_path(out), no_render, quiet,
-                     verbose, opt_path(export_dir), no_viewer);
+                     verbose, opt_path(export_dir), no_viewer, opt_path(patch));
+    }
+    if (sweep_plan_cmd->parsed()) {
+      return app::sweep_plan(sweep_spec, sweep_dir,
+                             fs::read_symlink("/proc/self/exe").parent_path(), quiet);
+    }
+    if (sweep_collect_cmd->parsed()) return app::sweep_collect(sweep_dir, no_render, quiet);
+    if (sweep_run_cmd->parsed()) {
+      return app::sweep_run(sweep_dir, sweep_cores, sweep_slurm, sweep_jobs, sweep_snakefile,
+                            no_render, quiet);
     }
     if (compare->parsed()) {
       return cmd_compare(scene_file, overrides, horizons, opt_path(out), no_render, quiet,

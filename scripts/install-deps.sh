@@ -15,6 +15,7 @@ packages=(
   glpk-utils
   libjs-three chromium
   clang-14 libclang-rt-14-dev libfuzzer-14-dev
+  libsqlite3-dev sqlite3 snakemake slurm-wlm munge libompl-dev
 )
 
 missing=()

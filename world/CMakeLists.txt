@@ -5,6 +5,7 @@ uavrhc_add_library(world
     cover_measure.cpp
     file_io.cpp
     footprint_cover.cpp
+    free_points.cpp
     internal/gltf_reader.cpp
     internal/json_limits.cpp
     kinematics.cpp
@@ -21,6 +22,7 @@ uavrhc_add_library(world
     error.h
     file_io.h
     footprint_cover.h
+    free_points.h
     kinematics.h
     mesh.h
     mesh_import.h

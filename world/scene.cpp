@@ -446,4 +446,50 @@ std::string to_string(SplitMode split) {
   return "mesh";
 }
 
+// ---- JSON merge patch (uavrhc run --patch, sweeps) ----
+
+std::string apply_merge_patch(const std::string& document_json, const std::string& patch_json,
+                              const std::string& patch_name) {
+  // Depth first: nlohmann's parser and merge_patch() recurse per level.
+  internal::check_json_depth(patch_json, patch_name);
+  json patch;
+  try {
+    patch = json::parse(patch_json);
+  } catch (const json::exception& e) {
+    throw Error(fmt::format("{}: not valid JSON: {}", patch_name, e.what()));
+  }
+  if (!patch.is_object()) {
+    throw Error(fmt::format("{}: /: expected an object (a JSON merge patch of the scene, RFC "
+                            "7386), got {}",
+                            patch_name, show(patch)));
+  }
+  internal::check_json_depth(document_json, patch_name + " (the document to patch)");
+  json document;
+  try {
+    document = json::parse(document_json);
+  } catch (const json::exception& e) {
+    throw Error(fmt::format("{}: the document to patch is not valid JSON: {}", patch_name,
+                            e.what()));
+  }
+  document.merge_patch(patch);
+  return document.dump();
+}
+
+Scene load_scene(const std::filesystem::path& file, const std::filesystem::path& patch_file) {
+  if (!std::filesystem::exists(file)) {
+    throw Error(fmt::format("{}: scene file not found", file.string()));
+  }
+  if (!std::filesystem::exists(patch_file)) {
+    throw Error(fmt::format("{}: patch file not found", patch_file.string()));
+  }
+  const std::string text = read_file(file);
+  internal::check_json_depth(text, file.string());
+  const std::string patched = apply_merge_patch(text, read_file(patch_file), patch_file.string());
+  try {
+    return parse_scene(patched, file);
+  } catch (const Error& e) {
+    throw Error(fmt::format("{} (after the merge patch {})", e.what(), patch_file.string()));
+  }
+}
+
 }  // namespace uavrhc

@@ -190,6 +190,18 @@ Scene load_scene(const std::filesystem::path& file);
 /// @throws Error as load_scene().
 Scene parse_scene(const std::string& json_text, const std::filesystem::path& file);
 
+/// Applies an RFC 7386 JSON merge patch to a JSON document (both as text) and returns the
+/// patched document as text. `patch_name` labels the messages.
+/// @throws Error naming `patch_name` when the patch is not valid JSON, nests deeper than the
+///         scene format allows, or is not an object.
+std::string apply_merge_patch(const std::string& document_json, const std::string& patch_json,
+                              const std::string& patch_name);
+
+/// Reads a scene file with a JSON merge patch (RFC 7386) applied to its document before it is
+/// parsed: `uavrhc run --patch`. Relative mesh paths still resolve against `file`.
+/// @throws Error as load_scene(); errors of the patched document say so and name the patch.
+Scene load_scene(const std::filesystem::path& file, const std::filesystem::path& patch_file);
+
 std::string to_string(LimitNorm norm);
 std::string to_string(Avoidance avoidance);
 std::string to_string(Formulation formulation);

@@ -1,0 +1,514 @@
+// `uavrhc sweep plan SPEC --out DIR`: the spec, its grid, the runs' stable ids.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app/sweep.h"
+#include "world/error.h"
+#include "world/file_io.h"
+#include "world/free_points.h"
+#include "world/internal/json_limits.h"
+#include "world/obstacle_boxes.h"
+#include "world/scene.h"
+
+namespace fs = std::filesystem;
+
+namespace uavrhc::app {
+namespace {
+
+using nlohmann::json;
+
+constexpr std::size_t kMaxSpecBytes = 1 << 20;
+constexpr std::size_t kMaxAxisValues = 1000;
+constexpr int kMaxScenes = 1000;
+constexpr int kMaxPairs = 10000;
+
+std::string show(const json& v) {
+  std::string t = v.dump();
+  return t.size() > 60 ? t.substr(0, 57) + "..." : t;
+}
+
+// A strict view of one spec value: every error names the spec file and the JSON pointer, and
+// finish() rejects fields that were not asked about.
+class Field {
+ public:
+  Field(const json& v, const std::string* file, std::string pointer)
+      : v_(v), file_(file), pointer_(std::move(pointer)) {}
+  [[noreturn]] void fail(const std::string& what) const {
+    throw Error(fmt::format("{}: {}: {}", *file_, pointer_.empty() ? "/" : pointer_, what));
+  }
+  [[noreturn]] void expected(const std::string& what) const {
+    fail(fmt::format("expected {}, got {}", what, show(v_)));
+  }
+  const json& value() const { return v_; }
+  const std::string& pointer() const { return pointer_; }
+  Field object() const {
+    if (!v_.is_object()) expected("an object");
+    return *this;
+  }
+  bool has(const std::string& key) {
+    known_.insert(key);
+    if (!v_.contains(key)) return false;
+    if (v_.at(key).is_null()) at(key).fail("null is not a value here (omit the field)");
+    return true;
+  }
+  Field at(const std::string& key) {
+    known_.insert(key);
+    if (!v_.contains(key)) Field(v_, file_, pointer_ + "/" + key).fail("missing (required)");
+    return Field(v_.at(key), file_, pointer_ + "/" + key);
+  }
+  Field element(std::size_t i) const {
+    return Field(v_.at(i), file_, fmt::format("{}/{}", pointer_, i));
+  }
+  void finish() const {
+    for (const auto& item : v_.items()) {
+      if (known_.count(item.key()) == 0) {
+        std::string allowed;
+        for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
+        Field(item.value(), file_, pointer_ + "/" + item.key())
+            .fail(fmt::format("unknown field (allowed here: {})", allowed));
+      }
+    }
+  }
+  std::string string() const {
+    if (!v_.is_string() || v_.get<std::string>().empty()) expected("a non-empty string");
+    if (v_.get<std::string>().size() > 4096) fail("a string longer than 4096 characters");
+    return v_.get<std::string>();
+  }
+  long long integer(long long lo, long long hi) const {
+    const std::string what = fmt::format("an integer in [{}, {}]", lo, hi);
+    if (!v_.is_number()) expected(what);
+    const double x = v_.get<double>();
+    if (!(x >= static_cast<double>(lo) && x <= static_cast<double>(hi)) || std::floor(x) != x) {
+      expected(what);
+    }
+    return v_.is_number_unsigned() ? static_cast<long long>(v_.get<std::uint64_t>())
+                                   : v_.get<long long>();
+  }
+  double number(double lo, double hi, bool open_lo = false) const {
+    const std::string what = fmt::format("a number in {}{:g}, {:g}]", open_lo ? "(" : "[", lo, hi);
+    if (!v_.is_number()) expected(what);
+    const double x = v_.get<double>();
+    if (!(open_lo ? x > lo : x >= lo) || !(x <= hi)) expected(what);
+    return x;
+  }
+  // A value or a list of values (a grid axis), each checked by `one`.
+  template <typename F>
+  auto axis(F one) const -> std::vector<decltype(one(*this))> {
+    std::vector<decltype(one(*this))> out;
+    if (!v_.is_array()) {
+      out.push_back(one(*this));
+      return out;
+    }
+    if (v_.empty()) expected("a value or a non-empty list of values");
+    if (v_.size() > kMaxAxisValues) fail(fmt::format("more than {} values", kMaxAxisValues));
+    for (std::size_t i = 0; i < v_.size(); ++i) out.push_back(one(element(i)));
+    return out;
+  }
+
+ private:
+  const json& v_;
+  const std::string* file_;
+  std::string pointer_;
+  std::set<std::string> known_;
+};
+
+// One concrete method: a uavrhc strategy with its horizon, or an OMPL planner with its time.
+struct Method {
+  std::string strategy;
+  std::optional<int> horizon;
+  std::string planner;
+  double time_s = 0;
+  std::uint64_t seed = 0;
+};
+
+struct PairsSpec {
+  int count = 0;
+  std::uint64_t seed = 1;
+  std::optional<double> altitude;
+  double min_distance = 0.5;
+};
+
+struct OverrideAxis {
+  std::vector<std::string> path;  // object keys from the scene document's root
+  std::vector<json> values;
+};
+
+std::string pointer_text(const std::vector<std::string>& path) {
+  std::string out;
+  for (const std::string& key : path) out += "/" + key;
+  return out;
+}
+
+// Sets root[path[0]][path[1]]... = value, creating objects (never arrays, whatever the keys).
+void set_path(json* root, const std::vector<std::string>& path, const json& value) {
+  json* node = root;
+  for (const std::string& key : path) {
+    if (!node->is_object()) *node = json::object();
+    node = &(*node)[key];
+  }
+  *node = value;
+}
+
+struct Spec {
+  std::string name;
+  std::vector<std::pair<std::string, fs::path>> scenes;  // as written, resolved
+  std::optional<PairsSpec> pairs;
+  std::vector<Method> methods;
+  json fixed_overrides = json::object();
+  std::vector<OverrideAxis> axes;
+  int repeat = 1;
+  double run_timeout_s = 600;
+};
+
+const std::set<std::string> kStrategies = {"adaptive", "fixed", "full", "fuel", "realtime", "ompl"};
+
+std::vector<Method> read_strategy(Field f) {
+  f.object();
+  const std::string s = f.at("strategy").string();
+  if (kStrategies.count(s) == 0) {
+    f.at("strategy").expected("one of adaptive, fixed, full, fuel, realtime, ompl");
+  }
+  std::vector<Method> out;
+  if (s == "ompl") {
+    std::vector<std::string> planners{"rrtstar"};
+    std::vector<double> times{1.0};
+    std::uint64_t seed = 1;
+    if (f.has("planner")) {
+      planners = f.at("planner").axis([](const Field& e) {
+        const std::string p = e.string();
+        for (const char* name : kOmplPlanners) {
+          if (p == name) return p;
+        }
+        std::string all;
+        for (const char* name : kOmplPlanners) all += (all.empty() ? "" : ", ") + std::string(name);
+        e.expected("an OMPL planner: one of " + all);
+      });
+    }
+    if (f.has("time")) {
+      times = f.at("time").axis([](const Field& e) { return e.number(0, 3600, true); });
+    }
+    if (f.has("seed")) seed = static_cast<std::uint64_t>(f.at("seed").integer(0, 1LL << 53));
+    f.finish();
+    for (const std::string& p : planners) {
+      for (double t : times) out.push_back({s, std::nullopt, p, t, seed});
+    }
+    return out;
+  }
+  if (s == "fixed") {
+    for (long long n : f.at("horizon").axis([](const Field& e) { return e.integer(1, 1000); })) {
+      out.push_back({s, static_cast<int>(n), "", 0, 0});
+    }
+  } else {
+    out.push_back({s, std::nullopt, "", 0, 0});
+  }
+  f.finish();
+  return out;
+}
+
+// Splits `overrides` into fixed values and grid axes (every array is an axis; an array-valued
+// scene field is written as a one-value axis, [[...]]). Explicit stack, no recursion.
+void read_overrides(Field f, const std::string& file, Spec* spec) {
+  f.object();
+  std::vector<std::pair<const json*, std::vector<std::string>>> stack{{&f.value(), {}}};
+  while (!stack.empty()) {
+    auto [node, path] = stack.back();
+    stack.pop_back();
+    for (auto it = node->begin(); it != node->end(); ++it) {
+      std::vector<std::string> p = path;
+      p.push_back(it.key());
+      const std::string where = fmt::format("{}: /overrides{}", file, pointer_text(p));
+      if (it->is_object()) {
+        stack.emplace_back(&*it, p);
+      } else if (it->is_array()) {
+        if (it->empty() || it->size() > kMaxAxisValues) {
+          throw Error(
+              fmt::format("{}: expected a non-empty list of at most {} values (a grid "
+                          "axis), got {}",
+                          where, kMaxAxisValues, show(*it)));
+        }
+        spec->axes.push_back({p, std::vector<json>(it->begin(), it->end())});
+      } else if (it->is_null()) {
+        throw Error(
+            fmt::format("{}: null would delete the scene field (RFC 7386); omit it", where));
+      } else {
+        set_path(&spec->fixed_overrides, p, *it);
+      }
+    }
+  }
+  std::sort(spec->axes.begin(), spec->axes.end(),
+            [](const OverrideAxis& a, const OverrideAxis& b) { return a.path < b.path; });
+}
+
+Spec read_spec(const fs::path& file) {
+  const std::string name = file.string();
+  if (!fs::exists(file)) throw Error(fmt::format("{}: sweep spec not found", name));
+  if (fs::is_regular_file(file) && fs::file_size(file) > kMaxSpecBytes) {
+    throw Error(fmt::format("{}: larger than {} bytes", name, kMaxSpecBytes));
+  }
+  const std::string text = read_file(file);
+  internal::check_json_depth(text, name);
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::exception& e) {
+    throw Error(fmt::format("{}: not valid JSON: {}", name, e.what()));
+  }
+  Spec spec;
+  Field top(root, &name, "");
+  top.object();
+  spec.name = top.has("name") ? top.at("name").string() : file.stem().string();
+  {
+    Field list = top.at("scenes");
+    if (!list.value().is_array() || list.value().empty()) {
+      list.expected("a non-empty list of scene files");
+    }
+    if (list.value().size() > static_cast<std::size_t>(kMaxScenes)) {
+      list.fail(fmt::format("more than {} scenes", kMaxScenes));
+    }
+    const fs::path dir = fs::absolute(file).parent_path();
+    for (std::size_t i = 0; i < list.value().size(); ++i) {
+      const Field e = list.element(i);
+      const std::string written = e.string();
+      const fs::path resolved = (dir / written).lexically_normal();
+      if (!fs::is_regular_file(resolved)) {
+        e.fail(fmt::format("scene file not found: {}", resolved.string()));
+      }
+      spec.scenes.emplace_back(fs::path(written).lexically_normal().generic_string(), resolved);
+    }
+  }
+  if (top.has("pairs")) {
+    Field p = top.at("pairs").object();
+    PairsSpec ps;
+    ps.count = static_cast<int>(p.at("count").integer(1, kMaxPairs));
+    if (p.has("seed")) ps.seed = static_cast<std::uint64_t>(p.at("seed").integer(0, 1LL << 53));
+    if (p.has("altitude")) ps.altitude = p.at("altitude").number(-1e6, 1e6);
+    if (p.has("min_distance")) {
+      ps.min_distance = p.at("min_distance").number(0, 0.99);
+    }
+    p.finish();
+    spec.pairs = ps;
+  }
+  if (top.has("strategies")) {
+    Field list = top.at("strategies");
+    if (!list.value().is_array() || list.value().empty()) {
+      list.expected("a non-empty list of strategy objects");
+    }
+    if (list.value().size() > kMaxAxisValues) list.fail("too many strategies");
+    for (std::size_t i = 0; i < list.value().size(); ++i) {
+      for (Method& m : read_strategy(list.element(i))) spec.methods.push_back(std::move(m));
+    }
+  } else {
+    spec.methods.push_back({"adaptive", std::nullopt, "", 0, 0});
+  }
+  if (top.has("overrides")) {
+    read_overrides(top.at("overrides"), name, &spec);
+  }
+  if (top.has("repeat")) spec.repeat = static_cast<int>(top.at("repeat").integer(1, 1000));
+  if (top.has("run_timeout_s")) spec.run_timeout_s = top.at("run_timeout_s").number(0, 86400, true);
+  top.finish();
+
+  // The grid's size before it expands, without overflow.
+  long long runs = 1;
+  const auto times = [&](long long n) {
+    if (n <= 0 || runs > kMaxSweepRuns / n) {
+      throw Error(
+          fmt::format("{}: the grid expands to more than {} runs (scenes x pairs x "
+                      "strategies x override values x repeat); split the sweep",
+                      name, kMaxSweepRuns));
+    }
+    runs *= n;
+  };
+  times(static_cast<long long>(spec.scenes.size()));
+  if (spec.pairs) times(spec.pairs->count);
+  times(static_cast<long long>(spec.methods.size()));
+  for (const OverrideAxis& a : spec.axes) times(static_cast<long long>(a.values.size()));
+  times(spec.repeat);
+  return spec;
+}
+
+// FNV-1a, 64 bits: fully specified, so ids are the same on every machine.
+std::string stable_id(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace
+
+int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::path& programs_dir,
+               bool quiet) {
+  const Spec spec = read_spec(spec_file);
+  const bool any_ompl = std::any_of(spec.methods.begin(), spec.methods.end(),
+                                    [](const Method& m) { return m.strategy == "ompl"; });
+  const fs::path uavrhc = fs::absolute(programs_dir / "uavrhc");
+  const fs::path ompl = fs::absolute(programs_dir / "uavrhc-ompl");
+  if (any_ompl && !fs::exists(ompl)) {
+    throw Error(
+        fmt::format("{}: /strategies: names \"ompl\", but the OMPL adapter {} was not "
+                    "built (install libompl-dev and re-run cmake)",
+                    spec_file.string(), ompl.string()));
+  }
+  const fs::path dir = fs::absolute(out_dir);
+
+  // Each scene's queries: its own start and goal, or the drawn pairs.
+  struct Query {
+    std::optional<int> pair;
+    json patch = json::object();  // start/goal part of the patch
+    json params = nullptr;        // start/goal part of the id
+  };
+  std::vector<std::vector<Query>> queries;
+  for (const auto& [written, resolved] : spec.scenes) {
+    std::vector<Query> list;
+    if (!spec.pairs) {
+      list.push_back({});
+    } else {
+      const Scene scene = load_scene(resolved);
+      const ObstacleSet set = extract_obstacles(scene);
+      std::vector<Eigen::AlignedBox3d> boxes;
+      for (const ObstacleBox& b : set.boxes) boxes.push_back(b.inflated);
+      FreePairOptions fo;
+      fo.count = spec.pairs->count;
+      fo.seed = spec.pairs->seed;
+      fo.altitude = spec.pairs->altitude.value_or(scene.start.position.z());
+      fo.min_distance = spec.pairs->min_distance;
+      std::vector<PointPair> pairs;
+      try {
+        pairs = free_pairs(scene.map, boxes, fo);
+      } catch (const Error& e) {
+        throw Error(fmt::format("{}: /pairs: {} ({})", spec_file.string(), e.what(), written));
+      }
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        Query q;
+        q.pair = static_cast<int>(i);
+        const json zero = json::array({0, 0, 0});
+        q.patch = {{"start", {{"position", vec(pairs[i].start)}, {"velocity", zero}}},
+                   {"goal", {{"position", vec(pairs[i].goal)}, {"velocity", zero}}}};
+        q.params = {{"start", vec(pairs[i].start)}, {"goal", vec(pairs[i].goal)}};
+        list.push_back(std::move(q));
+      }
+    }
+    queries.push_back(std::move(list));
+  }
+
+  // Every combination of the override axes (the last axis fastest).
+  std::vector<json> combos{spec.fixed_overrides};
+  for (const OverrideAxis& a : spec.axes) {
+    std::vector<json> next;
+    for (const json& c : combos) {
+      for (const json& v : a.values) {
+        json d = c;
+        set_path(&d, a.path, v);
+        next.push_back(std::move(d));
+      }
+    }
+    combos = std::move(next);
+  }
+
+  json runs = json::array();
+  std::set<std::string> ids;
+  for (std::size_t s = 0; s < spec.scenes.size(); ++s) {
+    const auto& [written, resolved] = spec.scenes[s];
+    for (const Query& q : queries[s]) {
+      const json case_params = {{"scene", written}, {"query", q.params}};
+      const std::string case_id = stable_id(case_params.dump());
+      for (const json& overrides : combos) {
+        json patch = overrides;
+        patch.merge_patch(q.patch);
+        for (const Method& m : spec.methods) {
+          for (int r = 0; r < spec.repeat; ++r) {
+            json method = {{"strategy", m.strategy}};
+            if (m.horizon) method["horizon"] = *m.horizon;
+            if (m.strategy == "ompl") {
+              method["planner"] = m.planner;
+              method["time_s"] = m.time_s;
+              method["seed"] = m.seed + static_cast<std::uint64_t>(r);
+            }
+            // The id hashes the run's canonical parameters (sorted keys): it does not change
+            // when the spec's order or its other axes change.
+            const json params = {{"scene", written},
+                                 {"query", q.params},
+                                 {"overrides", overrides},
+                                 {"method", method},
+                                 {"repeat", r}};
+            const std::string id = stable_id(params.dump());
+            if (!ids.insert(id).second) {
+              throw Error(
+                  fmt::format("{}: two runs have the same parameters ({}); list each "
+                              "scene, strategy and override value once",
+                              spec_file.string(), params.dump()));
+            }
+            const fs::path patch_file = dir / "patches" / (id + ".json");
+            write_file_atomically(patch_file, patch.dump(2) + "\n");
+            json args = json::array();
+            std::string program;
+            if (m.strategy == "ompl") {
+              program = ompl.string();
+              args = {resolved.string(),
+                      "--planner",
+                      m.planner,
+                      "--time",
+                      fmt::format("{}", m.time_s),
+                      "--seed",
+                      std::to_string(m.seed + static_cast<std::uint64_t>(r)),
+                      "--patch",
+                      patch_file.string()};
+            } else {
+              program = uavrhc.string();
+              args = {"run", resolved.string(), "--strategy", m.strategy};
+              if (m.horizon) {
+                args.push_back("--horizon");
+                args.push_back(std::to_string(*m.horizon));
+              }
+              for (const char* a : {"--patch", "", "--no-render", "--no-viewer", "--quiet"}) {
+                args.push_back(std::string(a).empty() ? patch_file.string() : std::string(a));
+              }
+            }
+            json run = {{"id", id},
+                        {"case", case_id},
+                        {"scene", written},
+                        {"scene_file", resolved.string()},
+                        {"pair", q.pair ? json(*q.pair) : json(nullptr)},
+                        {"start", q.params.is_null() ? json(nullptr) : q.params["start"]},
+                        {"goal", q.params.is_null() ? json(nullptr) : q.params["goal"]},
+                        {"method", method},
+                        {"overrides", overrides},
+                        {"repeat", r},
+                        {"program", program},
+                        {"args", args}};
+            runs.push_back(std::move(run));
+          }
+        }
+      }
+    }
+  }
+  nlohmann::ordered_json doc;
+  doc["sweep"] = spec.name;
+  doc["spec"] = fs::absolute(spec_file).lexically_normal().string();
+  doc["run_timeout_s"] = spec.run_timeout_s;
+  doc["runs_total"] = runs.size();
+  doc["runs"] = runs;
+  write_file_atomically(dir / "runs.json", doc.dump(1) + "\n");
+  if (!quiet) {
+    std::cout << fmt::format("{}: {} runs planned in {}\n", spec.name, runs.size(),
+                             (dir / "runs.json").string());
+  }
+  return 0;
+}
+
+}  // namespace uavrhc::app
