@@ -2,6 +2,8 @@
 #   make demo   installs missing packages, builds (Release, build/), runs the default scene
 #   make test   the same set-up, then every test (ctest, failing on zero tests)
 #   make bench  the same set-up, then the benchmarks (tables on stdout, output/bench/)
+#   make sweep-bench  the sweep scaling bench (issue 14): 1 vs 2 cores on the street tiles
+#                     (PAIRS=20 pairs per tile; hours on 2 cores), then the side-by-side table
 #   make sanitize  the whole test suite under ASan + UBSan (clang, build-asan/), then the
 #                  thread test under TSan (build-tsan/)
 #   make fuzz   each libFuzzer harness for FUZZ_RUNS executions or FUZZ_SECONDS (build-asan/, seeds in
@@ -26,7 +28,7 @@ export LSAN_OPTIONS ?= suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions
 export UBSAN_OPTIONS ?= print_stacktrace=1:halt_on_error=1
 export TSAN_OPTIONS ?= halt_on_error=1:second_deadlock_stack=1
 
-.PHONY: all deps configure build demo test bench clean sanitize asan-build asan tsan fuzz fuzz-smoke
+.PHONY: all deps configure build demo test bench sweep-bench clean sanitize asan-build asan tsan fuzz fuzz-smoke
 
 all: build
 
@@ -52,6 +54,9 @@ bench: build
 	$(BUILD_DIR)/bench/render_bench
 	$(BUILD_DIR)/bench/viewer_bench --out output/bench/viewer
 	$(BUILD_DIR)/bench/planner_bench --out output/bench
+
+sweep-bench: build
+	bash bench/sweep_bench.sh $(BUILD_DIR) output/bench/sweep
 
 asan-build: deps
 	cmake -S . -B $(ASAN_DIR) $(SAN_CMAKE) -DUAVRHC_SANITIZE=address,undefined -DUAVRHC_FUZZ=ON
