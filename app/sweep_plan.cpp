@@ -421,6 +421,8 @@ int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::pat
   }
 
   json runs = json::array();
+  // Written only once every run is planned: a spec that fails leaves nothing behind.
+  std::vector<std::pair<fs::path, std::string>> patches;
   std::set<std::string> ids;
   for (std::size_t s = 0; s < spec.scenes.size(); ++s) {
     const auto& [written, resolved] = spec.scenes[s];
@@ -454,7 +456,7 @@ int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::pat
                               spec_file.string(), params.dump()));
             }
             const fs::path patch_file = dir / "patches" / (id + ".json");
-            write_file_atomically(patch_file, patch.dump(2) + "\n");
+            patches.emplace_back(patch_file, patch.dump(2) + "\n");
             json args = json::array();
             std::string program;
             if (m.strategy == "ompl") {
@@ -503,6 +505,7 @@ int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::pat
   doc["run_timeout_s"] = spec.run_timeout_s;
   doc["runs_total"] = runs.size();
   doc["runs"] = runs;
+  for (const auto& [file, text] : patches) write_file_atomically(file, text);
   write_file_atomically(dir / "runs.json", doc.dump(1) + "\n");
   if (!quiet) {
     std::cout << fmt::format("{}: {} runs planned in {}\n", spec.name, runs.size(),

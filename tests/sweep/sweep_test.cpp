@@ -322,6 +322,9 @@ TEST_CASE("sweep plan refuses bad specs with exit 2, naming the file and field",
       {"{" + s + R"(, "run_timeout_s": 0})", "/run_timeout_s", "(0, 86400]"},
       {"{" + s + R"(, "name": null})", "/name", "null"},
       {"[1, 2]", "/", "an object"},
+      {R"({"scenes": [")" + one + R"(", ")" + one + R"("]})", "", "same parameters"},
+      {"{" + s + R"(, "strategies": [{"strategy": "fixed", "horizon": [5, 5]}]})", "",
+       "same parameters"},
       {"{" + s + ", }", "", "not valid JSON"},
       {std::string(100, '[') + std::string(100, ']'), "", "deeper"},
   }));
@@ -332,6 +335,7 @@ TEST_CASE("sweep plan refuses bad specs with exit 2, naming the file and field",
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Catch::Contains(spec.string() + ": " + pointer) && Catch::Contains(what));
   CHECK_FALSE(fs::exists(scratch() / "bad" / "runs.json"));
+  CHECK_FALSE(fs::exists(scratch() / "bad" / "patches"));
 }
 
 TEST_CASE("sweep plan refuses a grid past the maximum number of runs", "[sweep][spec]") {
@@ -497,6 +501,7 @@ TEST_CASE("the same sweep on a local Slurm cluster gives the same database",
                           " UAVRHC_SLURM_PORT=" + std::to_string(17000 + ::getpid() % 2000) + " ";
   const Result start = shell(env + UAVRHC_SLURM_SCRIPT + " start");
   INFO(start.out << start.err);
+  if (start.status != 0) shell(env + UAVRHC_SLURM_SCRIPT + " stop");  // what did start
   REQUIRE(start.status == 0);
   const std::string conf = "SLURM_CONF=" + slurm_dir + "/slurm.conf ";
   const Result run = shell(conf + UAVRHC_EXE + " sweep run " + cluster.string() +
