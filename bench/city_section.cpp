@@ -9,6 +9,7 @@
 #include <limits>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -151,9 +152,59 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// Whether `cfg` is in the comma-separated `wanted` ("8", "8:cost_to_go", "adaptive:goal").
+bool wanted(const Config& cfg, const std::string& wanted) {
+  const std::string strategy = cfg.kind == StrategyKind::kAdaptive ? "adaptive"
+                               : cfg.kind == StrategyKind::kFull   ? "full"
+                                                                   : std::to_string(cfg.horizon);
+  if (wanted.empty()) return cfg.kind != StrategyKind::kFull;
+  std::size_t from = 0;
+  while (from <= wanted.size()) {
+    const std::size_t comma = std::min(wanted.find(',', from), wanted.size());
+    const std::string item = wanted.substr(from, comma - from);
+    const std::size_t colon = item.find(':');
+    const std::string s = item.substr(0, colon);
+    const std::string cost = colon == std::string::npos ? "" : item.substr(colon + 1);
+    if (s == strategy && (cost.empty() || cost == to_string(cfg.cost))) return true;
+    from = comma + 1;
+  }
+  return false;
+}
+
 }  // namespace
 
-json city_section(const std::filesystem::path& root, int pairs, const std::string& only) {
+// Applies "key=value,..." (candidates, metric l1|limits, time_limit, preflight, rest 0|1) to
+// a scene's planner settings: for measuring a setting across every city side by side.
+void apply_settings(const std::string& settings, Scene& scene) {
+  std::size_t from = 0;
+  while (from < settings.size()) {
+    const std::size_t comma = std::min(settings.find(',', from), settings.size());
+    const std::string item = settings.substr(from, comma - from);
+    from = comma + 1;
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos)
+      throw std::runtime_error("--city-set: expected key=value, got " + item);
+    const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    PlannerSettings& ps = scene.planner;
+    if (key == "candidates") {
+      ps.cost_to_go.candidates = std::stoi(value);
+    } else if (key == "metric") {
+      ps.cost_to_go.metric =
+          value == "limits" ? CostToGoSettings::Metric::kLimits : CostToGoSettings::Metric::kL1;
+    } else if (key == "time_limit") {
+      ps.time_limit_s = std::stod(value);
+    } else if (key == "preflight") {
+      ps.preflight_time_limit_s = std::stod(value);
+    } else if (key == "rest") {
+      ps.terminal_rest = value == "1";
+    } else {
+      throw std::runtime_error("--city-set: unknown key " + key);
+    }
+  }
+}
+
+json city_section(const std::filesystem::path& root, int pairs, const std::string& only,
+                  const std::string& configs, const std::string& settings) {
   std::vector<CityCase> cases;
   for (const char* tile : {"denhaag", "delft", "fuerth"}) {
     if (!only.empty() && only != tile) continue;
@@ -174,7 +225,7 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
     c.obstacles = extract_obstacles(c.scene);
     cases.push_back(std::move(c));
   }
-  const std::vector<Config> configs = {
+  const std::vector<Config> all_configs = {
       {"N = 5", StrategyKind::kFixed, 5, TerminalCost::kGoal},
       {"N = 5", StrategyKind::kFixed, 5, TerminalCost::kCostToGo},
       {"N = 8", StrategyKind::kFixed, 8, TerminalCost::kGoal},
@@ -183,6 +234,9 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       {"N = 12", StrategyKind::kFixed, 12, TerminalCost::kCostToGo},
       {"adaptive", StrategyKind::kAdaptive, 0, TerminalCost::kGoal},
       {"adaptive", StrategyKind::kAdaptive, 0, TerminalCost::kCostToGo},
+      // Only on request (--configs full): the long-horizon optimum M*, to tell the reference's
+      // shortfall from the receding horizon's.
+      {"full", StrategyKind::kFull, 0, TerminalCost::kGoal},
   };
   std::printf(
       "\n### City scale at street level (issue 10)\n\n%d seeded start/goal pairs per city at the "
@@ -190,13 +244,17 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       "m "
       "cells) shortest path (inf-norm) flown rest to rest at the limits (a lower bound: it ignores "
       "turns). In-flight times are CBC wall clock (per-solve limit 1 s); pre-flight includes the "
-      "graph build. Every flight is verified against the real triangles.\n\n",
+      "graph build. Every flight is verified against the real triangles. CPU: the CBC process's "
+      "CPU seconds (the machine may be loaded; wall minus CPU is model building, the fork and "
+      "waiting for a core). Rounds, binaries and rows: of the in-flight solves (max, median, "
+      "median).\n\n",
       pairs);
   std::printf(
       "| city | boxes | strategy | terminal | reached | collision free | M / M_ref mean | M / "
       "M_ref max | M_min mean | in-flight max s | in-flight median s | pre-flight max s | "
-      "fallbacks | in-flight infeasible "
-      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "fallbacks | in-flight infeasible | in-flight CPU max s | in-flight CPU median s | rounds "
+      "max | binaries median | rows median |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+      "---|---|---|---|---|---|\n");
   json out = json::array();
   for (CityCase& c : cases) {
     const CollisionChecker checker(c.scene.buildings);
@@ -247,16 +305,20 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       std::printf("| %s: %zu of %d pairs found (%d far enough apart, %d of them unconnected) |\n",
                   c.name.c_str(), chosen.size(), pairs, far_enough, unconnected);
     }
-    for (const Config& cfg : configs) {
+    for (const Config& cfg : all_configs) {
+      if (!wanted(cfg, configs)) continue;
       int reached = 0, clear = 0, fallbacks = 0, infeasible = 0;
       double ratio_sum = 0.0, ratio_max = 0.0, m_min_sum = 0.0, inflight_max = 0.0,
              preflight_max = 0.0;
-      std::vector<double> inflight;
+      std::vector<double> inflight, inflight_cpu, binaries, rows;
+      double inflight_cpu_max = 0.0;
+      int rounds_max = 0;
       for (const Pair& p : chosen) {
         Scene s = c.scene;
         s.start.position = p.start;
         s.goal.position = p.goal;
         s.planner.terminal_cost = cfg.cost;
+        apply_settings(settings, s);
         RunOptions o;
         o.strategy = cfg.kind;
         o.horizon = cfg.horizon;
@@ -277,6 +339,11 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
           if (rec.preflight) continue;
           inflight.push_back(rec.solve_s);
           inflight_max = std::max(inflight_max, rec.solve_s);
+          inflight_cpu.push_back(rec.cpu_s);
+          inflight_cpu_max = std::max(inflight_cpu_max, rec.cpu_s);
+          binaries.push_back(rec.binaries);
+          rows.push_back(rec.constraints);
+          rounds_max = std::max(rounds_max, rec.rounds);
           fallbacks += rec.fallback;
         }
         if (std::any_of(r.solves.begin(), r.solves.end(), [](const SolveRecord& rec) {
@@ -300,16 +367,31 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
         j["preflight_s"] = r.preflight_solve_s + r.graph_build_s;
         j["m_star_source"] = r.m_star_source;
         j["reason"] = r.reason;
+        json solves = json::array();
+        for (const SolveRecord& rec : r.solves) {
+          solves.push_back({{"k", rec.k},
+                            {"N", rec.horizon},
+                            {"preflight", rec.preflight},
+                            {"status", to_string(rec.status)},
+                            {"rounds", rec.rounds},
+                            {"binaries", rec.binaries},
+                            {"rows", rec.constraints},
+                            {"nodes", rec.nodes},
+                            {"solve_s", rec.solve_s},
+                            {"cpu_s", rec.cpu_s}});
+        }
+        j["solves"] = solves;
         out.push_back(j);
       }
       const int n = static_cast<int>(chosen.size());
       std::printf(
           "| %s | %zu | %s | %s | %d/%d | %d/%d | %s | %s | %.1f | %.3f | %.3f | %.3f | %d | %d "
-          "|\n",
+          "| %.3f | %.3f | %d | %.0f | %.0f |\n",
           c.name.c_str(), c.obstacles.boxes.size(), cfg.label.c_str(), to_string(cfg.cost).c_str(),
           reached, n, clear, n, reached ? fmt::format("{:.3f}", ratio_sum / reached).c_str() : "-",
           reached ? fmt::format("{:.3f}", ratio_max).c_str() : "-", n ? m_min_sum / n : 0.0,
-          inflight_max, median(inflight), preflight_max, fallbacks, infeasible);
+          inflight_max, median(inflight), preflight_max, fallbacks, infeasible, inflight_cpu_max,
+          median(inflight_cpu), rounds_max, median(binaries), median(rows));
       std::fflush(stdout);
     }
   }

@@ -14,7 +14,12 @@ namespace uavrhc::bench {
 /// included), fallbacks and in-flight infeasibility. Every flight is verified against the real
 /// triangles. Prints Markdown tables; returns the records.
 /// `only`: one city by name (denhaag, delft, fuerth, grid1, grid2, grid3); empty: all.
+/// `configs`: a comma-separated subset of the configurations, each `5`, `8`, `12` or
+/// `adaptive`, optionally with `:goal` or `:cost_to_go` (empty: all eight). `settings`:
+/// planner settings applied to every scene, "key=value,..." with keys candidates, metric
+/// (l1|limits), time_limit, preflight and rest (0|1) (empty: the scenes' own).
 nlohmann::json city_section(const std::filesystem::path& root, int pairs,
-                            const std::string& only = "");
+                            const std::string& only = "", const std::string& configs = "",
+                            const std::string& settings = "");
 
 }  // namespace uavrhc::bench

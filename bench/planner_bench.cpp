@@ -45,6 +45,8 @@ struct Args {
   std::string only;  ///< one section: table2, versus, scaling, levers or city (empty: all)
   int pairs = 2;     ///< start/goal pairs per city in the city section
   std::string city;  ///< one city of the city section (empty: all)
+  std::string configs;   ///< the city section's configurations, e.g. "8:cost_to_go,adaptive"
+  std::string city_set;  ///< planner settings for every city, e.g. "candidates=6,metric=limits"
   bool want(const std::string& section) const { return only.empty() || only == section; }
 };
 
@@ -374,10 +376,16 @@ int main(int argc, char** argv) {
       args.city = argv[++i];
     } else if (a == "--pairs" && i + 1 < argc) {
       args.pairs = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--configs" && i + 1 < argc) {
+      args.configs = argv[++i];
+    } else if (a == "--city-set" && i + 1 < argc) {
+      args.city_set = argv[++i];
     } else {
-      std::fprintf(stderr,
-                   "usage: planner_bench [--out DIR] [--quick] "
-                   "[--only table2|versus|scaling|levers|city] [--pairs N] [--city NAME]\n");
+      std::fprintf(
+          stderr,
+          "usage: planner_bench [--out DIR] [--quick] "
+          "[--only table2|versus|scaling|levers|city] [--pairs N] [--city NAME] "
+          "[--configs 5|8|12|adaptive[:goal|:cost_to_go],...] [--city-set KEY=VALUE,...]\n");
       return 2;
     }
   }
@@ -418,7 +426,8 @@ int main(int argc, char** argv) {
         {one, {"adaptive", StrategyKind::kAdaptive}}};
     if (!args.quick) cases.push_back({city, {"fixed 10", StrategyKind::kFixed, 10}});
     if (args.want("levers")) j["levers"] = levers(cases);
-    if (args.want("city")) j["city"] = bench::city_section(root, args.pairs, args.city);
+    if (args.want("city"))
+      j["city"] = bench::city_section(root, args.pairs, args.city, args.configs, args.city_set);
     const double total =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     j["bench_s"] = total;
