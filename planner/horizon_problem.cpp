@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -242,7 +243,17 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
   const int n = horizon;
   boxes_ = avoidance_boxes(scene, obstacles, levers);
 
-  const auto reach = reachable_boxes(current, n, veh, dt, scene.map);
+  auto reach = reachable_boxes(current, n, veh, dt, scene.map);
+  const double floor_z =
+      target != nullptr ? target->floor_z : -std::numeric_limits<double>::infinity();
+  if (floor_z > scene.map.min().z()) {
+    // The ground floor: positions at steps 1..N stay above it (terminal_target keeps it below
+    // the vehicle, its guess, the goal and the highest reachable altitude of every step).
+    for (int i = 1; i <= n; ++i) {
+      auto& r = reach[static_cast<std::size_t>(i)];
+      r.min().z() = std::min(std::max(r.min().z(), floor_z), r.max().z());
+    }
+  }
   const CostWeights& w = ps.weights;
   split_ = optimised && levers.split_variables;
   // Every state and input component x with a cost weight |x - target|: with split variables
@@ -287,8 +298,9 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
           optimised ? std::max(scene.map.min()[j], r.min()[j] - kGeomTol) : scene.map.min()[j];
       const double hi =
           optimised ? std::min(scene.map.max()[j], r.max()[j] + kGeomTol) : scene.map.max()[j];
+      const double floor = j == 2 ? std::min(std::max(lo, floor_z), hi) : lo;
       p_q_[3 * (i - 1) + j] =
-          add_quantity(idx("p", kAxis[j], i), lo, hi, scene.goal.position[j], p_weight);
+          add_quantity(idx("p", kAxis[j], i), floor, hi, scene.goal.position[j], p_weight);
     }
     for (int j = 0; j < 3; ++j) {
       // At rest (v = 0) the terminal state can stay where it is: P(k + 1) keeps a solution.
@@ -352,6 +364,8 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
       bs.step = i;
       const Eigen::AlignedBox3d region = segments_ ? here.merged(before) : here;
       if (prune && !interiors_overlap(region, box)) continue;
+      // Below the ground floor: every position of the problem clears it by its top face.
+      if (box.max().z() <= floor_z + kGeomTol) continue;
       for (int f = 0; f < 6; ++f) {
         const bool usable =
             face_usable(here, box, f) && (!segments_ || face_usable(before, box, f));

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,6 +35,10 @@ struct TerminalTarget {
   std::vector<double> costs;             ///< cost-to-go of each node, m
   std::vector<Eigen::Vector3d> normals;  ///< metric(d) = max_f normals[f] . d
   int start_node = -1;                   ///< node of the MIP start (-1: none)
+  /// A floor for p_z at every step (terminal_target's ground floor: the top of the low boxes
+  /// standing on the map's floor near the vehicle, below it, its guess and the goal); those
+  /// boxes need no binaries above it. -inf: none.
+  double floor_z = -std::numeric_limits<double>::infinity();
 };
 
 /// Whether plans must end at rest: planner.terminal_rest, for a goal at rest.

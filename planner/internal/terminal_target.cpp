@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -11,7 +12,32 @@ namespace uavrhc {
 
 namespace {
 constexpr int kVisibilityChecks = 4000;  // candidates tested for sight, at most, per solve
+constexpr double kFloorTol = 1e-6;
 }  // namespace
+
+double ground_floor(const std::vector<Eigen::AlignedBox3d>& boxes, const Scene& scene,
+                    const std::vector<Eigen::AlignedBox3d>& reach,
+                    const std::vector<Eigen::Vector3d>& guess, const State& current) {
+  // The cap: the floor must hold for the current position, every guessed position (the
+  // shifted previous plan stays feasible: recursive feasibility), the goal, and the highest
+  // reachable altitude of every step (some plan stays above it whatever the vertical speed).
+  double cap = std::min(current.position.z(), scene.goal.position.z());
+  for (const Eigen::Vector3d& p : guess) cap = std::min(cap, p.z());
+  Eigen::AlignedBox3d region = reach.front();
+  for (const auto& r : reach) {
+    cap = std::min(cap, r.max().z());
+    region.extend(r);
+  }
+  double floor = -std::numeric_limits<double>::infinity();
+  for (const auto& b : boxes) {
+    // Stands on the map's floor (terrain cells, low buildings), lies wholly below the cap,
+    // and is within reach: above its top every step clears it by its top face.
+    if (b.min().z() > scene.map.min().z() + kFloorTol || b.max().z() > cap) continue;
+    if (!region.intersects(b)) continue;
+    floor = std::max(floor, b.max().z());
+  }
+  return floor;
+}
 
 TerminalTarget terminal_target(const CostToGo& graph, const Scene& scene, const State& current,
                                int horizon, const std::vector<Eigen::Vector3d>& guess,
@@ -44,8 +70,12 @@ TerminalTarget terminal_target(const CostToGo& graph, const Scene& scene, const 
   for (const Eigen::Vector3d& p : {from, current.position}) {
     for (const CostToGo::Node& node : graph.top_edge_nodes(region, p)) pool.push_back(node);
   }
+  // Nodes below the ground floor are kept only as the previous plan's node or the goal (the
+  // floor is below both): p_N above the floor rarely sees them, and each costs binaries.
+  t.floor_z = ground_floor(graph.boxes(), scene, reach, guess, current);
   std::vector<std::pair<double, int>> scored;
   for (std::size_t w = 0; w < pool.size(); ++w) {
+    if (pool[w].position.z() < t.floor_z - kFloorTol) continue;
     scored.emplace_back(graph.metric(from - pool[w].position) + pool[w].cost,
                         static_cast<int>(w));
   }

@@ -19,6 +19,14 @@ TerminalTarget terminal_target(const CostToGo& graph, const Scene& scene, const 
                                int horizon, const std::vector<Eigen::Vector3d>& guess,
                                const std::optional<CostToGo::Node>& previous);
 
+/// The ground floor of P(k, N): the highest top of the boxes that stand on the map's floor,
+/// meet the reachable region and lie below the current position, every guessed position, the
+/// goal and every step's highest reachable altitude (-inf: none). Above it those boxes need no
+/// binaries; it cuts no guessed plan, so the shifted previous plan stays feasible.
+double ground_floor(const std::vector<Eigen::AlignedBox3d>& boxes, const Scene& scene,
+                    const std::vector<Eigen::AlignedBox3d>& reach,
+                    const std::vector<Eigen::Vector3d>& guess, const State& current);
+
 /// Positions at t = 0, dt, ..., horizon * dt along `path` at a trapezoidal speed within the
 /// limits (the metric speed at most `speed_factor` v_max): a MIP start from a graph path.
 std::vector<Eigen::Vector3d> time_path(const std::vector<Eigen::Vector3d>& path,

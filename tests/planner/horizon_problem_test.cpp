@@ -1,10 +1,13 @@
-#include <catch2/catch.hpp>
+#include "planner/horizon_problem.h"
 
+#include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "planner/cbc_solver.h"
-#include "planner/horizon_problem.h"
+#include "planner/internal/terminal_target.h"
 #include "test_support.h"
 
 using namespace uavrhc;
@@ -175,4 +178,66 @@ TEST_CASE("constraint generation defers pairs and reports the ones a plan crosse
   REQUIRE(avoided.status == SolveStatus::kOptimal);
   CHECK(whole.violated(whole.plan(avoided.values)).empty());
   CHECK(avoided.objective > free_flight.objective + 1.0);
+}
+
+TEST_CASE("the ground floor drops the low boxes' binaries and keeps the optimum",
+          "[planner][horizon][cost_to_go]") {
+  // Terrain cells standing on the map's floor (tops 2..6 m, as Den Haag's are 5-8 m below a
+  // street-level flight), a hump that rises above the flight altitude off the straight line,
+  // start and goal at 8 m.
+  std::vector<Eigen::AlignedBox3d> terrain;
+  for (int i = 0; i < 12; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      const double top = 2.0 + (i + j) % 5;
+      terrain.push_back(box(10.0 * i, 10.0 * j, -1, 10.0 * i + 10, 10.0 * j + 10, top));
+    }
+  }
+  const Eigen::AlignedBox3d hump = box(40, 0, -1, 50, 8, 9);
+  std::vector<Eigen::AlignedBox3d> all = terrain;
+  all.push_back(hump);
+  const Scene s = test::open_scene({0, 0, 0}, {120, 40, 20}, {5, 20, 8}, {60, 22, 8});
+  const ObstacleSet with_terrain = test::boxes(all);
+  const ObstacleSet hump_only = test::boxes({hump});
+  const int n = 6;
+  const auto reach = reachable_boxes(s.start, n, s.vehicle, s.planner.dt, s.map);
+  const auto boxes = avoidance_boxes(s, with_terrain, PlannerLevers{});
+
+  // The floor: the highest terrain top below the flight (6 m); the hump (9 m) is above it.
+  const double floor = ground_floor(boxes, s, reach, {}, s.start);
+  CHECK(floor == 6.0);
+  // A guessed plan that dips to 4 m caps it there (the shifted previous plan stays feasible).
+  std::vector<Eigen::Vector3d> guess(n + 1, s.start.position);
+  guess[3].z() = 4.0;
+  CHECK(ground_floor(boxes, s, reach, guess, s.start) == 4.0);
+
+  TerminalTarget target;
+  target.nodes = {s.goal.position};
+  target.costs = {0.0};
+  for (int v = 0; v < 8; ++v) {
+    target.normals.emplace_back(v & 1 ? 1.0 : -1.0, v & 2 ? 1.0 : -1.0, v & 4 ? 1.0 : -1.0);
+  }
+  TerminalTarget floored = target;
+  floored.floor_z = floor;
+  const HorizonProblem plain(s, with_terrain, s.start, n, PlannerLevers{}, nullptr, &target);
+  const HorizonProblem over(s, with_terrain, s.start, n, PlannerLevers{}, nullptr, &floored);
+  // The same floor over no terrain at all: the same free space above it.
+  const HorizonProblem bare(s, hump_only, s.start, n, PlannerLevers{}, nullptr, &floored);
+  CHECK(plain.binaries() > 100);
+  CHECK(over.binaries() == bare.binaries());
+  CHECK(over.binaries() < plain.binaries() / 4);
+
+  const MilpSolution a = solve_with_cbc(plain.model(), CbcOptions{});
+  const MilpSolution b = solve_with_cbc(over.model(), CbcOptions{});
+  const MilpSolution c = solve_with_cbc(bare.model(), CbcOptions{});
+  REQUIRE(a.status == SolveStatus::kOptimal);
+  REQUIRE(b.status == SolveStatus::kOptimal);
+  REQUIRE(c.status == SolveStatus::kOptimal);
+  CHECK(b.objective == Approx(c.objective).margin(1e-6));
+  // Without the floor the optimum stays above it anyway here, so the floor costs nothing.
+  const HorizonPlan free_plan = plain.plan(a.values);
+  double lowest = 1e9;
+  for (const State& x : free_plan.states) lowest = std::min(lowest, x.position.z());
+  REQUIRE(lowest >= floor - 1e-6);
+  CHECK(b.objective == Approx(a.objective).margin(1e-6));
+  for (const State& x : over.plan(b.values).states) CHECK(x.position.z() >= floor - 1e-6);
 }
