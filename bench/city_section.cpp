@@ -243,12 +243,13 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       "scene's start altitude, at least 60 %% of the map's diagonal apart; M_ref: a grid's (0.5-2 "
       "m "
       "cells) shortest path (inf-norm) flown rest to rest at the limits (a lower bound: it ignores "
-      "turns). In-flight times are CBC wall clock (per-solve limit 1 s); pre-flight includes the "
+      "turns). In-flight times are CBC wall clock (per-solve limit: the scene's, 1 s, unless "
+      "--city-set says otherwise: %s); pre-flight includes the "
       "graph build. Every flight is verified against the real triangles. CPU: the CBC process's "
       "CPU seconds (the machine may be loaded; wall minus CPU is model building, the fork and "
       "waiting for a core). Rounds, binaries and rows: of the in-flight solves (max, median, "
       "median).\n\n",
-      pairs);
+      pairs, settings.empty() ? "no" : settings.c_str());
   std::printf(
       "| city | boxes | strategy | terminal | reached | collision free | M / M_ref mean | M / "
       "M_ref max | M_min mean | in-flight max s | in-flight median s | pre-flight max s | "
