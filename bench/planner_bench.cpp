@@ -49,6 +49,8 @@ struct Args {
   std::string only;  ///< one section: table2, versus, scaling, levers, city, solver (empty: all)
   int pairs = 2;     ///< start/goal pairs per city in the city section
   std::string city;  ///< one city of the city section (empty: all)
+  std::string configs;   ///< the city section's configurations, e.g. "8:cost_to_go,adaptive"
+  std::string city_set;  ///< planner settings for every city, e.g. "candidates=6,metric=limits"
   bool want(const std::string& section) const { return only.empty() || only == section; }
 };
 
@@ -375,10 +377,16 @@ int main(int argc, char** argv) {
       args.city = argv[++i];
     } else if (a == "--pairs" && i + 1 < argc) {
       args.pairs = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--configs" && i + 1 < argc) {
+      args.configs = argv[++i];
+    } else if (a == "--city-set" && i + 1 < argc) {
+      args.city_set = argv[++i];
     } else {
-      std::fprintf(stderr,
-                   "usage: planner_bench [--out DIR] [--quick] "
-                   "[--only table2|versus|scaling|levers|city|solver] [--pairs N] [--city NAME]\n");
+      std::fprintf(
+          stderr,
+          "usage: planner_bench [--out DIR] [--quick] "
+          "[--only table2|versus|scaling|levers|city|solver] [--pairs N] [--city NAME] "
+          "[--configs 5|8|12|adaptive[:goal|:cost_to_go],...] [--city-set KEY=VALUE,...]\n");
       return 2;
     }
   }
@@ -419,7 +427,8 @@ int main(int argc, char** argv) {
         {one, {"adaptive", StrategySpec{"adaptive"}}}};
     if (!args.quick) cases.push_back({city, {"fixed 10", StrategySpec{"fixed", 10}}});
     if (args.want("levers")) j["levers"] = levers(cases);
-    if (args.want("city")) j["city"] = bench::city_section(root, args.pairs, args.city);
+    if (args.want("city"))
+      j["city"] = bench::city_section(root, args.pairs, args.city, args.configs, args.city_set);
     if (args.want("solver")) j["solver"] = bench::solver_section(root, args.quick);
     const double total =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
