@@ -49,7 +49,7 @@
 #include "world/error.h"
 #include "world/file_io.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace fs = std::filesystem;
@@ -212,13 +212,13 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
   ompl::RNG::setSeed(seed);
   ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_ERROR);
   Scene scene = patch ? load_scene(scene_file, *patch) : load_scene(scene_file);
-  if (scene.vehicle.limit_norm != LimitNorm::kInf) {
+  if (scene.mission.vehicle.limit_norm != LimitNorm::kInf) {
     throw Error(
         fmt::format("{}: /vehicle/limit_norm: uavrhc-ompl times paths under per-axis "
                     "limits only (\"inf\")",
                     scene_file.string()));
   }
-  if (scene.start.velocity.norm() != 0 || scene.goal.velocity.norm() != 0) {
+  if (scene.mission.start.velocity.norm() != 0 || scene.mission.goal.velocity.norm() != 0) {
     throw Error(
         fmt::format("{}: /start/velocity, /goal/velocity: uavrhc-ompl flies rest to "
                     "rest (both must be [0, 0, 0])",
@@ -232,8 +232,8 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
   for (int i = 0; i < 3; ++i) {
-    bounds.setLow(i, scene.map.min()[i]);
-    bounds.setHigh(i, scene.map.max()[i]);
+    bounds.setLow(i, scene.world.map.min()[i]);
+    bounds.setHigh(i, scene.world.map.max()[i]);
   }
   space->setBounds(bounds);
   auto si = std::make_shared<ob::SpaceInformation>(space);
@@ -243,8 +243,8 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
   for (int i = 0; i < 3; ++i) {
-    start[i] = scene.start.position[i];
-    goal[i] = scene.goal.position[i];
+    start[i] = scene.mission.start.position[i];
+    goal[i] = scene.mission.goal.position[i];
   }
   pdef->setStartAndGoalStates(start, goal, scene.planner.goal_tol_position);
   // Threshold 0: never "good enough", so every planner uses its whole time.
@@ -265,7 +265,7 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
   planner->getPlannerData(data);
 
   const bool exact = status == ob::PlannerStatus::EXACT_SOLUTION;
-  std::vector<Eigen::Vector3d> waypoints{scene.start.position};
+  std::vector<Eigen::Vector3d> waypoints{scene.mission.start.position};
   double geometric_length = 0;
   if (status == ob::PlannerStatus::EXACT_SOLUTION ||
       status == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
@@ -276,23 +276,23 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
     }
     // The goal region's tolerance: end exactly at the goal (the last segment stays within
     // goal_tol_position of a valid one).
-    if (exact) waypoints.back() = scene.goal.position;
+    if (exact) waypoints.back() = scene.mission.goal.position;
   }
   Trajectory trajectory;
   trajectory.dt = scene.planner.dt;
   TrajectorySample first;
-  first.position = scene.start.position;
+  first.position = scene.mission.start.position;
   trajectory.samples.push_back(first);
   for (std::size_t i = 1; i < waypoints.size(); ++i) {
-    fly_segment(waypoints[i - 1], waypoints[i], scene.vehicle, scene.planner.dt,
+    fly_segment(waypoints[i - 1], waypoints[i], scene.mission.vehicle, scene.planner.dt,
                 &trajectory.samples);
   }
 
-  const CollisionChecker checker(scene.buildings);
+  const CollisionChecker checker(scene.world.buildings);
   VerificationOptions vo;
-  vo.radius = scene.vehicle.radius;
+  vo.radius = scene.mission.vehicle.radius;
   VerificationReport v = checker.verify(trajectory, vo);
-  check_flight_limits(trajectory, {scene.map, scene.vehicle.v_max, false}, &v);
+  check_flight_limits(trajectory, {scene.world.map, scene.mission.vehicle.v_max, false}, &v);
 
   const FolderLock lock(out);
   write_trajectory_csv(out / "trajectory.csv", trajectory);
@@ -307,13 +307,13 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
           fmt::format("0,0,{},0,0,{},{:.10g},{:.6f},{},0,0,0,{:.6f}\n", boxes.size(), status_text,
                       geometric_length, plan_s, data.numVertices(), cpu_s));
   nlohmann::ordered_json j;
-  j["scene"] = scene.name;
-  j["scene_file"] = scene.file.string();
+  j["scene"] = scene.world.name;
+  j["scene_file"] = scene.world.file.string();
   j["strategy"] = "ompl";
   j["horizon"] = nullptr;
   j["reached"] = exact;
   j["arrival_step"] = exact ? nlohmann::ordered_json(trajectory.steps()) : nullptr;
-  j["cost"] = trajectory_cost(trajectory, scene.goal, scene.planner.weights);
+  j["cost"] = trajectory_cost(trajectory, scene.mission.goal, scene.planner.weights);
   j["solves"] = 1;
   j["total_solve_s"] = plan_s;
   j["mean_solve_s"] = plan_s;
@@ -327,7 +327,7 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
   j["planner_vertices"] = data.numVertices();
   j["reason"] = exact ? "" : "OMPL found no exact solution in " + fmt::format("{:g} s", time_s);
   j["dt"] = scene.planner.dt;
-  j["limit_norm"] = to_string(scene.vehicle.limit_norm);
+  j["limit_norm"] = to_string(scene.mission.vehicle.limit_norm);
   j["timing"] = "rest-to-rest per segment, constant acceleration per step (uavrhc-ompl)";
   nlohmann::ordered_json ver;
   ver["collision_free"] = v.collision_free;
@@ -354,7 +354,7 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
   if (!quiet) {
     std::cout << fmt::format(
         "{} {}: {} in {:.2f} s; path {:.1f} m, {} waypoints; arrival {}; {}; outputs in {}\n",
-        scene.name, planner_name, status_text, plan_s, geometric_length, waypoints.size(),
+        scene.world.name, planner_name, status_text, plan_s, geometric_length, waypoints.size(),
         exact ? fmt::format("step {} (t = {:g} s)", trajectory.steps(),
                             trajectory.steps() * scene.planner.dt)
               : "none",

@@ -19,7 +19,8 @@
 #include "world/free_points.h"
 #include "world/internal/json_limits.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
+#include "planner/strategy.h"
 
 namespace fs = std::filesystem;
 
@@ -171,13 +172,21 @@ struct Spec {
   double run_timeout_s = 600;
 };
 
-const std::set<std::string> kStrategies = {"adaptive", "fixed", "full", "fuel", "realtime", "ompl"};
+// The planner's registry, and the OMPL peer.
+std::vector<std::string> sweep_strategies() {
+  std::vector<std::string> names = strategy_names();
+  names.push_back("ompl");
+  return names;
+}
 
 std::vector<Method> read_strategy(Field f) {
   f.object();
   const std::string s = f.at("strategy").string();
-  if (kStrategies.count(s) == 0) {
-    f.at("strategy").expected("one of adaptive, fixed, full, fuel, realtime, ompl");
+  const std::vector<std::string> known = sweep_strategies();
+  if (std::find(known.begin(), known.end(), s) == known.end()) {
+    std::string list;
+    for (const std::string& name : known) list += (list.empty() ? "" : ", ") + name;
+    f.at("strategy").expected("one of " + list);
   }
   std::vector<Method> out;
   if (s == "ompl") {
@@ -385,11 +394,11 @@ int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::pat
       FreePairOptions fo;
       fo.count = spec.pairs->count;
       fo.seed = spec.pairs->seed;
-      fo.altitude = spec.pairs->altitude.value_or(scene.start.position.z());
+      fo.altitude = spec.pairs->altitude.value_or(scene.mission.start.position.z());
       fo.min_distance = spec.pairs->min_distance;
       std::vector<PointPair> pairs;
       try {
-        pairs = free_pairs(scene.map, boxes, fo);
+        pairs = free_pairs(scene.world.map, boxes, fo);
       } catch (const Error& e) {
         throw Error(fmt::format("{}: /pairs: {} ({})", spec_file.string(), e.what(), written));
       }

@@ -154,10 +154,9 @@ double median(std::vector<double> v) {
 
 // Whether `cfg` is in the comma-separated `wanted` ("8", "8:cost_to_go", "adaptive:goal").
 bool wanted(const Config& cfg, const std::string& wanted) {
-  const std::string strategy = cfg.kind == StrategyKind::kAdaptive ? "adaptive"
-                               : cfg.kind == StrategyKind::kFull   ? "full"
-                                                                   : std::to_string(cfg.horizon);
-  if (wanted.empty()) return cfg.kind != StrategyKind::kFull;
+  const std::string strategy =
+      cfg.spec.name == "fixed" ? std::to_string(cfg.spec.horizon) : cfg.spec.name;
+  if (wanted.empty()) return cfg.spec.name != "full";
   std::size_t from = 0;
   while (from <= wanted.size()) {
     const std::size_t comma = std::min(wanted.find(',', from), wanted.size());

@@ -44,12 +44,12 @@ void diagnose_tile(const uavrhc::Scene& scene, const uavrhc::ObstacleSet& set, d
   std::vector<Eigen::AlignedBox3d> raw;
   for (const auto& b : set.boxes) raw.push_back(b.raw);
   const double cell = 0.1;
-  const uavrhc::AltitudeRaster at = uavrhc::raster_at_z(scene.buildings, raw, scene.map, z, cell);
+  const uavrhc::AltitudeRaster at = uavrhc::raster_at_z(scene.world.buildings, raw, scene.world.map, z, cell);
   const uavrhc::AltitudeRaster below =
-      uavrhc::raster_at_z(scene.buildings, {}, scene.map, z - max_error, cell);
+      uavrhc::raster_at_z(scene.world.buildings, {}, scene.world.map, z - max_error, cell);
   const std::size_t n = at.solid.size();
   std::vector<int> owner(n, -1);
-  std::vector<double> blocked(scene.buildings.size(), 0.0);
+  std::vector<double> blocked(scene.world.buildings.size(), 0.0);
   double over_roof = 0.0, beside_wall = 0.0;
   const double a = cell * cell;
   for (const auto& ob : set.boxes) {
@@ -57,10 +57,10 @@ void diagnose_tile(const uavrhc::Scene& scene, const uavrhc::ObstacleSet& set, d
     const auto idx = [&](double v, double o, int lim) {
       return std::clamp(static_cast<int>(std::ceil((v - o) / cell - 0.5)), 0, lim);
     };
-    const int i0 = idx(ob.raw.min().x(), scene.map.min().x(), at.nx);
-    const int i1 = idx(ob.raw.max().x(), scene.map.min().x(), at.nx);
-    const int j0 = idx(ob.raw.min().y(), scene.map.min().y(), at.ny);
-    const int j1 = idx(ob.raw.max().y(), scene.map.min().y(), at.ny);
+    const int i0 = idx(ob.raw.min().x(), scene.world.map.min().x(), at.nx);
+    const int i1 = idx(ob.raw.max().x(), scene.world.map.min().x(), at.nx);
+    const int j0 = idx(ob.raw.min().y(), scene.world.map.min().y(), at.ny);
+    const int j1 = idx(ob.raw.max().y(), scene.world.map.min().y(), at.ny);
     for (int j = j0; j < j1; ++j) {
       for (int i = i0; i < i1; ++i) {
         const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(at.nx) +
@@ -81,19 +81,19 @@ void diagnose_tile(const uavrhc::Scene& scene, const uavrhc::ObstacleSet& set, d
   for (const auto& ob : set.boxes) {
     if (ob.building_index < 0) continue;
     const double base =
-        scene.buildings[static_cast<std::size_t>(ob.building_index)].mesh.bounds().min().z();
+        scene.world.buildings[static_cast<std::size_t>(ob.building_index)].mesh.bounds().min().z();
     (ob.raw.min().z() <= base + max_error ? standing : raised) += 1;
   }
   fmt::print("  boxes: {} stand on their building's base (within {} m), {} start higher\n",
              standing, max_error, raised);
-  std::vector<std::size_t> order(scene.buildings.size());
+  std::vector<std::size_t> order(scene.world.buildings.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
     return set.buildings[x].boxes > set.buildings[y].boxes;
   });
   fmt::print("  most boxes:");
   for (std::size_t k = 0; k < 8 && k < order.size(); ++k) {
-    const auto& b = scene.buildings[order[k]];
+    const auto& b = scene.world.buildings[order[k]];
     const Eigen::Vector3d s = b.mesh.bounds().sizes();
     fmt::print(" {} ({} boxes, {:.0f}x{:.0f}x{:.0f} m, {} tri);", b.name,
                set.buildings[order[k]].boxes, s.x(), s.y(), s.z(), b.mesh.triangles.size());
@@ -102,7 +102,7 @@ void diagnose_tile(const uavrhc::Scene& scene, const uavrhc::ObstacleSet& set, d
             [&](std::size_t x, std::size_t y) { return blocked[x] > blocked[y]; });
   fmt::print("\n  most blocked air:");
   for (std::size_t k = 0; k < 8 && k < order.size(); ++k) {
-    const auto& b = scene.buildings[order[k]];
+    const auto& b = scene.world.buildings[order[k]];
     const Eigen::Vector3d s = b.mesh.bounds().sizes();
     fmt::print(" {} ({:.0f} m^2, {} boxes, {:.0f}x{:.0f}x{:.0f} m);", b.name, blocked[order[k]],
                set.buildings[order[k]].boxes, s.x(), s.y(), s.z());
@@ -157,9 +157,9 @@ int main(int argc, char** argv) {
                                     tile.max() + Eigen::Vector3d(1, 1, 1));
     for (const Mode& m : modes) {
       if (footprint_only && m.cover != uavrhc::CoverMode::kFootprint) continue;
-      scene.obstacles.cover = m.cover;
-      scene.obstacles.boxes_per_building = m.boxes_per_building;
-      scene.obstacles.max_error_m =
+      scene.world.obstacles.cover = m.cover;
+      scene.world.obstacles.boxes_per_building = m.boxes_per_building;
+      scene.world.obstacles.max_error_m =
           std::string(m.label).find("max_error 2") != std::string::npos ? 2.0 : 1.0;
       double best = 1e9;
       uavrhc::ObstacleSet set;
@@ -178,7 +178,7 @@ int main(int argc, char** argv) {
                  100.0 * at.blocked_fraction(), 100.0 * at.uncovered_fraction(), at.uncovered_m2,
                  best);
       if (diagnose && m.cover == uavrhc::CoverMode::kFootprint) {
-        diagnose_tile(scene, set, 5.0, scene.obstacles.max_error_m);
+        diagnose_tile(scene, set, 5.0, scene.world.obstacles.max_error_m);
       }
     }
     fmt::print(
@@ -204,13 +204,13 @@ int main(int argc, char** argv) {
     }
     for (const Mode& m : {modes[0], modes[3]}) {
       if (footprint_only && m.cover != uavrhc::CoverMode::kFootprint) continue;
-      scene.obstacles.cover = m.cover;
-      scene.obstacles.boxes_per_building = 1;
-      scene.obstacles.max_error_m = 1.0;
+      scene.world.obstacles.cover = m.cover;
+      scene.world.obstacles.boxes_per_building = 1;
+      scene.world.obstacles.max_error_m = 1.0;
       const double t0 = cpu_now();
       const uavrhc::ObstacleSet set = uavrhc::extract_obstacles(scene);
       const double t1 = cpu_now();
-      fmt::print("| {} | {} | {} | {} | {} | {:.2f} |\n", scene.name, m.label, set.boxes.size(),
+      fmt::print("| {} | {} | {} | {} | {} | {:.2f} |\n", scene.world.name, m.label, set.boxes.size(),
                  set.terrain_boxes, set.removed_contained, t1 - t0);
     }
   }

@@ -24,7 +24,8 @@
 #include "planner/milp_solver.h"
 #include "planner/planner.h"
 #include "world/obstacle_boxes.h"
-#include "world/scene.h"
+#include "planner/scene.h"
+#include "planner/strategy.h"
 
 namespace uavrhc::bench {
 
@@ -229,9 +230,6 @@ json solver_section(const std::filesystem::path& root, bool quick) {
 
   const Scene scene = load_scene(root / "scenes/paper_scene_one.json");
   const ObstacleSet boxes = extract_obstacles(scene);
-  RunOptions ro;
-  ro.strategy = StrategyKind::kFixed;
-  ro.horizon = 8;
   std::printf("\nA real receding run (paper scene one, fixed N = 8), every MILP solve:\n\n");
   std::printf(
       "| mode | solves | sum wall (s) | sum CPU (s) | median wall - CPU (ms) | "
@@ -242,7 +240,7 @@ json solver_section(const std::filesystem::path& root, bool quick) {
     auto rec = std::make_unique<Recording>(mode.make());
     Recording* r = rec.get();
     auto previous = internal::replace_thread_default_solver(std::move(rec));
-    const RunResult run = run_strategy(scene, boxes, ro);
+    const RunResult run = run_strategy({"fixed", 8}, scene, boxes);
     std::vector<double> xs;
     for (const auto& s : run.trajectory.samples) {
       for (int a = 0; a < 3; ++a) xs.push_back(s.position[a]);

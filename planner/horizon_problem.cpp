@@ -243,10 +243,10 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
   const int n = horizon;
   boxes_ = avoidance_boxes(scene, obstacles, levers);
 
-  auto reach = reachable_boxes(current, n, veh, dt, scene.map);
+  auto reach = reachable_boxes(current, n, veh, dt, scene.world.map);
   const double floor_z =
       target != nullptr ? target->floor_z : -std::numeric_limits<double>::infinity();
-  if (floor_z > scene.map.min().z()) {
+  if (floor_z > scene.world.map.min().z()) {
     // The ground floor: positions at steps 1..N stay above it (terminal_target keeps it below
     // the vehicle, its guess, the goal and the highest reachable altitude of every step).
     for (int i = 1; i <= n; ++i) {
@@ -297,10 +297,10 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
       const double lo =
           optimised ? std::max(scene.world.map.min()[j], r.min()[j] - kGeomTol) : scene.world.map.min()[j];
       const double hi =
-          optimised ? std::min(scene.map.max()[j], r.max()[j] + kGeomTol) : scene.map.max()[j];
+          optimised ? std::min(scene.world.map.max()[j], r.max()[j] + kGeomTol) : scene.world.map.max()[j];
       const double floor = j == 2 ? std::min(std::max(lo, floor_z), hi) : lo;
       p_q_[3 * (i - 1) + j] =
-          add_quantity(idx("p", kAxis[j], i), floor, hi, scene.goal.position[j], p_weight);
+          add_quantity(idx("p", kAxis[j], i), floor, hi, scene.mission.goal.position[j], p_weight);
     }
     for (int j = 0; j < 3; ++j) {
       // At rest (v = 0) the terminal state can stay where it is: P(k + 1) keeps a solution.

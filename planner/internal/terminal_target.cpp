@@ -21,7 +21,7 @@ double ground_floor(const std::vector<Eigen::AlignedBox3d>& boxes, const Scene& 
   // The cap: the floor must hold for the current position, every guessed position (the
   // shifted previous plan stays feasible: recursive feasibility), the goal, and the highest
   // reachable altitude of every step (some plan stays above it whatever the vertical speed).
-  double cap = std::min(current.position.z(), scene.goal.position.z());
+  double cap = std::min(current.position.z(), scene.mission.goal.position.z());
   for (const Eigen::Vector3d& p : guess) cap = std::min(cap, p.z());
   Eigen::AlignedBox3d region = reach.front();
   for (const auto& r : reach) {
@@ -32,7 +32,7 @@ double ground_floor(const std::vector<Eigen::AlignedBox3d>& boxes, const Scene& 
   for (const auto& b : boxes) {
     // Stands on the map's floor (terrain cells, low buildings), lies wholly below the cap,
     // and is within reach: above its top every step clears it by its top face.
-    if (b.min().z() > scene.map.min().z() + kFloorTol || b.max().z() > cap) continue;
+    if (b.min().z() > scene.world.map.min().z() + kFloorTol || b.max().z() > cap) continue;
     if (!region.intersects(b)) continue;
     floor = std::max(floor, b.max().z());
   }

@@ -199,29 +199,29 @@ TEST_CASE("the ground floor drops the low boxes' binaries and keeps the optimum"
   const ObstacleSet with_terrain = test::boxes(all);
   const ObstacleSet hump_only = test::boxes({hump});
   const int n = 6;
-  const auto reach = reachable_boxes(s.start, n, s.vehicle, s.planner.dt, s.map);
+  const auto reach = reachable_boxes(s.mission.start, n, s.mission.vehicle, s.planner.dt, s.world.map);
   const auto boxes = avoidance_boxes(s, with_terrain, PlannerLevers{});
 
   // The floor: the highest terrain top below the flight (6 m); the hump (9 m) is above it.
-  const double floor = ground_floor(boxes, s, reach, {}, s.start);
+  const double floor = ground_floor(boxes, s, reach, {}, s.mission.start);
   CHECK(floor == 6.0);
   // A guessed plan that dips to 4 m caps it there (the shifted previous plan stays feasible).
-  std::vector<Eigen::Vector3d> guess(n + 1, s.start.position);
+  std::vector<Eigen::Vector3d> guess(n + 1, s.mission.start.position);
   guess[3].z() = 4.0;
-  CHECK(ground_floor(boxes, s, reach, guess, s.start) == 4.0);
+  CHECK(ground_floor(boxes, s, reach, guess, s.mission.start) == 4.0);
 
   TerminalTarget target;
-  target.nodes = {s.goal.position};
+  target.nodes = {s.mission.goal.position};
   target.costs = {0.0};
   for (int v = 0; v < 8; ++v) {
     target.normals.emplace_back(v & 1 ? 1.0 : -1.0, v & 2 ? 1.0 : -1.0, v & 4 ? 1.0 : -1.0);
   }
   TerminalTarget floored = target;
   floored.floor_z = floor;
-  const HorizonProblem plain(s, with_terrain, s.start, n, PlannerLevers{}, nullptr, &target);
-  const HorizonProblem over(s, with_terrain, s.start, n, PlannerLevers{}, nullptr, &floored);
+  const HorizonProblem plain(s, with_terrain, s.mission.start, n, PlannerLevers{}, nullptr, &target);
+  const HorizonProblem over(s, with_terrain, s.mission.start, n, PlannerLevers{}, nullptr, &floored);
   // The same floor over no terrain at all: the same free space above it.
-  const HorizonProblem bare(s, hump_only, s.start, n, PlannerLevers{}, nullptr, &floored);
+  const HorizonProblem bare(s, hump_only, s.mission.start, n, PlannerLevers{}, nullptr, &floored);
   CHECK(plain.binaries() > 100);
   CHECK(over.binaries() == bare.binaries());
   CHECK(over.binaries() < plain.binaries() / 4);
