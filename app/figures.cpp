@@ -35,8 +35,8 @@ void write_run_figures(const Scene& scene, const ObstacleSet& obstacles,
   request.translucent_buildings = true;
   for (View view : {View::kIso, View::kTop, View::kFront}) {
     request.view = view;
-    request.title = fmt::format("{}: {} ({} view)", scene.world.name, strategy_label(outcome.result),
-                                to_string(view));
+    request.title = fmt::format("{}: {} ({} view)", scene.world.name,
+                                strategy_label(outcome.result), to_string(view));
     render_to(request, dir / (to_string(view) + ".png"));
   }
 }
@@ -73,11 +73,12 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
     for (std::size_t i = 0; i < outcomes.size(); ++i) {
       const RunResult& r = outcomes[i].result;
       if (r.strategy != "fixed") continue;
-      request.paths = {PathInput{r.trajectory, strategy_label(r), path_palette(static_cast<int>(i))},
-                       PathInput{adaptive->result.trajectory, "Adaptive",
-                                 path_palette(adaptive_index)}};
+      request.paths = {
+          PathInput{r.trajectory, strategy_label(r), path_palette(static_cast<int>(i))},
+          PathInput{adaptive->result.trajectory, "Adaptive", path_palette(adaptive_index)}};
       request.view = View::kIso;
-      request.title = fmt::format("{}: adaptive against N = {}", scene.world.name, r.horizon.value_or(0));
+      request.title =
+          fmt::format("{}: adaptive against N = {}", scene.world.name, r.horizon.value_or(0));
       render_to(request, dir / fmt::format("adaptive_vs_N{}.png", r.horizon.value_or(0)));
     }
   }
@@ -100,8 +101,8 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
     chart.bar_values.push_back(r.cost);
     chart.line_values.push_back(figures(r).mean_s);
   }
-  chart.title = fmt::format("{}: cost and mean in-flight solve time per strategy{}", scene.world.name,
-                            any_not_reached ? " (* goal not reached)" : "");
+  chart.title = fmt::format("{}: cost and mean in-flight solve time per strategy{}",
+                            scene.world.name, any_not_reached ? " (* goal not reached)" : "");
   write_png(dir / "chart.png", render_bar_line_chart(chart, kWidth, 1000));
 }
 

@@ -1,32 +1,32 @@
 // uavrhc: the command-line program. Thin: parse, call the modules, write the outputs.
 // Exit status: 0 success; 1 the run failed (goal not reached, collision found, the solver
 // failed, an internal error); 2 bad input or usage (an Error naming the file and field).
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include "app/figures.h"
 #include "app/report.h"
 #include "app/sweep.h"
 #include "app/viewer_output.h"
 #include "planner/planner.h"
+#include "planner/scene.h"
 #include "planner/strategy.h"
 #include "world/collision_check.h"
 #include "world/cover_measure.h"
 #include "world/error.h"
 #include "world/file_io.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace fs = std::filesystem;
@@ -106,7 +106,8 @@ struct Overrides {
     if (max_steps) scene->planner.max_steps = *max_steps;
     if (n_ref) scene->planner.adaptive.n_ref = *n_ref;
     if (threads) scene->planner.threads = *threads;
-    if (terminal_cost) scene->planner.terminal_cost = *value_named(kTerminalCostNames, *terminal_cost);
+    if (terminal_cost)
+      scene->planner.terminal_cost = *value_named(kTerminalCostNames, *terminal_cost);
   }
 };
 
@@ -128,7 +129,8 @@ VerificationReport verify_flight(const CollisionChecker& checker, const Scene& s
   vo.radius = scene.mission.vehicle.radius;
   VerificationReport report = checker.verify(trajectory, vo);
   check_flight_limits(trajectory,
-                      {scene.world.map, scene.mission.vehicle.v_max, scene.mission.vehicle.limit_norm == LimitNorm::kPoly},
+                      {scene.world.map, scene.mission.vehicle.v_max,
+                       scene.mission.vehicle.limit_norm == LimitNorm::kPoly},
                       &report);
   return report;
 }
@@ -153,10 +155,9 @@ void write_outcome(const Scene& scene, const app::StrategyOutcome& o, const fs::
 // A solve that ended with the solver's error status (a crashed or failed solver): the run
 // failed, whatever the fallback plans reached (exit 1, never "bad input").
 int solver_failures(const app::StrategyOutcome& o) {
-  return static_cast<int>(std::count_if(o.result.solves.begin(), o.result.solves.end(),
-                                        [](const SolveRecord& s) {
-                                          return s.status == SolveStatus::kError;
-                                        }));
+  return static_cast<int>(
+      std::count_if(o.result.solves.begin(), o.result.solves.end(),
+                    [](const SolveRecord& s) { return s.status == SolveStatus::kError; }));
 }
 
 int outcome_status(const app::StrategyOutcome& o) {
@@ -208,8 +209,10 @@ std::vector<int> parse_horizons(const std::string& text) {
       if (used != item.size() || n < 1) throw std::invalid_argument(item);
       out.push_back(n);
     } catch (const std::exception&) {
-      throw Error(fmt::format("--horizons: expected a comma-separated list of positive integers "
-                              "such as 5,8,10,14,19, got '{}'", text));
+      throw Error(
+          fmt::format("--horizons: expected a comma-separated list of positive integers "
+                      "such as 5,8,10,14,19, got '{}'",
+                      text));
     }
   }
   if (out.empty()) throw Error("--horizons: expected at least one horizon");
@@ -230,7 +233,8 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
 
   // The fixed horizons, then the strategies that derive N from M*, each in its own folder.
   std::vector<std::pair<std::unique_ptr<Strategy>, std::string>> jobs;
-  for (int n : horizons) jobs.emplace_back(make_strategy({"fixed", n}), fmt::format("fixed_N{}", n));
+  for (int n : horizons)
+    jobs.emplace_back(make_strategy({"fixed", n}), fmt::format("fixed_N{}", n));
   for (const char* name : {"fuel", "realtime", "adaptive", "full"}) {
     jobs.emplace_back(make_strategy({name}), name);
   }
@@ -270,24 +274,27 @@ int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool
   const VerificationReport report = verify_flight(checker, scene, trajectory);
   VerificationOptions vo;
   vo.radius = scene.mission.vehicle.radius;
-  std::cout << fmt::format("{}: {} steps against {} buildings (radius {} m): ", trajectory_file.string(),
-                           trajectory.steps(), scene.world.buildings.size(), vo.radius);
+  std::cout << fmt::format(
+      "{}: {} steps against {} buildings (radius {} m): ", trajectory_file.string(),
+      trajectory.steps(), scene.world.buildings.size(), vo.radius);
   if (!report.within_limits) {
     // Never "collision free": the vehicle cannot fly it (it leaves the map or the speed limit).
-    std::cout << fmt::format("OUTSIDE THE LIMITS: {}; {}\n", report.limit_violation,
-                             report.collision_free ? "no building contact"
-                                                   : "and it collides with a building");
+    std::cout << fmt::format(
+        "OUTSIDE THE LIMITS: {}; {}\n", report.limit_violation,
+        report.collision_free ? "no building contact" : "and it collides with a building");
   } else if (report.collision_free) {
-    std::cout << fmt::format("collision free; min clearance {:.3f} m at step {} (t = {:.3f} s) "
-                             "near '{}'\n",
-                             report.min_clearance_m, report.min_clearance_k,
-                             report.min_clearance_t, report.min_clearance_obstacle);
+    std::cout << fmt::format(
+        "collision free; min clearance {:.3f} m at step {} (t = {:.3f} s) "
+        "near '{}'\n",
+        report.min_clearance_m, report.min_clearance_k, report.min_clearance_t,
+        report.min_clearance_obstacle);
   } else {
     const Contact& c = report.contacts.front();
-    std::cout << fmt::format("COLLISION: first contact at step {} (t = {:.3f} s) with '{}' at "
-                             "({:.3f}, {:.3f}, {:.3f}), depth {:.3f} m{}; {} contact(s)\n",
-                             c.k, c.t, c.obstacle, c.point.x(), c.point.y(), c.point.z(), c.depth,
-                             c.inside ? " (inside the building)" : "", report.contacts.size());
+    std::cout << fmt::format(
+        "COLLISION: first contact at step {} (t = {:.3f} s) with '{}' at "
+        "({:.3f}, {:.3f}, {:.3f}), depth {:.3f} m{}; {} contact(s)\n",
+        c.k, c.t, c.obstacle, c.point.x(), c.point.y(), c.point.z(), c.depth,
+        c.inside ? " (inside the building)" : "", report.contacts.size());
   }
   if (boxes_too) {
     const ObstacleSet obstacles = extract_obstacles(scene);
@@ -301,10 +308,11 @@ int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool
 
 std::string bounds_text(const Eigen::AlignedBox3d& b) {
   if (b.isEmpty()) return "none";
-  return fmt::format("min [{:.2f}, {:.2f}, {:.2f}] max [{:.2f}, {:.2f}, {:.2f}] ({:.1f} x {:.1f} x "
-                     "{:.1f} m)",
-                     b.min().x(), b.min().y(), b.min().z(), b.max().x(), b.max().y(), b.max().z(),
-                     b.sizes().x(), b.sizes().y(), b.sizes().z());
+  return fmt::format(
+      "min [{:.2f}, {:.2f}, {:.2f}] max [{:.2f}, {:.2f}, {:.2f}] ({:.1f} x {:.1f} x "
+      "{:.1f} m)",
+      b.min().x(), b.min().y(), b.min().z(), b.max().x(), b.max().y(), b.max().z(), b.sizes().x(),
+      b.sizes().y(), b.sizes().z());
 }
 
 // The raster cell of `boxes --at-z`, m.
@@ -374,27 +382,29 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
     boxes_volume += b.boxes_volume;
   }
   std::cout << fmt::format("{} ({})\n", scene.world.name, scene.world.file.string());
-  std::cout << fmt::format("| buildings | triangles | boxes | dropped outside map | contained removed "
-                           "| skipped points | skipped lines | skipped zero-area | excess volume m^3 "
-                           "| excess % |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  std::cout << fmt::format(
+      "| buildings | triangles | boxes | dropped outside map | contained removed "
+      "| skipped points | skipped lines | skipped zero-area | excess volume m^3 "
+      "| excess % |\n|---|---|---|---|---|---|---|---|---|---|\n");
   std::cout << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.0f} | {:.1f} |\n",
                            scene.world.buildings.size(), triangles, set.boxes.size(),
                            set.dropped_outside_map, set.removed_contained, s.point_primitives,
                            s.line_primitives, s.degenerate_triangles, excess,
                            boxes_volume > 0 ? 100.0 * excess / boxes_volume : 0.0);
-  std::cout << fmt::format("boxes inflated by {:.3f} m per side (radius {} + margin {}{}); `--json` "
-                           "prints them\n",
-                           set.inflation, scene.mission.vehicle.radius, scene.planner.margin,
-                           scene.planner.avoidance == Avoidance::kSegments
-                               ? fmt::format(" + a_max dt^2/8 = {:.3f}",
-                                             scene.mission.vehicle.a_max * scene.planner.dt *
-                                                 scene.planner.dt / 8)
-                               : "");
-  std::cout << fmt::format("cover: {}\n",
-                           scene.world.obstacles.cover == CoverMode::kFootprint
-                               ? fmt::format("footprint, max error {} m", scene.world.obstacles.max_error_m)
-                               : fmt::format("bbox, up to {} box(es) per building",
-                                             scene.world.obstacles.boxes_per_building));
+  std::cout << fmt::format(
+      "boxes inflated by {:.3f} m per side (radius {} + margin {}{}); `--json` "
+      "prints them\n",
+      set.inflation, scene.mission.vehicle.radius, scene.planner.margin,
+      scene.planner.avoidance == Avoidance::kSegments
+          ? fmt::format(" + a_max dt^2/8 = {:.3f}",
+                        scene.mission.vehicle.a_max * scene.planner.dt * scene.planner.dt / 8)
+          : "");
+  std::cout << fmt::format(
+      "cover: {}\n",
+      scene.world.obstacles.cover == CoverMode::kFootprint
+          ? fmt::format("footprint, max error {} m", scene.world.obstacles.max_error_m)
+          : fmt::format("bbox, up to {} box(es) per building",
+                        scene.world.obstacles.boxes_per_building));
   std::cout << fmt::format("buildings' bounds before clipping: {}\n",
                            bounds_text(set.building_bounds));
   if (!set.terrain_bounds.isEmpty()) {
@@ -442,9 +452,10 @@ int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajecto
   const Scene scene = load_scene(scene_file);
   int width = 0, height = 0;
   if (!parse_size(size, &width, &height)) {
-    throw Error(fmt::format("--size: expected WIDTHxHEIGHT with each in [16, 16384] such as "
-                            "1600x1200, got '{}'",
-                            size));
+    throw Error(
+        fmt::format("--size: expected WIDTHxHEIGHT with each in [16, 16384] such as "
+                    "1600x1200, got '{}'",
+                    size));
   }
   std::vector<std::pair<Trajectory, std::string>> paths;
   for (const fs::path& t : trajectories) {
@@ -453,9 +464,9 @@ int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajecto
     paths.emplace_back(read_trajectory_csv(t), label);
   }
   const fs::path file = out.value_or(default_out(scene_file, "") / fmt::format("{}.png", view));
-  app::write_render(scene, show_boxes ? std::optional<ObstacleSet>(extract_obstacles(scene))
-                                      : std::nullopt,
-                    paths, view, width, height, !opaque, title.value_or(scene.world.name), file);
+  app::write_render(
+      scene, show_boxes ? std::optional<ObstacleSet>(extract_obstacles(scene)) : std::nullopt,
+      paths, view, width, height, !opaque, title.value_or(scene.world.name), file);
   std::cout << file.string() << "\n";
   return kExitOk;
 }
@@ -507,8 +518,9 @@ int main(int argc, char** argv) {
   run->add_option("--patch", patch, "JSON merge patch (RFC 7386) applied to the scene first");
   overrides.add_to(run);
 
-  CLI::App* compare = cli.add_subcommand("compare", "fixed horizons, fuel, real-time, adaptive "
-                                                    "and full side by side (Table 2)");
+  CLI::App* compare = cli.add_subcommand("compare",
+                                         "fixed horizons, fuel, real-time, adaptive "
+                                         "and full side by side (Table 2)");
   compare->add_option("SCENE", scene_file, "scene file (JSON)")->required();
   compare->add_option("--horizons", horizons, "fixed horizons, comma-separated");
   compare->add_option("--out", out, "output folder (default output/<scene>)");
@@ -569,8 +581,9 @@ int main(int argc, char** argv) {
   CLI::App* sweep_run_cmd = sweep->add_subcommand("run", "snakemake DIR's runs, then collect");
   sweep_run_cmd->add_option("DIR", sweep_dir, "sweep folder (planned)")->required();
   sweep_run_cmd->add_option("--cores", sweep_cores, "local cores")->check(CLI::Range(1, 1024));
-  sweep_run_cmd->add_option("--slurm", sweep_slurm,
-                            "submit each run with sbatch (value: extra sbatch arguments)")
+  sweep_run_cmd
+      ->add_option("--slurm", sweep_slurm,
+                   "submit each run with sbatch (value: extra sbatch arguments)")
       ->expected(0, 1);
   sweep_run_cmd->add_option("--jobs", sweep_jobs, "Slurm jobs in flight")
       ->check(CLI::Range(1, 100000));
@@ -608,8 +621,8 @@ int main(int argc, char** argv) {
                             no_render, quiet);
     }
     if (compare->parsed()) {
-      return cmd_compare(scene_file, overrides, horizons, opt_path(out), no_render, quiet,
-                         verbose, no_viewer);
+      return cmd_compare(scene_file, overrides, horizons, opt_path(out), no_render, quiet, verbose,
+                         no_viewer);
     }
     if (verify->parsed()) return cmd_verify(scene_file, trajectory_file, boxes_too, quiet);
     if (boxes->parsed()) return cmd_boxes(scene_file, as_json, at_z);

@@ -45,11 +45,11 @@
 
 #include "app/sweep.h"
 #include "planner/cost.h"
+#include "planner/scene.h"
 #include "world/collision_check.h"
 #include "world/error.h"
 #include "world/file_io.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace fs = std::filesystem;

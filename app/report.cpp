@@ -1,9 +1,9 @@
 #include "app/report.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 namespace uavrhc::app {
@@ -114,12 +114,14 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
 }
 
 std::string steps_csv(const RunResult& r) {
-  std::string out = "k,horizon,obstacles,binaries,constraints,status,objective,solve_s,nodes,preflight,fallback,rounds,cpu_s\n";
+  std::string out =
+      "k,horizon,obstacles,binaries,constraints,status,objective,solve_s,nodes,preflight,fallback,"
+      "rounds,cpu_s\n";
   for (const SolveRecord& s : r.solves) {
-    out += fmt::format("{},{},{},{},{},{},{:.10g},{:.6f},{},{},{},{},{:.6f}\n", s.k, s.horizon,
-                       s.obstacles, s.binaries, s.constraints, to_string(s.status),
-                       clean(s.objective), s.solve_s, s.nodes, s.preflight ? 1 : 0,
-                       s.fallback ? 1 : 0, s.rounds, s.cpu_s);
+    out +=
+        fmt::format("{},{},{},{},{},{},{:.10g},{:.6f},{},{},{},{},{:.6f}\n", s.k, s.horizon,
+                    s.obstacles, s.binaries, s.constraints, to_string(s.status), clean(s.objective),
+                    s.solve_s, s.nodes, s.preflight ? 1 : 0, s.fallback ? 1 : 0, s.rounds, s.cpu_s);
   }
   return out;
 }
@@ -132,15 +134,13 @@ std::string table_csv(const std::vector<StrategyOutcome>& outcomes) {
     const RunResult& r = o.result;
     const SolveFigures f = figures(r);
     const bool fixed_like = r.strategy == "fixed";
-    out += fmt::format("{},{},{},{:.6f},{:.6f},{:.6f},{},{:.6f},{},{:.6f},{},{},{},{},{:.4f}\n",
-                       r.strategy,
-                       fixed_like && r.horizon ? std::to_string(*r.horizon) : "", f.solves,
-                       f.total_s, f.mean_s, f.max_s,
-                       r.arrival_step ? std::to_string(*r.arrival_step) : "", clean(r.cost),
-                       r.reached ? "true" : "false", f.preflight_s,
-                       r.m_star ? std::to_string(*r.m_star) : "", f.nodes, f.max_binaries,
-                       o.verification.collision_free ? "true" : "false",
-                       o.verification.min_clearance_m);
+    out += fmt::format(
+        "{},{},{},{:.6f},{:.6f},{:.6f},{},{:.6f},{},{:.6f},{},{},{},{},{:.4f}\n", r.strategy,
+        fixed_like && r.horizon ? std::to_string(*r.horizon) : "", f.solves, f.total_s, f.mean_s,
+        f.max_s, r.arrival_step ? std::to_string(*r.arrival_step) : "", clean(r.cost),
+        r.reached ? "true" : "false", f.preflight_s, r.m_star ? std::to_string(*r.m_star) : "",
+        f.nodes, f.max_binaries, o.verification.collision_free ? "true" : "false",
+        o.verification.min_clearance_m);
   }
   return out;
 }
@@ -162,13 +162,12 @@ std::string table_markdown(const Scene& scene, const std::vector<StrategyOutcome
   for (const StrategyOutcome& o : outcomes) {
     const RunResult& r = o.result;
     const SolveFigures f = figures(r);
-    out += fmt::format("| {} | {} | {} | {:.3f} | {:.4f} | {:.4f} | {} | {} | {:.2f} | {} | {} | {:.3f} |\n",
-                       strategy_label(r), r.horizon ? std::to_string(*r.horizon) : "-", f.solves,
-                       f.total_s, f.mean_s, f.max_s,
-                       f.preflight_s > 0 ? fmt::format("{:.3f}", f.preflight_s) : "-",
-                       r.arrival_step ? std::to_string(*r.arrival_step) : "-", r.cost,
-                       r.reached ? "yes" : "no",
-                       o.verification.collision_free ? "yes" : "NO", o.verification.min_clearance_m);
+    out += fmt::format(
+        "| {} | {} | {} | {:.3f} | {:.4f} | {:.4f} | {} | {} | {:.2f} | {} | {} | {:.3f} |\n",
+        strategy_label(r), r.horizon ? std::to_string(*r.horizon) : "-", f.solves, f.total_s,
+        f.mean_s, f.max_s, f.preflight_s > 0 ? fmt::format("{:.3f}", f.preflight_s) : "-",
+        r.arrival_step ? std::to_string(*r.arrival_step) : "-", r.cost, r.reached ? "yes" : "no",
+        o.verification.collision_free ? "yes" : "NO", o.verification.min_clearance_m);
   }
   std::string notes;
   for (const StrategyOutcome& o : outcomes) {
@@ -190,17 +189,18 @@ std::string human_summary(const Scene& scene, const StrategyOutcome& o) {
   } else {
     out += fmt::format("NOT reached: {} (cost so far {:.2f})\n", r.reason, r.cost);
   }
-  out += fmt::format("  {} MILP solves, total {:.3f} s, in-flight mean {:.4f} s, max {:.4f} s", f.solves,
-                     f.total_s, f.mean_s, f.max_s);
+  out += fmt::format("  {} MILP solves, total {:.3f} s, in-flight mean {:.4f} s, max {:.4f} s",
+                     f.solves, f.total_s, f.mean_s, f.max_s);
   if (f.preflight_s > 0) out += fmt::format(", pre-flight {:.3f} s", f.preflight_s);
   if (r.m_star) out += fmt::format("; M_min = {}, M* = {}", r.m_min, *r.m_star);
   out += "\n";
   const VerificationReport& v = o.verification;
   if (v.collision_free) {
-    out += fmt::format("  verified collision free against {} buildings; min clearance {:.3f} m "
-                       "(step {}, near '{}')\n",
-                       scene.world.buildings.size(), v.min_clearance_m, v.min_clearance_k,
-                       v.min_clearance_obstacle);
+    out += fmt::format(
+        "  verified collision free against {} buildings; min clearance {:.3f} m "
+        "(step {}, near '{}')\n",
+        scene.world.buildings.size(), v.min_clearance_m, v.min_clearance_k,
+        v.min_clearance_obstacle);
   } else {
     const Contact& c = v.contacts.front();
     out += fmt::format("  COLLISION: {} contact(s); first at step {} (t = {:.3f} s) with '{}'\n",

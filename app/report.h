@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "planner/planner.h"
-#include "world/collision_check.h"
 #include "planner/scene.h"
+#include "world/collision_check.h"
 
 namespace uavrhc::app {
 

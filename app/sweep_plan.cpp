@@ -14,13 +14,13 @@
 #include <vector>
 
 #include "app/sweep.h"
+#include "planner/scene.h"
+#include "planner/strategy.h"
 #include "world/error.h"
 #include "world/file_io.h"
 #include "world/free_points.h"
 #include "world/internal/json_limits.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
-#include "planner/strategy.h"
 
 namespace fs = std::filesystem;
 

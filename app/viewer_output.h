@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "app/report.h"
-#include "world/obstacle_boxes.h"
 #include "planner/scene.h"
+#include "world/obstacle_boxes.h"
 #include "world/trajectory.h"
 
 namespace uavrhc::app {

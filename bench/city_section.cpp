@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "planner/planner.h"
-#include "planner/strategy.h"
 #include "planner/city_generator.h"
+#include "planner/planner.h"
+#include "planner/scene.h"
+#include "planner/strategy.h"
 #include "world/collision_check.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 
 namespace uavrhc::bench {
 

@@ -1,8 +1,8 @@
 #pragma once
 
 #include <filesystem>
-#include <string>
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace uavrhc::bench {
 

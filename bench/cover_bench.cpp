@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
+#include "planner/scene.h"
 #include "world/cover_measure.h"
 #include "world/error.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -44,7 +44,8 @@ void diagnose_tile(const uavrhc::Scene& scene, const uavrhc::ObstacleSet& set, d
   std::vector<Eigen::AlignedBox3d> raw;
   for (const auto& b : set.boxes) raw.push_back(b.raw);
   const double cell = 0.1;
-  const uavrhc::AltitudeRaster at = uavrhc::raster_at_z(scene.world.buildings, raw, scene.world.map, z, cell);
+  const uavrhc::AltitudeRaster at =
+      uavrhc::raster_at_z(scene.world.buildings, raw, scene.world.map, z, cell);
   const uavrhc::AltitudeRaster below =
       uavrhc::raster_at_z(scene.world.buildings, {}, scene.world.map, z - max_error, cell);
   const std::size_t n = at.solid.size();
@@ -154,7 +155,7 @@ int main(int argc, char** argv) {
     Eigen::AlignedBox3d tile;
     for (const auto& b : buildings) tile.extend(b.mesh.bounds());
     scene.world.map = Eigen::AlignedBox3d(tile.min() - Eigen::Vector3d(1, 1, 1),
-                                    tile.max() + Eigen::Vector3d(1, 1, 1));
+                                          tile.max() + Eigen::Vector3d(1, 1, 1));
     for (const Mode& m : modes) {
       if (footprint_only && m.cover != uavrhc::CoverMode::kFootprint) continue;
       scene.world.obstacles.cover = m.cover;
@@ -184,8 +185,8 @@ int main(int argc, char** argv) {
     fmt::print(
         "| {} | extent of the buildings | min [{:.1f}, {:.1f}, {:.1f}] max [{:.1f}, {:.1f}, "
         "{:.1f}] | | | | | |\n",
-        scene.world.name, tile.min().x(), tile.min().y(), tile.min().z(), tile.max().x(), tile.max().y(),
-        tile.max().z());
+        scene.world.name, tile.min().x(), tile.min().y(), tile.min().z(), tile.max().x(),
+        tile.max().y(), tile.max().z());
   }
 
   // The street scenes (maps of 8 to 16 m ceilings): the boxes the planner gets per cover.
@@ -210,8 +211,8 @@ int main(int argc, char** argv) {
       const double t0 = cpu_now();
       const uavrhc::ObstacleSet set = uavrhc::extract_obstacles(scene);
       const double t1 = cpu_now();
-      fmt::print("| {} | {} | {} | {} | {} | {:.2f} |\n", scene.world.name, m.label, set.boxes.size(),
-                 set.terrain_boxes, set.removed_contained, t1 - t0);
+      fmt::print("| {} | {} | {} | {} | {} | {:.2f} |\n", scene.world.name, m.label,
+                 set.boxes.size(), set.terrain_boxes, set.removed_contained, t1 - t0);
     }
   }
   if (!only_tile.empty()) return 0;
@@ -233,8 +234,9 @@ int main(int argc, char** argv) {
           if (std::string(map) == "whole tile") {
             Eigen::AlignedBox3d all;
             for (const auto& b : scene.world.buildings) all.extend(b.mesh.bounds());
-            scene.world.map = Eigen::AlignedBox3d(Eigen::Vector3d(all.min().x(), all.min().y(), 0),
-                                            Eigen::Vector3d(all.max().x(), all.max().y(), 40));
+            scene.world.map =
+                Eigen::AlignedBox3d(Eigen::Vector3d(all.min().x(), all.min().y(), 0),
+                                    Eigen::Vector3d(all.max().x(), all.max().y(), 40));
           }
           set = uavrhc::extract_obstacles(scene);
           const double t2 = cpu_now();

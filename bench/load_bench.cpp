@@ -2,6 +2,8 @@
 // present), load_scene (JSON + mesh import) and extract_obstacles, best of N runs.
 //
 //   load_bench [--repeat N]
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -9,11 +11,9 @@
 #include <string>
 #include <vector>
 
-#include <fmt/format.h>
-
+#include "planner/scene.h"
 #include "world/error.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;

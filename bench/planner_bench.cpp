@@ -27,16 +27,16 @@
 
 #include "bench/city_section.h"
 #include "bench/solver_section.h"
+#include "planner/city_generator.h"
+#include "planner/internal/receding_horizon.h"
 #include "planner/planner.h"
-#include "planner/receding_horizon.h"
+#include "planner/scene.h"
 #include "planner/strategy.h"
 #include "render/chart.h"
 #include "render/image.h"
-#include "planner/city_generator.h"
 #include "world/collision_check.h"
 #include "world/file_io.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 
 namespace {
 
@@ -46,10 +46,10 @@ using nlohmann::json;
 struct Args {
   std::filesystem::path out = "output/bench";
   bool quick = false;
-  std::string only;  ///< one section: table2, versus, scaling, levers, city, solver (empty: all)
-  int pairs = 2;     ///< start/goal pairs per city in the city section
-  std::string city;  ///< one city of the city section (empty: all)
-  std::string configs;   ///< the city section's configurations, e.g. "8:cost_to_go,adaptive"
+  std::string only;     ///< one section: table2, versus, scaling, levers, city, solver (empty: all)
+  int pairs = 2;        ///< start/goal pairs per city in the city section
+  std::string city;     ///< one city of the city section (empty: all)
+  std::string configs;  ///< the city section's configurations, e.g. "8:cost_to_go,adaptive"
   std::string city_set;  ///< planner settings for every city, e.g. "candidates=6,metric=limits"
   bool want(const std::string& section) const { return only.empty() || only == section; }
 };
@@ -192,7 +192,8 @@ json versus(const std::vector<NamedScene>& scenes, double baseline_limit_s) {
         "\n\n",
         s.name.c_str(), s.obstacles.boxes.size(), baseline_limit_s);
     std::printf(
-        "| strategy | solves | in-flight max (s) | median in-flight (s) | total (s) | pre-flight (s) |"
+        "| strategy | solves | in-flight max (s) | median in-flight (s) | total (s) | pre-flight "
+        "(s) |"
         " nodes | binaries/solve | cost | cost / full | M | collision free |"
         " baseline total (s) | baseline in-flight max (s) | speed-up | CPU (s) | baseline CPU (s) |"
         " CPU speed-up |\n"
@@ -241,7 +242,8 @@ json versus(const std::vector<NamedScene>& scenes, double baseline_limit_s) {
 
 // One cold P(0, N) solve from the start, as the planner does it (no MIP start).
 SolveRecord solve_once(const NamedScene& s, int n) {
-  return solve_horizon(s.scene, s.obstacles, s.scene.mission.start, 0, n, {}, SolveContext{}).record;
+  return solve_horizon(s.scene, s.obstacles, s.scene.mission.start, 0, n, {}, SolveContext{})
+      .record;
 }
 
 // (c) scaling.
@@ -335,7 +337,8 @@ json levers(const std::vector<std::pair<NamedScene, BenchStrategy>>& cases) {
   };
   std::printf("\n### Levers: each one off alone (time = all solves of the run)\n\n");
   std::printf(
-      "| scene | strategy | lever | total (s) | total CPU (s) | in-flight max (s) | pre-flight (s) |"
+      "| scene | strategy | lever | total (s) | total CPU (s) | in-flight max (s) | pre-flight (s) "
+      "|"
       " nodes | cost |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [s, st] : cases) {
     for (const auto& [label, set] : rows) {

@@ -12,12 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "planner/city_generator.h"
+#include "planner/scene.h"
 #include "render/image.h"
 #include "render/offscreen_context.h"
 #include "render/scene_view.h"
-#include "planner/city_generator.h"
 #include "world/error.h"
-#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;

@@ -23,9 +23,9 @@
 #include "planner/internal/milp_wire.h"
 #include "planner/milp_solver.h"
 #include "planner/planner.h"
-#include "world/obstacle_boxes.h"
 #include "planner/scene.h"
 #include "planner/strategy.h"
+#include "world/obstacle_boxes.h"
 
 namespace uavrhc::bench {
 

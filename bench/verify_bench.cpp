@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "planner/scene.h"
 #include "world/collision_check.h"
 #include "world/error.h"
 #include "world/mesh.h"
 #include "world/mesh_import.h"
-#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace fs = std::filesystem;

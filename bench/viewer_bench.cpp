@@ -17,11 +17,11 @@
 #include <string>
 #include <vector>
 
+#include "planner/scene.h"
 #include "render/viewer_html.h"
 #include "world/error.h"
 #include "world/file_io.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;

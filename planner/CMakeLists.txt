@@ -10,40 +10,34 @@ uavrhc_set_warnings(uavrhc_cbc_core)
 
 uavrhc_add_library(planner
   SOURCES
-    adaptive.cpp
-    cbc_solver.cpp
     city_generator.cpp
     cost.cpp
-    cost_to_go.cpp
-    horizon_problem.cpp
-    internal/terminal_target.cpp
-    limit_polytope.cpp
-    min_steps.cpp
-    planner.cpp
+    internal/adaptive.cpp
     internal/cbc_in_process.h
+    internal/cbc_solver.cpp
     internal/cbc_worker_solver.cpp
     internal/cbc_worker_solver.h
+    internal/cost_to_go.cpp
     internal/default_solver.h
+    internal/horizon_problem.cpp
+    internal/limit_polytope.cpp
     internal/milp_wire.h
-    receding_horizon.cpp
+    internal/receding_horizon.cpp
+    internal/terminal_target.cpp
+    min_steps.cpp
+    planner.cpp
     scene.cpp
     scene_file.cpp
     strategy.cpp
   HEADERS
-    adaptive.h
-    cbc_solver.h
     city_generator.h
     cost.h
-    cost_to_go.h
-    horizon_problem.h
-    limit_polytope.h
     milp_model.h
     milp_solver.h
     min_steps.h
     planner.h
     planner_settings.h
     planner_types.h
-    receding_horizon.h
     scene.h
     strategy.h
   PUBLIC_DEPS uavrhc::world Eigen3::Eigen
@@ -61,5 +55,5 @@ set_target_properties(uavrhc-solver-worker PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/libexec/uavrhc)
 install(TARGETS uavrhc-solver-worker RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/uavrhc)
 add_dependencies(uavrhc_planner uavrhc-solver-worker)
-set_source_files_properties(cbc_solver.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(internal/cbc_solver.cpp PROPERTIES COMPILE_DEFINITIONS
   "UAVRHC_BUILD_SOLVER_WORKER=\"${PROJECT_BINARY_DIR}/libexec/uavrhc/uavrhc-solver-worker\";UAVRHC_INSTALLED_SOLVER_WORKER=\"${CMAKE_INSTALL_FULL_LIBEXECDIR}/uavrhc/uavrhc-solver-worker\"")

@@ -1,10 +1,10 @@
 #include "planner/city_generator.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
-
-#include <fmt/format.h>
 
 #include "world/mesh.h"
 
@@ -13,8 +13,8 @@ namespace uavrhc {
 Scene generate_city(const CityOptions& o) {
   Scene scene;
   scene.world.name = fmt::format("city-{}-seed{}", o.buildings, o.seed);
-  scene.world.map = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0),
-                                  Eigen::Vector3d(o.size_x, o.size_y, o.ceiling));
+  scene.world.map =
+      Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(o.size_x, o.size_y, o.ceiling));
   scene.mission.start.position = {5, 5, 0};
   scene.mission.goal.position = {o.size_x - 5, o.size_y - 5, 20};
 
@@ -57,7 +57,8 @@ Scene generate_city(const CityOptions& o) {
     Building b;
     b.name = fmt::format("g{:03d}", index);
     b.source_index = index;
-    b.mesh = box_mesh(Eigen::AlignedBox3d(Eigen::Vector3d(x0, y0, 0), Eigen::Vector3d(x0 + w, y0 + d, h)));
+    b.mesh = box_mesh(
+        Eigen::AlignedBox3d(Eigen::Vector3d(x0, y0, 0), Eigen::Vector3d(x0 + w, y0 + d, h)));
     scene.world.buildings.push_back(std::move(b));
     ++index;
   }
@@ -69,8 +70,8 @@ Scene generate_street_city(const StreetCityOptions& o) {
   scene.world.name = fmt::format("street-grid-{}x{}-seed{}", o.blocks_x, o.blocks_y, o.seed);
   const double pitch = o.block + o.street;
   const double size_x = o.street + o.blocks_x * pitch, size_y = o.street + o.blocks_y * pitch;
-  scene.world.map = Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0),
-                                  Eigen::Vector3d(size_x, size_y, o.ceiling));
+  scene.world.map =
+      Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(size_x, size_y, o.ceiling));
   auto crossing = [&](int i, int j) {
     return Eigen::Vector3d(o.street / 2 + i * pitch, o.street / 2 + j * pitch, o.ceiling / 2);
   };

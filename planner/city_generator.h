@@ -10,12 +10,12 @@ namespace uavrhc {
 struct CityOptions {
   std::uint32_t seed = 1;
   int buildings = 50;
-  double size_x = 400.0;   ///< map East extent, m
-  double size_y = 400.0;   ///< map North extent, m
-  double ceiling = 60.0;   ///< map height, m
+  double size_x = 400.0;  ///< map East extent, m
+  double size_y = 400.0;  ///< map North extent, m
+  double ceiling = 60.0;  ///< map height, m
   double min_height = 10.0;
   double max_height = 55.0;
-  double street = 12.0;    ///< minimum free gap between neighbouring buildings, m
+  double street = 12.0;  ///< minimum free gap between neighbouring buildings, m
 };
 
 /// A reproducible city scene: `buildings` boxes on a jittered grid (same seed, same city), the
@@ -31,17 +31,17 @@ struct StreetCityOptions {
   std::uint32_t seed = 1;
   int blocks_x = 6;
   int blocks_y = 6;
-  double block = 36.0;       ///< block side, m
-  double street = 10.0;      ///< street width, m (far narrower than a horizon's reach)
-  double ceiling = 10.0;     ///< map height, m
-  double low_fraction = 0.15;      ///< blocks whose building stays below the ceiling
-  double closed_fraction = 0.25;   ///< street segments walled off (the network stays connected)
+  double block = 36.0;            ///< block side, m
+  double street = 10.0;           ///< street width, m (far narrower than a horizon's reach)
+  double ceiling = 10.0;          ///< map height, m
+  double low_fraction = 0.15;     ///< blocks whose building stays below the ceiling
+  double closed_fraction = 0.25;  ///< street segments walled off (the network stays connected)
 };
 
 /// A reproducible street-grid city: the start at the south-west intersection, the goal at the
 /// north-east one, both at half the ceiling and at rest; planner settings as the street scenes
-/// of the real tiles (cost_to_go, adaptive N in [5, 12], 1 s per solve), paper defaults otherwise. Same seed,
-/// same city (raw mt19937 draws).
+/// of the real tiles (cost_to_go, adaptive N in [5, 12], 1 s per solve), paper defaults otherwise.
+/// Same seed, same city (raw mt19937 draws).
 Scene generate_street_city(const StreetCityOptions& options);
 
 }  // namespace uavrhc

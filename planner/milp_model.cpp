@@ -72,8 +72,8 @@ int MilpModel::add_binary(std::string name, double objective) {
   return add_column(std::move(name), 0.0, 1.0, objective, true);
 }
 
-int MilpModel::add_row(std::string name, std::vector<int> columns,
-                       std::vector<double> coefficients, Sense sense, double rhs) {
+int MilpModel::add_row(std::string name, std::vector<int> columns, std::vector<double> coefficients,
+                       Sense sense, double rhs) {
   if (columns.size() != coefficients.size()) {
     throw Error("MilpModel::add_row: row '" + name + "' has " + std::to_string(columns.size()) +
                 " columns but " + std::to_string(coefficients.size()) + " coefficients");
@@ -135,7 +135,9 @@ std::string MilpModel::write_lp() const {
   for (const Row& r : rows_) {
     out << ' ' << r.name << ':';
     append_terms(out, r.columns, r.coefficients, columns_);
-    out << (r.sense == Sense::kLe ? " <= " : r.sense == Sense::kGe ? " >= " : " = ")
+    out << (r.sense == Sense::kLe   ? " <= "
+            : r.sense == Sense::kGe ? " >= "
+                                    : " = ")
         << full_precision(r.rhs) << '\n';
   }
   out << "Bounds\n";
@@ -185,8 +187,11 @@ std::string MilpModel::write_mps() const {
   out << "NAME          UAVRHC\nROWS\n N  OBJ\n";
   for (std::size_t i = 0; i < rows_.size(); ++i) {
     const Sense s = rows_[i].sense;
-    out << ' ' << (s == Sense::kLe ? 'L' : s == Sense::kGe ? 'G' : 'E') << "  " << row_name(i)
-        << '\n';
+    out << ' '
+        << (s == Sense::kLe   ? 'L'
+            : s == Sense::kGe ? 'G'
+                              : 'E')
+        << "  " << row_name(i) << '\n';
   }
   out << "COLUMNS\n";
   bool in_integer = false;

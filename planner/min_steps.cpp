@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
-#include "planner/cbc_solver.h"
-#include "planner/limit_polytope.h"
+#include "planner/internal/cbc_solver.h"
+#include "planner/internal/limit_polytope.h"
 #include "planner/milp_model.h"
 #include "world/error.h"
 #include "world/kinematics.h"
@@ -49,8 +49,7 @@ bool feasible_in(int m, const State& from, const State& to, const Vehicle& veh, 
       } else {
         model.add_row("dp", {pn, p[3 * i + j], v[3 * i + j], ui}, {1.0, -1.0, -dt, -h2},
                       MilpModel::Sense::kEq, 0.0);
-        model.add_row("dv", {vn, v[3 * i + j], ui}, {1.0, -1.0, -dt}, MilpModel::Sense::kEq,
-                      0.0);
+        model.add_row("dv", {vn, v[3 * i + j], ui}, {1.0, -1.0, -dt}, MilpModel::Sense::kEq, 0.0);
       }
     }
   }
@@ -84,8 +83,8 @@ int minimum_steps_between(const State& from, const State& to, const Vehicle& veh
   const double by_speed = std::ceil(dp / (vehicle.v_max * dt) - 1e-9);
   const int cap = max_steps > 0 ? max_steps : 1000000;
   if (!(by_speed <= cap)) {
-    throw Error("minimum_steps: at v_max the goal is more than max_steps = " +
-                std::to_string(cap) + " steps away");
+    throw Error("minimum_steps: at v_max the goal is more than max_steps = " + std::to_string(cap) +
+                " steps away");
   }
   const int lower = std::max(1, static_cast<int>(by_speed));
   // The kinematic bound (acceleration too) is cheap: start the LP scan there.
@@ -105,8 +104,8 @@ int minimum_steps_between(const State& from, const State& to, const Vehicle& veh
 }
 
 int minimum_steps(const Scene& scene) {
-  return minimum_steps_between(scene.mission.start, scene.mission.goal, scene.mission.vehicle, scene.planner.dt,
-                               scene.world.map, scene.planner.max_steps);
+  return minimum_steps_between(scene.mission.start, scene.mission.goal, scene.mission.vehicle,
+                               scene.planner.dt, scene.world.map, scene.planner.max_steps);
 }
 
 }  // namespace uavrhc

@@ -8,17 +8,17 @@
 #include "planner/cost.h"
 #include "planner/min_steps.h"
 #include "planner/planner_types.h"
-#include "world/obstacle_boxes.h"
 #include "planner/scene.h"
+#include "world/obstacle_boxes.h"
 #include "world/trajectory.h"
 
 namespace uavrhc {
 
 /// One MILP solved during a run (a row of steps.csv).
 struct SolveRecord {
-  int k = 0;          ///< step at which P(k, N) was solved
-  int horizon = 0;    ///< N
-  int obstacles = 0;  ///< boxes that constrain P(k, N) (after reachability pruning)
+  int k = 0;            ///< step at which P(k, N) was solved
+  int horizon = 0;      ///< N
+  int obstacles = 0;    ///< boxes that constrain P(k, N) (after reachability pruning)
   int binaries = 0;     ///< in the (last round's) model
   int constraints = 0;  ///< rows
   int columns = 0;
@@ -26,8 +26,8 @@ struct SolveRecord {
   double objective = 0.0;  ///< MILP objective (0 without a solution)
   double solve_s = 0.0;    ///< wall clock
   double cpu_s = 0.0;  ///< CPU seconds of the solve (what a shared machine's load cannot inflate)
-  long nodes = 0;       ///< over all rounds
-  int rounds = 0;       ///< CBC solves of constraint generation (1 without it)
+  long nodes = 0;      ///< over all rounds
+  int rounds = 0;      ///< CBC solves of constraint generation (1 without it)
   bool preflight = false;  ///< before take-off: the M* search (adaptive, fuel, realtime, full)
   bool fallback = false;   ///< no solution: the rest of the previous plan was applied
 };
@@ -63,7 +63,7 @@ struct RunResult {
   /// The cost-to-go graph, when the run built one (cost_to_go, or the M* fallback).
   bool graph_built = false;
   double graph_build_s = 0.0;
-  int graph_nodes = 0;        ///< lattice points with a path to the goal
+  int graph_nodes = 0;  ///< lattice points with a path to the goal
   int graph_waypoints = 0;
   double graph_cell_m = 0.0;
 

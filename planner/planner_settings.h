@@ -57,12 +57,12 @@ struct CostWeights {
 
 /// Section 4 (Algorithm 2) parameters.
 struct AdaptiveSettings {
-  double w_ini = 0.5;         ///< initial N = ceil(w_ini * M*), in (0, 0.5]
-  double w_dis = 0.6;         ///< weight of rho_dis
-  double w_obs = 0.4;         ///< weight of rho_obs; w_dis + w_obs = 1
-  double w_n = 0.88;          ///< N = ceil(w_n * w_env * M*), in (0.5, 1]
-  std::optional<int> n_ref;   ///< overrides Table 1's N_ref
-  int n0_retries = 3;         ///< times N_0 is grown (doubled) when its run does not reach
+  double w_ini = 0.5;        ///< initial N = ceil(w_ini * M*), in (0, 0.5]
+  double w_dis = 0.6;        ///< weight of rho_dis
+  double w_obs = 0.4;        ///< weight of rho_obs; w_dis + w_obs = 1
+  double w_n = 0.88;         ///< N = ceil(w_n * w_env * M*), in (0.5, 1]
+  std::optional<int> n_ref;  ///< overrides Table 1's N_ref
+  int n0_retries = 3;        ///< times N_0 is grown (doubled) when its run does not reach
   /// Floor of the adaptive N (the paper clamps N to [1, N_0]): N is clamped to
   /// [min(n_min, N_0), N_0].
   int n_min = 1;
@@ -77,7 +77,7 @@ struct PlannerSettings {
   CostWeights weights;
   Avoidance avoidance = Avoidance::kSegments;
   Formulation formulation = Formulation::kOptimised;
-  double time_limit_s = 30.0;       ///< per in-flight MILP solve
+  double time_limit_s = 30.0;  ///< per in-flight MILP solve
   /// The whole pre-flight M* search (each solve gets what is left); past it the adaptive
   /// strategy takes M* from the cost-to-go graph (summary.json m_star_source "graph").
   double preflight_time_limit_s = 10.0;

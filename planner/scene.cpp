@@ -1,9 +1,9 @@
 #include "planner/scene.h"
 
+#include <fmt/format.h>
+
 #include <string>
 #include <utility>
-
-#include <fmt/format.h>
 
 #include "world/error.h"
 #include "world/kinematics.h"
@@ -50,23 +50,25 @@ void validate_query(const Scene& scene, const ObstacleSet& obstacles) {
   for (const auto& [state, pointer] : {std::pair{&scene.mission.start, "/start/velocity"},
                                        std::pair{&scene.mission.goal, "/goal/velocity"}}) {
     const bool two_norm = scene.mission.vehicle.limit_norm == LimitNorm::kPoly;
-    const double speed = two_norm ? state->velocity.norm()
-                                  : state->velocity.lpNorm<Eigen::Infinity>();
+    const double speed =
+        two_norm ? state->velocity.norm() : state->velocity.lpNorm<Eigen::Infinity>();
     if (!(speed <= scene.mission.vehicle.v_max)) {
       throw Error(fmt::format("{}: {}: {} has speed {} m/s ({}), above /vehicle/v_max = {}", file,
                               pointer, point_text(state->velocity), speed,
-                              two_norm ? "2-norm" : "largest component", scene.mission.vehicle.v_max));
+                              two_norm ? "2-norm" : "largest component",
+                              scene.mission.vehicle.v_max));
     }
   }
   const int max_steps = scene.planner.max_steps;
-  const int bound =
-      steps_lower_bound(scene.mission.start, scene.mission.goal, scene.mission.vehicle, scene.planner.dt, max_steps);
+  const int bound = steps_lower_bound(scene.mission.start, scene.mission.goal,
+                                      scene.mission.vehicle, scene.planner.dt, max_steps);
   if (bound > max_steps) {
-    throw Error(fmt::format("{}: /goal: the goal state needs more than /planner/max_steps = {} "
-                            "steps from the start under /vehicle/v_max = {}, /vehicle/a_max = {} "
-                            "and /planner/dt = {}",
-                            file, max_steps, scene.mission.vehicle.v_max, scene.mission.vehicle.a_max,
-                            scene.planner.dt));
+    throw Error(
+        fmt::format("{}: /goal: the goal state needs more than /planner/max_steps = {} "
+                    "steps from the start under /vehicle/v_max = {}, /vehicle/a_max = {} "
+                    "and /planner/dt = {}",
+                    file, max_steps, scene.mission.vehicle.v_max, scene.mission.vehicle.a_max,
+                    scene.planner.dt));
   }
   const Eigen::AlignedBox3d& map = scene.world.map;
   const std::pair<const State*, const char*> queries[] = {{&scene.mission.start, "/start/position"},

@@ -1,15 +1,14 @@
-#include "planner/scene.h"
+#include <fmt/format.h>
 
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <string>
 #include <utility>
 
-#include <fmt/format.h>
-#include <nlohmann/json.hpp>
-
+#include "planner/scene.h"
 #include "world/error.h"
 #include "world/file_io.h"
 #include "world/internal/json_limits.h"
@@ -101,8 +100,7 @@ class Node {
     return value_.get<double>();
   }
   double non_negative() const {
-    if (!value_.is_number() || !(value_.get<double>() >= 0) ||
-        !std::isfinite(value_.get<double>()))
+    if (!value_.is_number() || !(value_.get<double>() >= 0) || !std::isfinite(value_.get<double>()))
       expected("a non-negative number");
     return value_.get<double>();
   }
@@ -126,8 +124,7 @@ class Node {
     if (!value_.is_string()) expected("a string");
     std::string s = value_.get<std::string>();
     if (s.size() > max_length) {
-      fail(fmt::format("expected a string of at most {} characters, got {}", max_length,
-                       s.size()));
+      fail(fmt::format("expected a string of at most {} characters, got {}", max_length, s.size()));
     }
     return s;
   }
@@ -165,8 +162,10 @@ Eigen::AlignedBox3d read_box(Node node) {
   node.finish();
   for (int i = 0; i < 3; ++i) {
     if (!(hi[i] > lo[i])) {
-      node.fail(fmt::format("expected max > min on every axis, got min [{}, {}, {}] and max "
-                            "[{}, {}, {}]", lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()));
+      node.fail(
+          fmt::format("expected max > min on every axis, got min [{}, {}, {}] and max "
+                      "[{}, {}, {}]",
+                      lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()));
     }
   }
   return Eigen::AlignedBox3d(lo, hi);
@@ -219,10 +218,8 @@ void read_planner(Node node, PlannerSettings* p) {
   if (node.has("terminal_rest")) p->terminal_rest = node.at("terminal_rest").boolean();
   if (node.has("cost_to_go")) {
     Node c = node.at("cost_to_go").object();
-    using Metric = CostToGoSettings::Metric;
     if (c.has("metric")) {
-      p->cost_to_go.metric =
-          c.at("metric").choice(CostToGoSettings::kMetricNames);
+      p->cost_to_go.metric = c.at("metric").choice(CostToGoSettings::kMetricNames);
     }
     if (c.has("cell_m")) {
       p->cost_to_go.cell_m = c.at("cell_m").in_range(0, 100);
@@ -288,10 +285,14 @@ void read_obstacles(Node node, ObstacleSettings* o) {
     o->terrain_cell_m = node.at("terrain_cell_m").positive();
     if (o->terrain_cell_m < 0.5) node.at("terrain_cell_m").expected("a number >= 0.5 (metres)");
   }
-  if (node.has("boxes_per_building")) o->boxes_per_building = node.at("boxes_per_building").integer(1, 64);
-  if (node.has("excess_tolerance")) o->excess_tolerance = node.at("excess_tolerance").in_range(0, 1);
-  if (node.has("ground_extension")) o->ground_extension = node.at("ground_extension").in_range(0, 1000);
-  if (node.has("ground_tolerance")) o->ground_tolerance = node.at("ground_tolerance").in_range(0, 1000);
+  if (node.has("boxes_per_building"))
+    o->boxes_per_building = node.at("boxes_per_building").integer(1, 64);
+  if (node.has("excess_tolerance"))
+    o->excess_tolerance = node.at("excess_tolerance").in_range(0, 1);
+  if (node.has("ground_extension"))
+    o->ground_extension = node.at("ground_extension").in_range(0, 1000);
+  if (node.has("ground_tolerance"))
+    o->ground_tolerance = node.at("ground_tolerance").in_range(0, 1000);
   node.finish();
 }
 
@@ -340,7 +341,8 @@ MeshSource read_mesh_source(Node node, const std::filesystem::path& scene_dir) {
   if (node.has("materials")) {
     Node m = node.at("materials");
     if (!m.value().is_array()) m.expected("an array of material indices");
-    for (std::size_t i = 0; i < m.value().size(); ++i) src.materials.push_back(m.element(i).integer(0, 1000000));
+    for (std::size_t i = 0; i < m.value().size(); ++i)
+      src.materials.push_back(m.element(i).integer(0, 1000000));
   }
   if (node.has("terrain")) src.terrain = node.at("terrain").boolean();
   if (node.has("split")) {
@@ -349,7 +351,6 @@ MeshSource read_mesh_source(Node node, const std::filesystem::path& scene_dir) {
   node.finish();
   return src;
 }
-
 
 // The `buildings` list: boxes, and mesh entries imported (terrain entries flagged).
 void read_buildings(Node list, const std::filesystem::path& file, World* world) {
@@ -435,17 +436,18 @@ std::string apply_merge_patch(const std::string& document_json, const std::strin
     throw Error(fmt::format("{}: not valid JSON: {}", patch_name, e.what()));
   }
   if (!patch.is_object()) {
-    throw Error(fmt::format("{}: /: expected an object (a JSON merge patch of the scene, RFC "
-                            "7386), got {}",
-                            patch_name, show(patch)));
+    throw Error(
+        fmt::format("{}: /: expected an object (a JSON merge patch of the scene, RFC "
+                    "7386), got {}",
+                    patch_name, show(patch)));
   }
   internal::check_json_depth(document_json, patch_name + " (the document to patch)");
   json document;
   try {
     document = json::parse(document_json);
   } catch (const json::exception& e) {
-    throw Error(fmt::format("{}: the document to patch is not valid JSON: {}", patch_name,
-                            e.what()));
+    throw Error(
+        fmt::format("{}: the document to patch is not valid JSON: {}", patch_name, e.what()));
   }
   document.merge_patch(patch);
   return document.dump();

@@ -58,8 +58,8 @@ int graph_steps(const std::vector<Eigen::Vector3d>& path, const Scene& scene) {
   double length = 0.0;
   for (std::size_t i = 1; i < path.size(); ++i) {
     const Eigen::Vector3d d = path[i] - path[i - 1];
-    length +=
-        scene.mission.vehicle.limit_norm == LimitNorm::kInf ? d.lpNorm<Eigen::Infinity>() : d.norm();
+    length += scene.mission.vehicle.limit_norm == LimitNorm::kInf ? d.lpNorm<Eigen::Infinity>()
+                                                                  : d.norm();
   }
   return steps_at_limits(length, scene.mission.vehicle, scene.planner.dt);
 }
@@ -156,8 +156,8 @@ void Strategy::Flight::fly(int initial_horizon, const HorizonUpdate& update) {
 std::optional<FullPlan> Strategy::Flight::optimum(bool graph_fallback) {
   RunResult& r = result;
   int n0 = r.m_min + reference_horizon(scene, static_cast<int>(obstacles.boxes.size()));
-  FullPlan full = find_full_plan(scene, obstacles, r.m_min, n0, context,
-                                 graph ? &*graph : nullptr, r.solves);
+  FullPlan full =
+      find_full_plan(scene, obstacles, r.m_min, n0, context, graph ? &*graph : nullptr, r.solves);
   if (full.plan && (full.proven || !graph_fallback)) {
     r.m_star = full.m_star;
     r.m_star_source = "search";

@@ -699,7 +699,9 @@ Frame frame_for(const RenderRequest& request) {
   if (request.view == View::kSide) ax = 1, ay = 2;
   std::optional<std::array<double, 4>> scissor;
   if (!iso) scissor = layout.plot;
-  return Frame{request, *request.world, *request.mission, std::move(kept), box, layout, cam, iso, ax, ay, scissor};
+  return Frame{
+      request, *request.world, *request.mission, std::move(kept), box, layout, cam, iso, ax,
+      ay,      scissor};
 }
 
 // 1. Background: grid (and in iso the floor and back walls), under everything.

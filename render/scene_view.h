@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "render/image.h"
-#include "world/obstacle_boxes.h"
 #include "world/mission.h"
-#include "world/world.h"
+#include "world/obstacle_boxes.h"
 #include "world/trajectory.h"
+#include "world/world.h"
 
 namespace uavrhc {
 
@@ -90,7 +90,8 @@ std::vector<Eigen::Vector3d> path_points(const Trajectory& trajectory, int subdi
 /// from their meshes (flat-lit), optional box wireframes, paths as thick polylines with start
 /// and goal markers, a legend and a title. Text is DejaVu Sans (stb_truetype) when Debian's
 /// fonts-dejavu-core is installed, else stb_easy_font. Deterministic: the same request gives
-/// the same pixels on a machine (checked across llvmpipe thread counts). @throws Error when `world` or `mission` is null, the size is not positive, or a path is empty.
+/// the same pixels on a machine (checked across llvmpipe thread counts). @throws Error when `world`
+/// or `mission` is null, the size is not positive, or a path is empty.
 Image render_scene(const RenderRequest& request);
 /// As above, drawing into an existing context of the request's size (reuse saves the context
 /// set-up). @throws Error also when the context's size differs from the request's.

@@ -6,8 +6,8 @@
 
 #include "render/scene_view.h"
 #include "world/mesh.h"
-#include "world/obstacle_boxes.h"
 #include "world/mission.h"
+#include "world/obstacle_boxes.h"
 #include "world/world.h"
 
 namespace uavrhc {
@@ -35,7 +35,8 @@ struct ViewerRequest {
 /// buildings' translucency, boxes, terrain and each path (legend), and a time slider with
 /// play/pause/speed moving a marker per path along p_k + v_k t + a_k t^2 / 2.
 /// Deterministic: the same request gives the same bytes.
-/// @throws Error when `world` or `mission` is null, a path has no samples or its dt is not positive, or
+/// @throws Error when `world` or `mission` is null, a path has no samples or its dt is not
+/// positive, or
 ///         `quantum_m` is not positive and finite.
 std::string viewer_html(const ViewerRequest& request);
 

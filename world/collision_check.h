@@ -1,11 +1,10 @@
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "world/mesh.h"
 #include "world/obstacle_boxes.h"
@@ -15,11 +14,11 @@ namespace uavrhc {
 
 /// One contact between the vehicle's sphere and a building along the true motion.
 struct Contact {
-  int k = 0;           ///< step: the contact lies on the motion from sample k to k+1
-  double t = 0.0;      ///< time of (first) contact along the trajectory, s
+  int k = 0;             ///< step: the contact lies on the motion from sample k to k+1
+  double t = 0.0;        ///< time of (first) contact along the trajectory, s
   std::string obstacle;  ///< building name
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< a witness point on the building
-  double depth = 0.0;  ///< penetration estimate, m (radius minus the centre's distance)
+  double depth = 0.0;   ///< penetration estimate, m (radius minus the centre's distance)
   bool inside = false;  ///< the sphere's centre is inside a closed building
 };
 
@@ -28,7 +27,7 @@ struct VerificationOptions {
   double tolerance = 1e-3;  ///< eps, m: contacts are never missed, and reported only when the
                             ///< clearance is below eps; the clearance is accurate to eps
   bool compute_clearance = true;
-  int max_contacts = 100;   ///< stop listing contacts after this many (the verdict is exact)
+  int max_contacts = 100;  ///< stop listing contacts after this many (the verdict is exact)
 };
 
 /// What a flown trajectory must respect besides the buildings.
@@ -50,12 +49,12 @@ struct VerificationReport {
   std::string limit_violation;  ///< the first limit violation, when not within_limits
   std::vector<Contact> contacts;
   bool touches_only_at_start = false;  ///< every contact is at t = 0 (the start state)
-  double min_clearance_m = 0.0;  ///< min over the motion of the distance between the sphere
-                                 ///< surface and any building (negative inside a contact:
-                                 ///< minus the largest depth); when clear, within
-                                 ///< [true - tolerance, true].
-                                 ///< 0 when clear and compute_clearance is false; +infinity
-                                 ///< when the checker holds no obstacles
+  double min_clearance_m = 0.0;        ///< min over the motion of the distance between the sphere
+                                       ///< surface and any building (negative inside a contact:
+                                       ///< minus the largest depth); when clear, within
+                                       ///< [true - tolerance, true].
+                                       ///< 0 when clear and compute_clearance is false; +infinity
+                                       ///< when the checker holds no obstacles
   int min_clearance_k = 0;
   double min_clearance_t = 0.0;
   std::string min_clearance_obstacle;
@@ -82,8 +81,7 @@ class CollisionChecker {
   CollisionChecker(const CollisionChecker&) = delete;
   CollisionChecker& operator=(const CollisionChecker&) = delete;
 
-  VerificationReport verify(const Trajectory& trajectory,
-                            const VerificationOptions& options) const;
+  VerificationReport verify(const Trajectory& trajectory, const VerificationOptions& options) const;
 
  private:
   struct Impl;

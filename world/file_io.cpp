@@ -1,6 +1,7 @@
 #include "world/file_io.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -12,8 +13,6 @@
 #include <fstream>
 #include <sstream>
 #include <system_error>
-
-#include <fmt/format.h>
 
 #include "world/error.h"
 
@@ -44,8 +43,8 @@ FolderLock::FolderLock(const std::filesystem::path& folder) {
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) {
-    throw Error(fmt::format("{}: cannot create the output folder: {}", folder.string(),
-                            ec.message()));
+    throw Error(
+        fmt::format("{}: cannot create the output folder: {}", folder.string(), ec.message()));
   }
   const std::string lock = (folder / ".uavrhc.lock").string();
   fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
@@ -55,9 +54,10 @@ FolderLock::FolderLock(const std::filesystem::path& folder) {
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd_);
     fd_ = -1;
-    throw Error(fmt::format("{}: another uavrhc run is writing into this output folder; wait for "
-                            "it or give another --out",
-                            folder.string()));
+    throw Error(
+        fmt::format("{}: another uavrhc run is writing into this output folder; wait for "
+                    "it or give another --out",
+                    folder.string()));
   }
 }
 

@@ -64,8 +64,7 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m);
 /// the union of their solids, every box point within `max_error_m` of that union. Touching
 /// buildings (row houses) then need no staircase along their shared walls. `rule` of the result
 /// is the least strict of theirs (open, then parity, then winding); `defects` their sum.
-FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes,
-                               double max_error_m);
+FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, double max_error_m);
 
 /// Whether point `p` lies in the solid of `mesh` under `rule` (vertical ray through p; the
 /// kUnderSurface base is the mesh's lowest point). Exposed for tests.

@@ -10,8 +10,8 @@
 
 #include "world/error.h"
 #include "world/footprint_cover.h"
-#include "world/terrain.h"
 #include "world/kinematics.h"
+#include "world/terrain.h"
 
 namespace uavrhc {
 namespace {

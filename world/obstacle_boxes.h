@@ -1,9 +1,8 @@
 #pragma once
 
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "world/footprint_cover.h"
 #include "world/world.h"
@@ -12,9 +11,9 @@ namespace uavrhc {
 
 /// One obstacle box exactly as the planner uses it.
 struct ObstacleBox {
-  std::string building;       ///< name of the building it covers
-  int building_index = -1;    ///< index into World::buildings (-1: not from a building)
-  Eigen::AlignedBox3d raw;    ///< covers the building's triangles (after clipping/extension)
+  std::string building;          ///< name of the building it covers
+  int building_index = -1;       ///< index into World::buildings (-1: not from a building)
+  Eigen::AlignedBox3d raw;       ///< covers the building's triangles (after clipping/extension)
   Eigen::AlignedBox3d inflated;  ///< raw grown by radius + margin on every side
 };
 
@@ -28,22 +27,22 @@ struct BuildingBoxStats {
   double excess_volume = 0.0;    ///< boxes_volume minus the building's enclosed volume (est.)
   SolidRule rule = SolidRule::kWinding;  ///< how its solid was read (footprint cover)
   MeshDefects defects;
-  bool terrain = false;          ///< the entry is ground (its boxes are height-field columns)
+  bool terrain = false;  ///< the entry is ground (its boxes are height-field columns)
 };
 
 struct ObstacleSet {
   std::vector<ObstacleBox> boxes;
   std::vector<BuildingBoxStats> buildings;
-  double inflation = 0.0;         ///< radius + margin applied to every side, m
-  int dropped_outside_map = 0;    ///< boxes wholly outside the map
-  int removed_contained = 0;      ///< boxes contained in another box
+  double inflation = 0.0;       ///< radius + margin applied to every side, m
+  int dropped_outside_map = 0;  ///< boxes wholly outside the map
+  int removed_contained = 0;    ///< boxes contained in another box
   /// Bounds of every building's triangles (terrain not included) before clipping to the map:
   /// what a map for a new mesh file should enclose.
   Eigen::AlignedBox3d building_bounds;
   Eigen::AlignedBox3d terrain_bounds;  ///< bounds of the terrain triangles (empty: none)
-  int terrain_boxes = 0;          ///< height-field columns kept (after merging and clipping)
-  MeshDefects defects;            ///< summed over the buildings
-  int solids_winding = 0;         ///< buildings per SolidRule
+  int terrain_boxes = 0;               ///< height-field columns kept (after merging and clipping)
+  MeshDefects defects;                 ///< summed over the buildings
+  int solids_winding = 0;              ///< buildings per SolidRule
   int solids_parity = 0;
   int solids_open = 0;
 };

@@ -1,12 +1,11 @@
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "world/enum_names.h"
 #include "world/mesh.h"
@@ -28,17 +27,17 @@ inline std::string to_string(SplitMode split) { return name_of(kSplitModeNames, 
 /// `p = R_z(rotate_z_deg) * (U * (scale * T_node * q) - origin) + translate`, where U maps the
 /// file's up axis to +z.
 struct MeshSource {
-  std::filesystem::path path;      ///< absolute (resolved against the scene file)
-  std::string name;                ///< prefix for building names (default: none)
-  double scale = 1.0;              ///< unit scale (from `scale` or `units`)
-  bool units_from_file = false;    ///< `units: "file"`: the file's declared unit (COLLADA)
-  char up_axis = 'z';              ///< the file's up axis: 'y' or 'z'
+  std::filesystem::path path;    ///< absolute (resolved against the scene file)
+  std::string name;              ///< prefix for building names (default: none)
+  double scale = 1.0;            ///< unit scale (from `scale` or `units`)
+  bool units_from_file = false;  ///< `units: "file"`: the file's declared unit (COLLADA)
+  char up_axis = 'z';            ///< the file's up axis: 'y' or 'z'
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();     ///< subtracted after scaling
   Eigen::Vector3d translate = Eigen::Vector3d::Zero();  ///< added last (to place a model)
-  double rotate_z_deg = 0.0;       ///< about +z, before `translate`
+  double rotate_z_deg = 0.0;                            ///< about +z, before `translate`
   std::optional<std::string> include;  ///< regex (ECMAScript, search) on mesh or node name
   std::optional<std::string> exclude;  ///< regex on mesh or node name
-  std::vector<int> materials;      ///< material indices to keep (empty: all)
+  std::vector<int> materials;          ///< material indices to keep (empty: all)
   SplitMode split = SplitMode::kMesh;
   /// Optional regex with one capture group: meshes whose names give the same capture form one
   /// building (Den Haag's "GUID_<building>_<n>" parts). Applied after `split`.

@@ -2,9 +2,9 @@
 
 #include <optional>
 
-#include "planner/adaptive.h"
-#include "planner/cost_to_go.h"
-#include "planner/receding_horizon.h"
+#include "planner/internal/adaptive.h"
+#include "planner/internal/cost_to_go.h"
+#include "planner/internal/receding_horizon.h"
 #include "planner/strategy.h"
 
 namespace uavrhc {

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "planner/horizon_problem.h"
+#include "planner/internal/horizon_problem.h"
 
 namespace uavrhc {
 
@@ -76,8 +76,7 @@ TerminalTarget terminal_target(const CostToGo& graph, const Scene& scene, const 
   std::vector<std::pair<double, int>> scored;
   for (std::size_t w = 0; w < pool.size(); ++w) {
     if (pool[w].position.z() < t.floor_z - kFloorTol) continue;
-    scored.emplace_back(graph.metric(from - pool[w].position) + pool[w].cost,
-                        static_cast<int>(w));
+    scored.emplace_back(graph.metric(from - pool[w].position) + pool[w].cost, static_cast<int>(w));
   }
   std::sort(scored.begin(), scored.end());
   int offered = 0, checks = 0;

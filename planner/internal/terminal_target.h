@@ -1,12 +1,11 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <optional>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include "planner/cost_to_go.h"
-#include "planner/horizon_problem.h"
+#include "planner/internal/cost_to_go.h"
+#include "planner/internal/horizon_problem.h"
 #include "planner/scene.h"
 
 namespace uavrhc {

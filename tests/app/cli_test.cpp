@@ -2,18 +2,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
-#include <catch2/catch.hpp>
-#include <nlohmann/json.hpp>
-
-#include "world/file_io.h"
 #include "planner/scene.h"
+#include "world/file_io.h"
 #include "world/trajectory.h"
 
 namespace fs = std::filesystem;
@@ -102,11 +101,12 @@ TEST_CASE("bad input exits 2 with the file and the field, and writes nothing",
   CHECK(!fs::exists(out));
 
   CHECK(run_cli("run " + scene("paper_scene_one.json") + " --strategy fixed --horizon 0 --out " +
-                out.string()).status == 2);
+                out.string())
+            .status == 2);
   CHECK(!fs::exists(out));
   CHECK(run_cli("run no_such_scene.json").status == 2);
-  const CliResult unknown = run_cli("run " + scene("paper_scene_one.json") +
-                                    " --strategy adaptiv --out " + out.string());
+  const CliResult unknown =
+      run_cli("run " + scene("paper_scene_one.json") + " --strategy adaptiv --out " + out.string());
   CHECK(unknown.status == 2);
   CHECK_THAT(unknown.err, Catch::Contains("unknown strategy 'adaptiv': expected one of full, "
                                           "fixed, adaptive, fuel, realtime"));
@@ -126,11 +126,12 @@ TEST_CASE("run writes trajectory.csv, steps.csv and summary.json as DESIGN.md sp
   std::ifstream steps(out / "steps.csv");
   std::string header;
   std::getline(steps, header);
-  CHECK(header.rfind("k,horizon,obstacles,binaries,constraints,status,objective,solve_s,nodes", 0) == 0);
+  CHECK(header.rfind("k,horizon,obstacles,binaries,constraints,status,objective,solve_s,nodes",
+                     0) == 0);
   const auto summary = nlohmann::json::parse(uavrhc::read_file(out / "summary.json"));
-  for (const char* key : {"scene", "strategy", "horizon", "reached", "arrival_step", "cost",
-                          "solves", "total_solve_s", "mean_solve_s", "max_solve_s", "m_star",
-                          "verification"}) {
+  for (const char* key :
+       {"scene", "strategy", "horizon", "reached", "arrival_step", "cost", "solves",
+        "total_solve_s", "mean_solve_s", "max_solve_s", "m_star", "verification"}) {
     INFO(key);
     CHECK(summary.contains(key));
   }
@@ -145,7 +146,8 @@ TEST_CASE("run writes trajectory.csv, steps.csv and summary.json as DESIGN.md sp
   CHECK(summary["cost"].get<double>() ==
         Approx(cost_from_csv(traj, {98, 50, 10}, 1.0, 0.01)).epsilon(1e-9));
   // The last state is the goal (within the default tolerances).
-  CHECK((traj.samples.back().position - Eigen::Vector3d(98, 50, 10)).cwiseAbs().maxCoeff() <= 0.01 + 1e-9);
+  CHECK((traj.samples.back().position - Eigen::Vector3d(98, 50, 10)).cwiseAbs().maxCoeff() <=
+        0.01 + 1e-9);
 
   SECTION("verify accepts the written trajectory and rejects a corrupted one") {
     const CliResult ok = run_cli("verify " + scene("paper_scene_one.json") + " " +
@@ -156,7 +158,8 @@ TEST_CASE("run writes trajectory.csv, steps.csv and summary.json as DESIGN.md sp
     text.replace(text.find("\n1,"), 3, "\n7,");
     const fs::path broken = scratch() / "broken.csv";
     uavrhc::write_file_atomically(broken, text);
-    const CliResult bad = run_cli("verify " + scene("paper_scene_one.json") + " " + broken.string());
+    const CliResult bad =
+        run_cli("verify " + scene("paper_scene_one.json") + " " + broken.string());
     CHECK(bad.status == 2);
     CHECK_THAT(bad.err, Catch::Contains("line 3"));
   }
@@ -201,8 +204,8 @@ TEST_CASE("an unreachable goal ends as not reached with exit 1", "[app][cli][run
     "planner": {"max_steps": 30, "time_limit_s": 5}
   })");
   const fs::path out = scratch() / "walled_out";
-  const CliResult r = run_cli("run " + file.string() + " --strategy fixed --horizon 5 --no-render --out " +
-                              out.string());
+  const CliResult r = run_cli("run " + file.string() +
+                              " --strategy fixed --horizon 5 --no-render --out " + out.string());
   INFO(r.out << r.err);
   CHECK(r.status == 1);
   const auto summary = nlohmann::json::parse(uavrhc::read_file(out / "summary.json"));
@@ -220,10 +223,13 @@ TEST_CASE("compare writes table.csv with the contract's columns", "[app][cli][co
   std::ifstream table(out / "table.csv");
   std::string header, line;
   std::getline(table, header);
-  CHECK(header.rfind("strategy,horizon,solves,total_solve_s,mean_solve_s,max_solve_s,arrival_step,cost,reached", 0) == 0);
+  CHECK(header.rfind("strategy,horizon,solves,total_solve_s,mean_solve_s,max_solve_s,arrival_step,"
+                     "cost,reached",
+                     0) == 0);
   std::vector<std::string> strategies;
   while (std::getline(table, line)) strategies.push_back(line.substr(0, line.find(',')));
-  CHECK(strategies == std::vector<std::string>{"fixed", "fixed", "fuel", "realtime", "adaptive", "full"});
+  CHECK(strategies ==
+        std::vector<std::string>{"fixed", "fixed", "fuel", "realtime", "adaptive", "full"});
   for (const char* folder : {"fixed_N8", "fixed_N14", "fuel", "realtime", "adaptive", "full"}) {
     INFO(folder);
     CHECK(fs::exists(out / folder / "summary.json"));
@@ -238,9 +244,9 @@ TEST_CASE("render writes a PNG of the requested size, and a bad size is a usage 
                   " --strategy fixed --horizon 10 --no-render --quiet --out " + out.string())
               .status == 0);
   const fs::path png = scratch() / "top.png";
-  const CliResult r = run_cli("render " + scene("paper_scene_one.json") + " " +
-                              (out / "trajectory.csv").string() +
-                              " --view top --size 640x480 --out " + png.string());
+  const CliResult r =
+      run_cli("render " + scene("paper_scene_one.json") + " " + (out / "trajectory.csv").string() +
+              " --view top --size 640x480 --out " + png.string());
   INFO(r.err);
   REQUIRE(r.status == 0);
   // PNG signature, then the IHDR chunk's width and height (big-endian).
@@ -250,7 +256,8 @@ TEST_CASE("render writes a PNG of the requested size, and a bad size is a usage 
   auto be32 = [&bytes](std::size_t at) {
     return (static_cast<unsigned char>(bytes[at]) << 24) |
            (static_cast<unsigned char>(bytes[at + 1]) << 16) |
-           (static_cast<unsigned char>(bytes[at + 2]) << 8) | static_cast<unsigned char>(bytes[at + 3]);
+           (static_cast<unsigned char>(bytes[at + 2]) << 8) |
+           static_cast<unsigned char>(bytes[at + 3]);
   };
   CHECK(be32(16) == 640u);
   CHECK(be32(20) == 480u);
@@ -265,9 +272,9 @@ TEST_CASE("run exits 1 when its verified trajectory is not collision free", "[ap
   // With `samples` avoidance only the samples are kept out of the boxes; on scene one the
   // chords cut a building corner, and the verification in the same run must say so.
   const fs::path out = scratch() / "run_samples";
-  const CliResult r = run_cli("run " + scene("paper_scene_one.json") +
-                              " --strategy fixed --horizon 14 --avoidance samples --no-render --out " +
-                              out.string());
+  const CliResult r = run_cli(
+      "run " + scene("paper_scene_one.json") +
+      " --strategy fixed --horizon 14 --avoidance samples --no-render --out " + out.string());
   INFO(r.out << r.err);
   CHECK(r.status == 1);
   CHECK_THAT(r.out, Catch::Contains("COLLISION"));

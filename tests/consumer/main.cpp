@@ -2,13 +2,13 @@
 // the registry, then solves a small MILP through the installed solver (the installed worker
 // process): proves that find_package(uavrhc) gives usable libraries without any third-party
 // headers.
-#include <iostream>
-
 #include <uavrhc/planner/milp_solver.h>
 #include <uavrhc/planner/scene.h>
 #include <uavrhc/planner/strategy.h>
 #include <uavrhc/world/error.h>
 #include <uavrhc/world/obstacle_boxes.h>
+
+#include <iostream>
 
 int main(int argc, char** argv) {
   if (argc != 2) {

@@ -10,9 +10,9 @@
 #include <fstream>
 #include <string>
 
+#include "planner/scene.h"
 #include "world/error.h"
 #include "world/mesh_import.h"
-#include "planner/scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;

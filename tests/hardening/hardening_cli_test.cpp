@@ -184,7 +184,8 @@ TEST_CASE("one run owns its output folder", "[hardening][cli][run]") {
 TEST_CASE("run: a solver worker killed during a solve is a solver failure, exit 1",
           "[hardening][cli][run][solver]") {
   const std::string scene = std::string(UAVRHC_SCENES_DIR) + "/paper_scene_one.json";
-  const std::string args = "run " + scene + " --strategy fixed --horizon 8 --no-render --no-viewer"
+  const std::string args = "run " + scene +
+                           " --strategy fixed --horizon 8 --no-render --no-viewer"
                            " --quiet --out ";
   // The control: the same run without the crash reaches the goal (exit 0).
   const CliResult ok = run_cli(args + (scratch() / "worker_ok").string());

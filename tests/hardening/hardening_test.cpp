@@ -13,13 +13,13 @@
 
 #include "hardening_support.h"
 #include "planner/min_steps.h"
+#include "planner/scene.h"
 #include "world/collision_check.h"
 #include "world/error.h"
 #include "world/file_io.h"
 #include "world/kinematics.h"
 #include "world/mesh_import.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace fs = std::filesystem;
@@ -547,8 +547,7 @@ TEST_CASE("fuzz finding: a PLY header without end_header is an error, not an end
   const fs::path ply = write("no_end_header.ply", bytes.substr(1));
   CHECK_THROWS_WITH(import(ply), Contains("no_end_header.ply") && Contains("end_header"));
   // The same header with end_header reads as one triangle.
-  const std::string good = bytes.substr(1).replace(bytes.find("eUnd_header") - 1, 11,
-                                                   "end_header");
+  const std::string good = bytes.substr(1).replace(bytes.find("eUnd_header") - 1, 11, "end_header");
   const auto b = import(write("good.ply", good));
   REQUIRE(b.size() == 1);
   CHECK(b[0].mesh.triangles.size() == 1);

@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "planner/cbc_solver.h"
+#include "planner/internal/cbc_solver.h"
 #include "planner/internal/cbc_worker_solver.h"
 #include "planner/internal/milp_wire.h"
 #include "planner/milp_solver.h"

@@ -12,9 +12,9 @@
 #include "planner/internal/cbc_worker_solver.h"
 #include "planner/milp_solver.h"
 #include "planner/planner.h"
+#include "planner/scene.h"
 #include "planner/strategy.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 
 namespace {
 

@@ -1,20 +1,20 @@
 // The cost-to-go terminal cost and the rest condition (issue 10), against hand-computed detours
 // and with the real solver.
-#include "planner/cost_to_go.h"
+#include "planner/internal/cost_to_go.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <vector>
 
-#include "planner/horizon_problem.h"
-#include "planner/planner.h"
-#include "planner/strategy.h"
-#include "planner/receding_horizon.h"
-#include "test_support.h"
 #include "planner/city_generator.h"
-#include "world/obstacle_boxes.h"
+#include "planner/internal/horizon_problem.h"
+#include "planner/internal/receding_horizon.h"
+#include "planner/planner.h"
 #include "planner/scene.h"
+#include "planner/strategy.h"
+#include "test_support.h"
+#include "world/obstacle_boxes.h"
 
 using namespace uavrhc;
 using uavrhc::test::boxes;

@@ -1,14 +1,13 @@
 #include <catch2/catch.hpp>
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
-#include "planner/cbc_solver.h"
-#include "planner/horizon_problem.h"
-#include "planner/receding_horizon.h"
+#include "planner/internal/cbc_solver.h"
+#include "planner/internal/horizon_problem.h"
+#include "planner/internal/receding_horizon.h"
 #include "test_support.h"
 
 using namespace uavrhc;
@@ -52,8 +51,8 @@ TEST_CASE("CBC's optimum of P(0, N) equals glpsol's on random scenes", "[planner
       std::ofstream(dir / "p.lp") << p.model().write_lp();
       std::ofstream(dir / "p.mps") << p.model().write_mps();
       const double g = glpsol_objective(dir, use_mps ? "--mps p.mps" : "--lp p.lp");
-      INFO("seed " << seed << " " << to_string(mode) << " N " << n << " binaries "
-                   << p.binaries() << (use_mps ? " (MPS)" : " (LP)"));
+      INFO("seed " << seed << " " << to_string(mode) << " N " << n << " binaries " << p.binaries()
+                   << (use_mps ? " (MPS)" : " (LP)"));
       CHECK(r.objective == Approx(g).epsilon(1e-6));
       // The planner's path: constraint generation over the merged boxes, split variables.
       const HorizonSolve h = solve_horizon(s, o, s.mission.start, 0, n, {}, SolveContext{});

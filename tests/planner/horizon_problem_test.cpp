@@ -1,4 +1,4 @@
-#include "planner/horizon_problem.h"
+#include "planner/internal/horizon_problem.h"
 
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "planner/cbc_solver.h"
+#include "planner/internal/cbc_solver.h"
 #include "planner/internal/terminal_target.h"
 #include "test_support.h"
 
@@ -87,13 +87,12 @@ TEST_CASE("pruned optimised formulation has the baseline's optimum", "[planner][
   }
 }
 
-TEST_CASE("segments keep chords clear and cost at least as much as samples",
-          "[planner][horizon]") {
+TEST_CASE("segments keep chords clear and cost at least as much as samples", "[planner][horizon]") {
   // A thin wall the sample-only plan can cut a corner of.
   Scene s = test::open_scene({0, 0, 0}, {60, 60, 10}, {5, 5, 0}, {50, 50, 0});
   s.world.map.max().z() = 0.0;  // planar
-  const ObstacleSet o = test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(20, 20, -5),
-                                                         Eigen::Vector3d(30, 30, 5))});
+  const ObstacleSet o =
+      test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(20, 20, -5), Eigen::Vector3d(30, 30, 5))});
   s.planner.avoidance = Avoidance::kSamples;
   const double samples = solve_optimum(s, o, 10);
   s.planner.avoidance = Avoidance::kSegments;
@@ -127,9 +126,9 @@ TEST_CASE("merged avoidance boxes cover exactly the points the obstacle boxes co
   // Wall halves, a contained box, a stack of two, and boxes that must stay apart (an L, a
   // gap, a box that agrees on only one axis).
   const std::vector<Eigen::AlignedBox3d> list = {
-      box(0, 0, 0, 10, 2, 5),   box(10, 0, 0, 20, 2, 5),  box(20, 0, 0, 25, 2, 5),
-      box(3, 0, 1, 4, 1, 2),    box(30, 0, 0, 34, 4, 6),  box(30, 0, 6, 34, 4, 9),
-      box(40, 0, 0, 44, 4, 6),  box(44, 0, 0, 48, 8, 6),  box(50, 0, 0, 52, 2, 5),
+      box(0, 0, 0, 10, 2, 5),    box(10, 0, 0, 20, 2, 5), box(20, 0, 0, 25, 2, 5),
+      box(3, 0, 1, 4, 1, 2),     box(30, 0, 0, 34, 4, 6), box(30, 0, 6, 34, 4, 9),
+      box(40, 0, 0, 44, 4, 6),   box(44, 0, 0, 48, 8, 6), box(50, 0, 0, 52, 2, 5),
       box(52.5, 0, 0, 54, 2, 5), box(0, 10, 0, 5, 15, 5), box(5, 10, 1, 9, 16, 5)};
   Scene s = test::open_scene({-5, -5, 0}, {60, 30, 20}, {-4, -4, 0}, {58, 28, 5});
   const ObstacleSet o = test::boxes(list);
@@ -199,7 +198,8 @@ TEST_CASE("the ground floor drops the low boxes' binaries and keeps the optimum"
   const ObstacleSet with_terrain = test::boxes(all);
   const ObstacleSet hump_only = test::boxes({hump});
   const int n = 6;
-  const auto reach = reachable_boxes(s.mission.start, n, s.mission.vehicle, s.planner.dt, s.world.map);
+  const auto reach =
+      reachable_boxes(s.mission.start, n, s.mission.vehicle, s.planner.dt, s.world.map);
   const auto boxes = avoidance_boxes(s, with_terrain, PlannerLevers{});
 
   // The floor: the highest terrain top below the flight (6 m); the hump (9 m) is above it.
@@ -218,8 +218,10 @@ TEST_CASE("the ground floor drops the low boxes' binaries and keeps the optimum"
   }
   TerminalTarget floored = target;
   floored.floor_z = floor;
-  const HorizonProblem plain(s, with_terrain, s.mission.start, n, PlannerLevers{}, nullptr, &target);
-  const HorizonProblem over(s, with_terrain, s.mission.start, n, PlannerLevers{}, nullptr, &floored);
+  const HorizonProblem plain(s, with_terrain, s.mission.start, n, PlannerLevers{}, nullptr,
+                             &target);
+  const HorizonProblem over(s, with_terrain, s.mission.start, n, PlannerLevers{}, nullptr,
+                            &floored);
   // The same floor over no terrain at all: the same free space above it.
   const HorizonProblem bare(s, hump_only, s.mission.start, n, PlannerLevers{}, nullptr, &floored);
   CHECK(plain.binaries() > 100);

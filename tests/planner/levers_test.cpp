@@ -1,8 +1,8 @@
 #include <catch2/catch.hpp>
 #include <vector>
 
+#include "planner/internal/receding_horizon.h"
 #include "planner/planner.h"
-#include "planner/receding_horizon.h"
 #include "test_support.h"
 
 using namespace uavrhc;
@@ -23,13 +23,17 @@ TEST_CASE("every speed lever leaves the optimum of P(k, N) unchanged", "[planner
   };
   for (unsigned seed = 1; seed <= 5; ++seed) {
     // Seed 5: a wall cut into three boxes (merged into one) between start and goal.
-    auto [s, o] = seed <= 4 ? test::random_scene(seed)
-                            : std::pair{test::open_scene({0, 0, 0}, {60, 60, 20}, {2, 2, 0},
-                                                         {55, 52, 5}),
-                                        test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(10, 25, -1), Eigen::Vector3d(25, 31, 25)),
-                                                     Eigen::AlignedBox3d(Eigen::Vector3d(25, 25, -1), Eigen::Vector3d(40, 31, 25)),
-                                                     Eigen::AlignedBox3d(Eigen::Vector3d(40, 25, -1), Eigen::Vector3d(52, 31, 25)),
-                                                     Eigen::AlignedBox3d(Eigen::Vector3d(30, 40, -1), Eigen::Vector3d(38, 48, 12))})};
+    auto [s, o] = seed <= 4
+                      ? test::random_scene(seed)
+                      : std::pair{test::open_scene({0, 0, 0}, {60, 60, 20}, {2, 2, 0}, {55, 52, 5}),
+                                  test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(10, 25, -1),
+                                                                   Eigen::Vector3d(25, 31, 25)),
+                                               Eigen::AlignedBox3d(Eigen::Vector3d(25, 25, -1),
+                                                                   Eigen::Vector3d(40, 31, 25)),
+                                               Eigen::AlignedBox3d(Eigen::Vector3d(40, 25, -1),
+                                                                   Eigen::Vector3d(52, 31, 25)),
+                                               Eigen::AlignedBox3d(Eigen::Vector3d(30, 40, -1),
+                                                                   Eigen::Vector3d(38, 48, 12))})};
     for (Avoidance mode : {Avoidance::kSamples, Avoidance::kSegments}) {
       s.planner.avoidance = mode;
       const int n = 6 + static_cast<int>(seed % 3);

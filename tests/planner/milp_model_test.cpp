@@ -1,12 +1,12 @@
-#include <catch2/catch.hpp>
+#include "planner/milp_model.h"
 
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include "planner/cbc_solver.h"
-#include "planner/milp_model.h"
+#include "planner/internal/cbc_solver.h"
 #include "planner/planner.h"
 
 using namespace uavrhc;

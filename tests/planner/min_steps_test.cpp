@@ -1,13 +1,13 @@
-#include <catch2/catch.hpp>
+#include "planner/min_steps.h"
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
-#include "planner/limit_polytope.h"
-#include "planner/min_steps.h"
-#include "world/error.h"
+#include "planner/internal/limit_polytope.h"
 #include "test_support.h"
+#include "world/error.h"
 
 using namespace uavrhc;
 
@@ -38,8 +38,8 @@ int brute_force_steps(double distance, double v_max, double a_max, double dt) {
 TEST_CASE("1-D rest-to-rest M_min matches the bang-bang count", "[planner][min_steps]") {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> dist(0.5, 150.0);
-  for (auto [v_max, a_max, dt] : {std::tuple{10.0, 5.0, 1.0}, std::tuple{4.0, 3.0, 0.5},
-                                  std::tuple{12.5, 5.0, 1.0}}) {
+  for (auto [v_max, a_max, dt] :
+       {std::tuple{10.0, 5.0, 1.0}, std::tuple{4.0, 3.0, 0.5}, std::tuple{12.5, 5.0, 1.0}}) {
     for (int trial = 0; trial < 8; ++trial) {
       const double d = dist(rng);
       Scene s = test::open_scene({-200, -10, -10}, {200, 10, 10}, {0, 0, 0}, {d, 0, 0});
@@ -65,7 +65,8 @@ TEST_CASE("3-D M_min with per-axis limits is the largest per-axis count", "[plan
     const Eigen::Vector3d g(dist(rng), dist(rng), dist(rng) / 3);
     const Scene s = test::open_scene({-70, -70, -70}, {70, 70, 70}, {0, 0, 0}, g);
     int expected = 0;
-    for (int j = 0; j < 3; ++j) expected = std::max(expected, brute_force_steps(std::abs(g[j]), 10, 5, 1));
+    for (int j = 0; j < 3; ++j)
+      expected = std::max(expected, brute_force_steps(std::abs(g[j]), 10, 5, 1));
     CHECK(minimum_steps(s) == expected);
   }
   const Scene still = test::open_scene({-1, -1, -1}, {1, 1, 1}, {0, 0, 0}, {0, 0, 0});

@@ -1,8 +1,7 @@
 // The paper's qualitative findings (PAPER.md section 5) on scenes/paper_scene_one.json, with the
 // real planner and CBC. Every number compared comes from the runs themselves.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <map>
 

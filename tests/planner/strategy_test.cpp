@@ -1,11 +1,11 @@
-#include <catch2/catch.hpp>
+#include "planner/strategy.h"
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <map>
 
 #include "planner/planner.h"
-#include "planner/strategy.h"
 #include "test_support.h"
 
 using namespace uavrhc;
@@ -16,10 +16,9 @@ using test::run;
 
 std::pair<Scene, ObstacleSet> blocked_scene() {
   Scene s = test::open_scene({0, 0, 0}, {60, 60, 20}, {2, 2, 0}, {55, 52, 5});
-  const ObstacleSet o = test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(15, 15, -1),
-                                                         Eigen::Vector3d(30, 35, 21)),
-                                     Eigen::AlignedBox3d(Eigen::Vector3d(35, 30, -1),
-                                                         Eigen::Vector3d(50, 45, 12))});
+  const ObstacleSet o =
+      test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(15, 15, -1), Eigen::Vector3d(30, 35, 21)),
+                   Eigen::AlignedBox3d(Eigen::Vector3d(35, 30, -1), Eigen::Vector3d(50, 45, 12))});
   return {s, o};
 }
 

@@ -2,18 +2,16 @@
 
 // Scenes built in code for the planner tests (independent of the scene-file loader), and the
 // invariants every executed trajectory must satisfy.
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
-
 #include <random>
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 #include "planner/planner.h"
+#include "planner/scene.h"
 #include "planner/strategy.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 
 namespace uavrhc::test {
 
@@ -52,7 +50,8 @@ inline std::pair<Scene, ObstacleSet> random_scene(unsigned seed) {
     const Eigen::Vector3d lo(5 + 40 * u01(rng), 5 + 40 * u01(rng), -1.0);
     const Eigen::Vector3d size(4 + 12 * u01(rng), 4 + 12 * u01(rng), 6 + 16 * u01(rng));
     const Eigen::AlignedBox3d b(lo, lo + size);
-    if (b.exteriorDistance(s.mission.start.position) < 2.0 || b.exteriorDistance(s.mission.goal.position) < 2.0) {
+    if (b.exteriorDistance(s.mission.start.position) < 2.0 ||
+        b.exteriorDistance(s.mission.goal.position) < 2.0) {
       continue;
     }
     list.push_back(b);
@@ -71,7 +70,8 @@ inline void check_invariants(const Scene& s, const ObstacleSet& o, const RunResu
     CHECK(t[k].acceleration.lpNorm<Eigen::Infinity>() <= s.mission.vehicle.a_max + 1e-6);
     CHECK(s.world.map.exteriorDistance(t[k].position) <= 1e-6);
     if (k + 1 == t.size()) break;
-    const Eigen::Vector3d p = t[k].position + dt * t[k].velocity + 0.5 * dt * dt * t[k].acceleration;
+    const Eigen::Vector3d p =
+        t[k].position + dt * t[k].velocity + 0.5 * dt * dt * t[k].acceleration;
     const Eigen::Vector3d v = t[k].velocity + dt * t[k].acceleration;
     CHECK((p - t[k + 1].position).norm() < 1e-9);
     CHECK((v - t[k + 1].velocity).norm() < 1e-9);
@@ -94,8 +94,7 @@ inline void check_invariants(const Scene& s, const ObstacleSet& o, const RunResu
 }
 
 /// Runs one strategy with default options (N for fixed).
-inline RunResult run(const Scene& s, const ObstacleSet& o, const std::string& strategy,
-                     int n = 0) {
+inline RunResult run(const Scene& s, const ObstacleSet& o, const std::string& strategy, int n = 0) {
   return run_strategy({strategy, n}, s, o);
 }
 

@@ -22,12 +22,12 @@
 #include <string>
 #include <vector>
 
-#include "skip.h"
 #include "planner/planner.h"
+#include "planner/scene.h"
 #include "planner/strategy.h"
+#include "skip.h"
 #include "world/collision_check.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 
 using namespace uavrhc;
 namespace fs = std::filesystem;
@@ -181,8 +181,9 @@ SceneRuns plan_and_verify(const std::string& relative, Avoidance avoidance, doub
 void print_table(const std::string& relative, Avoidance avoidance, const SceneRuns& runs) {
   std::ostringstream s;
   s << "\n"
-    << relative << " (" << runs.scene.world.buildings.size() << " buildings), " << to_string(avoidance)
-    << " avoidance, time limit " << runs.scene.planner.time_limit_s << " s/solve\n";
+    << relative << " (" << runs.scene.world.buildings.size() << " buildings), "
+    << to_string(avoidance) << " avoidance, time limit " << runs.scene.planner.time_limit_s
+    << " s/solve\n";
   s << "  strategy   reached  M    solves at_limit  contacts(real) contacts(boxes)  "
        "min_clear_m  plan_s  verify_s\n";
   for (const Outcome& o : runs.outcomes) {
@@ -203,7 +204,8 @@ void print_table(const std::string& relative, Avoidance avoidance, const SceneRu
 void check_flown(const std::string& context, const Scene& scene, const Outcome& o) {
   INFO(context);
   REQUIRE(!o.result.trajectory.empty());
-  CHECK((o.result.trajectory.samples.front().position - scene.mission.start.position).norm() < 1e-9);
+  CHECK((o.result.trajectory.samples.front().position - scene.mission.start.position).norm() <
+        1e-9);
   double max_error = 0.0;
   CHECK(o.result.trajectory.first_dynamics_violation(1e-6, &max_error) == -1);
 }

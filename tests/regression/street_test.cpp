@@ -6,13 +6,13 @@
 #include <iostream>
 #include <string>
 
+#include "planner/city_generator.h"
 #include "planner/planner.h"
+#include "planner/scene.h"
 #include "planner/strategy.h"
 #include "skip.h"
-#include "planner/city_generator.h"
 #include "world/collision_check.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 
 using namespace uavrhc;
 namespace fs = std::filesystem;
@@ -35,8 +35,7 @@ void fly_and_verify(const std::string& name, Scene scene) {
   vo.radius = scene.mission.vehicle.radius;
   int flights = 0;
   for (const bool adaptive : {false, true}) {
-    const RunResult r =
-        run_strategy({adaptive ? "adaptive" : "fixed", 8}, scene, obstacles);
+    const RunResult r = run_strategy({adaptive ? "adaptive" : "fixed", 8}, scene, obstacles);
     const VerificationReport v = checker.verify(r.trajectory, vo);
     const std::string label = name + (adaptive ? ", adaptive" : ", fixed N = 8");
     std::cout << "  [" << label << "] reached " << r.reached

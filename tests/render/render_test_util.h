@@ -7,9 +7,9 @@
 #include <cmath>
 #include <cstdint>
 
+#include "planner/scene.h"
 #include "render/image.h"
 #include "world/mesh.h"
-#include "planner/scene.h"
 #include "world/trajectory.h"
 
 namespace uavrhc::test {

@@ -28,7 +28,8 @@ RenderRequest request_for(const uavrhc::Scene& scene, View view, int w = 800, in
   request.height = h;
   request.title = "Render test";
   request.paths.push_back(
-      {uavrhc::test::fly(scene.mission.start.position, scene.mission.goal.position), "Straight", std::nullopt});
+      {uavrhc::test::fly(scene.mission.start.position, scene.mission.goal.position), "Straight",
+       std::nullopt});
   return request;
 }
 
@@ -74,9 +75,10 @@ TEST_CASE("start, goal, path, building and background land where the camera says
   REQUIRE(image.width == 800);
   REQUIRE(image.height == 600);
 
-  CHECK(colour_distance(image, project(camera, scene.mission.start.position), uavrhc::start_color()) <=
-        kTol);
-  CHECK(colour_distance(image, project(camera, scene.mission.goal.position), uavrhc::goal_color()) <= kTol);
+  CHECK(colour_distance(image, project(camera, scene.mission.start.position),
+                        uavrhc::start_color()) <= kTol);
+  CHECK(colour_distance(image, project(camera, scene.mission.goal.position),
+                        uavrhc::goal_color()) <= kTol);
   const auto& samples = request.paths[0].trajectory.samples;
   const auto& mid = samples[samples.size() / 2].position;
   CHECK(colour_distance(image, project(camera, mid), uavrhc::path_palette(0)) <= kTol);

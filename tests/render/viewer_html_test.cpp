@@ -71,12 +71,14 @@ TEST_CASE("viewer_html embeds the scene, deterministically and self-contained",
           "[render][viewer]") {
   uavrhc::Scene scene = uavrhc::test::two_building_scene();
   // Vertices off the millimetre grid, to see the quantisation.
-  for (auto& v : scene.world.buildings[0].mesh.vertices) v += Eigen::Vector3d(0.00031, -0.00042, 0.0);
+  for (auto& v : scene.world.buildings[0].mesh.vertices)
+    v += Eigen::Vector3d(0.00031, -0.00042, 0.0);
   ViewerRequest request;
   request.world = &scene.world;
   request.mission = &scene.mission;
   request.paths.push_back(
-      {uavrhc::test::fly(scene.mission.start.position, scene.mission.goal.position), "Straight", std::nullopt});
+      {uavrhc::test::fly(scene.mission.start.position, scene.mission.goal.position), "Straight",
+       std::nullopt});
   uavrhc::TriangleMesh ground =
       uavrhc::box_mesh(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(100, 80, 0)));
   request.terrain = {ground};
@@ -155,8 +157,9 @@ TEST_CASE("viewer_html keeps labels inside their script and rejects bad requests
   request.world = &scene.world;
   request.mission = &scene.mission;
   const std::string plain = uavrhc::viewer_html(request);
-  request.paths.push_back({uavrhc::test::fly(scene.mission.start.position, scene.mission.goal.position),
-                           "</script><script>alert(1)</script>", std::nullopt});
+  request.paths.push_back(
+      {uavrhc::test::fly(scene.mission.start.position, scene.mission.goal.position),
+       "</script><script>alert(1)</script>", std::nullopt});
   request.title = "<b>title</b> {{DATA}}";
   const std::string html = uavrhc::viewer_html(request);
   CHECK(count(html, "</script>") == count(plain, "</script>"));

@@ -14,12 +14,12 @@
 #include <vector>
 
 #include "planner/planner.h"
+#include "planner/scene.h"
 #include "planner/strategy.h"
 #include "world/collision_check.h"
 #include "world/cover_measure.h"
 #include "world/error.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Eigen::AlignedBox3d;

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "planner/scene.h"
 #include "skip.h"
 #include "world/error.h"
-#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;

@@ -1,4 +1,3 @@
-#include "skip.h"
 #include "world/obstacle_boxes.h"
 
 #include <algorithm>
@@ -9,9 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "planner/scene.h"
+#include "skip.h"
 #include "world/error.h"
 #include "world/mesh.h"
-#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -238,8 +238,8 @@ TEST_CASE("box invariants on every shipped scene", "[world][boxes][scenes]") {
   const bool have_cities = fs::exists(fs::path(UAVRHC_SHARED_DATA_DIR) / "cities");
   if (!have_cities) uavrhc::test::note_partial("real city data absent: city scenes not loaded");
   const std::map<std::string, std::size_t> expected_buildings = {
-      {"fuerth.json", 111},         {"delft.json", 160},         {"denhaag.json", 844},
-      {"gazebo_block.json", 4},     {"fuerth_street.json", 111}, {"delft_street.json", 160},
+      {"fuerth.json", 111},        {"delft.json", 160},         {"denhaag.json", 844},
+      {"gazebo_block.json", 4},    {"fuerth_street.json", 111}, {"delft_street.json", 160},
       {"denhaag_street.json", 844}};
   int checked_cities = 0;
   for (const fs::path& file : files) {
@@ -251,16 +251,17 @@ TEST_CASE("box invariants on every shipped scene", "[world][boxes][scenes]") {
     if (city) {
       ++checked_cities;
       // Terrain entries (Den Haag's ground) are not buildings.
-      const auto buildings = std::count_if(scene.world.buildings.begin(), scene.world.buildings.end(),
-                                           [](const Building& b) { return !b.terrain; });
-      CHECK(static_cast<std::size_t>(buildings) ==
-            expected_buildings.at(file.filename().string()));
+      const auto buildings =
+          std::count_if(scene.world.buildings.begin(), scene.world.buildings.end(),
+                        [](const Building& b) { return !b.terrain; });
+      CHECK(static_cast<std::size_t>(buildings) == expected_buildings.at(file.filename().string()));
     }
     for (const Building& b : scene.world.buildings) {
       if (b.terrain) continue;
       INFO(b.name);
       const auto boxes = uavrhc::decompose_building(b.mesh, scene.world.obstacles);
-      REQUIRE(static_cast<int>(boxes.size()) <= std::max(1, scene.world.obstacles.boxes_per_building));
+      REQUIRE(static_cast<int>(boxes.size()) <=
+              std::max(1, scene.world.obstacles.boxes_per_building));
       require_covers(b.mesh, boxes);
     }
     const uavrhc::ObstacleSet set = uavrhc::extract_obstacles(scene);

@@ -1,11 +1,11 @@
+#include "planner/scene.h"
+
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <string>
 
-#include <catch2/catch.hpp>
-
 #include "world/error.h"
 #include "world/file_io.h"
-#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using uavrhc::Error;
@@ -79,29 +79,31 @@ TEST_CASE("scene errors name the file, the JSON pointer and what was expected",
   REQUIRE_THROWS_WITH(
       parse_scene(with(R"("limit_norm": "inf")", R"("limit_norm": "two")"), "s.json"),
       R"(s.json: /vehicle/limit_norm: expected one of "inf", "poly", got "two")");
-  REQUIRE_THROWS_WITH(parse_scene(with(R"("position": [5, 5, 0])", R"("position": [5, 5])"),
-                                  "s.json"),
-                      "s.json: /start/position: expected an array of 3 numbers [x, y, z], got [5,5]");
-  REQUIRE_THROWS_WITH(parse_scene(with(R"("start": {"position": [5, 5, 0], "velocity": [0, 0, 0]},)", ""),
-                                  "s.json"),
-                      "s.json: /start: missing (this field is required)");
-  REQUIRE_THROWS_WITH(parse_scene(with(R"("max": [100, 100, 50])", R"("max": [100, 100, -5])"),
-                                  "s.json"),
-                      Catch::StartsWith("s.json: /map: expected max > min on every axis"));
-  REQUIRE_THROWS_WITH(parse_scene(with(R"("box": {"min": [40, 40, 0], "max": [60, 60, 30]})",
-                                       R"("box": {"min": [40, 40, 0], "max": [60, 60, 30]}, "mesh": "a.obj")"),
-                                  "s.json"),
-                      Catch::StartsWith("s.json: /buildings/0: expected exactly one of"));
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("position": [5, 5, 0])", R"("position": [5, 5])"), "s.json"),
+      "s.json: /start/position: expected an array of 3 numbers [x, y, z], got [5,5]");
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("start": {"position": [5, 5, 0], "velocity": [0, 0, 0]},)", ""),
+                  "s.json"),
+      "s.json: /start: missing (this field is required)");
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("max": [100, 100, 50])", R"("max": [100, 100, -5])"), "s.json"),
+      Catch::StartsWith("s.json: /map: expected max > min on every axis"));
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("box": {"min": [40, 40, 0], "max": [60, 60, 30]})",
+                       R"("box": {"min": [40, 40, 0], "max": [60, 60, 30]}, "mesh": "a.obj")"),
+                  "s.json"),
+      Catch::StartsWith("s.json: /buildings/0: expected exactly one of"));
   REQUIRE_THROWS_WITH(parse_scene(with(R"("a": 1,)", R"("a": "1",)"), "s.json"),
                       R"(s.json: /planner/weights/a: expected a number in [0, 1e+06], got "1")");
   REQUIRE_THROWS_WITH(parse_scene("{\"map\": ", "s.json"),
                       Catch::StartsWith("s.json: not valid JSON"));
-  REQUIRE_THROWS_WITH(parse_scene(with(R"("dt": 1)", R"("dt": 1, "adaptive": {"w_dis": 0.5})"),
-                                  "s.json"),
-                      "s.json: /planner/adaptive: expected w_dis + w_obs = 1, got 0.5 + 0.4 = 0.9");
-  REQUIRE_THROWS_WITH(parse_scene(with(R"("dt": 1)", R"("dt": 1, "adaptive": {"n_min": 0})"),
-                                  "s.json"),
-                      Catch::StartsWith("s.json: /planner/adaptive/n_min: expected an integer in [1, 1000]"));
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("dt": 1)", R"("dt": 1, "adaptive": {"w_dis": 0.5})"), "s.json"),
+      "s.json: /planner/adaptive: expected w_dis + w_obs = 1, got 0.5 + 0.4 = 0.9");
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("dt": 1)", R"("dt": 1, "adaptive": {"n_min": 0})"), "s.json"),
+      Catch::StartsWith("s.json: /planner/adaptive/n_min: expected an integer in [1, 1000]"));
   CHECK(parse_scene(with(R"("dt": 1)", R"("dt": 1, "adaptive": {"n_min": 5})"), "s.json")
             .planner.adaptive.n_min == 5);
   REQUIRE_THROWS_WITH(uavrhc::load_scene("no/such/scene.json"),
@@ -126,8 +128,9 @@ TEST_CASE("a malformed regular expression is a scene error", "[world][scene][err
   const std::string text =
       with(R"({"name": "tower", "box": {"min": [40, 40, 0], "max": [60, 60, 30]}})",
            R"({"mesh": "m.obj", "include": "(unclosed"})");
-  REQUIRE_THROWS_WITH(parse_scene(text, "s.json"),
-                      Catch::StartsWith("s.json: /buildings/0/include: expected a regular expression"));
+  REQUIRE_THROWS_WITH(
+      parse_scene(text, "s.json"),
+      Catch::StartsWith("s.json: /buildings/0/include: expected a regular expression"));
 }
 
 TEST_CASE("issue 10 fields: terminal cost, rest, pre-flight limit, cost-to-go, n_max",
@@ -152,8 +155,9 @@ TEST_CASE("issue 10 fields: terminal cost, rest, pre-flight limit, cost-to-go, n
   CHECK(s.planner.cost_to_go.metric == uavrhc::CostToGoSettings::Metric::kLimits);
   CHECK(s.planner.cost_to_go.cell_m == 2.0);
   CHECK(s.planner.cost_to_go.candidates == 20);
-  REQUIRE_THROWS_WITH(parse_scene(with(R"("dt": 1)", R"("dt": 1, "terminal_cost": "ctg")"), "s.json"),
-                      R"(s.json: /planner/terminal_cost: expected one of "goal", "cost_to_go", got "ctg")");
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("dt": 1)", R"("dt": 1, "terminal_cost": "ctg")"), "s.json"),
+      R"(s.json: /planner/terminal_cost: expected one of "goal", "cost_to_go", got "ctg")");
   REQUIRE_THROWS_WITH(
       parse_scene(with(R"("dt": 1)", R"("dt": 1, "cost_to_go": {"cell_m": 0.01})"), "s.json"),
       Catch::StartsWith("s.json: /planner/cost_to_go/cell_m: expected 0 (automatic) or a cell"));

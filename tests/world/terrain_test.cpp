@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "planner/planner.h"
+#include "planner/scene.h"
 #include "planner/strategy.h"
 #include "world/collision_check.h"
 #include "world/footprint_cover.h"
 #include "world/obstacle_boxes.h"
-#include "planner/scene.h"
 
 namespace fs = std::filesystem;
 using Eigen::AlignedBox3d;

@@ -1,11 +1,11 @@
+#include "world/trajectory.h"
+
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <string>
 
-#include <catch2/catch.hpp>
-
 #include "world/error.h"
 #include "world/file_io.h"
-#include "world/trajectory.h"
 
 namespace fs = std::filesystem;
 
@@ -59,7 +59,8 @@ TEST_CASE("position_at follows the exact parabola", "[world][trajectory]") {
   CHECK(traj.position_at(0, 1.0).isApprox(traj.samples[1].position));
 }
 
-TEST_CASE("bad trajectory files name the row and what was expected", "[world][trajectory][errors]") {
+TEST_CASE("bad trajectory files name the row and what was expected",
+          "[world][trajectory][errors]") {
   const fs::path file = temp_file("bad.csv");
   const std::string header = "k,t,x,y,z,vx,vy,vz,ax,ay,az\n";
   uavrhc::write_file_atomically(file, "k,t,x,y\n0,0,0,0\n");
@@ -68,7 +69,8 @@ TEST_CASE("bad trajectory files name the row and what was expected", "[world][tr
   uavrhc::write_file_atomically(file, header + "0,0,0,0,0,0,0,0,1,0,0\n1,1,0.5,0,0,1,0,0\n");
   REQUIRE_THROWS_WITH(uavrhc::read_trajectory_csv(file),
                       Catch::Contains("line 3: expected 11 comma-separated columns"));
-  uavrhc::write_file_atomically(file, header + "0,0,0,0,0,0,0,0,1,0,0\n1,1,0.5,zero,0,1,0,0,0,0,0\n");
+  uavrhc::write_file_atomically(file,
+                                header + "0,0,0,0,0,0,0,0,1,0,0\n1,1,0.5,zero,0,1,0,0,0,0,0\n");
   REQUIRE_THROWS_WITH(uavrhc::read_trajectory_csv(file),
                       Catch::Contains("line 3: column 'y': expected a finite number, got 'zero'"));
   // Row 2 should be at x = 0.5 (a = 1 for 1 s from rest).
@@ -78,7 +80,8 @@ TEST_CASE("bad trajectory files name the row and what was expected", "[world][tr
   uavrhc::write_file_atomically(file, header + "0,0,0,0,0,0,0,0,0,0,0\n2,1,0,0,0,0,0,0,0,0,0\n");
   REQUIRE_THROWS_WITH(uavrhc::read_trajectory_csv(file), Catch::Contains("column 'k': expected 1"));
   uavrhc::write_file_atomically(file, header);
-  REQUIRE_THROWS_WITH(uavrhc::read_trajectory_csv(file), Catch::Contains("no rows after the header"));
+  REQUIRE_THROWS_WITH(uavrhc::read_trajectory_csv(file),
+                      Catch::Contains("no rows after the header"));
   // A valid file passes.
   uavrhc::write_file_atomically(file, header + "0,0,0,0,0,0,0,0,1,0,0\n1,1,0.5,0,0,1,0,0,0,0,0\n");
   CHECK(uavrhc::read_trajectory_csv(file).samples.size() == 2);

@@ -1,4 +1,4 @@
-#include "planner/receding_horizon.h"
+#include "planner/internal/receding_horizon.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "planner/cbc_solver.h"
+#include "planner/internal/cbc_solver.h"
 #include "planner/internal/terminal_target.h"
 #include "world/error.h"
 #include "world/file_io.h"
@@ -210,8 +210,7 @@ HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, con
   r.horizon = horizon;
   if (context.export_model_dir) {
     // The whole P(k, N), whichever way it is solved here.
-    const HorizonProblem whole(scene, obstacles, current, horizon, context.levers, nullptr,
-                               target);
+    const HorizonProblem whole(scene, obstacles, current, horizon, context.levers, nullptr, target);
     const std::string stem = "k" + std::to_string(k) + "_N" + std::to_string(horizon);
     write_file_atomically(*context.export_model_dir / (stem + ".lp"), whole.model().write_lp());
     write_file_atomically(*context.export_model_dir / (stem + ".mps"), whole.model().write_mps());
@@ -319,8 +318,8 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
     if (graph != nullptr) {
       target = terminal_target(*graph, scene, x, horizon, guess, previous_node);
     }
-    HorizonSolve solved = solve_horizon(scene, obstacles, x, k, horizon, guess, context,
-                                        target ? &*target : nullptr);
+    HorizonSolve solved =
+        solve_horizon(scene, obstacles, x, k, horizon, guess, context, target ? &*target : nullptr);
     Eigen::Vector3d u;
     int next_horizon = horizon;
     if (solved.plan) {
@@ -350,8 +349,7 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
       previous_k = k;
     } else if (solved.record.status == SolveStatus::kInfeasible) {
       run.solves.push_back(solved.record);
-      events.add("infeasible (N = " + std::to_string(horizon) +
-                     "): no plan avoids the obstacles",
+      events.add("infeasible (N = " + std::to_string(horizon) + "): no plan avoids the obstacles",
                  k);
       break;
     } else {

@@ -1,5 +1,5 @@
 // The CBC implementation of MilpSolver: in a worker process (the default) or in this one.
-#include "planner/cbc_solver.h"
+#include "planner/internal/cbc_solver.h"
 
 #include <unistd.h>
 

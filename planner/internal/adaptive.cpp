@@ -1,4 +1,4 @@
-#include "planner/adaptive.h"
+#include "planner/internal/adaptive.h"
 
 #include <algorithm>
 #include <cmath>
@@ -41,7 +41,8 @@ FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_
                         scene.mission.vehicle, scene.planner.dt, horizon);
     }
     context.time_limit_s = std::max(0.0, budget - spent);
-    HorizonSolve solved = solve_horizon(scene, obstacles, scene.mission.start, 0, horizon, guess, context);
+    HorizonSolve solved =
+        solve_horizon(scene, obstacles, scene.mission.start, 0, horizon, guess, context);
     spent += solved.record.solve_s;
     solved.record.preflight = true;
     solves.push_back(solved.record);
@@ -53,8 +54,8 @@ FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_
       out.reason = solved.record.status == SolveStatus::kInfeasible
                        ? "infeasible at k = 0 (N = " + std::to_string(horizon) +
                              "): no plan avoids the obstacles"
-                       : to_string(solved.record.status) + " in the M* solve at N = " +
-                             std::to_string(horizon);
+                       : to_string(solved.record.status) +
+                             " in the M* solve at N = " + std::to_string(horizon);
       return out;
     }
     if (const auto arrival = plan_arrival(*solved.plan, scene)) {

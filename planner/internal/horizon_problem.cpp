@@ -1,4 +1,4 @@
-#include "planner/horizon_problem.h"
+#include "planner/internal/horizon_problem.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "planner/limit_polytope.h"
+#include "planner/internal/limit_polytope.h"
 #include "world/error.h"
 
 namespace uavrhc {
@@ -62,8 +62,8 @@ std::optional<Eigen::AlignedBox3d> box_union(const Eigen::AlignedBox3d& a,
   if (b.contains(a)) return b;
   int differ = -1;
   for (int j = 0; j < 3; ++j) {
-    const bool same = std::abs(a.min()[j] - b.min()[j]) <= kTol &&
-                      std::abs(a.max()[j] - b.max()[j]) <= kTol;
+    const bool same =
+        std::abs(a.min()[j] - b.min()[j]) <= kTol && std::abs(a.max()[j] - b.max()[j]) <= kTol;
     if (same) continue;
     if (differ >= 0) return std::nullopt;
     differ = j;
@@ -294,10 +294,10 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
     const double p_weight = target != nullptr ? 0.0 : weight;
     const bool rest = i == n && terminal_rest(scene);
     for (int j = 0; j < 3; ++j) {
-      const double lo =
-          optimised ? std::max(scene.world.map.min()[j], r.min()[j] - kGeomTol) : scene.world.map.min()[j];
-      const double hi =
-          optimised ? std::min(scene.world.map.max()[j], r.max()[j] + kGeomTol) : scene.world.map.max()[j];
+      const double lo = optimised ? std::max(scene.world.map.min()[j], r.min()[j] - kGeomTol)
+                                  : scene.world.map.min()[j];
+      const double hi = optimised ? std::min(scene.world.map.max()[j], r.max()[j] + kGeomTol)
+                                  : scene.world.map.max()[j];
       const double floor = j == 2 ? std::min(std::max(lo, floor_z), hi) : lo;
       p_q_[3 * (i - 1) + j] =
           add_quantity(idx("p", kAxis[j], i), floor, hi, scene.mission.goal.position[j], p_weight);
@@ -318,16 +318,16 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < 3; ++j) {
       if (i == 0) {
-        add_row(idx("dp", kAxis[j], i), {{p(1, j), 1.0}, {u(0, j), -h2}}, {},
-                MilpModel::Sense::kEq, current.position[j] + dt * current.velocity[j]);
-        add_row(idx("dv", kAxis[j], i), {{v(1, j), 1.0}, {u(0, j), -dt}}, {},
-                MilpModel::Sense::kEq, current.velocity[j]);
+        add_row(idx("dp", kAxis[j], i), {{p(1, j), 1.0}, {u(0, j), -h2}}, {}, MilpModel::Sense::kEq,
+                current.position[j] + dt * current.velocity[j]);
+        add_row(idx("dv", kAxis[j], i), {{v(1, j), 1.0}, {u(0, j), -dt}}, {}, MilpModel::Sense::kEq,
+                current.velocity[j]);
       } else {
         add_row(idx("dp", kAxis[j], i),
                 {{p(i + 1, j), 1.0}, {p(i, j), -1.0}, {v(i, j), -dt}, {u(i, j), -h2}}, {},
                 MilpModel::Sense::kEq, 0.0);
-        add_row(idx("dv", kAxis[j], i), {{v(i + 1, j), 1.0}, {v(i, j), -1.0}, {u(i, j), -dt}},
-                {}, MilpModel::Sense::kEq, 0.0);
+        add_row(idx("dv", kAxis[j], i), {{v(i + 1, j), 1.0}, {v(i, j), -1.0}, {u(i, j), -dt}}, {},
+                MilpModel::Sense::kEq, 0.0);
       }
     }
   }
@@ -417,8 +417,7 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
             model_.add_row(row, {b}, {-big_m}, MilpModel::Sense::kLe,
                            sign * bound - sign * current.position[j]);
           } else {
-            add_row(row, {{p(step, j), sign}}, {{b, -big_m}}, MilpModel::Sense::kLe,
-                    sign * bound);
+            add_row(row, {{p(step, j), sign}}, {{b, -big_m}}, MilpModel::Sense::kLe, sign * bound);
           }
         }
       }
@@ -462,15 +461,14 @@ void HorizonProblem::add_terminal_tie(const Scene& scene,
   // Every position's estimate includes the node's cost-to-go: n - 1 stages and the terminal.
   const double node_weight = w.a * (n - 1) + w.c;
   for (std::size_t q = 0; q < nodes; ++q) {
-    node_columns_.push_back(
-        model_.add_binary("l_" + std::to_string(q), node_weight * t.costs[q]));
+    node_columns_.push_back(model_.add_binary("l_" + std::to_string(q), node_weight * t.costs[q]));
   }
   model_.add_row("l_sum", node_columns_, std::vector<double>(nodes, 1.0), MilpModel::Sense::kEq,
                  1.0);
   // d_i >= normal . (p_i - sum_q l_q node_q) for every normal: d_i >= metric(p_i - node).
   for (int i = 1; i <= n; ++i) {
-    const int d = model_.add_column("d_" + std::to_string(i), 0.0, MilpModel::kInf,
-                                    i < n ? w.a : w.c);
+    const int d =
+        model_.add_column("d_" + std::to_string(i), 0.0, MilpModel::kInf, i < n ? w.a : w.c);
     for (std::size_t f = 0; f < t.normals.size(); ++f) {
       const Eigen::Vector3d& nf = t.normals[f];
       std::vector<std::pair<int, double>> qs, cols;
@@ -482,8 +480,8 @@ void HorizonProblem::add_terminal_tie(const Scene& scene,
         if (c != 0.0) cols.emplace_back(node_columns_[q], -c);
       }
       cols.emplace_back(d, -1.0);
-      add_row("d_" + std::to_string(i) + "_" + std::to_string(f), qs, cols,
-              MilpModel::Sense::kLe, 0.0);
+      add_row("d_" + std::to_string(i) + "_" + std::to_string(f), qs, cols, MilpModel::Sense::kLe,
+              0.0);
     }
   }
   // Visibility: p_N and the chosen node outside one face of every box.
@@ -530,7 +528,8 @@ void HorizonProblem::add_terminal_tie(const Scene& scene,
       } else {
         pq.lower = std::max(pq.lower, box.max()[j]);
       }
-      for (int q : bad_nodes(f)) model_.column(node_columns_[static_cast<std::size_t>(q)]).upper = 0.0;
+      for (int q : bad_nodes(f))
+        model_.column(node_columns_[static_cast<std::size_t>(q)]).upper = 0.0;
       visibility_.push_back(bs);
       continue;
     }

@@ -1,11 +1,10 @@
-#include "planner/limit_polytope.h"
+#include "planner/internal/limit_polytope.h"
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <string>
-
-#include <Eigen/Dense>
 
 #include "world/error.h"
 

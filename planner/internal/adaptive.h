@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "planner/horizon_problem.h"
+#include "planner/internal/horizon_problem.h"
+#include "planner/internal/receding_horizon.h"
 #include "planner/planner.h"
-#include "planner/receding_horizon.h"
 
 namespace uavrhc {
 
@@ -18,9 +18,9 @@ int reference_horizon(const Scene& scene, int obstacle_count);
 struct FullPlan {
   std::optional<HorizonPlan> plan;  ///< the reaching plan, when found
   std::optional<int> m_star;
-  int horizon = 0;                  ///< N of the solve that produced `plan`
-  std::string reason;               ///< why there is no plan
-  bool proven = false;              ///< every solve proven optimal (or infeasible)
+  int horizon = 0;      ///< N of the solve that produced `plan`
+  std::string reason;   ///< why there is no plan
+  bool proven = false;  ///< every solve proven optimal (or infeasible)
 };
 
 /// Finds the plan the paper gets from Algorithm 1 with N_0. Since the cost of P(0, N) on the

@@ -9,8 +9,8 @@
 
 #include "planner/milp_model.h"
 #include "planner/planner_types.h"
-#include "world/obstacle_boxes.h"
 #include "planner/scene.h"
+#include "world/obstacle_boxes.h"
 
 namespace uavrhc {
 

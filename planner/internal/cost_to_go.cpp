@@ -1,4 +1,4 @@
-#include "planner/cost_to_go.h"
+#include "planner/internal/cost_to_go.h"
 
 #include <algorithm>
 #include <array>

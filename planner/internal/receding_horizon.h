@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "planner/cost_to_go.h"
-#include "planner/horizon_problem.h"
+#include "planner/internal/cost_to_go.h"
+#include "planner/internal/horizon_problem.h"
 #include "planner/planner.h"
 
 namespace uavrhc {
