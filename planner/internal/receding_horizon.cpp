@@ -83,10 +83,10 @@ MilpSolution solve_once(const Scene& scene, const HorizonProblem& problem,
   if (optimised && lv.mip_start && !guess.empty()) options.mip_start = problem.mip_start(guess);
   options.extra_arguments = cbc_arguments(lv, optimised, !options.mip_start.empty());
   MilpSolution solution = solve_with_cbc(problem.model(), options);
-  if (!options.mip_start.empty() &&
-      (solution.status == SolveStatus::kInfeasible || solution.status == SolveStatus::kError)) {
+  if (!options.mip_start.empty() && solution.status == SolveStatus::kInfeasible) {
     // Measured: CBC 2.10.8 can report "infeasible" for a feasible model when handed a MIP
-    // start it cannot complete. Only a cold solve is trusted with that verdict.
+    // start it cannot complete. Only a cold solve is trusted with that verdict. A solver
+    // failure (kError: the worker crashed) is not retried: the run reports it.
     const double first_s = solution.solve_s, first_cpu_s = solution.cpu_s;
     options.mip_start.clear();
     options.extra_arguments = cbc_arguments(lv, optimised, false);

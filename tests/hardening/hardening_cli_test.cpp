@@ -199,11 +199,16 @@ TEST_CASE("run: a solver worker killed during a solve is a solver failure, exit 
   CHECK_THAT(first.err, Contains("solver failure") && Contains("killed by signal 9"));
   // N = 4: past the pre-flight (3 solves), a solve in flight fails (the run falls back and
   // may even arrive: still exit 1, and steps.csv shows the error).
-  ::setenv("UAVRHC_SOLVER_WORKER_TEST_KILL_AT", "4", 1);
-  const CliResult later = run_cli(args + (scratch() / "worker_killed_4").string());
-  ::unsetenv("UAVRHC_SOLVER_WORKER_TEST_KILL_AT");
-  CHECK(later.status == 1);
-  CHECK_THAT(later.err, Contains("solver failure") && Contains("status error"));
-  const std::string steps = uavrhc::read_file(scratch() / "worker_killed_4" / "steps.csv");
-  CHECK_THAT(steps, Contains(",error,"));
+  // N = 6: a solve with a MIP start (the shifted plan) fails: not retried cold, reported.
+  for (const char* n : {"4", "6"}) {
+    CAPTURE(n);
+    ::setenv("UAVRHC_SOLVER_WORKER_TEST_KILL_AT", n, 1);
+    const std::string folder = std::string("worker_killed_") + n;
+    const CliResult later = run_cli(args + (scratch() / folder).string());
+    ::unsetenv("UAVRHC_SOLVER_WORKER_TEST_KILL_AT");
+    CHECK(later.status == 1);
+    CHECK_THAT(later.err, Contains("solver failure") && Contains("status error"));
+    const std::string steps = uavrhc::read_file(scratch() / folder / "steps.csv");
+    CHECK_THAT(steps, Contains(",error,"));
+  }
 }
