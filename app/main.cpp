@@ -22,6 +22,7 @@
 #include "planner/planner.h"
 #include "planner/scene.h"
 #include "planner/strategy.h"
+#include "render/scene_view.h"
 #include "world/collision_check.h"
 #include "world/cover_measure.h"
 #include "world/error.h"
@@ -540,7 +541,7 @@ int main(int argc, char** argv) {
   render->add_option("SCENE", scene_file, "scene file (JSON)")->required();
   render->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
   render->add_option("--view", view, "iso | top | front | side")
-      ->check(CLI::IsMember({"iso", "top", "front", "side"}));
+      ->check(CLI::IsMember(names_of(kViewNames)));
   render->add_option("--size", size, "WIDTHxHEIGHT");
   render->add_option("--out", out, "PNG file (default output/<scene>/<view>.png)");
   render->add_flag("--boxes", show_boxes, "draw the planner's boxes as wireframes");

@@ -23,26 +23,11 @@ using render_detail::rgba;
 using render_detail::Rgba;
 using render_detail::VAlign;
 
-std::string to_string(View view) {
-  switch (view) {
-    case View::kIso:
-      return "iso";
-    case View::kTop:
-      return "top";
-    case View::kFront:
-      return "front";
-    case View::kSide:
-      return "side";
-  }
-  return "?";
-}
-
 View parse_view(const std::string& name) {
-  if (name == "iso") return View::kIso;
-  if (name == "top") return View::kTop;
-  if (name == "front") return View::kFront;
-  if (name == "side") return View::kSide;
-  throw Error(fmt::format("view \"{}\": expected one of iso, top, front, side", name));
+  if (const auto view = value_named(kViewNames, name)) return *view;
+  std::string names;
+  for (const auto& [v, n] : kViewNames) names += (names.empty() ? "" : ", ") + std::string(n);
+  throw Error(fmt::format("view \"{}\": expected one of {}", name, names));
 }
 
 Rgb path_palette(int index) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "render/image.h"
+#include "world/enum_names.h"
 #include "world/mission.h"
 #include "world/obstacle_boxes.h"
 #include "world/trajectory.h"
@@ -25,8 +26,10 @@ enum class View {
   kFront,  ///< orthographic, East (right) - Altitude (up), looking north
   kSide,   ///< orthographic, North (right) - Altitude (up), looking west
 };
+inline constexpr EnumName<View> kViewNames[] = {
+    {View::kIso, "iso"}, {View::kTop, "top"}, {View::kFront, "front"}, {View::kSide, "side"}};
 
-std::string to_string(View view);
+inline std::string to_string(View view) { return name_of(kViewNames, view); }
 /// Parses "iso", "top", "front" or "side". @throws Error naming the value and the choices.
 View parse_view(const std::string& name);
 
