@@ -233,19 +233,33 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
     throw Error("horizon problem: expected a horizon N >= 1, got " + std::to_string(horizon));
   }
   const PlannerSettings& ps = scene.planner;
-  const Vehicle& veh = scene.mission.vehicle;
-  const double dt = ps.dt;
   const bool optimised = ps.formulation == Formulation::kOptimised;
-  const bool prune = optimised && levers.reach_pruning;
-  const bool remove_faces = optimised && levers.face_removal;
-  const bool tight_m = optimised && levers.tight_big_m;
+  Shape shape;
+  shape.optimised = optimised;
+  shape.prune = optimised && levers.reach_pruning;
+  shape.remove_faces = optimised && levers.face_removal;
+  shape.tight_m = optimised && levers.tight_big_m;
   segments_ = ps.avoidance == Avoidance::kSegments;
-  const int n = horizon;
+  split_ = optimised && levers.split_variables;
   boxes_ = avoidance_boxes(scene, obstacles, levers);
+  shape.floor_z = target != nullptr ? target->floor_z : -std::numeric_limits<double>::infinity();
+  shape.reach = floored_reach(scene, current, horizon, shape.floor_z);
 
-  auto reach = reachable_boxes(current, n, veh, dt, scene.world.map);
-  const double floor_z =
-      target != nullptr ? target->floor_z : -std::numeric_limits<double>::infinity();
+  add_quantities(scene, shape);
+  add_dynamics(ps.dt);
+  if (scene.mission.vehicle.limit_norm == LimitNorm::kPoly) add_poly_limits(scene.mission.vehicle);
+  add_avoidance(shape, only);
+  if (target != nullptr) {
+    add_terminal_tie(scene, shape.reach, only, shape.remove_faces, shape.tight_m);
+  }
+  set_column_bounds();
+}
+
+std::vector<Eigen::AlignedBox3d> HorizonProblem::floored_reach(const Scene& scene,
+                                                               const State& current, int n,
+                                                               double floor_z) {
+  auto reach =
+      reachable_boxes(current, n, scene.mission.vehicle, scene.planner.dt, scene.world.map);
   if (floor_z > scene.world.map.min().z()) {
     // The ground floor: positions at steps 1..N stay above it (terminal_target keeps it below
     // the vehicle, its guess, the goal and the highest reachable altitude of every step).
@@ -254,31 +268,40 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
       r.min().z() = std::min(std::max(r.min().z(), floor_z), r.max().z());
     }
   }
-  const CostWeights& w = ps.weights;
-  split_ = optimised && levers.split_variables;
-  // Every state and input component x with a cost weight |x - target|: with split variables
-  // x = target + x+ - x- (x+, x- >= 0, the cost on both, no rows); otherwise a column x and
-  // an epigraph slack s >= |x - target| (two rows), as a modelling language writes it.
-  auto add_quantity = [&](const std::string& name, double lo, double hi, double target,
-                          double weight) {
-    Quantity q;
-    q.lower = lo;
-    q.upper = hi;
-    if (split_) {
-      q.offset = target;
-      q.plus = model_.add_column(name + "_pos", 0.0, 0.0, weight);
-      q.minus = model_.add_column(name + "_neg", 0.0, 0.0, weight);
-    } else {
-      q.plus = model_.add_column(name, lo, hi);
-      const int slack = model_.add_column("s" + name, 0.0, MilpModel::kInf, weight);
-      model_.add_row("s" + name + "_lo", {q.plus, slack}, {1.0, -1.0}, MilpModel::Sense::kLe,
-                     target);
-      model_.add_row("s" + name + "_hi", {q.plus, slack}, {1.0, 1.0}, MilpModel::Sense::kGe,
-                     target);
-    }
-    quantities_.push_back(q);
-    return static_cast<int>(quantities_.size()) - 1;
-  };
+  return reach;
+}
+
+// Every state and input component x with a cost weight |x - target|: with split variables
+// x = target + x+ - x- (x+, x- >= 0, the cost on both, no rows); otherwise a column x and
+// an epigraph slack s >= |x - target| (two rows), as a modelling language writes it.
+int HorizonProblem::add_quantity(const std::string& name, double lo, double hi, double target,
+                                 double weight) {
+  Quantity q;
+  q.lower = lo;
+  q.upper = hi;
+  if (split_) {
+    q.offset = target;
+    q.plus = model_.add_column(name + "_pos", 0.0, 0.0, weight);
+    q.minus = model_.add_column(name + "_neg", 0.0, 0.0, weight);
+  } else {
+    q.plus = model_.add_column(name, lo, hi);
+    const int slack = model_.add_column("s" + name, 0.0, MilpModel::kInf, weight);
+    model_.add_row("s" + name + "_lo", {q.plus, slack}, {1.0, -1.0}, MilpModel::Sense::kLe, target);
+    model_.add_row("s" + name + "_hi", {q.plus, slack}, {1.0, 1.0}, MilpModel::Sense::kGe, target);
+  }
+  quantities_.push_back(q);
+  return static_cast<int>(quantities_.size()) - 1;
+}
+
+// Positions and velocities at steps 1..N (within the reachable boxes, above the floor; at rest
+// at N with terminal_rest) and inputs at 0..N-1, with their cost weights.
+void HorizonProblem::add_quantities(const Scene& scene, const Shape& shape) {
+  const Vehicle& veh = scene.mission.vehicle;
+  const CostWeights& w = scene.planner.weights;
+  const auto& reach = shape.reach;
+  const bool optimised = shape.optimised;
+  const double floor_z = shape.floor_z;
+  const int n = horizon_;
   p_q_.resize(3 * static_cast<std::size_t>(n));
   v_q_.resize(3 * static_cast<std::size_t>(n));
   u_q_.resize(3 * static_cast<std::size_t>(n));
@@ -291,7 +314,7 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
     const auto& r = reach[static_cast<std::size_t>(i)];
     const double weight = i < n ? w.a : w.c;
     // With the terminal tie the positions are charged through it (add_terminal_tie).
-    const double p_weight = target != nullptr ? 0.0 : weight;
+    const double p_weight = target_ != nullptr ? 0.0 : weight;
     const bool rest = i == n && terminal_rest(scene);
     for (int j = 0; j < 3; ++j) {
       const double lo = optimised ? std::max(scene.world.map.min()[j], r.min()[j] - kGeomTol)
@@ -309,11 +332,15 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
           add_quantity(idx("v", kAxis[j], i), v_lo, v_hi, scene.mission.goal.velocity[j], weight);
     }
   }
+}
+
+// Dynamics: x[i+1] = A x[i] + B u[i]; x[0] is a constant.
+void HorizonProblem::add_dynamics(double dt) {
+  const int n = horizon_;
+  const State& current = current_;
   auto p = [&](int i, int j) { return p_q_[3 * (i - 1) + j]; };
   auto v = [&](int i, int j) { return v_q_[3 * (i - 1) + j]; };
   auto u = [&](int i, int j) { return u_q_[3 * i + j]; };
-
-  // Dynamics: x[i+1] = A x[i] + B u[i]; x[0] is a constant.
   const double h2 = 0.5 * dt * dt;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < 3; ++j) {
@@ -331,27 +358,40 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
       }
     }
   }
+}
 
-  // The `poly` limits: n . v <= scale * v_max, n . a <= scale * a_max.
-  if (veh.limit_norm == LimitNorm::kPoly) {
-    const LimitPolytope& poly = limit_polytope(veh.poly_facets);
-    for (std::size_t f = 0; f < poly.normals.size(); ++f) {
-      const Eigen::Vector3d& d = poly.normals[f];
-      for (int i = 0; i < n; ++i) {
-        std::vector<std::pair<int, double>> vt, ut;
-        for (int j = 0; j < 3; ++j) {
-          if (std::abs(d[j]) < 1e-15) continue;
-          vt.emplace_back(v(i + 1, j), d[j]);
-          ut.emplace_back(u(i, j), d[j]);
-        }
-        const std::string tag = std::to_string(i) + "_" + std::to_string(f);
-        add_row("lv_" + tag, vt, {}, MilpModel::Sense::kLe, poly.scale * veh.v_max);
-        add_row("la_" + tag, ut, {}, MilpModel::Sense::kLe, poly.scale * veh.a_max);
+// The `poly` limits: n . v <= scale * v_max, n . a <= scale * a_max.
+void HorizonProblem::add_poly_limits(const Vehicle& veh) {
+  const int n = horizon_;
+  auto v = [&](int i, int j) { return v_q_[3 * (i - 1) + j]; };
+  auto u = [&](int i, int j) { return u_q_[3 * i + j]; };
+  const LimitPolytope& poly = limit_polytope(veh.poly_facets);
+  for (std::size_t f = 0; f < poly.normals.size(); ++f) {
+    const Eigen::Vector3d& d = poly.normals[f];
+    for (int i = 0; i < n; ++i) {
+      std::vector<std::pair<int, double>> vt, ut;
+      for (int j = 0; j < 3; ++j) {
+        if (std::abs(d[j]) < 1e-15) continue;
+        vt.emplace_back(v(i + 1, j), d[j]);
+        ut.emplace_back(u(i, j), d[j]);
       }
+      const std::string tag = std::to_string(i) + "_" + std::to_string(f);
+      add_row("lv_" + tag, vt, {}, MilpModel::Sense::kLe, poly.scale * veh.v_max);
+      add_row("la_" + tag, ut, {}, MilpModel::Sense::kLe, poly.scale * veh.a_max);
     }
   }
+}
 
-  // Obstacle avoidance.
+// Obstacle avoidance: per (box, step) in reach, its usable faces; one face is a bound, more
+// are binaries with big-M rows (deferred when `only` leaves the pair out).
+void HorizonProblem::add_avoidance(const Shape& shape, const PairSet* only) {
+  const int n = horizon_;
+  const State& current = current_;
+  const auto& reach = shape.reach;
+  const bool optimised = shape.optimised, prune = shape.prune;
+  const bool remove_faces = shape.remove_faces, tight_m = shape.tight_m;
+  const double floor_z = shape.floor_z;
+  auto p = [&](int i, int j) { return p_q_[3 * (i - 1) + j]; };
   std::vector<bool> used(boxes_.size(), false);
   for (std::size_t o = 0; o < boxes_.size(); ++o) {
     const Eigen::AlignedBox3d& box = boxes_[o];
@@ -427,9 +467,10 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
     }
   }
   obstacles_used_ = static_cast<int>(std::count(used.begin(), used.end(), true));
-  if (target != nullptr) add_terminal_tie(scene, reach, only, remove_faces, tight_m);
+}
 
-  // The ranges are final (one-face boxes tighten positions): set the columns' bounds.
+// The ranges are final (one-face boxes tighten positions): set the columns' bounds.
+void HorizonProblem::set_column_bounds() {
   for (const Quantity& q : quantities_) {
     if (split_) {
       // x in [lo, hi] for x = t + x+ - x-: x+ in [(lo - t)+, (hi - t)+], x- in

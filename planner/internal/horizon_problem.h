@@ -154,6 +154,23 @@ class HorizonProblem {
     double lower = 0.0;
     double upper = 0.0;
   };
+  // What the constructor's stages share.
+  struct Shape {
+    bool optimised = true;
+    bool prune = true;
+    bool remove_faces = true;
+    bool tight_m = true;
+    double floor_z = 0.0;
+    std::vector<Eigen::AlignedBox3d> reach;  // steps 0..N
+  };
+  static std::vector<Eigen::AlignedBox3d> floored_reach(const Scene& scene, const State& current,
+                                                        int n, double floor_z);
+  int add_quantity(const std::string& name, double lo, double hi, double target, double weight);
+  void add_quantities(const Scene& scene, const Shape& shape);
+  void add_dynamics(double dt);
+  void add_poly_limits(const Vehicle& veh);
+  void add_avoidance(const Shape& shape, const PairSet* only);
+  void set_column_bounds();
   // Adds sum coef * quantity + sum coef * column (sense) rhs.
   void add_row(const std::string& name, const std::vector<std::pair<int, double>>& quantities,
                const std::vector<std::pair<int, double>>& columns, MilpModel::Sense sense,

@@ -57,11 +57,15 @@ uavrhc::MilpModel knapsack(std::uint32_t seed, int items = 40, int rows = 4) {
   return m;
 }
 
-// The solutions' bytes (status, objective, values) of `count` models from `first`.
+// The solutions' bytes (status, objective, values) of `count` models from `first`. No wall-clock
+// limit that matters (an hour): a solve stopped by the clock under a sanitizer and a loaded
+// machine would differ for a reason that is not shared state (ctest's timeout bounds a hang).
 std::string solve_all(uavrhc::MilpSolver& solver, std::uint32_t first, int count) {
   std::string out;
+  uavrhc::SolveOptions options;
+  options.time_limit_s = 3600.0;
   for (int i = 0; i < count; ++i) {
-    const uavrhc::MilpSolution s = solver.solve(knapsack(first + i), uavrhc::SolveOptions{});
+    const uavrhc::MilpSolution s = solver.solve(knapsack(first + i), options);
     const int status = static_cast<int>(s.status);
     out.append(reinterpret_cast<const char*>(&status), sizeof status);
     out.append(reinterpret_cast<const char*>(&s.objective), sizeof s.objective);
