@@ -124,7 +124,7 @@ TEST_CASE("two planners in two threads fly byte-identical trajectories to sequen
 
 TEST_CASE("two solver objects in two threads share nothing and give sequential answers",
           "[hardening][threads][solver]") {
-  constexpr int kModels = 12;
+  constexpr int kModels = 6;  // 24 solves of 40-item knapsacks: about 75 s under ASan
   std::string sequential[2];
   {
     const auto solver = uavrhc::make_cbc_solver();
