@@ -57,6 +57,8 @@ uavrhc::MilpModel knapsack(std::uint32_t seed, int items = 40, int rows = 4) {
   return m;
 }
 
+constexpr int kItems = 24;  // small enough to stay quick under TSan, hard enough to branch
+
 // The solutions' bytes (status, objective, values) of `count` models from `first`. No wall-clock
 // limit that matters (an hour): a solve stopped by the clock under a sanitizer and a loaded
 // machine would differ for a reason that is not shared state (ctest's timeout bounds a hang).
@@ -65,7 +67,7 @@ std::string solve_all(uavrhc::MilpSolver& solver, std::uint32_t first, int count
   uavrhc::SolveOptions options;
   options.time_limit_s = 3600.0;
   for (int i = 0; i < count; ++i) {
-    const uavrhc::MilpSolution s = solver.solve(knapsack(first + i), options);
+    const uavrhc::MilpSolution s = solver.solve(knapsack(first + i, kItems, 3), options);
     const int status = static_cast<int>(s.status);
     out.append(reinterpret_cast<const char*>(&status), sizeof status);
     out.append(reinterpret_cast<const char*>(&s.objective), sizeof s.objective);
@@ -124,7 +126,7 @@ TEST_CASE("two planners in two threads fly byte-identical trajectories to sequen
 
 TEST_CASE("two solver objects in two threads share nothing and give sequential answers",
           "[hardening][threads][solver]") {
-  constexpr int kModels = 6;  // 24 solves of 40-item knapsacks: about 75 s under ASan
+  constexpr int kModels = 6;
   std::string sequential[2];
   {
     const auto solver = uavrhc::make_cbc_solver();
@@ -132,7 +134,7 @@ TEST_CASE("two solver objects in two threads share nothing and give sequential a
     sequential[1] = solve_all(*solver, 200, kModels);
   }
   REQUIRE(sequential[0] != sequential[1]);
-  REQUIRE(sequential[0].size() > kModels * 40 * sizeof(double));  // every model had a solution
+  REQUIRE(sequential[0].size() > kModels * kItems * sizeof(double));  // every model had a solution
 
   std::unique_ptr<uavrhc::MilpSolver> solvers[2] = {uavrhc::make_cbc_solver(),
                                                     uavrhc::make_cbc_solver()};
