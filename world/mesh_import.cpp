@@ -244,6 +244,26 @@ void check_ascii_ply(const std::filesystem::path& path, const std::string& heade
 
 // Chooses the reader without exceptions for control flow: a glTF file is validated whole by
 // the glTF reader, which says whether it decodes the file itself or assimp must.
+// assimp 5.2's COLLADA reader dereferences a null pointer for a data array without a `count`
+// attribute (found by assimp_fuzz: `<float_array id="a" cound="9">`): every array start tag
+// must carry one.
+void check_collada_arrays(const std::filesystem::path& path) {
+  const std::string text = read_binary(path);
+  static const std::regex kArray(R"(<(float|int|bool|Name|IDREF|SIDREF|token)_array\b[^>]*>)");
+  static const std::regex kCount(R"(\scount\s*=\s*["'][0-9]+["'])");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), kArray);
+       it != std::sregex_iterator(); ++it) {
+    if (!std::regex_search(it->str(), kCount)) {
+      const std::size_t line = 1 + static_cast<std::size_t>(std::count(
+                                       text.begin(), text.begin() + it->position(), '\n'));
+      throw Error(
+          fmt::format("{}: line {}: COLLADA <{}_array> without a count attribute: "
+                      "expected count=\"N\"",
+                      path.string(), line, (*it)[1].str()));
+    }
+  }
+}
+
 FileContent read_content(const std::filesystem::path& path) {
   const std::string ext = lower_extension(path);
   if (ext == ".ply") {
@@ -260,6 +280,7 @@ FileContent read_content(const std::filesystem::path& path) {
     }
     check_ascii_ply(path, head.substr(0, end));
   }
+  if (ext == ".dae") check_collada_arrays(path);
   if (ext == ".gltf" || ext == ".glb") {
     const internal::GltfFile gltf = internal::GltfFile::open(path);
     if (gltf.route() == internal::GltfRoute::kOwnReader) return gltf.read_parts();

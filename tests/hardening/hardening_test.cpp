@@ -577,3 +577,24 @@ TEST_CASE("fuzz finding: a PLY face shorter than its count is an error, not an a
                     Contains("index 7 is not below the 3 vertices"));
   CHECK(import(write("ok.ply", header + "3 0 1 2\n")).size() == 1);
 }
+
+TEST_CASE("fuzz finding: a COLLADA array without a count is an error, not an assimp crash",
+          "[hardening][mesh][fuzz]") {
+  // tests/fuzz/corpus/assimp/regression_dae_array_without_count (assimp_fuzz: assimp 5.2's
+  // COLLADA reader dereferenced a null pointer, SEGV); its first byte picks the format.
+  std::string bytes =
+      uavrhc::read_file(std::string(UAVRHC_SOURCE_DIR) +
+                        "/tests/fuzz/corpus/assimp/regression_dae_array_without_count");
+  REQUIRE(bytes.size() > 1);
+  const std::string text = bytes.substr(1);
+  REQUIRE(text.find("cound=\"9\"") != std::string::npos);
+  const fs::path dae = write("array_without_count.dae", text);
+  CHECK_THROWS_WITH(import(dae), Contains("array_without_count.dae") && Contains("line 5") &&
+                                     Contains("without a count attribute"));
+  // The same file with its count reads as one triangle.
+  std::string good = text;
+  good.replace(good.find("cound=\"9\""), 9, "count=\"9\"");
+  const auto b = import(write("array_with_count.dae", good));
+  REQUIRE(b.size() == 1);
+  CHECK(b[0].mesh.triangles.size() == 1);
+}
