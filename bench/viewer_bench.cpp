@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_paths.h"
 #include "planner/scene.h"
 #include "render/viewer_html.h"
 #include "world/error.h"
@@ -24,38 +25,9 @@
 #include "world/obstacle_boxes.h"
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-namespace {
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-// The seven paths of render_bench: a double-integrator (PD law, 2-norm acceleration limit,
-// exact integration) through waypoints, so the parabolas are flown ones.
-uavrhc::Trajectory fly_through(const std::vector<Eigen::Vector3d>& waypoints) {
-  uavrhc::Trajectory t;
-  t.dt = 1.0;
-  Eigen::Vector3d p = waypoints.front(), v = Eigen::Vector3d::Zero();
-  std::size_t target = 1;
-  for (int k = 0; k < 400; ++k) {
-    const bool final_leg = target + 1 == waypoints.size();
-    const Eigen::Vector3d goal = waypoints[target];
-    Eigen::Vector3d a = 0.5 * (goal - p) - 1.3 * v;
-    if (a.norm() > 4.0) a *= 4.0 / a.norm();
-    const bool arrived = final_leg && (goal - p).norm() < 0.05 && v.norm() < 0.05;
-    if (arrived) a.setZero();
-    t.samples.push_back({k, k * t.dt, p, v, a});
-    if (arrived) break;
-    p += v * t.dt + 0.5 * a * t.dt * t.dt;
-    v += a * t.dt;
-    if (!final_leg && (goal - p).norm() < 8.0) ++target;
-  }
-  return t;
-}
-
-}  // namespace
+using uavrhc::bench::Clock;
+using uavrhc::bench::fly_through;
+using uavrhc::bench::seconds_since;
 
 int main(int argc, char** argv) {
   fs::path out_dir = "output/bench/viewer";
