@@ -660,7 +660,10 @@ ContactsFound describe_contacts(const std::vector<Obstacle>& obstacles,
     const double f_contact = first_contact_fraction(obstacle, step, first, r);
     const bool at_start = first.k == 0 && f_contact == 0.0;
     found.all_at_start = found.all_at_start && at_start;
-    if (static_cast<int>(found.contacts.size()) >= max_contacts) continue;
+    // Past the listing limit an episode only counts for all_at_start, except that the first one
+    // is always measured, so that a collision has a deepest point even with max_contacts <= 0.
+    const bool listed = static_cast<int>(found.contacts.size()) < max_contacts;
+    if (!listed && found.deepest.obstacle >= 0) continue;
 
     Contact contact;
     contact.k = first.k;
@@ -671,7 +674,7 @@ ContactsFound describe_contacts(const std::vector<Obstacle>& obstacles,
     const double least = least_signed_distance(obstacle, episode.obstacle, steps, episode,
                                                f_contact, &contact, &found.deepest);
     contact.depth = r - least;
-    found.contacts.push_back(contact);
+    if (listed) found.contacts.push_back(contact);
   }
   std::stable_sort(found.contacts.begin(), found.contacts.end(),
                    [](const Contact& a, const Contact& b) {

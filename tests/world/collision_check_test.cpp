@@ -348,6 +348,13 @@ TEST_CASE("contacts are listed per building and episode, up to max_contacts",
   const VerificationReport two = checker.verify(t, {0.25, 1e-3, true, 2});
   CHECK(two.contacts.size() == 2);
   CHECK_FALSE(two.collision_free);
+  // None listed: the verdict and the deepest point still come from the first episode (the
+  // sphere's centre passes through b0's centre: 0.25 + 0.5 deep).
+  const VerificationReport none = checker.verify(t, {0.25, 1e-3, true, 0});
+  CHECK(none.contacts.empty());
+  CHECK_FALSE(none.collision_free);
+  CHECK(none.min_clearance_obstacle == names[0]);
+  CHECK(none.min_clearance_m == Approx(-0.75).margin(1e-6));
 }
 
 TEST_CASE("bad input throws uavrhc::Error", "[world][collision]") {
