@@ -10,27 +10,17 @@
 #include <string>
 
 #include "planner/scene.h"
+#include "shell.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct CliResult {
-  int status = -1;
-  std::string out;
-};
+using CliResult = uavrhc::test::ShellResult;
 
 CliResult run_cli(const std::string& args) {
-  CliResult r;
-  const std::string command = std::string(UAVRHC_EXE) + " " + args + " 2>/dev/null";
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  static const std::filesystem::path dir = uavrhc::test::make_scratch("uavrhc_boxes_cli_test");
+  return uavrhc::test::shell(std::string(UAVRHC_EXE) + " " + args, dir);
 }
 
 const std::string kScene = std::string(UAVRHC_SCENES_DIR) + "/paper_scene_one.json";

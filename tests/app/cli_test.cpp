@@ -12,6 +12,7 @@
 #include <string>
 
 #include "planner/scene.h"
+#include "shell.h"
 #include "world/file_io.h"
 #include "world/trajectory.h"
 
@@ -19,36 +20,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliResult {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using CliResult = uavrhc::test::ShellResult;
 
 const fs::path& scratch() {
-  static const fs::path dir = [] {
-    // One folder per process: ctest runs the test cases of this binary in parallel.
-    fs::path d = fs::temp_directory_path() / ("uavrhc_cli_test_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
+  static const fs::path dir = uavrhc::test::make_scratch("uavrhc_cli_test");
   return dir;
 }
 
 CliResult run_cli(const std::string& args) {
-  const fs::path err_file = scratch() / "stderr.txt";
-  const std::string command = std::string(UAVRHC_EXE) + " " + args + " 2>" + err_file.string();
-  CliResult r;
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.err = uavrhc::read_file(err_file);
-  return r;
+  return uavrhc::test::shell(std::string(UAVRHC_EXE) + " " + args, scratch());
 }
 
 std::string scene(const std::string& name) { return std::string(UAVRHC_SCENES_DIR) + "/" + name; }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "hardening_support.h"
+#include "shell.h"
 #include "world/file_io.h"
 
 namespace fs = std::filesystem;
@@ -17,27 +18,12 @@ using nlohmann::json;
 
 namespace {
 
-struct CliResult {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using CliResult = uavrhc::test::ShellResult;
 
 // Runs the program (killed after 60 s so that a regression fails instead of hanging the suite).
 CliResult run_cli(const std::string& args) {
-  const fs::path err_file = scratch() / "stderr.txt";
-  const std::string command =
-      "timeout -s KILL 60 " + std::string(UAVRHC_EXE) + " " + args + " 2>" + err_file.string();
-  CliResult r;
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.err = uavrhc::read_file(err_file);
-  return r;
+  return uavrhc::test::shell("timeout -s KILL 60 " + std::string(UAVRHC_EXE) + " " + args,
+                             scratch());
 }
 
 // A 100 m wall across x in [49, 51] in a 100 x 100 x 50 map.

@@ -16,9 +16,11 @@
 #include "planner/internal/cbc_worker_solver.h"
 #include "planner/internal/milp_wire.h"
 #include "planner/milp_solver.h"
+#include "small_ip.h"
 
 using Catch::Matchers::Contains;
 using namespace uavrhc;
+using uavrhc::test::small_ip;
 
 namespace {
 
@@ -52,19 +54,6 @@ std::vector<std::pair<std::string, double>> zero_start(const MilpModel& m) {
   std::vector<std::pair<std::string, double>> start;
   for (const auto& c : m.columns()) start.emplace_back(c.name, 0.0);
   return start;
-}
-
-// max 5x + 4y + 3z (x, y, z integer) under three rows: optimum 13 at x = 2, z = 1 (by
-// enumeration in tests/planner/milp_model_test.cpp).
-MilpModel small_ip() {
-  MilpModel m;
-  const int x = m.add_column("x", 0, 10, -5, true);
-  const int y = m.add_column("y", 0, 10, -4, true);
-  const int z = m.add_column("z", 0, 10, -3, true);
-  m.add_row("c1", {x, y, z}, {2, 3, 1}, MilpModel::Sense::kLe, 5);
-  m.add_row("c2", {x, y, z}, {4, 1, 2}, MilpModel::Sense::kLe, 11);
-  m.add_row("c3", {x, y, z}, {3, 4, 2}, MilpModel::Sense::kLe, 8);
-  return m;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t) {

@@ -8,41 +8,17 @@
 
 #include "planner/internal/cbc_solver.h"
 #include "planner/planner.h"
+#include "small_ip.h"
 
 using namespace uavrhc;
-
-namespace {
-
-// max 5x + 4y + 3z s.t. 2x + 3y + z <= 5, 4x + y + 2z <= 11, 3x + 4y + 2z <= 8, x,y,z in
-// {0,1,2,...}: by enumeration (x <= 2, y <= 1, z <= 5) the optimum is x = 2, z = 1: 13.
-MilpModel small_ip() {
-  MilpModel m;
-  const int x = m.add_column("x", 0, 10, -5, true);
-  const int y = m.add_column("y", 0, 10, -4, true);
-  const int z = m.add_column("z", 0, 10, -3, true);
-  m.add_row("c1", {x, y, z}, {2, 3, 1}, MilpModel::Sense::kLe, 5);
-  m.add_row("c2", {x, y, z}, {4, 1, 2}, MilpModel::Sense::kLe, 11);
-  m.add_row("c3", {x, y, z}, {3, 4, 2}, MilpModel::Sense::kLe, 8);
-  return m;
-}
-
-double brute_force_small_ip() {
-  double best = 0;
-  for (int x = 0; x <= 10; ++x)
-    for (int y = 0; y <= 10; ++y)
-      for (int z = 0; z <= 10; ++z)
-        if (2 * x + 3 * y + z <= 5 && 4 * x + y + 2 * z <= 11 && 3 * x + 4 * y + 2 * z <= 8)
-          best = std::min(best, -5.0 * x - 4.0 * y - 3.0 * z);
-  return best;
-}
-
-}  // namespace
+using uavrhc::test::small_ip;
+using uavrhc::test::small_ip_optimum;
 
 TEST_CASE("CBC solves a small integer program to the brute-force optimum", "[planner][milp]") {
   const MilpModel m = small_ip();
   const MilpSolution s = solve_with_cbc(m, CbcOptions{});
   REQUIRE(s.status == SolveStatus::kOptimal);
-  CHECK(s.objective == Approx(brute_force_small_ip()).margin(1e-9));
+  CHECK(s.objective == Approx(small_ip_optimum()).margin(1e-9));
   CHECK(s.objective == Approx(-13.0));
   CHECK(m.max_violation(s.values) < 1e-9);
 }

@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "shell.h"
 #include "skip.h"
 #include "world/file_io.h"
 #include "world/trajectory.h"
@@ -30,35 +31,14 @@ using nlohmann::json;
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using Result = uavrhc::test::ShellResult;
 
 const fs::path& scratch() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("uavrhc_sweep_test_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
+  static const fs::path dir = uavrhc::test::make_scratch("uavrhc_sweep_test");
   return dir;
 }
 
-Result shell(const std::string& command) {
-  const fs::path err_file = scratch() / "stderr.txt";
-  Result r;
-  FILE* pipe = popen((command + " 2>" + err_file.string()).c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) r.out.append(buffer, n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.err = uavrhc::read_file(err_file);
-  return r;
-}
+Result shell(const std::string& command) { return uavrhc::test::shell(command, scratch()); }
 
 Result uavrhc_cli(const std::string& args) { return shell(std::string(UAVRHC_EXE) + " " + args); }
 
