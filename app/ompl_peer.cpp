@@ -43,6 +43,7 @@
 #include <string>
 #include <vector>
 
+#include "app/internal/verification_json.h"
 #include "app/sweep.h"
 #include "planner/cost.h"
 #include "planner/scene.h"
@@ -203,8 +204,6 @@ void fly_segment(const Eigen::Vector3d& from, const Eigen::Vector3d& to, const V
   }
 }
 
-nlohmann::ordered_json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
 int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
         const std::string& planner_name, double time_s, std::uint64_t seed, const fs::path& out,
         bool quiet, bool verbose) {
@@ -329,27 +328,7 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
   j["dt"] = scene.planner.dt;
   j["limit_norm"] = to_string(scene.mission.vehicle.limit_norm);
   j["timing"] = "rest-to-rest per segment, constant acceleration per step (uavrhc-ompl)";
-  nlohmann::ordered_json ver;
-  ver["collision_free"] = v.collision_free;
-  ver["within_limits"] = v.within_limits;
-  ver["limit_violation"] = v.limit_violation;
-  ver["min_clearance_m"] = v.min_clearance_m;
-  ver["min_clearance_at"] = {{"k", v.min_clearance_k},
-                             {"t", v.min_clearance_t},
-                             {"obstacle", v.min_clearance_obstacle},
-                             {"point", vec(v.min_clearance_point)}};
-  ver["chords_checked"] = v.chords_checked;
-  nlohmann::ordered_json violations = nlohmann::ordered_json::array();
-  for (const Contact& c : v.contacts) {
-    violations.push_back({{"k", c.k},
-                          {"t", c.t},
-                          {"obstacle", c.obstacle},
-                          {"point", vec(c.point)},
-                          {"depth_m", c.depth},
-                          {"inside", c.inside}});
-  }
-  ver["violations"] = violations;
-  j["verification"] = ver;
+  j["verification"] = app::verification_json(v);
   write_file_atomically(out / "summary.json", j.dump(2) + "\n");
   if (!quiet) {
     std::cout << fmt::format(

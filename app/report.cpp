@@ -6,6 +6,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "app/internal/verification_json.h"
+
 namespace uavrhc::app {
 
 SolveFigures figures(const RunResult& r) {
@@ -29,8 +31,6 @@ SolveFigures figures(const RunResult& r) {
 namespace {
 
 using ordered_json = nlohmann::ordered_json;
-
-ordered_json vec(const Eigen::Vector3d& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
 
 // Rounds for readable JSON and tables without changing what a reader can compare (1e-9).
 double clean(double x) { return std::abs(x) < 1e-12 ? 0.0 : x; }
@@ -87,29 +87,7 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
   j["avoidance"] = to_string(scene.planner.avoidance);
   j["formulation"] = to_string(scene.planner.formulation);
   j["limit_norm"] = to_string(scene.mission.vehicle.limit_norm);
-  const VerificationReport& v = outcome.verification;
-  ordered_json ver;
-  ver["collision_free"] = v.collision_free;
-  ver["within_limits"] = v.within_limits;
-  ver["limit_violation"] = v.limit_violation;
-  ver["min_clearance_m"] = v.min_clearance_m;
-  ver["min_clearance_at"] = {{"k", v.min_clearance_k},
-                             {"t", v.min_clearance_t},
-                             {"obstacle", v.min_clearance_obstacle},
-                             {"point", vec(v.min_clearance_point)}};
-  ver["touches_only_at_start"] = v.touches_only_at_start;
-  ver["chords_checked"] = v.chords_checked;
-  ordered_json violations = ordered_json::array();
-  for (const Contact& c : v.contacts) {
-    violations.push_back({{"k", c.k},
-                          {"t", c.t},
-                          {"obstacle", c.obstacle},
-                          {"point", vec(c.point)},
-                          {"depth_m", c.depth},
-                          {"inside", c.inside}});
-  }
-  ver["violations"] = violations;
-  j["verification"] = ver;
+  j["verification"] = verification_json(outcome.verification);
   return j.dump(2) + "\n";
 }
 
