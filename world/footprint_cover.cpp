@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "world/internal/polygon_clip.h"
+
 namespace uavrhc {
 namespace {
 
@@ -113,23 +115,7 @@ void solid_intervals(std::vector<Crossing>* crossings, SolidRule rule, double ba
   }
 }
 
-// Sutherland-Hodgman against one axis-aligned half-space; points on the plane are set to it.
-void clip_axis(const Polygon& in, int axis, double plane, bool keep_low, Polygon* out) {
-  out->clear();
-  const std::size_t n = in.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& a = in[i];
-    const Vec3& b = in[(i + 1) % n];
-    const bool ia = keep_low ? a[axis] <= plane : a[axis] >= plane;
-    const bool ib = keep_low ? b[axis] <= plane : b[axis] >= plane;
-    if (ia) out->push_back(a);
-    if (ia != ib) {
-      Vec3 p = a + (plane - a[axis]) / (b[axis] - a[axis]) * (b - a);
-      p[axis] = plane;
-      out->push_back(p);
-    }
-  }
-}
+using internal::clip_axis;
 
 // The triangle clipped to a box's planes (only the axes listed); empty when it misses.
 bool clip_to(const Vec3& a, const Vec3& b, const Vec3& c, const Box& box, int axes, Polygon* poly,

@@ -5,28 +5,14 @@
 #include <limits>
 #include <vector>
 
+#include "world/internal/polygon_clip.h"
+
 namespace uavrhc {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
 
-// Clips a polygon to x[axis] >= plane (keep_low false) or <= plane (true).
-void clip(const std::vector<Vec3>& in, int axis, double plane, bool keep_low,
-          std::vector<Vec3>* out) {
-  out->clear();
-  for (std::size_t i = 0; i < in.size(); ++i) {
-    const Vec3& a = in[i];
-    const Vec3& b = in[(i + 1) % in.size()];
-    const bool ia = keep_low ? a[axis] <= plane : a[axis] >= plane;
-    const bool ib = keep_low ? b[axis] <= plane : b[axis] >= plane;
-    if (ia) out->push_back(a);
-    if (ia != ib) {
-      Vec3 p = a + (plane - a[axis]) / (b[axis] - a[axis]) * (b - a);
-      p[axis] = plane;
-      out->push_back(p);
-    }
-  }
-}
+using internal::clip_axis;
 
 }  // namespace
 
@@ -65,10 +51,10 @@ std::vector<Eigen::AlignedBox3d> terrain_columns(const std::vector<const Triangl
       for (int j = j0; j <= j1; ++j) {
         for (int i = i0; i <= i1; ++i) {
           poly.assign({a, b, d});
-          clip(poly, 0, cell_edge_x(i), false, &tmp);
-          clip(tmp, 0, cell_edge_x(i + 1), true, &poly);
-          clip(poly, 1, cell_edge_y(j), false, &tmp);
-          clip(tmp, 1, cell_edge_y(j + 1), true, &poly);
+          clip_axis(poly, 0, cell_edge_x(i), false, &tmp);
+          clip_axis(tmp, 0, cell_edge_x(i + 1), true, &poly);
+          clip_axis(poly, 1, cell_edge_y(j), false, &tmp);
+          clip_axis(tmp, 1, cell_edge_y(j + 1), true, &poly);
           if (poly.empty()) continue;
           double& h = top[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) +
                           static_cast<std::size_t>(i)];
