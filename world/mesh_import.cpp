@@ -20,6 +20,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <utility>
 
@@ -242,28 +243,66 @@ void check_ascii_ply(const std::filesystem::path& path, const std::string& heade
   }
 }
 
-// Chooses the reader without exceptions for control flow: a glTF file is validated whole by
-// the glTF reader, which says whether it decodes the file itself or assimp must.
+// Whether a tag's attribute text has ` count = "N"` (whitespace, then count, = and a quoted
+// non-negative integer).
+bool has_count_attribute(std::string_view tag) {
+  const auto space = [](char c) {
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+  };
+  for (std::size_t at = tag.find("count"); at != std::string_view::npos;
+       at = tag.find("count", at + 1)) {
+    if (at == 0 || !space(tag[at - 1])) continue;
+    std::size_t i = at + 5;
+    while (i < tag.size() && space(tag[i])) ++i;
+    if (i >= tag.size() || tag[i] != '=') continue;
+    ++i;
+    while (i < tag.size() && space(tag[i])) ++i;
+    if (i >= tag.size() || (tag[i] != '"' && tag[i] != '\'')) continue;
+    std::size_t digits = ++i;
+    while (digits < tag.size() && tag[digits] >= '0' && tag[digits] <= '9') ++digits;
+    if (digits > i && digits < tag.size() && (tag[digits] == '"' || tag[digits] == '\'')) {
+      return true;
+    }
+  }
+  return false;
+}
+
 // assimp 5.2's COLLADA reader dereferences a null pointer for a data array without a `count`
-// attribute (found by assimp_fuzz: `<float_array id="a" cound="9">`): every array start tag
-// must carry one.
+// attribute (found by assimp_fuzz: `<float_array id="a" cound="9">`): every <float_array>,
+// <int_array>, ... start tag must carry one. A plain scan: std::regex over the whole file cost
+// 8 ms on the Gazebo block's 4 files.
 void check_collada_arrays(const std::filesystem::path& path) {
   const std::string text = read_binary(path);
-  static const std::regex kArray(R"(<(float|int|bool|Name|IDREF|SIDREF|token)_array\b[^>]*>)");
-  static const std::regex kCount(R"(\scount\s*=\s*["'][0-9]+["'])");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), kArray);
-       it != std::sregex_iterator(); ++it) {
-    if (!std::regex_search(it->str(), kCount)) {
-      const std::size_t line = 1 + static_cast<std::size_t>(std::count(
-                                       text.begin(), text.begin() + it->position(), '\n'));
+  static const std::string_view kNames[] = {"float", "int",    "bool", "Name",
+                                            "IDREF", "SIDREF", "token"};
+  const auto word = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+  };
+  const std::string_view all(text);
+  for (std::size_t at = all.find("_array"); at != std::string_view::npos;
+       at = all.find("_array", at + 1)) {
+    std::size_t begin = at;
+    while (begin > 0 && word(all[begin - 1]) && all[begin - 1] != '_') --begin;
+    if (begin == 0 || all[begin - 1] != '<') continue;
+    const std::string_view name = all.substr(begin, at - begin);
+    if (std::find(std::begin(kNames), std::end(kNames), name) == std::end(kNames)) continue;
+    const std::size_t after = at + 6;
+    if (after >= all.size() || word(all[after])) continue;
+    const std::size_t close = all.find('>', after);
+    if (close == std::string_view::npos) break;
+    if (!has_count_attribute(all.substr(after, close - after))) {
+      const std::size_t line =
+          1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + begin, '\n'));
       throw Error(
           fmt::format("{}: line {}: COLLADA <{}_array> without a count attribute: "
                       "expected count=\"N\"",
-                      path.string(), line, (*it)[1].str()));
+                      path.string(), line, name));
     }
   }
 }
 
+// Chooses the reader without exceptions for control flow: a glTF file is validated whole by
+// the glTF reader, which says whether it decodes the file itself or assimp must.
 FileContent read_content(const std::filesystem::path& path) {
   const std::string ext = lower_extension(path);
   if (ext == ".ply") {
