@@ -33,6 +33,12 @@ double cpu_seconds(int threads) {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
+// How far a point CBC calls a solution may violate the model (after its integers are rounded:
+// a big-M row then moves by M times CBC's integrality tolerance), in the rows' units (metres,
+// m/s). Beyond it the point is not a solution: measured, a time-limited CBC 2.10.8 solve on a
+// Delft street tile once returned an incumbent whose plan sat metres deep inside a box.
+constexpr double kMaxViolation = 1e-3;
+
 // Shared by the handlers and all their clones (CBC clones both many times).
 struct Deadline {
   Clock::time_point at;
@@ -48,9 +54,13 @@ struct Deadline {
 // new incumbent to the sink.
 class CbcDeadlineHandler : public CbcEventHandler {
  public:
-  CbcDeadlineHandler(Deadline* deadline, const IncumbentSink* sink, int columns,
+  CbcDeadlineHandler(Deadline* deadline, const IncumbentSink* sink, const MilpModel* model,
                      std::vector<char> integer)
-      : deadline_(deadline), sink_(sink), columns_(columns), integer_(std::move(integer)) {}
+      : deadline_(deadline),
+        sink_(sink),
+        model_(model),
+        columns_(model->num_columns()),
+        integer_(std::move(integer)) {}
 
   CbcAction event(CbcEvent which) override {
     if (sink_ != nullptr && *sink_) report_incumbent();
@@ -74,11 +84,13 @@ class CbcDeadlineHandler : public CbcEventHandler {
     for (int j = 0; j < columns_; ++j) {
       if (integer_[static_cast<std::size_t>(j)]) values[j] = std::round(values[j]);
     }
+    if (model_->max_violation(values) > kMaxViolation) return;  // not a solution of the model
     (*sink_)(values, objective, m->getNodeCount());
   }
 
   Deadline* deadline_;
   const IncumbentSink* sink_;
+  const MilpModel* model_;
   int columns_;
   std::vector<char> integer_;
   double last_objective_ = std::numeric_limits<double>::infinity();
@@ -263,7 +275,7 @@ MilpSolution solve_cbc_in_process(const MilpModel& model, const SolveOptions& op
   for (int j = 0; j < model.num_columns(); ++j) {
     integer[static_cast<std::size_t>(j)] = model.columns()[static_cast<std::size_t>(j)].integer;
   }
-  CbcDeadlineHandler cbc_handler(&deadline, &on_incumbent, model.num_columns(), std::move(integer));
+  CbcDeadlineHandler cbc_handler(&deadline, &on_incumbent, &model, std::move(integer));
   cbc.passInEventHandler(&cbc_handler);  // cloned as well
 
   run_cbc(cbc, options);
@@ -273,6 +285,23 @@ MilpSolution solve_cbc_in_process(const MilpModel& model, const SolveOptions& op
     read_lp_result(cbc, model, result);
   } else {
     read_mip_result(cbc, model, result);
+  }
+  // A point that violates the model is no solution, whatever CBC's status says: out of time,
+  // that is no solution in time; otherwise an error of the solver, reported.
+  if (result.has_solution()) {
+    const double violation = model.max_violation(result.values);
+    if (violation > kMaxViolation) {
+      const bool timed_out =
+          deadline.fired.load() || result.status == SolveStatus::kFeasibleTimeLimit;
+      result.values.clear();
+      result.objective = 0.0;
+      result.status = timed_out ? SolveStatus::kNoSolutionTimeLimit : SolveStatus::kError;
+      if (!timed_out) {
+        result.message = "CBC returned a point that violates its model by " +
+                         std::to_string(violation) + " (status " + std::to_string(cbc.status()) +
+                         ")";
+      }
+    }
   }
   // A solve the handlers stopped can read as "infeasible" (Clp's stopped LP): it ran out of
   // time.

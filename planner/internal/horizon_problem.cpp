@@ -665,6 +665,24 @@ std::vector<std::pair<int, int>> HorizonProblem::violated(const HorizonPlan& pla
   return out;
 }
 
+std::optional<std::pair<int, int>> HorizonProblem::first_crossing(const HorizonPlan& plan) const {
+  // A millimetre: a rounded binary moves a big-M row by M times CBC's integrality tolerance.
+  constexpr double kTol = 1e-3;
+  for (int i = 1; i < static_cast<int>(plan.states.size()); ++i) {
+    const Eigen::Vector3d& here = plan.states[static_cast<std::size_t>(i)].position;
+    const Eigen::Vector3d& before = plan.states[static_cast<std::size_t>(i) - 1].position;
+    for (std::size_t o = 0; o < boxes_.size(); ++o) {
+      bool clear = false;
+      for (int f = 0; f < 6 && !clear; ++f) {
+        clear = face_holds(here, boxes_[o], f, kTol) &&
+                (!segments_ || face_holds(before, boxes_[o], f, kTol));
+      }
+      if (!clear) return std::make_pair(static_cast<int>(o), i);
+    }
+  }
+  return std::nullopt;
+}
+
 HorizonPlan HorizonProblem::plan(const std::vector<double>& values) const {
   if (values.size() != static_cast<std::size_t>(model_.num_columns())) {
     throw Error("HorizonProblem::plan: expected " + std::to_string(model_.num_columns()) +

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -128,6 +129,12 @@ class HorizonProblem {
   /// terminal state and its node are not outside one face of the box.
   std::vector<std::pair<int, int>> violated(const HorizonPlan& plan) const;
   int deferred() const { return static_cast<int>(deferred_.size()); }
+
+  /// The first (box, step) of every box and step, constrained, deferred or pruned alike,
+  /// whose sample (for `segments`: whose segment's two ends) no face of the box holds for;
+  /// nullopt when the plan is clear. The planner's last check before a plan is flown: it does
+  /// not trust the solver's point (nor the pruning) with the vehicle.
+  std::optional<std::pair<int, int>> first_crossing(const HorizonPlan& plan) const;
 
   /// Reads a solution (one value per column) back into a plan.
   HorizonPlan plan(const std::vector<double>& values) const;

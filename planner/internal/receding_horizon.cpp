@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 #include <vector>
@@ -176,6 +177,18 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
     HorizonPlan plan = problem.plan(solution.values);
     const std::vector<std::pair<int, int>> crossed = problem.violated(plan);
     if (crossed.empty()) {
+      if (const auto c = problem.first_crossing(plan)) {
+        // The model's point crosses a box after all (a solver's bad point, or a pair the
+        // pruning lost): never flown. Out of time, it is no plan in time (the previous plan is
+        // flown); otherwise an error the run reports.
+        r.status = solution.status == SolveStatus::kOptimal ? SolveStatus::kError
+                                                            : SolveStatus::kNoSolutionTimeLimit;
+        std::fprintf(stderr,
+                     "uavrhc: the solve at k = %d returned a plan through box %d at step %d "
+                     "(status %s); not flown\n",
+                     r.k, c->first, c->second, to_string(solution.status).c_str());
+        break;
+      }
       r.objective = solution.objective;
       out.plan = std::move(plan);
       break;

@@ -177,6 +177,29 @@ TEST_CASE("constraint generation defers pairs and reports the ones a plan crosse
   REQUIRE(avoided.status == SolveStatus::kOptimal);
   CHECK(whole.violated(whole.plan(avoided.values)).empty());
   CHECK(avoided.objective > free_flight.objective + 1.0);
+  // The last check before a plan is flown sees the crossing whichever problem made the plan:
+  // the first step whose segment meets the box's interior, found here by sampling the segments.
+  const HorizonPlan through = relaxed.plan(free_flight.values);
+  int first_inside = -1;
+  const Eigen::AlignedBox3d b = o.boxes[0].inflated;
+  for (int i = 1; i <= n && first_inside < 0; ++i) {
+    const Eigen::Vector3d a = through.states[static_cast<std::size_t>(i) - 1].position;
+    const Eigen::Vector3d c = through.states[static_cast<std::size_t>(i)].position;
+    for (int q = 0; q <= 1000; ++q) {
+      const Eigen::Vector3d p = a + (c - a) * (q / 1000.0);
+      if ((p.array() > b.min().array() + 1e-3).all() &&
+          (p.array() < b.max().array() - 1e-3).all()) {
+        first_inside = i;
+        break;
+      }
+    }
+  }
+  REQUIRE(first_inside > 0);
+  const auto crossing = whole.first_crossing(through);
+  REQUIRE(crossing);
+  CHECK(crossing->first == 0);
+  CHECK(crossing->second == first_inside);
+  CHECK_FALSE(whole.first_crossing(whole.plan(avoided.values)));
 }
 
 TEST_CASE("the ground floor drops the low boxes' binaries and keeps the optimum",
