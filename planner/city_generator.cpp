@@ -77,12 +77,13 @@ Scene generate_street_city(const StreetCityOptions& o) {
   };
   scene.mission.start.position = crossing(0, 0);
   scene.mission.goal.position = crossing(o.blocks_x, o.blocks_y);
-  // As the street scenes of the real tiles: cost-to-go, adaptive N in [5, 12], 1 s per solve.
+  // As the street scenes of the real tiles: cost-to-go, adaptive N in [5, 8] (at N = 10-12 a
+  // Delft solve carries 300-800 binaries and outlasts the 1 s limit), 1 s per solve.
   scene.planner.terminal_cost = TerminalCost::kCostToGo;
   scene.planner.time_limit_s = 1.0;
   scene.planner.preflight_time_limit_s = 1.5;
   scene.planner.adaptive.n_min = 5;
-  scene.planner.adaptive.n_max = 12;
+  scene.planner.adaptive.n_max = 8;
   std::mt19937 rng(o.seed);
   auto uniform = [&rng](double lo, double hi) {
     return lo + (hi - lo) * (static_cast<double>(rng()) / 4294967296.0);
