@@ -52,10 +52,32 @@ struct Frame {
   double u = 1.0;
   double title_y = 0.0;
   double legend_y = 0.0;
+  double legend_row_h = 0.0;  ///< between the centres of two legend rows
   std::array<double, 4> plot{};
 };
 
-Frame chart_frame(int width, int height, bool title, bool right_axis) {
+// Legend items (swatch, gap, label) in rows that fit `max_width` pixels: [first, last) per row.
+std::vector<std::pair<std::size_t, std::size_t>> legend_rows(const std::vector<std::string>& labels,
+                                                             double u, double max_width) {
+  const double s = 0.9 * u, sw = 9.0 * u, gap = 2.5 * u, item_gap = 10.0 * u;
+  std::vector<std::pair<std::size_t, std::size_t>> rows;
+  double x = 0.0;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const double w = sw + gap + text_width(labels[i], s);
+    if (rows.empty() || (x > 0.0 && x + item_gap + w > max_width)) {
+      rows.emplace_back(i, i);
+      x = 0.0;
+    }
+    x += (x > 0.0 ? item_gap : 0.0) + w;
+    rows.back().second = i + 1;
+  }
+  return rows;
+}
+
+// `legend_rows` rows of legend; the plot's bottom leaves room for `label_lines` lines of
+// category labels at `label_scale` (times u) and the x axis name below them.
+Frame chart_frame(int width, int height, bool title, bool right_axis, int legend_rows = 1,
+                  int label_lines = 1, double label_scale = 0.85) {
   Frame f;
   f.u = unit_scale(width, height);
   const double u = f.u;
@@ -65,9 +87,12 @@ Frame chart_frame(int width, int height, bool title, bool right_axis) {
     y += text_height(1.25 * u) + 6.0 * u;
   }
   f.legend_y = y;
-  y += 14.0 * u;
+  f.legend_row_h = text_height(0.9 * u) + 4.0 * u;
+  y += 14.0 * u + (legend_rows - 1) * f.legend_row_h;
   const double tick_room = text_width("00000", 0.85 * u) + 22.0 * u;
-  f.plot = {tick_room, y, width - (right_axis ? tick_room : 10.0 * u), height - 30.0 * u};
+  const double extra_lines = (label_lines - 1) * (text_height(label_scale * u) + 1.5 * u);
+  f.plot = {tick_room, y, width - (right_axis ? tick_room : 10.0 * u),
+            height - 30.0 * u - extra_lines};
   if (f.plot[2] - f.plot[0] < 32.0 || f.plot[3] - f.plot[1] < 32.0) {
     throw Error(
         fmt::format("chart: size {}x{} leaves no room for the plot: expected a larger "
@@ -114,6 +139,74 @@ void draw_y_axis(Canvas& canvas, const Frame& f, const std::vector<double>& valu
               HAlign::kCenter, side < 0 ? VAlign::kBottom : VAlign::kTop, true);
 }
 
+// The category labels of a bar chart, each broken at spaces into lines that fit its slot
+// (0.92 of it), at one scale for all (0.85 u, smaller when a single word would not fit; at
+// least 0.5 u).
+struct CategoryLabels {
+  std::vector<std::vector<std::string>> lines;
+  double scale = 0.85;  // times u
+  int max_lines = 1;
+};
+
+CategoryLabels wrap_categories(const std::vector<std::string>& categories, double slot, double u) {
+  CategoryLabels out;
+  const double room = 0.92 * slot;
+  // Pieces: words, and a word with underscores also broken after each ("informed_" "rrtstar"),
+  // glued back without a space when they share a line.
+  struct Piece {
+    std::string text;
+    bool glued;  // to the previous piece, without a space
+  };
+  std::vector<std::vector<Piece>> pieces(categories.size());
+  double widest = 0.0;
+  for (std::size_t i = 0; i < categories.size(); ++i) {
+    std::string piece;
+    bool glued = false;
+    const auto end_piece = [&](bool next_glued) {
+      if (!piece.empty()) {
+        pieces[i].push_back({piece, glued});
+        widest = std::max(widest, text_width(piece, 0.85 * u));
+        piece.clear();
+      }
+      glued = next_glued;
+    };
+    for (const char c : categories[i]) {
+      if (c == ' ') {
+        end_piece(false);
+      } else {
+        piece += c;
+        if (c == '_') end_piece(true);
+      }
+    }
+    end_piece(false);
+    if (pieces[i].empty()) pieces[i].push_back({"", false});
+  }
+  out.scale = widest > room ? std::max(0.5, 0.85 * room / widest) : 0.85;
+  for (const auto& list : pieces) {
+    std::vector<std::string> lines{list.front().text};
+    for (std::size_t w = 1; w < list.size(); ++w) {
+      const std::string joined = lines.back() + (list[w].glued ? "" : " ") + list[w].text;
+      if (text_width(joined, out.scale * u) <= room) {
+        lines.back() = joined;
+      } else {
+        lines.push_back(list[w].text);
+      }
+    }
+    out.max_lines = std::max(out.max_lines, static_cast<int>(lines.size()));
+    out.lines.push_back(std::move(lines));
+  }
+  return out;
+}
+
+// The bar chart's frame with room for its wrapped category labels.
+Frame bar_chart_frame(const BarLineChartData& data, int width, int height, CategoryLabels* labels) {
+  const bool title = !data.title.empty(), line = !data.line_values.empty();
+  const Frame first = chart_frame(width, height, title, line);
+  const double slot = (first.plot[2] - first.plot[0]) / data.categories.size();
+  *labels = wrap_categories(data.categories, slot, first.u);
+  return chart_frame(width, height, title, line, 1, labels->max_lines, labels->scale);
+}
+
 }  // namespace
 
 BarLineChartLayout bar_line_chart_layout(const BarLineChartData& data, int width, int height) {
@@ -123,7 +216,8 @@ BarLineChartLayout bar_line_chart_layout(const BarLineChartData& data, int width
   if (n == 0) throw Error(fmt::format("{}: no categories: expected at least one", kWhat));
   check_values(kWhat, "bar_values", data.bar_values, n, true);
   if (!data.line_values.empty()) check_values(kWhat, "line_values", data.line_values, n, true);
-  const Frame f = chart_frame(width, height, !data.title.empty(), !data.line_values.empty());
+  CategoryLabels labels;
+  const Frame f = bar_chart_frame(data, width, height, &labels);
   BarLineChartLayout l;
   l.plot_rect = f.plot;
   const double bar_max = *std::max_element(data.bar_values.begin(), data.bar_values.end());
@@ -146,15 +240,20 @@ BarLineChartLayout bar_line_chart_layout(const BarLineChartData& data, int width
 Image render_bar_line_chart(const BarLineChartData& data, int width, int height) {
   const BarLineChartLayout l = bar_line_chart_layout(data, width, height);
   const bool has_line = !data.line_values.empty();
-  const Frame f = chart_frame(width, height, !data.title.empty(), has_line);
+  CategoryLabels categories;
+  const Frame f = bar_chart_frame(data, width, height, &categories);
   const double u = f.u;
+  const double label_h = text_height(categories.scale * u) + 1.5 * u;
   const auto& r = f.plot;
   const Rgba ink = grey(0.15f);
   OffscreenContext context(width, height, 4);
   context.clear({1.0f, 1.0f, 1.0f, 1.0f});
   Canvas canvas(width, height);
 
-  const auto bar_ticks = render_detail::nice_ticks_from_zero(l.bar_axis_max, 6);
+  // The ticks the layout chose its axis maxima from (ticks of the maximum itself can differ:
+  // 0..9 by 1.5 re-ticked is 0..10 by 2, above the plot).
+  const auto bar_ticks = render_detail::nice_ticks_from_zero(
+      *std::max_element(data.bar_values.begin(), data.bar_values.end()) * 1.12, 6);
   auto bar_y = [&](double v) { return r[3] - (r[3] - r[1]) * v / l.bar_axis_max; };
   std::vector<std::string> labels;
   for (double v : bar_ticks.values) labels.push_back(bar_ticks.label(v));
@@ -173,14 +272,18 @@ Image render_bar_line_chart(const BarLineChartData& data, int width, int height)
     canvas.text(render_detail::format_value(data.bar_values[i]), 0.5 * (b[0] + b[2]),
                 b[1] - 3.0 * u, 0.8 * u, ink, HAlign::kCenter, VAlign::kBottom);
     canvas.line(0.5 * (b[0] + b[2]), r[3], 0.5 * (b[0] + b[2]), r[3] + 3.0 * u, 0.7 * u, ink);
-    canvas.text(data.categories[i], r[0] + (i + 0.5) * slot, r[3] + 5.0 * u, 0.85 * u, ink,
-                HAlign::kCenter);
+    const auto& lines = categories.lines[i];
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      canvas.text(lines[k], r[0] + (i + 0.5) * slot, r[3] + 5.0 * u + k * label_h,
+                  categories.scale * u, ink, HAlign::kCenter);
+    }
   }
   canvas.flush({});
 
   if (has_line) {
     const Rgba line = rgba(data.line_color);
-    const auto line_ticks = render_detail::nice_ticks_from_zero(l.line_axis_max, 6);
+    const auto line_ticks = render_detail::nice_ticks_from_zero(
+        *std::max_element(data.line_values.begin(), data.line_values.end()) * 1.12, 6);
     auto line_y = [&](double v) { return r[3] - (r[3] - r[1]) * v / l.line_axis_max; };
     labels.clear();
     for (double v : line_ticks.values) labels.push_back(line_ticks.label(v));
@@ -204,8 +307,10 @@ Image render_bar_line_chart(const BarLineChartData& data, int width, int height)
     }
   }
   draw_frame(canvas, f);
-  canvas.text(data.x_label, 0.5 * (r[0] + r[2]), r[3] + 8.0 * u + text_height(0.85 * u), 0.95 * u,
-              ink, HAlign::kCenter);
+  canvas.text(
+      data.x_label, 0.5 * (r[0] + r[2]),
+      r[3] + 8.0 * u + text_height(categories.scale * u) + (categories.max_lines - 1) * label_h,
+      0.95 * u, ink, HAlign::kCenter);
   // Legend, centred under the title.
   {
     const double s = 0.9 * u, sw = 9.0 * u, gap = 2.5 * u, item_gap = 10.0 * u;
@@ -255,7 +360,12 @@ Image render_line_chart(const LineChartData& data, int width, int height) {
     }
   }
   if (points == 0) throw Error(fmt::format("{}: no points: expected at least one", kWhat));
-  const Frame f = chart_frame(width, height, !data.title.empty(), false);
+  std::vector<std::string> labels;
+  for (const auto& series : data.series) labels.push_back(series.label);
+  const double unit = unit_scale(width, height);
+  const auto rows = legend_rows(labels, unit, 0.94 * width);
+  const Frame f =
+      chart_frame(width, height, !data.title.empty(), false, static_cast<int>(rows.size()));
   const double u = f.u;
   const auto& r = f.plot;
   const Rgba ink = grey(0.15f);
@@ -312,19 +422,22 @@ Image render_line_chart(const LineChartData& data, int width, int height) {
   canvas.text(data.x_label, 0.5 * (r[0] + r[2]), r[3] + 8.0 * u + text_height(0.85 * u), 0.95 * u,
               ink, HAlign::kCenter);
   {
+    // Centred under the title, in as many rows as the width needs.
     const double s = 0.9 * u, sw = 9.0 * u, gap = 2.5 * u, item_gap = 10.0 * u;
-    double total = 0.0;
-    for (const auto& series : data.series) total += sw + gap + text_width(series.label, s);
-    total += item_gap * (data.series.size() - 1);
-    double x = 0.5 * (width - total);
-    const double cy = f.legend_y + 6.0 * u;
-    for (std::size_t i = 0; i < data.series.size(); ++i) {
-      const Rgba color = rgba(path_palette(static_cast<int>(i)));
-      canvas.line(x, cy, x + sw, cy, 1.3 * u, color);
-      canvas.circle(x + 0.5 * sw, cy, 2.4 * u, color);
-      x += sw + gap;
-      canvas.text(data.series[i].label, x, cy, s, ink, HAlign::kLeft, VAlign::kMiddle);
-      x += text_width(data.series[i].label, s) + item_gap;
+    for (std::size_t row = 0; row < rows.size(); ++row) {
+      const auto [first, last] = rows[row];
+      double total = item_gap * static_cast<double>(last - first - 1);
+      for (std::size_t i = first; i < last; ++i) total += sw + gap + text_width(labels[i], s);
+      double x = 0.5 * (width - total);
+      const double cy = f.legend_y + 6.0 * u + static_cast<double>(row) * f.legend_row_h;
+      for (std::size_t i = first; i < last; ++i) {
+        const Rgba color = rgba(path_palette(static_cast<int>(i)));
+        canvas.line(x, cy, x + sw, cy, 1.3 * u, color);
+        canvas.circle(x + 0.5 * sw, cy, 2.4 * u, color);
+        x += sw + gap;
+        canvas.text(labels[i], x, cy, s, ink, HAlign::kLeft, VAlign::kMiddle);
+        x += text_width(labels[i], s) + item_gap;
+      }
     }
   }
   draw_title(canvas, data.title, f);
