@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/kino_reference.h"
 #include "planner/city_generator.h"
 #include "planner/planner.h"
 #include "planner/scene.h"
@@ -172,7 +173,8 @@ bool wanted(const Config& cfg, const std::string& wanted) {
 
 }  // namespace
 
-// Applies "key=value,..." (candidates, metric l1|limits, time_limit, preflight, rest 0|1) to
+// Applies "key=value,..." (candidates, metric l1|limits, time_limit, preflight, rest 0|1,
+// n_max) to
 // a scene's planner settings: for measuring a setting across every city side by side.
 void apply_settings(const std::string& settings, Scene& scene) {
   std::size_t from = 0;
@@ -196,6 +198,8 @@ void apply_settings(const std::string& settings, Scene& scene) {
       ps.preflight_time_limit_s = std::stod(value);
     } else if (key == "rest") {
       ps.terminal_rest = value == "1";
+    } else if (key == "n_max") {
+      ps.adaptive.n_max = std::stoi(value);
     } else {
       throw std::runtime_error("--city-set: unknown key " + key);
     }
@@ -242,25 +246,35 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       "scene's start altitude, at least 60 %% of the map's diagonal apart; M_ref: a grid's (0.5-2 "
       "m "
       "cells) shortest path (inf-norm) flown rest to rest at the limits (a lower bound: it ignores "
-      "turns). In-flight times are CBC wall clock (per-solve limit: the scene's, 1 s, unless "
+      "turns). M_kin: the fewest steps of the planner's own discrete model from rest to rest: "
+      "a breadth-first search over a (position, velocity) lattice with per-axis controls in "
+      "{-a_max, 0, a_max} (vertical speed <= a_max dt), every step's chord clear of the inflated "
+      "boxes by the planner's segment rule (turns included; the planner can beat it only by "
+      "controls off the "
+      "lattice). In-flight times are CBC wall clock (per-solve limit: the scene's, 1 s, unless "
       "--city-set says otherwise: %s); pre-flight includes the "
       "graph build. Every flight is verified against the real triangles. CPU: the CBC process's "
-      "CPU seconds (the machine may be loaded; wall minus CPU is model building, the fork and "
-      "waiting for a core). Rounds, binaries and rows: of the in-flight solves (max, median, "
-      "median).\n\n",
+      "CPU seconds (the machine may be loaded; wall minus CPU is model building, the hand-over to "
+      "the solver worker and waiting for a core). Rounds, binaries and rows: of the in-flight "
+      "solves "
+      "(max, median, median).\n\n",
       pairs, settings.empty() ? "no" : settings.c_str());
   std::printf(
       "| city | boxes | strategy | terminal | reached | collision free | M / M_ref mean | M / "
-      "M_ref max | M_min mean | in-flight max s | in-flight median s | pre-flight max s | "
+      "M_ref max | M / M_kin mean | M / M_kin max | M_min mean | in-flight max s | in-flight "
+      "median s | pre-flight max s | "
       "fallbacks | in-flight infeasible | in-flight CPU max s | in-flight CPU median s | rounds "
       "max | binaries median | rows median |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-      "---|---|---|---|---|---|\n");
+      "---|---|---|---|---|---|---|---|\n");
   json out = json::array();
   for (CityCase& c : cases) {
     const CollisionChecker checker(c.scene.world.buildings);
     // About 3 million cells: 0.5 m on Delft and Fuerth, 1.25 m on Den Haag.
     const double cell = std::clamp(std::cbrt(c.scene.world.map.sizes().prod() / 3e6), 0.5, 2.0);
     const ReferenceGrid grid(c.scene, c.obstacles, cell);
+    const Vehicle& vehicle = c.scene.mission.vehicle;
+    const KinoReference kino(c.obstacles, c.scene.world.map, vehicle.v_max, vehicle.a_max,
+                             c.scene.planner.dt);
     // Pairs: drawn with a fixed seed from the free cells at the scene's start altitude.
     std::mt19937 rng(7);
     auto u01 = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
@@ -284,6 +298,7 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
     struct Pair {
       Eigen::Vector3d start, goal;
       double m_ref;
+      std::optional<int> m_kin;
     };
     std::vector<Pair> chosen;
     int far_enough = 0, unconnected = 0;
@@ -299,6 +314,7 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
         continue;
       }
       p.m_ref = reference_steps(*length, c.scene.mission.vehicle, c.scene.planner.dt);
+      p.m_kin = kino.steps(p.start, p.goal);
       chosen.push_back(p);
     }
     if (static_cast<int>(chosen.size()) < pairs) {
@@ -308,6 +324,8 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
     for (const Config& cfg : all_configs) {
       if (!wanted(cfg, configs)) continue;
       int reached = 0, clear = 0, fallbacks = 0, infeasible = 0;
+      double kin_sum = 0.0, kin_max = 0.0;
+      int kin_n = 0;
       double ratio_sum = 0.0, ratio_max = 0.0, m_min_sum = 0.0, inflight_max = 0.0,
              preflight_max = 0.0;
       std::vector<double> inflight, inflight_cpu, binaries, rows;
@@ -331,6 +349,12 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
           const double ratio = *r.arrival_step / p.m_ref;
           ratio_sum += ratio;
           ratio_max = std::max(ratio_max, ratio);
+          if (p.m_kin) {
+            const double kr = *r.arrival_step / static_cast<double>(*p.m_kin);
+            kin_sum += kr;
+            kin_max = std::max(kin_max, kr);
+            ++kin_n;
+          }
         }
         for (const SolveRecord& rec : r.solves) {
           if (rec.preflight) continue;
@@ -356,6 +380,7 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
         j["start"] = {p.start.x(), p.start.y(), p.start.z()};
         j["goal"] = {p.goal.x(), p.goal.y(), p.goal.z()};
         j["m_ref"] = p.m_ref;
+        j["m_kin"] = p.m_kin ? json(*p.m_kin) : json();
         j["m_min"] = r.m_min;
         j["reached"] = r.reached;
         j["arrival_step"] = r.arrival_step ? json(*r.arrival_step) : json();
@@ -382,11 +407,14 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       }
       const int n = static_cast<int>(chosen.size());
       std::printf(
-          "| %s | %zu | %s | %s | %d/%d | %d/%d | %s | %s | %.1f | %.3f | %.3f | %.3f | %d | %d "
+          "| %s | %zu | %s | %s | %d/%d | %d/%d | %s | %s | %s | %s | %.1f | %.3f | %.3f | %.3f | "
+          "%d | %d "
           "| %.3f | %.3f | %d | %.0f | %.0f |\n",
           c.name.c_str(), c.obstacles.boxes.size(), cfg.label.c_str(), to_string(cfg.cost).c_str(),
           reached, n, clear, n, reached ? fmt::format("{:.3f}", ratio_sum / reached).c_str() : "-",
-          reached ? fmt::format("{:.3f}", ratio_max).c_str() : "-", n ? m_min_sum / n : 0.0,
+          reached ? fmt::format("{:.3f}", ratio_max).c_str() : "-",
+          kin_n ? fmt::format("{:.3f}", kin_sum / kin_n).c_str() : "-",
+          kin_n ? fmt::format("{:.3f}", kin_max).c_str() : "-", n ? m_min_sum / n : 0.0,
           inflight_max, median(inflight), preflight_max, fallbacks, infeasible, inflight_cpu_max,
           median(inflight_cpu), rounds_max, median(binaries), median(rows));
       std::fflush(stdout);

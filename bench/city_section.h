@@ -17,7 +17,7 @@ namespace uavrhc::bench {
 /// `configs`: a comma-separated subset of the configurations, each `5`, `8`, `12` or
 /// `adaptive`, optionally with `:goal` or `:cost_to_go` (empty: all eight). `settings`:
 /// planner settings applied to every scene, "key=value,..." with keys candidates, metric
-/// (l1|limits), time_limit, preflight and rest (0|1) (empty: the scenes' own).
+/// (l1|limits), time_limit, preflight, rest (0|1) and n_max (empty: the scenes' own).
 nlohmann::json city_section(const std::filesystem::path& root, int pairs,
                             const std::string& only = "", const std::string& configs = "",
                             const std::string& settings = "");

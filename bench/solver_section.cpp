@@ -233,7 +233,8 @@ json solver_section(const std::filesystem::path& root, bool quick) {
   std::printf("\nA real receding run (paper scene one, fixed N = 8), every MILP solve:\n\n");
   std::printf(
       "| mode | solves | sum wall (s) | sum CPU (s) | median wall - CPU (ms) | "
-      "mean wall - CPU (ms) | same trajectory |\n|---|---|---|---|---|---|---|\n");
+      "mean wall - CPU (ms) | first solve wall - CPU (ms) | mean wall - CPU after the first (ms) | "
+      "same trajectory |\n|---|---|---|---|---|---|---|---|---|\n");
   json jr = json::array();
   std::vector<double> reference;
   for (const Mode& mode : all) {
@@ -255,15 +256,22 @@ json solver_section(const std::filesystem::path& root, bool quick) {
       sum_over += over[i];
     }
     const double mean_over = over.empty() ? 0.0 : sum_over / static_cast<double>(over.size());
-    std::printf("| %s | %zu | %.3f | %.3f | %s | %s | %s |\n", mode.name.c_str(), over.size(), wall,
-                cpu, ms(quantile(over, 0.5)).c_str(), ms(mean_over).c_str(),
-                xs == reference ? "yes" : "NO");
+    // The first solve of a run starts the worker (posix_spawn, CBC's libraries loaded): a cost
+    // paid once per process, shown apart from the per-solve overhead.
+    const double first_over = over.empty() ? 0.0 : over.front();
+    const double rest_over =
+        over.size() < 2 ? 0.0 : (sum_over - first_over) / static_cast<double>(over.size() - 1);
+    std::printf("| %s | %zu | %.3f | %.3f | %s | %s | %s | %s | %s |\n", mode.name.c_str(),
+                over.size(), wall, cpu, ms(quantile(over, 0.5)).c_str(), ms(mean_over).c_str(),
+                ms(first_over).c_str(), ms(rest_over).c_str(), xs == reference ? "yes" : "NO");
     jr.push_back({{"mode", mode.name},
                   {"solves", over.size()},
                   {"sum_wall_s", wall},
                   {"sum_cpu_s", cpu},
                   {"median_wall_minus_cpu_s", quantile(over, 0.5)},
                   {"mean_wall_minus_cpu_s", mean_over},
+                  {"first_wall_minus_cpu_s", first_over},
+                  {"mean_wall_minus_cpu_after_first_s", rest_over},
                   {"same_trajectory", xs == reference}});
     internal::replace_thread_default_solver(std::move(previous));
   }
