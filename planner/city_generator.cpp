@@ -78,9 +78,10 @@ Scene generate_street_city(const StreetCityOptions& o) {
   scene.mission.start.position = crossing(0, 0);
   scene.mission.goal.position = crossing(o.blocks_x, o.blocks_y);
   // As the street scenes of the real tiles: cost-to-go, adaptive N in [5, 8] (at N = 10-12 a
-  // Delft solve carries 300-800 binaries and outlasts the 1 s limit), 1 s per solve.
+  // Delft solve carries 300-800 binaries and outlasts a 1 s limit), 0.45 s per solve (every
+  // in-flight solve within 0.5 s; a solve out of time flies the previous plan, which ends at rest).
   scene.planner.terminal_cost = TerminalCost::kCostToGo;
-  scene.planner.time_limit_s = 1.0;
+  scene.planner.time_limit_s = 0.45;
   scene.planner.preflight_time_limit_s = 1.5;
   scene.planner.adaptive.n_min = 5;
   scene.planner.adaptive.n_max = 8;
