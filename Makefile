@@ -3,7 +3,7 @@
 #   make test   the same set-up, then every test (ctest, failing on zero tests)
 #   make bench  the same set-up, then the benchmarks (tables on stdout, output/bench/)
 #   make sweep-bench  the sweep scaling bench (issue 14): 1 vs 2 cores on the street tiles
-#                     (PAIRS=20 pairs per tile; hours on 2 cores), then the side-by-side table
+#                     (PAIRS=20 pairs per tile: 360 runs a core count, about 35 min on 2 idle cores; PAIRS=5: 9 min), then the side-by-side table
 #   make sanitize  the whole test suite under ASan + UBSan (clang, build-asan/), then the
 #                  thread test under TSan (build-tsan/)
 #   make fuzz   each libFuzzer harness for FUZZ_RUNS executions or FUZZ_SECONDS (build-asan/, seeds in
