@@ -190,8 +190,9 @@ void apply_settings(const std::string& settings, Scene& scene) {
     if (key == "candidates") {
       ps.cost_to_go.candidates = std::stoi(value);
     } else if (key == "metric") {
-      ps.cost_to_go.metric =
-          value == "limits" ? CostToGoSettings::Metric::kLimits : CostToGoSettings::Metric::kL1;
+      ps.cost_to_go.metric = value == "limits"   ? CostToGoSettings::Metric::kLimits
+                             : value == "inf_l1" ? CostToGoSettings::Metric::kInfL1
+                                                 : CostToGoSettings::Metric::kL1;
     } else if (key == "time_limit") {
       ps.time_limit_s = std::stod(value);
     } else if (key == "preflight") {

@@ -18,6 +18,7 @@ constexpr double kTol = 1e-6;           // touching a face is outside (as in the
 constexpr double kCornerOffset = 0.05;  // m: corner waypoints sit this far outside their box
 constexpr double kMaxLatticePoints = 4e6;
 constexpr double kWaypointSpacing = 5.0;  // m between sub-lattice waypoints
+constexpr double kBlendL1 = 0.5;         // e of the inf_l1 metric: |d|_inf + e |d|_1
 constexpr float kUnreached = std::numeric_limits<float>::infinity();
 
 // The interiors of [a, b] (a <= b componentwise, possibly flat) and box overlap.
@@ -36,9 +37,20 @@ CostToGo::CostToGo(const Scene& scene, std::vector<Eigen::AlignedBox3d> boxes, d
   const auto begin = std::chrono::steady_clock::now();
   const CostToGoSettings& settings = scene.planner.cost_to_go;
   manhattan_ = settings.metric == CostToGoSettings::Metric::kL1;
-  chebyshev_ = !manhattan_ && scene.mission.vehicle.limit_norm == LimitNorm::kInf;
+  blend_ = settings.metric == CostToGoSettings::Metric::kInfL1 ? kBlendL1 : 0.0;
+  chebyshev_ = !manhattan_ && blend_ == 0.0 && scene.mission.vehicle.limit_norm == LimitNorm::kInf;
   if (cell_m <= 0.0) cell_m = settings.cell_m;
-  if (manhattan_) {
+  if (blend_ > 0.0) {
+    // |d|_inf + e |d|_1 = max over axes j and sign vectors s of s_j d_j + e s . d.
+    for (int v = 0; v < 8; ++v) {
+      const Eigen::Vector3d s(v & 1 ? 1.0 : -1.0, v & 2 ? 1.0 : -1.0, v & 4 ? 1.0 : -1.0);
+      for (int j = 0; j < 3; ++j) {
+        Eigen::Vector3d n = blend_ * s;
+        n[j] += s[j];
+        normals_.push_back(n);
+      }
+    }
+  } else if (manhattan_) {
     // |d|_1 = max over the 8 sign vectors s of s . d.
     for (int v = 0; v < 8; ++v) {
       normals_.emplace_back(v & 1 ? 1.0 : -1.0, v & 2 ? 1.0 : -1.0, v & 4 ? 1.0 : -1.0);
@@ -83,6 +95,7 @@ CostToGo::CostToGo(const Scene& scene, std::vector<Eigen::AlignedBox3d> boxes, d
 }
 
 double CostToGo::metric(const Eigen::Vector3d& d) const {
+  if (blend_ > 0.0) return d.lpNorm<Eigen::Infinity>() + blend_ * d.lpNorm<1>();
   if (manhattan_) return d.lpNorm<1>();
   return chebyshev_ ? d.lpNorm<Eigen::Infinity>() : d.norm();
 }
@@ -260,7 +273,11 @@ void CostToGo::search(const Eigen::Vector3d& goal) {
       neighbours(idx, [&, c = c, idx = idx](int to, const std::array<int, 3>& d) {
         ++edges;
         const int squares = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];  // moves along 1-3 axes
-        const float w = static_cast<float>(h_ * (manhattan_ ? squares : std::sqrt(squares)));
+        // A king move's metric: exact on the lattice for the 2-norm's directions and for
+        // inf + e l1 (a vector's king path costs |d|_inf + e |d|_1 in whole moves).
+        const float w =
+            static_cast<float>(h_ * (blend_ > 0.0 ? 1.0 + blend_ * squares
+                                                  : (manhattan_ ? squares : std::sqrt(squares))));
         if (c + w < cost_[to]) {
           cost_[to] = c + w;
           parent_[to] = idx;

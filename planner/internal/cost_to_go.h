@@ -106,6 +106,7 @@ class CostToGo {
   Eigen::AlignedBox3d map_;
   bool chebyshev_ = true;
   bool manhattan_ = false;
+  double blend_ = 0.0;  ///< e of inf_l1 (0: another metric)
   std::vector<Eigen::Vector3d> normals_;
   double h_ = 1.0;
   Eigen::Vector3d origin_;

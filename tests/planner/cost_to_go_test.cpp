@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <vector>
 
 #include "planner/city_generator.h"
@@ -75,11 +76,33 @@ TEST_CASE("cost-to-go around a wall equals the hand-computed detour", "[planner]
   const CostToGo ginf(linf, wall);
   REQUIRE(ginf.cost_from(from));
   CHECK(*ginf.cost_from(from) == Approx(100.0).margin(1e-4));
+  // inf + 0.5 l1: the same corners, (-20, 40): 40 + 30; (-20, 0): 20 + 10; (-20, -40): 40 + 30.
+  const Scene mixed = scene_with(goal, Metric::kInfL1);
+  const CostToGo gmix(mixed, wall);
+  REQUIRE(gmix.cost_from(from));
+  CHECK(*gmix.cost_from(from) == Approx(170.0).margin(1e-3));
   // In sight of the goal the cost is the straight distance.
   CHECK(*g1.cost_from({20, 90, 5}) == Approx(50.0 + 0.0).margin(1e-4));
   CHECK(*ginf.cost_from({30, 60, 7}) == Approx(20.0).margin(1e-4));
+  CHECK(*gmix.cost_from({30, 60, 7}) == Approx(20.0 + 0.5 * 32.0).margin(1e-4));
+  // The MILP's facets (max over the normals of n . d) give each metric exactly.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> coordinate(-50.0, 50.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector3d d(coordinate(rng), coordinate(rng), coordinate(rng));
+    const double closed[3] = {d.lpNorm<1>(), d.lpNorm<Eigen::Infinity>(),
+                              d.lpNorm<Eigen::Infinity>() + 0.5 * d.lpNorm<1>()};
+    const CostToGo* graphs[3] = {&g1, &ginf, &gmix};
+    for (int m = 0; m < 3; ++m) {
+      double facets = -1e300;
+      for (const Eigen::Vector3d& n : graphs[m]->metric_normals())
+        facets = std::max(facets, n.dot(d));
+      CHECK(facets == Approx(closed[m]).margin(1e-9));
+      CHECK(graphs[m]->metric(d) == Approx(closed[m]).margin(1e-9));
+    }
+  }
   // The path is clear and as long as the cost.
-  for (const CostToGo* g : {&g1, &ginf}) {
+  for (const CostToGo* g : {&g1, &ginf, &gmix}) {
     const auto path = g->path_from(from);
     REQUIRE(path.size() > 2);
     CHECK(path.front() == from);

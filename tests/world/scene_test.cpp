@@ -163,7 +163,9 @@ TEST_CASE("issue 10 fields: terminal cost, rest, pre-flight limit, cost-to-go, n
       Catch::StartsWith("s.json: /planner/cost_to_go/cell_m: expected 0 (automatic) or a cell"));
   REQUIRE_THROWS_WITH(
       parse_scene(with(R"("dt": 1)", R"("dt": 1, "cost_to_go": {"metric": "l2"})"), "s.json"),
-      R"(s.json: /planner/cost_to_go/metric: expected one of "l1", "limits", got "l2")");
+      R"(s.json: /planner/cost_to_go/metric: expected one of "l1", "limits", "inf_l1", got "l2")");
+  CHECK(parse_scene(with(R"("dt": 1)", R"("dt": 1, "cost_to_go": {"metric": "inf_l1"})"), "s.json")
+            .planner.cost_to_go.metric == uavrhc::CostToGoSettings::Metric::kInfL1);
   REQUIRE_THROWS_WITH(
       parse_scene(with(R"("dt": 1)", R"("dt": 1, "cost_to_go": {"nodes": 3})"), "s.json"),
       Catch::StartsWith("s.json: /planner/cost_to_go/nodes: unknown field"));
