@@ -474,6 +474,7 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
   ratio.title = "Cost ratio to the best run of the same case (reached runs)";
   ratio.bar_label = "Median cost ratio";
   ratio.line_label = "Worst cost ratio";
+  ratio.line_unit = "";
   ratio.x_label = "Method";
   times.title = "Solve-time distribution (each MILP solve; OMPL: its planning time)";
   times.x_label = "Fraction of solves";

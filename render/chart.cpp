@@ -298,7 +298,7 @@ Image render_bar_line_chart(const BarLineChartData& data, int width, int height)
       canvas.circle(x, y, 3.3 * u, grey(1.0f));
       canvas.circle(x, y, 2.6 * u, line);
       // The value to the right of the point, on a white backing so bars do not hide it.
-      const std::string text = render_detail::format_value(data.line_values[i]) + " s";
+      const std::string text = render_detail::format_value(data.line_values[i]) + data.line_unit;
       const double tx = x + 5.0 * u, ty = y - 5.0 * u;
       const double tw = text_width(text, 0.8 * u), th = text_height(0.8 * u);
       canvas.rect(tx - 1.0 * u, ty - th - 1.5 * u, tx + tw + 1.0 * u, ty + 1.5 * u,

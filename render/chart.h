@@ -18,6 +18,7 @@ struct BarLineChartData {
   std::string x_label = "Strategy";
   std::string bar_label = "Cost";
   std::string line_label = "Mean solve time [s]";
+  std::string line_unit = " s";  ///< printed after each line value ("" for a ratio)
   Rgb bar_color{0.0f, 0.447f, 0.698f};
   Rgb line_color{0.835f, 0.369f, 0.0f};
 };
