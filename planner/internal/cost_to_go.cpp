@@ -18,7 +18,7 @@ constexpr double kTol = 1e-6;           // touching a face is outside (as in the
 constexpr double kCornerOffset = 0.05;  // m: corner waypoints sit this far outside their box
 constexpr double kMaxLatticePoints = 4e6;
 constexpr double kWaypointSpacing = 5.0;  // m between sub-lattice waypoints
-constexpr double kBlendL1 = 0.5;         // e of the inf_l1 metric: |d|_inf + e |d|_1
+constexpr double kBlendL1 = 0.5;          // e of the inf_l1 metric: |d|_inf + e |d|_1
 constexpr float kUnreached = std::numeric_limits<float>::infinity();
 
 // The interiors of [a, b] (a <= b componentwise, possibly flat) and box overlap.
