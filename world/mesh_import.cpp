@@ -567,7 +567,18 @@ void add_part(const std::filesystem::path& path, const Part& part, const SceneTr
     if (fresh) inst->mesh.vertices.push_back(p);
     index_of[v] = w->second;
   }
-  for (const auto& t : part.triangles) {
+  for (std::size_t f = 0; f < part.triangles.size(); ++f) {
+    const auto& t = part.triangles[f];
+    // Every reader's indices are checked here, once: assimp 5.2's PLY reader passes a face's
+    // out-of-range vertex index through (found by assimp_fuzz).
+    for (int c = 0; c < 3; ++c) {
+      if (t[c] < 0 || static_cast<std::size_t>(t[c]) >= part.positions.size()) {
+        throw Error(
+            fmt::format("{}: mesh '{}': triangle {} uses vertex {}: expected an index "
+                        "in [0, {})",
+                        path.string(), base_name(part), f, t[c], part.positions.size()));
+      }
+    }
     const std::array<int, 3> tri = {index_of[static_cast<std::size_t>(t[0])],
                                     index_of[static_cast<std::size_t>(t[1])],
                                     index_of[static_cast<std::size_t>(t[2])]};

@@ -578,6 +578,25 @@ TEST_CASE("fuzz finding: a PLY face shorter than its count is an error, not an a
   CHECK(import(write("ok.ply", header + "3 0 1 2\n")).size() == 1);
 }
 
+TEST_CASE(
+    "fuzz finding: a face index past the vertices from assimp is an error, not a read "
+    "out of bounds",
+    "[hardening][mesh][fuzz]") {
+  // tests/fuzz/corpus/assimp/regression_ply_face_index_out_of_range (assimp_fuzz under ASan: a
+  // heap-buffer-overflow in import_mesh). Its header's second property is garbled, so the
+  // ASCII PLY pre-check does not read it, and assimp 5.2 hands on the face "3 0 1 3" of three
+  // vertices as it is. Every reader's triangles are now checked against their vertices.
+  const std::string bytes =
+      uavrhc::read_file(std::string(UAVRHC_SOURCE_DIR) +
+                        "/tests/fuzz/corpus/assimp/regression_ply_face_index_out_of_range");
+  REQUIRE(bytes.size() > 1);
+  const std::string text = bytes.substr(1);
+  REQUIRE(text.find("3 0 1 3") != std::string::npos);
+  CHECK_THROWS_WITH(import(write("index_past.ply", text)),
+                    Contains("index_past.ply") && Contains("uses vertex 3") &&
+                        Contains("expected an index in [0, 3)"));
+}
+
 TEST_CASE("fuzz finding: a COLLADA array without a count is an error, not an assimp crash",
           "[hardening][mesh][fuzz]") {
   // tests/fuzz/corpus/assimp/regression_dae_array_without_count (assimp_fuzz: assimp 5.2's
