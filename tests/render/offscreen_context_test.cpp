@@ -73,23 +73,40 @@ TEST_CASE("a moved context works and the moved-from one refuses clearly", "[rend
   CHECK(all_pixels(c.read_pixels(), 255, 255, 255));
 }
 
+// Under AddressSanitizer freed blocks stay resident in its quarantine (256 MB by default), so
+// the leak test flies more contexts against a wider bound there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAsan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAsan = true;
+#else
+constexpr bool kAsan = false;
+#endif
+#else
+constexpr bool kAsan = false;
+#endif
+
 TEST_CASE("creating and destroying contexts does not leak", "[render][context]") {
   // Each 800x600 4x context holds about 20 MB of framebuffers: 20 leaked ones would add
-  // 400 MB. The first contexts warm up Mesa's caches, so measure after them.
+  // 400 MB (under ASan: 40 would add 800 MB, against the quarantine's 256 MB at most). The
+  // first contexts warm up Mesa's caches, so measure after them.
+  const int contexts = kAsan ? 40 : 20;
+  const long bound_kib = (kAsan ? 300 : 60) * 1024;
   for (int i = 0; i < 3; ++i) {
     OffscreenContext warm(800, 600, 4);
     warm.clear({0.5f, 0.5f, 0.5f, 1.0f});
     (void)warm.read_pixels();
   }
   const long before = resident_kib();
-  for (int i = 0; i < 20; ++i) {
+  for (int i = 0; i < contexts; ++i) {
     OffscreenContext context(800, 600, 4);
     context.clear({0.5f, 0.5f, 0.5f, 1.0f});
     (void)context.read_pixels();
   }
   const long after = resident_kib();
   INFO("resident before " << before << " KiB, after " << after << " KiB");
-  CHECK(after - before < 60 * 1024);
+  CHECK(after - before < bound_kib);
 }
 
 TEST_CASE("bad context parameters throw uavrhc::Error", "[render][context]") {
