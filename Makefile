@@ -18,10 +18,12 @@ ASAN_DIR ?= build-asan
 TSAN_DIR ?= build-tsan
 FUZZ_RUNS ?= 100000
 FUZZ_SECONDS ?= 900
+FUZZ_SEED ?= 0
+SMOKE_SEED ?= 1
 FUZZ_HARNESSES = scene gltf trajectory assimp
 SAN_CMAKE = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang-14 \
             -DCMAKE_CXX_COMPILER=clang++-14 -DUAVRHC_BUILD_BENCH=OFF
-# Leaks are reported (detect_leaks; tests/lsan.supp: one justified assimp leak); UBSan stops
+# Leaks are reported (detect_leaks; tests/lsan.supp: justified third-party leaks); UBSan stops
 # at the first report.
 export ASAN_OPTIONS ?= detect_leaks=1:abort_on_error=0:strict_string_checks=1
 export LSAN_OPTIONS ?= suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0
@@ -83,14 +85,16 @@ fuzz: asan-build
 	  mkdir -p $(ASAN_DIR)/fuzz/$$h && \
 	  echo "fuzz: $$h, $(FUZZ_RUNS) runs" && \
 	  $(ASAN_DIR)/tests/fuzz/$${h}_fuzz $(ASAN_DIR)/fuzz/$$h tests/fuzz/corpus/$$h \
-	    -runs=$(FUZZ_RUNS) -max_total_time=$(FUZZ_SECONDS) -timeout=1 -rss_limit_mb=2048 -max_len=65536 \
+	    -runs=$(FUZZ_RUNS) -max_total_time=$(FUZZ_SECONDS) -seed=$(FUZZ_SEED) -timeout=1 -rss_limit_mb=2048 -max_len=65536 \
 	    -artifact_prefix=$(ASAN_DIR)/fuzz/$$h- -print_final_stats=1 2>&1 | \
 	    grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb|#[0-9]+ +DONE)|ERROR|SUMMARY|Test unit written" ; \
 	  test $${PIPESTATUS[0]} -eq 0 || exit 1; \
 	done
 
+# The smoke's seed is fixed (SMOKE_SEED: a CI run is repeatable); `make fuzz` draws one
+# (FUZZ_SEED=0) unless given.
 fuzz-smoke:
-	$(MAKE) fuzz FUZZ_RUNS=3000 FUZZ_SECONDS=30
+	$(MAKE) fuzz FUZZ_RUNS=3000 FUZZ_SECONDS=30 FUZZ_SEED=$(SMOKE_SEED)
 
 clean:
 	rm -rf $(BUILD_DIR) $(ASAN_DIR) $(TSAN_DIR)

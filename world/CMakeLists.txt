@@ -6,7 +6,9 @@ uavrhc_add_library(world
     footprint_cover.cpp
     free_points.cpp
     internal/gltf_reader.cpp
+    internal/helper_process.cpp
     internal/json_limits.cpp
+    internal/mesh_wire.cpp
     kinematics.cpp
     mesh.cpp
     mesh_import.cpp
@@ -31,4 +33,18 @@ uavrhc_add_library(world
     trajectory.h
     world.h
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt fcl ccd assimp::assimp)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt fcl ccd)
+
+# The mesh reader (not a user command): assimp in its own process, run by import_mesh per file
+# (world/internal/mesh_reader_main.cpp). In the build tree at libexec/uavrhc/, installed to
+# <prefix>/libexec/uavrhc/; import_mesh looks in both (and beside <prefix>/bin programs).
+add_executable(uavrhc-mesh-reader internal/mesh_reader_main.cpp internal/mesh_wire.cpp)
+target_include_directories(uavrhc-mesh-reader PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(uavrhc-mesh-reader PRIVATE assimp::assimp Eigen3::Eigen)
+uavrhc_set_warnings(uavrhc-mesh-reader)
+set_target_properties(uavrhc-mesh-reader PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/libexec/uavrhc)
+install(TARGETS uavrhc-mesh-reader RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/uavrhc)
+add_dependencies(uavrhc_world uavrhc-mesh-reader)
+set_source_files_properties(mesh_import.cpp PROPERTIES COMPILE_DEFINITIONS
+  "UAVRHC_BUILD_MESH_READER=\"${PROJECT_BINARY_DIR}/libexec/uavrhc/uavrhc-mesh-reader\";UAVRHC_INSTALLED_MESH_READER=\"${CMAKE_INSTALL_FULL_LIBEXECDIR}/uavrhc/uavrhc-mesh-reader\"")

@@ -1,18 +1,14 @@
 #include "world/mesh_import.h"
 
-#include <assimp/config.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
-#include <assimp/Importer.hpp>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <functional>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -26,7 +22,9 @@
 
 #include "world/error.h"
 #include "world/internal/gltf_reader.h"
+#include "world/internal/helper_process.h"
 #include "world/internal/mesh_parts.h"
+#include "world/internal/mesh_wire.h"
 
 namespace uavrhc {
 namespace {
@@ -95,68 +93,69 @@ double collada_unit(const std::filesystem::path& path) {
   return 1.0;
 }
 
-Eigen::Matrix4d to_eigen(const aiMatrix4x4& m) {
-  Eigen::Matrix4d e;
-  for (unsigned r = 0; r < 4; ++r) {
-    for (unsigned c = 0; c < 4; ++c) e(r, c) = m[r][c];
+// Upper bound on the reader's reply, bytes (a reply is about 30 bytes per vertex: 16 GiB is
+// far past any mesh that fits this machine's memory).
+constexpr std::uint64_t kMaxReaderReply = std::uint64_t{1} << 34;
+
+// The reader's time limit: a minute, plus 10 s per MiB of file (assimp reads the 108 KiB Fuerth
+// tile in 0.03 s), or UAVRHC_MESH_READER_TIMEOUT_S (the fuzz harness: a second).
+double reader_time_limit(const std::filesystem::path& path) {
+  if (const char* env = std::getenv("UAVRHC_MESH_READER_TIMEOUT_S"); env != nullptr) {
+    char* end = nullptr;
+    const double s = std::strtod(env, &end);
+    if (end == env || *end != '\0' || !(s > 0.0 && s <= 1e6)) {
+      throw Error(
+          fmt::format("UAVRHC_MESH_READER_TIMEOUT_S is \"{}\": expected seconds in (0, 1e6]", env));
+    }
+    return s;
   }
-  return e;
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  return 60.0 + (ec ? 0.0 : 10.0 * static_cast<double>(bytes) / (1 << 20));
 }
 
+// assimp runs in the mesh reader process (world/internal/mesh_reader_main.cpp): a file that
+// crashes, hangs or exhausts assimp ends that process, and this one reports it as an error.
 FileContent read_with_assimp(const std::filesystem::path& path) {
-  Assimp::Importer importer;
-  // Keep COLLADA's own up axis: the scene's up_axis then means the same for every format.
-  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  // No JoinIdenticalVertices / GenBoundingBoxes: vertices are welded below by position only
-  // (assimp's step also compares normals and UVs, which cuts a box into six faces for `component`
-  // splitting) and bounds come from the transformed vertices.
-  const aiScene* scene =
-      importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_SortByPType);
-  if (scene == nullptr || scene->mRootNode == nullptr) {
+  const std::string reader =
+      internal::find_helper("uavrhc-mesh-reader", "UAVRHC_MESH_READER",
+                            UAVRHC_INSTALLED_MESH_READER, UAVRHC_BUILD_MESH_READER);
+  if (reader.empty()) {
     throw Error(
-        fmt::format("{}: assimp cannot read it: {}", path.string(), importer.GetErrorString()));
+        fmt::format("{}: no mesh reader to run assimp (set UAVRHC_MESH_READER to the path of "
+                    "uavrhc-mesh-reader)",
+                    path.string()));
   }
+  const double limit_s = reader_time_limit(path);
+  const internal::HelperRun run =
+      internal::run_helper(reader, {path.string()}, limit_s, kMaxReaderReply);
+  if (!run.failure.empty()) {
+    throw Error(fmt::format(
+        "{}: assimp cannot read it: its reader process {}: {} (`{} {} 3>/dev/null` shows what "
+        "it printed)",
+        path.string(), run.failure,
+        run.timed_out ? "a file assimp loops on ends so, and so does a file too large for the "
+                        "limit (UAVRHC_MESH_READER_TIMEOUT_S sets it)"
+                      : "the file is malformed in a way assimp does not guard against",
+        reader, path.string()));
+  }
+  std::string refusal;
   FileContent content;
+  try {
+    content = internal::decode_mesh_reply(run.output, &refusal);
+  } catch (const internal::MeshWireError& e) {
+    throw Error(fmt::format("{}: the mesh reader {} replied with no whole answer ({})",
+                            path.string(), reader, e.what()));
+  }
+  if (!refusal.empty()) {
+    throw Error(fmt::format("{}: assimp cannot read it: {}", path.string(), refusal));
+  }
   const std::string ext = lower_extension(path);
   if (ext == ".dae" || ext == ".zae") {
     content.applied_unit = collada_unit(path);
     content.declares_unit = true;
   }
   if (ext == ".gltf" || ext == ".glb") content.declares_unit = true;
-  int order = 0;
-  std::function<void(const aiNode*, const Eigen::Matrix4d&)> walk =
-      [&](const aiNode* node, const Eigen::Matrix4d& parent) {
-        const Eigen::Matrix4d world = parent * to_eigen(node->mTransformation);
-        const int node_order = order++;
-        for (unsigned k = 0; k < node->mNumMeshes; ++k) {
-          const aiMesh* mesh = scene->mMeshes[node->mMeshes[k]];
-          Part part;
-          part.node = node_order;
-          part.node_name = node->mName.C_Str();
-          part.mesh_name = mesh->mName.C_Str();
-          part.mesh_id = static_cast<int>(node->mMeshes[k]);
-          part.material = static_cast<int>(mesh->mMaterialIndex);
-          part.world = world;
-          part.positions.reserve(mesh->mNumVertices);
-          for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-            const aiVector3D& p = mesh->mVertices[v];
-            part.positions.emplace_back(p.x, p.y, p.z);
-          }
-          for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-            const aiFace& face = mesh->mFaces[f];
-            if (face.mNumIndices == 1) ++part.points;
-            if (face.mNumIndices == 2) ++part.lines;
-            if (face.mNumIndices == 3) {
-              part.triangles.push_back({static_cast<int>(face.mIndices[0]),
-                                        static_cast<int>(face.mIndices[1]),
-                                        static_cast<int>(face.mIndices[2])});
-            }
-          }
-          content.parts.push_back(std::move(part));
-        }
-        for (unsigned c = 0; c < node->mNumChildren; ++c) walk(node->mChildren[c], world);
-      };
-  walk(scene->mRootNode, Eigen::Matrix4d::Identity());
   // SortByPType gives a mesh's lines its own aiMesh with the same name: merge them back by
   // mesh name so one named mesh stays one mesh instance.
   std::map<std::pair<int, std::string>, int> ids;
@@ -167,10 +166,18 @@ FileContent read_with_assimp(const std::filesystem::path& path) {
   return content;
 }
 
-// An ASCII PLY body walked against its header: every element's properties present (a list
-// holds as many entries as its count says) and face indices below the vertex count. assimp
-// 5.2 aborts in its Triangulate step on a face shorter than its count (found by assimp_fuzz).
-void check_ascii_ply(const std::filesystem::path& path, const std::string& header) {
+// A PLY header read by its grammar (the PLY format, Turk 1994): "ply", one "format ascii |
+// binary_little_endian | binary_big_endian 1.0", "comment" and "obj_info" lines, "element NAME
+// COUNT" and its "property TYPE NAME" / "property list TYPE TYPE NAME" lines. assimp 5.2 loops
+// forever on some headers it half-understands (found by assimp_fuzz: "format ascii 1.0delemen"),
+// so every line must be one of these. Then an ASCII body is walked against the header: every
+// element's properties present (a list holds as many entries as its count says) and face
+// indices below the vertex count (assimp aborts in its Triangulate step on a face shorter than
+// its count).
+void check_ply(const std::filesystem::path& path, const std::string& header) {
+  static const std::set<std::string> kTypes = {
+      "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+      "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
   std::istringstream h(header);
   std::string line;
   struct Element {
@@ -179,35 +186,54 @@ void check_ascii_ply(const std::filesystem::path& path, const std::string& heade
     std::vector<bool> is_list;
   };
   std::vector<Element> elements;
-  bool ascii = false;
+  bool ascii = false, has_format = false;
+  int number = 0;
+  const auto bad = [&](const std::string& expected) {
+    return Error(fmt::format("{}: PLY header line {} \"{}\": expected {}", path.string(), number,
+                             line.substr(0, 60), expected));
+  };
   while (std::getline(h, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream words(line);
-    std::string word;
-    words >> word;
-    if (word != "ply" && word != "format" && word != "comment" && word != "obj_info" &&
-        word != "element" && word != "property" && !word.empty()) {
-      throw Error(
-          fmt::format("{}: PLY header line \"{}\": expected ply, format, comment, "
-                      "obj_info, element or property",
-                      path.string(), line.substr(0, 60)));
+    std::vector<std::string> w;
+    for (std::string word; words >> word;) w.push_back(word);
+    if (number == 1) {
+      if (line != "ply") throw bad("\"ply\"");
+      continue;
     }
-    if (word == "format") {
-      std::string f;
-      words >> f;
-      ascii = f == "ascii";
-    } else if (word == "element") {
-      Element e;
-      words >> e.name >> e.count;
-      if (!words || e.count < 0) {
-        throw Error(fmt::format("{}: PLY header line \"{}\": expected \"element NAME COUNT\"",
-                                path.string(), line.substr(0, 60)));
+    if (w.empty()) throw bad("ply, format, comment, obj_info, element or property");
+    if (w[0] == "comment" || w[0] == "obj_info") continue;
+    if (w[0] == "format") {
+      if (has_format || w.size() != 3 || w[2] != "1.0" ||
+          (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian")) {
+        throw bad("one \"format ascii|binary_little_endian|binary_big_endian 1.0\"");
       }
+      has_format = true;
+      ascii = w[1] == "ascii";
+    } else if (w[0] == "element") {
+      Element e;
+      char* end = nullptr;
+      e.count = w.size() == 3 ? std::strtoll(w[2].c_str(), &end, 10) : -1;
+      if (w.size() != 3 || *end != '\0' || e.count < 0 || e.count > (1LL << 32)) {
+        throw bad("\"element NAME COUNT\" (a count up to 2^32)");
+      }
+      e.name = w[1];
       elements.push_back(e);
-    } else if (word == "property" && !elements.empty()) {
-      std::string type;
-      words >> type;
-      elements.back().is_list.push_back(type == "list");
+    } else if (w[0] == "property") {
+      const bool list =
+          w.size() == 5 && w[1] == "list" && kTypes.count(w[2]) > 0 && kTypes.count(w[3]) > 0;
+      if (elements.empty() || !(list || (w.size() == 3 && kTypes.count(w[1]) > 0))) {
+        throw bad("\"property TYPE NAME\" or \"property list TYPE TYPE NAME\" after an element");
+      }
+      elements.back().is_list.push_back(list);
+    } else {
+      throw bad("ply, format, comment, obj_info, element or property");
     }
+  }
+  if (!has_format) {
+    throw Error(fmt::format("{}: PLY header has no format line: expected \"format ascii 1.0\"",
+                            path.string()));
   }
   if (!ascii) return;
   const std::string text = read_binary(path);
@@ -310,14 +336,16 @@ FileContent read_content(const std::filesystem::path& path) {
     // assimp_fuzz): checked here first.
     const std::string head = read_binary(path, 1 << 16);
     const std::size_t end = head.find("end_header");
+    const std::size_t after = end == std::string::npos ? end : end + 10;
     if (head.rfind("ply", 0) != 0 || end == std::string::npos ||
-        (end > 0 && head[end - 1] != '\n' && head[end - 1] != '\r')) {
+        (end > 0 && head[end - 1] != '\n' && head[end - 1] != '\r') ||
+        !(head.compare(after, 1, "\n") == 0 || head.compare(after, 2, "\r\n") == 0)) {
       throw Error(
           fmt::format("{}: expected a PLY file: \"ply\" then a header ending in an "
                       "\"end_header\" line within the first 64 KiB",
                       path.string()));
     }
-    check_ascii_ply(path, head.substr(0, end));
+    check_ply(path, head.substr(0, end));
   }
   if (ext == ".dae") check_collada_arrays(path);
   if (ext == ".gltf" || ext == ".glb") {

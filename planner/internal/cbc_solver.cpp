@@ -1,16 +1,12 @@
 // The CBC implementation of MilpSolver: in a worker process (the default) or in this one.
 #include "planner/internal/cbc_solver.h"
 
-#include <unistd.h>
-
-#include <cstdlib>
-#include <filesystem>
 #include <memory>
-#include <system_error>
 
 #include "planner/internal/cbc_in_process.h"
 #include "planner/internal/cbc_worker_solver.h"
 #include "planner/internal/default_solver.h"
+#include "world/internal/helper_process.h"
 
 namespace uavrhc {
 
@@ -27,28 +23,12 @@ class CbcInProcessSolver : public MilpSolver {
 // One per thread: two planners in two threads share nothing.
 thread_local std::unique_ptr<MilpSolver> thread_solver;
 
-bool executable(const std::string& path) {
-  return !path.empty() && ::access(path.c_str(), X_OK) == 0;
-}
-
 }  // namespace
 
 std::string solver_worker_path(const std::string& configured) {
   if (!configured.empty()) return configured;
-  if (const char* env = std::getenv("UAVRHC_SOLVER_WORKER"); env != nullptr && *env != '\0') {
-    return env;
-  }
-  // An installed program: <prefix>/bin/program -> <prefix>/libexec/uavrhc/ (relocatable).
-  std::error_code ec;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const std::string beside =
-        (self.parent_path().parent_path() / "libexec/uavrhc/uavrhc-solver-worker").string();
-    if (executable(beside)) return beside;
-  }
-  if (executable(UAVRHC_INSTALLED_SOLVER_WORKER)) return UAVRHC_INSTALLED_SOLVER_WORKER;
-  if (executable(UAVRHC_BUILD_SOLVER_WORKER)) return UAVRHC_BUILD_SOLVER_WORKER;
-  return {};
+  return internal::find_helper("uavrhc-solver-worker", "UAVRHC_SOLVER_WORKER",
+                               UAVRHC_INSTALLED_SOLVER_WORKER, UAVRHC_BUILD_SOLVER_WORKER);
 }
 
 std::unique_ptr<MilpSolver> make_cbc_solver(const CbcSolverConfig& config) {

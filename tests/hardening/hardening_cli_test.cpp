@@ -155,6 +155,25 @@ TEST_CASE("glTF errors name the file and the field, never the JSON library",
   CHECK_THAT(r.err, !Contains("internal error") && !Contains("json.exception"));
 }
 
+TEST_CASE("run: a mesh that crashes assimp exits 2 naming the scene and the file",
+          "[hardening][cli][mesh]") {
+  // The COLLADA text that made assimp 5.2 dereference a null pointer, named .xml (assimp reads
+  // it by its content): the crash ends the mesh reader process, not uavrhc.
+  const std::string dae =
+      uavrhc::read_file(std::string(UAVRHC_SOURCE_DIR) +
+                        "/tests/fuzz/corpus/assimp/regression_dae_array_without_count")
+          .substr(1);
+  write("crashes_assimp.xml", dae);
+  const fs::path scene =
+      wall_scene({{"buildings", json::array({{{"mesh", "crashes_assimp.xml"}}})}});
+  const fs::path out = scratch() / "crash_run";
+  const CliResult r = run_cli("run " + scene.string() + " --no-render --out " + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains(scene.string() + ": /buildings/0/mesh: ") &&
+                        Contains("crashes_assimp.xml: assimp cannot read it"));
+  CHECK_FALSE(fs::exists(out));
+}
+
 TEST_CASE("one run owns its output folder", "[hardening][cli][run]") {
   const fs::path dir = scratch() / "owned";
   const uavrhc::FolderLock held(dir);  // as if another run were writing there

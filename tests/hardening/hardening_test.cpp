@@ -7,7 +7,9 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <string>
 
@@ -567,7 +569,7 @@ TEST_CASE("fuzz finding: a PLY face shorter than its count is an error, not an a
       std::string(UAVRHC_SOURCE_DIR) + "/tests/data/fuzz_findings/assimp_ply_bad_header_abort");
   REQUIRE(bad.size() > 1);
   CHECK_THROWS_WITH(import(write("bad_header.ply", bad.substr(1))),
-                    Contains("PLY header line \"proper1ty float y\""));
+                    Contains("PLY header line 5 \"proper1ty float y\""));
   // A face index past the vertices, too; a well-formed file reads.
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
@@ -592,8 +594,12 @@ TEST_CASE(
   REQUIRE(bytes.size() > 1);
   const std::string text = bytes.substr(1);
   REQUIRE(text.find("3 0 1 3") != std::string::npos);
+  // The PLY header grammar now names the garbled line first; named .bin, the file skips the
+  // pre-checks that go by extension, assimp reads it by its content, and the index check holds.
   CHECK_THROWS_WITH(import(write("index_past.ply", text)),
-                    Contains("index_past.ply") && Contains("uses vertex 3") &&
+                    Contains("index_past.ply: PLY header line 5"));
+  CHECK_THROWS_WITH(import(write("index_past.bin", text)),
+                    Contains("index_past.bin") && Contains("uses vertex 3") &&
                         Contains("expected an index in [0, 3)"));
 }
 
@@ -616,4 +622,94 @@ TEST_CASE("fuzz finding: a COLLADA array without a count is an error, not an ass
   const auto b = import(write("array_with_count.dae", good));
   REQUIRE(b.size() == 1);
   CHECK(b[0].mesh.triangles.size() == 1);
+}
+
+TEST_CASE("fuzz finding: a PLY header assimp half-reads is an error, not an endless loop",
+          "[hardening][mesh][fuzz]") {
+  // tests/data/fuzz_findings/assimp_ply_half_read_header_loop (assimp_fuzz: assimp 5.2's PLY
+  // reader never returned on "format ascii 1.0delemen..."); the first byte picks the format.
+  const std::string bytes =
+      uavrhc::read_file(std::string(UAVRHC_SOURCE_DIR) +
+                        "/tests/data/fuzz_findings/assimp_ply_half_read_header_loop");
+  REQUIRE(bytes.size() > 1);
+  const std::string text = bytes.substr(1);
+  REQUIRE(text.find("format ascii 1.0delemen") != std::string::npos);
+  // "end_header1": the header's last line is not "end_header".
+  CHECK_THROWS_WITH(import(write("half_read.ply", text)),
+                    Contains("half_read.ply") && Contains("end_header"));
+  // With that line fixed, the header's grammar names the format line.
+  std::string fixed = text;
+  fixed.replace(fixed.find("end_header1"), 11, "end_header\n1");
+  CHECK_THROWS_WITH(
+      import(write("half_read_format.ply", fixed)),
+      Contains("half_read_format.ply: PLY header line 2") && Contains("binary_little_endian"));
+  // Each line of the grammar: a good header reads, each bad line is named.
+  const std::string vertex =
+      "element vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\n";
+  const std::string face = "element face 1\nproperty list uchar int vertex_indices\n";
+  const std::string body = "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  CHECK(import(write("grammar_ok.ply", "ply\nformat ascii 1.0\ncomment c\n" + vertex + face + body))
+            .size() == 1);
+  CHECK_THROWS_WITH(import(write("no_format.ply", "ply\n" + vertex + face + body)),
+                    Contains("no format line"));
+  CHECK_THROWS_WITH(
+      import(write("bad_type.ply", "ply\nformat ascii 1.0\n" + vertex +
+                                       "element face 1\nproperty list uchar integer idx\n" + body)),
+      Contains("PLY header line 8") && Contains("property list TYPE TYPE NAME"));
+  CHECK_THROWS_WITH(
+      import(write("huge_count.ply", "ply\nformat ascii 1.0\nelement vertex 99999999999\n" + body)),
+      Contains("PLY header line 3") && Contains("up to 2^32"));
+}
+
+TEST_CASE("a mesh file that crashes or hangs assimp is an error naming the file",
+          "[hardening][mesh]") {
+  // assimp picks its reader by the file's content as well as its extension: the COLLADA text
+  // that made assimp 5.2 dereference a null pointer (regression_dae_array_without_count) named
+  // .xml, and the PLY header it loops on named .bin, pass the pre-checks that go by extension
+  // and reach assimp itself. assimp runs in the mesh reader process: its crash and its endless
+  // loop end that process, and import_mesh reports them.
+  const std::string dae =
+      uavrhc::read_file(std::string(UAVRHC_SOURCE_DIR) +
+                        "/tests/fuzz/corpus/assimp/regression_dae_array_without_count")
+          .substr(1);
+  const fs::path crash = write("array_without_count.xml", dae);
+  // A signal in a Release build; under ASan its report and exit status 1.
+  CHECK_THROWS_WITH(
+      import(crash),
+      Contains("array_without_count.xml: assimp cannot read it: its reader process") &&
+          (Contains("killed by signal 11") || Contains("exited with status 1")) &&
+          Contains("malformed"));
+  // The same file with its count attribute reads.
+  std::string good = dae;
+  good.replace(good.find("cound=\"9\""), 9, "count=\"9\"");
+  CHECK(import(write("array_with_count.xml", good)).size() == 1);
+
+  const std::string ply =
+      uavrhc::read_file(std::string(UAVRHC_SOURCE_DIR) +
+                        "/tests/data/fuzz_findings/assimp_ply_half_read_header_loop");
+  const fs::path loop = write("half_read_header.bin", ply.substr(1));
+  ::setenv("UAVRHC_MESH_READER_TIMEOUT_S", "1", 1);
+  const auto start = std::chrono::steady_clock::now();
+  CHECK_THROWS_WITH(import(loop), Contains("half_read_header.bin") &&
+                                      Contains("ran past its 1 s limit (killed)") &&
+                                      Contains("UAVRHC_MESH_READER_TIMEOUT_S"));
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  CHECK(waited >= 1.0);
+  CHECK(waited < 30.0);  // killed at the limit, not left to loop (this is a bound, not a timing)
+  ::setenv("UAVRHC_MESH_READER_TIMEOUT_S", "soon", 1);
+  CHECK_THROWS_WITH(import(write("cube.obj", obj_cube())),
+                    Contains("UAVRHC_MESH_READER_TIMEOUT_S is \"soon\": expected seconds"));
+  ::unsetenv("UAVRHC_MESH_READER_TIMEOUT_S");
+
+  // A reader that cannot start or fails is named too.
+  ::setenv("UAVRHC_MESH_READER", "/nonexistent/uavrhc-mesh-reader", 1);
+  CHECK_THROWS_WITH(
+      import(write("cube.obj", obj_cube())),
+      Contains("cube.obj") && Contains("cannot start /nonexistent/uavrhc-mesh-reader"));
+  ::setenv("UAVRHC_MESH_READER", "/bin/false", 1);
+  CHECK_THROWS_WITH(import(write("cube.obj", obj_cube())), Contains("exited with status 1"));
+  ::unsetenv("UAVRHC_MESH_READER");
+  CHECK(import(write("cube.obj", obj_cube())).size() == 1);
 }

@@ -20,6 +20,7 @@
 #include "planner/scene.h"
 #include "skip.h"
 #include "world/error.h"
+#include "world/internal/mesh_wire.h"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -254,6 +255,67 @@ std::map<std::string, Eigen::AlignedBox3d> assimp_bounds(const fs::path& path) {
 }
 
 }  // namespace
+
+TEST_CASE("the mesh reader's reply decodes to what was sent, and only a whole reply decodes",
+          "[world][mesh]") {
+  using uavrhc::internal::MeshWireError;
+  uavrhc::internal::MeshFileContent sent;
+  for (int k = 0; k < 2; ++k) {
+    uavrhc::internal::MeshPart p;
+    p.node = 3 + k;
+    p.node_name = "node" + std::to_string(k);
+    p.mesh_name = k == 0 ? "" : std::string(300, 'm');
+    p.mesh_id = 7 * k;
+    p.material = -1 + k;
+    p.world(0, 3) = 12.5 * (k + 1);
+    p.world(2, 1) = -0.25;
+    for (int v = 0; v < 4 + k; ++v) p.positions.emplace_back(v, -v * 0.5, 1e-300 * v);
+    p.triangles = {{0, 1, 2}, {2, 3, -5}};  // indices go as they are: import_mesh checks them
+    p.points = k;
+    p.lines = 2 * k;
+    sent.parts.push_back(p);
+  }
+  const std::string bytes = uavrhc::internal::encode_mesh_parts(sent);
+  std::string refusal;
+  const auto got = uavrhc::internal::decode_mesh_reply(bytes, &refusal);
+  CHECK(refusal.empty());
+  REQUIRE(got.parts.size() == 2);
+  for (int k = 0; k < 2; ++k) {
+    const auto &a = sent.parts[k], &b = got.parts[k];
+    CHECK(a.node == b.node);
+    CHECK(a.node_name == b.node_name);
+    CHECK(a.mesh_name == b.mesh_name);
+    CHECK(a.mesh_id == b.mesh_id);
+    CHECK(a.material == b.material);
+    CHECK(a.world == b.world);
+    CHECK(a.positions == b.positions);
+    CHECK(a.triangles == b.triangles);
+    CHECK(a.points == b.points);
+    CHECK(a.lines == b.lines);
+  }
+  // Every prefix is cut short, a byte more is trailing garbage.
+  int refused = 0;
+  for (std::size_t n = 0; n < bytes.size(); ++n) {
+    std::string r;
+    try {
+      uavrhc::internal::decode_mesh_reply(bytes.substr(0, n), &r);
+    } catch (const MeshWireError&) {
+      ++refused;
+    }
+  }
+  CHECK(refused == static_cast<int>(bytes.size()));
+  CHECK_THROWS_AS(uavrhc::internal::decode_mesh_reply(bytes + "x", &refusal), MeshWireError);
+  // A count past the end is refused before anything is allocated for it.
+  std::string huge = bytes;
+  const std::uint64_t parts = std::uint64_t{1} << 60;
+  std::memcpy(huge.data() + 5, &parts, sizeof parts);
+  CHECK_THROWS_WITH(uavrhc::internal::decode_mesh_reply(huge, &refusal),
+                    Catch::Matchers::Contains("count past the end"));
+  const auto none = uavrhc::internal::decode_mesh_reply(
+      uavrhc::internal::encode_mesh_refusal("no such format"), &refusal);
+  CHECK(none.parts.empty());
+  CHECK(refusal == "no such format");
+}
 
 TEST_CASE("component split separates two disconnected boxes in one OBJ object", "[world][mesh]") {
   const std::string obj =
