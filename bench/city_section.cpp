@@ -19,6 +19,7 @@
 #include "planner/scene.h"
 #include "planner/strategy.h"
 #include "world/collision_check.h"
+#include "world/enum_names.h"
 #include "world/obstacle_boxes.h"
 
 namespace uavrhc::bench {
@@ -190,9 +191,12 @@ void apply_settings(const std::string& settings, Scene& scene) {
     if (key == "candidates") {
       ps.cost_to_go.candidates = std::stoi(value);
     } else if (key == "metric") {
-      ps.cost_to_go.metric = value == "limits"   ? CostToGoSettings::Metric::kLimits
-                             : value == "inf_l1" ? CostToGoSettings::Metric::kInfL1
-                                                 : CostToGoSettings::Metric::kL1;
+      const auto metric = value_named(CostToGoSettings::kMetricNames, value);
+      if (!metric) {
+        throw std::runtime_error("--city-set metric: expected " +
+                                 quoted_names(CostToGoSettings::kMetricNames));
+      }
+      ps.cost_to_go.metric = *metric;
     } else if (key == "time_limit") {
       ps.time_limit_s = std::stod(value);
     } else if (key == "preflight") {

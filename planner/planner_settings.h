@@ -38,12 +38,13 @@ inline std::string to_string(TerminalCost cost) { return name_of(kTerminalCostNa
 
 /// The cost-to-go graph's options: the scene file's `planner.cost_to_go` object.
 struct CostToGoSettings {
-  /// Distances of the graph and of the terminal tie: the 1-norm of the paper's cost (6)
-  /// ("l1", the default), the metric the vehicle's limits make cheapest ("limits": the
-  /// inf-norm for `inf` limits, where diagonals are as fast as axes; the 2-norm for `poly`),
-  /// or the inf-norm plus half the 1-norm ("inf_l1": diagonals stay cheap, and every
-  /// axis keeps a gradient, which the pure inf-norm lacks on its minor axes).
-  enum class Metric { kL1, kLimits, kInfL1 } metric = Metric::kL1;
+  /// Distances of the graph and of the terminal tie: the inf-norm plus half the 1-norm
+  /// ("inf_l1", the default: with `inf` limits diagonals are as fast as axes, so they stay
+  /// cheap, and every axis keeps a gradient, which the pure inf-norm lacks on its minor axes),
+  /// the 1-norm of the paper's cost (6) ("l1": every monotone route the same length, so the
+  /// vehicle may fly the axes one after another), or the metric the vehicle's limits make
+  /// cheapest ("limits": the inf-norm for `inf` limits, the 2-norm for `poly`).
+  enum class Metric { kL1, kLimits, kInfL1 } metric = Metric::kInfL1;
   static constexpr EnumName<Metric> kMetricNames[] = {
       {Metric::kL1, "l1"}, {Metric::kLimits, "limits"}, {Metric::kInfL1, "inf_l1"}};
   double cell_m = 0.0;  ///< lattice cell, m (0: 1 m, coarser past 4 million points)

@@ -335,6 +335,24 @@ std::vector<Eigen::Vector3d> CostToGo::path_from(const Eigen::Vector3d& p) const
   return path;
 }
 
+std::vector<CostToGo::Node> CostToGo::path_nodes_in_sight(const Eigen::Vector3d& p,
+                                                          const Eigen::AlignedBox3d& region) const {
+  const auto link = best_lattice_link(p);
+  if (!link) return {};
+  std::vector<int> run;
+  for (int idx = link->first; idx >= 0; idx = parent_[idx]) {
+    const Eigen::Vector3d q = point(idx);
+    if (!region.contains(q) || !sees(p, q)) break;
+    run.push_back(idx);
+  }
+  std::vector<Node> out;
+  if (run.empty()) return out;
+  const int far = run.back(), half = run[run.size() / 2];
+  out.push_back({point(far), cost_[far]});
+  if (half != far) out.push_back({point(half), cost_[half]});
+  return out;
+}
+
 std::vector<Eigen::Vector3d> CostToGo::shortcut(const std::vector<Eigen::Vector3d>& path) const {
   if (path.size() <= 2) return path;
   std::vector<Eigen::Vector3d> out{path.front()};

@@ -85,6 +85,13 @@ class CostToGo {
   /// with their cost-to-go: the way over a low building from where the vehicle is.
   std::vector<Node> top_edge_nodes(const Eigen::AlignedBox3d& region,
                                    const Eigen::Vector3d& from) const;
+  /// Nodes on the lattice's shortest path from p (the path_from() points after p) that p sees,
+  /// in `region`: the farthest of the first run in sight, and the one halfway to it. They keep
+  /// the next stretch of the path among a horizon's candidates where no waypoint lies on it
+  /// (over a roof whose top is above the 5 m sub-lattice's level, or on a diagonal that no
+  /// corner is on: with `inf_l1` a detour by a corner costs more than standing still).
+  std::vector<Node> path_nodes_in_sight(const Eigen::Vector3d& p,
+                                        const Eigen::AlignedBox3d& region) const;
   int goal_waypoint() const { return 0; }
 
   const Stats& stats() const { return stats_; }

@@ -69,6 +69,7 @@ TerminalTarget terminal_target(const CostToGo& graph, const Scene& scene, const 
   }
   for (const Eigen::Vector3d& p : {from, current.position}) {
     for (const CostToGo::Node& node : graph.top_edge_nodes(region, p)) pool.push_back(node);
+    for (const CostToGo::Node& node : graph.path_nodes_in_sight(p, region)) pool.push_back(node);
   }
   // Nodes below the ground floor are kept only as the previous plan's node or the goal (the
   // floor is below both): p_N above the floor rarely sees them, and each costs binaries.

@@ -160,6 +160,42 @@ TEST_CASE("a U-shaped trap: goal is trapped at N = 5, cost_to_go reaches",
   CHECK(ctg.reason.find("infeasible") == std::string::npos);
 }
 
+TEST_CASE("a roof in the ceiling's last metre: inf_l1 flies over it on the graph's own path",
+          "[planner][cost_to_go]") {
+  // A block across the whole map whose (inflated) top, 15.025 m, is above the 5 m sub-lattice's
+  // 15 m level and 0.975 m under the 16 m ceiling: no waypoint lies over the roof, and with
+  // inf_l1 a detour by the far edge's nodes costs more than standing at the near edge, where
+  // Den Haag's street flight stalled. The nodes of the lattice path in sight
+  // (path_nodes_in_sight) are candidates: the vehicle climbs into the slot and crosses.
+  Scene s = open_scene({0, 0, 0}, {120, 120, 16}, {10, 10, 8}, {110, 110, 8});
+  s.planner.terminal_cost = TerminalCost::kCostToGo;
+  s.planner.cost_to_go.metric = Metric::kInfL1;
+  s.planner.max_steps = 80;
+  const ObstacleSet roof =
+      boxes({{Eigen::Vector3d(33.875, -1, -1), Eigen::Vector3d(86.125, 121, 15.025)}});
+  const CostToGo graph(s, {roof.boxes[0].inflated});
+  const Eigen::Vector3d edge(33.8, 33.8, 15.5);  // at the near edge, in the slot
+  const auto ahead =
+      graph.path_nodes_in_sight(edge, Eigen::AlignedBox3d(edge.array() - 40, edge.array() + 40));
+  REQUIRE_FALSE(ahead.empty());
+  REQUIRE(graph.cost_from(edge));
+  for (const auto& node : ahead) {
+    CHECK(node.cost < *graph.cost_from(edge) - 1.0);  // ahead on the path
+    CHECK(node.position.z() > 15.025);                // over the roof
+    CHECK(graph.sees(edge, node.position));
+  }
+  for (int n : {5, 8}) {
+    CAPTURE(n);
+    const RunResult r = run_strategy(fixed_horizon(n), s, roof);
+    CHECK(r.reached);
+    check_invariants(s, roof, r);
+    // 100 m on each horizontal axis at 10 m/s, from rest to rest: at least 11 steps.
+    REQUIRE(r.arrival_step);
+    CHECK(*r.arrival_step >= 11);
+    CHECK(*r.arrival_step <= 16);
+  }
+}
+
 TEST_CASE("paper scene one with cost_to_go: every N from 3 to 19 reaches",
           "[planner][cost_to_go][paper]") {
   Scene s = load_scene(kScenes / "paper_scene_one.json");

@@ -139,7 +139,7 @@ TEST_CASE("issue 10 fields: terminal cost, rest, pre-flight limit, cost-to-go, n
   CHECK(d.planner.terminal_cost == uavrhc::TerminalCost::kGoal);
   CHECK(d.planner.terminal_rest);
   CHECK(d.planner.preflight_time_limit_s == 10.0);
-  CHECK(d.planner.cost_to_go.metric == uavrhc::CostToGoSettings::Metric::kL1);
+  CHECK(d.planner.cost_to_go.metric == uavrhc::CostToGoSettings::Metric::kInfL1);  // README
   CHECK(d.planner.cost_to_go.cell_m == 0.0);
   CHECK(d.planner.cost_to_go.candidates == 12);
   CHECK(d.planner.adaptive.n_max == 0);
@@ -155,6 +155,8 @@ TEST_CASE("issue 10 fields: terminal cost, rest, pre-flight limit, cost-to-go, n
   CHECK(s.planner.cost_to_go.metric == uavrhc::CostToGoSettings::Metric::kLimits);
   CHECK(s.planner.cost_to_go.cell_m == 2.0);
   CHECK(s.planner.cost_to_go.candidates == 20);
+  CHECK(parse_scene(with(R"("dt": 1)", R"("dt": 1, "cost_to_go": {"metric": "l1"})"), "s.json")
+            .planner.cost_to_go.metric == uavrhc::CostToGoSettings::Metric::kL1);
   REQUIRE_THROWS_WITH(
       parse_scene(with(R"("dt": 1)", R"("dt": 1, "terminal_cost": "ctg")"), "s.json"),
       R"(s.json: /planner/terminal_cost: expected one of "goal", "cost_to_go", got "ctg")");

@@ -18,8 +18,8 @@ std::string find_helper(const std::string& name, const char* env_var,
 
 /// What one run of a helper gave.
 struct HelperRun {
-  std::string failure;    ///< non-empty: the helper could not run to its end (why, in words)
-  std::string output;     ///< everything it wrote to its fd 3
+  std::string failure;      ///< non-empty: the helper could not run to its end (why, in words)
+  std::string output;       ///< everything it wrote to its fd 3
   bool output_cut = false;  ///< it wrote more than the limit (the rest was not read)
   bool timed_out = false;   ///< it ran past the time limit
 };

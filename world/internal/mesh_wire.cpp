@@ -43,7 +43,8 @@ class Reader {
   /// A count of items of `item_bytes` each that the remaining bytes can hold.
   std::size_t count(std::size_t item_bytes) {
     const std::uint64_t n = get<std::uint64_t>();
-    if (n > (bytes_.size() - at_) / item_bytes) throw MeshWireError("mesh wire: count past the end");
+    if (n > (bytes_.size() - at_) / item_bytes)
+      throw MeshWireError("mesh wire: count past the end");
     return static_cast<std::size_t>(n);
   }
   std::string get_string() {
