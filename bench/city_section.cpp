@@ -174,9 +174,9 @@ bool wanted(const Config& cfg, const std::string& wanted) {
 
 }  // namespace
 
-// Applies "key=value,..." (candidates, metric l1|limits, time_limit, preflight, rest 0|1,
-// n_max) to
-// a scene's planner settings: for measuring a setting across every city side by side.
+// Applies "key=value,..." (candidates, metric inf_l1|l1|limits, time_limit, preflight, rest 0|1,
+// n_max, cover bbox|footprint) to a scene's settings: for measuring a setting across every
+// city side by side.
 void apply_settings(const std::string& settings, Scene& scene) {
   std::size_t from = 0;
   while (from < settings.size()) {
@@ -205,6 +205,11 @@ void apply_settings(const std::string& settings, Scene& scene) {
       ps.terminal_rest = value == "1";
     } else if (key == "n_max") {
       ps.adaptive.n_max = std::stoi(value);
+    } else if (key == "cover") {
+      const auto cover = value_named(kCoverModeNames, value);
+      if (!cover)
+        throw std::runtime_error("--city-set cover: expected " + quoted_names(kCoverModeNames));
+      scene.world.obstacles.cover = *cover;  // read before the obstacles are extracted
     } else {
       throw std::runtime_error("--city-set: unknown key " + key);
     }
@@ -219,6 +224,7 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
     const auto file = root / "scenes/cities" / (std::string(tile) + "_street.json");
     try {
       CityCase c{tile, load_scene(file), {}};
+      apply_settings(settings, c.scene);  // cover=: the tile's boxes
       c.obstacles = extract_obstacles(c.scene);
       cases.push_back(std::move(c));
     } catch (const std::exception& e) {
