@@ -16,8 +16,7 @@
 #include <limits>
 
 #include "planner/internal/milp_wire.h"
-
-extern char** environ;
+#include "world/internal/helper_process.h"
 
 namespace uavrhc::internal {
 
@@ -118,20 +117,10 @@ std::string CbcWorkerSolver::start_worker() {
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, request[0], 0);  // dup2 clears close-on-exec
   posix_spawn_file_actions_adddup2(&actions, reply[1], 3);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t none, defaults;
-  sigemptyset(&none);
-  sigemptyset(&defaults);
-  sigaddset(&defaults, SIGPIPE);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setsigdefault(&attr, &defaults);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
   char* argv[] = {const_cast<char*>(path_.c_str()), nullptr};
   pid_t pid = 0;
-  const int rc = ::posix_spawn(&pid, path_.c_str(), &actions, &attr, argv, environ);
+  const int rc = spawn_helper(&pid, path_, &actions, argv);
   posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attr);
   ::close(request[0]);
   ::close(reply[1]);
   if (rc != 0) {

@@ -4,6 +4,9 @@
 // <prefix>/libexec/uavrhc/.
 #pragma once
 
+#include <spawn.h>
+#include <sys/types.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -15,6 +18,12 @@ namespace uavrhc::internal {
 /// `build_path`; empty when none of them is executable.
 std::string find_helper(const std::string& name, const char* env_var,
                         const std::string& installed_path, const std::string& build_path);
+
+/// posix_spawn with an empty signal mask and SIGPIPE's default action (this process may block
+/// it: the solver blocks it around writes), so that the helper starts as from a shell.
+/// @returns posix_spawn's error number (0: started, `*pid` set)
+int spawn_helper(pid_t* pid, const std::string& path, const posix_spawn_file_actions_t* actions,
+                 char* const argv[]);
 
 /// What one run of a helper gave.
 struct HelperRun {
