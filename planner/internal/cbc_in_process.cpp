@@ -260,7 +260,19 @@ MilpSolution solve_cbc_in_process(const MilpModel& model, const SolveOptions& op
   deadline.at = start + std::chrono::duration_cast<Clock::duration>(
                             std::chrono::duration<double>(std::min(options.time_limit_s, 1e9)));
 
-  report_complete_start(model, options, on_incumbent);
+  // Every incumbent reported (the complete start's, the event handler's) is kept here too: a
+  // solve the deadline stops can end with no solution in CBC's own result (a stopped LP) after
+  // CBC accepted the MIP start or found incumbents; the best of them is then the answer.
+  std::vector<double> best_values;
+  double best_objective = std::numeric_limits<double>::infinity();
+  const IncumbentSink keep = [&](const std::vector<double>& values, double objective, long nodes) {
+    if (objective < best_objective) {
+      best_values = values;
+      best_objective = objective;
+    }
+    if (on_incumbent) on_incumbent(values, objective, nodes);
+  };
+  report_complete_start(model, options, keep);
   OsiClpSolverInterface solver;
   load(solver, model);
   if (!options.verbose) solver.messageHandler()->setLogLevel(0);
@@ -275,7 +287,7 @@ MilpSolution solve_cbc_in_process(const MilpModel& model, const SolveOptions& op
   for (int j = 0; j < model.num_columns(); ++j) {
     integer[static_cast<std::size_t>(j)] = model.columns()[static_cast<std::size_t>(j)].integer;
   }
-  CbcDeadlineHandler cbc_handler(&deadline, &on_incumbent, &model, std::move(integer));
+  CbcDeadlineHandler cbc_handler(&deadline, &keep, &model, std::move(integer));
   cbc.passInEventHandler(&cbc_handler);  // cloned as well
 
   run_cbc(cbc, options);
@@ -304,8 +316,12 @@ MilpSolution solve_cbc_in_process(const MilpModel& model, const SolveOptions& op
     }
   }
   // A solve the handlers stopped can read as "infeasible" (Clp's stopped LP): it ran out of
-  // time.
+  // time, with the best incumbent reported on the way if CBC's result has none.
   if (deadline.fired.load() && result.status != SolveStatus::kOptimal) {
+    if (!result.has_solution() && !best_values.empty()) {
+      result.values = best_values;
+      result.objective = model.objective_value(best_values);
+    }
     result.status =
         result.has_solution() ? SolveStatus::kFeasibleTimeLimit : SolveStatus::kNoSolutionTimeLimit;
     result.message.clear();

@@ -133,6 +133,28 @@ TEST_CASE("a hard root returns within the limit + 10 % + 50 ms, with the start's
   CHECK(next.objective == -13.0);
 }
 
+TEST_CASE("in process, out of time in the root after a complete start: the start, not no solution",
+          "[solver][deadline]") {
+  // The deadline stops Clp in CBC's root; CBC reads the stopped LP as infeasible and drops its
+  // solution. The incumbents reported on the way (the complete start, the event handler's) are
+  // kept and the best is the answer (found on Den Haag's street flights: 8 solves in a row
+  // with no plan ran the previous plan out and ended the flight).
+  const MilpModel m = hard_knapsack();
+  CbcSolverConfig in_process;
+  in_process.isolation = CbcIsolation::kInProcess;
+  const auto solver = make_cbc_solver(in_process);
+  SolveOptions options;
+  options.time_limit_s = 1.0;
+  options.solver_arguments = {"-preprocess", "off"};
+  options.mip_start = zero_start(m);
+  const MilpSolution s = solver->solve(m, options);
+  INFO("status " << to_string(s.status));
+  REQUIRE(s.status == SolveStatus::kFeasibleTimeLimit);
+  REQUIRE(s.values.size() == static_cast<std::size_t>(m.num_columns()));
+  CHECK(m.max_violation(s.values) <= 1e-6);
+  CHECK(s.objective <= 0.0);
+}
+
 TEST_CASE("a worker killed with SIGKILL during a solve is the error status, then a new one",
           "[solver][worker][crash]") {
   const MilpModel m = hard_knapsack();
