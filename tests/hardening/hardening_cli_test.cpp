@@ -159,11 +159,8 @@ TEST_CASE("run: a mesh that crashes assimp exits 2 naming the scene and the file
           "[hardening][cli][mesh]") {
   // The COLLADA text that made assimp 5.2 dereference a null pointer, named .xml (assimp reads
   // it by its content): the crash ends the mesh reader process, not uavrhc.
-  const std::string dae =
-      uavrhc::read_file(std::string(UAVRHC_SOURCE_DIR) +
-                        "/tests/fuzz/corpus/assimp/regression_dae_array_without_count")
-          .substr(1);
-  write("crashes_assimp.xml", dae);
+  write("crashes_assimp.xml",
+        hardening::fuzz_mesh_file("tests/fuzz/corpus/assimp/regression_dae_array_without_count"));
   const fs::path scene =
       wall_scene({{"buildings", json::array({{{"mesh", "crashes_assimp.xml"}}})}});
   const fs::path out = scratch() / "crash_run";

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -32,6 +33,14 @@ inline fs::path write(const std::string& name, const std::string& content) {
   std::ofstream out(path, std::ios::binary);
   out << content;
   return path;
+}
+
+/// A kept assimp_fuzz input (`relative` to the source tree) as the file it stands for: its first
+/// byte picks the format in the harness, the rest is the file.
+inline std::string fuzz_mesh_file(const std::string& relative) {
+  std::ifstream in(std::string(UAVRHC_SOURCE_DIR) + "/" + relative, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return bytes.empty() ? bytes : bytes.substr(1);
 }
 
 /// The bytes of a buffer: one triangle (3 float VEC3 positions, 36 bytes) then its indices

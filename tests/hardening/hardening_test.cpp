@@ -628,11 +628,8 @@ TEST_CASE("fuzz finding: a PLY header assimp half-reads is an error, not an endl
           "[hardening][mesh][fuzz]") {
   // tests/data/fuzz_findings/assimp_ply_half_read_header_loop (assimp_fuzz: assimp 5.2's PLY
   // reader never returned on "format ascii 1.0delemen..."); the first byte picks the format.
-  const std::string bytes =
-      uavrhc::read_file(std::string(UAVRHC_SOURCE_DIR) +
-                        "/tests/data/fuzz_findings/assimp_ply_half_read_header_loop");
-  REQUIRE(bytes.size() > 1);
-  const std::string text = bytes.substr(1);
+  const std::string text =
+      hardening::fuzz_mesh_file("tests/data/fuzz_findings/assimp_ply_half_read_header_loop");
   REQUIRE(text.find("format ascii 1.0delemen") != std::string::npos);
   // "end_header1": the header's last line is not "end_header".
   CHECK_THROWS_WITH(import(write("half_read.ply", text)),
@@ -670,9 +667,7 @@ TEST_CASE("a mesh file that crashes or hangs assimp is an error naming the file"
   // and reach assimp itself. assimp runs in the mesh reader process: its crash and its endless
   // loop end that process, and import_mesh reports them.
   const std::string dae =
-      uavrhc::read_file(std::string(UAVRHC_SOURCE_DIR) +
-                        "/tests/fuzz/corpus/assimp/regression_dae_array_without_count")
-          .substr(1);
+      hardening::fuzz_mesh_file("tests/fuzz/corpus/assimp/regression_dae_array_without_count");
   const fs::path crash = write("array_without_count.xml", dae);
   // A signal in a Release build; under ASan its report and exit status 1.
   CHECK_THROWS_WITH(
@@ -685,10 +680,9 @@ TEST_CASE("a mesh file that crashes or hangs assimp is an error naming the file"
   good.replace(good.find("cound=\"9\""), 9, "count=\"9\"");
   CHECK(import(write("array_with_count.xml", good)).size() == 1);
 
-  const std::string ply =
-      uavrhc::read_file(std::string(UAVRHC_SOURCE_DIR) +
-                        "/tests/data/fuzz_findings/assimp_ply_half_read_header_loop");
-  const fs::path loop = write("half_read_header.bin", ply.substr(1));
+  const fs::path loop =
+      write("half_read_header.bin",
+            hardening::fuzz_mesh_file("tests/data/fuzz_findings/assimp_ply_half_read_header_loop"));
   ::setenv("UAVRHC_MESH_READER_TIMEOUT_S", "1", 1);
   const auto start = std::chrono::steady_clock::now();
   CHECK_THROWS_WITH(import(loop), Contains("half_read_header.bin") &&
