@@ -97,8 +97,9 @@ double collada_unit(const std::filesystem::path& path) {
 // far past any mesh that fits this machine's memory).
 constexpr std::uint64_t kMaxReaderReply = std::uint64_t{1} << 34;
 
-// The reader's time limit: a minute, plus 10 s per MiB of file (assimp reads the 108 KiB Fuerth
-// tile in 0.03 s), or UAVRHC_MESH_READER_TIMEOUT_S (the fuzz harness: a second).
+// The reader's time limit: a minute, plus 10 s per MiB of file (the reader reads the 108 KiB
+// Fuerth tile in 0.07 s, process start included), or UAVRHC_MESH_READER_TIMEOUT_S (the fuzz
+// harness: 0.5 s).
 double reader_time_limit(const std::filesystem::path& path) {
   if (const char* env = std::getenv("UAVRHC_MESH_READER_TIMEOUT_S"); env != nullptr) {
     char* end = nullptr;
@@ -241,6 +242,9 @@ void check_ply(const std::filesystem::path& path, const std::string& header) {
   long long vertices = 0;
   for (const Element& e : elements) {
     if (e.name == "vertex") vertices = e.count;
+    // An element without properties has no bytes in the body: not walked (a count up to 2^32
+    // of nothing would be billions of empty turns).
+    if (e.is_list.empty()) continue;
     for (long long i = 0; i < e.count; ++i) {
       for (bool list : e.is_list) {
         double n = 0;

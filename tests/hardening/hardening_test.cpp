@@ -657,6 +657,19 @@ TEST_CASE("fuzz finding: a PLY header assimp half-reads is an error, not an endl
   CHECK_THROWS_WITH(
       import(write("huge_count.ply", "ply\nformat ascii 1.0\nelement vertex 99999999999\n" + body)),
       Contains("PLY header line 3") && Contains("up to 2^32"));
+  // An element with a huge count and no properties has nothing in the body: the walk skips it
+  // (it turned 2^32 empty times before), and the file answers within the reader's limit, read
+  // or refused.
+  ::setenv("UAVRHC_MESH_READER_TIMEOUT_S", "5", 1);
+  const auto started = std::chrono::steady_clock::now();
+  try {
+    import(write("empty_element.ply", "ply\nformat ascii 1.0\n" + vertex +
+                                          "element nothing 4294967296\n" + face + body));
+  } catch (const Error& e) {
+    CHECK_THAT(e.what(), Contains("empty_element.ply"));
+  }
+  ::unsetenv("UAVRHC_MESH_READER_TIMEOUT_S");
+  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() < 30.0);
 }
 
 TEST_CASE("a mesh file that crashes or hangs assimp is an error naming the file",
