@@ -37,12 +37,12 @@ FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_
     std::vector<Eigen::Vector3d> guess =
         previous ? shifted_guess(*previous, 0, horizon) : std::vector<Eigen::Vector3d>{};
     if (!previous && graph != nullptr) {
-      guess = time_path(graph->shortcut(graph->path_from(scene.mission.start.position)), *graph,
-                        scene.mission.vehicle, scene.planner.dt, horizon);
+      guess = path_guess(*graph, scene.mission.start.position, scene.mission.vehicle,
+                         scene.planner.dt, horizon);
     }
     context.time_limit_s = std::max(0.0, budget - spent);
     HorizonSolve solved =
-        solve_horizon(scene, obstacles, scene.mission.start, 0, horizon, guess, context);
+        solve_horizon(scene, obstacles, scene.mission.start, 0, horizon, {guess}, context);
     spent += solved.record.solve_s;
     solved.record.preflight = true;
     solves.push_back(solved.record);

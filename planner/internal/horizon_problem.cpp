@@ -36,6 +36,12 @@ bool face_holds(const Eigen::Vector3d& p, const Eigen::AlignedBox3d& box, int f,
   return (f % 2 == 0) ? p[j] <= box.min()[j] + tol : p[j] >= box.max()[j] - tol;
 }
 
+// How far p is outside face f of box (negative: inside its half-space).
+double face_margin(const Eigen::Vector3d& p, const Eigen::AlignedBox3d& box, int f) {
+  const int j = f / 2;
+  return (f % 2 == 0) ? box.min()[j] - p[j] : p[j] - box.max()[j];
+}
+
 // Interiors overlap: touching a face is outside.
 bool interiors_overlap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
   for (int j = 0; j < 3; ++j) {
@@ -722,13 +728,20 @@ std::vector<std::pair<std::string, double>> HorizonProblem::mip_start(
   for (const BoxStep& bs : box_steps_) {
     if (bs.binaries.empty()) continue;
     const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
+    // Of the faces the guess holds, the one it is farthest outside of (for `segments`: at
+    // the nearer end of its step): the LP that completes the start gets the most room.
     std::size_t chosen = bs.faces.size();
-    for (std::size_t q = 0; q < bs.faces.size() && chosen == bs.faces.size(); ++q) {
+    double room = -1e-6;
+    for (std::size_t q = 0; q < bs.faces.size(); ++q) {
       const int f = bs.faces[q];
-      const bool ok =
-          face_holds(guess[static_cast<std::size_t>(bs.step)], box, f, 1e-6) &&
-          (!segments_ || face_holds(guess[static_cast<std::size_t>(bs.step) - 1], box, f, 1e-6));
-      if (ok) chosen = q;
+      double m = face_margin(guess[static_cast<std::size_t>(bs.step)], box, f);
+      if (segments_) {
+        m = std::min(m, face_margin(guess[static_cast<std::size_t>(bs.step) - 1], box, f));
+      }
+      if (m >= room) {
+        room = m;
+        chosen = q;
+      }
     }
     if (chosen == bs.faces.size()) return {};  // the guess crosses a box: no start
     for (std::size_t q = 0; q < bs.binaries.size(); ++q) {
@@ -736,29 +749,52 @@ std::vector<std::pair<std::string, double>> HorizonProblem::mip_start(
                          q == chosen ? 0.0 : 1.0);
     }
   }
-  if (target_ == nullptr) return start;
-  const int node = target_->start_node;
-  if (node < 0 || node >= static_cast<int>(node_columns_.size())) return start;
+  if (target_ == nullptr || node_columns_.empty()) return start;
+  // The node: the target's start node if the guess's end sees it by the model's visibility
+  // boxes, else the first candidate that it sees; none: no start.
   const Eigen::Vector3d& end = guess.back();
-  const Eigen::Vector3d& q = target_->nodes[static_cast<std::size_t>(node)];
-  for (std::size_t i = 0; i < node_columns_.size(); ++i) {
-    start.emplace_back(cols[static_cast<std::size_t>(node_columns_[i])].name,
-                       static_cast<int>(i) == node ? 1.0 : 0.0);
+  auto faces_seen = [&](const Eigen::Vector3d& q, std::vector<std::size_t>* chosen) {
+    for (const BoxStep& bs : visibility_) {
+      if (bs.binaries.empty()) continue;
+      const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
+      std::size_t face = bs.faces.size();
+      double room = -1e-6;
+      for (std::size_t k = 0; k < bs.faces.size(); ++k) {
+        const double m =
+            std::min(face_margin(end, box, bs.faces[k]), face_margin(q, box, bs.faces[k]));
+        if (m >= room) {
+          room = m;
+          face = k;
+        }
+      }
+      if (face == bs.faces.size()) return false;
+      if (chosen != nullptr) chosen->push_back(face);
+    }
+    return true;
+  };
+  const int count = static_cast<int>(node_columns_.size());
+  int node = -1;
+  for (int pass = -1; pass < count && node < 0; ++pass) {
+    const int candidate = pass < 0 ? target_->start_node : pass;
+    if (candidate < 0 || candidate >= count) continue;
+    if (faces_seen(target_->nodes[static_cast<std::size_t>(candidate)], nullptr)) node = candidate;
   }
+  if (node < 0) return {};  // the guess's end sees no node
+  std::vector<std::size_t> chosen;
+  faces_seen(target_->nodes[static_cast<std::size_t>(node)], &chosen);
+  for (int i = 0; i < count; ++i) {
+    start.emplace_back(
+        cols[static_cast<std::size_t>(node_columns_[static_cast<std::size_t>(i)])].name,
+        i == node ? 1.0 : 0.0);
+  }
+  std::size_t next = 0;
   for (const BoxStep& bs : visibility_) {
     if (bs.binaries.empty()) continue;
-    const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
-    std::size_t chosen = bs.faces.size();
-    for (std::size_t k = 0; k < bs.faces.size() && chosen == bs.faces.size(); ++k) {
-      if (face_holds(end, box, bs.faces[k], 1e-6) && face_holds(q, box, bs.faces[k], 1e-6)) {
-        chosen = k;
-      }
-    }
-    if (chosen == bs.faces.size()) return {};  // the guess does not see its node
     for (std::size_t k = 0; k < bs.binaries.size(); ++k) {
       start.emplace_back(cols[static_cast<std::size_t>(bs.binaries[k])].name,
-                         k == chosen ? 0.0 : 1.0);
+                         k == chosen[next] ? 0.0 : 1.0);
     }
+    ++next;
   }
   return start;
 }

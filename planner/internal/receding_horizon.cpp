@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "planner/internal/cbc_solver.h"
@@ -47,11 +48,45 @@ std::vector<Eigen::Vector3d> shifted_guess(const HorizonPlan& plan, int shift, i
   return guess;
 }
 
+std::vector<double> complete_start(const MilpModel& model,
+                                   const std::vector<std::pair<std::string, double>>& start,
+                                   const CbcOptions& options, MilpSolution& spent) {
+  MilpModel fixed = model;
+  std::unordered_map<std::string, int> index;
+  for (int j = 0; j < fixed.num_columns(); ++j) index.emplace(fixed.columns()[j].name, j);
+  for (const auto& [name, value] : start) {
+    const auto it = index.find(name);
+    if (it == index.end()) return {};
+    MilpModel::Column& c = fixed.column(it->second);
+    c.lower = c.upper = value;
+    c.integer = false;
+  }
+  if (fixed.num_integer() != 0) return {};  // a partial start: left to CBC
+  CbcOptions lp = options;
+  lp.mip_start.clear();
+  lp.extra_arguments.clear();
+  const MilpSolution s = solve_with_cbc(fixed, lp);
+  spent.solve_s += s.solve_s;
+  spent.cpu_s += s.cpu_s;
+  if (s.status != SolveStatus::kOptimal) return {};
+  std::vector<double> values = s.values;
+  for (int j = 0; j < model.num_columns(); ++j) {
+    if (model.columns()[j].integer) values[j] = std::round(values[j]);
+  }
+  return values;
+}
+
 namespace {
 
 // Measured on both paper scenes: a pair enters the first round when the guess passes within
 // one step of travel of its box, and a violated pair brings its neighbours within two steps.
 constexpr int kViolationWindow = 2;
+// A speed (m/s, per axis) below which the vehicle counts as at rest for the MIP start, and
+// the share of the limits a guess along the graph's path is timed at.
+constexpr double kRestSpeed = 1e-3;
+constexpr double kGuessSpeedFactor = 0.8;
+// Rebuilds of a problem for its MIP start's crossed pairs, at most.
+constexpr int kStartRounds = 4;
 
 std::vector<std::string> cbc_arguments(const PlannerLevers& lv, bool optimised, bool with_start) {
   std::vector<std::string> args;
@@ -68,26 +103,41 @@ std::vector<std::string> cbc_arguments(const PlannerLevers& lv, bool optimised, 
   return args;
 }
 
-// One CBC solve of `problem` (with `guess` as MIP start where it fits), within `time_limit_s`.
-MilpSolution solve_once(const Scene& scene, const HorizonProblem& problem,
-                        const std::vector<Eigen::Vector3d>& guess, double time_limit_s,
-                        const SolveContext& context) {
+CbcOptions cbc_options(const Scene& scene, const SolveContext& context, double time_limit_s) {
   const PlannerSettings& ps = scene.planner;
-  const bool optimised = ps.formulation == Formulation::kOptimised;
-  const PlannerLevers& lv = context.levers;
   CbcOptions options;
   options.time_limit_s = time_limit_s;
   options.threads = ps.threads;
   options.relative_gap = ps.relative_gap;
   options.verbose = context.verbose;
-  options.tuned = optimised && lv.preprocess_off;
-  if (optimised && lv.mip_start && !guess.empty()) options.mip_start = problem.mip_start(guess);
+  options.tuned = ps.formulation == Formulation::kOptimised && context.levers.preprocess_off;
+  return options;
+}
+
+// One CBC solve of `problem` within `time_limit_s`, from `start` (every column's value, a
+// point of the model; may be empty).
+MilpSolution solve_once(const Scene& scene, const HorizonProblem& problem,
+                        const std::vector<double>& start, double time_limit_s,
+                        const SolveContext& context) {
+  const bool optimised = scene.planner.formulation == Formulation::kOptimised;
+  const PlannerLevers& lv = context.levers;
+  CbcOptions options = cbc_options(scene, context, time_limit_s);
+  for (std::size_t j = 0; j < start.size(); ++j) {
+    options.mip_start.emplace_back(problem.model().columns()[j].name, start[j]);
+  }
   options.extra_arguments = cbc_arguments(lv, optimised, !options.mip_start.empty());
   MilpSolution solution = solve_with_cbc(problem.model(), options);
+  if (!solution.has_solution() && solution.status == SolveStatus::kNoSolutionTimeLimit &&
+      !start.empty()) {
+    // Out of time before CBC had it: the start is the best plan in time.
+    solution.values = start;
+    solution.objective = problem.model().objective_value(start);
+    solution.status = SolveStatus::kFeasibleTimeLimit;
+  }
   if (!options.mip_start.empty() && solution.status == SolveStatus::kInfeasible) {
     // Measured: CBC 2.10.8 can report "infeasible" for a feasible model when handed a MIP
-    // start it cannot complete. Only a cold solve is trusted with that verdict. A solver
-    // failure (kError: the worker crashed) is not retried: the run reports it.
+    // start. Only a cold solve is trusted with that verdict. A solver failure (kError: the
+    // worker crashed) is not retried: the run reports it.
     const double first_s = solution.solve_s, first_cpu_s = solution.cpu_s;
     options.mip_start.clear();
     options.extra_arguments = cbc_arguments(lv, optimised, false);
@@ -132,8 +182,9 @@ std::vector<Eigen::Vector3d> positions_of(const HorizonPlan& plan) {
 // relaxation of P(k, N), so the first optimum that crosses no box is P(k, N)'s optimum.
 // Without `generate` the one round has every pair and nothing deferred.
 void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const State& current,
-                     const std::vector<Eigen::Vector3d>& guess, const SolveContext& context,
-                     bool generate, const TerminalTarget* target, HorizonSolve& out) {
+                     const std::vector<std::vector<Eigen::Vector3d>>& guesses,
+                     const SolveContext& context, bool generate, const TerminalTarget* target,
+                     HorizonSolve& out) {
   SolveRecord& r = out.record;
   const PlannerSettings& ps = scene.planner;
   const int n = r.horizon;
@@ -144,10 +195,14 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
                : std::vector<Eigen::AlignedBox3d>{};
   // Step N + 1 is the terminal tie's visibility of a box.
   PairSet active(static_cast<int>(boxes.size()), n + 1);
-  if (guess.size() == static_cast<std::size_t>(n) + 1) add_pairs_near(active, boxes, guess, margin);
+  for (const std::vector<Eigen::Vector3d>& guess : guesses) {
+    if (guess.size() == static_cast<std::size_t>(n) + 1)
+      add_pairs_near(active, boxes, guess, margin);
+  }
   if (target != nullptr) {
-    // The boxes between the guess's end and each candidate node.
-    const Eigen::Vector3d from = guess.empty() ? current.position : guess.back();
+    // The boxes between the first guess's end and each candidate node.
+    const Eigen::Vector3d from =
+        guesses.empty() || guesses.front().empty() ? current.position : guesses.front().back();
     for (const Eigen::Vector3d& q : target->nodes) {
       const Eigen::AlignedBox3d link(from.cwiseMin(q), from.cwiseMax(q));
       for (std::size_t o = 0; o < boxes.size(); ++o) {
@@ -159,6 +214,23 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   };
+  // A plan's crossed pairs join the problem, with their neighbours in time and the pairs near
+  // the plan.
+  auto add_crossed = [&](const HorizonPlan& plan, const std::vector<std::pair<int, int>>& crossed) {
+    add_pairs_near(active, boxes, positions_of(plan), margin);
+    for (const auto& [o, i] : crossed) {
+      if (i == n + 1) {
+        active.insert(o, i);
+        continue;
+      }
+      for (int j = std::max(1, i - kViolationWindow); j <= std::min(n, i + kViolationWindow); ++j) {
+        active.insert(o, j);
+      }
+    }
+  };
+  const bool starts =
+      scene.planner.formulation == Formulation::kOptimised && context.levers.mip_start;
+  int start_rounds = 0;
   while (true) {
     const HorizonProblem problem(scene, obstacles, current, n, context.levers,
                                  generate ? &active : nullptr, target);
@@ -168,8 +240,35 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
       r.status = SolveStatus::kInfeasible;
       break;
     }
+    // The start: the first guess whose MIP start completes to a point of the problem that
+    // crosses no box. The LP may move the point off its guess and across a deferred pair:
+    // those pairs then join the problem, which is built again (at most kStartRounds times).
+    std::vector<double> start;
+    bool rebuild = false;
+    MilpSolution spent;
+    for (const std::vector<Eigen::Vector3d>& guess : guesses) {
+      if (!starts || guess.size() != static_cast<std::size_t>(n) + 1) continue;
+      const auto fixed = problem.mip_start(guess);
+      if (fixed.empty()) continue;
+      std::vector<double> x = complete_start(
+          problem.model(), fixed, cbc_options(scene, context, time_limit_s - elapsed()), spent);
+      if (x.empty()) continue;
+      const HorizonPlan p = problem.plan(x);
+      const std::vector<std::pair<int, int>> crossed = problem.violated(p);
+      if (!crossed.empty() && generate && start_rounds < kStartRounds) {
+        ++start_rounds;
+        add_crossed(p, crossed);
+        rebuild = true;
+        break;
+      }
+      if (!crossed.empty() || problem.first_crossing(p)) continue;
+      start = std::move(x);
+      break;
+    }
+    r.cpu_s += spent.cpu_s;
+    if (rebuild) continue;
     const double left = time_limit_s - elapsed();
-    const MilpSolution solution = solve_once(scene, problem, guess, left, context);
+    const MilpSolution solution = solve_once(scene, problem, start, left, context);
     r.cpu_s += solution.cpu_s;
     r.nodes += solution.nodes;
     r.status = solution.status;
@@ -194,20 +293,17 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
       break;
     }
     if (solution.status != SolveStatus::kOptimal || elapsed() >= time_limit_s) {
-      // Out of time with a plan of a relaxation, which crosses a box: no plan for P(k, N).
+      // Out of time with a plan of a relaxation, which crosses a box: the start if there is
+      // one (it crosses none), else no plan for P(k, N).
       r.status = SolveStatus::kNoSolutionTimeLimit;
+      if (!start.empty()) {
+        r.status = SolveStatus::kFeasibleTimeLimit;
+        r.objective = problem.model().objective_value(start);
+        out.plan = problem.plan(start);
+      }
       break;
     }
-    add_pairs_near(active, boxes, positions_of(plan), margin);
-    for (const auto& [o, i] : crossed) {
-      if (i == n + 1) {
-        active.insert(o, i);
-        continue;
-      }
-      for (int j = std::max(1, i - kViolationWindow); j <= std::min(n, i + kViolationWindow); ++j) {
-        active.insert(o, j);
-      }
-    }
+    add_crossed(plan, crossed);
   }
   r.solve_s = elapsed();
 }
@@ -215,7 +311,8 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
 }  // namespace
 
 HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, const State& current,
-                           int k, int horizon, const std::vector<Eigen::Vector3d>& guess,
+                           int k, int horizon,
+                           const std::vector<std::vector<Eigen::Vector3d>>& guesses,
                            const SolveContext& context, const TerminalTarget* target) {
   HorizonSolve out;
   SolveRecord& r = out.record;
@@ -229,7 +326,7 @@ HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, con
     write_file_atomically(*context.export_model_dir / (stem + ".mps"), whole.model().write_mps());
   }
   const bool optimised = scene.planner.formulation == Formulation::kOptimised;
-  solve_in_rounds(scene, obstacles, current, guess, context,
+  solve_in_rounds(scene, obstacles, current, guesses, context,
                   optimised && context.levers.constraint_generation, target, out);
   return out;
 }
@@ -324,15 +421,29 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
                  k);
       break;
     }
-    const std::vector<Eigen::Vector3d> guess =
-        previous ? shifted_guess(*previous, k - previous_k, horizon)
-                 : std::vector<Eigen::Vector3d>{};
+    std::vector<std::vector<Eigen::Vector3d>> guesses;
+    if (previous) guesses.push_back(shifted_guess(*previous, k - previous_k, horizon));
+    if (graph != nullptr && x.velocity.lpNorm<Eigen::Infinity>() <= kRestSpeed &&
+        (guesses.empty() ||
+         (guesses.front().back() - x.position).lpNorm<Eigen::Infinity>() <= kRestSpeed)) {
+      // At rest with a guess that stays (or none): first the graph's path, flown rest to rest
+      // within the horizon. Measured on the street tiles: a solve out of time flies its MIP
+      // start, and the shifted plan of a vehicle at rest stays at rest, so a solve CBC could
+      // not finish in time recurred step after step until "no progress".
+      std::vector<Eigen::Vector3d> along =
+          path_guess(*graph, x.position, scene.mission.vehicle, ps.dt, horizon, kGuessSpeedFactor);
+      if (along.size() == static_cast<std::size_t>(horizon) + 1) {
+        guesses.insert(guesses.begin(), std::move(along));
+      }
+    }
+    const std::vector<Eigen::Vector3d> no_guess;
+    const std::vector<Eigen::Vector3d>& guess = guesses.empty() ? no_guess : guesses.front();
     std::optional<TerminalTarget> target;
     if (graph != nullptr) {
       target = terminal_target(*graph, scene, x, horizon, guess, previous_node);
     }
-    HorizonSolve solved =
-        solve_horizon(scene, obstacles, x, k, horizon, guess, context, target ? &*target : nullptr);
+    HorizonSolve solved = solve_horizon(scene, obstacles, x, k, horizon, guesses, context,
+                                        target ? &*target : nullptr);
     Eigen::Vector3d u;
     int next_horizon = horizon;
     if (solved.plan) {

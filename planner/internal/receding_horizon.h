@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "planner/internal/cbc_solver.h"
 #include "planner/internal/cost_to_go.h"
 #include "planner/internal/horizon_problem.h"
 #include "planner/planner.h"
@@ -24,17 +25,29 @@ struct SolveContext {
   const CostToGo* cost_to_go = nullptr;
 };
 
+/// A MIP start completed: the columns of `start` (the integer columns, by name, as
+/// HorizonProblem::mip_start gives them) fixed and the rest solved as an LP with `options`.
+/// Every column's value, or empty when no point of the model has those integers (the guess
+/// cannot be flown), some integer column is not fixed, or the LP runs out of time. A complete
+/// start is CBC's first incumbent before its root, so a solve the deadline stops still has
+/// it. The LP's wall and CPU seconds are added to `spent`.
+std::vector<double> complete_start(const MilpModel& model,
+                                   const std::vector<std::pair<std::string, double>>& start,
+                                   const CbcOptions& options, MilpSolution& spent);
+
 /// One solved P(k, N): its record and, when the solver found one, the plan.
 struct HorizonSolve {
   SolveRecord record;
   std::optional<HorizonPlan> plan;
 };
 
-/// Builds and solves P(k, N) from `current`. `guess` (positions for steps 0..N, may be empty)
-/// becomes the MIP start in the optimised formulation. With `target`, the terminal tie of the
-/// cost-to-go formulation. Exports the model when asked.
+/// Builds and solves P(k, N) from `current`. In the optimised formulation the first of
+/// `guesses` (positions for steps 0..N each) whose MIP start completes to a point of the model
+/// (its binaries fixed, the rest an LP) is CBC's first incumbent; none: CBC starts cold. With
+/// `target`, the terminal tie of the cost-to-go formulation. Exports the model when asked.
 HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, const State& current,
-                           int k, int horizon, const std::vector<Eigen::Vector3d>& guess,
+                           int k, int horizon,
+                           const std::vector<std::vector<Eigen::Vector3d>>& guesses,
                            const SolveContext& context, const TerminalTarget* target = nullptr);
 
 /// True when |p - p_f|_inf <= tol_p and |v - v_f|_inf <= tol_v.

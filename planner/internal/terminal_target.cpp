@@ -102,21 +102,28 @@ int steps_at_limits(double length, const Vehicle& vehicle, double dt) {
   return static_cast<int>(std::ceil(t / dt - 1e-9));
 }
 
-std::vector<Eigen::Vector3d> time_path(const std::vector<Eigen::Vector3d>& path,
-                                       const CostToGo& graph, const Vehicle& vehicle, double dt,
-                                       int horizon, double speed_factor) {
-  std::vector<Eigen::Vector3d> out;
-  if (path.empty()) return out;
+std::vector<Eigen::Vector3d> path_guess(const CostToGo& graph, const Eigen::Vector3d& p,
+                                        const Vehicle& vehicle, double dt, int horizon,
+                                        double speed_factor) {
+  const std::vector<Eigen::Vector3d> path = graph.shortcut(graph.path_from(p));
+  if (path.empty()) return {};
+  // Lengths in the norm of the vehicle's limits (the inf-norm for per-axis limits: a diagonal
+  // is flown as fast as an axis), not in the cost-to-go's metric.
+  auto flown = [&vehicle](const Eigen::Vector3d& d) {
+    return vehicle.limit_norm == LimitNorm::kInf ? d.lpNorm<Eigen::Infinity>() : d.norm();
+  };
   std::vector<double> along{0.0};
   for (std::size_t i = 1; i < path.size(); ++i) {
-    along.push_back(along.back() + graph.metric(path[i] - path[i - 1]));
+    along.push_back(along.back() + flown(path[i] - path[i - 1]));
   }
-  const double length = along.back();
+  // Rest to rest in T = horizon dt at v and a: v (T - v / a) when T reaches cruise, else
+  // a (T / 2)^2; the stretch flown is that long at most.
   const double v = speed_factor * vehicle.v_max, a = speed_factor * vehicle.a_max;
-  // Rest to rest: accelerate, cruise, brake.
+  const double t_total = horizon * dt;
+  const double length = std::min(
+      along.back(), t_total >= 2.0 * v / a ? v * (t_total - v / a) : a * 0.25 * t_total * t_total);
   const double t_acc = std::min(v / a, std::sqrt(length / a));
-  const double v_top = a * t_acc;
-  const double d_acc = 0.5 * a * t_acc * t_acc;
+  const double v_top = a * t_acc, d_acc = 0.5 * a * t_acc * t_acc;
   const double t_cruise = v_top > 0.0 ? std::max(0.0, (length - 2.0 * d_acc) / v_top) : 0.0;
   auto distance_at = [&](double t) {
     if (t <= t_acc) return 0.5 * a * t * t;
@@ -124,17 +131,34 @@ std::vector<Eigen::Vector3d> time_path(const std::vector<Eigen::Vector3d>& path,
     const double tb = std::min(t - t_acc - t_cruise, t_acc);
     return std::min(length, d_acc + v_top * t_cruise + v_top * tb - 0.5 * a * tb * tb);
   };
-  std::size_t seg = 1;
-  for (int i = 0; i <= horizon; ++i) {
-    const double s = distance_at(i * dt);
+  auto at = [&](double s) {
+    std::size_t seg = 1;
     while (seg + 1 < path.size() && along[seg] < s) ++seg;
-    if (path.size() == 1) {
-      out.push_back(path.front());
-      continue;
-    }
+    if (path.size() == 1) return path.front();
     const double span = along[seg] - along[seg - 1];
     const double f = span > 0.0 ? std::clamp((s - along[seg - 1]) / span, 0.0, 1.0) : 1.0;
-    out.push_back(path[seg - 1] + f * (path[seg] - path[seg - 1]));
+    return Eigen::Vector3d(path[seg - 1] + f * (path[seg] - path[seg - 1]));
+  };
+  // A step whose chord would cut a corner of the path (its two samples on either side of a
+  // vertex, not outside one face of every box) ends at the vertex instead, and the rest of
+  // the flight is that much later: the segment rule holds for every step of the guess.
+  std::vector<Eigen::Vector3d> out{path.front()};
+  double previous = 0.0, delay = 0.0;
+  for (int i = 1; i <= horizon; ++i) {
+    double s = std::max(previous, distance_at(i * dt) - delay);
+    Eigen::Vector3d q = at(s);
+    if (!graph.sees(out.back(), q)) {
+      for (std::size_t w = 1; w < path.size(); ++w) {
+        if (along[w] > previous + 1e-9) {
+          delay += s - std::min(s, along[w]);
+          s = std::min(s, along[w]);
+          q = at(s);
+          break;
+        }
+      }
+    }
+    out.push_back(q);
+    previous = s;
   }
   return out;
 }

@@ -26,11 +26,15 @@ double ground_floor(const std::vector<Eigen::AlignedBox3d>& boxes, const Scene& 
                     const std::vector<Eigen::AlignedBox3d>& reach,
                     const std::vector<Eigen::Vector3d>& guess, const State& current);
 
-/// Positions at t = 0, dt, ..., horizon * dt along `path` at a trapezoidal speed within the
-/// limits (the metric speed at most `speed_factor` v_max): a MIP start from a graph path.
-std::vector<Eigen::Vector3d> time_path(const std::vector<Eigen::Vector3d>& path,
-                                       const CostToGo& graph, const Vehicle& vehicle, double dt,
-                                       int horizon, double speed_factor = 0.8);
+/// Positions p[k+i|k], i = 0..horizon, for a horizon that starts at rest at `p`: along the
+/// graph's path from p (shortcut), as far as a flight from rest to rest at `speed_factor` of
+/// the limits (lengths in the limits' norm) goes in `horizon` steps (the whole path, to the goal,
+/// when it is shorter), accelerating, cruising and braking (a MIP start). A step that would cut a
+/// corner of the path ends at the corner, and the rest is later: every step's two samples are
+/// outside one face of every box (CostToGo::sees). Empty when p has no path.
+std::vector<Eigen::Vector3d> path_guess(const CostToGo& graph, const Eigen::Vector3d& p,
+                                        const Vehicle& vehicle, double dt, int horizon,
+                                        double speed_factor = 0.8);
 
 /// Steps to cover metric length `length` from rest to rest at the limits (v_max, a_max).
 int steps_at_limits(double length, const Vehicle& vehicle, double dt);

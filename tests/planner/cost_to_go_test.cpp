@@ -5,12 +5,14 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <vector>
 
 #include "planner/city_generator.h"
 #include "planner/internal/horizon_problem.h"
 #include "planner/internal/receding_horizon.h"
+#include "planner/internal/terminal_target.h"
 #include "planner/planner.h"
 #include "planner/scene.h"
 #include "planner/strategy.h"
@@ -196,6 +198,60 @@ TEST_CASE("a roof in the ceiling's last metre: inf_l1 flies over it on the graph
   }
 }
 
+TEST_CASE("a MIP start from rest along the graph's path rounds the corner and completes",
+          "[planner][cost_to_go][start]") {
+  // At rest east of a wall (x in [40, 60], y < 80, through the map's south edge) that hides
+  // the goal: the path goes north round the wall's end. Over N = 8 steps at 80 % of the limits (8
+  // m/s, 4 m/s^2) a flight from rest to rest covers 48 m, past the corner 37 m away, and the
+  // samples at 32 and 40 m lie on either side of it: the guess must round it, not cut it.
+  Scene s = open_scene({0, 0, 0}, {100, 100, 10}, {80, 43, 5}, {20, 40, 5});
+  s.planner.terminal_cost = TerminalCost::kCostToGo;
+  const ObstacleSet wall = boxes({{Eigen::Vector3d(40, -1, -1), Eigen::Vector3d(60, 80, 11)}});
+  const CostToGo graph(s, avoidance_boxes(s, wall, PlannerLevers{}));
+  const Vehicle& v = s.mission.vehicle;
+  const int n = 8;
+  const State rest = s.mission.start;
+  const auto guess = path_guess(graph, rest.position, v, s.planner.dt, n);
+  REQUIRE(guess.size() == static_cast<std::size_t>(n) + 1);
+  CHECK(guess.front() == rest.position);
+  // Every step's chord is clear of the inflated wall (sampled, apart from sees()), and no step
+  // is faster than 80 % of v_max on any axis.
+  check_clear(guess, {wall.boxes[0].inflated});
+  for (int i = 1; i <= n; ++i) {
+    CHECK((guess[i] - guess[i - 1]).lpNorm<Eigen::Infinity>() <=
+          0.8 * v.v_max * s.planner.dt + 1e-9);
+  }
+  // It rounds the corner: it ends on or north of the wall's north face, west of its east face.
+  CHECK(guess.back().y() >= wall.boxes[0].inflated.max().y() - 1e-9);
+  CHECK(guess.back().x() < 60.0);
+  // Completed by an LP (binaries fixed by the guess): a point of the model, clear of the wall,
+  // at rest at its end, and nearer the goal by the cost-to-go than where it starts.
+  const TerminalTarget target = terminal_target(graph, s, rest, n, guess, std::nullopt);
+  const HorizonProblem problem(s, wall, rest, n, PlannerLevers{}, nullptr, &target);
+  const auto fixed = problem.mip_start(guess);
+  REQUIRE_FALSE(fixed.empty());
+  MilpSolution spent;
+  CbcOptions options;
+  options.time_limit_s = 30.0;
+  const std::vector<double> x = complete_start(problem.model(), fixed, options, spent);
+  REQUIRE(x.size() == static_cast<std::size_t>(problem.model().num_columns()));
+  CHECK(problem.model().max_violation(x) < 1e-6);
+  CHECK(spent.solve_s > 0.0);
+  const HorizonPlan plan = problem.plan(x);
+  std::vector<Eigen::Vector3d> flown;
+  for (const State& st : plan.states) flown.push_back(st.position);
+  check_clear(flown, {wall.boxes[0].inflated});
+  CHECK_FALSE(problem.first_crossing(plan));
+  CHECK(plan.states.back().velocity.norm() < 1e-6);
+  REQUIRE(graph.cost_from(plan.states.back().position));
+  CHECK(*graph.cost_from(plan.states.back().position) < *graph.cost_from(rest.position) - 20.0);
+  // Every binary flipped (outside opposite faces of the wall at once, all nodes but one
+  // chosen): no point of the model has them, and the start does not complete.
+  auto broken = fixed;
+  for (auto& [name, value] : broken) value = 1.0 - value;
+  CHECK(complete_start(problem.model(), broken, options, spent).empty());
+}
+
 TEST_CASE("paper scene one with cost_to_go: every N from 3 to 19 reaches",
           "[planner][cost_to_go][paper]") {
   Scene s = load_scene(kScenes / "paper_scene_one.json");
@@ -210,8 +266,9 @@ TEST_CASE("paper scene one with cost_to_go: every N from 3 to 19 reaches",
     CHECK(r.reached);
     reached += r.reached;
     check_invariants(s, o, r);
-    // Measured: N = 5 costs 18 % more than full (issue 10 asked for 5 %: README, "Cost-to-go").
-    if (r.reached) CHECK(r.cost <= 1.25 * best.cost);
+    // Measured with inf_l1: at most 8.4 % more than full (N = 6); N = 5 7.9 % (issue 10 asked
+    // for 5 %: README, "Cost-to-go").
+    if (r.reached) CHECK(r.cost <= 1.10 * best.cost);
   }
   CHECK(reached == 17);
 }

@@ -42,12 +42,12 @@ TEST_CASE("every speed lever leaves the optimum of P(k, N) unchanged", "[planner
       REQUIRE(first.plan);
       const State x1 = first.plan->states[1];
       const auto guess = shifted_guess(*first.plan, 1, n);
-      const HorizonSolve all_on = solve_horizon(s, o, x1, 1, n, guess, SolveContext{});
+      const HorizonSolve all_on = solve_horizon(s, o, x1, 1, n, {guess}, SolveContext{});
       REQUIRE(all_on.record.status == SolveStatus::kOptimal);
       for (std::size_t q = 0; q < off.size(); ++q) {
         SolveContext context;
         off[q](context.levers);
-        const HorizonSolve r = solve_horizon(s, o, x1, 1, n, guess, context);
+        const HorizonSolve r = solve_horizon(s, o, x1, 1, n, {guess}, context);
         INFO("seed " << seed << " " << to_string(mode) << " lever " << q);
         REQUIRE(r.record.status == SolveStatus::kOptimal);
         CHECK(r.record.objective == Approx(all_on.record.objective).epsilon(1e-6));
