@@ -42,6 +42,23 @@ double face_margin(const Eigen::Vector3d& p, const Eigen::AlignedBox3d& box, int
   return (f % 2 == 0) ? box.min()[j] - p[j] : p[j] - box.max()[j];
 }
 
+// Of `faces` (of `box`), the one that both a and b hold with the most room (the smaller of
+// their distances outside it): its index in `faces`, or faces.size() when none holds for both.
+// A MIP start fixed by it leaves the LP that completes it the most room.
+std::size_t roomiest_face(const std::vector<int>& faces, const Eigen::AlignedBox3d& box,
+                          const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  std::size_t chosen = faces.size();
+  double room = -1e-6;
+  for (std::size_t q = 0; q < faces.size(); ++q) {
+    const double m = std::min(face_margin(a, box, faces[q]), face_margin(b, box, faces[q]));
+    if (m >= room) {
+      room = m;
+      chosen = q;
+    }
+  }
+  return chosen;
+}
+
 // Interiors overlap: touching a face is outside.
 bool interiors_overlap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
   for (int j = 0; j < 3; ++j) {
@@ -728,21 +745,10 @@ std::vector<std::pair<std::string, double>> HorizonProblem::mip_start(
   for (const BoxStep& bs : box_steps_) {
     if (bs.binaries.empty()) continue;
     const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
-    // Of the faces the guess holds, the one it is farthest outside of (for `segments`: at
-    // the nearer end of its step): the LP that completes the start gets the most room.
-    std::size_t chosen = bs.faces.size();
-    double room = -1e-6;
-    for (std::size_t q = 0; q < bs.faces.size(); ++q) {
-      const int f = bs.faces[q];
-      double m = face_margin(guess[static_cast<std::size_t>(bs.step)], box, f);
-      if (segments_) {
-        m = std::min(m, face_margin(guess[static_cast<std::size_t>(bs.step) - 1], box, f));
-      }
-      if (m >= room) {
-        room = m;
-        chosen = q;
-      }
-    }
+    // For `segments`: both ends of the step.
+    const Eigen::Vector3d& p = guess[static_cast<std::size_t>(bs.step)];
+    const std::size_t chosen = roomiest_face(
+        bs.faces, box, p, segments_ ? guess[static_cast<std::size_t>(bs.step) - 1] : p);
     if (chosen == bs.faces.size()) return {};  // the guess crosses a box: no start
     for (std::size_t q = 0; q < bs.binaries.size(); ++q) {
       start.emplace_back(cols[static_cast<std::size_t>(bs.binaries[q])].name,
@@ -757,16 +763,7 @@ std::vector<std::pair<std::string, double>> HorizonProblem::mip_start(
     for (const BoxStep& bs : visibility_) {
       if (bs.binaries.empty()) continue;
       const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
-      std::size_t face = bs.faces.size();
-      double room = -1e-6;
-      for (std::size_t k = 0; k < bs.faces.size(); ++k) {
-        const double m =
-            std::min(face_margin(end, box, bs.faces[k]), face_margin(q, box, bs.faces[k]));
-        if (m >= room) {
-          room = m;
-          face = k;
-        }
-      }
+      const std::size_t face = roomiest_face(bs.faces, box, end, q);
       if (face == bs.faces.size()) return false;
       if (chosen != nullptr) chosen->push_back(face);
     }

@@ -140,7 +140,9 @@ class HorizonProblem {
   HorizonPlan plan(const std::vector<double>& values) const;
 
   /// A MIP start for the binaries from guessed positions p[k+i|k], i = 0..N (e.g. the shifted
-  /// previous plan): for every kept box and step, the first usable face the guess satisfies.
+  /// previous plan): for every kept box and step, the usable face the guess holds with the most
+  /// room; with a terminal tie, the target's start node if the guess's end sees it, else the
+  /// first node it sees. Empty when the guess crosses a kept box or sees no node.
   std::vector<std::pair<std::string, double>> mip_start(
       const std::vector<Eigen::Vector3d>& guess) const;
 

@@ -115,16 +115,18 @@ CbcOptions cbc_options(const Scene& scene, const SolveContext& context, double t
 }
 
 // One CBC solve of `problem` within `time_limit_s`, from `start` (every column's value, a
-// point of the model; may be empty).
+// point of the model) or, without one, from `partial` (binaries only, completed by CBC).
 MilpSolution solve_once(const Scene& scene, const HorizonProblem& problem,
-                        const std::vector<double>& start, double time_limit_s,
-                        const SolveContext& context) {
+                        const std::vector<double>& start,
+                        const std::vector<std::pair<std::string, double>>& partial,
+                        double time_limit_s, const SolveContext& context) {
   const bool optimised = scene.planner.formulation == Formulation::kOptimised;
   const PlannerLevers& lv = context.levers;
   CbcOptions options = cbc_options(scene, context, time_limit_s);
   for (std::size_t j = 0; j < start.size(); ++j) {
     options.mip_start.emplace_back(problem.model().columns()[j].name, start[j]);
   }
+  if (start.empty()) options.mip_start = partial;
   options.extra_arguments = cbc_arguments(lv, optimised, !options.mip_start.empty());
   MilpSolution solution = solve_with_cbc(problem.model(), options);
   if (!solution.has_solution() && solution.status == SolveStatus::kNoSolutionTimeLimit &&
@@ -244,12 +246,17 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
     // crosses no box. The LP may move the point off its guess and across a deferred pair:
     // those pairs then join the problem, which is built again (at most kStartRounds times).
     std::vector<double> start;
+    std::vector<std::pair<std::string, double>> partial;
     bool rebuild = false;
     MilpSolution spent;
     for (const std::vector<Eigen::Vector3d>& guess : guesses) {
       if (!starts || guess.size() != static_cast<std::size_t>(n) + 1) continue;
-      const auto fixed = problem.mip_start(guess);
+      auto fixed = problem.mip_start(guess);
       if (fixed.empty()) continue;
+      if (!context.complete_starts) {
+        partial = std::move(fixed);
+        break;
+      }
       std::vector<double> x = complete_start(
           problem.model(), fixed, cbc_options(scene, context, time_limit_s - elapsed()), spent);
       if (x.empty()) continue;
@@ -268,7 +275,7 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
     r.cpu_s += spent.cpu_s;
     if (rebuild) continue;
     const double left = time_limit_s - elapsed();
-    const MilpSolution solution = solve_once(scene, problem, start, left, context);
+    const MilpSolution solution = solve_once(scene, problem, start, partial, left, context);
     r.cpu_s += solution.cpu_s;
     r.nodes += solution.nodes;
     r.status = solution.status;
@@ -403,6 +410,7 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
     return (p - scene.mission.goal.position).norm();
   };
   double best_distance = distance_to_goal(scene.mission.start.position);
+  bool pressed = false;  // the last solve was not proven optimal
   int best_k = 0;
   while (true) {
     const State& x = xs.back();
@@ -422,6 +430,7 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
       break;
     }
     std::vector<std::vector<Eigen::Vector3d>> guesses;
+    bool graph_guess = false;
     if (previous) guesses.push_back(shifted_guess(*previous, k - previous_k, horizon));
     if (graph != nullptr && x.velocity.lpNorm<Eigen::Infinity>() <= kRestSpeed &&
         (guesses.empty() ||
@@ -434,6 +443,7 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
           path_guess(*graph, x.position, scene.mission.vehicle, ps.dt, horizon, kGuessSpeedFactor);
       if (along.size() == static_cast<std::size_t>(horizon) + 1) {
         guesses.insert(guesses.begin(), std::move(along));
+        graph_guess = true;
       }
     }
     const std::vector<Eigen::Vector3d> no_guess;
@@ -442,8 +452,14 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
     if (graph != nullptr) {
       target = terminal_target(*graph, scene, x, horizon, guess, previous_node);
     }
-    HorizonSolve solved = solve_horizon(scene, obstacles, x, k, horizon, guesses, context,
+    // Starts are completed here (complete_start) under time pressure (the last solve was not
+    // proven optimal) and for the graph's guess; otherwise CBC completes the shifted plan
+    // itself: measured, 20 % less time on the generated city's fixed N = 10 run.
+    SolveContext solve_context = context;
+    solve_context.complete_starts = graph_guess || pressed;
+    HorizonSolve solved = solve_horizon(scene, obstacles, x, k, horizon, guesses, solve_context,
                                         target ? &*target : nullptr);
+    pressed = solved.record.status != SolveStatus::kOptimal;
     Eigen::Vector3d u;
     int next_horizon = horizon;
     if (solved.plan) {

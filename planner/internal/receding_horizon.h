@@ -23,6 +23,10 @@ struct SolveContext {
   std::optional<double> time_limit_s;
   /// The scene's cost-to-go (built once per run) when planner.terminal_cost is cost_to_go.
   const CostToGo* cost_to_go = nullptr;
+  /// MIP starts completed by an LP before CBC (complete_start); false: the binaries are handed
+  /// to CBC, which completes them itself. The receding-horizon loop completes them under time
+  /// pressure and for the graph's guess only.
+  bool complete_starts = true;
 };
 
 /// A MIP start completed: the columns of `start` (the integer columns, by name, as
