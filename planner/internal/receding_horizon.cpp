@@ -81,10 +81,8 @@ namespace {
 // Measured on both paper scenes: a pair enters the first round when the guess passes within
 // one step of travel of its box, and a violated pair brings its neighbours within two steps.
 constexpr int kViolationWindow = 2;
-// A speed (m/s, per axis) below which the vehicle counts as at rest for the MIP start, and
-// the share of the limits a guess along the graph's path is timed at.
+// A speed (m/s, per axis) below which the vehicle counts as at rest for the MIP start.
 constexpr double kRestSpeed = 1e-3;
-constexpr double kGuessSpeedFactor = 0.8;
 // Rebuilds of a problem for its MIP start's crossed pairs, at most.
 constexpr int kStartRounds = 4;
 
@@ -129,13 +127,6 @@ MilpSolution solve_once(const Scene& scene, const HorizonProblem& problem,
   if (start.empty()) options.mip_start = partial;
   options.extra_arguments = cbc_arguments(lv, optimised, !options.mip_start.empty());
   MilpSolution solution = solve_with_cbc(problem.model(), options);
-  if (!solution.has_solution() && solution.status == SolveStatus::kNoSolutionTimeLimit &&
-      !start.empty()) {
-    // Out of time before CBC had it: the start is the best plan in time.
-    solution.values = start;
-    solution.objective = problem.model().objective_value(start);
-    solution.status = SolveStatus::kFeasibleTimeLimit;
-  }
   if (!options.mip_start.empty() && solution.status == SolveStatus::kInfeasible) {
     // Measured: CBC 2.10.8 can report "infeasible" for a feasible model when handed a MIP
     // start. Only a cold solve is trusted with that verdict. A solver failure (kError: the
@@ -279,7 +270,19 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
     r.cpu_s += solution.cpu_s;
     r.nodes += solution.nodes;
     r.status = solution.status;
-    if (!solution.has_solution()) break;  // infeasible or out of time: so is P(k, N)
+    // Out of time without a plan that crosses no box: the start, if there is one (it is a
+    // point of P(k, N) that crosses none), else no plan for P(k, N).
+    auto fly_start = [&] {
+      r.status = SolveStatus::kNoSolutionTimeLimit;
+      if (start.empty()) return;
+      r.status = SolveStatus::kFeasibleTimeLimit;
+      r.objective = problem.model().objective_value(start);
+      out.plan = problem.plan(start);
+    };
+    if (!solution.has_solution()) {
+      if (solution.status == SolveStatus::kNoSolutionTimeLimit) fly_start();
+      break;  // infeasible or out of time: so is P(k, N)
+    }
     HorizonPlan plan = problem.plan(solution.values);
     const std::vector<std::pair<int, int>> crossed = problem.violated(plan);
     if (crossed.empty()) {
@@ -300,14 +303,7 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
       break;
     }
     if (solution.status != SolveStatus::kOptimal || elapsed() >= time_limit_s) {
-      // Out of time with a plan of a relaxation, which crosses a box: the start if there is
-      // one (it crosses none), else no plan for P(k, N).
-      r.status = SolveStatus::kNoSolutionTimeLimit;
-      if (!start.empty()) {
-        r.status = SolveStatus::kFeasibleTimeLimit;
-        r.objective = problem.model().objective_value(start);
-        out.plan = problem.plan(start);
-      }
+      fly_start();  // out of time with a plan of a relaxation, which crosses a box
       break;
     }
     add_crossed(plan, crossed);
@@ -440,7 +436,7 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
       // start, and the shifted plan of a vehicle at rest stays at rest, so a solve CBC could
       // not finish in time recurred step after step until "no progress".
       std::vector<Eigen::Vector3d> along =
-          path_guess(*graph, x.position, scene.mission.vehicle, ps.dt, horizon, kGuessSpeedFactor);
+          path_guess(*graph, x.position, scene.mission.vehicle, ps.dt, horizon);
       if (along.size() == static_cast<std::size_t>(horizon) + 1) {
         guesses.insert(guesses.begin(), std::move(along));
         graph_guess = true;
