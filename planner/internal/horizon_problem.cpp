@@ -13,6 +13,24 @@ namespace uavrhc {
 
 namespace {
 
+// The share of the paper's stage term ||p_i - p_f||_1 the stages keep beside the estimate
+// metric(p_i - q) + cost(q) of the terminal tie: 0.6 sigma, where sigma = metric((1, 1, 1) / 3)
+// is the least the estimate falls per metre (1-norm) a position moves towards its node (the
+// metric is convex and symmetric in the axes and their signs, so its least on the 1-norm
+// sphere is at the octant's centre: 5/6 for inf_l1, so the share is 0.5; 1 for l1). The
+// paper's term charges what the estimate charges little: an altitude away from the goal's,
+// which inf_l1 counts by half and the closed-loop cost at every step. Below sigma, moving on
+// along the path gains at every stage even straight away from the goal, so waiting behind a
+// wall does not pay; the margin is for the stages' velocity terms, which charge any motion.
+// Measured on paper scene one with inf_l1, N = 3..12: no share, N = 5 costs 7.9 % more than
+// `full`; 0.5 (this), at most 5.8 % (N = 3), N = 5 1.8 %; sigma / 2, up to 8.1 % (N = 6);
+// 0.6 to 1, N = 3 is trapped.
+double stage_goal_share(const std::vector<Eigen::Vector3d>& normals) {
+  double sigma = 0.0;
+  for (const Eigen::Vector3d& n : normals) sigma = std::max(sigma, n.sum() / 3.0);
+  return 0.6 * sigma;
+}
+
 constexpr double kBaselineBigM = 1e4;
 constexpr double kBigMSlack = 1.0;  // m added to the tight big-M, so it is never borderline
 constexpr const char* kAxis = "xyz";
@@ -333,11 +351,13 @@ void HorizonProblem::add_quantities(const Scene& scene, const Shape& shape) {
       u_q_[3 * i + j] = add_quantity(idx("a", kAxis[j], i), -veh.a_max, veh.a_max, 0.0, w.b);
     }
   }
+  // With the terminal tie the positions are charged through it (add_terminal_tie), and the
+  // stages keep a share of the paper's term (stage_goal_share says why).
+  const double goal_share = target_ != nullptr ? stage_goal_share(target_->normals) : 1.0;
   for (int i = 1; i <= n; ++i) {
     const auto& r = reach[static_cast<std::size_t>(i)];
     const double weight = i < n ? w.a : w.c;
-    // With the terminal tie the positions are charged through it (add_terminal_tie).
-    const double p_weight = target_ != nullptr ? 0.0 : weight;
+    const double p_weight = i < n ? goal_share * weight : target_ != nullptr ? 0.0 : weight;
     const bool rest = i == n && terminal_rest(scene);
     for (int j = 0; j < 3; ++j) {
       const double lo = optimised ? std::max(scene.world.map.min()[j], r.min()[j] - kGeomTol)

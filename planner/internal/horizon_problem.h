@@ -28,9 +28,11 @@ struct HorizonPlan {
 /// The terminal tie of the `cost_to_go` formulation (Bellingham, Richards & How 2002): the
 /// terminal state is tied to one of `nodes` (binaries l_n, one chosen) that it sees, and every
 /// planned position p_i is charged the estimate of its distance to the goal through that node,
-/// metric(p_i - q) + cost(q), with weight a (stages) or c (terminal) in place of the paper's
-/// ||p_i - p_f||_1. "Sees" is the segments rule: p_N and the node outside the same face of
-/// every box, so the segment between them is clear and no point behind a wall is rewarded.
+/// metric(p_i - q) + cost(q), with weight a (stages) or c (terminal), in place of the paper's
+/// ||p_i - p_f||_1 at the terminal state and beside a share of it at the stages (0.6 sigma,
+/// 0.5 for inf_l1: horizon_problem.cpp, stage_goal_share). "Sees" is the segments rule: p_N and the
+/// node outside the same face of every box, so the segment between them is clear and no point
+/// behind a wall is rewarded.
 struct TerminalTarget {
   std::vector<Eigen::Vector3d> nodes;
   std::vector<double> costs;             ///< cost-to-go of each node, m

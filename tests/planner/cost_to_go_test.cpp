@@ -252,7 +252,7 @@ TEST_CASE("a MIP start from rest along the graph's path rounds the corner and co
   CHECK(complete_start(problem.model(), broken, options, spent).empty());
 }
 
-TEST_CASE("paper scene one with cost_to_go: every N from 3 to 19 reaches",
+TEST_CASE("paper scene one with cost_to_go: every N from 3 to 19 reaches, N = 5 within 5 %",
           "[planner][cost_to_go][paper]") {
   Scene s = load_scene(kScenes / "paper_scene_one.json");
   s.planner.terminal_cost = TerminalCost::kCostToGo;
@@ -266,9 +266,9 @@ TEST_CASE("paper scene one with cost_to_go: every N from 3 to 19 reaches",
     CHECK(r.reached);
     reached += r.reached;
     check_invariants(s, o, r);
-    // Measured with inf_l1: at most 8.4 % more than full (N = 6); N = 5 7.9 % (issue 10 asked
-    // for 5 %: README, "Cost-to-go").
-    if (r.reached) CHECK(r.cost <= 1.10 * best.cost);
+    // Issue 10: N = 5 within 5 % of full (measured 1.8 %); every N within 5.8 % (N = 3).
+    if (r.reached && n == 5) CHECK(r.cost <= 1.05 * best.cost);
+    if (r.reached) CHECK(r.cost <= 1.07 * best.cost);
   }
   CHECK(reached == 17);
 }
