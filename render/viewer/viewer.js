@@ -287,7 +287,9 @@
   }
   {
     // Axes along the map's edges, with ticks in metres: East and North from its low corner,
-    // Up at its north-west corner (behind the scene in the iso view).
+    // Up at its north-west corner (behind the scene in the iso view). East's and North's titles
+    // sit at their middles, outside their ticks (at their ends North's met Up's base); Up's at
+    // its top.
     const len = [mapHi[0] - mapLo[0], mapHi[1] - mapLo[1], mapHi[2] - mapLo[2]];
     const colors = [0xb03030, 0x308030, 0x3050b0];
     const names = ['East (m)', 'North (m)', 'Up (m)'];
@@ -297,7 +299,11 @@
       const end = o.slice(); end[a] += len[a] * 1.08;
       const g = new THREE.BufferGeometry().setFromPoints([localOf(o), localOf(end)]);
       guides.add(new THREE.Line(g, new THREE.LineBasicMaterial({ color: colors[a] })));
-      const l = end.slice(); l[a] += len[a] * 0.04;
+      const l = o.slice();
+      if (a === 2) l[a] += len[a] * 1.12;
+      else l[a] += len[a] * 0.5;
+      if (a === 0) l[1] -= size * 3.4;
+      if (a === 1) l[0] -= size * 5.5;
       label(names[a], localOf(l), 'axis', '#' + colors[a].toString(16).padStart(6, '0'));
       const s = a === 2 ? zStep : step;
       for (let v = Math.ceil(o[a] / s) * s; v <= o[a] + len[a] + 1e-9; v += s) {
