@@ -19,8 +19,10 @@
 #include <vector>
 
 #include "planner/scene.h"
+#include "world/cover_bound.h"
 #include "world/cover_measure.h"
 #include "world/error.h"
+#include "world/footprint_cover.h"
 #include "world/obstacle_boxes.h"
 
 namespace fs = std::filesystem;
@@ -111,6 +113,45 @@ void diagnose_tile(const uavrhc::Scene& scene, const uavrhc::ObstacleSet& set, d
   fmt::print("\n\n");
 }
 
+// How far the footprint cover is from the fewest boxes any cover with its guarantee can have:
+// per group of touching buildings (the groups the cover is computed for), the footprint cover's
+// boxes against cover_lower_bound() (certified pairwise-conflicting surface points).
+void bound_tile(const uavrhc::Scene& scene, double max_error) {
+  const auto clusters = uavrhc::cover_clusters(scene.world.buildings, scene.world.map);
+  long boxes = 0, bound = 0;
+  int buildings = 0;
+  double bound_cpu = 0.0;
+  struct Gap {
+    std::string name;
+    long boxes, bound;
+  };
+  std::vector<Gap> gaps;
+  for (const auto& c : clusters) {
+    std::vector<const uavrhc::TriangleMesh*> meshes;
+    for (std::size_t i : c) meshes.push_back(&scene.world.buildings[i].mesh);
+    buildings += static_cast<int>(c.size());
+    const long n = static_cast<long>(uavrhc::footprint_cover(meshes, max_error).boxes.size());
+    const double t0 = cpu_now();
+    const long b = uavrhc::cover_lower_bound(meshes, max_error).boxes;
+    bound_cpu += cpu_now() - t0;
+    boxes += n;
+    bound += b;
+    gaps.push_back({scene.world.buildings[c.front()].name, n, b});
+  }
+  std::sort(gaps.begin(), gaps.end(),
+            [](const Gap& x, const Gap& y) { return x.boxes - x.bound > y.boxes - y.bound; });
+  std::string worst;
+  for (std::size_t k = 0; k < 3 && k < gaps.size(); ++k) {
+    worst += fmt::format("{}{} ({} vs >= {})", k ? ", " : "", gaps[k].name, gaps[k].boxes,
+                         gaps[k].bound);
+  }
+  fmt::print("| {} | {} | {} | {} | {:.1f} | {} | {:.1f} | {:.2f} | {:.2f} | {} |\n",
+             scene.world.name, max_error, buildings, clusters.size(),
+             static_cast<double>(boxes) / std::max(1, buildings), bound,
+             static_cast<double>(bound) / std::max(1, buildings),
+             static_cast<double>(boxes) / std::max(1L, bound), bound_cpu, worst);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -136,6 +177,7 @@ int main(int argc, char** argv) {
   fmt::print(
       "| tile | cover | buildings | boxes | boxes / building | blocked free air at 5 m | "
       "uncovered real solid | cover CPU s |\n|---|---|---|---|---|---|---|---|\n");
+  std::vector<uavrhc::Scene> tiles;  // buildings only, maps widened: for the bound below
   for (const char* file : {"cities/denhaag.json", "cities/delft.json", "cities/fuerth.json",
                            "cities/gazebo_block.json"}) {
     if (!only_tile.empty() && std::string(file).find(only_tile) == std::string::npos) continue;
@@ -187,6 +229,18 @@ int main(int argc, char** argv) {
         "{:.1f}] | | | | | |\n",
         scene.world.name, tile.min().x(), tile.min().y(), tile.min().z(), tile.max().x(),
         tile.max().y(), tile.max().z());
+    tiles.push_back(scene);
+  }
+
+  fmt::print(
+      "\n## Fewest boxes possible: the footprint cover against a certified lower bound\n\n"
+      "Per group of touching buildings, cover_lower_bound(): surface points no two of which one "
+      "box within max_error can hold.\n\n| tile | max_error m | buildings | groups | footprint "
+      "boxes / building | lower bound, boxes | lower bound / building | footprint / bound | "
+      "bound CPU s | largest gaps (group: boxes vs bound) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const uavrhc::Scene& scene : tiles) {
+    for (double max_error : {1.0, 2.0}) bound_tile(scene, max_error);
   }
 
   // The street scenes (maps of 8 to 16 m ceilings): the boxes the planner gets per cover.

@@ -1,6 +1,7 @@
 uavrhc_add_library(world
   SOURCES
     collision_check.cpp
+    cover_bound.cpp
     cover_measure.cpp
     file_io.cpp
     footprint_cover.cpp
@@ -17,6 +18,7 @@ uavrhc_add_library(world
     trajectory.cpp
   HEADERS
     collision_check.h
+    cover_bound.h
     cover_measure.h
     enum_names.h
     error.h

@@ -820,4 +820,57 @@ FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, d
   return out;
 }
 
+std::vector<std::vector<std::size_t>> cover_clusters(const std::vector<Building>& buildings,
+                                                     const Box& map) {
+  constexpr int kClusterMembers = 16;
+  constexpr double kClusterArea = 80.0 * 80.0;
+  const std::size_t n = buildings.size();
+  std::vector<std::size_t> parent(n);
+  std::vector<Box> own(n);
+  std::vector<Box> cluster_bounds(n);
+  std::vector<int> members(n, 1);
+  std::vector<bool> active(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    parent[i] = i;
+    const Building& b = buildings[i];
+    own[i] = b.mesh.bounds();
+    active[i] = !b.terrain && !b.mesh.empty() && own[i].intersects(map);
+    if (active[i]) cluster_bounds[i] = own[i];
+  }
+  const auto root = [&](std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  const Vec3 touch = Vec3::Constant(0.05);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!active[i]) continue;
+    const Box grown(own[i].min() - touch, own[i].max() + touch);
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (!active[j] || !grown.intersects(own[j])) continue;
+      const std::size_t ri = root(i);
+      const std::size_t rj = root(j);
+      if (ri == rj) continue;
+      const Box merged = Box(cluster_bounds[ri]).extend(cluster_bounds[rj]);
+      if (members[ri] + members[rj] > kClusterMembers ||
+          merged.sizes().x() * merged.sizes().y() > kClusterArea) {
+        continue;
+      }
+      const std::size_t lo = std::min(ri, rj);
+      const std::size_t hi = std::max(ri, rj);
+      parent[hi] = lo;
+      cluster_bounds[lo] = merged;
+      members[lo] += members[hi];
+    }
+  }
+  std::vector<std::vector<std::size_t>> by_root(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (active[i]) by_root[root(i)].push_back(i);
+  }
+  std::vector<std::vector<std::size_t>> out;
+  for (auto& c : by_root) {
+    if (!c.empty()) out.push_back(std::move(c));
+  }
+  return out;
+}
+
 }  // namespace uavrhc

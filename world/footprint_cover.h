@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <vector>
 
 #include "world/mesh.h"
@@ -65,6 +66,13 @@ FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m);
 /// buildings (row houses) then need no staircase along their shared walls. `rule` of the result
 /// is the least strict of theirs (open, then parity, then winding); `defects` their sum.
 FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, double max_error_m);
+
+/// The groups footprint covers are computed for: buildings (not terrain, not empty, their bounds
+/// meeting `map`) whose bounds touch within 5 cm, joined while a group has at most 16 members
+/// and 80 x 80 m^2 of bounds. Each group lists building indices, ascending; groups are ordered
+/// by their first member. Terrain, empty and outside buildings are in no group.
+std::vector<std::vector<std::size_t>> cover_clusters(const std::vector<Building>& buildings,
+                                                     const Eigen::AlignedBox3d& map);
 
 /// Whether point `p` lies in the solid of `mesh` under `rule` (vertical ray through p; the
 /// kUnderSurface base is the mesh's lowest point). Exposed for tests.

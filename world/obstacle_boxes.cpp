@@ -350,56 +350,15 @@ ObstacleSet extract_obstacles(const World& world, double inflation) {
     candidates.push_back(ob);
     owner_stats.push_back(set.buildings.size());
   };
-  // Footprint covers per cluster of touching buildings (their bounds within 5 cm; at most
-  // kClusterMembers buildings and kClusterArea m^2 of bounds each), so that the walls they share
-  // need no staircase; each box goes to the member whose bounds hold most of it.
+  // Footprint covers per cluster of touching buildings (cover_clusters()); each box goes to the
+  // member whose bounds hold most of it.
   const bool footprint = world.obstacles.cover == CoverMode::kFootprint;
   const std::size_t n = world.buildings.size();
   std::vector<std::vector<Box>> assigned(n);
   if (footprint) {
-    constexpr int kClusterMembers = 16;
-    constexpr double kClusterArea = 80.0 * 80.0;
-    std::vector<std::size_t> parent(n);
-    std::vector<Box> cluster_bounds(n);
-    std::vector<int> members(n, 1);
-    std::vector<bool> active(n, false);
     std::vector<Box> own(n);  // each building's bounds, computed once
-    for (std::size_t i = 0; i < n; ++i) {
-      parent[i] = i;
-      const Building& b = world.buildings[i];
-      own[i] = b.mesh.bounds();
-      active[i] = !b.terrain && !b.mesh.empty() && own[i].intersects(map);
-      if (active[i]) cluster_bounds[i] = own[i];
-    }
-    const auto root = [&](std::size_t i) {
-      while (parent[i] != i) i = parent[i] = parent[parent[i]];
-      return i;
-    };
-    const Eigen::Vector3d touch = Eigen::Vector3d::Constant(0.05);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!active[i]) continue;
-      const Box grown(own[i].min() - touch, own[i].max() + touch);
-      for (std::size_t j = i + 1; j < n; ++j) {
-        if (!active[j] || !grown.intersects(own[j])) continue;
-        const std::size_t ri = root(i);
-        const std::size_t rj = root(j);
-        if (ri == rj) continue;
-        const Box merged = Box(cluster_bounds[ri]).extend(cluster_bounds[rj]);
-        if (members[ri] + members[rj] > kClusterMembers ||
-            merged.sizes().x() * merged.sizes().y() > kClusterArea) {
-          continue;
-        }
-        const std::size_t lo = std::min(ri, rj);
-        const std::size_t hi = std::max(ri, rj);
-        parent[hi] = lo;
-        cluster_bounds[lo] = merged;
-        members[lo] += members[hi];
-      }
-    }
-    std::vector<std::vector<std::size_t>> clusters(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (active[i]) clusters[root(i)].push_back(i);
-    }
+    for (std::size_t i = 0; i < n; ++i) own[i] = world.buildings[i].mesh.bounds();
+    const std::vector<std::vector<std::size_t>> clusters = cover_clusters(world.buildings, map);
     for (const auto& c : clusters) {
       if (c.empty()) continue;
       std::vector<const TriangleMesh*> meshes;

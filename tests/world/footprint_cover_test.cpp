@@ -16,7 +16,9 @@
 #include "planner/planner.h"
 #include "planner/scene.h"
 #include "planner/strategy.h"
+#include "skip.h"
 #include "world/collision_check.h"
+#include "world/cover_bound.h"
 #include "world/cover_measure.h"
 #include "world/error.h"
 #include "world/obstacle_boxes.h"
@@ -291,11 +293,148 @@ TEST_CASE("a courtyard building and an L: solid covered, courtyard open", "[worl
   require_within(l_solid, oc.boxes, 1.0, 0.5);
 }
 
+// The witnesses of a lower bound, checked against the solid's closed form: each lies on the solid,
+// and every two are at least max_error apart and have a point of their bounding box (on a
+// 5 x 5 x 5 grid) farther than max_error from the solid.
+void require_witnesses(const std::vector<Piece>& solid, const CoverBound& bound, double max_error) {
+  REQUIRE(bound.witnesses.size() == static_cast<std::size_t>(bound.boxes));
+  for (const Vector3d& w : bound.witnesses) REQUIRE(distance(solid, w) <= 1e-9);
+  for (std::size_t i = 0; i < bound.witnesses.size(); ++i) {
+    for (std::size_t j = i + 1; j < bound.witnesses.size(); ++j) {
+      const Vector3d lo = bound.witnesses[i].cwiseMin(bound.witnesses[j]);
+      const Vector3d hi = bound.witnesses[i].cwiseMax(bound.witnesses[j]);
+      double farthest = 0.0;
+      for (int k = 0; k < 125; ++k) {
+        const Vector3d f(0.25 * (k % 5), 0.25 * ((k / 5) % 5), 0.25 * (k / 25));
+        farthest = std::max(farthest, distance(solid, lo + f.cwiseProduct(hi - lo)));
+      }
+      INFO("witnesses " << bound.witnesses[i].transpose() << " and "
+                        << bound.witnesses[j].transpose());
+      REQUIRE(farthest > max_error);
+    }
+  }
+}
+
+TEST_CASE("a lower bound on the boxes of any cover: certified, and never above a cover",
+          "[world][cover][bound]") {
+  // An axis-aligned block: one box is a cover, and every cover has one.
+  const Piece block{AlignedBox3d(Vector3d(0, 0, 0), Vector3d(20, 10, 8)), 0.0, {5, 5, 0}};
+  const TriangleMesh block_mesh = block.mesh();
+  const CoverBound one = cover_lower_bound({&block_mesh}, 1.0);
+  CHECK(one.boxes == 1);
+  CHECK(one.candidates > 1000);
+
+  // The 45-degree slab (30 x 8 x 12 m). Closed form: two points of a top edge at angle theta to
+  // the axes, s apart, have their bounding box's outer corner s sin(2 theta) / 2 from the wall,
+  // at the wall's height; so points more than 2 max_error / sin(2 theta) apart conflict, and one
+  // edge of length L alone holds ceil(L sin(2 theta) / (2 max_error)) of them. The bound's walks
+  // step max_error / 8: it may miss one.
+  const Piece slab{AlignedBox3d(Vector3d(0, 0, 0), Vector3d(30, 8, 12)), M_PI / 4, {0, 0, 0}};
+  const TriangleMesh slab_mesh = slab.mesh();
+  for (double max_error : {1.0, 0.5}) {
+    const CoverBound bound = cover_lower_bound({&slab_mesh}, max_error);
+    const std::size_t boxes = footprint_cover(slab_mesh, max_error).boxes.size();
+    INFO("max_error " << max_error << ": bound " << bound.boxes << ", footprint " << boxes);
+    CHECK(bound.boxes >= static_cast<int>(std::ceil(30.0 / (2.0 * max_error))) - 1);
+    CHECK(static_cast<std::size_t>(bound.boxes) <= boxes);
+    require_witnesses({slab}, bound, max_error);
+  }
+
+  // The courtyard ring as four touching bars (one group): below the cover of the group.
+  const double kAngle = 30.0 * M_PI / 180.0;
+  const Vector3d kOffset(100, 50, 2);
+  const std::vector<Piece> ring = {
+      {AlignedBox3d(Vector3d(0, 0, 0), Vector3d(30, 8, 15)), kAngle, kOffset},
+      {AlignedBox3d(Vector3d(0, 22, 0), Vector3d(30, 30, 15)), kAngle, kOffset},
+      {AlignedBox3d(Vector3d(0, 8, 0), Vector3d(8, 22, 15)), kAngle, kOffset},
+      {AlignedBox3d(Vector3d(22, 8, 0), Vector3d(30, 22, 15)), kAngle, kOffset}};
+  std::vector<TriangleMesh> bars;
+  for (const Piece& p : ring) bars.push_back(p.mesh());
+  const std::vector<const TriangleMesh*> group = {&bars[0], &bars[1], &bars[2], &bars[3]};
+  const CoverBound ring_bound = cover_lower_bound(group, 1.0);
+  const std::size_t ring_boxes = footprint_cover(group, 1.0).boxes.size();
+  INFO("ring: bound " << ring_bound.boxes << ", footprint " << ring_boxes);
+  CHECK(ring_bound.boxes >= static_cast<int>(std::ceil(30.0 * std::sin(2 * kAngle) / 2.0)) - 1);
+  CHECK(static_cast<std::size_t>(ring_bound.boxes) <= ring_boxes);
+  require_witnesses(ring, ring_bound, 1.0);
+
+  // Open (no bottom) and inconsistently wound: the walls under an open surface count as solid.
+  const TriangleMesh l = l_prism(20.0 * M_PI / 180.0, Vector3d(-50, 10, 0), 9.0);
+  const std::vector<Piece> l_solid = {
+      {AlignedBox3d(Vector3d(0, 0, 0), Vector3d(20, 8, 9)), 20.0 * M_PI / 180.0, {-50, 10, 0}},
+      {AlignedBox3d(Vector3d(0, 8, 0), Vector3d(8, 20, 9)), 20.0 * M_PI / 180.0, {-50, 10, 0}}};
+  TriangleMesh open = l;
+  open.triangles.clear();
+  for (std::size_t t = 0; t < l.triangles.size(); ++t) {
+    if (t % 2 != 0 || t >= 8) open.triangles.push_back(l.triangles[t]);  // drop the bottom
+  }
+  TriangleMesh flipped = l;
+  std::swap(flipped.triangles[3][1], flipped.triangles[3][2]);
+  for (const TriangleMesh* m : std::vector<const TriangleMesh*>{&l, &open, &flipped}) {
+    const CoverBound bound = cover_lower_bound({m}, 1.0);
+    const std::size_t boxes = footprint_cover(*m, 1.0).boxes.size();
+    INFO("L: bound " << bound.boxes << ", footprint " << boxes);
+    CHECK(bound.boxes >= 4);
+    CHECK(static_cast<std::size_t>(bound.boxes) <= boxes);
+    require_witnesses(l_solid, bound, 1.0);
+  }
+}
+
+TEST_CASE("the lower bound on a real tile stays below its cover, group by group",
+          "[world][cover][bound][city]") {
+  const fs::path cities = fs::path(UAVRHC_SHARED_DATA_DIR) / "cities";
+  if (!fs::exists(cities) &&
+      uavrhc::test::skip("real city data absent (" + cities.string() + ")")) {
+    return;
+  }
+  Scene scene = load_scene(fs::path(UAVRHC_SCENES_DIR) / "cities/fuerth.json");
+  AlignedBox3d tile;
+  for (const Building& b : scene.world.buildings) tile.extend(b.mesh.bounds());
+  const auto groups = cover_clusters(scene.world.buildings, tile);
+  int buildings = 0, bound = 0, boxes = 0;
+  for (const auto& g : groups) {
+    std::vector<const TriangleMesh*> meshes;
+    for (std::size_t i : g) meshes.push_back(&scene.world.buildings[i].mesh);
+    buildings += static_cast<int>(g.size());
+    const CoverBound lb = cover_lower_bound(meshes, 1.0);
+    const int n = static_cast<int>(footprint_cover(meshes, 1.0).boxes.size());
+    INFO("group of " << scene.world.buildings[g.front()].name << ": bound " << lb.boxes
+                     << ", footprint " << n);
+    CHECK(lb.boxes >= 1);
+    CHECK(lb.boxes <= n);
+    // Every witness is on a triangle of the group: a point the cover must hold.
+    for (const Vector3d& w : lb.witnesses) {
+      bool on = false;
+      for (const TriangleMesh* m : meshes) {
+        for (const auto& t : m->triangles) {
+          const Vector3d& a = m->vertices[static_cast<std::size_t>(t[0])];
+          const Vector3d& b = m->vertices[static_cast<std::size_t>(t[1])];
+          const Vector3d& c = m->vertices[static_cast<std::size_t>(t[2])];
+          const Vector3d n3 = (b - a).cross(c - a);
+          if (n3.norm() < 1e-12) continue;
+          const double off = std::abs(n3.normalized().dot(w - a));
+          const double area = n3.norm();
+          const double u = (c - b).cross(w - b).dot(n3) / (area * area);
+          const double v = (a - c).cross(w - c).dot(n3) / (area * area);
+          if (off < 1e-6 && u >= -1e-9 && v >= -1e-9 && u + v <= 1 + 1e-9) on = true;
+        }
+      }
+      REQUIRE(on);
+    }
+    bound += lb.boxes;
+    boxes += n;
+  }
+  INFO(buildings << " buildings in " << groups.size() << " groups: bound " << bound
+                 << ", footprint " << boxes);
+  CHECK(buildings == 111);
+  CHECK(bound > 2 * static_cast<int>(groups.size()));
+}
+
 TEST_CASE("footprint covers of the real tiles hold every triangle point", "[world][cover][city]") {
   const fs::path cities = fs::path(UAVRHC_SHARED_DATA_DIR) / "cities";
-  if (!fs::exists(cities)) {
-    std::cerr << "real city data absent (" << cities.string() << "): skipped\n";
-    std::exit(77);  // ctest's SKIP_RETURN_CODE for this binary
+  if (!fs::exists(cities) &&
+      uavrhc::test::skip("real city data absent (" + cities.string() + ")")) {
+    return;
   }
   for (const char* file : {"cities/fuerth.json", "cities/delft.json", "cities/denhaag.json"}) {
     Scene scene = load_scene(fs::path(UAVRHC_SCENES_DIR) / file);

@@ -1,0 +1,376 @@
+#include "world/cover_bound.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <tuple>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "world/footprint_cover.h"
+
+namespace uavrhc {
+namespace {
+
+using Box = Eigen::AlignedBox3d;
+using Vec3 = Eigen::Vector3d;
+
+constexpr std::size_t kMaxCandidates = 20000;
+
+struct Tri {
+  Vec3 a, b, c;
+  Box bounds;
+};
+
+double segment_dist2(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).squaredNorm();
+}
+
+// Squared distance from p to the closed triangle abc: the nearest point lies in one of the
+// triangle's Voronoi regions (a vertex, an edge or the face), told apart by the signs of the
+// projections of p onto the edges. A degenerate triangle is its three segments.
+double triangle_dist2(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a;
+  const Vec3 n = ab.cross(ac);
+  const double n2 = n.squaredNorm();
+  if (!(n2 > 1e-18 * ab.squaredNorm() * ac.squaredNorm())) {
+    return std::min({segment_dist2(p, a, b), segment_dist2(p, b, c), segment_dist2(p, c, a)});
+  }
+  // Inside the prism over the face: the distance to the plane.
+  const Vec3 ap = p - a;
+  const double s = n.dot(ab.cross(ap)) / n2;  // barycentric of c
+  const double t = n.dot(ap.cross(ac)) / n2;  // barycentric of b
+  if (s >= 0 && t >= 0 && s + t <= 1) {
+    const double h = n.dot(ap);
+    return h * h / n2;
+  }
+  return std::min({segment_dist2(p, a, b), segment_dist2(p, b, c), segment_dist2(p, c, a)});
+}
+
+double box_dist2(const Vec3& p, const Box& b) {
+  return (p - p.cwiseMax(b.min()).cwiseMin(b.max())).squaredNorm();
+}
+
+// The union of the meshes' solids, for "is this point farther than e from it?".
+class FarTest {
+ public:
+  FarTest(const std::vector<const TriangleMesh*>& meshes, double e) : meshes_(meshes), e_(e) {
+    for (const TriangleMesh* m : meshes) {
+      SolidRule rule = SolidRule::kWinding;
+      analyse_mesh(*m, &rule);
+      rules_.push_back(rule);
+      bounds_.push_back(m->bounds());
+      const double base = m->bounds().min().z();
+      for (const auto& t : m->triangles) {
+        const Vec3& a = m->vertices[static_cast<std::size_t>(t[0])];
+        const Vec3& b = m->vertices[static_cast<std::size_t>(t[1])];
+        const Vec3& c = m->vertices[static_cast<std::size_t>(t[2])];
+        if (!a.allFinite() || !b.allFinite() || !c.allFinite()) continue;
+        add(a, b, c);
+        if (rule != SolidRule::kUnderSurface) continue;
+        // Under an open surface the solid reaches down to the base: the walls under its edges
+        // and the triangle's shadow on the base bound it too.
+        const auto low = [&](const Vec3& v) { return Vec3(v.x(), v.y(), base); };
+        const Vec3* v[3] = {&a, &b, &c};
+        for (int k = 0; k < 3; ++k) {
+          const Vec3& p = *v[k];
+          const Vec3& q = *v[(k + 1) % 3];
+          add(p, q, low(q));
+          add(p, low(q), low(p));
+        }
+        add(low(a), low(b), low(c));
+      }
+    }
+    Box all;
+    for (const Tri& t : tris_) all.extend(t.bounds);
+    if (all.isEmpty()) return;
+    cell_ = std::max(2.0 * e_, std::sqrt(all.sizes().x() * all.sizes().y() / 4.0e5));
+    x0_ = all.min().x() - e_;
+    y0_ = all.min().y() - e_;
+    nx_ = static_cast<int>(std::ceil((all.sizes().x() + 2 * e_) / cell_)) + 1;
+    ny_ = static_cast<int>(std::ceil((all.sizes().y() + 2 * e_) / cell_)) + 1;
+    cells_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), {});
+    for (std::size_t k = 0; k < tris_.size(); ++k) {
+      const Box& b = tris_[k].bounds;
+      const int i0 = cx(b.min().x() - e_), i1 = cx(b.max().x() + e_);
+      const int j0 = cy(b.min().y() - e_), j1 = cy(b.max().y() + e_);
+      for (int j = j0; j <= j1; ++j) {
+        for (int i = i0; i <= i1; ++i) cells_[index(i, j)].push_back(static_cast<std::uint32_t>(k));
+      }
+    }
+  }
+
+  // Certified: p is outside every solid and farther than e from every piece of their bounds.
+  bool far(const Vec3& p) const {
+    const double limit = e_ * e_ * (1.0 + 1e-9) + 1e-12;
+    if (!cells_.empty()) {
+      const int i = static_cast<int>(std::floor((p.x() - x0_) / cell_));
+      const int j = static_cast<int>(std::floor((p.y() - y0_) / cell_));
+      if (i >= 0 && j >= 0 && i < nx_ && j < ny_) {
+        for (const std::uint32_t k : cells_[index(i, j)]) {
+          const Tri& t = tris_[k];
+          if (box_dist2(p, t.bounds) > limit) continue;
+          if (triangle_dist2(p, t.a, t.b, t.c) <= limit) return false;
+        }
+      }
+    }
+    for (std::size_t m = 0; m < meshes_.size(); ++m) {
+      if (!bounds_[m].contains(p)) continue;
+      if (inside_solid(*meshes_[m], rules_[m], p)) return false;
+    }
+    return true;
+  }
+
+ private:
+  void add(const Vec3& a, const Vec3& b, const Vec3& c) {
+    Tri t{a, b, c, Box()};
+    t.bounds.extend(a).extend(b).extend(c);
+    tris_.push_back(t);
+  }
+  int cx(double x) const {
+    return std::clamp(static_cast<int>(std::floor((x - x0_) / cell_)), 0, nx_ - 1);
+  }
+  int cy(double y) const {
+    return std::clamp(static_cast<int>(std::floor((y - y0_) / cell_)), 0, ny_ - 1);
+  }
+  std::size_t index(int i, int j) const {
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
+  }
+
+  const std::vector<const TriangleMesh*>& meshes_;
+  double e_;
+  std::vector<SolidRule> rules_;
+  std::vector<Box> bounds_;
+  std::vector<Tri> tris_;
+  double cell_ = 1.0, x0_ = 0.0, y0_ = 0.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::vector<std::uint32_t>> cells_;
+};
+
+struct KeyHash {
+  template <std::size_t N>
+  std::size_t operator()(const std::array<long long, N>& k) const {
+    std::size_t h = 1469598103934665603ull;
+    for (long long v : k) h = (h ^ static_cast<std::size_t>(v)) * 1099511628211ull;
+    return h;
+  }
+};
+
+// Surface points, in walking order: along every edge from one end to the other, e / 8 apart
+// (edges as the meshes list them, then again from the highest lower end down), then a barycentric
+// lattice on every triangle; each point once (to the millimetre). `walks` gets the two walks'
+// orders; the triangles' lattice is e / 2 apart. The greedy keeps points that conflict with all before them, so a walk along a rotated
+// eave takes every point a little over 2 e on from the last.
+std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes, double e,
+                                 std::vector<std::vector<std::size_t>>* walks) {
+  std::vector<Vec3> out;
+  std::unordered_map<std::array<long long, 3>, std::size_t, KeyHash> seen;
+  const double step = 0.5 * e;
+  const double edge_step = e / 8.0;  // a walk's points land within e / 8 beyond 2 e
+  const auto key_of = [](const Vec3& p) {
+    return std::array<long long, 3>{std::llround(p.x() * 1e3), std::llround(p.y() * 1e3),
+                                    std::llround(p.z() * 1e3)};
+  };
+  const auto add = [&](const Vec3& p) {
+    const auto [it, fresh] = seen.emplace(key_of(p), out.size());
+    if (fresh) out.push_back(p);
+    return it->second;
+  };
+  struct Edge {
+    Vec3 a, b;
+  };
+  std::vector<Edge> edges;
+  std::unordered_set<std::array<long long, 6>, KeyHash> edge_seen;
+  const auto valid = [](const Vec3& a, const Vec3& b, const Vec3& c) {
+    return a.allFinite() && b.allFinite() && c.allFinite();
+  };
+  for (const TriangleMesh* m : meshes) {
+    for (const auto& t : m->triangles) {
+      const Vec3* v[3] = {&m->vertices[static_cast<std::size_t>(t[0])],
+                          &m->vertices[static_cast<std::size_t>(t[1])],
+                          &m->vertices[static_cast<std::size_t>(t[2])]};
+      if (!valid(*v[0], *v[1], *v[2])) continue;
+      for (int k = 0; k < 3; ++k) {
+        auto ka = key_of(*v[k]);
+        auto kb = key_of(*v[(k + 1) % 3]);
+        if (kb < ka) std::swap(ka, kb);
+        if (edge_seen.insert({ka[0], ka[1], ka[2], kb[0], kb[1], kb[2]}).second) {
+          edges.push_back({*v[k], *v[(k + 1) % 3]});
+        }
+      }
+    }
+  }
+  std::vector<std::size_t> by_height(edges.size());
+  for (std::size_t k = 0; k < by_height.size(); ++k) by_height[k] = k;
+  // Highest first by their lower end (eaves and ridges before the walls' diagonals), longer
+  // first among equals.
+  std::stable_sort(by_height.begin(), by_height.end(), [&](std::size_t x, std::size_t y) {
+    const double zx = std::min(edges[x].a.z(), edges[x].b.z());
+    const double zy = std::min(edges[y].a.z(), edges[y].b.z());
+    if (zx != zy) return zx > zy;
+    return (edges[x].b - edges[x].a).squaredNorm() > (edges[y].b - edges[y].a).squaredNorm();
+  });
+  walks->assign(2, {});
+  for (int w = 0; w < 2; ++w) {
+    for (std::size_t q = 0; q < edges.size(); ++q) {
+      const Edge& edge = edges[w == 0 ? q : by_height[q]];
+      const int n = std::clamp(static_cast<int>(std::ceil((edge.b - edge.a).norm() / edge_step)), 1,
+                               1600);
+      for (int i = 0; i <= n; ++i) {
+        (*walks)[static_cast<std::size_t>(w)].push_back(
+            add(edge.a + (static_cast<double>(i) / n) * (edge.b - edge.a)));
+      }
+    }
+  }
+  const std::size_t edge_points = out.size();  // the walks' points come first in `out`
+  for (const TriangleMesh* m : meshes) {
+    for (const auto& t : m->triangles) {
+      const Vec3& a = m->vertices[static_cast<std::size_t>(t[0])];
+      const Vec3& b = m->vertices[static_cast<std::size_t>(t[1])];
+      const Vec3& c = m->vertices[static_cast<std::size_t>(t[2])];
+      if (!valid(a, b, c)) continue;
+      const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+      const int n = std::clamp(static_cast<int>(std::ceil(longest / step)), 1, 400);
+      for (int i = 1; i < n; ++i) {
+        for (int j = 1; i + j < n; ++j) {
+          const std::size_t k = add(a + (static_cast<double>(i) / n) * (b - a) +
+                                    (static_cast<double>(j) / n) * (c - a));
+          for (auto& walk : *walks) walk.push_back(k);
+        }
+      }
+    }
+  }
+  // A walk lists a point once, at its first visit.
+  for (auto& walk : *walks) {
+    std::vector<char> listed(out.size(), 0);
+    std::vector<std::size_t> once;
+    for (const std::size_t k : walk) {
+      if (!listed[k]) once.push_back(k), listed[k] = 1;
+    }
+    walk = std::move(once);
+  }
+  if (out.size() > kMaxCandidates) {
+    // Evenly thinned, the triangles' lattice first (the walks keep their steps while they fit);
+    // every walk keeps the points that are kept, in its order.
+    const std::size_t on_edges = edge_points;
+    std::vector<char> keep(out.size(), 0);
+    const auto thin = [&](std::size_t first, std::size_t last, std::size_t budget) {
+      const double stride = static_cast<double>(last - first) / static_cast<double>(budget);
+      for (std::size_t k = 0; k < budget; ++k) {
+        keep[first + static_cast<std::size_t>(static_cast<double>(k) * stride)] = 1;
+      }
+    };
+    if (on_edges >= kMaxCandidates) {
+      thin(0, on_edges, kMaxCandidates);
+    } else {
+      std::fill(keep.begin(), keep.begin() + static_cast<std::ptrdiff_t>(on_edges), 1);
+      thin(on_edges, out.size(), kMaxCandidates - on_edges);
+    }
+    for (auto& walk : *walks) {
+      walk.erase(std::remove_if(walk.begin(), walk.end(), [&](std::size_t k) { return !keep[k]; }),
+                 walk.end());
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, double max_error_m) {
+  CoverBound best;
+  const double e = max_error_m;
+  std::vector<std::vector<std::size_t>> walks;
+  const std::vector<Vec3> points = surface_points(meshes, e, &walks);
+  best.candidates = static_cast<int>(walks[0].size());
+  if (points.empty()) return best;
+  const FarTest test(meshes, e);
+
+  // Whether p and q conflict: some point of their bounding box is certified far.
+  const auto conflict = [&](const Vec3& p, const Vec3& q) {
+    if ((p - q).squaredNorm() <= e * e) return false;
+    const Vec3 lo = p.cwiseMin(q);
+    const Vec3 hi = p.cwiseMax(q);
+    const Vec3 mid = 0.5 * (lo + hi);
+    // Corners first (where a bounding box is usually farthest), then the midpoints.
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int k = 0; k < 27; ++k) {
+        const int c[3] = {k % 3, (k / 3) % 3, k / 9};
+        const bool corner = c[0] != 1 && c[1] != 1 && c[2] != 1;
+        if (corner != (pass == 0)) continue;
+        Vec3 x;
+        for (int a = 0; a < 3; ++a) x[a] = c[a] == 0 ? lo[a] : c[a] == 1 ? mid[a] : hi[a];
+        if (test.far(x)) return true;
+      }
+    }
+    return false;
+  };
+
+  // Six orders: the two walks, from the top down, along both diagonals, and a fixed shuffle.
+  std::vector<std::vector<std::size_t>> orders = walks;
+  const auto sorted = [&](auto less) {
+    std::vector<std::size_t> o = walks[0];
+    std::stable_sort(o.begin(), o.end(), [&](std::size_t a, std::size_t b) {
+      return less(points[a]) < less(points[b]);
+    });
+    orders.push_back(std::move(o));
+  };
+  sorted([](const Vec3& p) { return -p.z(); });
+  sorted([](const Vec3& p) { return p.x() + p.y(); });
+  sorted([](const Vec3& p) { return p.x() - p.y(); });
+  orders.push_back(walks[0]);
+  std::mt19937 rng(20170528u);
+  for (std::size_t k = orders.back().size(); k > 1; --k) {
+    std::swap(orders.back()[k - 1], orders.back()[rng() % k]);
+  }
+
+  const double hash_cell = 2.0 * e;
+  const auto key_of = [&](const Vec3& p) {
+    return std::array<long long, 3>{static_cast<long long>(std::floor(p.x() / hash_cell)),
+                                    static_cast<long long>(std::floor(p.y() / hash_cell)),
+                                    static_cast<long long>(std::floor(p.z() / hash_cell))};
+  };
+  for (const auto& order : orders) {
+    std::vector<Vec3> set;
+    std::unordered_map<std::array<long long, 3>, std::vector<std::size_t>, KeyHash> near;
+    std::vector<char> tested;
+    for (const std::size_t k : order) {
+      const Vec3& p = points[k];
+      // Members nearby first: a point that does not conflict is nearly always close.
+      const auto key = key_of(p);
+      tested.assign(set.size(), 0);
+      bool joins = true;
+      for (int d = 0; d < 27 && joins; ++d) {
+        const std::array<long long, 3> cell = {key[0] + d % 3 - 1, key[1] + (d / 3) % 3 - 1,
+                                               key[2] + d / 9 - 1};
+        const auto it = near.find(cell);
+        if (it == near.end()) continue;
+        for (const std::size_t s : it->second) {
+          tested[s] = 1;
+          if (!conflict(p, set[s])) {
+            joins = false;
+            break;
+          }
+        }
+      }
+      for (std::size_t s = 0; s < set.size() && joins; ++s) {
+        if (!tested[s] && !conflict(p, set[s])) joins = false;
+      }
+      if (!joins) continue;
+      near[key].push_back(set.size());
+      set.push_back(p);
+    }
+    if (static_cast<int>(set.size()) > best.boxes) {
+      best.boxes = static_cast<int>(set.size());
+      best.witnesses = std::move(set);
+    }
+  }
+  return best;
+}
+
+}  // namespace uavrhc
