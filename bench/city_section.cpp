@@ -175,8 +175,8 @@ bool wanted(const Config& cfg, const std::string& wanted) {
 }  // namespace
 
 // Applies "key=value,..." (candidates, metric inf_l1|l1|limits, time_limit, preflight, rest 0|1,
-// n_max, cover bbox|footprint) to a scene's settings: for measuring a setting across every
-// city side by side.
+// n_max, gap, cover bbox|footprint, max_error) to a scene's settings: for measuring a setting
+// across every city side by side.
 void apply_settings(const std::string& settings, Scene& scene) {
   std::size_t from = 0;
   while (from < settings.size()) {
@@ -205,11 +205,15 @@ void apply_settings(const std::string& settings, Scene& scene) {
       ps.terminal_rest = value == "1";
     } else if (key == "n_max") {
       ps.adaptive.n_max = std::stoi(value);
+    } else if (key == "gap") {
+      ps.relative_gap = std::stod(value);
     } else if (key == "cover") {
       const auto cover = value_named(kCoverModeNames, value);
       if (!cover)
         throw std::runtime_error("--city-set cover: expected " + quoted_names(kCoverModeNames));
       scene.world.obstacles.cover = *cover;  // read before the obstacles are extracted
+    } else if (key == "max_error") {
+      scene.world.obstacles.max_error_m = std::stod(value);
     } else {
       throw std::runtime_error("--city-set: unknown key " + key);
     }

@@ -4,10 +4,11 @@
 // The map is widened to the buildings' bounds, so nothing is clipped. Then Den Haag's scene as
 // shipped (terrain included): load + cover time.
 //
-//   cover_bench [--repeat N] [--tile NAME] [--footprint-only] [--diagnose]
+//   cover_bench [--repeat N] [--tile NAME] [--footprint-only] [--diagnose] [--no-bound]
 //
 // --tile runs the tiles whose scene file names contain NAME (and skips the shipped-scene
-// timing); --diagnose prints, per footprint row, where the blocked air and the boxes come from.
+// timing); --diagnose prints, per footprint row, where the blocked air and the boxes come from;
+// --no-bound skips the lower bound on the boxes (about 4 minutes over the four tiles).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -158,6 +159,7 @@ int main(int argc, char** argv) {
   int repeat = 1;
   bool diagnose = false;
   bool footprint_only = false;
+  bool bound = true;
   std::string only_tile;
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "--repeat" && i + 1 < argc) {
@@ -166,6 +168,7 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--diagnose") diagnose = true;
     if (std::string(argv[i]) == "--tile" && i + 1 < argc) only_tile = argv[i + 1];
     if (std::string(argv[i]) == "--footprint-only") footprint_only = true;
+    if (std::string(argv[i]) == "--no-bound") bound = false;
   }
   const fs::path scenes = fs::path(UAVRHC_SOURCE_DIR) / "scenes";
   const Mode modes[] = {{"bbox", uavrhc::CoverMode::kBbox, 1},
@@ -232,15 +235,17 @@ int main(int argc, char** argv) {
     tiles.push_back(scene);
   }
 
-  fmt::print(
-      "\n## Fewest boxes possible: the footprint cover against a certified lower bound\n\n"
-      "Per group of touching buildings, cover_lower_bound(): surface points no two of which one "
-      "box within max_error can hold.\n\n| tile | max_error m | buildings | groups | footprint "
-      "boxes / building | lower bound, boxes | lower bound / building | footprint / bound | "
-      "bound CPU s | largest gaps (group: boxes vs bound) |\n"
-      "|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const uavrhc::Scene& scene : tiles) {
-    for (double max_error : {1.0, 2.0}) bound_tile(scene, max_error);
+  if (bound) {
+    fmt::print(
+        "\n## Fewest boxes possible: the footprint cover against a certified lower bound\n\n"
+        "Per group of touching buildings, cover_lower_bound(): surface points no two of which one "
+        "box within max_error can hold.\n\n| tile | max_error m | buildings | groups | footprint "
+        "boxes / building | lower bound, boxes | lower bound / building | footprint / bound | "
+        "bound CPU s | largest gaps (group: boxes vs bound) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n");
+    for (const uavrhc::Scene& scene : tiles) {
+      for (double max_error : {1.0, 2.0}) bound_tile(scene, max_error);
+    }
   }
 
   // The street scenes (maps of 8 to 16 m ceilings): the boxes the planner gets per cover.

@@ -140,7 +140,8 @@ class FarTest {
     return std::clamp(static_cast<int>(std::floor((y - y0_) / cell_)), 0, ny_ - 1);
   }
   std::size_t index(int i, int j) const {
-    return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
+           static_cast<std::size_t>(i);
   }
 
   const std::vector<const TriangleMesh*>& meshes_;
@@ -165,8 +166,8 @@ struct KeyHash {
 // Surface points, in walking order: along every edge from one end to the other, e / 8 apart
 // (edges as the meshes list them, then again from the highest lower end down), then a barycentric
 // lattice on every triangle; each point once (to the millimetre). `walks` gets the two walks'
-// orders; the triangles' lattice is e / 2 apart. The greedy keeps points that conflict with all before them, so a walk along a rotated
-// eave takes every point a little over 2 e on from the last.
+// orders; the triangles' lattice is e / 2 apart. The greedy keeps points that conflict with all
+// before them, so a walk along a rotated eave takes every point a little over 2 e on from the last.
 std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes, double e,
                                  std::vector<std::vector<std::size_t>>* walks) {
   std::vector<Vec3> out;
@@ -220,8 +221,8 @@ std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes,
   for (int w = 0; w < 2; ++w) {
     for (std::size_t q = 0; q < edges.size(); ++q) {
       const Edge& edge = edges[w == 0 ? q : by_height[q]];
-      const int n = std::clamp(static_cast<int>(std::ceil((edge.b - edge.a).norm() / edge_step)), 1,
-                               1600);
+      const int n =
+          std::clamp(static_cast<int>(std::ceil((edge.b - edge.a).norm() / edge_step)), 1, 1600);
       for (int i = 0; i <= n; ++i) {
         (*walks)[static_cast<std::size_t>(w)].push_back(
             add(edge.a + (static_cast<double>(i) / n) * (edge.b - edge.a)));

@@ -148,6 +148,17 @@ TriangleMesh l_prism(double angle, const Vector3d& offset, double height) {
   return m;
 }
 
+// A 30 x 30 m ring around a 14 x 14 m courtyard, turned by 30 degrees, as four closed bars
+// that touch.
+std::vector<Piece> courtyard_ring() {
+  const double kAngle = 30.0 * M_PI / 180.0;
+  const Vector3d kOffset(100, 50, 2);
+  return {{AlignedBox3d(Vector3d(0, 0, 0), Vector3d(30, 8, 15)), kAngle, kOffset},
+          {AlignedBox3d(Vector3d(0, 22, 0), Vector3d(30, 30, 15)), kAngle, kOffset},
+          {AlignedBox3d(Vector3d(0, 8, 0), Vector3d(8, 22, 15)), kAngle, kOffset},
+          {AlignedBox3d(Vector3d(22, 8, 0), Vector3d(30, 22, 15)), kAngle, kOffset}};
+}
+
 Scene street_scene(const std::vector<Piece>& slabs, CoverMode cover, const Vector3d& start,
                    const Vector3d& goal) {
   Scene s;
@@ -226,14 +237,7 @@ TEST_CASE("a 45-degree slab: covered, within 1 m, and its street stays open", "[
 }
 
 TEST_CASE("a courtyard building and an L: solid covered, courtyard open", "[world][cover]") {
-  const double kAngle = 30.0 * M_PI / 180.0;
-  const Vector3d kOffset(100, 50, 2);
-  // A 30 x 30 m ring around a 14 x 14 m courtyard, as four closed bars that touch.
-  const std::vector<Piece> ring = {
-      {AlignedBox3d(Vector3d(0, 0, 0), Vector3d(30, 8, 15)), kAngle, kOffset},
-      {AlignedBox3d(Vector3d(0, 22, 0), Vector3d(30, 30, 15)), kAngle, kOffset},
-      {AlignedBox3d(Vector3d(0, 8, 0), Vector3d(8, 22, 15)), kAngle, kOffset},
-      {AlignedBox3d(Vector3d(22, 8, 0), Vector3d(30, 22, 15)), kAngle, kOffset}};
+  const std::vector<Piece> ring = courtyard_ring();
   const FootprintCover cover = footprint_cover(union_mesh(ring), 1.0);
   CHECK(cover.rule == SolidRule::kWinding);
   require_solid_covered(ring, cover.boxes, 0.5);
@@ -341,13 +345,8 @@ TEST_CASE("a lower bound on the boxes of any cover: certified, and never above a
   }
 
   // The courtyard ring as four touching bars (one group): below the cover of the group.
-  const double kAngle = 30.0 * M_PI / 180.0;
-  const Vector3d kOffset(100, 50, 2);
-  const std::vector<Piece> ring = {
-      {AlignedBox3d(Vector3d(0, 0, 0), Vector3d(30, 8, 15)), kAngle, kOffset},
-      {AlignedBox3d(Vector3d(0, 22, 0), Vector3d(30, 30, 15)), kAngle, kOffset},
-      {AlignedBox3d(Vector3d(0, 8, 0), Vector3d(8, 22, 15)), kAngle, kOffset},
-      {AlignedBox3d(Vector3d(22, 8, 0), Vector3d(30, 22, 15)), kAngle, kOffset}};
+  const std::vector<Piece> ring = courtyard_ring();
+  const double kAngle = ring.front().angle;
   std::vector<TriangleMesh> bars;
   for (const Piece& p : ring) bars.push_back(p.mesh());
   const std::vector<const TriangleMesh*> group = {&bars[0], &bars[1], &bars[2], &bars[3]};
