@@ -19,6 +19,11 @@ using Box = Eigen::AlignedBox3d;
 using Vec3 = Eigen::Vector3d;
 
 constexpr std::size_t kMaxCandidates = 20000;
+// Surface points generated at most (then thinned to kMaxCandidates), and primitives looked at
+// per call: huge meshes get a weaker bound, never unbounded work.
+constexpr std::size_t kMaxGenerated = 4 * kMaxCandidates;
+constexpr long long kMaxWork = 2'000'000'000;  // pieces and triangles looked at
+constexpr std::size_t kNone = static_cast<std::size_t>(-1);
 
 struct Tri {
   Vec3 a, b, c;
@@ -107,13 +112,16 @@ class FarTest {
   }
 
   // Certified: p is outside every solid and farther than e from every piece of their bounds.
-  bool far(const Vec3& p) const {
+  // Adds the primitives it looked at (pieces and triangles) to *work.
+  bool far(const Vec3& p, long long* work) const {
     const double limit = e_ * e_ * (1.0 + 1e-9) + 1e-12;
     if (!cells_.empty()) {
       const int i = static_cast<int>(std::floor((p.x() - x0_) / cell_));
       const int j = static_cast<int>(std::floor((p.y() - y0_) / cell_));
       if (i >= 0 && j >= 0 && i < nx_ && j < ny_) {
-        for (const std::uint32_t k : cells_[index(i, j)]) {
+        const auto& cell = cells_[index(i, j)];
+        *work += static_cast<long long>(cell.size());
+        for (const std::uint32_t k : cell) {
           const Tri& t = tris_[k];
           if (box_dist2(p, t.bounds) > limit) continue;
           if (triangle_dist2(p, t.a, t.b, t.c) <= limit) return false;
@@ -122,6 +130,7 @@ class FarTest {
     }
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
       if (!bounds_[m].contains(p)) continue;
+      *work += static_cast<long long>(meshes_[m]->triangles.size());
       if (inside_solid(*meshes_[m], rules_[m], p)) return false;
     }
     return true;
@@ -179,9 +188,13 @@ std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes,
                                     std::llround(p.z() * 1e3)};
   };
   const auto add = [&](const Vec3& p) {
-    const auto [it, fresh] = seen.emplace(key_of(p), out.size());
-    if (fresh) out.push_back(p);
-    return it->second;
+    const auto key = key_of(p);
+    const auto it = seen.find(key);
+    if (it != seen.end()) return it->second;
+    if (out.size() >= kMaxGenerated) return kNone;
+    seen.emplace(key, out.size());
+    out.push_back(p);
+    return out.size() - 1;
   };
   struct Edge {
     Vec3 a, b;
@@ -224,8 +237,8 @@ std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes,
       const int n =
           std::clamp(static_cast<int>(std::ceil((edge.b - edge.a).norm() / edge_step)), 1, 1600);
       for (int i = 0; i <= n; ++i) {
-        (*walks)[static_cast<std::size_t>(w)].push_back(
-            add(edge.a + (static_cast<double>(i) / n) * (edge.b - edge.a)));
+        const std::size_t k = add(edge.a + (static_cast<double>(i) / n) * (edge.b - edge.a));
+        if (k != kNone) (*walks)[static_cast<std::size_t>(w)].push_back(k);
       }
     }
   }
@@ -242,6 +255,7 @@ std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes,
         for (int j = 1; i + j < n; ++j) {
           const std::size_t k = add(a + (static_cast<double>(i) / n) * (b - a) +
                                     (static_cast<double>(j) / n) * (c - a));
+          if (k == kNone) continue;
           for (auto& walk : *walks) walk.push_back(k);
         }
       }
@@ -293,6 +307,7 @@ CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, dou
   const FarTest test(meshes, e);
 
   // Whether p and q conflict: some point of their bounding box is certified far.
+  long long work = 0;
   const auto conflict = [&](const Vec3& p, const Vec3& q) {
     if ((p - q).squaredNorm() <= e * e) return false;
     const Vec3 lo = p.cwiseMin(q);
@@ -306,7 +321,7 @@ CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, dou
         if (corner != (pass == 0)) continue;
         Vec3 x;
         for (int a = 0; a < 3; ++a) x[a] = c[a] == 0 ? lo[a] : c[a] == 1 ? mid[a] : hi[a];
-        if (test.far(x)) return true;
+        if (test.far(x, &work)) return true;
       }
     }
     return false;
@@ -341,6 +356,7 @@ CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, dou
     std::unordered_map<std::array<long long, 3>, std::vector<std::size_t>, KeyHash> near;
     std::vector<char> tested;
     for (const std::size_t k : order) {
+      if (work > kMaxWork) break;  // the set so far conflicts pairwise: still a bound
       const Vec3& p = points[k];
       // Members nearby first: a point that does not conflict is nearly always close.
       const auto key = key_of(p);

@@ -34,8 +34,11 @@ struct CoverBound {
 /// outside the solid (inside_solid()) and farther than max_error_m from every triangle (and,
 /// under an open surface, from the vertical walls under its edges and the base beneath it),
 /// by the exact point-triangle distance. Missing a conflict only lowers the bound, so the
-/// result is a bound whatever the sampling misses. At most 20,000 surface points are tried per
-/// call (evenly thinned beyond that).
+/// result is a bound whatever the sampling misses. Work is bounded: at most 80,000 surface
+/// points are generated (the first edges and triangles) and 20,000 tried per call (evenly
+/// thinned, the edges' walks kept first), and the search looks at most 2 billion times at a
+/// triangle (distances and inside tests; a few seconds); a search cut short keeps the points
+/// found so far, a weaker bound.
 /// @pre max_error_m > 0.
 CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, double max_error_m);
 

@@ -328,6 +328,48 @@ TEST_CASE("a lower bound on the boxes of any cover: certified, and never above a
   CHECK(one.boxes == 1);
   CHECK(one.candidates > 1000);
 
+  // The same block as 97,200 small triangles: the work stays bounded (points thinned to
+  // 20,000, the search cut at its budget) and no false conflict appears.
+  TriangleMesh fine;
+  {
+    constexpr int kN = 90;  // cells per face side
+    const AlignedBox3d box = block.local;
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int side = 0; side < 2; ++side) {
+        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+        const int base = static_cast<int>(fine.vertices.size());
+        for (int j = 0; j <= kN; ++j) {
+          for (int i = 0; i <= kN; ++i) {
+            Vector3d p;
+            p[axis] = side == 0 ? box.min()[axis] : box.max()[axis];
+            p[u] = box.min()[u] + box.sizes()[u] * i / kN;
+            p[v] = box.min()[v] + box.sizes()[v] * j / kN;
+            fine.vertices.push_back(block.to_world(p));
+          }
+        }
+        for (int j = 0; j < kN; ++j) {
+          for (int i = 0; i < kN; ++i) {
+            const int a = base + j * (kN + 1) + i, b = a + 1, c = a + kN + 1, d = c + 1;
+            if (side == 1) {
+              fine.triangles.push_back({a, b, d});
+              fine.triangles.push_back({a, d, c});
+            } else {
+              fine.triangles.push_back({a, d, b});
+              fine.triangles.push_back({a, c, d});
+            }
+          }
+        }
+      }
+    }
+  }
+  REQUIRE(fine.triangles.size() == 97200);
+  SolidRule fine_rule = SolidRule::kUnderSurface;
+  analyse_mesh(fine, &fine_rule);
+  CHECK(fine_rule == SolidRule::kWinding);
+  const CoverBound fine_bound = cover_lower_bound({&fine}, 1.0);
+  CHECK(fine_bound.boxes == 1);
+  CHECK(fine_bound.candidates == 20000);
+
   // The 45-degree slab (30 x 8 x 12 m). Closed form: two points of a top edge at angle theta to
   // the axes, s apart, have their bounding box's outer corner s sin(2 theta) / 2 from the wall,
   // at the wall's height; so points more than 2 max_error / sin(2 theta) apart conflict, and one
