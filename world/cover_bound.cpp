@@ -18,11 +18,6 @@ namespace {
 using Box = Eigen::AlignedBox3d;
 using Vec3 = Eigen::Vector3d;
 
-constexpr std::size_t kMaxCandidates = 20000;
-// Surface points generated at most (then thinned to kMaxCandidates), and primitives looked at
-// per call: huge meshes get a weaker bound, never unbounded work.
-constexpr std::size_t kMaxGenerated = 4 * kMaxCandidates;
-constexpr long long kMaxWork = 2'000'000'000;  // pieces and triangles looked at
 constexpr std::size_t kNone = static_cast<std::size_t>(-1);
 
 struct Tri {
@@ -178,7 +173,11 @@ struct KeyHash {
 // orders; the triangles' lattice is e / 2 apart. The greedy keeps points that conflict with all
 // before them, so a walk along a rotated eave takes every point a little over 2 e on from the last.
 std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes, double e,
+                                 std::size_t max_points,
                                  std::vector<std::vector<std::size_t>>* walks) {
+  // Generated at most (then thinned to max_points): huge meshes get a weaker bound, never
+  // unbounded memory.
+  const std::size_t max_generated = 4 * max_points;
   std::vector<Vec3> out;
   std::unordered_map<std::array<long long, 3>, std::size_t, KeyHash> seen;
   const double step = 0.5 * e;
@@ -191,7 +190,7 @@ std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes,
     const auto key = key_of(p);
     const auto it = seen.find(key);
     if (it != seen.end()) return it->second;
-    if (out.size() >= kMaxGenerated) return kNone;
+    if (out.size() >= max_generated) return kNone;
     seen.emplace(key, out.size());
     out.push_back(p);
     return out.size() - 1;
@@ -270,7 +269,7 @@ std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes,
     }
     walk = std::move(once);
   }
-  if (out.size() > kMaxCandidates) {
+  if (out.size() > max_points) {
     // Evenly thinned, the triangles' lattice first (the walks keep their steps while they fit);
     // every walk keeps the points that are kept, in its order.
     const std::size_t on_edges = edge_points;
@@ -281,11 +280,11 @@ std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes,
         keep[first + static_cast<std::size_t>(static_cast<double>(k) * stride)] = 1;
       }
     };
-    if (on_edges >= kMaxCandidates) {
-      thin(0, on_edges, kMaxCandidates);
+    if (on_edges >= max_points) {
+      thin(0, on_edges, max_points);
     } else {
       std::fill(keep.begin(), keep.begin() + static_cast<std::ptrdiff_t>(on_edges), 1);
-      thin(on_edges, out.size(), kMaxCandidates - on_edges);
+      thin(on_edges, out.size(), max_points - on_edges);
     }
     for (auto& walk : *walks) {
       walk.erase(std::remove_if(walk.begin(), walk.end(), [&](std::size_t k) { return !keep[k]; }),
@@ -297,11 +296,13 @@ std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes,
 
 }  // namespace
 
-CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, double max_error_m) {
+CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, double max_error_m,
+                             const CoverBoundLimits& limits) {
   CoverBound best;
   const double e = max_error_m;
   std::vector<std::vector<std::size_t>> walks;
-  const std::vector<Vec3> points = surface_points(meshes, e, &walks);
+  const std::vector<Vec3> points =
+      surface_points(meshes, e, std::max<std::size_t>(1, limits.points), &walks);
   best.candidates = static_cast<int>(walks[0].size());
   if (points.empty()) return best;
   const FarTest test(meshes, e);
@@ -356,7 +357,7 @@ CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, dou
     std::unordered_map<std::array<long long, 3>, std::vector<std::size_t>, KeyHash> near;
     std::vector<char> tested;
     for (const std::size_t k : order) {
-      if (work > kMaxWork) break;  // the set so far conflicts pairwise: still a bound
+      if (work > limits.work) break;  // the set so far conflicts pairwise: still a bound
       const Vec3& p = points[k];
       // Members nearby first: a point that does not conflict is nearly always close.
       const auto key = key_of(p);

@@ -1,11 +1,18 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <vector>
 
 #include "world/mesh.h"
 
 namespace uavrhc {
+
+/// The work cover_lower_bound() may do (defaults: a few seconds on any mesh).
+struct CoverBoundLimits {
+  std::size_t points = 20000;      ///< surface points tried (4 times as many generated)
+  long long work = 2'000'000'000;  ///< triangle looks (distances and inside tests)
+};
 
 /// The result of cover_lower_bound().
 struct CoverBound {
@@ -34,12 +41,12 @@ struct CoverBound {
 /// outside the solid (inside_solid()) and farther than max_error_m from every triangle (and,
 /// under an open surface, from the vertical walls under its edges and the base beneath it),
 /// by the exact point-triangle distance. Missing a conflict only lowers the bound, so the
-/// result is a bound whatever the sampling misses. Work is bounded: at most 80,000 surface
-/// points are generated (the first edges and triangles) and 20,000 tried per call (evenly
-/// thinned, the edges' walks kept first), and the search looks at most 2 billion times at a
-/// triangle (distances and inside tests; a few seconds); a search cut short keeps the points
-/// found so far, a weaker bound.
+/// result is a bound whatever the sampling misses. Work is bounded (`limits`): at most 4
+/// `points` surface points are generated (the first edges and triangles) and `points` tried
+/// per call (evenly thinned, the edges' walks kept first), and the search looks at most `work`
+/// times at a triangle; a search cut short keeps the points found so far, a weaker bound.
 /// @pre max_error_m > 0.
-CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, double max_error_m);
+CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, double max_error_m,
+                             const CoverBoundLimits& limits = {});
 
 }  // namespace uavrhc

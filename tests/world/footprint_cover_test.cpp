@@ -297,10 +297,19 @@ TEST_CASE("a courtyard building and an L: solid covered, courtyard open", "[worl
   require_within(l_solid, oc.boxes, 1.0, 0.5);
 }
 
+// 5,000 points (a quarter of the default) keep these cases short under ASan; every edge walk of
+// the synthetic solids fits in it.
+static CoverBoundLimits test_limits() {
+  CoverBoundLimits l;
+  l.points = 5000;
+  return l;
+}
+
 // The witnesses of a lower bound, checked against the solid's closed form: each lies on the solid,
 // and every two are at least max_error apart and have a point of their bounding box (on a
 // 5 x 5 x 5 grid) farther than max_error from the solid.
-void require_witnesses(const std::vector<Piece>& solid, const CoverBound& bound, double max_error) {
+static void require_witnesses(const std::vector<Piece>& solid, const CoverBound& bound,
+                              double max_error) {
   REQUIRE(bound.witnesses.size() == static_cast<std::size_t>(bound.boxes));
   for (const Vector3d& w : bound.witnesses) REQUIRE(distance(solid, w) <= 1e-9);
   for (std::size_t i = 0; i < bound.witnesses.size(); ++i) {
@@ -319,7 +328,7 @@ void require_witnesses(const std::vector<Piece>& solid, const CoverBound& bound,
   }
 }
 
-TEST_CASE("a lower bound on the boxes of any cover: certified, and never above a cover",
+TEST_CASE("a lower bound on the boxes of any cover: one for a block, also of 97,200 triangles",
           "[world][cover][bound]") {
   // An axis-aligned block: one box is a cover, and every cover has one.
   const Piece block{AlignedBox3d(Vector3d(0, 0, 0), Vector3d(20, 10, 8)), 0.0, {5, 5, 0}};
@@ -329,7 +338,8 @@ TEST_CASE("a lower bound on the boxes of any cover: certified, and never above a
   CHECK(one.candidates > 1000);
 
   // The same block as 97,200 small triangles: the work stays bounded (points thinned to
-  // 20,000, the search cut at its budget) and no false conflict appears.
+  // 20,000, the search cut at a budget of 10^8 triangle looks, a twentieth of the default, to
+  // keep the case short under ASan) and no false conflict appears.
   TriangleMesh fine;
   {
     constexpr int kN = 90;  // cells per face side
@@ -366,10 +376,15 @@ TEST_CASE("a lower bound on the boxes of any cover: certified, and never above a
   SolidRule fine_rule = SolidRule::kUnderSurface;
   analyse_mesh(fine, &fine_rule);
   CHECK(fine_rule == SolidRule::kWinding);
-  const CoverBound fine_bound = cover_lower_bound({&fine}, 1.0);
+  CoverBoundLimits budget;
+  budget.work = 100'000'000;
+  const CoverBound fine_bound = cover_lower_bound({&fine}, 1.0, budget);
   CHECK(fine_bound.boxes == 1);
   CHECK(fine_bound.candidates == 20000);
+}
 
+TEST_CASE("a lower bound on the boxes of any cover: the 45-degree slab's closed form",
+          "[world][cover][bound]") {
   // The 45-degree slab (30 x 8 x 12 m). Closed form: two points of a top edge at angle theta to
   // the axes, s apart, have their bounding box's outer corner s sin(2 theta) / 2 from the wall,
   // at the wall's height; so points more than 2 max_error / sin(2 theta) apart conflict, and one
@@ -378,21 +393,24 @@ TEST_CASE("a lower bound on the boxes of any cover: certified, and never above a
   const Piece slab{AlignedBox3d(Vector3d(0, 0, 0), Vector3d(30, 8, 12)), M_PI / 4, {0, 0, 0}};
   const TriangleMesh slab_mesh = slab.mesh();
   for (double max_error : {1.0, 0.5}) {
-    const CoverBound bound = cover_lower_bound({&slab_mesh}, max_error);
+    const CoverBound bound = cover_lower_bound({&slab_mesh}, max_error, test_limits());
     const std::size_t boxes = footprint_cover(slab_mesh, max_error).boxes.size();
     INFO("max_error " << max_error << ": bound " << bound.boxes << ", footprint " << boxes);
     CHECK(bound.boxes >= static_cast<int>(std::ceil(30.0 / (2.0 * max_error))) - 1);
     CHECK(static_cast<std::size_t>(bound.boxes) <= boxes);
     require_witnesses({slab}, bound, max_error);
   }
+}
 
+TEST_CASE("a lower bound on the boxes of any cover: certified, and never above a cover",
+          "[world][cover][bound]") {
   // The courtyard ring as four touching bars (one group): below the cover of the group.
   const std::vector<Piece> ring = courtyard_ring();
   const double kAngle = ring.front().angle;
   std::vector<TriangleMesh> bars;
   for (const Piece& p : ring) bars.push_back(p.mesh());
   const std::vector<const TriangleMesh*> group = {&bars[0], &bars[1], &bars[2], &bars[3]};
-  const CoverBound ring_bound = cover_lower_bound(group, 1.0);
+  const CoverBound ring_bound = cover_lower_bound(group, 1.0, test_limits());
   const std::size_t ring_boxes = footprint_cover(group, 1.0).boxes.size();
   INFO("ring: bound " << ring_bound.boxes << ", footprint " << ring_boxes);
   CHECK(ring_bound.boxes >= static_cast<int>(std::ceil(30.0 * std::sin(2 * kAngle) / 2.0)) - 1);
@@ -412,7 +430,7 @@ TEST_CASE("a lower bound on the boxes of any cover: certified, and never above a
   TriangleMesh flipped = l;
   std::swap(flipped.triangles[3][1], flipped.triangles[3][2]);
   for (const TriangleMesh* m : std::vector<const TriangleMesh*>{&l, &open, &flipped}) {
-    const CoverBound bound = cover_lower_bound({m}, 1.0);
+    const CoverBound bound = cover_lower_bound({m}, 1.0, test_limits());
     const std::size_t boxes = footprint_cover(*m, 1.0).boxes.size();
     INFO("L: bound " << bound.boxes << ", footprint " << boxes);
     CHECK(bound.boxes >= 4);
