@@ -174,9 +174,47 @@ bool wanted(const Config& cfg, const std::string& wanted) {
 
 }  // namespace
 
-// Applies "key=value,..." (candidates, metric inf_l1|l1|limits, time_limit, preflight, rest 0|1,
-// n_max, gap, cover bbox|footprint, max_error) to a scene's settings: for measuring a setting
-// across every city side by side.
+// One "key=value" of apply_settings().
+static void apply_setting(const std::string& key, const std::string& value, Scene& scene) {
+  PlannerSettings& ps = scene.planner;
+  if (key == "candidates") {
+    ps.cost_to_go.candidates = std::stoi(value);
+  } else if (key == "metric") {
+    const auto metric = value_named(CostToGoSettings::kMetricNames, value);
+    if (!metric) {
+      throw std::runtime_error("--city-set metric: expected " +
+                               quoted_names(CostToGoSettings::kMetricNames));
+    }
+    ps.cost_to_go.metric = *metric;
+  } else if (key == "time_limit") {
+    ps.time_limit_s = std::stod(value);
+  } else if (key == "preflight") {
+    ps.preflight_time_limit_s = std::stod(value);
+  } else if (key == "rest") {
+    ps.terminal_rest = value == "1";
+  } else if (key == "n_max") {
+    ps.adaptive.n_max = std::stoi(value);
+  } else if (key == "gap") {
+    ps.relative_gap = std::stod(value);
+    if (!(ps.relative_gap >= 0.0 && ps.relative_gap <= 1.0))
+      throw std::runtime_error("--city-set gap: expected a number in [0, 1], got " + value);
+  } else if (key == "cover") {
+    const auto cover = value_named(kCoverModeNames, value);
+    if (!cover)
+      throw std::runtime_error("--city-set cover: expected " + quoted_names(kCoverModeNames));
+    scene.world.obstacles.cover = *cover;  // read before the obstacles are extracted
+  } else if (key == "max_error") {
+    scene.world.obstacles.max_error_m = std::stod(value);
+    // The range the scene field obstacles.max_error_m accepts.
+    if (!(scene.world.obstacles.max_error_m >= 0.1 && scene.world.obstacles.max_error_m <= 100))
+      throw std::runtime_error("--city-set max_error: expected a number in [0.1, 100], got " +
+                               value);
+  } else {
+    throw std::runtime_error("--city-set: unknown key " + key);
+  }
+}
+
+// For measuring a setting across every city side by side.
 void apply_settings(const std::string& settings, Scene& scene) {
   std::size_t from = 0;
   while (from < settings.size()) {
@@ -187,35 +225,10 @@ void apply_settings(const std::string& settings, Scene& scene) {
     if (eq == std::string::npos)
       throw std::runtime_error("--city-set: expected key=value, got " + item);
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
-    PlannerSettings& ps = scene.planner;
-    if (key == "candidates") {
-      ps.cost_to_go.candidates = std::stoi(value);
-    } else if (key == "metric") {
-      const auto metric = value_named(CostToGoSettings::kMetricNames, value);
-      if (!metric) {
-        throw std::runtime_error("--city-set metric: expected " +
-                                 quoted_names(CostToGoSettings::kMetricNames));
-      }
-      ps.cost_to_go.metric = *metric;
-    } else if (key == "time_limit") {
-      ps.time_limit_s = std::stod(value);
-    } else if (key == "preflight") {
-      ps.preflight_time_limit_s = std::stod(value);
-    } else if (key == "rest") {
-      ps.terminal_rest = value == "1";
-    } else if (key == "n_max") {
-      ps.adaptive.n_max = std::stoi(value);
-    } else if (key == "gap") {
-      ps.relative_gap = std::stod(value);
-    } else if (key == "cover") {
-      const auto cover = value_named(kCoverModeNames, value);
-      if (!cover)
-        throw std::runtime_error("--city-set cover: expected " + quoted_names(kCoverModeNames));
-      scene.world.obstacles.cover = *cover;  // read before the obstacles are extracted
-    } else if (key == "max_error") {
-      scene.world.obstacles.max_error_m = std::stod(value);
-    } else {
-      throw std::runtime_error("--city-set: unknown key " + key);
+    try {
+      apply_setting(key, value, scene);
+    } catch (const std::logic_error&) {  // std::stod / std::stoi: not a number
+      throw std::runtime_error("--city-set " + key + ": expected a number, got " + value);
     }
   }
 }
@@ -257,19 +270,25 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       {"full", StrategySpec{"full"}, TerminalCost::kGoal},
   };
   std::printf(
-      "\n### City scale at street level (issue 10)\n\n%d seeded start/goal pairs per city at the "
-      "scene's start altitude, at least 60 %% of the map's diagonal apart; M_ref: a grid's (0.5-2 "
+      "\n### City scale at street level (issue 10)\n\n%d seeded start/goal pairs per city at "
+      "the "
+      "scene's start altitude, at least 60 %% of the map's diagonal apart; M_ref: a grid's "
+      "(0.5-2 "
       "m "
-      "cells) shortest path (inf-norm) flown rest to rest at the limits (a lower bound: it ignores "
+      "cells) shortest path (inf-norm) flown rest to rest at the limits (a lower bound: it "
+      "ignores "
       "turns). M_kin: the fewest steps of the planner's own discrete model from rest to rest: "
       "a breadth-first search over a (position, velocity) lattice with per-axis controls in "
-      "{-a_max, 0, a_max} (vertical speed <= a_max dt), every step's chord clear of the inflated "
+      "{-a_max, 0, a_max} (vertical speed <= a_max dt), every step's chord clear of the "
+      "inflated "
       "boxes by the planner's segment rule (turns included; the planner can beat it only by "
       "controls off the "
       "lattice). In-flight times are CBC wall clock (per-solve limit: the scene's, 1 s, unless "
       "--city-set says otherwise: %s); pre-flight includes the "
-      "graph build. Every flight is verified against the real triangles. CPU: the CBC process's "
-      "CPU seconds (the machine may be loaded; wall minus CPU is model building, the hand-over to "
+      "graph build. Every flight is verified against the real triangles. CPU: the CBC "
+      "process's "
+      "CPU seconds (the machine may be loaded; wall minus CPU is model building, the hand-over "
+      "to "
       "the solver worker and waiting for a core). Rounds, binaries and rows: of the in-flight "
       "solves "
       "(max, median, median).\n\n",
@@ -278,8 +297,10 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       "| city | boxes | strategy | terminal | reached | collision free | M / M_ref mean | M / "
       "M_ref max | M / M_kin mean | M / M_kin max | M_min mean | in-flight max s | in-flight "
       "median s | pre-flight max s | "
-      "fallbacks | in-flight infeasible | in-flight CPU max s | in-flight CPU median s | rounds "
-      "max | binaries median | rows median |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+      "fallbacks | in-flight infeasible | in-flight CPU max s | in-flight CPU median s | "
+      "rounds "
+      "max | binaries median | rows median "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
       "---|---|---|---|---|---|---|---|\n");
   json out = json::array();
   for (CityCase& c : cases) {
@@ -422,7 +443,8 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       }
       const int n = static_cast<int>(chosen.size());
       std::printf(
-          "| %s | %zu | %s | %s | %d/%d | %d/%d | %s | %s | %s | %s | %.1f | %.3f | %.3f | %.3f | "
+          "| %s | %zu | %s | %s | %d/%d | %d/%d | %s | %s | %s | %s | %.1f | %.3f | %.3f | "
+          "%.3f | "
           "%d | %d "
           "| %.3f | %.3f | %d | %.0f | %.0f |\n",
           c.name.c_str(), c.obstacles.boxes.size(), cfg.label.c_str(), to_string(cfg.cost).c_str(),

@@ -394,6 +394,13 @@ int main(int argc, char** argv) {
     }
   }
   try {
+    Scene probe;  // a bad --city-set is an error before any work
+    bench::apply_settings(args.city_set, probe);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "planner_bench: %s\n", e.what());
+    return 2;
+  }
+  try {
     std::filesystem::create_directories(args.out);
     const auto t0 = std::chrono::steady_clock::now();
     const std::filesystem::path root(UAVRHC_SOURCE_DIR);
