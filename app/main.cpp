@@ -325,7 +325,7 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
   std::optional<AltitudeCoverage> at;
   if (at_z) {
     if (!std::isfinite(*at_z)) throw Error("--at-z: expected a finite altitude in metres");
-    std::vector<Eigen::AlignedBox3d> raw;
+    std::vector<TurnedBox> raw;
     for (const ObstacleBox& b : set.boxes) raw.push_back(b.raw);
     at = measure_at_z(scene.world.buildings, raw, scene.world.map, *at_z, kAtZCell);
   }
@@ -335,7 +335,9 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
     j["scene"] = scene.world.name;
     j["inflation_m"] = set.inflation;
     j["avoidance"] = to_string(scene.planner.avoidance);
-    auto box = [](const Eigen::AlignedBox3d& b) {
+    // min and max in the box's frame (the world's when yaw_deg is 0).
+    auto box = [](const TurnedBox& t) {
+      const Eigen::AlignedBox3d& b = t.local();
       return nlohmann::ordered_json{{"min", {b.min().x(), b.min().y(), b.min().z()}},
                                     {"max", {b.max().x(), b.max().y(), b.max().z()}}};
     };
@@ -343,6 +345,7 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
     for (const ObstacleBox& b : set.boxes) {
       list.push_back({{"building", b.building},
                       {"building_index", b.building_index},
+                      {"yaw_deg", b.raw.yaw() * 180.0 / 3.14159265358979323846},
                       {"raw", box(b.raw)},
                       {"inflated", box(b.inflated)}});
     }
@@ -350,8 +353,9 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
     j["dropped_outside_map"] = set.dropped_outside_map;
     j["removed_contained"] = set.removed_contained;
     j["cover"] = to_string(scene.world.obstacles.cover);
-    if (!set.building_bounds.isEmpty()) j["building_bounds"] = box(set.building_bounds);
-    if (!set.terrain_bounds.isEmpty()) j["terrain_bounds"] = box(set.terrain_bounds);
+    j["orientation"] = to_string(scene.world.obstacles.orientation);
+    if (!set.building_bounds.isEmpty()) j["building_bounds"] = box(TurnedBox(set.building_bounds));
+    if (!set.terrain_bounds.isEmpty()) j["terrain_bounds"] = box(TurnedBox(set.terrain_bounds));
     j["terrain_boxes"] = set.terrain_boxes;
     j["defects"] = {{"duplicate_vertices", d.duplicate_vertices},
                     {"collapsed_triangles", d.collapsed_triangles},
@@ -400,12 +404,16 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
           ? fmt::format(" + a_max dt^2/8 = {:.3f}",
                         scene.mission.vehicle.a_max * scene.planner.dt * scene.planner.dt / 8)
           : "");
+  int turned = 0;
+  for (const ObstacleBox& b : set.boxes) turned += !b.raw.axis_aligned();
   std::cout << fmt::format(
-      "cover: {}\n",
+      "cover: {}; orientation {}{}\n",
       scene.world.obstacles.cover == CoverMode::kFootprint
           ? fmt::format("footprint, max error {} m", scene.world.obstacles.max_error_m)
           : fmt::format("bbox, up to {} box(es) per building",
-                        scene.world.obstacles.boxes_per_building));
+                        scene.world.obstacles.boxes_per_building),
+      to_string(scene.world.obstacles.orientation),
+      turned > 0 ? fmt::format(" ({} boxes turned to their walls)", turned) : "");
   std::cout << fmt::format("buildings' bounds before clipping: {}\n",
                            bounds_text(set.building_bounds));
   if (!set.terrain_bounds.isEmpty()) {

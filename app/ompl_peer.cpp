@@ -60,20 +60,22 @@ using namespace uavrhc;
 
 namespace {
 
-using Box = Eigen::AlignedBox3d;
+// The planner's boxes, axis-aligned or turned about the vertical: every test below runs in the
+// box's own frame, where it is axis-aligned.
+using Box = TurnedBox;
 
 Eigen::Vector3d point_of(const ob::State* s) {
   const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
   return {v->values[0], v->values[1], v->values[2]};
 }
 
-bool inside_closed(const Eigen::Vector3d& p, const Box& b) {
-  return (p.array() >= b.min().array()).all() && (p.array() <= b.max().array()).all();
-}
+bool inside_closed(const Eigen::Vector3d& p, const Box& b) { return b.contains(p); }
 
 // First parameter t in [0, 1] where p + t (q - p) meets the closed box (slabs), or none.
-std::optional<double> segment_entry(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
-                                    const Box& b) {
+std::optional<double> segment_entry(const Eigen::Vector3d& world_p, const Eigen::Vector3d& world_q,
+                                    const Box& turned) {
+  const Eigen::AlignedBox3d& b = turned.local();
+  const Eigen::Vector3d p = turned.to_local(world_p), q = turned.to_local(world_q);
   double t0 = 0, t1 = 1;
   const Eigen::Vector3d d = q - p;
   for (int i = 0; i < 3; ++i) {

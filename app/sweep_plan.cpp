@@ -389,7 +389,7 @@ int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::pat
     } else {
       const Scene scene = load_scene(resolved);
       const ObstacleSet set = extract_obstacles(scene);
-      std::vector<Eigen::AlignedBox3d> boxes;
+      std::vector<TurnedBox> boxes;
       for (const ObstacleBox& b : set.boxes) boxes.push_back(b.inflated);
       FreePairOptions fo;
       fo.count = spec.pairs->count;

@@ -45,16 +45,29 @@ class ReferenceGrid {
     n_[2] = std::max(1, static_cast<int>(size.z() / h_));
     free_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], 1);
     for (const ObstacleBox& b : obstacles.boxes) {
+      // A turned box: the cells of its world bounds whose centres lie more than h inside it,
+      // in its own frame.
+      const bool turned = !b.inflated.axis_aligned();
+      const Eigen::AlignedBox3d bounds =
+          turned ? b.inflated.grown(-h_).bounds() : b.inflated.local();
+      if (bounds.isEmpty()) continue;
       int lo[3], hi[3];
       for (int a = 0; a < 3; ++a) {
         // centres c = origin + (i + 0.5) h strictly inside (min + h, max - h)
-        const double from = b.inflated.min()[a] + h_, to = b.inflated.max()[a] - h_;
+        const double from = bounds.min()[a] + (turned ? 0.0 : h_);
+        const double to = bounds.max()[a] - (turned ? 0.0 : h_);
         lo[a] = std::max(0, static_cast<int>(std::floor((from - origin_[a]) / h_ - 0.5)) + 1);
         hi[a] = std::min(n_[a] - 1, static_cast<int>(std::ceil((to - origin_[a]) / h_ - 0.5)) - 1);
       }
       for (int k = lo[2]; k <= hi[2]; ++k)
         for (int j = lo[1]; j <= hi[1]; ++j)
-          for (int i = lo[0]; i <= hi[0]; ++i) free_[index(i, j, k)] = 0;
+          for (int i = lo[0]; i <= hi[0]; ++i) {
+            if (turned && !b.inflated.interior_contains(
+                              origin_ + h_ * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5), h_)) {
+              continue;
+            }
+            free_[index(i, j, k)] = 0;
+          }
     }
   }
 
@@ -209,6 +222,19 @@ static void apply_setting(const std::string& key, const std::string& value, Scen
     if (!(scene.world.obstacles.max_error_m >= 0.1 && scene.world.obstacles.max_error_m <= 100))
       throw std::runtime_error("--city-set max_error: expected a number in [0.1, 100], got " +
                                value);
+  } else if (key == "orientation") {
+    const auto o = value_named(kBoxOrientationNames, value);
+    if (!o) {
+      throw std::runtime_error("--city-set orientation: expected " +
+                               quoted_names(kBoxOrientationNames));
+    }
+    scene.world.obstacles.orientation = *o;  // read before the obstacles are extracted
+  } else if (key == "generation_margin") {
+    ps.generation_margin_m = std::stod(value);
+    // The range the scene field planner.generation_margin_m accepts.
+    if (!(*ps.generation_margin_m >= 0.0 && *ps.generation_margin_m <= 1000.0))
+      throw std::runtime_error(
+          "--city-set generation_margin: expected a number in [0, 1000], got " + value);
   } else {
     throw std::runtime_error("--city-set: unknown key " + key);
   }
@@ -325,7 +351,7 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
         if (!grid.cell_of(*p, cell_index)) continue;
         bool clear = true;
         for (const ObstacleBox& b : c.obstacles.boxes) {
-          if (b.inflated.exteriorDistance(*p) < 0.5) clear = false;
+          if (b.inflated.exterior_distance(*p) < 0.5) clear = false;
         }
         if (clear) return true;
       }

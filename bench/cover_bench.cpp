@@ -44,32 +44,37 @@ struct Mode {
 // the buildings with the most boxes and the most blocked air.
 void diagnose_tile(const uavrhc::Scene& scene, const uavrhc::ObstacleSet& set, double z,
                    double max_error) {
-  std::vector<Eigen::AlignedBox3d> raw;
+  std::vector<uavrhc::TurnedBox> raw;
   for (const auto& b : set.boxes) raw.push_back(b.raw);
   const double cell = 0.1;
   const uavrhc::AltitudeRaster at =
       uavrhc::raster_at_z(scene.world.buildings, raw, scene.world.map, z, cell);
   const uavrhc::AltitudeRaster below =
-      uavrhc::raster_at_z(scene.world.buildings, {}, scene.world.map, z - max_error, cell);
+      uavrhc::raster_at_z(scene.world.buildings, std::vector<uavrhc::TurnedBox>{}, scene.world.map,
+                          z - max_error, cell);
   const std::size_t n = at.solid.size();
   std::vector<int> owner(n, -1);
   std::vector<double> blocked(scene.world.buildings.size(), 0.0);
   double over_roof = 0.0, beside_wall = 0.0;
   const double a = cell * cell;
   for (const auto& ob : set.boxes) {
-    if (!(z >= ob.raw.min().z() && z <= ob.raw.max().z())) continue;
+    if (!(z >= ob.raw.local().min().z() && z <= ob.raw.local().max().z())) continue;
     const auto idx = [&](double v, double o, int lim) {
       return std::clamp(static_cast<int>(std::ceil((v - o) / cell - 0.5)), 0, lim);
     };
-    const int i0 = idx(ob.raw.min().x(), scene.world.map.min().x(), at.nx);
-    const int i1 = idx(ob.raw.max().x(), scene.world.map.min().x(), at.nx);
-    const int j0 = idx(ob.raw.min().y(), scene.world.map.min().y(), at.ny);
-    const int j1 = idx(ob.raw.max().y(), scene.world.map.min().y(), at.ny);
+    const Eigen::AlignedBox3d bb = ob.raw.bounds();
+    const int i0 = idx(bb.min().x(), scene.world.map.min().x(), at.nx);
+    const int i1 = idx(bb.max().x(), scene.world.map.min().x(), at.nx);
+    const int j0 = idx(bb.min().y(), scene.world.map.min().y(), at.ny);
+    const int j1 = idx(bb.max().y(), scene.world.map.min().y(), at.ny);
     for (int j = j0; j < j1; ++j) {
       for (int i = i0; i < i1; ++i) {
         const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(at.nx) +
                               static_cast<std::size_t>(i);
         if (at.solid[k] || owner[k] >= 0) continue;
+        const Eigen::Vector3d centre(scene.world.map.min().x() + (i + 0.5) * cell,
+                                     scene.world.map.min().y() + (j + 0.5) * cell, z);
+        if (!ob.raw.contains(centre)) continue;
         owner[k] = ob.building_index;
         if (ob.building_index >= 0) blocked[static_cast<std::size_t>(ob.building_index)] += a;
         (below.solid[k] ? over_roof : beside_wall) += a;
@@ -86,7 +91,7 @@ void diagnose_tile(const uavrhc::Scene& scene, const uavrhc::ObstacleSet& set, d
     if (ob.building_index < 0) continue;
     const double base =
         scene.world.buildings[static_cast<std::size_t>(ob.building_index)].mesh.bounds().min().z();
-    (ob.raw.min().z() <= base + max_error ? standing : raised) += 1;
+    (ob.raw.local().min().z() <= base + max_error ? standing : raised) += 1;
   }
   fmt::print("  boxes: {} stand on their building's base (within {} m), {} start higher\n",
              standing, max_error, raised);
@@ -214,7 +219,7 @@ int main(int argc, char** argv) {
         set = uavrhc::extract_obstacles(scene);
         best = std::min(best, cpu_now() - t0);
       }
-      std::vector<Eigen::AlignedBox3d> raw;
+      std::vector<uavrhc::TurnedBox> raw;
       for (const auto& b : set.boxes) raw.push_back(b.raw);
       const uavrhc::AltitudeCoverage at =
           uavrhc::measure_at_z(scene.world.buildings, raw, scene.world.map, 5.0, 0.1);

@@ -46,7 +46,7 @@ KinoReference::KinoReference(const ObstacleSet& obstacles, const Eigen::AlignedB
   ny_ = std::max(1, static_cast<int>(std::ceil(map_.sizes().y() / cell_)));
   buckets_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), {});
   for (std::size_t k = 0; k < boxes_.size(); ++k) {
-    const Eigen::AlignedBox3d& b = boxes_[k];
+    const Eigen::AlignedBox3d b = boxes_[k].bounds();
     const int i0 = std::clamp(static_cast<int>((b.min().x() - origin_.x()) / cell_), 0, nx_ - 1);
     const int i1 = std::clamp(static_cast<int>((b.max().x() - origin_.x()) / cell_), 0, nx_ - 1);
     const int j0 = std::clamp(static_cast<int>((b.min().y() - origin_.y()) / cell_), 0, ny_ - 1);
@@ -68,7 +68,6 @@ bool KinoReference::step_clear(const Vec3& p, const Vec3& v_step, const Vec3& u_
                                double t) const {
   Vec3 end;
   for (int a = 0; a < 3; ++a) end[a] = at(p[a], v_step[a], u_step[a], t);
-  const Vec3 v = (end - p) / t;  // the chord, flown at constant velocity
   const Vec3 u = Vec3::Zero();
   const Vec3 lo = p.cwiseMin(end);
   const Vec3 hi = p.cwiseMax(end);
@@ -84,14 +83,20 @@ bool KinoReference::step_clear(const Vec3& p, const Vec3& v_step, const Vec3& u_
     for (int i = i0; i <= i1; ++i) {
       for (const int k : buckets_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
                                   static_cast<std::size_t>(i)]) {
-        const Eigen::AlignedBox3d& b = boxes_[static_cast<std::size_t>(k)];
-        if ((hi.array() <= b.min().array()).any() || (lo.array() >= b.max().array()).any()) {
+        // In the box's own frame (the world's for an axis-aligned box), where the chord is
+        // still a straight line at constant velocity.
+        const TurnedBox& turned = boxes_[static_cast<std::size_t>(k)];
+        const Eigen::AlignedBox3d& b = turned.local();
+        const Vec3 pl = turned.to_local(p), el = turned.to_local(end);
+        const Vec3 vl = (el - pl) / t;
+        if ((pl.cwiseMax(el).array() <= b.min().array()).any() ||
+            (pl.cwiseMin(el).array() >= b.max().array()).any()) {
           continue;  // the step's bounds do not reach into the interior
         }
         cuts.assign({0.0, t});
         for (int a = 0; a < 3; ++a) {
-          roots(p[a], v[a], u[a], b.min()[a], t, &cuts);
-          roots(p[a], v[a], u[a], b.max()[a], t, &cuts);
+          roots(pl[a], vl[a], u[a], b.min()[a], t, &cuts);
+          roots(pl[a], vl[a], u[a], b.max()[a], t, &cuts);
         }
         std::sort(cuts.begin(), cuts.end());
         for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
@@ -99,7 +104,7 @@ bool KinoReference::step_clear(const Vec3& p, const Vec3& v_step, const Vec3& u_
           const double tm = 0.5 * (cuts[c] + cuts[c + 1]);
           bool inside = true;
           for (int a = 0; a < 3 && inside; ++a) {
-            const double x = at(p[a], v[a], u[a], tm);
+            const double x = at(pl[a], vl[a], u[a], tm);
             inside = x > b.min()[a] && x < b.max()[a];
           }
           if (inside) return false;

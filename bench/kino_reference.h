@@ -47,7 +47,7 @@ class KinoReference {
   bool step_clear(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& u,
                   double t) const;
 
-  std::vector<Eigen::AlignedBox3d> boxes_;  // open interiors
+  std::vector<TurnedBox> boxes_;  // open interiors, each in its own frame
   Eigen::AlignedBox3d map_;
   double v_max_, a_max_, dt_;
   // A bucket grid over the boxes (cell ~ the farthest a step can go).

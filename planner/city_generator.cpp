@@ -83,6 +83,7 @@ Scene generate_street_city(const StreetCityOptions& o) {
   scene.planner.terminal_cost = TerminalCost::kCostToGo;
   scene.planner.time_limit_s = 0.45;
   scene.planner.preflight_time_limit_s = 1.5;
+  scene.planner.generation_margin_m = 1.0;
   scene.planner.adaptive.n_min = 5;
   scene.planner.adaptive.n_max = 8;
   std::mt19937 rng(o.seed);

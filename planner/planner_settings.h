@@ -94,8 +94,13 @@ struct PlannerSettings {
   double goal_tol_velocity = 0.01;  ///< m/s, infinity norm
   int max_steps = 200;              ///< a run that has not arrived by then is "not reached"
   double margin = 0.0;              ///< extra inflation of every box, m
-  double relative_gap = 1e-6;       ///< CBC's relative optimality gap
-  int threads = 1;                  ///< CBC threads
+  /// Constraint generation's first round holds the (box, step) pairs whose step, grown by this
+  /// much on every side, meets the box (later rounds add the pairs a plan crosses). Unset:
+  /// v_max * dt, a step's length at full speed. Smaller leaves out more of the boxes beside a
+  /// street that the plan does not touch (`scenes/cities/*_street.json`: 1 m).
+  std::optional<double> generation_margin_m;
+  double relative_gap = 1e-6;  ///< CBC's relative optimality gap
+  int threads = 1;             ///< CBC threads
   int stall_steps = 20;  ///< "no progress": no new best distance to the goal for this many steps
   AdaptiveSettings adaptive;
 };

@@ -81,8 +81,7 @@ void validate_query(const Scene& scene, const ObstacleSet& obstacles) {
     }
     for (const ObstacleBox& box : obstacles.boxes) {
       // The boundary of an inflated box is allowed: the MILP's constraints are closed.
-      const bool inside = (p.array() > box.inflated.min().array()).all() &&
-                          (p.array() < box.inflated.max().array()).all();
+      const bool inside = box.inflated.interior_contains(p);
       if (inside) {
         throw Error(fmt::format(
             "{}: {}: {} lies inside building '{}' (inflated by {} m); move it or shrink the "

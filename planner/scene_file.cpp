@@ -216,6 +216,9 @@ void read_planner(Node node, PlannerSettings* p) {
     p->terminal_cost = node.at("terminal_cost").choice(kTerminalCostNames);
   }
   if (node.has("terminal_rest")) p->terminal_rest = node.at("terminal_rest").boolean();
+  if (node.has("generation_margin_m")) {
+    p->generation_margin_m = node.at("generation_margin_m").in_range(0, 1000);
+  }
   if (node.has("cost_to_go")) {
     Node c = node.at("cost_to_go").object();
     if (c.has("metric")) {
@@ -273,6 +276,9 @@ void read_obstacles(Node node, ObstacleSettings* o) {
   node.object();
   if (node.has("cover")) {
     o->cover = node.at("cover").choice(kCoverModeNames);
+  }
+  if (node.has("orientation")) {
+    o->orientation = node.at("orientation").choice(kBoxOrientationNames);
   }
   // Bounded below: the cover's raster and the height field grow with the inverse square.
   if (node.has("max_error_m")) {

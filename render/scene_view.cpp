@@ -729,12 +729,12 @@ void draw_boxes(Canvas& canvas, const Frame& f) {
   if (f.request.boxes == nullptr) return;
   const Rgba wire{0.35f, 0.35f, 0.42f, 0.85f};
   for (const auto& ob : f.request.boxes->boxes) {
-    const Eigen::AlignedBox3d& b = ob.inflated;
+    const auto corners = ob.inflated.corners();  // world frame, Eigen's corner order
     for (int i = 0; i < 8; ++i) {
       for (int axis = 0; axis < 3; ++axis) {
         if (i & (1 << axis)) continue;  // each edge once: from the corner with the bit clear
-        const auto c0 = b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
-        const auto c1 = b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i | (1 << axis)));
+        const Eigen::Vector3d& c0 = corners[static_cast<std::size_t>(i)];
+        const Eigen::Vector3d& c1 = corners[static_cast<std::size_t>(i | (1 << axis))];
         canvas.segment(clip(f.cam, c0), clip(f.cam, c1), 0.5 * f.layout.u, wire);
       }
     }

@@ -333,11 +333,15 @@ std::string viewer_html(const ViewerRequest& request) {
 
   if (request.boxes != nullptr && !request.boxes->boxes.empty()) {
     std::string bytes;
+    // Seven doubles a box: its min and max in its own frame, then the frame's yaw (radians;
+    // 0: axis-aligned, the world frame).
     for (const ObstacleBox& b : request.boxes->boxes) {
-      for (int i = 0; i < 3; ++i) put_f64(&bytes, b.inflated.min()[i]);
-      for (int i = 0; i < 3; ++i) put_f64(&bytes, b.inflated.max()[i]);
+      for (int i = 0; i < 3; ++i) put_f64(&bytes, b.inflated.local().min()[i]);
+      for (int i = 0; i < 3; ++i) put_f64(&bytes, b.inflated.local().max()[i]);
+      put_f64(&bytes, b.inflated.yaw());
     }
     data["boxes"] = {{"count", request.boxes->boxes.size()},
+                     {"layout", "min_xyz max_xyz yaw_rad (the box's frame)"},
                      {"inflation", request.boxes->inflation},
                      {"data", base64(bytes)}};
   } else {

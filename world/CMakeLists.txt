@@ -33,6 +33,7 @@ uavrhc_add_library(world
     parabola.h
     terrain.h
     trajectory.h
+    turned_box.h
     world.h
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt fcl ccd)

@@ -303,6 +303,27 @@ bool continues(const Piece& last, const Piece& next) {
 
 }  // namespace
 
+// A mesh as an obstacle: its triangles in a BVH (closed: an inside test by rays).
+static Obstacle mesh_obstacle(const std::string& name, const TriangleMesh& mesh) {
+  Obstacle obstacle;
+  obstacle.name = name;
+  obstacle.bounds = mesh.bounds();
+  obstacle.closed = is_closed(mesh);
+  obstacle.vertices = mesh.vertices;
+  obstacle.triangles = mesh.triangles;
+  auto bvh = std::make_shared<MeshBvh>();
+  std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const auto& tri : mesh.triangles) triangles.emplace_back(tri[0], tri[1], tri[2]);
+  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+  bvh->addSubModel(vertices, triangles);
+  bvh->endModel();
+  bvh->computeLocalAABB();
+  obstacle.geometry = bvh;
+  return obstacle;
+}
+
 struct CollisionChecker::Impl {
   std::vector<Obstacle> obstacles;
   fcl::DynamicAABBTreeCollisionManagerd manager;
@@ -447,42 +468,37 @@ CollisionChecker::CollisionChecker(const std::vector<Building>& buildings)
             building.mesh.vertices[v].z(), kMaxCoordinate));
       }
     }
-    Obstacle obstacle;
-    obstacle.name = building.name;
-    obstacle.bounds = building.mesh.bounds();
-    obstacle.closed = is_closed(building.mesh);
-    obstacle.vertices = building.mesh.vertices;
-    obstacle.triangles = building.mesh.triangles;
-    auto bvh = std::make_shared<MeshBvh>();
-    std::vector<fcl::Vector3d> vertices(building.mesh.vertices.begin(),
-                                        building.mesh.vertices.end());
-    std::vector<fcl::Triangle> triangles;
-    triangles.reserve(building.mesh.triangles.size());
-    for (const auto& tri : building.mesh.triangles) triangles.emplace_back(tri[0], tri[1], tri[2]);
-    bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-    bvh->addSubModel(vertices, triangles);
-    bvh->endModel();
-    bvh->computeLocalAABB();
-    obstacle.geometry = bvh;
-    impl_->add(std::move(obstacle));
+    impl_->add(mesh_obstacle(building.name, building.mesh));
   }
   impl_->finish();
 }
 
 CollisionChecker::CollisionChecker(const std::vector<Eigen::AlignedBox3d>& boxes,
                                    const std::vector<std::string>& names)
+    : CollisionChecker(std::vector<TurnedBox>(boxes.begin(), boxes.end()), names) {}
+
+CollisionChecker::CollisionChecker(const std::vector<TurnedBox>& turned,
+                                   const std::vector<std::string>& names)
     : impl_(std::make_unique<Impl>()) {
+  const std::vector<TurnedBox>& boxes = turned;
   if (boxes.size() != names.size()) {
     throw Error(fmt::format("collision check: {} boxes but {} names (expected one name a box)",
                             boxes.size(), names.size()));
   }
   for (size_t i = 0; i < boxes.size(); ++i) {
-    const Eigen::AlignedBox3d& box = boxes[i];
+    const Eigen::AlignedBox3d& box = boxes[i].local();
     if (box.isEmpty() || !box.min().allFinite() || !box.max().allFinite()) {
       throw Error(
           fmt::format("collision check: box '{}' is empty or not finite (expected min <= "
                       "max, finite)",
                       names[i]));
+    }
+    if (!boxes[i].axis_aligned()) {
+      // A turned box: its closed 12-triangle mesh in the world frame.
+      TriangleMesh mesh = box_mesh(box);
+      for (Vec3& v : mesh.vertices) v = boxes[i].to_world(v);
+      impl_->add(mesh_obstacle(names[i], mesh));
+      continue;
     }
     Obstacle obstacle;
     obstacle.name = names[i];
@@ -904,7 +920,7 @@ void check_flight_limits(const Trajectory& trajectory, const FlightLimits& limit
 }
 
 CollisionChecker raw_box_checker(const std::vector<ObstacleBox>& boxes) {
-  std::vector<Eigen::AlignedBox3d> raw;
+  std::vector<TurnedBox> raw;
   std::vector<std::string> names;
   raw.reserve(boxes.size());
   names.reserve(boxes.size());

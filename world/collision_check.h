@@ -9,6 +9,7 @@
 #include "world/mesh.h"
 #include "world/obstacle_boxes.h"
 #include "world/trajectory.h"
+#include "world/turned_box.h"
 
 namespace uavrhc {
 
@@ -75,6 +76,8 @@ class CollisionChecker {
   /// Boxes as closed box obstacles (the second check, against the planner's boxes).
   CollisionChecker(const std::vector<Eigen::AlignedBox3d>& boxes,
                    const std::vector<std::string>& names);
+  /// Turned boxes too (each a closed 12-triangle mesh unless axis-aligned).
+  CollisionChecker(const std::vector<TurnedBox>& boxes, const std::vector<std::string>& names);
   ~CollisionChecker();
   CollisionChecker(CollisionChecker&&) noexcept;
   CollisionChecker& operator=(CollisionChecker&&) noexcept;

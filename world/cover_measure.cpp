@@ -67,6 +67,13 @@ void mark_under(const Vec3& a, const Vec3& b, const Vec3& c, double z, double ba
 AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
                            const std::vector<Eigen::AlignedBox3d>& boxes,
                            const Eigen::AlignedBox3d& region, double z, double cell_m) {
+  return raster_at_z(buildings, std::vector<TurnedBox>(boxes.begin(), boxes.end()), region, z,
+                     cell_m);
+}
+
+AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
+                           const std::vector<TurnedBox>& boxes, const Eigen::AlignedBox3d& region,
+                           double z, double cell_m) {
   AltitudeRaster out;
   out.cell_m = cell_m;
   Raster g;
@@ -188,9 +195,26 @@ AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
   }
 
   std::vector<std::uint8_t>& boxed = out.boxed;
-  for (const auto& box : boxes) {
-    if (box.isEmpty() || !(z >= box.min().z() && z <= box.max().z()) || !box.min().allFinite() ||
-        !box.max().allFinite()) {
+  for (const TurnedBox& turned : boxes) {
+    const Eigen::AlignedBox3d& local = turned.local();
+    if (local.isEmpty() || !(z >= local.min().z() && z <= local.max().z()) ||
+        !local.min().allFinite() || !local.max().allFinite()) {
+      continue;
+    }
+    const Eigen::AlignedBox3d box = turned.bounds();
+    if (!turned.axis_aligned()) {
+      // Every cell centre in the bounds, tested in the box's frame (closed, like the fill).
+      const int ia = g.first_at_or_after(box.min().x(), g.x0, g.nx);
+      const int ib = g.first_at_or_after(std::nextafter(box.max().x(), INFINITY), g.x0, g.nx);
+      const int ja = g.first_at_or_after(box.min().y(), g.y0, g.ny);
+      const int jb = g.first_at_or_after(std::nextafter(box.max().y(), INFINITY), g.y0, g.ny);
+      for (int j = ja; j < jb; ++j) {
+        for (int i = ia; i < ib; ++i) {
+          if (turned.contains(Eigen::Vector3d(g.cx(i), g.y0 + (j + 0.5) * g.r, z))) {
+            boxed[static_cast<std::size_t>(j) * g.nx + static_cast<std::size_t>(i)] = 1;
+          }
+        }
+      }
       continue;
     }
     const int ia = g.first_at_or_after(box.min().x(), g.x0, g.nx);
@@ -209,6 +233,13 @@ AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
 
 AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
                               const std::vector<Eigen::AlignedBox3d>& boxes,
+                              const Eigen::AlignedBox3d& region, double z, double cell_m) {
+  return measure_at_z(buildings, std::vector<TurnedBox>(boxes.begin(), boxes.end()), region, z,
+                      cell_m);
+}
+
+AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
+                              const std::vector<TurnedBox>& boxes,
                               const Eigen::AlignedBox3d& region, double z, double cell_m) {
   AltitudeCoverage out;
   out.z = z;

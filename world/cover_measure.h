@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "world/mesh.h"
+#include "world/turned_box.h"
 
 namespace uavrhc {
 
@@ -36,6 +37,10 @@ struct AltitudeRaster {
 AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
                            const std::vector<Eigen::AlignedBox3d>& boxes,
                            const Eigen::AlignedBox3d& region, double z, double cell_m);
+/// The same for turned boxes (a cell is boxed when its centre is in a box, in the box's frame).
+AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
+                           const std::vector<TurnedBox>& boxes, const Eigen::AlignedBox3d& region,
+                           double z, double cell_m);
 
 /// Measures boxes against the real triangles on the plane z = `z` over `region` (x, y), with
 /// a raster of `cell_m` cells. Independent of the covers' own code: each building is split
@@ -45,6 +50,9 @@ AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
 /// it; terrain counts where its surface lies above the point.
 AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
                               const std::vector<Eigen::AlignedBox3d>& boxes,
+                              const Eigen::AlignedBox3d& region, double z, double cell_m);
+AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
+                              const std::vector<TurnedBox>& boxes,
                               const Eigen::AlignedBox3d& region, double z, double cell_m);
 
 }  // namespace uavrhc

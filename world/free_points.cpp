@@ -28,12 +28,10 @@ class SplitMix64 {
   std::uint64_t state_;
 };
 
-bool free_at(const Eigen::Vector3d& p, const std::vector<Eigen::AlignedBox3d>& obstacles) {
-  for (const Eigen::AlignedBox3d& b : obstacles) {
+bool free_at(const Eigen::Vector3d& p, const std::vector<TurnedBox>& obstacles) {
+  for (const TurnedBox& b : obstacles) {
     // Strictly outside: a point on a face is inside the closed box.
-    if ((p.array() >= b.min().array()).all() && (p.array() <= b.max().array()).all()) {
-      return false;
-    }
+    if (b.contains(p)) return false;
   }
   return true;
 }
@@ -42,6 +40,12 @@ bool free_at(const Eigen::Vector3d& p, const std::vector<Eigen::AlignedBox3d>& o
 
 std::vector<PointPair> free_pairs(const Eigen::AlignedBox3d& map,
                                   const std::vector<Eigen::AlignedBox3d>& obstacles,
+                                  const FreePairOptions& options) {
+  return free_pairs(map, std::vector<TurnedBox>(obstacles.begin(), obstacles.end()), options);
+}
+
+std::vector<PointPair> free_pairs(const Eigen::AlignedBox3d& map,
+                                  const std::vector<TurnedBox>& obstacles,
                                   const FreePairOptions& options) {
   if (options.count < 0) throw Error("free_pairs: count must be >= 0");
   if (!(options.min_distance >= 0 && options.min_distance < 1)) {

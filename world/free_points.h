@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "world/turned_box.h"
+
 namespace uavrhc {
 
 /// How free_pairs() draws start/goal pairs (a sweep spec's `pairs` object).
@@ -32,6 +34,10 @@ struct PointPair {
 ///         cannot be drawn within `max_draws_per_pair` draws (too little free space).
 std::vector<PointPair> free_pairs(const Eigen::AlignedBox3d& map,
                                   const std::vector<Eigen::AlignedBox3d>& obstacles,
+                                  const FreePairOptions& options);
+/// The same for turned boxes.
+std::vector<PointPair> free_pairs(const Eigen::AlignedBox3d& map,
+                                  const std::vector<TurnedBox>& obstacles,
                                   const FreePairOptions& options);
 
 }  // namespace uavrhc

@@ -323,6 +323,81 @@ std::vector<Eigen::AlignedBox3d> decompose_building(const TriangleMesh& mesh,
   return boxes;
 }
 
+double wall_yaw(const std::vector<const TriangleMesh*>& meshes) {
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  constexpr int kBins = 360;  // 0.25 degree over [0, 90)
+  constexpr double kSnapDeg = 0.5;
+  struct Edge {
+    double angle;  // degrees in [0, 90)
+    double weight;
+  };
+  std::vector<Edge> edges;
+  for (bool walls_only : {true, false}) {
+    for (const TriangleMesh* m : meshes) {
+      for (const auto& t : m->triangles) {
+        const Eigen::Vector3d& a = m->vertices[static_cast<std::size_t>(t[0])];
+        const Eigen::Vector3d& b = m->vertices[static_cast<std::size_t>(t[1])];
+        const Eigen::Vector3d& c = m->vertices[static_cast<std::size_t>(t[2])];
+        const Eigen::Vector3d n = (b - a).cross(c - a);
+        const double area2 = n.norm();
+        if (!(area2 > 0.0)) continue;
+        if (walls_only && std::abs(n.z()) >= 0.5 * area2) continue;
+        const Eigen::Vector3d* v[3] = {&a, &b, &c};
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Vector2d d = (*v[(k + 1) % 3] - *v[k]).head<2>();
+          const double len = d.norm();
+          if (!(len > 1e-6)) continue;
+          double ang = std::atan2(d.y(), d.x()) / kDeg;
+          ang = std::fmod(ang, 90.0);
+          if (ang < 0.0) ang += 90.0;
+          if (ang >= 90.0) ang = 0.0;
+          edges.push_back({ang, len});
+        }
+      }
+    }
+    if (!edges.empty()) break;
+  }
+  if (edges.empty()) return 0.0;
+  std::vector<double> hist(kBins, 0.0);
+  for (const Edge& e : edges) {
+    hist[static_cast<std::size_t>(std::min(kBins - 1, static_cast<int>(e.angle * 4.0)))] +=
+        e.weight;
+  }
+  int peak = 0;
+  double peak_value = -1.0;
+  for (int i = 0; i < kBins; ++i) {
+    double v = 0.0;
+    for (int d = -4; d <= 4; ++d) v += hist[static_cast<std::size_t>((i + d + kBins) % kBins)];
+    if (v > peak_value) {
+      peak_value = v;
+      peak = i;
+    }
+  }
+  const double centre = (peak + 0.5) / 4.0;
+  // Weighted mean of the offsets from the peak (modulo 90, within 1.5 degrees).
+  double sum = 0.0, weight = 0.0;
+  for (const Edge& e : edges) {
+    double off = e.angle - centre;
+    if (off > 45.0) off -= 90.0;
+    if (off < -45.0) off += 90.0;
+    if (std::abs(off) > 1.5) continue;
+    sum += e.weight * off;
+    weight += e.weight;
+  }
+  double yaw = centre + (weight > 0.0 ? sum / weight : 0.0);
+  if (yaw > 45.0) yaw -= 90.0;
+  if (yaw <= -45.0) yaw += 90.0;
+  if (std::abs(yaw) < kSnapDeg || std::abs(std::abs(yaw) - 90.0) < kSnapDeg) return 0.0;
+  return yaw * kDeg;
+}
+
+TriangleMesh to_frame(const TriangleMesh& mesh, const TurnedBox& frame) {
+  TriangleMesh out = mesh;
+  if (frame.axis_aligned()) return out;
+  for (Eigen::Vector3d& v : out.vertices) v = frame.to_local(v);
+  return out;
+}
+
 ObstacleSet extract_obstacles(const World& world, double inflation) {
   ObstacleSet set;
   set.inflation = inflation;
@@ -331,14 +406,21 @@ ObstacleSet extract_obstacles(const World& world, double inflation) {
   std::vector<std::size_t> owner_stats;  // index into set.buildings per candidate
   std::vector<const TriangleMesh*> terrain;
   std::vector<std::size_t> terrain_owner;
-  const auto add_candidate = [&](Box box, const Building& b, std::size_t index) {
+  const auto add_candidate = [&](const TurnedBox& turned, const Building& b, std::size_t index) {
+    const Box world_bounds = turned.bounds();
     for (int a = 0; a < 3; ++a) {
-      if (box.min()[a] > map.max()[a] || box.max()[a] < map.min()[a]) {
+      if (world_bounds.min()[a] > map.max()[a] || world_bounds.max()[a] < map.min()[a]) {
         ++set.dropped_outside_map;
         return;
       }
     }
-    box = box.intersection(map);
+    // Clipped to the map's bounds in the box's frame: still a box, and it still holds the
+    // part of the building inside the map.
+    Box box = turned.local().intersection(turned.local_bounds(map));
+    if (box.isEmpty()) {
+      ++set.dropped_outside_map;
+      return;
+    }
     // A bottom at the floor would let the planner slip under the building at z = floor.
     if (box.min().z() - map.min().z() <= world.obstacles.ground_tolerance) {
       box.min().z() = map.min().z() - world.obstacles.ground_extension;
@@ -346,34 +428,42 @@ ObstacleSet extract_obstacles(const World& world, double inflation) {
     ObstacleBox ob;
     ob.building = b.name;
     ob.building_index = static_cast<int>(index);
-    ob.raw = box;
+    ob.raw = TurnedBox(box, turned.yaw());
     candidates.push_back(ob);
     owner_stats.push_back(set.buildings.size());
   };
+  const bool walls = world.obstacles.orientation == BoxOrientation::kWalls;
   // Footprint covers per cluster of touching buildings (cover_clusters()); each box goes to the
   // member whose bounds hold most of it.
   const bool footprint = world.obstacles.cover == CoverMode::kFootprint;
   const std::size_t n = world.buildings.size();
-  std::vector<std::vector<Box>> assigned(n);
+  std::vector<std::vector<TurnedBox>> assigned(n);
   if (footprint) {
-    std::vector<Box> own(n);  // each building's bounds, computed once
-    for (std::size_t i = 0; i < n; ++i) own[i] = world.buildings[i].mesh.bounds();
     const std::vector<std::vector<std::size_t>> clusters = cover_clusters(world.buildings, map);
     for (const auto& c : clusters) {
       if (c.empty()) continue;
       std::vector<const TriangleMesh*> meshes;
       for (std::size_t i : c) meshes.push_back(&world.buildings[i].mesh);
+      const TurnedBox frame(Box(), walls ? wall_yaw(meshes) : 0.0);
+      std::vector<TriangleMesh> local;
+      if (!frame.axis_aligned()) {
+        local.reserve(meshes.size());
+        for (const TriangleMesh* m : meshes) local.push_back(to_frame(*m, frame));
+        for (std::size_t k = 0; k < meshes.size(); ++k) meshes[k] = &local[k];
+      }
+      std::vector<Box> own;  // each member's bounds in the frame
+      for (const TriangleMesh* m : meshes) own.push_back(m->bounds());
       for (const Box& box : footprint_cover(meshes, world.obstacles.max_error_m).boxes) {
-        std::size_t owner = c.front();
+        std::size_t owner = 0;
         double best = -1.0;
-        for (std::size_t i : c) {
-          const double v = volume(box.intersection(own[i]));
+        for (std::size_t k = 0; k < c.size(); ++k) {
+          const double v = volume(box.intersection(own[k]));
           if (v > best) {
             best = v;
-            owner = i;
+            owner = k;
           }
         }
-        assigned[owner].push_back(box);
+        assigned[c[owner]].emplace_back(box, frame.yaw());
       }
     }
   }
@@ -391,7 +481,7 @@ ObstacleSet extract_obstacles(const World& world, double inflation) {
       continue;
     }
     set.building_bounds.extend(b.mesh.bounds());
-    std::vector<Box> boxes;
+    std::vector<TurnedBox> boxes;
     if (world.obstacles.cover == CoverMode::kFootprint && !b.mesh.empty() &&
         !b.mesh.bounds().intersects(map)) {
       // Wholly outside the map: counted as one dropped box, without computing its cover.
@@ -401,7 +491,11 @@ ObstacleSet extract_obstacles(const World& world, double inflation) {
       boxes = std::move(assigned[i]);
       stats.defects = analyse_mesh(b.mesh, &stats.rule);
     } else {
-      boxes = decompose_building(b.mesh, world.obstacles);
+      const TurnedBox frame(Box(), walls && !b.mesh.empty() ? wall_yaw({&b.mesh}) : 0.0);
+      const std::vector<Box> local =
+          frame.axis_aligned() ? decompose_building(b.mesh, world.obstacles)
+                               : decompose_building(to_frame(b.mesh, frame), world.obstacles);
+      for (const Box& box : local) boxes.emplace_back(box, frame.yaw());
       stats.defects = analyse_mesh(b.mesh, &stats.rule);
     }
     MeshDefects& d = set.defects;
@@ -416,9 +510,9 @@ ObstacleSet extract_obstacles(const World& world, double inflation) {
                                             : set.solids_open);
     }
     stats.mesh_box_volume = volume(b.mesh.bounds());
-    for (const Box& box : boxes) stats.boxes_volume += volume(box);
+    for (const TurnedBox& box : boxes) stats.boxes_volume += volume(box.local());
     stats.excess_volume = std::max(0.0, stats.boxes_volume - enclosed_volume(b.mesh));
-    for (const Box& box : boxes) add_candidate(box, b, i);
+    for (const TurnedBox& box : boxes) add_candidate(box, b, i);
     set.buildings.push_back(stats);
   }
   if (!terrain.empty()) {
@@ -436,23 +530,27 @@ ObstacleSet extract_obstacles(const World& world, double inflation) {
       ObstacleBox ob;
       ob.building = world.buildings[first].name;
       ob.building_index = static_cast<int>(first);
-      ob.raw = box.intersection(map);
-      ob.raw.min().z() = ts.bottom_z;
-      if (ob.raw.isEmpty()) continue;
+      Box raw = box.intersection(map);
+      raw.min().z() = ts.bottom_z;
+      if (raw.isEmpty()) continue;
+      ob.raw = TurnedBox(raw);
       candidates.push_back(ob);
       owner_stats.push_back(owner);
     }
   }
+  // World bounds of every candidate, computed once.
+  std::vector<Box> bounds_of(candidates.size());
+  for (std::size_t i = 0; i < candidates.size(); ++i) bounds_of[i] = candidates[i].raw.bounds();
   // Sorting by min x lets the containment scan stop early; ties keep the earlier box.
   std::vector<std::size_t> order(candidates.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return candidates[a].raw.min().x() < candidates[b].raw.min().x();
+    return bounds_of[a].min().x() < bounds_of[b].min().x();
   });
   // A box that contains bi contains its centre: only boxes listed in the bucket of bi's centre
   // can (a grid of buckets over x, y keeps this near linear with thousands of boxes).
   Box all;
-  for (const ObstacleBox& c : candidates) all.extend(c.raw);
+  for (const Box& b : bounds_of) all.extend(b);
   constexpr double kBucketM = 16.0;
   const int bx =
       all.isEmpty() ? 1 : std::max(1, static_cast<int>(std::ceil(all.sizes().x() / kBucketM)));
@@ -464,7 +562,7 @@ ObstacleSet extract_obstacles(const World& world, double inflation) {
   std::vector<std::vector<std::size_t>> buckets(static_cast<std::size_t>(bx) *
                                                 static_cast<std::size_t>(by));
   for (std::size_t oj = 0; oj < order.size(); ++oj) {  // each bucket in sorted order
-    const Box& b = candidates[order[oj]].raw;
+    const Box& b = bounds_of[order[oj]];
     for (int y = bucket(b.min().y(), 1, by); y <= bucket(b.max().y(), 1, by); ++y) {
       for (int x = bucket(b.min().x(), 0, bx); x <= bucket(b.max().x(), 0, bx); ++x) {
         buckets[static_cast<std::size_t>(y) * static_cast<std::size_t>(bx) +
@@ -473,19 +571,31 @@ ObstacleSet extract_obstacles(const World& world, double inflation) {
       }
     }
   }
+  // Whether box j holds box i: in one frame as axis-aligned boxes, across frames by the corners
+  // of i (a box is convex).
+  const auto holds = [&](std::size_t j, std::size_t i) {
+    const TurnedBox& bj = candidates[j].raw;
+    const TurnedBox& bi = candidates[i].raw;
+    if (bj.same_frame(bi)) return bj.local().contains(bi.local());
+    for (const Eigen::Vector3d& p : bi.corners()) {
+      if (!bj.contains(p)) return false;
+    }
+    return true;
+  };
   std::vector<bool> removed(candidates.size(), false);
   for (std::size_t oi = 0; oi < order.size(); ++oi) {
     const std::size_t i = order[oi];
-    const Box& bi = candidates[i].raw;
+    const Box& bi = bounds_of[i];
     const Eigen::Vector3d c = bi.center();
     const auto& list =
         buckets[static_cast<std::size_t>(bucket(c.y(), 1, by)) * static_cast<std::size_t>(bx) +
                 static_cast<std::size_t>(bucket(c.x(), 0, bx))];
     for (const std::size_t j : list) {
-      const Box& bj = candidates[j].raw;
-      if (bj.min().x() > bi.min().x()) break;  // cannot contain bi
-      if (j == i || removed[j] || !bj.contains(bi)) continue;
-      if (bj.isApprox(bi, 0.0) && j > i) continue;  // identical: keep the earlier one
+      if (bounds_of[j].min().x() > bi.min().x()) break;  // cannot contain bi
+      if (j == i || removed[j] || !holds(j, i)) continue;
+      const bool identical = candidates[j].raw.same_frame(candidates[i].raw) &&
+                             candidates[j].raw.local().isApprox(candidates[i].raw.local(), 0.0);
+      if (identical && j > i) continue;  // identical: keep the earlier one
       removed[i] = true;
       break;
     }
@@ -496,8 +606,7 @@ ObstacleSet extract_obstacles(const World& world, double inflation) {
       continue;
     }
     ObstacleBox& ob = candidates[i];
-    const Eigen::Vector3d grow = Eigen::Vector3d::Constant(set.inflation);
-    ob.inflated = Box(ob.raw.min() - grow, ob.raw.max() + grow);
+    ob.inflated = ob.raw.grown(set.inflation);
     ++set.buildings[owner_stats[i]].boxes;
     if (set.buildings[owner_stats[i]].terrain) ++set.terrain_boxes;
     set.boxes.push_back(std::move(ob));

@@ -5,16 +5,18 @@
 #include <vector>
 
 #include "world/footprint_cover.h"
+#include "world/turned_box.h"
 #include "world/world.h"
 
 namespace uavrhc {
 
-/// One obstacle box exactly as the planner uses it.
+/// One obstacle box exactly as the planner uses it: axis-aligned, or turned about the
+/// vertical with `obstacles.orientation` "walls" (both of one frame, TurnedBox).
 struct ObstacleBox {
-  std::string building;          ///< name of the building it covers
-  int building_index = -1;       ///< index into World::buildings (-1: not from a building)
-  Eigen::AlignedBox3d raw;       ///< covers the building's triangles (after clipping/extension)
-  Eigen::AlignedBox3d inflated;  ///< raw grown by radius + margin on every side
+  std::string building;     ///< name of the building it covers
+  int building_index = -1;  ///< index into World::buildings (-1: not from a building)
+  TurnedBox raw;            ///< covers the building's triangles (after clipping/extension)
+  TurnedBox inflated;       ///< raw grown by radius + margin on every side, in its frame
 };
 
 /// Per-building extraction figures, for the `boxes` report.
@@ -52,11 +54,26 @@ struct ObstacleSet {
 std::vector<Eigen::AlignedBox3d> decompose_building(const TriangleMesh& mesh,
                                                     const ObstacleSettings& settings);
 
+/// The dominant horizontal direction of the meshes' walls, as a yaw in (-45, 45] degrees
+/// (returned in radians): the peak of a histogram (0.25 degree bins, modulo 90 degrees, smoothed
+/// over +-1 degree) of the horizontal directions of the edges of wall triangles (|n_z| < 0.5),
+/// each weighted by its horizontal length, refined to the weighted mean of the edges within
+/// 1.5 degrees of the peak. All edges count when there are no walls. 0 when the yaw is within
+/// 0.5 degrees of the axes, or there is no horizontal edge. Deterministic.
+double wall_yaw(const std::vector<const TriangleMesh*>& meshes);
+
+/// The mesh in the frame of `frame` (TurnedBox::to_local of every vertex).
+TriangleMesh to_frame(const TriangleMesh& mesh, const TurnedBox& frame);
+
 /// The planner's obstacle boxes: each building's cover (`obstacles.cover`: its bounding box or
-/// decomposition, or footprint_cover()), the terrain's height-field columns (terrain_columns()
-/// over the map, from ground_extension below the floor), clipping to the map, dropping boxes
-/// outside it, extending boxes that stand on the floor below it, removing contained boxes, and
-/// inflating every box by `inflation` on every side (the planner's: planner_inflation()).
+/// decomposition, or footprint_cover()), in the world's axes or, with `obstacles.orientation`
+/// "walls", in the frame of wall_yaw() (the cover is computed on the meshes turned into that
+/// frame: its guarantees hold there, and distances do not change), the terrain's height-field
+/// columns (terrain_columns() over the map, from ground_extension below the floor; always
+/// axis-aligned), clipping to the map (a turned box to the map's bounds in its frame, which
+/// hold the map), dropping boxes outside it, extending boxes that stand on the floor below it,
+/// removing contained boxes, and inflating every box by `inflation` on every side in its frame
+/// (the planner's: planner_inflation()).
 /// What `uavrhc boxes` prints and the planner uses: one mechanism.
 ObstacleSet extract_obstacles(const World& world, double inflation);
 

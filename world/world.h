@@ -55,9 +55,20 @@ inline constexpr EnumName<CoverMode> kCoverModeNames[] = {{CoverMode::kBbox, "bb
                                                           {CoverMode::kFootprint, "footprint"}};
 inline std::string to_string(CoverMode cover) { return name_of(kCoverModeNames, cover); }
 
+/// Which frame a building's boxes are in.
+enum class BoxOrientation {
+  kAxes,   ///< the world's axes: every box axis-aligned
+  kWalls,  ///< turned about the vertical to the walls' dominant direction (wall_yaw()), per
+           ///< building (`bbox`) or per group of touching buildings (`footprint`)
+};
+inline constexpr EnumName<BoxOrientation> kBoxOrientationNames[] = {
+    {BoxOrientation::kAxes, "axes"}, {BoxOrientation::kWalls, "walls"}};
+inline std::string to_string(BoxOrientation o) { return name_of(kBoxOrientationNames, o); }
+
 /// Obstacle-box extraction options: the scene file's `obstacles` object.
 struct ObstacleSettings {
   CoverMode cover = CoverMode::kBbox;
+  BoxOrientation orientation = BoxOrientation::kAxes;
   double max_error_m = 1.0;        ///< `footprint`: every box point within this of the solid
   double terrain_cell_m = 5.0;     ///< column width of the terrain's height field, m
   int boxes_per_building = 1;      ///< up to K boxes per building (decomposition when > 1)

@@ -93,7 +93,7 @@ AdaptiveUpdate adaptive_update(const Scene& scene, const ObstacleSet& obstacles,
   const double half = plan.horizon() * scene.planner.dt * scene.mission.vehicle.v_max;
   const Eigen::AlignedBox3d region(p.array() - half, p.array() + half);
   for (const ObstacleBox& b : obstacles.boxes) {
-    if (region.intersects(b.inflated)) ++u.region_obstacles;
+    if (b.inflated.meets(region)) ++u.region_obstacles;
   }
   const int total = static_cast<int>(obstacles.boxes.size());
   u.rho_obs = total > 0 ? static_cast<double>(u.region_obstacles) / total : 0.0;

@@ -21,18 +21,21 @@ constexpr double kWaypointSpacing = 5.0;  // m between sub-lattice waypoints
 constexpr double kBlendL1 = 0.5;          // e of the inf_l1 metric: |d|_inf + e |d|_1
 constexpr float kUnreached = std::numeric_limits<float>::infinity();
 
-// The interiors of [a, b] (a <= b componentwise, possibly flat) and box overlap.
-bool overlaps_interior(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                       const Eigen::AlignedBox3d& box) {
-  for (int j = 0; j < 3; ++j) {
-    if (b[j] <= box.min()[j] + kTol || a[j] >= box.max()[j] - kTol) return false;
-  }
-  return true;
+// Corner waypoints of a box at altitude z: its vertical edges, kCornerOffset outside both
+// faces that meet there, in the world frame.
+std::array<Eigen::Vector3d, 4> corners_at(const TurnedBox& box, double z) {
+  const Eigen::AlignedBox3d& b = box.local();
+  std::array<Eigen::Vector3d, 4> out;
+  std::size_t k = 0;
+  for (double x : {b.min().x() - kCornerOffset, b.max().x() + kCornerOffset})
+    for (double y : {b.min().y() - kCornerOffset, b.max().y() + kCornerOffset})
+      out[k++] = box.to_world(Eigen::Vector3d(x, y, z));
+  return out;
 }
 
 }  // namespace
 
-CostToGo::CostToGo(const Scene& scene, std::vector<Eigen::AlignedBox3d> boxes, double cell_m)
+CostToGo::CostToGo(const Scene& scene, std::vector<TurnedBox> boxes, double cell_m)
     : boxes_(std::move(boxes)), map_(scene.world.map) {
   const auto begin = std::chrono::steady_clock::now();
   const CostToGoSettings& settings = scene.planner.cost_to_go;
@@ -116,7 +119,7 @@ void CostToGo::build_index() {
     return std::clamp(static_cast<int>(std::floor((v - lo) / index_cell_)), 0, n - 1);
   };
   for (std::size_t b = 0; b < boxes_.size(); ++b) {
-    const auto& box = boxes_[b];
+    const Eigen::AlignedBox3d box = boxes_[b].bounds();
     const int i0 = cell(box.min().x(), origin_.x(), ix_),
               i1 = cell(box.max().x(), origin_.x(), ix_);
     const int j0 = cell(box.min().y(), origin_.y(), iy_),
@@ -127,8 +130,8 @@ void CostToGo::build_index() {
   }
 }
 
-bool CostToGo::sees(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-  const Eigen::Vector3d lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+bool CostToGo::sees(const Eigen::Vector3d& a, const Eigen::Vector3d& b_end) const {
+  const Eigen::Vector3d lo = a.cwiseMin(b_end), hi = a.cwiseMax(b_end);
   auto cell = [&](double v, double o, int n) {
     return std::clamp(static_cast<int>(std::floor((v - o) / index_cell_)), 0, n - 1);
   };
@@ -137,7 +140,7 @@ bool CostToGo::sees(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
   for (int j = j0; j <= j1; ++j) {
     for (int i = i0; i <= i1; ++i) {
       for (int b : index_[static_cast<std::size_t>(j) * ix_ + i]) {
-        if (overlaps_interior(lo, hi, boxes_[static_cast<std::size_t>(b)])) return false;
+        if (!boxes_[static_cast<std::size_t>(b)].clears(a, b_end, kTol)) return false;
       }
     }
   }
@@ -147,7 +150,12 @@ bool CostToGo::sees(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
 void CostToGo::rasterise() {
   blocked_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, 0);
   const int n[3] = {nx_, ny_, nz_};
-  for (const auto& box : boxes_) {
+  for (const TurnedBox& turned : boxes_) {
+    if (!turned.axis_aligned()) {
+      rasterise_turned(turned);
+      continue;
+    }
+    const Eigen::AlignedBox3d& box = turned.local();
     const Eigen::Vector3d lo = (box.min().array() + kTol - origin_.array()) / h_;
     const Eigen::Vector3d hi = (box.max().array() - kTol - origin_.array()) / h_;
     for (int type = 0; type < 8; ++type) {
@@ -172,6 +180,44 @@ void CostToGo::rasterise() {
   int free_points = 0;
   for (unsigned char b : blocked_) free_points += (b & 1) == 0;
   stats_.free_points = free_points;
+}
+
+// A turned box: per element type and lattice column (i, j), the element's x-y rectangle is
+// projected on the box's two turned axes; where neither separates it, the element is blocked
+// at the heights where its z interval meets the box's (the top and bottom faces).
+void CostToGo::rasterise_turned(const TurnedBox& box) {
+  const int n[3] = {nx_, ny_, nz_};
+  const Eigen::AlignedBox3d bounds = box.bounds();
+  const Eigen::AlignedBox3d& local = box.local();
+  const double zlo = (local.min().z() + kTol - origin_.z()) / h_;
+  const double zhi = (local.max().z() - kTol - origin_.z()) / h_;
+  for (int type = 0; type < 8; ++type) {
+    const bool ix = type & 1, iy = type & 2, iz = type & 4;
+    int first[2], last[2];
+    for (int a = 0; a < 2; ++a) {
+      const bool interval = a == 0 ? ix : iy;
+      first[a] = std::max(0, static_cast<int>(std::floor((bounds.min()[a] - origin_[a]) / h_)) - 1);
+      last[a] = std::min(interval ? n[a] - 2 : n[a] - 1,
+                         static_cast<int>(std::ceil((bounds.max()[a] - origin_[a]) / h_)) + 1);
+    }
+    const int k_from = std::max(0, static_cast<int>(std::floor(iz ? zlo - 1.0 : zlo)) + 1);
+    const int k_to = std::min(iz ? nz_ - 2 : nz_ - 1, static_cast<int>(std::ceil(zhi)) - 1);
+    if (k_from > k_to) continue;
+    const unsigned char bit = static_cast<unsigned char>(1u << type);
+    for (int j = first[1]; j <= last[1]; ++j) {
+      for (int i = first[0]; i <= last[0]; ++i) {
+        const Eigen::Vector3d lo = origin_ + h_ * Eigen::Vector3d(i, j, 0.0);
+        const Eigen::Vector3d hi = lo + h_ * Eigen::Vector3d(ix ? 1.0 : 0.0, iy ? 1.0 : 0.0, 0.0);
+        bool separated = false;
+        for (int a = 0; a < 2 && !separated; ++a) {
+          const auto [p0, p1] = box.range(Eigen::AlignedBox3d(lo, hi), a);
+          separated = p1 <= local.min()[a] + kTol || p0 >= local.max()[a] - kTol;
+        }
+        if (separated) continue;
+        for (int k = k_from; k <= k_to; ++k) blocked_[point_index(i, j, k)] |= bit;
+      }
+    }
+  }
 }
 
 bool CostToGo::element_blocked(int i, int j, int k, int type) const {
@@ -388,16 +434,15 @@ void CostToGo::add_waypoints(const Scene& scene) {
     if (const auto c = cost_from(q)) waypoints_.push_back({q, *c});
   };
   const double z_lo = map_.min().z(), z_hi = map_.max().z();
-  for (const auto& box : boxes_) {
+  for (const TurnedBox& turned : boxes_) {
+    const Eigen::AlignedBox3d& box = turned.local();
     std::vector<double> levels{std::clamp(box.min().z() - kCornerOffset, z_lo, z_hi),
                                std::clamp(box.max().z() + kCornerOffset, z_lo, z_hi)};
     for (double z : {scene.mission.start.position.z(), scene.mission.goal.position.z()}) {
       if (z > box.min().z() && z < box.max().z()) levels.push_back(z);
     }
     for (double z : levels) {
-      for (double x : {box.min().x() - kCornerOffset, box.max().x() + kCornerOffset})
-        for (double y : {box.min().y() - kCornerOffset, box.max().y() + kCornerOffset})
-          add(Eigen::Vector3d(x, y, z));
+      for (const Eigen::Vector3d& q : corners_at(turned, z)) add(q);
     }
   }
   const int stride = std::max(1, static_cast<int>(std::lround(kWaypointSpacing / h_)));
@@ -435,7 +480,7 @@ std::vector<int> CostToGo::boxes_meeting(const Eigen::AlignedBox3d& region) cons
   seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
   std::vector<int> out;
   for (int b : seen) {
-    if (region.intersects(boxes_[static_cast<std::size_t>(b)])) out.push_back(b);
+    if (boxes_[static_cast<std::size_t>(b)].meets(region)) out.push_back(b);
   }
   return out;
 }
@@ -445,14 +490,12 @@ std::vector<CostToGo::Node> CostToGo::edge_nodes(const Eigen::AlignedBox3d& regi
   std::vector<Node> out;
   if (z < map_.min().z() || z > map_.max().z()) return out;
   for (int b : boxes_meeting(region)) {
-    const auto& box = boxes_[static_cast<std::size_t>(b)];
-    if (z <= box.min().z() || z >= box.max().z()) continue;
-    for (double x : {box.min().x() - kCornerOffset, box.max().x() + kCornerOffset})
-      for (double y : {box.min().y() - kCornerOffset, box.max().y() + kCornerOffset}) {
-        const Eigen::Vector3d q(x, y, z);
-        if (!map_.contains(q)) continue;
-        if (const auto c = cost_from(q)) out.push_back({q, *c});
-      }
+    const TurnedBox& turned = boxes_[static_cast<std::size_t>(b)];
+    if (z <= turned.local().min().z() || z >= turned.local().max().z()) continue;
+    for (const Eigen::Vector3d& q : corners_at(turned, z)) {
+      if (!map_.contains(q)) continue;
+      if (const auto c = cost_from(q)) out.push_back({q, *c});
+    }
   }
   return out;
 }
@@ -461,15 +504,18 @@ std::vector<CostToGo::Node> CostToGo::top_edge_nodes(const Eigen::AlignedBox3d& 
                                                      const Eigen::Vector3d& from) const {
   std::vector<Node> out;
   for (int b : boxes_meeting(region)) {
-    const auto& box = boxes_[static_cast<std::size_t>(b)];
+    const TurnedBox& turned = boxes_[static_cast<std::size_t>(b)];
+    const Eigen::AlignedBox3d& box = turned.local();
     const double z = box.max().z() + kCornerOffset;
     if (z > map_.max().z()) continue;
-    const double x = std::clamp(from.x(), box.min().x(), box.max().x());
-    const double y = std::clamp(from.y(), box.min().y(), box.max().y());
-    for (const Eigen::Vector3d& q : {Eigen::Vector3d(x, box.min().y() - kCornerOffset, z),
-                                     Eigen::Vector3d(x, box.max().y() + kCornerOffset, z),
-                                     Eigen::Vector3d(box.min().x() - kCornerOffset, y, z),
-                                     Eigen::Vector3d(box.max().x() + kCornerOffset, y, z)}) {
+    const Eigen::Vector3d f = turned.to_local(from);
+    const double x = std::clamp(f.x(), box.min().x(), box.max().x());
+    const double y = std::clamp(f.y(), box.min().y(), box.max().y());
+    for (const Eigen::Vector3d& local : {Eigen::Vector3d(x, box.min().y() - kCornerOffset, z),
+                                         Eigen::Vector3d(x, box.max().y() + kCornerOffset, z),
+                                         Eigen::Vector3d(box.min().x() - kCornerOffset, y, z),
+                                         Eigen::Vector3d(box.max().x() + kCornerOffset, y, z)}) {
+      const Eigen::Vector3d q = turned.to_world(local);
       if (!map_.contains(q)) continue;
       if (const auto c = cost_from(q)) out.push_back({q, *c});
     }

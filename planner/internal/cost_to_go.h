@@ -15,8 +15,10 @@ namespace uavrhc {
 ///
 /// The graph is a 26-connected lattice over the map (cell `cell()` m). A lattice point is a
 /// node when it is outside every box; two neighbouring nodes are joined when the axis-aligned
-/// bounding box of the two points meets no box's interior, the same "both ends outside the same
-/// face" test the MILP uses for segments, so every edge is a clear segment. Edge lengths are in
+/// bounding box of the two points lies outside one face of every box, the same "both ends
+/// outside the same face" test the MILP uses for segments (for a turned box the whole element
+/// outside one face: stricter than its two ends), so every edge is a clear segment the MILP
+/// accepts. Edge lengths are in
 /// the metric the vehicle's limits make cheapest: with per-axis (`inf`) limits the time to cover
 /// d at full speed is |d|_inf / v_max, diagonals are as fast as axes, and on a 26-connected
 /// lattice the Chebyshev distance is exactly the number of king moves times the cell, so free
@@ -48,7 +50,7 @@ class CostToGo {
 
   /// @param boxes the boxes the planner avoids (inflated), as `avoidance_boxes` gives them.
   /// @param cell_m lattice cell; 0 chooses 1 m, coarser for maps over 4 million points.
-  CostToGo(const Scene& scene, std::vector<Eigen::AlignedBox3d> boxes, double cell_m = 0.0);
+  CostToGo(const Scene& scene, std::vector<TurnedBox> boxes, double cell_m = 0.0);
   CostToGo(const CostToGo&) = delete;
   CostToGo& operator=(const CostToGo&) = delete;
   CostToGo(CostToGo&&) = default;
@@ -95,7 +97,7 @@ class CostToGo {
   int goal_waypoint() const { return 0; }
 
   const Stats& stats() const { return stats_; }
-  const std::vector<Eigen::AlignedBox3d>& boxes() const { return boxes_; }
+  const std::vector<TurnedBox>& boxes() const { return boxes_; }
 
  private:
   int point_index(int i, int j, int k) const { return (k * ny_ + j) * nx_ + i; }
@@ -103,13 +105,14 @@ class CostToGo {
   bool element_blocked(int i, int j, int k, int type) const;
   bool edge_free(int i, int j, int k, int di, int dj, int dk) const;
   void rasterise();
+  void rasterise_turned(const TurnedBox& box);
   void build_index();
   void search(const Eigen::Vector3d& goal);
   std::optional<std::pair<int, double>> best_lattice_link(const Eigen::Vector3d& p) const;
   void add_waypoints(const Scene& scene);
   std::vector<int> boxes_meeting(const Eigen::AlignedBox3d& region) const;
 
-  std::vector<Eigen::AlignedBox3d> boxes_;
+  std::vector<TurnedBox> boxes_;
   Eigen::AlignedBox3d map_;
   bool chebyshev_ = true;
   bool manhattan_ = false;

@@ -42,28 +42,32 @@ std::string idx(const char* prefix, char axis, int i) {
   return std::string(prefix) + axis + "_" + std::to_string(i);
 }
 
-// Face f: axis f / 2; side 0 keeps p below the box's min, side 1 above its max.
-bool face_usable(const Eigen::AlignedBox3d& region, const Eigen::AlignedBox3d& box, int f) {
+// Face f: local axis f / 2 of the box; side 0 keeps p below the box's min, side 1 above its
+// max (TurnedBox: for an axis-aligned box the local axes are the world's).
+bool face_usable(const Eigen::AlignedBox3d& region, const TurnedBox& box, int f) {
   const int j = f / 2;
-  return (f % 2 == 0) ? region.min()[j] <= box.min()[j] + kGeomTol
-                      : region.max()[j] >= box.max()[j] - kGeomTol;
+  const auto [lo, hi] = box.range(region, j);
+  return (f % 2 == 0) ? lo <= box.local().min()[j] + kGeomTol
+                      : hi >= box.local().max()[j] - kGeomTol;
 }
 
-bool face_holds(const Eigen::Vector3d& p, const Eigen::AlignedBox3d& box, int f, double tol) {
+bool face_holds(const Eigen::Vector3d& p, const TurnedBox& box, int f, double tol) {
   const int j = f / 2;
-  return (f % 2 == 0) ? p[j] <= box.min()[j] + tol : p[j] >= box.max()[j] - tol;
+  const double x = box.to_local(p)[j];
+  return (f % 2 == 0) ? x <= box.local().min()[j] + tol : x >= box.local().max()[j] - tol;
 }
 
 // How far p is outside face f of box (negative: inside its half-space).
-double face_margin(const Eigen::Vector3d& p, const Eigen::AlignedBox3d& box, int f) {
+double face_margin(const Eigen::Vector3d& p, const TurnedBox& box, int f) {
   const int j = f / 2;
-  return (f % 2 == 0) ? box.min()[j] - p[j] : p[j] - box.max()[j];
+  const double x = box.to_local(p)[j];
+  return (f % 2 == 0) ? box.local().min()[j] - x : x - box.local().max()[j];
 }
 
 // Of `faces` (of `box`), the one that both a and b hold with the most room (the smaller of
 // their distances outside it): its index in `faces`, or faces.size() when none holds for both.
 // A MIP start fixed by it leaves the LP that completes it the most room.
-std::size_t roomiest_face(const std::vector<int>& faces, const Eigen::AlignedBox3d& box,
+std::size_t roomiest_face(const std::vector<int>& faces, const TurnedBox& box,
                           const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   std::size_t chosen = faces.size();
   double room = -1e-6;
@@ -77,30 +81,63 @@ std::size_t roomiest_face(const std::vector<int>& faces, const Eigen::AlignedBox
   return chosen;
 }
 
-// Interiors overlap: touching a face is outside.
-bool interiors_overlap(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
-  for (int j = 0; j < 3; ++j) {
-    if (a.max()[j] <= b.min()[j] - kGeomTol || a.min()[j] >= b.max()[j] + kGeomTol) return false;
+// Interiors overlap: touching counts as outside, within kGeomTol the other way (a region that
+// overlaps by less still counts). Exact for a turned box too (separating axes).
+bool interiors_overlap(const Eigen::AlignedBox3d& region, const TurnedBox& box) {
+  return box.overlaps_interior(region, -kGeomTol);
+}
+
+// The planner's rule for a step from a to b past a box: both ends outside one face, or (for a
+// turned box) the step's bounds apart from the box's world bounds along a world axis, where no
+// face need hold both ends but the segment is clear all the same. Pruning leaves out exactly
+// the pairs whose reachable region is apart from the box, so a plan of the pruned problem meets
+// this rule for every box. For an axis-aligned box the second case implies the first.
+bool step_clear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const TurnedBox& box,
+                double tol) {
+  for (int f = 0; f < 6; ++f) {
+    if (face_holds(a, box, f, tol) && face_holds(b, box, f, tol)) return true;
   }
-  return true;
+  if (box.axis_aligned()) return false;
+  const Eigen::AlignedBox3d bounds = box.bounds();
+  for (int j = 0; j < 3; ++j) {
+    if (std::max(a[j], b[j]) <= bounds.min()[j] + tol) return true;
+    if (std::min(a[j], b[j]) >= bounds.max()[j] - tol) return true;
+  }
+  return false;
 }
 
 // Largest distance a point of `region` can be on the wrong side of face f (<= 0: never).
-double overshoot(const Eigen::AlignedBox3d& region, const Eigen::AlignedBox3d& box, int f) {
+double overshoot(const Eigen::AlignedBox3d& region, const TurnedBox& box, int f) {
   const int j = f / 2;
-  return (f % 2 == 0) ? region.max()[j] - box.min()[j] : box.max()[j] - region.min()[j];
+  const auto [lo, hi] = box.range(region, j);
+  return (f % 2 == 0) ? hi - box.local().min()[j] : box.local().max()[j] - lo;
 }
+
+// The face's row coefficients on p_x, p_y, p_z: sign * axis(j), side 0 sign 1 (sign * p <=
+// sign * bound), side 1 sign -1.
+Eigen::Vector3d face_normal(const TurnedBox& box, int f) {
+  return ((f % 2 == 0) ? 1.0 : -1.0) * box.axis(f / 2);
+}
+double face_bound(const TurnedBox& box, int f) {
+  const int j = f / 2;
+  return (f % 2 == 0) ? box.local().min()[j] : -box.local().max()[j];
+}
+// A face along one world axis (every face of an axis-aligned box, the top and bottom of a
+// turned one): a bound on that coordinate can replace its row.
+bool face_on_world_axis(const TurnedBox& box, int f) { return box.axis_aligned() || f / 2 == 2; }
 
 }  // namespace
 
 namespace {
 
-// The union of a and b when it is a box.
-std::optional<Eigen::AlignedBox3d> box_union(const Eigen::AlignedBox3d& a,
-                                             const Eigen::AlignedBox3d& b) {
+// The union of a and b when it is a box (of one frame).
+std::optional<TurnedBox> box_union(const TurnedBox& ta, const TurnedBox& tb) {
+  if (!ta.same_frame(tb)) return std::nullopt;
+  const Eigen::AlignedBox3d& a = ta.local();
+  const Eigen::AlignedBox3d& b = tb.local();
   constexpr double kTol = 1e-9;
-  if (a.contains(b)) return a;
-  if (b.contains(a)) return b;
+  if (a.contains(b)) return ta;
+  if (b.contains(a)) return tb;
   int differ = -1;
   for (int j = 0; j < 3; ++j) {
     const bool same =
@@ -109,10 +146,10 @@ std::optional<Eigen::AlignedBox3d> box_union(const Eigen::AlignedBox3d& a,
     if (differ >= 0) return std::nullopt;
     differ = j;
   }
-  if (differ < 0) return a;
+  if (differ < 0) return ta;
   const int j = differ;
   if (a.max()[j] < b.min()[j] - kTol || b.max()[j] < a.min()[j] - kTol) return std::nullopt;
-  return a.merged(b);
+  return TurnedBox(a.merged(b), ta.yaw());
 }
 
 }  // namespace
@@ -124,8 +161,8 @@ namespace {
 class BoxGrid {
  public:
   /// @pre boxes is not empty.
-  explicit BoxGrid(const std::vector<Eigen::AlignedBox3d>& boxes) {
-    for (const auto& b : boxes) bounds_.extend(b);
+  explicit BoxGrid(const std::vector<TurnedBox>& boxes) {
+    for (const auto& b : boxes) bounds_.extend(b.bounds());
     const double area = std::max(1.0, bounds_.sizes().head<2>().prod());
     cell_ = std::max(1.0, std::sqrt(area / std::max<std::size_t>(1, boxes.size())) * 2.0);
     nx_ = std::max(1, std::min(4096, static_cast<int>(bounds_.sizes().x() / cell_) + 1));
@@ -133,13 +170,14 @@ class BoxGrid {
     cells_.assign(static_cast<std::size_t>(nx_) * ny_, {});
     for (std::size_t i = 0; i < boxes.size(); ++i) insert(static_cast<int>(i), boxes[i]);
   }
-  void insert(int id, const Eigen::AlignedBox3d& b) {
-    visit(b, [&](std::vector<int>& cell) { cell.push_back(id); });
+  void insert(int id, const TurnedBox& b) {
+    visit(b.bounds(), [&](std::vector<int>& cell) { cell.push_back(id); });
   }
   // Ids (ascending, unique) of the boxes inserted over cells that `b` meets.
-  std::vector<int> near(const Eigen::AlignedBox3d& b) {
+  std::vector<int> near(const TurnedBox& b) {
     std::vector<int> out;
-    visit(b, [&](std::vector<int>& cell) { out.insert(out.end(), cell.begin(), cell.end()); });
+    visit(b.bounds(),
+          [&](std::vector<int>& cell) { out.insert(out.end(), cell.begin(), cell.end()); });
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
@@ -164,7 +202,11 @@ class BoxGrid {
   std::vector<std::vector<int>> cells_;
 };
 
-bool touch(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
+// Boxes of one frame that touch (only those can merge).
+bool touch(const TurnedBox& ta, const TurnedBox& tb) {
+  if (!ta.same_frame(tb)) return false;
+  const Eigen::AlignedBox3d& a = ta.local();
+  const Eigen::AlignedBox3d& b = tb.local();
   constexpr double kTol = 1e-9;
   for (int j = 0; j < 3; ++j) {
     if (a.max()[j] < b.min()[j] - kTol || b.max()[j] < a.min()[j] - kTol) return false;
@@ -174,9 +216,9 @@ bool touch(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b) {
 
 }  // namespace
 
-std::vector<Eigen::AlignedBox3d> avoidance_boxes(const Scene& scene, const ObstacleSet& obstacles,
-                                                 const PlannerLevers& levers) {
-  std::vector<Eigen::AlignedBox3d> boxes;
+std::vector<TurnedBox> avoidance_boxes(const Scene& scene, const ObstacleSet& obstacles,
+                                       const PlannerLevers& levers) {
+  std::vector<TurnedBox> boxes;
   for (const ObstacleBox& b : obstacles.boxes) boxes.push_back(b.inflated);
   if (scene.planner.formulation != Formulation::kOptimised || !levers.merge_boxes) return boxes;
   // Repeatedly merge the first pair (i, j), i < j in list order, whose union is a box, into i.
@@ -229,7 +271,7 @@ std::vector<Eigen::AlignedBox3d> avoidance_boxes(const Scene& scene, const Obsta
     }
     // Rows between `row` and i are unchanged: their pairs were already found non-mergeable.
   }
-  std::vector<Eigen::AlignedBox3d> out;
+  std::vector<TurnedBox> out;
   for (int i = 0; i < n; ++i) {
     if (alive[static_cast<std::size_t>(i)]) out.push_back(boxes[static_cast<std::size_t>(i)]);
   }
@@ -437,7 +479,7 @@ void HorizonProblem::add_avoidance(const Shape& shape, const PairSet* only) {
   auto p = [&](int i, int j) { return p_q_[3 * (i - 1) + j]; };
   std::vector<bool> used(boxes_.size(), false);
   for (std::size_t o = 0; o < boxes_.size(); ++o) {
-    const Eigen::AlignedBox3d& box = boxes_[o];
+    const TurnedBox& box = boxes_[o];
     for (int i = 1; i <= n; ++i) {
       const auto& here = reach[static_cast<std::size_t>(i)];
       const auto& before = reach[static_cast<std::size_t>(i - 1)];
@@ -448,7 +490,7 @@ void HorizonProblem::add_avoidance(const Shape& shape, const PairSet* only) {
       const Eigen::AlignedBox3d region = segments_ ? here.merged(before) : here;
       if (prune && !interiors_overlap(region, box)) continue;
       // Below the ground floor: every position of the problem clears it by its top face.
-      if (box.max().z() <= floor_z + kGeomTol) continue;
+      if (box.local().max().z() <= floor_z + kGeomTol) continue;
       for (int f = 0; f < 6; ++f) {
         const bool usable =
             face_usable(here, box, f) && (!segments_ || face_usable(before, box, f));
@@ -464,16 +506,22 @@ void HorizonProblem::add_avoidance(const Shape& shape, const PairSet* only) {
       }
       used[o] = true;
       if (bs.faces.size() == 1) {
-        // One usable face: a bound, no binary (the previous sample, if a variable, too).
+        // One usable face: a bound (a row without a binary for a turned box's side), the
+        // previous sample, if a variable, too.
         const int f = bs.faces.front();
-        const int j = f / 2;
         for (int step = segments_ ? i - 1 : i; step <= i; ++step) {
           if (step == 0) continue;
-          Quantity& q = quantities_[static_cast<std::size_t>(p(step, j))];
-          if (f % 2 == 0) {
-            q.upper = std::min(q.upper, box.min()[j]);
+          if (face_on_world_axis(box, f)) {
+            const int j = f / 2;
+            Quantity& q = quantities_[static_cast<std::size_t>(p(step, j))];
+            if (f % 2 == 0) {
+              q.upper = std::min(q.upper, box.local().min()[j]);
+            } else {
+              q.lower = std::max(q.lower, box.local().max()[j]);
+            }
           } else {
-            q.lower = std::max(q.lower, box.max()[j]);
+            add_face_row("o_" + tag + "_" + std::to_string(f) + (step < i ? "p" : ""), box, f, step,
+                         -1, 0.0);
           }
         }
         box_steps_.push_back(bs);
@@ -484,9 +532,6 @@ void HorizonProblem::add_avoidance(const Shape& shape, const PairSet* only) {
         const int b = model_.add_binary("b_" + tag + "_" + std::to_string(f));
         bs.binaries.push_back(b);
         sum_cols.push_back(b);
-        const int j = f / 2;
-        const double sign = (f % 2 == 0) ? 1.0 : -1.0;  // side 0: p - M b <= lo
-        const double bound = (f % 2 == 0) ? box.min()[j] : box.max()[j];
         for (int step = segments_ ? i - 1 : i; step <= i; ++step) {
           const auto& region = reach[static_cast<std::size_t>(step)];
           const std::string row = "o_" + tag + "_" + std::to_string(f) + (step < i ? "p" : "");
@@ -494,14 +539,8 @@ void HorizonProblem::add_avoidance(const Shape& shape, const PairSet* only) {
           const double over = overshoot(region, box, f);
           if (optimised && over <= 0.0) continue;  // every reachable point satisfies the face
           if (tight_m) big_m = over + kBigMSlack;
-          if (step == 0) {
-            if (optimised && face_holds(current.position, box, f, kGeomTol)) continue;
-            // sign * p0 - M b <= sign * bound
-            model_.add_row(row, {b}, {-big_m}, MilpModel::Sense::kLe,
-                           sign * bound - sign * current.position[j]);
-          } else {
-            add_row(row, {{p(step, j), sign}}, {{b, -big_m}}, MilpModel::Sense::kLe, sign * bound);
-          }
+          if (step == 0 && optimised && face_holds(current.position, box, f, kGeomTol)) continue;
+          add_face_row(row, box, f, step, b, big_m);
         }
       }
       model_.add_row("n_" + tag, sum_cols, std::vector<double>(sum_cols.size(), 1.0),
@@ -571,8 +610,14 @@ void HorizonProblem::add_terminal_tie(const Scene& scene,
   // Visibility: p_N and the chosen node outside one face of every box.
   const Eigen::AlignedBox3d& here = reach[static_cast<std::size_t>(n)];
   for (std::size_t o = 0; o < boxes_.size(); ++o) {
-    const Eigen::AlignedBox3d& box = boxes_[o];
-    // Skip a box every node clears by a face that every reachable p_N holds.
+    const TurnedBox& box = boxes_[o];
+    // Skip a box every node clears by a face that every reachable p_N holds, or (turned) whose
+    // world bounds lie apart from the reachable p_N and every node (step_clear's second case).
+    if (!box.axis_aligned()) {
+      Eigen::AlignedBox3d reach_and_nodes = here;
+      for (const Eigen::Vector3d& q : t.nodes) reach_and_nodes.extend(q);
+      if (!box.bounds().intersects(reach_and_nodes)) continue;
+    }
     bool matters = false;
     for (std::size_t q = 0; q < nodes && !matters; ++q) {
       bool clear = false;
@@ -605,12 +650,16 @@ void HorizonProblem::add_terminal_tie(const Scene& scene,
     };
     if (bs.faces.size() == 1) {
       const int f = bs.faces.front();
-      const int j = f / 2;
-      Quantity& pq = quantities_[static_cast<std::size_t>(p_q_[3 * (n - 1) + j])];
-      if (f % 2 == 0) {
-        pq.upper = std::min(pq.upper, box.min()[j]);
+      if (face_on_world_axis(box, f)) {
+        const int j = f / 2;
+        Quantity& pq = quantities_[static_cast<std::size_t>(p_q_[3 * (n - 1) + j])];
+        if (f % 2 == 0) {
+          pq.upper = std::min(pq.upper, box.local().min()[j]);
+        } else {
+          pq.lower = std::max(pq.lower, box.local().max()[j]);
+        }
       } else {
-        pq.lower = std::max(pq.lower, box.max()[j]);
+        add_face_row("c_" + std::to_string(o) + "_" + std::to_string(f), box, f, n, -1, 0.0);
       }
       for (int q : bad_nodes(f))
         model_.column(node_columns_[static_cast<std::size_t>(q)]).upper = 0.0;
@@ -623,14 +672,10 @@ void HorizonProblem::add_terminal_tie(const Scene& scene,
       const int b = model_.add_binary("c_" + tag + "_" + std::to_string(f));
       bs.binaries.push_back(b);
       sum_cols.push_back(b);
-      const int j = f / 2;
-      const double sign = (f % 2 == 0) ? 1.0 : -1.0;
-      const double bound = (f % 2 == 0) ? box.min()[j] : box.max()[j];
       const double over = overshoot(here, box, f);
       if (over > 0.0) {
         const double big_m = tight_m ? over + kBigMSlack : kBaselineBigM;
-        add_row("c_" + tag + "_" + std::to_string(f), {{p_q_[3 * (n - 1) + j], sign}},
-                {{b, -big_m}}, MilpModel::Sense::kLe, sign * bound);
+        add_face_row("c_" + tag + "_" + std::to_string(f), box, f, n, b, big_m);
       }
       const std::vector<int> bad = bad_nodes(f);
       if (!bad.empty()) {
@@ -650,6 +695,31 @@ void HorizonProblem::add_terminal_tie(const Scene& scene,
                    MilpModel::Sense::kLe, static_cast<double>(sum_cols.size()) - 1.0);
     visibility_.push_back(bs);
   }
+}
+
+void HorizonProblem::add_face_row(const std::string& name, const TurnedBox& box, int f, int step,
+                                  int binary, double big_m) {
+  const Eigen::Vector3d normal = face_normal(box, f);
+  const double bound = face_bound(box, f);
+  std::vector<std::pair<int, double>> columns;
+  if (binary >= 0) columns.emplace_back(binary, -big_m);
+  if (step == 0) {
+    // normal . p0 - M b <= bound, p0 a constant.
+    std::vector<int> cols;
+    std::vector<double> coefs;
+    for (const auto& [c, v] : columns) {
+      cols.push_back(c);
+      coefs.push_back(v);
+    }
+    model_.add_row(name, std::move(cols), std::move(coefs), MilpModel::Sense::kLe,
+                   bound - normal.dot(current_.position));
+    return;
+  }
+  std::vector<std::pair<int, double>> quantities;
+  for (int j = 0; j < 3; ++j) {
+    if (normal[j] != 0.0) quantities.emplace_back(p_q_[3 * (step - 1) + j], normal[j]);
+  }
+  add_row(name, quantities, columns, MilpModel::Sense::kLe, bound);
 }
 
 void HorizonProblem::add_row(const std::string& name,
@@ -689,9 +759,13 @@ std::vector<std::pair<int, int>> HorizonProblem::violated(const HorizonPlan& pla
     const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
     const Eigen::Vector3d& here = plan.states[static_cast<std::size_t>(bs.step)].position;
     const Eigen::Vector3d& before = plan.states[static_cast<std::size_t>(bs.step) - 1].position;
-    const bool clear = std::any_of(bs.faces.begin(), bs.faces.end(), [&](int f) {
-      return face_holds(here, box, f, kTol) && (!segments_ || face_holds(before, box, f, kTol));
-    });
+    const bool clear =
+        std::any_of(bs.faces.begin(), bs.faces.end(),
+                    [&](int f) {
+                      return face_holds(here, box, f, kTol) &&
+                             (!segments_ || face_holds(before, box, f, kTol));
+                    }) ||
+        (!box.axis_aligned() && step_clear(segments_ ? before : here, here, box, kTol));
     if (!clear) out.emplace_back(bs.box, bs.step);
   }
   if (target_ != nullptr && plan.terminal_node >= 0) {
@@ -699,9 +773,12 @@ std::vector<std::pair<int, int>> HorizonProblem::violated(const HorizonPlan& pla
     const Eigen::Vector3d& node = target_->nodes[static_cast<std::size_t>(plan.terminal_node)];
     for (const BoxStep& bs : deferred_visibility_) {
       const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
-      const bool clear = std::any_of(bs.faces.begin(), bs.faces.end(), [&](int f) {
-        return face_holds(end, box, f, kTol) && face_holds(node, box, f, kTol);
-      });
+      const bool clear =
+          std::any_of(bs.faces.begin(), bs.faces.end(),
+                      [&](int f) {
+                        return face_holds(end, box, f, kTol) && face_holds(node, box, f, kTol);
+                      }) ||
+          (!box.axis_aligned() && step_clear(end, node, box, kTol));
       if (!clear) out.emplace_back(bs.box, bs.step);
     }
   }
@@ -715,12 +792,9 @@ std::optional<std::pair<int, int>> HorizonProblem::first_crossing(const HorizonP
     const Eigen::Vector3d& here = plan.states[static_cast<std::size_t>(i)].position;
     const Eigen::Vector3d& before = plan.states[static_cast<std::size_t>(i) - 1].position;
     for (std::size_t o = 0; o < boxes_.size(); ++o) {
-      bool clear = false;
-      for (int f = 0; f < 6 && !clear; ++f) {
-        clear = face_holds(here, boxes_[o], f, kTol) &&
-                (!segments_ || face_holds(before, boxes_[o], f, kTol));
+      if (!step_clear(segments_ ? before : here, here, boxes_[o], kTol)) {
+        return std::make_pair(static_cast<int>(o), i);
       }
-      if (!clear) return std::make_pair(static_cast<int>(o), i);
     }
   }
   return std::nullopt;

@@ -58,8 +58,8 @@ std::vector<Eigen::AlignedBox3d> reachable_boxes(const State& current, int horiz
 /// formulation with `levers.merge_boxes`, two boxes whose union is a box (one contains the
 /// other, or they agree on two axes and meet on the third, like the halves of a wall) are
 /// replaced by that union until no such pair is left; the free space is unchanged.
-std::vector<Eigen::AlignedBox3d> avoidance_boxes(const Scene& scene, const ObstacleSet& obstacles,
-                                                 const PlannerLevers& levers);
+std::vector<TurnedBox> avoidance_boxes(const Scene& scene, const ObstacleSet& obstacles,
+                                       const PlannerLevers& levers);
 
 /// A set of (box, step) pairs of a horizon problem: box o at step i (1..N).
 class PairSet {
@@ -120,7 +120,7 @@ class HorizonProblem {
   int horizon() const { return horizon_; }
   int binaries() const { return model_.num_integer(); }
   /// The boxes avoided (`avoidance_boxes`); pairs and `violated` index them.
-  const std::vector<Eigen::AlignedBox3d>& boxes() const { return boxes_; }
+  const std::vector<TurnedBox>& boxes() const { return boxes_; }
   /// Boxes that constrain at least one step of this problem.
   int obstacles() const { return obstacles_used_; }
   /// A box that no reachable sample can avoid: the problem is infeasible without solving.
@@ -182,6 +182,10 @@ class HorizonProblem {
   void add_poly_limits(const Vehicle& veh);
   void add_avoidance(const Shape& shape, const PairSet* only);
   void set_column_bounds();
+  // The avoidance row of face f of `box` at `step` (0: the current position, a constant):
+  // normal . p - big_m * binary <= bound (no binary when `binary` < 0).
+  void add_face_row(const std::string& name, const TurnedBox& box, int f, int step, int binary,
+                    double big_m);
   // Adds sum coef * quantity + sum coef * column (sense) rhs.
   void add_row(const std::string& name, const std::vector<std::pair<int, double>>& quantities,
                const std::vector<std::pair<int, double>>& columns, MilpModel::Sense sense,
@@ -194,7 +198,7 @@ class HorizonProblem {
   bool trivially_infeasible_ = false;
   bool segments_ = true;
   State current_;
-  std::vector<Eigen::AlignedBox3d> boxes_;
+  std::vector<TurnedBox> boxes_;
   bool split_ = false;
   std::vector<Quantity> quantities_;
   std::vector<int> p_q_;  // quantity index, 3 per step 1..N: p_q_[3*(i-1)+j]

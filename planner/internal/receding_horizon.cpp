@@ -150,7 +150,7 @@ void describe(SolveRecord& r, const HorizonProblem& problem) {
 
 // Adds to `set` every (box, step) pair whose step (the segment from sample i-1 to i) passes
 // within `margin` of the box.
-void add_pairs_near(PairSet& set, const std::vector<Eigen::AlignedBox3d>& boxes,
+void add_pairs_near(PairSet& set, const std::vector<TurnedBox>& boxes,
                     const std::vector<Eigen::Vector3d>& positions, double margin) {
   for (std::size_t i = 1; i < positions.size(); ++i) {
     Eigen::AlignedBox3d step(positions[i - 1].cwiseMin(positions[i]),
@@ -158,7 +158,7 @@ void add_pairs_near(PairSet& set, const std::vector<Eigen::AlignedBox3d>& boxes,
     step.min().array() -= margin;
     step.max().array() += margin;
     for (std::size_t o = 0; o < boxes.size(); ++o) {
-      if (step.intersects(boxes[o])) set.insert(static_cast<int>(o), static_cast<int>(i));
+      if (boxes[o].meets(step)) set.insert(static_cast<int>(o), static_cast<int>(i));
     }
   }
 }
@@ -181,11 +181,10 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
   SolveRecord& r = out.record;
   const PlannerSettings& ps = scene.planner;
   const int n = r.horizon;
-  const double margin = scene.mission.vehicle.v_max * ps.dt;
+  const double margin = ps.generation_margin_m.value_or(scene.mission.vehicle.v_max * ps.dt);
   const double time_limit_s = context.time_limit_s.value_or(ps.time_limit_s);
-  const std::vector<Eigen::AlignedBox3d> boxes =
-      generate ? avoidance_boxes(scene, obstacles, context.levers)
-               : std::vector<Eigen::AlignedBox3d>{};
+  const std::vector<TurnedBox> boxes =
+      generate ? avoidance_boxes(scene, obstacles, context.levers) : std::vector<TurnedBox>{};
   // Step N + 1 is the terminal tie's visibility of a box.
   PairSet active(static_cast<int>(boxes.size()), n + 1);
   for (const std::vector<Eigen::Vector3d>& guess : guesses) {
@@ -199,7 +198,7 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
     for (const Eigen::Vector3d& q : target->nodes) {
       const Eigen::AlignedBox3d link(from.cwiseMin(q), from.cwiseMax(q));
       for (std::size_t o = 0; o < boxes.size(); ++o) {
-        if (link.intersects(boxes[o])) active.insert(static_cast<int>(o), n + 1);
+        if (boxes[o].meets(link)) active.insert(static_cast<int>(o), n + 1);
       }
     }
   }

@@ -15,7 +15,7 @@ constexpr int kVisibilityChecks = 4000;  // candidates tested for sight, at most
 constexpr double kFloorTol = 1e-6;
 }  // namespace
 
-double ground_floor(const std::vector<Eigen::AlignedBox3d>& boxes, const Scene& scene,
+double ground_floor(const std::vector<TurnedBox>& boxes, const Scene& scene,
                     const std::vector<Eigen::AlignedBox3d>& reach,
                     const std::vector<Eigen::Vector3d>& guess, const State& current) {
   // The cap: the floor must hold for the current position, every guessed position (the
@@ -32,9 +32,10 @@ double ground_floor(const std::vector<Eigen::AlignedBox3d>& boxes, const Scene& 
   for (const auto& b : boxes) {
     // Stands on the map's floor (terrain cells, low buildings), lies wholly below the cap,
     // and is within reach: above its top every step clears it by its top face.
-    if (b.min().z() > scene.world.map.min().z() + kFloorTol || b.max().z() > cap) continue;
-    if (!region.intersects(b)) continue;
-    floor = std::max(floor, b.max().z());
+    const Eigen::AlignedBox3d& local = b.local();
+    if (local.min().z() > scene.world.map.min().z() + kFloorTol || local.max().z() > cap) continue;
+    if (!b.meets(region)) continue;
+    floor = std::max(floor, local.max().z());
   }
   return floor;
 }

@@ -22,7 +22,7 @@ TerminalTarget terminal_target(const CostToGo& graph, const Scene& scene, const 
 /// meet the reachable region and lie below the current position, every guessed position, the
 /// goal and every step's highest reachable altitude (-inf: none). Above it those boxes need no
 /// binaries; it cuts no guessed plan, so the shifted previous plan stays feasible.
-double ground_floor(const std::vector<Eigen::AlignedBox3d>& boxes, const Scene& scene,
+double ground_floor(const std::vector<TurnedBox>& boxes, const Scene& scene,
                     const std::vector<Eigen::AlignedBox3d>& reach,
                     const std::vector<Eigen::Vector3d>& guess, const State& current);
 

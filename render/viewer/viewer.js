@@ -204,9 +204,9 @@
   if (D.boxes) {
     const b = new Float64Array(bytes(D.boxes.data));
     const pts = [];
-    for (let i = 0; i < b.length; i += 6) {
+    for (let i = 0; i < b.length; i += 7) {
       const lo = [b[i], b[i + 1], b[i + 2]], hi = [b[i + 3], b[i + 4], b[i + 5]];
-      boxEdges(lo, hi, pts);
+      boxEdges(lo, hi, pts, b[i + 6]);
     }
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.Float32BufferAttribute(pts, 3));
@@ -215,8 +215,13 @@
     scene.add(boxes);
   }
 
-  function boxEdges(lo, hi, out) {
-    const c = (i) => [i & 1 ? hi[0] : lo[0], i & 2 ? hi[1] : lo[1], i & 4 ? hi[2] : lo[2]];
+  // A box's 12 edges; `yaw` (radians, default 0) turns its frame about the vertical.
+  function boxEdges(lo, hi, out, yaw = 0) {
+    const cs = Math.cos(yaw), sn = Math.sin(yaw);
+    const c = (i) => {
+      const x = i & 1 ? hi[0] : lo[0], y = i & 2 ? hi[1] : lo[1];
+      return [cs * x - sn * y, sn * x + cs * y, i & 4 ? hi[2] : lo[2]];
+    };
     const pairs = [[0, 1], [2, 3], [4, 5], [6, 7], [0, 2], [1, 3], [4, 6], [5, 7],
                    [0, 4], [1, 5], [2, 6], [3, 7]];
     for (const [a, b] of pairs) {

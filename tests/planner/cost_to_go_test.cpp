@@ -43,17 +43,18 @@ double polyline_length(const CostToGo& g, const std::vector<Eigen::Vector3d>& pa
   return length;
 }
 
+std::vector<TurnedBox> turned(const std::vector<Eigen::AlignedBox3d>& list) {
+  return {list.begin(), list.end()};
+}
+
 // Every segment of the path is clear of every box (sampled densely, independently of sees()).
-void check_clear(const std::vector<Eigen::Vector3d>& path,
-                 const std::vector<Eigen::AlignedBox3d>& list) {
+// (Sampled in each box's own frame: the box less 1e-6 m on every side holds no sample.)
+void check_clear(const std::vector<Eigen::Vector3d>& path, const std::vector<TurnedBox>& list) {
   int samples = 0;
   for (std::size_t i = 1; i < path.size(); ++i) {
     for (int q = 0; q <= 20; ++q) {
       const Eigen::Vector3d p = path[i - 1] + (q / 20.0) * (path[i] - path[i - 1]);
-      for (const auto& b : list) {
-        const Eigen::AlignedBox3d inner(b.min().array() + 1e-6, b.max().array() - 1e-6);
-        CHECK_FALSE(inner.contains(p));
-      }
+      for (const auto& b : list) CHECK_FALSE(b.interior_contains(p, 1e-6));
       ++samples;
     }
   }
@@ -70,17 +71,17 @@ TEST_CASE("cost-to-go around a wall equals the hand-computed detour", "[planner]
   const Eigen::Vector3d goal(20, 40, 5), from(80, 40, 5);
   // 1-norm: 60 across plus 40 up to y = 80 and 40 back.
   const Scene l1 = scene_with(goal, Metric::kL1);
-  const CostToGo g1(l1, wall);
+  const CostToGo g1(l1, turned(wall));
   REQUIRE(g1.cost_from(from));
   CHECK(*g1.cost_from(from) == Approx(140.0).margin(1e-4));
   // inf-norm (per-axis limits): (80, 40) -> (60, 80): 40; -> (40, 80): 20; -> (20, 40): 40.
   const Scene linf = scene_with(goal, Metric::kLimits);
-  const CostToGo ginf(linf, wall);
+  const CostToGo ginf(linf, turned(wall));
   REQUIRE(ginf.cost_from(from));
   CHECK(*ginf.cost_from(from) == Approx(100.0).margin(1e-4));
   // inf + 0.5 l1: the same corners, (-20, 40): 40 + 30; (-20, 0): 20 + 10; (-20, -40): 40 + 30.
   const Scene mixed = scene_with(goal, Metric::kInfL1);
-  const CostToGo gmix(mixed, wall);
+  const CostToGo gmix(mixed, turned(wall));
   REQUIRE(gmix.cost_from(from));
   CHECK(*gmix.cost_from(from) == Approx(170.0).margin(1e-3));
   // In sight of the goal the cost is the straight distance.
@@ -110,7 +111,7 @@ TEST_CASE("cost-to-go around a wall equals the hand-computed detour", "[planner]
     CHECK(path.front() == from);
     CHECK(path.back() == goal);
     CHECK(polyline_length(*g, path) == Approx(*g->cost_from(from)).margin(1e-3));
-    check_clear(path, wall);
+    check_clear(path, turned(wall));
   }
 }
 
@@ -122,18 +123,18 @@ TEST_CASE("cost-to-go through a gap equals the hand-computed detour", "[planner]
   const Eigen::Vector3d goal(20, 80, 5), from(20, 20, 5);
   Scene l1 = scene_with(goal, Metric::kL1);
   l1.mission.start.position = from;
-  const CostToGo g1(l1, wall);
+  const CostToGo g1(l1, turned(wall));
   // 1-norm: 60 out to x = 80, 60 back, 60 north.
   CHECK(*g1.cost_from(from) == Approx(180.0).margin(1e-4));
   Scene linf = scene_with(goal, Metric::kLimits);
   linf.mission.start.position = from;
-  const CostToGo ginf(linf, wall);
+  const CostToGo ginf(linf, turned(wall));
   // inf-norm: 60 to (80, 40), 20 through the gap, 60 to the goal.
   CHECK(*ginf.cost_from(from) == Approx(140.0).margin(1e-4));
   // Closing the gap leaves no path.
   std::vector<Eigen::AlignedBox3d> closed = wall;
   closed.push_back({Eigen::Vector3d(79, 39, -1), Eigen::Vector3d(91, 61, 11)});
-  const CostToGo none(l1, closed);
+  const CostToGo none(l1, turned(closed));
   CHECK_FALSE(none.cost_from(from));
   CHECK(none.path_from(from).empty());
 }
@@ -222,7 +223,7 @@ TEST_CASE("a MIP start from rest along the graph's path rounds the corner and co
           0.8 * v.v_max * s.planner.dt + 1e-9);
   }
   // It rounds the corner: it ends on or north of the wall's north face, west of its east face.
-  CHECK(guess.back().y() >= wall.boxes[0].inflated.max().y() - 1e-9);
+  CHECK(guess.back().y() >= wall.boxes[0].inflated.local().max().y() - 1e-9);
   CHECK(guess.back().x() < 60.0);
   // Completed by an LP (binaries fixed by the guess): a point of the model, clear of the wall,
   // at rest at its end, and nearer the goal by the cost-to-go than where it starts.

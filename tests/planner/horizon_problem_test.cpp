@@ -106,8 +106,8 @@ TEST_CASE("segments keep chords clear and cost at least as much as samples", "[p
     for (int q = 0; q <= 20; ++q) {
       const double t = q / 20.0;
       const Eigen::Vector3d c = (1 - t) * plan.states[i].position + t * plan.states[i + 1].position;
-      const Eigen::Vector3d inner_lo = box.min().array() + 1e-5;
-      const Eigen::Vector3d inner_hi = box.max().array() - 1e-5;
+      const Eigen::Vector3d inner_lo = box.local().min().array() + 1e-5;
+      const Eigen::Vector3d inner_hi = box.local().max().array() - 1e-5;
       REQUIRE_FALSE(Eigen::AlignedBox3d(inner_lo, inner_hi).contains(c));
     }
   }
@@ -138,7 +138,7 @@ TEST_CASE("merged avoidance boxes cover exactly the points the obstacle boxes co
   PlannerLevers off;
   off.merge_boxes = false;
   CHECK(avoidance_boxes(s, o, off).size() == list.size());
-  auto inside = [](const std::vector<Eigen::AlignedBox3d>& boxes, const Eigen::Vector3d& p) {
+  auto inside = [](const auto& boxes, const Eigen::Vector3d& p) {
     for (const auto& b : boxes) {
       if (b.contains(p)) return true;
     }
@@ -181,7 +181,7 @@ TEST_CASE("constraint generation defers pairs and reports the ones a plan crosse
   // the first step whose segment meets the box's interior, found here by sampling the segments.
   const HorizonPlan through = relaxed.plan(free_flight.values);
   int first_inside = -1;
-  const Eigen::AlignedBox3d b = o.boxes[0].inflated;
+  const Eigen::AlignedBox3d b = o.boxes[0].inflated.local();
   for (int i = 1; i <= n && first_inside < 0; ++i) {
     const Eigen::Vector3d a = through.states[static_cast<std::size_t>(i) - 1].position;
     const Eigen::Vector3d c = through.states[static_cast<std::size_t>(i)].position;

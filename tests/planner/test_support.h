@@ -34,7 +34,7 @@ inline ObstacleSet boxes(const std::vector<Eigen::AlignedBox3d>& inflated) {
   ObstacleSet set;
   int i = 0;
   for (const auto& b : inflated) {
-    set.boxes.push_back(ObstacleBox{"box" + std::to_string(i++), -1, b, b});
+    set.boxes.push_back(ObstacleBox{"box" + std::to_string(i++), -1, TurnedBox(b), TurnedBox(b)});
   }
   return set;
 }
@@ -76,8 +76,8 @@ inline void check_invariants(const Scene& s, const ObstacleSet& o, const RunResu
     CHECK((p - t[k + 1].position).norm() < 1e-9);
     CHECK((v - t[k + 1].velocity).norm() < 1e-9);
     for (const auto& b : o.boxes) {
-      const Eigen::AlignedBox3d inner(b.inflated.min().array() + 1e-5,
-                                      b.inflated.max().array() - 1e-5);
+      const Eigen::AlignedBox3d inner(b.inflated.local().min().array() + 1e-5,
+                                      b.inflated.local().max().array() - 1e-5);
       for (int q = 0; q <= 10; ++q) {
         const double a = q / 10.0;
         const Eigen::Vector3d c = (1 - a) * t[k].position + a * t[k + 1].position;

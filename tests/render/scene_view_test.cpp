@@ -140,7 +140,8 @@ TEST_CASE("box wireframes are drawn where the boxes are", "[render][scene]") {
   uavrhc::ObstacleSet boxes;
   uavrhc::ObstacleBox box;
   box.building = "free-standing";
-  box.raw = Eigen::AlignedBox3d(Eigen::Vector3d(83, 32, 0), Eigen::Vector3d(91, 41, 10));
+  box.raw = uavrhc::TurnedBox(
+      Eigen::AlignedBox3d(Eigen::Vector3d(83, 32, 0), Eigen::Vector3d(91, 41, 10)));
   box.inflated = box.raw;
   boxes.boxes.push_back(box);
   const Camera camera = uavrhc::camera_for(request);

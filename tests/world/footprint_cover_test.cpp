@@ -559,10 +559,10 @@ TEST_CASE("footprint covers of the real tiles hold every triangle point", "[worl
     };
     std::map<std::pair<int, int>, std::vector<AlignedBox3d>> buckets;
     for (const ObstacleBox& ob : set.boxes) {
-      const auto k0 = key(ob.raw.min().x(), ob.raw.min().y());
-      const auto k1 = key(ob.raw.max().x(), ob.raw.max().y());
+      const auto k0 = key(ob.raw.local().min().x(), ob.raw.local().min().y());
+      const auto k1 = key(ob.raw.local().max().x(), ob.raw.local().max().y());
       for (int i = k0.first; i <= k1.first; ++i) {
-        for (int j = k0.second; j <= k1.second; ++j) buckets[{i, j}].push_back(ob.raw);
+        for (int j = k0.second; j <= k1.second; ++j) buckets[{i, j}].push_back(ob.raw.local());
       }
     }
     long planner_points = 0;
@@ -586,7 +586,7 @@ TEST_CASE("footprint covers of the real tiles hold every triangle point", "[worl
     }
     CHECK(planner_points > 20000);
     std::vector<AlignedBox3d> raw;
-    for (const ObstacleBox& ob : set.boxes) raw.push_back(ob.raw);
+    for (const ObstacleBox& ob : set.boxes) raw.push_back(ob.raw.local());
     CHECK(measure_at_z(only_buildings, raw, tile, 5.0, 0.2).uncovered_m2 == 0.0);
   }
 }
@@ -608,5 +608,6 @@ TEST_CASE("the measurement rasteriser against closed forms", "[world][cover]") {
   CHECK(at.uncovered_m2 == 0.0);
   // Above the slab nothing is solid; an empty box list leaves the whole slab uncovered.
   CHECK(measure_at_z({b}, {bbox}, region, 13.0, 0.05).solid_m2 == 0.0);
-  CHECK(measure_at_z({b}, {}, region, 5.0, 0.05).uncovered_fraction() == Approx(1.0));
+  CHECK(measure_at_z({b}, std::vector<AlignedBox3d>{}, region, 5.0, 0.05).uncovered_fraction() ==
+        Approx(1.0));
 }

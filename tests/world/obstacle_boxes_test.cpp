@@ -177,13 +177,13 @@ TEST_CASE("extract_obstacles clips, drops, extends, removes and inflates", "[wor
   REQUIRE(set.boxes.size() == 3);
   CHECK(set.boxes[0].building == "a");
   CHECK(set.boxes[0].building_index == 0);
-  CHECK(set.boxes[0].raw.isApprox(box(10, 10, -1, 20, 20, 30)));
-  CHECK(set.boxes[0].inflated.isApprox(box(8.625, 8.625, -2.375, 21.375, 21.375, 31.375)));
+  CHECK(set.boxes[0].raw.local().isApprox(box(10, 10, -1, 20, 20, 30)));
+  CHECK(set.boxes[0].inflated.local().isApprox(box(8.625, 8.625, -2.375, 21.375, 21.375, 31.375)));
   CHECK(set.boxes[1].building == "c");
-  CHECK(set.boxes[1].raw.isApprox(box(90, 40, 5, 100, 60, 50)));  // clipped, not extended
+  CHECK(set.boxes[1].raw.local().isApprox(box(90, 40, 5, 100, 60, 50)));  // clipped, not extended
   CHECK(set.boxes[2].building == "e");
   CHECK(set.boxes[2].building_index == 4);
-  CHECK(set.boxes[2].raw.isApprox(box(40, 40, -1, 50, 50, 20)));
+  CHECK(set.boxes[2].raw.local().isApprox(box(40, 40, -1, 50, 50, 20)));
   REQUIRE(set.buildings.size() == 5);
   CHECK(set.buildings[0].triangles == 12);
   CHECK(set.buildings[0].boxes == 1);
