@@ -25,7 +25,9 @@ class TurnedBox {
   explicit TurnedBox(const Eigen::AlignedBox3d& box) : local_(box) {}
   /// `local` in the frame turned by `yaw` radians (counter-clockwise seen from above).
   TurnedBox(const Eigen::AlignedBox3d& local, double yaw)
-      : local_(local), yaw_(yaw), c_(yaw == 0.0 ? 1.0 : std::cos(yaw)),
+      : local_(local),
+        yaw_(yaw),
+        c_(yaw == 0.0 ? 1.0 : std::cos(yaw)),
         s_(yaw == 0.0 ? 0.0 : std::sin(yaw)) {}
 
   const Eigen::AlignedBox3d& local() const { return local_; }

@@ -8,5 +8,6 @@ uavrhc_add_test(planner_test
     paper_findings_test.cpp
     levers_test.cpp
     cost_to_go_test.cpp
+    turned_box_test.cpp
   LIBS uavrhc::planner uavrhc::world)
 

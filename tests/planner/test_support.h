@@ -76,8 +76,8 @@ inline void check_invariants(const Scene& s, const ObstacleSet& o, const RunResu
     CHECK((p - t[k + 1].position).norm() < 1e-9);
     CHECK((v - t[k + 1].velocity).norm() < 1e-9);
     for (const auto& b : o.boxes) {
-      const Eigen::AlignedBox3d inner(b.inflated.local().min().array() + 1e-5,
-                                      b.inflated.local().max().array() - 1e-5);
+      // In the box's own frame (turned boxes too): the box less 1e-5 m on every side.
+      const TurnedBox inner = b.inflated.grown(-1e-5);
       for (int q = 0; q <= 10; ++q) {
         const double a = q / 10.0;
         const Eigen::Vector3d c = (1 - a) * t[k].position + a * t[k + 1].position;

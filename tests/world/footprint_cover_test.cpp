@@ -72,8 +72,17 @@ bool in_union(const std::vector<AlignedBox3d>& boxes, const Vector3d& p, double 
   return false;
 }
 
+// In the frame of each box (to the tolerance on every side).
+bool in_union(const std::vector<TurnedBox>& boxes, const Vector3d& p, double tol = 1e-9) {
+  for (const auto& b : boxes) {
+    if (b.grown(tol).contains(p)) return true;
+  }
+  return false;
+}
+
 // Every point of the solid (a grid of `step` in each piece's frame, faces included) is in a box.
-void require_solid_covered(const std::vector<Piece>& solid, const std::vector<AlignedBox3d>& boxes,
+template <typename Box>
+void require_solid_covered(const std::vector<Piece>& solid, const std::vector<Box>& boxes,
                            double step) {
   int checked = 0;
   for (const Piece& s : solid) {
@@ -234,6 +243,121 @@ TEST_CASE("a 45-degree slab: covered, within 1 m, and its street stays open", "[
     CHECK(q.y() > 8.0);
     CHECK(q.y() < 16.0);
   }
+}
+
+// No point of any turned box at or above `floor_z` farther than max_error from the solid: each
+// box sampled on a grid of `step` in its own frame (corners included).
+void require_within(const std::vector<Piece>& solid, const std::vector<TurnedBox>& boxes,
+                    double max_error, double step, double floor_z) {
+  double worst = 0.0;
+  int checked = 0;
+  for (const TurnedBox& b : boxes) {
+    const Vector3d size = b.local().sizes();
+    const int nx = std::max(1, static_cast<int>(std::ceil(size.x() / step)));
+    const int ny = std::max(1, static_cast<int>(std::ceil(size.y() / step)));
+    const int nz = std::max(1, static_cast<int>(std::ceil(size.z() / step)));
+    for (int k = 0; k <= nz; ++k) {
+      for (int j = 0; j <= ny; ++j) {
+        for (int i = 0; i <= nx; ++i) {
+          const Vector3d p = b.to_world(
+              b.local().min() + Vector3d(size.x() * i / nx, size.y() * j / ny, size.z() * k / nz));
+          if (p.z() < floor_z) continue;
+          worst = std::max(worst, distance(solid, p));
+          ++checked;
+        }
+      }
+    }
+  }
+  INFO("farthest box point from the solid: " << worst << " m");
+  CHECK(checked > 100);
+  REQUIRE(worst <= max_error + 1e-9);
+}
+
+TEST_CASE("boxes turned to the walls: slabs and a courtyard ring in a few boxes, streets open",
+          "[world][cover][turned]") {
+  // The walls' direction, against the closed form (modulo 90 degrees, in (-45, 45]; within
+  // half a degree of the axes: the axes).
+  for (double deg : {45.0, 30.0, -20.0, 60.0, 0.3, 0.0}) {
+    const Piece slab{AlignedBox3d(Vector3d(0, 0, 0), Vector3d(30, 8, 12)), deg * M_PI / 180.0,
+                     Vector3d(5, 5, 0)};
+    const TriangleMesh m = slab.mesh();
+    const double expected = deg == 60.0 ? -30.0 : std::abs(deg) < 0.5 ? 0.0 : deg;
+    INFO("slab turned " << deg << " degrees");
+    CHECK(wall_yaw({&m}) == Approx(expected * M_PI / 180.0).margin(1e-9));
+  }
+
+  // Two 30 x 8 m slabs turned by 30 degrees, an 8 m street between them (local y in [8, 16]).
+  const double kAngle = M_PI / 6;
+  const Piece a{AlignedBox3d(Vector3d(0, 0, 0), Vector3d(30, 8, 12)), kAngle, Vector3d(0, 0, 0)};
+  const Piece b{AlignedBox3d(Vector3d(0, 16, 0), Vector3d(30, 24, 12)), kAngle, Vector3d(0, 0, 0)};
+  const Vector3d start = a.to_world(Vector3d(8, 12, 3));
+  const Vector3d goal = a.to_world(Vector3d(26, 12, 3));
+  for (CoverMode cover : {CoverMode::kBbox, CoverMode::kFootprint}) {
+    INFO("cover " << to_string(cover));
+    Scene open = street_scene({a, b}, cover, start, goal);
+    open.world.map = AlignedBox3d(Vector3d(-40, -5, 0), Vector3d(40, 45, 10));
+    open.world.obstacles.orientation = BoxOrientation::kWalls;
+    const ObstacleSet obstacles = extract_obstacles(open);
+    // One box a slab: `bbox` exactly its solid (clipped to the map's 10 m, extended below the
+    // floor), `footprint` within its max_error of 1 m (its raster's columns are a third of it).
+    const bool exact = cover == CoverMode::kBbox;
+    REQUIRE(obstacles.boxes.size() == 2);
+    std::vector<TurnedBox> raw;
+    for (const ObstacleBox& ob : obstacles.boxes) {
+      CHECK(ob.raw.yaw() == Approx(kAngle).margin(1e-9));
+      raw.push_back(ob.raw);
+    }
+    Piece a_in_map = a, b_in_map = b;
+    a_in_map.local.max().z() = b_in_map.local.max().z() = 10.0;
+    require_solid_covered({a_in_map, b_in_map}, raw, 0.25);
+    require_within({a_in_map, b_in_map}, raw, exact ? 1e-6 : 1.0, 0.5, 0.0);
+    // The street is open: at 6 m the boxes block (almost) no free air: `bbox` the raster's edge
+    // cells, `footprint` what its columns reach past the walls (less than a third of the error
+    // along the 2 x 76 m of wall).
+    const AltitudeCoverage at = measure_at_z(open.world.buildings, raw, open.world.map, 6.0, 0.05);
+    CHECK(at.solid_m2 == Approx(480.0).epsilon(0.01));
+    CHECK(at.uncovered_m2 == 0.0);
+    INFO("blocked at 6 m: " << at.blocked_m2 << " m^2");
+    CHECK(at.blocked_m2 < (exact ? 1.0 : 152.0 / 3.0));
+    // A flight down the street, verified against the triangles.
+    REQUIRE_NOTHROW(validate_query(open, obstacles));
+    const RunResult run = run_strategy({"full"}, open, obstacles, RunOptions{});
+    REQUIRE(run.reached);
+    const CollisionChecker checker(open.world.buildings);
+    VerificationOptions vo;
+    vo.radius = open.mission.vehicle.radius;
+    CHECK(checker.verify(run.trajectory, vo).collision_free);
+    for (const auto& sample : run.trajectory.samples) {
+      const Vector3d q = a.to_local(sample.position);
+      CHECK(q.y() > 8.0);
+      CHECK(q.y() < 16.0);
+    }
+  }
+
+  // The courtyard ring (four touching bars, 30 degrees) covered together, turned to its walls:
+  // a box a bar at most, the courtyard open.
+  const std::vector<Piece> ring = courtyard_ring();
+  Scene rs = street_scene(ring, CoverMode::kFootprint, Vector3d(0, 0, 5), Vector3d(1, 1, 5));
+  rs.world.map = AlignedBox3d(Vector3d(50, 30, 0), Vector3d(150, 120, 20));
+  rs.world.obstacles.orientation = BoxOrientation::kWalls;
+  const ObstacleSet ro = extract_obstacles(rs);
+  CHECK(ro.boxes.size() <= 4);
+  std::vector<TurnedBox> ring_boxes;
+  for (const ObstacleBox& ob : ro.boxes) ring_boxes.push_back(ob.raw);
+  require_solid_covered(ring, ring_boxes, 0.5);
+  require_within(ring, ring_boxes, 1.0, 0.5, 2.0);
+  int open_points = 0;
+  for (double x = 8; x <= 22; x += 0.5) {
+    for (double y = 8; y <= 22; y += 0.5) {
+      for (double z : {0.5, 7.0, 14.5}) {
+        const Vector3d p = ring[0].to_world(Vector3d(x, y, z));
+        if (distance(ring, p) <= 1.0) continue;
+        ++open_points;
+        REQUIRE_FALSE(in_union(ring_boxes, p));
+      }
+    }
+  }
+  CHECK(open_points > 300);
 }
 
 TEST_CASE("a courtyard building and an L: solid covered, courtyard open", "[world][cover]") {
@@ -547,47 +671,56 @@ TEST_CASE("footprint covers of the real tiles hold every triangle point", "[worl
     CHECK(at.solid_m2 > 1000);
     CHECK(at.uncovered_m2 == 0.0);
 
-    // The planner's boxes (touching buildings covered together) over the whole tile.
+    // The planner's boxes (touching buildings covered together) over the whole tile, in the
+    // world's axes and turned to the walls.
     scene.world.obstacles.cover = CoverMode::kFootprint;
     scene.world.map = AlignedBox3d(tile.min() - Vector3d(1, 1, 1), tile.max() + Vector3d(1, 1, 1));
-    const ObstacleSet set = extract_obstacles(scene);
-    REQUIRE(set.boxes.size() > 500);
-    constexpr double kBucket = 10.0;
-    const auto key = [&](double x, double y) {
-      return std::make_pair(static_cast<int>(std::floor((x - tile.min().x()) / kBucket)),
-                            static_cast<int>(std::floor((y - tile.min().y()) / kBucket)));
-    };
-    std::map<std::pair<int, int>, std::vector<AlignedBox3d>> buckets;
-    for (const ObstacleBox& ob : set.boxes) {
-      const auto k0 = key(ob.raw.local().min().x(), ob.raw.local().min().y());
-      const auto k1 = key(ob.raw.local().max().x(), ob.raw.local().max().y());
-      for (int i = k0.first; i <= k1.first; ++i) {
-        for (int j = k0.second; j <= k1.second; ++j) buckets[{i, j}].push_back(ob.raw.local());
+    for (BoxOrientation orientation : {BoxOrientation::kAxes, BoxOrientation::kWalls}) {
+      scene.world.obstacles.orientation = orientation;
+      INFO("orientation " << to_string(orientation));
+      const ObstacleSet set = extract_obstacles(scene);
+      REQUIRE(set.boxes.size() > 200);
+      int turned = 0;
+      for (const ObstacleBox& ob : set.boxes) turned += !ob.raw.axis_aligned();
+      CHECK((orientation == BoxOrientation::kWalls) == (turned > 0));
+      constexpr double kBucket = 10.0;
+      const auto key = [&](double x, double y) {
+        return std::make_pair(static_cast<int>(std::floor((x - tile.min().x()) / kBucket)),
+                              static_cast<int>(std::floor((y - tile.min().y()) / kBucket)));
+      };
+      std::map<std::pair<int, int>, std::vector<TurnedBox>> buckets;
+      for (const ObstacleBox& ob : set.boxes) {
+        const AlignedBox3d bounds = ob.raw.bounds();
+        const auto k0 = key(bounds.min().x(), bounds.min().y());
+        const auto k1 = key(bounds.max().x(), bounds.max().y());
+        for (int i = k0.first; i <= k1.first; ++i) {
+          for (int j = k0.second; j <= k1.second; ++j) buckets[{i, j}].push_back(ob.raw);
+        }
       }
-    }
-    long planner_points = 0;
-    for (const Building& b : only_buildings) {
-      for (const auto& t : b.mesh.triangles) {
-        const Vector3d& p0 = b.mesh.vertices[static_cast<std::size_t>(t[0])];
-        const Vector3d& p1 = b.mesh.vertices[static_cast<std::size_t>(t[1])];
-        const Vector3d& p2 = b.mesh.vertices[static_cast<std::size_t>(t[2])];
-        constexpr int kSub = 3;
-        for (int i = 0; i <= kSub; ++i) {
-          for (int j = 0; i + j <= kSub; ++j) {
-            const Vector3d p = p0 + (p1 - p0) * i / kSub + (p2 - p0) * j / kSub;
-            ++planner_points;
-            if (!in_union(buckets[key(p.x(), p.y())], p, 1e-6)) {
-              FAIL(file << ": building '" << b.name << "': triangle point " << p.transpose()
-                        << " in none of the planner's boxes");
+      long planner_points = 0;
+      for (const Building& b : only_buildings) {
+        for (const auto& t : b.mesh.triangles) {
+          const Vector3d& p0 = b.mesh.vertices[static_cast<std::size_t>(t[0])];
+          const Vector3d& p1 = b.mesh.vertices[static_cast<std::size_t>(t[1])];
+          const Vector3d& p2 = b.mesh.vertices[static_cast<std::size_t>(t[2])];
+          constexpr int kSub = 3;
+          for (int i = 0; i <= kSub; ++i) {
+            for (int j = 0; i + j <= kSub; ++j) {
+              const Vector3d p = p0 + (p1 - p0) * i / kSub + (p2 - p0) * j / kSub;
+              ++planner_points;
+              if (!in_union(buckets[key(p.x(), p.y())], p, 1e-6)) {
+                FAIL(file << ": building '" << b.name << "': triangle point " << p.transpose()
+                          << " in none of the planner's boxes");
+              }
             }
           }
         }
       }
+      CHECK(planner_points > 20000);
+      std::vector<TurnedBox> raw;
+      for (const ObstacleBox& ob : set.boxes) raw.push_back(ob.raw);
+      CHECK(measure_at_z(only_buildings, raw, tile, 5.0, 0.2).uncovered_m2 == 0.0);
     }
-    CHECK(planner_points > 20000);
-    std::vector<AlignedBox3d> raw;
-    for (const ObstacleBox& ob : set.boxes) raw.push_back(ob.raw.local());
-    CHECK(measure_at_z(only_buildings, raw, tile, 5.0, 0.2).uncovered_m2 == 0.0);
   }
 }
 

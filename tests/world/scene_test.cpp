@@ -175,3 +175,22 @@ TEST_CASE("issue 10 fields: terminal cost, rest, pre-flight limit, cost-to-go, n
       parse_scene(with(R"("dt": 1)", R"("dt": 1, "terminal_rest": "yes")"), "s.json"),
       R"(s.json: /planner/terminal_rest: expected true or false, got "yes")");
 }
+
+TEST_CASE("turned boxes and the generation margin: defaults, values, errors", "[world][scene]") {
+  const uavrhc::Scene d = parse_scene(kValid, "scenes/x.json");
+  CHECK(d.world.obstacles.orientation == uavrhc::BoxOrientation::kAxes);  // README
+  CHECK_FALSE(d.planner.generation_margin_m.has_value());                 // v_max dt
+  const uavrhc::Scene s =
+      parse_scene(with(R"("dt": 1)", R"("dt": 1, "generation_margin_m": 1.5)")
+                      .insert(1, R"("obstacles": {"cover": "footprint", "orientation": "walls"},)"),
+                  "s.json");
+  CHECK(s.world.obstacles.orientation == uavrhc::BoxOrientation::kWalls);
+  CHECK(s.planner.generation_margin_m == 1.5);
+  REQUIRE_THROWS_WITH(
+      parse_scene(std::string(kValid).insert(1, R"("obstacles": {"orientation": "rotated"},)"),
+                  "s.json"),
+      R"(s.json: /obstacles/orientation: expected one of "axes", "walls", got "rotated")");
+  REQUIRE_THROWS_WITH(
+      parse_scene(with(R"("dt": 1)", R"("dt": 1, "generation_margin_m": -1)"), "s.json"),
+      Catch::StartsWith("s.json: /planner/generation_margin_m: expected a number in [0, 1000]"));
+}

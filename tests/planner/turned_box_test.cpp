@@ -1,0 +1,214 @@
+// Boxes turned about the vertical (obstacles.orientation "walls"): the planner avoids them by
+// their own faces. Expected values come from the axis-aligned formulation of the same geometry
+// (a quarter turn maps per-axis limits and 1-norm costs onto themselves), from the baseline
+// formulation, and from the triangle checker (FCL) against each box's closed mesh.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "planner/internal/cbc_solver.h"
+#include "planner/internal/cost_to_go.h"
+#include "planner/internal/horizon_problem.h"
+#include "test_support.h"
+#include "world/collision_check.h"
+#include "world/turned_box.h"
+
+using namespace uavrhc;
+using Eigen::AlignedBox3d;
+using Eigen::Vector3d;
+
+namespace {
+
+ObstacleSet turned_set(const std::vector<TurnedBox>& list) {
+  ObstacleSet set;
+  int i = 0;
+  for (const TurnedBox& b : list) {
+    set.boxes.push_back(ObstacleBox{"box" + std::to_string(i++), -1, b, b});
+  }
+  return set;
+}
+
+// A quarter turn counter-clockwise: (x, y) -> (-y, x).
+Vector3d quarter(const Vector3d& p) { return {-p.y(), p.x(), p.z()}; }
+
+double solve_optimum(const Scene& s, const ObstacleSet& o, int n) {
+  const HorizonProblem p(s, o, s.mission.start, n);
+  const MilpSolution r = solve_with_cbc(p.model(), CbcOptions{});
+  REQUIRE(r.status == SolveStatus::kOptimal);
+  return r.objective;
+}
+
+// The flown motion clear of every box, by FCL against the boxes' closed meshes. The planner
+// keeps the chords between samples out of the (already inflated) boxes; the motion is a
+// parabola within |a| dt^2 / 8 <= sqrt(3) a_max dt^2 / 8 of its chord, so it must clear the
+// boxes shrunk by that much.
+void require_clear(const Scene& s, const Trajectory& t, const std::vector<TurnedBox>& boxes) {
+  const double deviation =
+      std::sqrt(3.0) * s.mission.vehicle.a_max * s.planner.dt * s.planner.dt / 8.0;
+  std::vector<TurnedBox> shrunk;
+  for (const TurnedBox& b : boxes) shrunk.push_back(b.grown(-deviation - 2e-3));
+  std::vector<std::string> names(boxes.size(), "box");
+  const CollisionChecker checker(shrunk, names);
+  VerificationOptions vo;
+  vo.radius = 1e-3;
+  const VerificationReport report = checker.verify(t, vo);
+  INFO(report.contacts.size() << " contacts");
+  REQUIRE(report.collision_free);
+}
+
+}  // namespace
+
+TEST_CASE("turned boxes: the geometry against sampling", "[planner][turned]") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int overlaps = 0, apart = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const double yaw = 1.5 * u(rng);
+    const Vector3d lo(10 * u(rng), 10 * u(rng), 0.0);
+    const TurnedBox box(AlignedBox3d(lo, lo + Vector3d(2 + 6 * (u(rng) + 1), 3, 5)), yaw);
+    const Vector3d c(12 * u(rng), 12 * u(rng), 2.5 + 3 * u(rng));
+    const Vector3d h(0.2 + 3 * (u(rng) + 1), 0.2 + 3 * (u(rng) + 1), 0.5 + (u(rng) + 1));
+    const AlignedBox3d region(c - h, c + h);
+    // A grid over the region: any sample strictly inside the box proves an overlap.
+    bool sample_inside = false;
+    for (int i = 0; i <= 24 && !sample_inside; ++i)
+      for (int j = 0; j <= 24 && !sample_inside; ++j)
+        for (int k = 0; k <= 8 && !sample_inside; ++k) {
+          const Vector3d p = region.min() + Vector3d(region.sizes().x() * i / 24,
+                                                     region.sizes().y() * j / 24,
+                                                     region.sizes().z() * k / 8);
+          sample_inside = box.interior_contains(p, 1e-9);
+        }
+    if (sample_inside) {
+      CHECK(box.overlaps_interior(region));
+      CHECK_FALSE(box.clears(region));
+      ++overlaps;
+    }
+    if (!box.overlaps_interior(region)) {
+      CHECK_FALSE(sample_inside);
+      ++apart;
+    }
+    // The range of a local axis over the region is that of its corners.
+    for (int a = 0; a < 3; ++a) {
+      double mn = INFINITY, mx = -INFINITY;
+      for (int q = 0; q < 8; ++q) {
+        const double v = box.to_local(region.corner(static_cast<AlignedBox3d::CornerType>(q)))[a];
+        mn = std::min(mn, v);
+        mx = std::max(mx, v);
+      }
+      const auto [rlo, rhi] = box.range(region, a);
+      CHECK(rlo == Approx(mn).margin(1e-9));
+      CHECK(rhi == Approx(mx).margin(1e-9));
+    }
+    // Both ends outside one face: every point of the segment is outside the box.
+    const Vector3d a = region.min(), b = region.max();
+    if (box.clears(a, b)) {
+      for (int q = 0; q <= 100; ++q) CHECK_FALSE(box.interior_contains(a + (q / 100.0) * (b - a)));
+    }
+    // to_world inverts to_local; corners and bounds agree.
+    CHECK((box.to_world(box.to_local(c)) - c).norm() < 1e-12);
+    for (const Vector3d& corner : box.corners()) CHECK(box.bounds().contains(corner));
+  }
+  CHECK(overlaps > 40);  // both kinds of case occur
+  CHECK(apart > 40);
+}
+
+TEST_CASE("a box turned a quarter turn is avoided as its axis-aligned twin", "[planner][turned]") {
+  // A wall between start and goal, and the same world turned by 90 degrees with the wall as a
+  // turned box (yaw pi / 2) whose local box is the original wall.
+  const AlignedBox3d wall(Vector3d(20, -1, -1), Vector3d(26, 30, 12));
+  Scene s = test::open_scene({0, 0, 0}, {50, 40, 10}, {5, 15, 3}, {45, 20, 4});
+  const ObstacleSet axis = test::boxes({wall});
+  Scene t = s;
+  t.world.map = AlignedBox3d(Vector3d(-40, 0, 0), Vector3d(0, 50, 10));
+  t.mission.start.position = quarter(s.mission.start.position);
+  t.mission.goal.position = quarter(s.mission.goal.position);
+  const ObstacleSet turned = turned_set({TurnedBox(wall, M_PI / 2)});
+  for (Avoidance mode : {Avoidance::kSamples, Avoidance::kSegments}) {
+    s.planner.avoidance = t.planner.avoidance = mode;
+    for (int n : {4, 7}) {
+      INFO(to_string(mode) << " N " << n);
+      CHECK(solve_optimum(t, turned, n) == Approx(solve_optimum(s, axis, n)).epsilon(1e-6));
+    }
+  }
+  // Whole flights: the same cost and arrival, and the turned flight is clear of the box.
+  RunOptions options;
+  const RunResult a = run_strategy({"fixed", 8}, s, axis, options);
+  const RunResult b = run_strategy({"fixed", 8}, t, turned, options);
+  REQUIRE(a.reached);
+  REQUIRE(b.reached);
+  CHECK(b.arrival_step == a.arrival_step);
+  CHECK(b.cost == Approx(a.cost).epsilon(1e-5));
+  require_clear(t, b.trajectory, {turned.boxes[0].inflated});
+}
+
+TEST_CASE("turned boxes: the pruned formulation against the baseline, flights clear",
+          "[planner][turned]") {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    Scene s = test::open_scene({0, 0, 0}, {60, 60, 20}, {2, 2, 0}, {55, 52, 5});
+    std::vector<TurnedBox> list;
+    while (list.size() < 3) {
+      const double yaw = (10 + 60 * u01(rng)) * M_PI / 180;
+      const Vector3d lo(10 + 30 * u01(rng), 5 + 30 * u01(rng), -1.0);
+      const TurnedBox b(AlignedBox3d(lo, lo + Vector3d(4 + 10 * u01(rng), 3 + 4 * u01(rng), 14)),
+                        yaw);
+      if (b.exterior_distance(s.mission.start.position) < 2.0 ||
+          b.exterior_distance(s.mission.goal.position) < 2.0) {
+        continue;
+      }
+      list.push_back(b);
+    }
+    const ObstacleSet o = turned_set(list);
+    const int n = 5 + static_cast<int>(seed % 3);
+    for (Avoidance mode : {Avoidance::kSamples, Avoidance::kSegments}) {
+      s.planner.avoidance = mode;
+      s.planner.formulation = Formulation::kOptimised;
+      const double opt = solve_optimum(s, o, n);
+      s.planner.formulation = Formulation::kBaseline;
+      const double base = solve_optimum(s, o, n);
+      INFO("seed " << seed << " " << to_string(mode) << " N " << n);
+      // Samples: a point outside a convex box is outside one of its faces, so pruning the
+      // boxes a step's reachable box misses changes nothing. Segments: the pruned problem also
+      // accepts a step whose bounds lie apart from a box along a world axis (clear, though no
+      // face holds both ends), so it can only be cheaper.
+      if (mode == Avoidance::kSamples) {
+        CHECK(opt == Approx(base).epsilon(1e-6));
+      } else {
+        CHECK(opt <= base * (1 + 1e-6));
+      }
+    }
+    s.planner.formulation = Formulation::kOptimised;
+    s.planner.avoidance = Avoidance::kSegments;
+    const RunResult r = run_strategy({"fixed", 8}, s, o, RunOptions{});
+    REQUIRE(r.reached);
+    test::check_invariants(s, o, r);
+    require_clear(s, r.trajectory, list);
+  }
+}
+
+TEST_CASE("the cost-to-go around a quarter-turned wall equals the detour", "[planner][turned]") {
+  // The axis-aligned case of cost_to_go_test ("single wall"), turned by 90 degrees: the wall
+  // x in [40, 60], y in [0, 80] becomes the turned box of that local box at yaw pi / 2.
+  Scene s = test::open_scene({-100, 0, 0}, {0, 100, 10}, quarter({80, 40, 5}), quarter({20, 40, 5}));
+  s.mission.vehicle.limit_norm = LimitNorm::kInf;
+  s.planner.terminal_cost = TerminalCost::kCostToGo;
+  s.planner.cost_to_go.metric = CostToGoSettings::Metric::kL1;
+  const TurnedBox wall(AlignedBox3d(Vector3d(40, 0, -1), Vector3d(60, 80, 11)), M_PI / 2);
+  const CostToGo graph(s, {wall});
+  const auto cost = graph.cost_from(s.mission.start.position);
+  REQUIRE(cost);
+  // 1-norm: 60 across plus 40 up to the wall's end and 40 back (its end is at y = 80 locally,
+  // x = -80 in the world).
+  CHECK(*cost == Approx(140.0).margin(1e-4));
+  // The graph's path is clear of the wall (sampled in the wall's frame).
+  const auto path = graph.path_from(s.mission.start.position);
+  REQUIRE(path.size() > 2);
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    for (int q = 0; q <= 20; ++q) {
+      CHECK_FALSE(wall.interior_contains(path[i - 1] + (q / 20.0) * (path[i] - path[i - 1]), 1e-6));
+    }
+  }
+}
