@@ -37,7 +37,16 @@ struct Mode {
   const char* label;
   uavrhc::CoverMode cover;
   int boxes_per_building;
+  double max_error = 1.0;
+  uavrhc::BoxOrientation orientation = uavrhc::BoxOrientation::kAxes;
 };
+
+void apply(const Mode& m, uavrhc::ObstacleSettings& o) {
+  o.cover = m.cover;
+  o.boxes_per_building = m.boxes_per_building;
+  o.max_error_m = m.max_error;
+  o.orientation = m.orientation;
+}
 
 // Where the blocked air and the boxes come from: blocked cells at z over a roof lower than z
 // (the solid ends within max_error below: height excess) or beside a wall (staircases), and
@@ -176,11 +185,16 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--no-bound") bound = false;
   }
   const fs::path scenes = fs::path(UAVRHC_SOURCE_DIR) / "scenes";
-  const Mode modes[] = {{"bbox", uavrhc::CoverMode::kBbox, 1},
-                        {"boxes_per_building 4", uavrhc::CoverMode::kBbox, 4},
-                        {"boxes_per_building 8", uavrhc::CoverMode::kBbox, 8},
-                        {"footprint, max_error 1", uavrhc::CoverMode::kFootprint, 1},
-                        {"footprint, max_error 2", uavrhc::CoverMode::kFootprint, 1}};
+  constexpr auto kWalls = uavrhc::BoxOrientation::kWalls;
+  const Mode modes[] = {
+      {"bbox", uavrhc::CoverMode::kBbox, 1},
+      {"boxes_per_building 4", uavrhc::CoverMode::kBbox, 4},
+      {"boxes_per_building 8", uavrhc::CoverMode::kBbox, 8},
+      {"footprint, max_error 1", uavrhc::CoverMode::kFootprint, 1, 1.0},
+      {"footprint, max_error 2", uavrhc::CoverMode::kFootprint, 1, 2.0},
+      {"bbox, walls", uavrhc::CoverMode::kBbox, 1, 1.0, kWalls},
+      {"footprint, max_error 1, walls", uavrhc::CoverMode::kFootprint, 1, 1.0, kWalls},
+      {"footprint, max_error 2, walls", uavrhc::CoverMode::kFootprint, 1, 2.0, kWalls}};
   fmt::print("## Obstacle covers on whole tiles (z = 5 m, 0.1 m raster; best of {})\n\n", repeat);
   fmt::print(
       "| tile | cover | buildings | boxes | boxes / building | blocked free air at 5 m | "
@@ -208,10 +222,7 @@ int main(int argc, char** argv) {
                                           tile.max() + Eigen::Vector3d(1, 1, 1));
     for (const Mode& m : modes) {
       if (footprint_only && m.cover != uavrhc::CoverMode::kFootprint) continue;
-      scene.world.obstacles.cover = m.cover;
-      scene.world.obstacles.boxes_per_building = m.boxes_per_building;
-      scene.world.obstacles.max_error_m =
-          std::string(m.label).find("max_error 2") != std::string::npos ? 2.0 : 1.0;
+      apply(m, scene.world.obstacles);
       double best = 1e9;
       uavrhc::ObstacleSet set;
       for (int r = 0; r < repeat; ++r) {
@@ -243,7 +254,8 @@ int main(int argc, char** argv) {
   if (bound) {
     fmt::print(
         "\n## Fewest boxes possible: the footprint cover against a certified lower bound\n\n"
-        "Per group of touching buildings, cover_lower_bound(): surface points no two of which one "
+        "Per group of touching buildings, cover_lower_bound() (for axis-aligned covers): surface "
+        "points no two of which one "
         "box within max_error can hold.\n\n| tile | max_error m | buildings | groups | footprint "
         "boxes / building | lower bound, boxes | lower bound / building | footprint / bound | "
         "bound CPU s | largest gaps (group: boxes vs bound) |\n"
@@ -267,11 +279,9 @@ int main(int argc, char** argv) {
       fmt::print("| {} | skipped: {} | | | | |\n", file, e.what());
       continue;
     }
-    for (const Mode& m : {modes[0], modes[3]}) {
+    for (const Mode& m : {modes[0], modes[3], modes[5], modes[6]}) {
       if (footprint_only && m.cover != uavrhc::CoverMode::kFootprint) continue;
-      scene.world.obstacles.cover = m.cover;
-      scene.world.obstacles.boxes_per_building = 1;
-      scene.world.obstacles.max_error_m = 1.0;
+      apply(m, scene.world.obstacles);
       const double t0 = cpu_now();
       const uavrhc::ObstacleSet set = uavrhc::extract_obstacles(scene);
       const double t1 = cpu_now();
@@ -284,7 +294,7 @@ int main(int argc, char** argv) {
   fmt::print(
       "| scene | cover | boxes | terrain columns | load CPU s | cover CPU s | total wall s "
       "|\n|---|---|---|---|---|---|---|\n");
-  for (const Mode& m : {modes[0], modes[3]}) {
+  for (const Mode& m : {modes[0], modes[3], modes[6]}) {
     for (const char* map : {"scene map", "whole tile"}) {
       double best_load = 1e9, best_cover = 1e9, best_wall = 1e9;
       uavrhc::ObstacleSet set;
@@ -294,7 +304,7 @@ int main(int argc, char** argv) {
           const double t0 = cpu_now();
           uavrhc::Scene scene = uavrhc::load_scene(scenes / "cities/denhaag.json");
           const double t1 = cpu_now();
-          scene.world.obstacles.cover = m.cover;
+          apply(m, scene.world.obstacles);
           if (std::string(map) == "whole tile") {
             Eigen::AlignedBox3d all;
             for (const auto& b : scene.world.buildings) all.extend(b.mesh.bounds());

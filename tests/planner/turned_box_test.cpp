@@ -2,6 +2,8 @@
 // their own faces. Expected values come from the axis-aligned formulation of the same geometry
 // (a quarter turn maps per-axis limits and 1-norm costs onto themselves), from the baseline
 // formulation, and from the triangle checker (FCL) against each box's closed mesh.
+#include "world/turned_box.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -12,7 +14,6 @@
 #include "planner/internal/horizon_problem.h"
 #include "test_support.h"
 #include "world/collision_check.h"
-#include "world/turned_box.h"
 
 using namespace uavrhc;
 using Eigen::AlignedBox3d;
@@ -75,9 +76,9 @@ TEST_CASE("turned boxes: the geometry against sampling", "[planner][turned]") {
     for (int i = 0; i <= 24 && !sample_inside; ++i)
       for (int j = 0; j <= 24 && !sample_inside; ++j)
         for (int k = 0; k <= 8 && !sample_inside; ++k) {
-          const Vector3d p = region.min() + Vector3d(region.sizes().x() * i / 24,
-                                                     region.sizes().y() * j / 24,
-                                                     region.sizes().z() * k / 8);
+          const Vector3d p =
+              region.min() + Vector3d(region.sizes().x() * i / 24, region.sizes().y() * j / 24,
+                                      region.sizes().z() * k / 8);
           sample_inside = box.interior_contains(p, 1e-9);
         }
     if (sample_inside) {
@@ -192,7 +193,8 @@ TEST_CASE("turned boxes: the pruned formulation against the baseline, flights cl
 TEST_CASE("the cost-to-go around a quarter-turned wall equals the detour", "[planner][turned]") {
   // The axis-aligned case of cost_to_go_test ("single wall"), turned by 90 degrees: the wall
   // x in [40, 60], y in [0, 80] becomes the turned box of that local box at yaw pi / 2.
-  Scene s = test::open_scene({-100, 0, 0}, {0, 100, 10}, quarter({80, 40, 5}), quarter({20, 40, 5}));
+  Scene s =
+      test::open_scene({-100, 0, 0}, {0, 100, 10}, quarter({80, 40, 5}), quarter({20, 40, 5}));
   s.mission.vehicle.limit_norm = LimitNorm::kInf;
   s.planner.terminal_cost = TerminalCost::kCostToGo;
   s.planner.cost_to_go.metric = CostToGoSettings::Metric::kL1;
