@@ -92,6 +92,9 @@ bool interiors_overlap(const Eigen::AlignedBox3d& region, const TurnedBox& box) 
 // face need hold both ends but the segment is clear all the same. Pruning leaves out exactly
 // the pairs whose reachable region is apart from the box, so a plan of the pruned problem meets
 // this rule for every box. For an axis-aligned box the second case implies the first.
+// Recursive feasibility: a pruned pair stays pruned in the next problem (its reachable boxes
+// of the shifted steps lie inside this one's), and the shifted plan's last point, outside
+// the box, is outside one of its faces; deferred pairs and the terminal sight use faces only.
 bool step_clear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const TurnedBox& box,
                 double tol) {
   for (int f = 0; f < 6; ++f) {
@@ -611,13 +614,9 @@ void HorizonProblem::add_terminal_tie(const Scene& scene,
   const Eigen::AlignedBox3d& here = reach[static_cast<std::size_t>(n)];
   for (std::size_t o = 0; o < boxes_.size(); ++o) {
     const TurnedBox& box = boxes_[o];
-    // Skip a box every node clears by a face that every reachable p_N holds, or (turned) whose
-    // world bounds lie apart from the reachable p_N and every node (step_clear's second case).
-    if (!box.axis_aligned()) {
-      Eigen::AlignedBox3d reach_and_nodes = here;
-      for (const Eigen::Vector3d& q : t.nodes) reach_and_nodes.extend(q);
-      if (!box.bounds().intersects(reach_and_nodes)) continue;
-    }
+    // Skip a box every node clears by a face that every reachable p_N holds. Sight is by a face
+    // only (not by step_clear()'s world axes): the next problem's p_N region is not inside this
+    // one's, and the shifted plan's end must see its node there too.
     bool matters = false;
     for (std::size_t q = 0; q < nodes && !matters; ++q) {
       bool clear = false;
@@ -759,13 +758,11 @@ std::vector<std::pair<int, int>> HorizonProblem::violated(const HorizonPlan& pla
     const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
     const Eigen::Vector3d& here = plan.states[static_cast<std::size_t>(bs.step)].position;
     const Eigen::Vector3d& before = plan.states[static_cast<std::size_t>(bs.step) - 1].position;
-    const bool clear =
-        std::any_of(bs.faces.begin(), bs.faces.end(),
-                    [&](int f) {
-                      return face_holds(here, box, f, kTol) &&
-                             (!segments_ || face_holds(before, box, f, kTol));
-                    }) ||
-        (!box.axis_aligned() && step_clear(segments_ ? before : here, here, box, kTol));
+    // By a face, not by step_clear()'s world axes: a deferred pair's region meets the box, and
+    // the next problem (the shifted plan) may hold the pair, which only a face can satisfy.
+    const bool clear = std::any_of(bs.faces.begin(), bs.faces.end(), [&](int f) {
+      return face_holds(here, box, f, kTol) && (!segments_ || face_holds(before, box, f, kTol));
+    });
     if (!clear) out.emplace_back(bs.box, bs.step);
   }
   if (target_ != nullptr && plan.terminal_node >= 0) {
@@ -773,12 +770,9 @@ std::vector<std::pair<int, int>> HorizonProblem::violated(const HorizonPlan& pla
     const Eigen::Vector3d& node = target_->nodes[static_cast<std::size_t>(plan.terminal_node)];
     for (const BoxStep& bs : deferred_visibility_) {
       const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
-      const bool clear =
-          std::any_of(bs.faces.begin(), bs.faces.end(),
-                      [&](int f) {
-                        return face_holds(end, box, f, kTol) && face_holds(node, box, f, kTol);
-                      }) ||
-          (!box.axis_aligned() && step_clear(end, node, box, kTol));
+      const bool clear = std::any_of(bs.faces.begin(), bs.faces.end(), [&](int f) {
+        return face_holds(end, box, f, kTol) && face_holds(node, box, f, kTol);
+      });
       if (!clear) out.emplace_back(bs.box, bs.step);
     }
   }

@@ -214,3 +214,45 @@ TEST_CASE("the cost-to-go around a quarter-turned wall equals the detour", "[pla
     }
   }
 }
+
+TEST_CASE("turned boxes: flights with the cost-to-go are never infeasible in flight",
+          "[planner][turned][rest]") {
+  // Fields of turned boxes between start and goal, flown from full speed with short horizons:
+  // every in-flight problem has the shifted previous plan (at rest, tied to its node), so none
+  // may be infeasible; the chords stay clear (check_invariants samples them in each box's
+  // frame) and the flown motion misses every box (FCL).
+  int flights = 0, reached = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    std::mt19937 rng(100 + seed);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    Scene s = test::open_scene({0, 0, 0}, {100, 100, 12}, {5, 5, 4}, {92, 90, 4});
+    s.mission.start.velocity = {10, 10, 0};
+    s.planner.terminal_cost = TerminalCost::kCostToGo;
+    s.planner.max_steps = 80;
+    std::vector<TurnedBox> list;
+    while (list.size() < 6) {
+      const double yaw = (5 + 80 * u01(rng)) * M_PI / 180;
+      const Vector3d lo(15 + 60 * u01(rng), 15 + 60 * u01(rng), -1.0);
+      const TurnedBox b(AlignedBox3d(lo, lo + Vector3d(6 + 18 * u01(rng), 3 + 5 * u01(rng), 14)),
+                        yaw);
+      if (b.exterior_distance(s.mission.start.position) < 20.0 ||
+          b.exterior_distance(s.mission.goal.position) < 3.0) {
+        continue;
+      }
+      list.push_back(b);
+    }
+    const ObstacleSet o = turned_set(list);
+    for (int n : {3, 5, 8}) {
+      CAPTURE(seed, n);
+      const RunResult r = run_strategy({"fixed", n}, s, o, RunOptions{});
+      for (const SolveRecord& rec : r.solves) CHECK(rec.status != SolveStatus::kInfeasible);
+      CHECK(r.reason.find("infeasible") == std::string::npos);
+      test::check_invariants(s, o, r);
+      require_clear(s, r.trajectory, list);
+      reached += r.reached;
+      ++flights;
+    }
+  }
+  CHECK(flights == 24);
+  CHECK(reached >= 20);  // walled-in goals aside, the cost-to-go reaches
+}
