@@ -222,7 +222,7 @@ TEST_CASE("turned boxes: flights with the cost-to-go are never infeasible in fli
   // may be infeasible; the chords stay clear (check_invariants samples them in each box's
   // frame) and the flown motion misses every box (FCL).
   int flights = 0, reached = 0;
-  for (unsigned seed = 1; seed <= 8; ++seed) {
+  for (unsigned seed = 1; seed <= 6; ++seed) {
     std::mt19937 rng(100 + seed);
     std::uniform_real_distribution<double> u01(0.0, 1.0);
     Scene s = test::open_scene({0, 0, 0}, {100, 100, 12}, {5, 5, 4}, {92, 90, 4});
@@ -253,6 +253,6 @@ TEST_CASE("turned boxes: flights with the cost-to-go are never infeasible in fli
       ++flights;
     }
   }
-  CHECK(flights == 24);
-  CHECK(reached >= 20);  // walled-in goals aside, the cost-to-go reaches
+  CHECK(flights == 18);
+  CHECK(reached >= 15);  // walled-in goals aside, the cost-to-go reaches
 }

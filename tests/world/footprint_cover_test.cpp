@@ -613,6 +613,59 @@ TEST_CASE("the lower bound on a real tile stays below its cover, group by group"
   CHECK(bound > 2 * static_cast<int>(groups.size()));
 }
 
+// The planner's boxes (touching buildings covered together) over the whole tile hold every
+// triangle point (sampled) and the solid's cross-section at 5 m.
+static void require_planner_boxes_hold(Scene scene, const std::vector<Building>& only_buildings,
+                                       const AlignedBox3d& tile, BoxOrientation orientation,
+                                       const char* file) {
+  scene.world.obstacles.cover = CoverMode::kFootprint;
+  scene.world.map = AlignedBox3d(tile.min() - Vector3d(1, 1, 1), tile.max() + Vector3d(1, 1, 1));
+  scene.world.obstacles.orientation = orientation;
+  INFO(file << ", orientation " << to_string(orientation));
+  const ObstacleSet set = extract_obstacles(scene);
+  REQUIRE(set.boxes.size() > 200);
+  int turned = 0;
+  for (const ObstacleBox& ob : set.boxes) turned += !ob.raw.axis_aligned();
+  CHECK((orientation == BoxOrientation::kWalls) == (turned > 0));
+  constexpr double kBucket = 10.0;
+  const auto key = [&](double x, double y) {
+    return std::make_pair(static_cast<int>(std::floor((x - tile.min().x()) / kBucket)),
+                          static_cast<int>(std::floor((y - tile.min().y()) / kBucket)));
+  };
+  std::map<std::pair<int, int>, std::vector<TurnedBox>> buckets;
+  for (const ObstacleBox& ob : set.boxes) {
+    const AlignedBox3d bounds = ob.raw.bounds();
+    const auto k0 = key(bounds.min().x(), bounds.min().y());
+    const auto k1 = key(bounds.max().x(), bounds.max().y());
+    for (int i = k0.first; i <= k1.first; ++i) {
+      for (int j = k0.second; j <= k1.second; ++j) buckets[{i, j}].push_back(ob.raw);
+    }
+  }
+  long planner_points = 0;
+  for (const Building& b : only_buildings) {
+    for (const auto& t : b.mesh.triangles) {
+      const Vector3d& p0 = b.mesh.vertices[static_cast<std::size_t>(t[0])];
+      const Vector3d& p1 = b.mesh.vertices[static_cast<std::size_t>(t[1])];
+      const Vector3d& p2 = b.mesh.vertices[static_cast<std::size_t>(t[2])];
+      constexpr int kSub = 3;
+      for (int i = 0; i <= kSub; ++i) {
+        for (int j = 0; i + j <= kSub; ++j) {
+          const Vector3d p = p0 + (p1 - p0) * i / kSub + (p2 - p0) * j / kSub;
+          ++planner_points;
+          if (!in_union(buckets[key(p.x(), p.y())], p, 1e-6)) {
+            FAIL(file << ": building '" << b.name << "': triangle point " << p.transpose()
+                      << " in none of the planner's boxes");
+          }
+        }
+      }
+    }
+  }
+  CHECK(planner_points > 20000);
+  std::vector<TurnedBox> raw;
+  for (const ObstacleBox& ob : set.boxes) raw.push_back(ob.raw);
+  CHECK(measure_at_z(only_buildings, raw, tile, 5.0, 0.2).uncovered_m2 == 0.0);
+}
+
 TEST_CASE("footprint covers of the real tiles hold every triangle point", "[world][cover][city]") {
   const fs::path cities = fs::path(UAVRHC_SHARED_DATA_DIR) / "cities";
   if (!fs::exists(cities) &&
@@ -671,56 +724,30 @@ TEST_CASE("footprint covers of the real tiles hold every triangle point", "[worl
     CHECK(at.solid_m2 > 1000);
     CHECK(at.uncovered_m2 == 0.0);
 
-    // The planner's boxes (touching buildings covered together) over the whole tile, in the
-    // world's axes and turned to the walls.
-    scene.world.obstacles.cover = CoverMode::kFootprint;
-    scene.world.map = AlignedBox3d(tile.min() - Vector3d(1, 1, 1), tile.max() + Vector3d(1, 1, 1));
-    for (BoxOrientation orientation : {BoxOrientation::kAxes, BoxOrientation::kWalls}) {
-      scene.world.obstacles.orientation = orientation;
-      INFO("orientation " << to_string(orientation));
-      const ObstacleSet set = extract_obstacles(scene);
-      REQUIRE(set.boxes.size() > 200);
-      int turned = 0;
-      for (const ObstacleBox& ob : set.boxes) turned += !ob.raw.axis_aligned();
-      CHECK((orientation == BoxOrientation::kWalls) == (turned > 0));
-      constexpr double kBucket = 10.0;
-      const auto key = [&](double x, double y) {
-        return std::make_pair(static_cast<int>(std::floor((x - tile.min().x()) / kBucket)),
-                              static_cast<int>(std::floor((y - tile.min().y()) / kBucket)));
-      };
-      std::map<std::pair<int, int>, std::vector<TurnedBox>> buckets;
-      for (const ObstacleBox& ob : set.boxes) {
-        const AlignedBox3d bounds = ob.raw.bounds();
-        const auto k0 = key(bounds.min().x(), bounds.min().y());
-        const auto k1 = key(bounds.max().x(), bounds.max().y());
-        for (int i = k0.first; i <= k1.first; ++i) {
-          for (int j = k0.second; j <= k1.second; ++j) buckets[{i, j}].push_back(ob.raw);
-        }
-      }
-      long planner_points = 0;
-      for (const Building& b : only_buildings) {
-        for (const auto& t : b.mesh.triangles) {
-          const Vector3d& p0 = b.mesh.vertices[static_cast<std::size_t>(t[0])];
-          const Vector3d& p1 = b.mesh.vertices[static_cast<std::size_t>(t[1])];
-          const Vector3d& p2 = b.mesh.vertices[static_cast<std::size_t>(t[2])];
-          constexpr int kSub = 3;
-          for (int i = 0; i <= kSub; ++i) {
-            for (int j = 0; i + j <= kSub; ++j) {
-              const Vector3d p = p0 + (p1 - p0) * i / kSub + (p2 - p0) * j / kSub;
-              ++planner_points;
-              if (!in_union(buckets[key(p.x(), p.y())], p, 1e-6)) {
-                FAIL(file << ": building '" << b.name << "': triangle point " << p.transpose()
-                          << " in none of the planner's boxes");
-              }
-            }
-          }
-        }
-      }
-      CHECK(planner_points > 20000);
-      std::vector<TurnedBox> raw;
-      for (const ObstacleBox& ob : set.boxes) raw.push_back(ob.raw);
-      CHECK(measure_at_z(only_buildings, raw, tile, 5.0, 0.2).uncovered_m2 == 0.0);
+    // The planner's boxes over the whole tile, in the world's axes (turned to the walls: the
+    // next case).
+    require_planner_boxes_hold(scene, only_buildings, tile, BoxOrientation::kAxes, file);
+  }
+}
+
+// Apart from the case above so that CI's ASan stage can leave it out (62 s there with both).
+TEST_CASE("the planner's boxes turned to the walls hold every triangle point of the real tiles",
+          "[world][cover][city][turned]") {
+  const fs::path cities = fs::path(UAVRHC_SHARED_DATA_DIR) / "cities";
+  if (!fs::exists(cities) &&
+      uavrhc::test::skip("real city data absent (" + cities.string() + ")")) {
+    return;
+  }
+  for (const char* file : {"cities/fuerth.json", "cities/delft.json", "cities/denhaag.json"}) {
+    Scene scene = load_scene(fs::path(UAVRHC_SCENES_DIR) / file);
+    std::vector<Building> only_buildings;
+    AlignedBox3d tile;
+    for (const Building& b : scene.world.buildings) {
+      if (b.terrain) continue;
+      only_buildings.push_back(b);
+      tile.extend(b.mesh.bounds());
     }
+    require_planner_boxes_hold(scene, only_buildings, tile, BoxOrientation::kWalls, file);
   }
 }
 
