@@ -58,6 +58,35 @@ void require_clear(const Scene& s, const Trajectory& t, const std::vector<Turned
   REQUIRE(report.collision_free);
 }
 
+// `count` boxes, each turned by yaw_deg[0] + yaw_deg[1] u degrees, its corner at
+// corner[0] + corner[1] u and its size size[0] + size[1] u (x, y; u uniform in [0, 1]), from
+// z = -1 to 13, at least `start_gap` from the scene's start and `goal_gap` from its goal.
+struct Field {
+  double yaw_deg[2];
+  double corner_x[2], corner_y[2];
+  double size_x[2], size_y[2];
+  double start_gap, goal_gap;
+  std::size_t count;
+};
+std::vector<TurnedBox> random_field(std::mt19937& rng, const Field& f, const Scene& s) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<TurnedBox> list;
+  while (list.size() < f.count) {
+    const double yaw = (f.yaw_deg[0] + f.yaw_deg[1] * u01(rng)) * M_PI / 180;
+    const Vector3d lo(f.corner_x[0] + f.corner_x[1] * u01(rng),
+                      f.corner_y[0] + f.corner_y[1] * u01(rng), -1.0);
+    const Vector3d size(f.size_x[0] + f.size_x[1] * u01(rng), f.size_y[0] + f.size_y[1] * u01(rng),
+                        14);
+    const TurnedBox b(AlignedBox3d(lo, lo + size), yaw);
+    if (b.exterior_distance(s.mission.start.position) < f.start_gap ||
+        b.exterior_distance(s.mission.goal.position) < f.goal_gap) {
+      continue;
+    }
+    list.push_back(b);
+  }
+  return list;
+}
+
 }  // namespace
 
 TEST_CASE("turned boxes: the geometry against sampling", "[planner][turned]") {
@@ -148,20 +177,9 @@ TEST_CASE("turned boxes: the pruned formulation against the baseline, flights cl
           "[planner][turned]") {
   for (unsigned seed = 1; seed <= 5; ++seed) {
     std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> u01(0.0, 1.0);
     Scene s = test::open_scene({0, 0, 0}, {60, 60, 20}, {2, 2, 0}, {55, 52, 5});
-    std::vector<TurnedBox> list;
-    while (list.size() < 3) {
-      const double yaw = (10 + 60 * u01(rng)) * M_PI / 180;
-      const Vector3d lo(10 + 30 * u01(rng), 5 + 30 * u01(rng), -1.0);
-      const TurnedBox b(AlignedBox3d(lo, lo + Vector3d(4 + 10 * u01(rng), 3 + 4 * u01(rng), 14)),
-                        yaw);
-      if (b.exterior_distance(s.mission.start.position) < 2.0 ||
-          b.exterior_distance(s.mission.goal.position) < 2.0) {
-        continue;
-      }
-      list.push_back(b);
-    }
+    const std::vector<TurnedBox> list =
+        random_field(rng, {{10, 60}, {10, 30}, {5, 30}, {4, 10}, {3, 4}, 2.0, 2.0, 3}, s);
     const ObstacleSet o = turned_set(list);
     const int n = 5 + static_cast<int>(seed % 3);
     for (Avoidance mode : {Avoidance::kSamples, Avoidance::kSegments}) {
@@ -224,23 +242,12 @@ TEST_CASE("turned boxes: flights with the cost-to-go are never infeasible in fli
   int flights = 0, reached = 0;
   for (unsigned seed = 1; seed <= 6; ++seed) {
     std::mt19937 rng(100 + seed);
-    std::uniform_real_distribution<double> u01(0.0, 1.0);
     Scene s = test::open_scene({0, 0, 0}, {100, 100, 12}, {5, 5, 4}, {92, 90, 4});
     s.mission.start.velocity = {10, 10, 0};
     s.planner.terminal_cost = TerminalCost::kCostToGo;
     s.planner.max_steps = 80;
-    std::vector<TurnedBox> list;
-    while (list.size() < 6) {
-      const double yaw = (5 + 80 * u01(rng)) * M_PI / 180;
-      const Vector3d lo(15 + 60 * u01(rng), 15 + 60 * u01(rng), -1.0);
-      const TurnedBox b(AlignedBox3d(lo, lo + Vector3d(6 + 18 * u01(rng), 3 + 5 * u01(rng), 14)),
-                        yaw);
-      if (b.exterior_distance(s.mission.start.position) < 20.0 ||
-          b.exterior_distance(s.mission.goal.position) < 3.0) {
-        continue;
-      }
-      list.push_back(b);
-    }
+    const std::vector<TurnedBox> list =
+        random_field(rng, {{5, 80}, {15, 60}, {15, 60}, {6, 18}, {3, 5}, 20.0, 3.0, 6}, s);
     const ObstacleSet o = turned_set(list);
     for (int n : {3, 5, 8}) {
       CAPTURE(seed, n);

@@ -613,6 +613,19 @@ TEST_CASE("the lower bound on a real tile stays below its cover, group by group"
   CHECK(bound > 2 * static_cast<int>(groups.size()));
 }
 
+// Calls f on the points of a lattice of `sub` steps along two edges of every triangle.
+template <typename F>
+void for_each_triangle_point(const TriangleMesh& mesh, int sub, F&& f) {
+  for (const auto& t : mesh.triangles) {
+    const Vector3d& p0 = mesh.vertices[static_cast<std::size_t>(t[0])];
+    const Vector3d& p1 = mesh.vertices[static_cast<std::size_t>(t[1])];
+    const Vector3d& p2 = mesh.vertices[static_cast<std::size_t>(t[2])];
+    for (int i = 0; i <= sub; ++i) {
+      for (int j = 0; i + j <= sub; ++j) f(p0 + (p1 - p0) * i / sub + (p2 - p0) * j / sub);
+    }
+  }
+}
+
 // The planner's boxes (touching buildings covered together) over the whole tile hold every
 // triangle point (sampled) and the solid's cross-section at 5 m.
 static void require_planner_boxes_hold(Scene scene, const std::vector<Building>& only_buildings,
@@ -643,22 +656,13 @@ static void require_planner_boxes_hold(Scene scene, const std::vector<Building>&
   }
   long planner_points = 0;
   for (const Building& b : only_buildings) {
-    for (const auto& t : b.mesh.triangles) {
-      const Vector3d& p0 = b.mesh.vertices[static_cast<std::size_t>(t[0])];
-      const Vector3d& p1 = b.mesh.vertices[static_cast<std::size_t>(t[1])];
-      const Vector3d& p2 = b.mesh.vertices[static_cast<std::size_t>(t[2])];
-      constexpr int kSub = 3;
-      for (int i = 0; i <= kSub; ++i) {
-        for (int j = 0; i + j <= kSub; ++j) {
-          const Vector3d p = p0 + (p1 - p0) * i / kSub + (p2 - p0) * j / kSub;
-          ++planner_points;
-          if (!in_union(buckets[key(p.x(), p.y())], p, 1e-6)) {
-            FAIL(file << ": building '" << b.name << "': triangle point " << p.transpose()
-                      << " in none of the planner's boxes");
-          }
-        }
+    for_each_triangle_point(b.mesh, 3, [&](const Vector3d& p) {
+      ++planner_points;
+      if (!in_union(buckets[key(p.x(), p.y())], p, 1e-6)) {
+        FAIL(file << ": building '" << b.name << "': triangle point " << p.transpose()
+                  << " in none of the planner's boxes");
       }
-    }
+    });
   }
   CHECK(planner_points > 20000);
   std::vector<TurnedBox> raw;
@@ -681,22 +685,13 @@ TEST_CASE("footprint covers of the real tiles hold every triangle point", "[worl
       if (b.terrain) continue;
       const FootprintCover cover = footprint_cover(b.mesh, 1.0);
       ++buildings;
-      for (const auto& t : b.mesh.triangles) {
-        const Vector3d& p0 = b.mesh.vertices[static_cast<std::size_t>(t[0])];
-        const Vector3d& p1 = b.mesh.vertices[static_cast<std::size_t>(t[1])];
-        const Vector3d& p2 = b.mesh.vertices[static_cast<std::size_t>(t[2])];
-        constexpr int kSub = 6;
-        for (int i = 0; i <= kSub; ++i) {
-          for (int j = 0; i + j <= kSub; ++j) {
-            const Vector3d p = p0 + (p1 - p0) * i / kSub + (p2 - p0) * j / kSub;
-            ++points;
-            if (!in_union(cover.boxes, p, 1e-6)) {
-              FAIL(file << ": building '" << b.name << "': triangle point " << p.transpose()
-                        << " in none of its " << cover.boxes.size() << " boxes");
-            }
-          }
+      for_each_triangle_point(b.mesh, 6, [&](const Vector3d& p) {
+        ++points;
+        if (!in_union(cover.boxes, p, 1e-6)) {
+          FAIL(file << ": building '" << b.name << "': triangle point " << p.transpose()
+                    << " in none of its " << cover.boxes.size() << " boxes");
         }
-      }
+      });
       // Per building, on its own raster (offsets differ from the tile's), at three heights.
       AlignedBox3d own = b.mesh.bounds();
       own.extend(own.min() - Vector3d(2, 2, 0)).extend(own.max() + Vector3d(2, 2, 0));
