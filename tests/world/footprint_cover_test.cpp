@@ -245,6 +245,24 @@ TEST_CASE("a 45-degree slab: covered, within 1 m, and its street stays open", "[
   }
 }
 
+// The courtyard of the ring: every point of it more than 1 m from the bars is in no box.
+template <typename Box>
+void require_courtyard_open(const std::vector<Piece>& ring, const std::vector<Box>& boxes) {
+  int open_points = 0;
+  for (double x = 8; x <= 22; x += 0.5) {
+    for (double y = 8; y <= 22; y += 0.5) {
+      for (double z : {0.5, 7.0, 14.5}) {
+        const Vector3d p = ring[0].to_world(Vector3d(x, y, z));
+        if (distance(ring, p) <= 1.0) continue;
+        ++open_points;
+        INFO("courtyard point " << p.transpose());
+        REQUIRE_FALSE(in_union(boxes, p));
+      }
+    }
+  }
+  CHECK(open_points > 300);
+}
+
 // No point of any turned box at or above `floor_z` farther than max_error from the solid: each
 // box sampled on a grid of `step` in its own frame (corners included).
 void require_within(const std::vector<Piece>& solid, const std::vector<TurnedBox>& boxes,
@@ -346,18 +364,7 @@ TEST_CASE("boxes turned to the walls: slabs and a courtyard ring in a few boxes,
   for (const ObstacleBox& ob : ro.boxes) ring_boxes.push_back(ob.raw);
   require_solid_covered(ring, ring_boxes, 0.5);
   require_within(ring, ring_boxes, 1.0, 0.5, 2.0);
-  int open_points = 0;
-  for (double x = 8; x <= 22; x += 0.5) {
-    for (double y = 8; y <= 22; y += 0.5) {
-      for (double z : {0.5, 7.0, 14.5}) {
-        const Vector3d p = ring[0].to_world(Vector3d(x, y, z));
-        if (distance(ring, p) <= 1.0) continue;
-        ++open_points;
-        REQUIRE_FALSE(in_union(ring_boxes, p));
-      }
-    }
-  }
-  CHECK(open_points > 300);
+  require_courtyard_open(ring, ring_boxes);
 }
 
 TEST_CASE("a courtyard building and an L: solid covered, courtyard open", "[world][cover]") {
@@ -373,20 +380,7 @@ TEST_CASE("a courtyard building and an L: solid covered, courtyard open", "[worl
       std::vector<const TriangleMesh*>{&bars[0], &bars[1], &bars[2], &bars[3]}, 1.0);
   require_solid_covered(ring, together.boxes, 0.5);
   require_within(ring, together.boxes, 1.0, 0.5);
-  // The courtyard: every point more than 1 m from the bars is in no box.
-  int open_points = 0;
-  for (double x = 8; x <= 22; x += 0.5) {
-    for (double y = 8; y <= 22; y += 0.5) {
-      for (double z : {0.5, 7.0, 14.5}) {
-        const Vector3d p = ring[0].to_world(Vector3d(x, y, z));
-        if (distance(ring, p) <= 1.0) continue;
-        ++open_points;
-        INFO("courtyard point " << p.transpose());
-        REQUIRE_FALSE(in_union(cover.boxes, p));
-      }
-    }
-  }
-  CHECK(open_points > 300);
+  require_courtyard_open(ring, cover.boxes);
 
   // The L as one manifold surface, turned by 20 degrees; its inner corner stays open.
   const TriangleMesh l = l_prism(20.0 * M_PI / 180.0, Vector3d(-50, 10, 0), 9.0);
