@@ -188,6 +188,16 @@ Scene street_scene(const std::vector<Piece>& slabs, CoverMode cover, const Vecto
 
 }  // namespace
 
+// The real tiles' scene files, and whether their data is absent (then the case is reported
+// skipped, or fails under UAVRHC_REQUIRE_DATA=1: test::skip()).
+constexpr const char* kRealTiles[] = {"cities/fuerth.json", "cities/delft.json",
+                                      "cities/denhaag.json"};
+bool city_data_absent() {
+  const fs::path cities = fs::path(UAVRHC_SHARED_DATA_DIR) / "cities";
+  return !fs::exists(cities) &&
+         uavrhc::test::skip("real city data absent (" + cities.string() + ")");
+}
+
 TEST_CASE("a 45-degree slab: covered, within 1 m, and its street stays open", "[world][cover]") {
   const double kAngle = M_PI / 4;
   const Vector3d kOffset(0, 0, 0);
@@ -559,11 +569,7 @@ TEST_CASE("a lower bound on the boxes of any cover: certified, and never above a
 
 TEST_CASE("the lower bound on a real tile stays below its cover, group by group",
           "[world][cover][bound][city]") {
-  const fs::path cities = fs::path(UAVRHC_SHARED_DATA_DIR) / "cities";
-  if (!fs::exists(cities) &&
-      uavrhc::test::skip("real city data absent (" + cities.string() + ")")) {
-    return;
-  }
+  if (city_data_absent()) return;
   Scene scene = load_scene(fs::path(UAVRHC_SCENES_DIR) / "cities/fuerth.json");
   AlignedBox3d tile;
   for (const Building& b : scene.world.buildings) tile.extend(b.mesh.bounds());
@@ -665,12 +671,8 @@ static void require_planner_boxes_hold(Scene scene, const std::vector<Building>&
 }
 
 TEST_CASE("footprint covers of the real tiles hold every triangle point", "[world][cover][city]") {
-  const fs::path cities = fs::path(UAVRHC_SHARED_DATA_DIR) / "cities";
-  if (!fs::exists(cities) &&
-      uavrhc::test::skip("real city data absent (" + cities.string() + ")")) {
-    return;
-  }
-  for (const char* file : {"cities/fuerth.json", "cities/delft.json", "cities/denhaag.json"}) {
+  if (city_data_absent()) return;
+  for (const char* file : kRealTiles) {
     Scene scene = load_scene(fs::path(UAVRHC_SCENES_DIR) / file);
     int buildings = 0;
     long points = 0;
@@ -722,12 +724,8 @@ TEST_CASE("footprint covers of the real tiles hold every triangle point", "[worl
 // Apart from the case above so that CI's ASan stage can leave it out (62 s there with both).
 TEST_CASE("the planner's boxes turned to the walls hold every triangle point of the real tiles",
           "[world][cover][city][turned]") {
-  const fs::path cities = fs::path(UAVRHC_SHARED_DATA_DIR) / "cities";
-  if (!fs::exists(cities) &&
-      uavrhc::test::skip("real city data absent (" + cities.string() + ")")) {
-    return;
-  }
-  for (const char* file : {"cities/fuerth.json", "cities/delft.json", "cities/denhaag.json"}) {
+  if (city_data_absent()) return;
+  for (const char* file : kRealTiles) {
     Scene scene = load_scene(fs::path(UAVRHC_SCENES_DIR) / file);
     std::vector<Building> only_buildings;
     AlignedBox3d tile;
