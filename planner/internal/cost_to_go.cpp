@@ -131,7 +131,14 @@ void CostToGo::build_index() {
 }
 
 bool CostToGo::sees(const Eigen::Vector3d& a, const Eigen::Vector3d& b_end) const {
-  const Eigen::Vector3d lo = a.cwiseMin(b_end), hi = a.cwiseMax(b_end);
+  // Which boxes can fail the face rule: if no face holds both ends, on every local axis the
+  // ends' interval meets the box's, so the segment's local bounding box (diagonal |a - b|)
+  // meets the box, which thus comes within |a - b| of a. For an axis-aligned box this is the
+  // segment's own bounds; a turned box can fail it from beyond them (a segment past a corner,
+  // apart from the box's world bounds), and the MILP's rule for such a pair is a face too.
+  const double reach = (b_end - a).norm();
+  const Eigen::Vector3d lo = a.cwiseMin(b_end).array() - reach;
+  const Eigen::Vector3d hi = a.cwiseMax(b_end).array() + reach;
   auto cell = [&](double v, double o, int n) {
     return std::clamp(static_cast<int>(std::floor((v - o) / index_cell_)), 0, n - 1);
   };

@@ -233,6 +233,40 @@ TEST_CASE("the cost-to-go around a quarter-turned wall equals the detour", "[pla
   }
 }
 
+TEST_CASE("the cost-to-go's sight is the face rule against every box", "[planner][turned]") {
+  // CostToGo::sees looks boxes up in an x-y index; the expected value is the face rule
+  // (TurnedBox::clears) over all boxes, one by one. A segment past a turned box's corner can
+  // lie apart from the box's world bounds and still have no face that holds both ends; the
+  // MILP then needs a face too, so a graph guess accepted there gave no MIP start (Delft,
+  // walls, N = 12: "no solution" at k = 0).
+  std::mt19937 rng(23);
+  Scene s = test::open_scene({0, 0, 0}, {200, 200, 12}, {2, 2, 4}, {198, 198, 4});
+  const std::vector<TurnedBox> list =
+      random_field(rng, {{10, 70}, {10, 170}, {10, 170}, {6, 20}, {3, 12}, 3.0, 3.0, 40}, s);
+  const CostToGo graph(s, list);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int blocked = 0, clear = 0, past_bounds = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Vector3d a(200 * u01(rng), 200 * u01(rng), 4);
+    const double angle = 2 * M_PI * u01(rng), length = 1 + 14 * u01(rng);
+    const Vector3d b = a + length * Vector3d(std::cos(angle), std::sin(angle), 0);
+    bool expected = true;
+    for (const TurnedBox& box : list) {
+      if (box.clears(a, b, 1e-6)) continue;
+      expected = false;
+      const AlignedBox3d seg(a.cwiseMin(b), a.cwiseMax(b));
+      past_bounds += !box.bounds().intersects(seg);
+    }
+    CAPTURE(trial, a.transpose(), b.transpose());
+    REQUIRE(graph.sees(a, b) == expected);
+    (expected ? clear : blocked) += 1;
+  }
+  // Not vacuous: both verdicts, and the corner case itself.
+  CHECK(clear > 2000);
+  CHECK(blocked > 2000);
+  CHECK(past_bounds > 20);
+}
+
 TEST_CASE("turned boxes: flights with the cost-to-go are never infeasible in flight",
           "[planner][turned][rest]") {
   // Fields of turned boxes between start and goal, flown from full speed with short horizons:
