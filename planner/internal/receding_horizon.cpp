@@ -91,8 +91,11 @@ std::vector<std::string> cbc_arguments(const PlannerLevers& lv, bool optimised, 
   if (!optimised) return args;
   if (lv.light_cuts) {
     // Measured: CBC's 20-100 root cut passes cost more than the nodes they save here;
-    // probing is the one generator that pays (without it 10-100x the nodes).
-    args = {"-cuts", "off", "-probing", "on", "-passC", "1", "-passT", "1"};
+    // probing is the one generator that pays (without it 10-100x the nodes). Strong branching
+    // on 2 candidates, trusting pseudo-costs after one: 31 % less CBC time over 68 street
+    // models of 60-230 binaries (Delft, N = 8 and 12) than CBC's 5 and 10 (none: 5x nodes).
+    args = {"-cuts",  "off", "-probing", "on", "-passC", "1",
+            "-passT", "1",   "-strong",  "2",  "-trust", "1"};
   }
   if (with_start && lv.no_heuristics_with_start) {
     // With the shifted plan as incumbent the root heuristics only cost time.
