@@ -485,13 +485,20 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
       }
       previous = plan;
       previous_k = k;
-    } else if (solved.record.status == SolveStatus::kInfeasible) {
-      run.solves.push_back(solved.record);
-      events.add("infeasible (N = " + std::to_string(horizon) + "): no plan avoids the obstacles",
-                 k);
-      break;
     } else {
+      // No plan: out of time, or infeasible. The previous plan, verified and ending at rest
+      // where it sees its node, is flown on while it lasts. With it the shifted plan is a point
+      // of this problem (recursive feasibility), so "infeasible" here means a geometric case
+      // that argument misses or a wrong verdict (measured once in 60 Delft flights with turned
+      // boxes after time-limited solves, not reproduced); without it, the start is walled in.
       const int index = k - previous_k;
+      const bool infeasible = solved.record.status == SolveStatus::kInfeasible;
+      if (infeasible && (!previous || index >= previous->horizon())) {
+        run.solves.push_back(solved.record);
+        events.add("infeasible (N = " + std::to_string(horizon) + "): no plan avoids the obstacles",
+                   k);
+        break;
+      }
       if (!previous || index >= previous->horizon()) {
         run.solves.push_back(solved.record);
         events.add(to_string(solved.record.status) + " (N = " + std::to_string(horizon) +

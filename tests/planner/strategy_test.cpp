@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <map>
 
+#include "planner/internal/default_solver.h"
+#include "planner/milp_solver.h"
 #include "planner/planner.h"
 #include "test_support.h"
 
@@ -20,6 +22,45 @@ std::pair<Scene, ObstacleSet> blocked_scene() {
       test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(15, 15, -1), Eigen::Vector3d(30, 35, 21)),
                    Eigen::AlignedBox3d(Eigen::Vector3d(35, 30, -1), Eigen::Vector3d(50, 45, 12))});
   return {s, o};
+}
+
+// CBC itself, except that the MILP solves numbered in `fail` (1, 2, ... over the calls with
+// integers) come back "infeasible": a wrong verdict, as CBC 2.10.8 has been measured to give
+// with a MIP start, or an in-flight problem the recursive-feasibility argument misses.
+class WrongVerdict : public MilpSolver {
+ public:
+  WrongVerdict(std::unique_ptr<MilpSolver> real, std::vector<int> fail)
+      : real_(std::move(real)), fail_(std::move(fail)) {}
+  MilpSolution solve(const MilpModel& model, const SolveOptions& options) override {
+    if (model.num_integer() > 0 && std::count(fail_.begin(), fail_.end(), ++milp_calls_) > 0) {
+      MilpSolution s;
+      s.status = SolveStatus::kInfeasible;
+      return s;
+    }
+    return real_->solve(model, options);
+  }
+  std::string describe() const override { return "wrong verdicts over " + real_->describe(); }
+
+ private:
+  std::unique_ptr<MilpSolver> real_;
+  std::vector<int> fail_;
+  int milp_calls_ = 0;
+};
+
+// Runs `fixed` N with the thread's solver wrapped in WrongVerdict, restoring it after.
+RunResult run_with_wrong_verdicts(const Scene& s, const ObstacleSet& o, int n,
+                                  std::vector<int> fail) {
+  auto wrapped = std::make_unique<WrongVerdict>(make_cbc_solver(), std::move(fail));
+  auto real = internal::replace_thread_default_solver(std::move(wrapped));
+  RunResult r;
+  try {
+    r = run(s, o, "fixed", n);
+  } catch (...) {
+    internal::replace_thread_default_solver(std::move(real));
+    throw;
+  }
+  internal::replace_thread_default_solver(std::move(real));
+  return r;
 }
 
 }  // namespace
@@ -153,4 +194,26 @@ TEST_CASE("export writes every P(k, N) as LP and MPS", "[planner][strategy][expo
     CHECK(std::filesystem::exists(dir / (stem + ".lp")));
     CHECK(std::filesystem::exists(dir / (stem + ".mps")));
   }
+}
+
+TEST_CASE("an in-flight infeasible verdict flies the previous plan; at k = 0 it ends the run",
+          "[planner][strategy][rest]") {
+  auto [s, o] = blocked_scene();
+  const RunResult clean = run(s, o, "fixed", 5);
+  REQUIRE(clean.reached);
+  // The 3rd and 4th MILP solves (a solve with a start that says infeasible is repeated cold)
+  // say infeasible: the plan before is flown on, and the flight still reaches.
+  const RunResult r = run_with_wrong_verdicts(s, o, 5, {3, 4, 5});
+  CHECK(r.reached);
+  int fell_back = 0;
+  for (const SolveRecord& rec : r.solves) {
+    fell_back += rec.status == SolveStatus::kInfeasible && rec.fallback;
+  }
+  CHECK(fell_back >= 1);
+  CHECK_THAT(r.reason, Catch::Contains("infeasible: fell back to the previous plan"));
+  test::check_invariants(s, o, r);
+  // At k = 0 there is no plan to fly: the run ends, reported as infeasible.
+  const RunResult first = run_with_wrong_verdicts(s, o, 5, {1, 2});
+  CHECK_FALSE(first.reached);
+  CHECK_THAT(first.reason, Catch::Contains("infeasible (N = 5)") && Catch::Contains("(k = 0)"));
 }
