@@ -37,6 +37,13 @@ constexpr const char* kAxis = "xyz";
 // Plans are only feasible to the LP tolerance, so a state can sit a hair past a reachable
 // extreme (braking exactly onto a face): geometric tests give that much slack.
 constexpr double kGeomTol = 1e-6;
+// How far a flown point may lie on the wrong side of the face that clears it: a plan is
+// accepted with its chords clear to a millimetre (first_crossing: a rounded binary moves a
+// big-M row by M times CBC's integrality tolerance), so the next problem's start, which no
+// variable can move, counts a face it holds to a millimetre as held. Measured: a Delft flight
+// among turned boxes stood 1e-5..1e-3 m past the face it had flown by, no face held both it
+// and the next step's reach, and the problem was "infeasible" at once.
+constexpr double kFlownTol = 1e-3;
 
 std::string idx(const char* prefix, char axis, int i) {
   return std::string(prefix) + axis + "_" + std::to_string(i);
@@ -70,7 +77,7 @@ double face_margin(const Eigen::Vector3d& p, const TurnedBox& box, int f) {
 std::size_t roomiest_face(const std::vector<int>& faces, const TurnedBox& box,
                           const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   std::size_t chosen = faces.size();
-  double room = -1e-6;
+  double room = -kFlownTol;
   for (std::size_t q = 0; q < faces.size(); ++q) {
     const double m = std::min(face_margin(a, box, faces[q]), face_margin(b, box, faces[q]));
     if (m >= room) {
@@ -495,8 +502,10 @@ void HorizonProblem::add_avoidance(const Shape& shape, const PairSet* only) {
       // Below the ground floor: every position of the problem clears it by its top face.
       if (box.local().max().z() <= floor_z + kGeomTol) continue;
       for (int f = 0; f < 6; ++f) {
-        const bool usable =
-            face_usable(here, box, f) && (!segments_ || face_usable(before, box, f));
+        // Step 1 starts at the current position (the region `before` is that point).
+        const bool from =
+            i == 1 ? face_holds(current.position, box, f, kFlownTol) : face_usable(before, box, f);
+        const bool usable = face_usable(here, box, f) && (!segments_ || from);
         if (usable || !remove_faces) bs.faces.push_back(f);
       }
       if (optimised && bs.faces.empty()) {
@@ -542,7 +551,7 @@ void HorizonProblem::add_avoidance(const Shape& shape, const PairSet* only) {
           const double over = overshoot(region, box, f);
           if (optimised && over <= 0.0) continue;  // every reachable point satisfies the face
           if (tight_m) big_m = over + kBigMSlack;
-          if (step == 0 && optimised && face_holds(current.position, box, f, kGeomTol)) continue;
+          if (step == 0 && optimised && face_holds(current.position, box, f, kFlownTol)) continue;
           add_face_row(row, box, f, step, b, big_m);
         }
       }
@@ -760,8 +769,11 @@ std::vector<std::pair<int, int>> HorizonProblem::violated(const HorizonPlan& pla
     const Eigen::Vector3d& before = plan.states[static_cast<std::size_t>(bs.step) - 1].position;
     // By a face, not by step_clear()'s world axes: a deferred pair's region meets the box, and
     // the next problem (the shifted plan) may hold the pair, which only a face can satisfy.
+    // Step 1 starts at the current position, held to kFlownTol as in add_avoidance.
+    const double before_tol = bs.step == 1 ? kFlownTol : kTol;
     const bool clear = std::any_of(bs.faces.begin(), bs.faces.end(), [&](int f) {
-      return face_holds(here, box, f, kTol) && (!segments_ || face_holds(before, box, f, kTol));
+      return face_holds(here, box, f, kTol) &&
+             (!segments_ || face_holds(before, box, f, before_tol));
     });
     if (!clear) out.emplace_back(bs.box, bs.step);
   }
@@ -780,8 +792,7 @@ std::vector<std::pair<int, int>> HorizonProblem::violated(const HorizonPlan& pla
 }
 
 std::optional<std::pair<int, int>> HorizonProblem::first_crossing(const HorizonPlan& plan) const {
-  // A millimetre: a rounded binary moves a big-M row by M times CBC's integrality tolerance.
-  constexpr double kTol = 1e-3;
+  constexpr double kTol = kFlownTol;
   for (int i = 1; i < static_cast<int>(plan.states.size()); ++i) {
     const Eigen::Vector3d& here = plan.states[static_cast<std::size_t>(i)].position;
     const Eigen::Vector3d& before = plan.states[static_cast<std::size_t>(i) - 1].position;

@@ -266,3 +266,33 @@ TEST_CASE("the ground floor drops the low boxes' binaries and keeps the optimum"
   CHECK(b.objective == Approx(a.objective).margin(1e-6));
   for (const State& x : over.plan(b.values).states) CHECK(x.position.z() >= floor - 1e-6);
 }
+
+TEST_CASE("a start a millimetre past the face it flew by still uses that face",
+          "[planner][horizon][rest]") {
+  // A plan is accepted with its chords clear to a millimetre (a rounded binary moves a big-M
+  // row), so the vehicle can stand 0.5 mm past the face that cleared it. Here it stands just
+  // past x = 10, beside the box's corner (y = 12 above its y <= 10), and moves on in -x, -y:
+  // every point it can reach at step 1 has x < 10 and y in [4.5, 9.5], so x <= 10 is the only
+  // face both ends can hold. With the start held to 1e-6 no face was left ("infeasible" at
+  // once); the chord it flies is clear all the same (it leaves x = 10 at y = 12).
+  Scene s = test::open_scene({-40, -40, 0}, {40, 40, 20}, {10.0005, 12, 5}, {-30, -30, 5});
+  s.mission.start.velocity = {-10, -5, 0};
+  s.planner.terminal_rest = false;  // N = 1 cannot brake from v_max: the face alone is tested
+  const ObstacleSet o =
+      test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(10, 0, -1), Eigen::Vector3d(20, 10, 30))});
+  for (int n : {1, 3}) {
+    CAPTURE(n);
+    const HorizonProblem p(s, o, s.mission.start, n);
+    REQUIRE_FALSE(p.trivially_infeasible());
+    const MilpSolution r = solve_with_cbc(p.model(), CbcOptions{});
+    REQUIRE(r.status == SolveStatus::kOptimal);
+    const HorizonPlan plan = p.plan(r.values);
+    // Independent of the model: the flown chords sampled against the box's interior.
+    const Eigen::AlignedBox3d inside(Eigen::Vector3d(10 + 1e-3, 1e-3, -1),
+                                     Eigen::Vector3d(20 - 1e-3, 10 - 1e-3, 30));
+    for (std::size_t i = 1; i < plan.states.size(); ++i) {
+      const Eigen::Vector3d a = plan.states[i - 1].position, b = plan.states[i].position;
+      for (int q = 0; q <= 200; ++q) CHECK_FALSE(inside.contains(a + (q / 200.0) * (b - a)));
+    }
+  }
+}
