@@ -115,6 +115,7 @@ void CostToGo::build_index() {
   ix_ = std::max(1, static_cast<int>(std::ceil(size.x() / index_cell_)));
   iy_ = std::max(1, static_cast<int>(std::ceil(size.y() / index_cell_)));
   index_.assign(static_cast<std::size_t>(ix_) * iy_, {});
+  turned_index_.assign(index_.size(), {});
   auto cell = [&](double v, double lo, int n) {
     return std::clamp(static_cast<int>(std::floor((v - lo) / index_cell_)), 0, n - 1);
   };
@@ -125,33 +126,41 @@ void CostToGo::build_index() {
     const int j0 = cell(box.min().y(), origin_.y(), iy_),
               j1 = cell(box.max().y(), origin_.y(), iy_);
     for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i)
-        index_[static_cast<std::size_t>(j) * ix_ + i].push_back(static_cast<int>(b));
+      for (int i = i0; i <= i1; ++i) {
+        const std::size_t c = static_cast<std::size_t>(j) * ix_ + i;
+        index_[c].push_back(static_cast<int>(b));
+        if (!boxes_[b].axis_aligned()) turned_index_[c].push_back(static_cast<int>(b));
+      }
   }
 }
 
 bool CostToGo::sees(const Eigen::Vector3d& a, const Eigen::Vector3d& b_end) const {
   // Which boxes can fail the face rule: if no face holds both ends, on every local axis the
-  // ends' interval meets the box's, so the segment's local bounding box (diagonal |a - b|)
-  // meets the box, which thus comes within |a - b| of a. For an axis-aligned box this is the
-  // segment's own bounds; a turned box can fail it from beyond them (a segment past a corner,
-  // apart from the box's world bounds), and the MILP's rule for such a pair is a face too.
-  const double reach = (b_end - a).norm();
-  const Eigen::Vector3d lo = a.cwiseMin(b_end).array() - reach;
-  const Eigen::Vector3d hi = a.cwiseMax(b_end).array() + reach;
+  // ends' interval meets the box's, so the segment's bounding box in the box's frame meets the
+  // box. That box has the segment as its diagonal, so it lies in the ball on that diameter.
+  // For an axis-aligned box it is the segment's own bounds; a turned box can fail the rule
+  // from beyond them (a segment past a corner, apart from the box's world bounds), and the
+  // MILP's rule for such a pair is a face too: turned boxes are looked up over the ball.
   auto cell = [&](double v, double o, int n) {
     return std::clamp(static_cast<int>(std::floor((v - o) / index_cell_)), 0, n - 1);
   };
-  const int i0 = cell(lo.x(), origin_.x(), ix_), i1 = cell(hi.x(), origin_.x(), ix_);
-  const int j0 = cell(lo.y(), origin_.y(), iy_), j1 = cell(hi.y(), origin_.y(), iy_);
-  for (int j = j0; j <= j1; ++j) {
-    for (int i = i0; i <= i1; ++i) {
-      for (int b : index_[static_cast<std::size_t>(j) * ix_ + i]) {
-        if (!boxes_[static_cast<std::size_t>(b)].clears(a, b_end, kTol)) return false;
+  auto blocked = [&](const std::vector<std::vector<int>>& index, const Eigen::Vector3d& lo,
+                     const Eigen::Vector3d& hi) {
+    const int i0 = cell(lo.x(), origin_.x(), ix_), i1 = cell(hi.x(), origin_.x(), ix_);
+    const int j0 = cell(lo.y(), origin_.y(), iy_), j1 = cell(hi.y(), origin_.y(), iy_);
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        for (int b : index[static_cast<std::size_t>(j) * ix_ + i]) {
+          if (!boxes_[static_cast<std::size_t>(b)].clears(a, b_end, kTol)) return true;
+        }
       }
     }
-  }
-  return true;
+    return false;
+  };
+  if (blocked(index_, a.cwiseMin(b_end), a.cwiseMax(b_end))) return false;
+  const Eigen::Vector3d mid = 0.5 * (a + b_end);
+  const double radius = 0.5 * (b_end - a).norm() + kTol;
+  return !blocked(turned_index_, mid.array() - radius, mid.array() + radius);
 }
 
 void CostToGo::rasterise() {

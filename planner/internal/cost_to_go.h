@@ -131,6 +131,8 @@ class CostToGo {
   double index_cell_ = 20.0;
   int ix_ = 0, iy_ = 0;
   std::vector<std::vector<int>> index_;
+  // The turned boxes again, alone: sees() looks them up over a wider region.
+  std::vector<std::vector<int>> turned_index_;
   std::vector<Node> waypoints_;
   // Waypoints bucketed over x-y like the box index.
   std::vector<std::vector<int>> waypoint_index_;
