@@ -139,7 +139,7 @@ class AdaptiveHorizon final : public Strategy {
 
 const CostToGo& Strategy::Flight::cost_to_go() {
   if (!graph) {
-    graph.emplace(scene, avoidance_boxes(scene, obstacles, options.levers));
+    graph.emplace(scene, boxes);
     result.graph_built = true;
     result.graph_build_s = graph->stats().build_s;
     result.graph_nodes = graph->stats().reached_points;
@@ -191,10 +191,12 @@ std::optional<FullPlan> Strategy::Flight::optimum(bool graph_fallback) {
 RunResult Strategy::run(const Scene& scene, const ObstacleSet& obstacles,
                         const RunOptions& options) const {
   validate_query(scene, obstacles);
-  Flight f{scene, obstacles, options, SolveContext{}, RunResult{}, std::nullopt, false};
+  Flight f{scene, obstacles, options, SolveContext{}, RunResult{}, std::nullopt, false, {}};
   f.context.verbose = options.verbose;
   f.context.export_model_dir = options.export_model_dir;
   f.context.levers = options.levers;
+  f.boxes = avoidance_boxes(scene, obstacles, options.levers);
+  f.context.boxes = &f.boxes;
   RunResult& r = f.result;
   r.strategy = name();
   r.m_min = minimum_steps(scene);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include "planner/internal/adaptive.h"
 #include "planner/internal/cost_to_go.h"
@@ -19,6 +20,8 @@ struct Strategy::Flight {
   RunResult result;
   std::optional<CostToGo> graph;
   bool grounded = false;  ///< no M*: the vehicle never took off (the reason says why)
+  /// avoidance_boxes() of the query, made once (context.boxes points here).
+  std::vector<TurnedBox> boxes;
 
   /// The cost-to-go, built on first use (its build statistics go into the result).
   const CostToGo& cost_to_go();

@@ -321,7 +321,13 @@ bool terminal_rest(const Scene& scene) {
 HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
                                const State& current, int horizon, const PlannerLevers& levers,
                                const PairSet* only, const TerminalTarget* target)
-    : horizon_(horizon), current_(current), target_(target) {
+    : HorizonProblem(scene, avoidance_boxes(scene, obstacles, levers), current, horizon, levers,
+                     only, target) {}
+
+HorizonProblem::HorizonProblem(const Scene& scene, std::vector<TurnedBox> boxes,
+                               const State& current, int horizon, const PlannerLevers& levers,
+                               const PairSet* only, const TerminalTarget* target)
+    : horizon_(horizon), current_(current), boxes_(std::move(boxes)), target_(target) {
   if (horizon < 1) {
     throw Error("horizon problem: expected a horizon N >= 1, got " + std::to_string(horizon));
   }
@@ -334,7 +340,6 @@ HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
   shape.tight_m = optimised && levers.tight_big_m;
   segments_ = ps.avoidance == Avoidance::kSegments;
   split_ = optimised && levers.split_variables;
-  boxes_ = avoidance_boxes(scene, obstacles, levers);
   shape.floor_z = target != nullptr ? target->floor_z : -std::numeric_limits<double>::infinity();
   shape.reach = floored_reach(scene, current, horizon, shape.floor_z);
 

@@ -111,6 +111,11 @@ class HorizonProblem {
   HorizonProblem(const Scene& scene, const ObstacleSet& obstacles, const State& current,
                  int horizon, const PlannerLevers& levers = {}, const PairSet* only = nullptr,
                  const TerminalTarget* target = nullptr);
+  /// The same with `boxes` = avoidance_boxes(scene, obstacles, levers), made once by the
+  /// caller for many problems.
+  HorizonProblem(const Scene& scene, std::vector<TurnedBox> boxes, const State& current,
+                 int horizon, const PlannerLevers& levers = {}, const PairSet* only = nullptr,
+                 const TerminalTarget* target = nullptr);
   HorizonProblem(const HorizonProblem&) = delete;
   HorizonProblem& operator=(const HorizonProblem&) = delete;
   HorizonProblem(HorizonProblem&&) = default;

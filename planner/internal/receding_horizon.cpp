@@ -186,8 +186,10 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
   const int n = r.horizon;
   const double margin = ps.generation_margin_m.value_or(scene.mission.vehicle.v_max * ps.dt);
   const double time_limit_s = context.time_limit_s.value_or(ps.time_limit_s);
-  const std::vector<TurnedBox> boxes =
-      generate ? avoidance_boxes(scene, obstacles, context.levers) : std::vector<TurnedBox>{};
+  // The run's boxes, or this problem's own (they are the same: avoidance_boxes).
+  std::vector<TurnedBox> own;
+  if (context.boxes == nullptr) own = avoidance_boxes(scene, obstacles, context.levers);
+  const std::vector<TurnedBox>& boxes = context.boxes != nullptr ? *context.boxes : own;
   // Step N + 1 is the terminal tie's visibility of a box.
   PairSet active(static_cast<int>(boxes.size()), n + 1);
   for (const std::vector<Eigen::Vector3d>& guess : guesses) {
@@ -227,7 +229,7 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
       scene.planner.formulation == Formulation::kOptimised && context.levers.mip_start;
   int start_rounds = 0;
   while (true) {
-    const HorizonProblem problem(scene, obstacles, current, n, context.levers,
+    const HorizonProblem problem(scene, boxes, current, n, context.levers,
                                  generate ? &active : nullptr, target);
     ++r.rounds;
     describe(r, problem);

@@ -23,6 +23,9 @@ struct SolveContext {
   std::optional<double> time_limit_s;
   /// The scene's cost-to-go (built once per run) when planner.terminal_cost is cost_to_go.
   const CostToGo* cost_to_go = nullptr;
+  /// The obstacles' avoidance_boxes(), made once per run; null: made per problem. Measured:
+  /// 74 ms for Den Haag's 22,035 `footprint` boxes, made twice or more per solve before.
+  const std::vector<TurnedBox>* boxes = nullptr;
   /// MIP starts completed by an LP before CBC (complete_start); false: the binaries are handed
   /// to CBC, which completes them itself. The receding-horizon loop completes them under time
   /// pressure and for the graph's guess only.
