@@ -490,9 +490,9 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
     } else {
       // No plan: out of time, or infeasible. The previous plan, verified and ending at rest
       // where it sees its node, is flown on while it lasts. With it the shifted plan is a point
-      // of this problem (recursive feasibility), so "infeasible" here means a geometric case
-      // that argument misses or a wrong verdict (measured once in 60 Delft flights with turned
-      // boxes after time-limited solves, not reproduced); without it, the start is walled in.
+      // of this problem (recursive feasibility), so "infeasible" here means a case that argument
+      // misses or a wrong verdict (measured: twice in 60 Delft flights among turned boxes, until
+      // the start held its face to a millimetre, kFlownTol); without it, the start is walled in.
       const int index = k - previous_k;
       const bool infeasible = solved.record.status == SolveStatus::kInfeasible;
       if (infeasible && (!previous || index >= previous->horizon())) {
