@@ -11,6 +11,7 @@
 #include <iostream>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "planner/planner.h"
@@ -626,6 +627,18 @@ void for_each_triangle_point(const TriangleMesh& mesh, int sub, F&& f) {
   }
 }
 
+// The scene's buildings without its terrain entries, and their meshes' overall bounds.
+std::pair<std::vector<Building>, AlignedBox3d> buildings_and_bounds(const Scene& scene) {
+  std::vector<Building> only_buildings;
+  AlignedBox3d tile;
+  for (const Building& b : scene.world.buildings) {
+    if (b.terrain) continue;
+    only_buildings.push_back(b);
+    tile.extend(b.mesh.bounds());
+  }
+  return {only_buildings, tile};
+}
+
 // The planner's boxes (touching buildings covered together) over the whole tile hold every
 // triangle point (sampled) and the solid's cross-section at 5 m.
 static void require_planner_boxes_hold(Scene scene, const std::vector<Building>& only_buildings,
@@ -704,13 +717,7 @@ TEST_CASE("footprint covers of the real tiles hold every triangle point", "[worl
     CHECK(buildings > 100);
     CHECK(points > 90000);
     // The solid's cross-section at 5 m (an independent rasteriser) lies in the boxes.
-    std::vector<Building> only_buildings;
-    AlignedBox3d tile;
-    for (const Building& b : scene.world.buildings) {
-      if (b.terrain) continue;
-      only_buildings.push_back(b);
-      tile.extend(b.mesh.bounds());
-    }
+    const auto [only_buildings, tile] = buildings_and_bounds(scene);
     const AltitudeCoverage at = measure_at_z(only_buildings, all, tile, 5.0, 0.2);
     CHECK(at.solid_m2 > 1000);
     CHECK(at.uncovered_m2 == 0.0);
@@ -727,13 +734,7 @@ TEST_CASE("the planner's boxes turned to the walls hold every triangle point of 
   if (city_data_absent()) return;
   for (const char* file : kRealTiles) {
     Scene scene = load_scene(fs::path(UAVRHC_SCENES_DIR) / file);
-    std::vector<Building> only_buildings;
-    AlignedBox3d tile;
-    for (const Building& b : scene.world.buildings) {
-      if (b.terrain) continue;
-      only_buildings.push_back(b);
-      tile.extend(b.mesh.bounds());
-    }
+    const auto [only_buildings, tile] = buildings_and_bounds(scene);
     require_planner_boxes_hold(scene, only_buildings, tile, BoxOrientation::kWalls, file);
   }
 }
