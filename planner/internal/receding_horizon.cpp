@@ -166,6 +166,33 @@ void add_pairs_near(PairSet& set, const std::vector<TurnedBox>& boxes,
   }
 }
 
+}  // namespace
+
+void add_sight_pairs_near(PairSet& set, const std::vector<TurnedBox>& boxes,
+                          const Eigen::Vector3d& from, const std::vector<Eigen::Vector3d>& nodes,
+                          double margin, int step) {
+  // By the sight rule itself, not by the links' world bounds: those hold whole blocks where a
+  // street runs diagonally to the axes (measured on Delft's footprint boxes: 445 of a
+  // problem's 487 binaries were the sight of boxes no link came near).
+  Eigen::AlignedBox3d links(from, from);  // every link lies in it
+  for (const Eigen::Vector3d& q : nodes) links.extend(q);
+  links.min().array() -= margin;
+  links.max().array() += margin;
+  for (std::size_t o = 0; o < boxes.size(); ++o) {
+    // Apart from `links` by a face of its own: the box grown by the margin clears every link.
+    if (!boxes[o].meets(links)) continue;
+    const TurnedBox grown = boxes[o].grown(margin);
+    for (const Eigen::Vector3d& q : nodes) {
+      if (!grown.clears(from, q)) {
+        set.insert(static_cast<int>(o), step);
+        break;
+      }
+    }
+  }
+}
+
+namespace {
+
 std::vector<Eigen::Vector3d> positions_of(const HorizonPlan& plan) {
   std::vector<Eigen::Vector3d> out;
   for (const State& s : plan.states) out.push_back(s.position);
@@ -197,15 +224,9 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
       add_pairs_near(active, boxes, guess, margin);
   }
   if (target != nullptr) {
-    // The boxes between the first guess's end and each candidate node.
     const Eigen::Vector3d from =
         guesses.empty() || guesses.front().empty() ? current.position : guesses.front().back();
-    for (const Eigen::Vector3d& q : target->nodes) {
-      const Eigen::AlignedBox3d link(from.cwiseMin(q), from.cwiseMax(q));
-      for (std::size_t o = 0; o < boxes.size(); ++o) {
-        if (boxes[o].meets(link)) active.insert(static_cast<int>(o), n + 1);
-      }
-    }
+    add_sight_pairs_near(active, boxes, from, target->nodes, margin, n + 1);
   }
   const auto begin = std::chrono::steady_clock::now();
   auto elapsed = [&] {

@@ -42,6 +42,15 @@ std::vector<double> complete_start(const MilpModel& model,
                                    const std::vector<std::pair<std::string, double>>& start,
                                    const CbcOptions& options, MilpSolution& spent);
 
+/// Constraint generation's first sight pairs: (box, `step`) for every box that some link from
+/// `from` (the guess's end) to a node of `nodes` passes within `margin` of by the sight rule:
+/// the link's two ends outside no one face of the box grown by `margin`. A link parallel to a
+/// box's axes is so taken exactly when it passes within `margin` of the box (in the box's
+/// frame, per axis).
+void add_sight_pairs_near(PairSet& set, const std::vector<TurnedBox>& boxes,
+                          const Eigen::Vector3d& from, const std::vector<Eigen::Vector3d>& nodes,
+                          double margin, int step);
+
 /// One solved P(k, N): its record and, when the solver found one, the plan.
 struct HorizonSolve {
   SolveRecord record;

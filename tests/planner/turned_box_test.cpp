@@ -12,6 +12,8 @@
 #include "planner/internal/cbc_solver.h"
 #include "planner/internal/cost_to_go.h"
 #include "planner/internal/horizon_problem.h"
+#include "planner/internal/receding_horizon.h"
+#include "planner/internal/terminal_target.h"
 #include "test_support.h"
 #include "world/collision_check.h"
 
@@ -296,4 +298,103 @@ TEST_CASE("turned boxes: flights with the cost-to-go are never infeasible in fli
   }
   CHECK(flights == 18);
   CHECK(reached >= 15);  // walled-in goals aside, the cost-to-go reaches
+}
+
+TEST_CASE("constraint generation's first sight pairs are the boxes a link passes near",
+          "[planner][turned][generation]") {
+  // A street at 45 degrees, lined on both sides by blocks turned with it, and links along its
+  // axis from the guess's end to three nodes. Expected by sampling each link in each box's
+  // frame (independent of the face rule): a box is taken exactly when a sample lies within the
+  // margin of it. The links' world bounds, the rule before, hold most of the blocks.
+  const double yaw = M_PI / 4, margin = 1.0;
+  const Vector3d u(std::cos(yaw), std::sin(yaw), 0), w(-std::sin(yaw), std::cos(yaw), 0);
+  const Vector3d origin(20, 20, 0);
+  auto street = [&](double along, double across) {
+    return Vector3d(origin + along * u + across * w + Vector3d(0, 0, 4));
+  };
+  auto block = [&](double x0, double x1, double y0, double y1) {
+    // Local coordinates of the box's frame are world coordinates turned by -yaw.
+    const TurnedBox probe(AlignedBox3d(Vector3d::Zero(), Vector3d::Zero()), yaw);
+    const Vector3d o = probe.to_local(origin);
+    return TurnedBox(
+        AlignedBox3d(Vector3d(o.x() + x0, o.y() + y0, -1), Vector3d(o.x() + x1, o.y() + y1, 13)),
+        yaw);
+  };
+  std::vector<TurnedBox> list;
+  for (double a = 0; a < 140; a += 10) {
+    list.push_back(block(a, a + 8, 5, 11));    // the street's left side
+    list.push_back(block(a, a + 8, -11, -5));  // its right side
+  }
+  const std::size_t rows = list.size();
+  list.push_back(block(70, 74, -2, 2));       // in the street: the far link crosses it
+  list.push_back(block(40, 44, 0.5, 3));      // 0.5 m beside the links
+  list.push_back(block(100, 104, -3, -1.5));  // 1.5 m beside the far link: beyond the margin
+  const Vector3d from = street(5, 0);
+  const std::vector<Vector3d> nodes = {street(30, 0), street(60, 0), street(120, 0)};
+  PairSet set(static_cast<int>(list.size()), 9);
+  add_sight_pairs_near(set, list, from, nodes, margin, 9);
+  int taken = 0, in_bounds = 0;
+  AlignedBox3d links(from, from);
+  for (const Vector3d& q : nodes) links.extend(q);
+  for (std::size_t o = 0; o < list.size(); ++o) {
+    bool near = false;
+    for (const Vector3d& q : nodes) {
+      for (int i = 0; i <= 4000 && !near; ++i) {
+        const Vector3d local = list[o].to_local(from + (i / 4000.0) * (q - from));
+        near = (local.array() >= list[o].local().min().array() - margin - 1e-9).all() &&
+               (local.array() <= list[o].local().max().array() + margin + 1e-9).all();
+      }
+    }
+    CAPTURE(o);
+    CHECK(set.contains(static_cast<int>(o), 9) == near);
+    taken += near;
+    in_bounds += o < rows && list[o].bounds().intersects(links);
+  }
+  CHECK(taken == 2);  // the box in the street and the one 0.5 m beside it
+  CHECK(in_bounds > 10);
+}
+
+TEST_CASE("turned boxes: constraint generation keeps P(k, N)'s optimum with the terminal tie",
+          "[planner][turned][generation]") {
+  // The optimum with the generated pairs (avoidance and sight) against the full problem's,
+  // from rest and from speed, among random fields of turned boxes.
+  int cases = 0, generated_rounds = 0, fewer = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    std::mt19937 rng(300 + seed);
+    Scene s = test::open_scene({0, 0, 0}, {100, 100, 12}, {5, 5, 4}, {92, 90, 4});
+    s.planner.terminal_cost = TerminalCost::kCostToGo;
+    const std::vector<TurnedBox> list =
+        random_field(rng, {{5, 80}, {15, 60}, {15, 60}, {6, 18}, {3, 5}, 10.0, 3.0, 10}, s);
+    const ObstacleSet o = turned_set(list);
+    const std::vector<TurnedBox> boxes = avoidance_boxes(s, o, PlannerLevers{});
+    const CostToGo graph(s, boxes);
+    for (const Vector3d& velocity : {Vector3d(0, 0, 0), Vector3d(8, 6, 0)}) {
+      State current = s.mission.start;
+      current.velocity = velocity;
+      const int n = 7;
+      const auto guess = path_guess(graph, current.position, s.mission.vehicle, s.planner.dt, n);
+      const TerminalTarget target = terminal_target(graph, s, current, n, guess, std::nullopt);
+      SolveContext with;
+      with.time_limit_s = 120.0;
+      with.cost_to_go = &graph;
+      with.boxes = &boxes;
+      SolveContext without = with;
+      without.levers.constraint_generation = false;
+      std::vector<std::vector<Vector3d>> guesses;
+      if (velocity.isZero()) guesses.push_back(guess);
+      const HorizonSolve a = solve_horizon(s, o, current, 0, n, guesses, with, &target);
+      const HorizonSolve b = solve_horizon(s, o, current, 0, n, guesses, without, &target);
+      CAPTURE(seed, velocity.transpose());
+      REQUIRE(a.record.status == SolveStatus::kOptimal);
+      REQUIRE(b.record.status == SolveStatus::kOptimal);
+      CHECK(a.record.objective == Approx(b.record.objective).epsilon(1e-6));
+      CHECK(a.record.binaries <= b.record.binaries);
+      fewer += a.record.binaries < b.record.binaries;
+      generated_rounds += a.record.rounds > 1;
+      ++cases;
+    }
+  }
+  CHECK(cases == 16);
+  CHECK(fewer >= 12);            // not vacuous: pairs were left out (15 of 16 when written)
+  CHECK(generated_rounds >= 2);  // and some optima crossed a deferred pair (3 when written)
 }
