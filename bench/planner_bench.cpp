@@ -383,7 +383,8 @@ int main(int argc, char** argv) {
     } else if (a == "--configs" && i + 1 < argc) {
       args.configs = argv[++i];
     } else if (a == "--city-set" && i + 1 < argc) {
-      args.city_set = argv[++i];
+      // Given more than once, the settings add up (a later key wins), as one comma list.
+      args.city_set += (args.city_set.empty() ? "" : ",") + std::string(argv[++i]);
     } else {
       std::fprintf(
           stderr,
