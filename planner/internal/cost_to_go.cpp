@@ -355,7 +355,18 @@ void CostToGo::search(const Eigen::Vector3d& goal) {
 }
 
 std::optional<std::pair<int, double>> CostToGo::best_lattice_link(const Eigen::Vector3d& p) const {
-  std::optional<std::pair<int, double>> best;
+  // The reached points of the 4 x 4 x 4 cell block around p, least estimate first (ties in
+  // scan order), and the first that p sees: the least estimate among those it sees, with one
+  // sight test in the common case. Measured: Den Haag's `footprint` flight (22,035 boxes)
+  // spent 18 % of its time in sees(), from here, when every point cheaper than the best so far
+  // was tested in scan order.
+  struct Candidate {
+    double value;
+    int order;
+    int idx;
+  };
+  Candidate candidates[64];
+  int count = 0;
   const Eigen::Vector3d u = (p - origin_) / h_;
   const int fi = static_cast<int>(std::floor(u.x())), fj = static_cast<int>(std::floor(u.y())),
             fk = static_cast<int>(std::floor(u.z()));
@@ -365,13 +376,18 @@ std::optional<std::pair<int, double>> CostToGo::best_lattice_link(const Eigen::V
         if (i < 0 || j < 0 || k < 0 || i >= nx_ || j >= ny_ || k >= nz_) continue;
         const int idx = point_index(i, j, k);
         if (!(cost_[idx] < kUnreached)) continue;
-        const Eigen::Vector3d q = point(idx);
-        const double value = metric(p - q) + cost_[idx];
-        if (best && value >= best->second) continue;
-        if (!sees(p, q)) continue;
-        best = std::make_pair(idx, value);
+        candidates[count] = {metric(p - point(idx)) + cost_[idx], count, idx};
+        ++count;
       }
-  return best;
+  std::sort(candidates, candidates + count, [](const Candidate& a, const Candidate& b) {
+    return a.value < b.value || (a.value == b.value && a.order < b.order);
+  });
+  for (int c = 0; c < count; ++c) {
+    if (sees(p, point(candidates[c].idx))) {
+      return std::make_pair(candidates[c].idx, candidates[c].value);
+    }
+  }
+  return std::nullopt;
 }
 
 std::optional<double> CostToGo::cost_from(const Eigen::Vector3d& p) const {
