@@ -110,26 +110,29 @@ Eigen::Vector3d CostToGo::point(int index) const {
   return origin_ + h_ * Eigen::Vector3d(i, j, k);
 }
 
+int CostToGo::cell_x(double x) const {
+  return std::clamp(static_cast<int>(std::floor((x - origin_.x()) / index_cell_)), 0, ix_ - 1);
+}
+
+int CostToGo::cell_y(double y) const {
+  return std::clamp(static_cast<int>(std::floor((y - origin_.y()) / index_cell_)), 0, iy_ - 1);
+}
+
 void CostToGo::build_index() {
   const Eigen::Vector3d size = map_.sizes();
   ix_ = std::max(1, static_cast<int>(std::ceil(size.x() / index_cell_)));
   iy_ = std::max(1, static_cast<int>(std::ceil(size.y() / index_cell_)));
-  index_.assign(static_cast<std::size_t>(ix_) * iy_, {});
-  turned_index_.assign(index_.size(), {});
-  auto cell = [&](double v, double lo, int n) {
-    return std::clamp(static_cast<int>(std::floor((v - lo) / index_cell_)), 0, n - 1);
-  };
+  aligned_index_.assign(static_cast<std::size_t>(ix_) * iy_, {});
+  turned_index_.assign(aligned_index_.size(), {});
   for (std::size_t b = 0; b < boxes_.size(); ++b) {
     const Eigen::AlignedBox3d box = boxes_[b].bounds();
-    const int i0 = cell(box.min().x(), origin_.x(), ix_),
-              i1 = cell(box.max().x(), origin_.x(), ix_);
-    const int j0 = cell(box.min().y(), origin_.y(), iy_),
-              j1 = cell(box.max().y(), origin_.y(), iy_);
+    const int i0 = cell_x(box.min().x()), i1 = cell_x(box.max().x());
+    const int j0 = cell_y(box.min().y()), j1 = cell_y(box.max().y());
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
         const std::size_t c = static_cast<std::size_t>(j) * ix_ + i;
-        index_[c].push_back(static_cast<int>(b));
-        if (!boxes_[b].axis_aligned()) turned_index_[c].push_back(static_cast<int>(b));
+        (boxes_[b].axis_aligned() ? aligned_index_ : turned_index_)[c].push_back(
+            static_cast<int>(b));
       }
   }
 }
@@ -141,13 +144,10 @@ bool CostToGo::sees(const Eigen::Vector3d& a, const Eigen::Vector3d& b_end) cons
   // For an axis-aligned box it is the segment's own bounds; a turned box can fail the rule
   // from beyond them (a segment past a corner, apart from the box's world bounds), and the
   // MILP's rule for such a pair is a face too: turned boxes are looked up over the ball.
-  auto cell = [&](double v, double o, int n) {
-    return std::clamp(static_cast<int>(std::floor((v - o) / index_cell_)), 0, n - 1);
-  };
   auto blocked = [&](const std::vector<std::vector<int>>& index, const Eigen::Vector3d& lo,
                      const Eigen::Vector3d& hi) {
-    const int i0 = cell(lo.x(), origin_.x(), ix_), i1 = cell(hi.x(), origin_.x(), ix_);
-    const int j0 = cell(lo.y(), origin_.y(), iy_), j1 = cell(hi.y(), origin_.y(), iy_);
+    const int i0 = cell_x(lo.x()), i1 = cell_x(hi.x());
+    const int j0 = cell_y(lo.y()), j1 = cell_y(hi.y());
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
         for (int b : index[static_cast<std::size_t>(j) * ix_ + i]) {
@@ -157,7 +157,7 @@ bool CostToGo::sees(const Eigen::Vector3d& a, const Eigen::Vector3d& b_end) cons
     }
     return false;
   };
-  if (blocked(index_, a.cwiseMin(b_end), a.cwiseMax(b_end))) return false;
+  if (blocked(aligned_index_, a.cwiseMin(b_end), a.cwiseMax(b_end))) return false;
   const Eigen::Vector3d mid = 0.5 * (a + b_end);
   const double radius = 0.5 * (b_end - a).norm() + kTol;
   return !blocked(turned_index_, mid.array() - radius, mid.array() + radius);
@@ -362,7 +362,6 @@ std::optional<std::pair<int, double>> CostToGo::best_lattice_link(const Eigen::V
   // was tested in scan order.
   struct Candidate {
     double value;
-    int order;
     int idx;
   };
   Candidate candidates[64];
@@ -376,12 +375,10 @@ std::optional<std::pair<int, double>> CostToGo::best_lattice_link(const Eigen::V
         if (i < 0 || j < 0 || k < 0 || i >= nx_ || j >= ny_ || k >= nz_) continue;
         const int idx = point_index(i, j, k);
         if (!(cost_[idx] < kUnreached)) continue;
-        candidates[count] = {metric(p - point(idx)) + cost_[idx], count, idx};
-        ++count;
+        candidates[count++] = {metric(p - point(idx)) + cost_[idx], idx};
       }
-  std::sort(candidates, candidates + count, [](const Candidate& a, const Candidate& b) {
-    return a.value < b.value || (a.value == b.value && a.order < b.order);
-  });
+  std::stable_sort(candidates, candidates + count,
+                   [](const Candidate& a, const Candidate& b) { return a.value < b.value; });
   for (int c = 0; c < count; ++c) {
     if (sees(p, point(candidates[c].idx))) {
       return std::make_pair(candidates[c].idx, candidates[c].value);
@@ -487,27 +484,23 @@ void CostToGo::add_waypoints(const Scene& scene) {
   waypoint_index_.assign(static_cast<std::size_t>(ix_) * iy_, {});
   for (std::size_t w = 0; w < waypoints_.size(); ++w) {
     const Eigen::Vector3d& q = waypoints_[w].position;
-    const int i =
-        std::clamp(static_cast<int>(std::floor((q.x() - origin_.x()) / index_cell_)), 0, ix_ - 1);
-    const int j =
-        std::clamp(static_cast<int>(std::floor((q.y() - origin_.y()) / index_cell_)), 0, iy_ - 1);
+    const int i = cell_x(q.x()), j = cell_y(q.y());
     waypoint_index_[static_cast<std::size_t>(j) * ix_ + i].push_back(static_cast<int>(w));
   }
   stats_.waypoints = static_cast<int>(waypoints_.size());
 }
 
 std::vector<int> CostToGo::boxes_meeting(const Eigen::AlignedBox3d& region) const {
-  auto cell = [&](double v, double o, int n) {
-    return std::clamp(static_cast<int>(std::floor((v - o) / index_cell_)), 0, n - 1);
-  };
-  const int i0 = cell(region.min().x(), origin_.x(), ix_);
-  const int i1 = cell(region.max().x(), origin_.x(), ix_);
-  const int j0 = cell(region.min().y(), origin_.y(), iy_);
-  const int j1 = cell(region.max().y(), origin_.y(), iy_);
+  const int i0 = cell_x(region.min().x());
+  const int i1 = cell_x(region.max().x());
+  const int j0 = cell_y(region.min().y());
+  const int j1 = cell_y(region.max().y());
   std::vector<int> seen;
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i)
-      for (int b : index_[static_cast<std::size_t>(j) * ix_ + i]) seen.push_back(b);
+      for (const auto* index : {&aligned_index_, &turned_index_}) {
+        for (int b : (*index)[static_cast<std::size_t>(j) * ix_ + i]) seen.push_back(b);
+      }
   std::sort(seen.begin(), seen.end());
   seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
   std::vector<int> out;
@@ -557,13 +550,8 @@ std::vector<CostToGo::Node> CostToGo::top_edge_nodes(const Eigen::AlignedBox3d& 
 
 std::vector<int> CostToGo::waypoints_in(const Eigen::AlignedBox3d& region) const {
   std::vector<int> out;
-  auto cell = [&](double v, double o, int n) {
-    return std::clamp(static_cast<int>(std::floor((v - o) / index_cell_)), 0, n - 1);
-  };
-  const int i0 = cell(region.min().x(), origin_.x(), ix_),
-            i1 = cell(region.max().x(), origin_.x(), ix_);
-  const int j0 = cell(region.min().y(), origin_.y(), iy_),
-            j1 = cell(region.max().y(), origin_.y(), iy_);
+  const int i0 = cell_x(region.min().x()), i1 = cell_x(region.max().x());
+  const int j0 = cell_y(region.min().y()), j1 = cell_y(region.max().y());
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i)
       for (int w : waypoint_index_[static_cast<std::size_t>(j) * ix_ + i]) {

@@ -107,6 +107,9 @@ class CostToGo {
   void rasterise();
   void rasterise_turned(const TurnedBox& box);
   void build_index();
+  // The index cell (column, row) of an x or a y, clamped to the map.
+  int cell_x(double x) const;
+  int cell_y(double y) const;
   void search(const Eigen::Vector3d& goal);
   std::optional<std::pair<int, double>> best_lattice_link(const Eigen::Vector3d& p) const;
   void add_waypoints(const Scene& scene);
@@ -127,11 +130,11 @@ class CostToGo {
   std::vector<float> cost_;  // to the goal; infinity where unreached
   std::vector<int> parent_;  // next point toward the goal; -1 at a seed or unreached
   Eigen::Vector3d goal_;
-  // Box index over x-y for sees(): cells of index_cell_ m, box ids per cell.
+  // Box indexes over x-y: cells of index_cell_ m, box ids per cell; each box is in one of
+  // them (sees() looks turned boxes up over a wider region than axis-aligned ones).
   double index_cell_ = 20.0;
   int ix_ = 0, iy_ = 0;
-  std::vector<std::vector<int>> index_;
-  // The turned boxes again, alone: sees() looks them up over a wider region.
+  std::vector<std::vector<int>> aligned_index_;
   std::vector<std::vector<int>> turned_index_;
   std::vector<Node> waypoints_;
   // Waypoints bucketed over x-y like the box index.
