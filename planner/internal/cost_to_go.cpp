@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <utility>
 
 #include "world/error.h"
@@ -269,23 +268,47 @@ void CostToGo::search(const Eigen::Vector3d& goal) {
         seeds.emplace_back(idx, metric(q - goal));
       }
   // Moves: the 26 neighbours; for the 1-norm the 6 along the axes suffice (a diagonal element
-  // free of every box has free axis edges of the same total length).
-  std::vector<std::array<int, 3>> offsets;
+  // free of every box has free axis edges of the same total length). Each move as index
+  // offsets: to the neighbour, and to the element's lowest point (blocked_ holds an element at
+  // its lowest corner), with the element's bit; the map's bounds are tested only for points
+  // on its boundary.
+  struct Move {
+    std::array<int, 3> d;
+    int to;
+    int element;
+    unsigned char bit;
+    float weight;
+  };
+  std::vector<Move> moves;
+  const int row = nx_, layer = nx_ * ny_;
   for (int dk = -1; dk <= 1; ++dk)
     for (int dj = -1; dj <= 1; ++dj)
       for (int di = -1; di <= 1; ++di) {
         const int axes = std::abs(di) + std::abs(dj) + std::abs(dk);
         if (axes == 0 || (manhattan_ && axes > 1)) continue;
-        offsets.push_back({di, dj, dk});
+        // A king move's metric: exact on the lattice for the 2-norm's directions and for
+        // inf + e l1 (a vector's king path costs |d|_inf + e |d|_1 in whole moves).
+        const double w = h_ * (chebyshev_     ? 1.0
+                               : blend_ > 0.0 ? 1.0 + blend_ * axes
+                               : manhattan_   ? axes
+                                              : std::sqrt(static_cast<double>(axes)));
+        const int type = (di != 0 ? 1 : 0) | (dj != 0 ? 2 : 0) | (dk != 0 ? 4 : 0);
+        moves.push_back({{di, dj, dk},
+                         di + dj * row + dk * layer,
+                         std::min(di, 0) + std::min(dj, 0) * row + std::min(dk, 0) * layer,
+                         static_cast<unsigned char>(1u << type),
+                         static_cast<float>(w)});
       }
   long edges = 0;
   auto neighbours = [&](int idx, auto&& visit) {
-    const int i = idx % nx_, j = (idx / nx_) % ny_, k = idx / (nx_ * ny_);
-    for (const auto& d : offsets) {
-      if (!edge_free(i, j, k, d[0], d[1], d[2])) continue;
-      const int to = point_index(i + d[0], j + d[1], k + d[2]);
-      if (blocked_[to] & 1) continue;
-      visit(to, d);
+    const int i = idx % nx_, j = (idx / nx_) % ny_, k = idx / layer;
+    const bool inner = i > 0 && j > 0 && k > 0 && i < nx_ - 1 && j < ny_ - 1 && k < nz_ - 1;
+    for (const Move& m : moves) {
+      if (!inner && !edge_free(i, j, k, m.d[0], m.d[1], m.d[2])) continue;
+      if (blocked_[static_cast<std::size_t>(idx + m.element)] & m.bit) continue;
+      const int to = idx + m.to;
+      if (blocked_[static_cast<std::size_t>(to)] & 1) continue;
+      visit(to, m.weight);
     }
   };
   if (chebyshev_ || manhattan_) {
@@ -310,7 +333,7 @@ void CostToGo::search(const Eigen::Vector3d& goal) {
       if (done[idx]) continue;
       done[idx] = 1;
       const float c = cost_[idx];
-      neighbours(idx, [&](int to, const std::array<int, 3>&) {
+      neighbours(idx, [&](int to, float) {
         ++edges;
         if (c + step < cost_[to]) {
           cost_[to] = c + step;
@@ -320,32 +343,51 @@ void CostToGo::search(const Eigen::Vector3d& goal) {
       });
     }
   } else {
+    // Dijkstra with moves of 1-3 axes and seeds off the lattice, by buckets of cost (Dial): a
+    // bucket is `width`, half the cheapest move, wide, so a node's relaxations land in later
+    // buckets, and each bucket is sorted by (cost, index) when its turn comes. That is the
+    // order a binary heap of (cost, index) pops, without its log n per entry. Den Haag's
+    // street tile with `footprint` covers (2.6 million points at 1.21 m): 1.02 -> 0.74 s,
+    // and 0.50 s with the moves as index offsets.
+    float w_min = std::numeric_limits<float>::infinity(), w_max = 0.0f;
+    for (const Move& m : moves) {
+      w_min = std::min(w_min, m.weight);
+      w_max = std::max(w_max, m.weight);
+    }
+    const double width = 0.5 * w_min;
+    double span = w_max;
+    for (const auto& seed : seeds) span = std::max(span, seed.second);
+    const std::size_t ring = static_cast<std::size_t>(std::ceil(span / width)) + 2;
     using Item = std::pair<float, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    std::vector<std::vector<Item>> buckets(ring);
+    std::size_t pending = 0;
+    auto push = [&](float c, int idx) {
+      buckets[static_cast<std::size_t>(std::floor(c / width)) % ring].emplace_back(c, idx);
+      ++pending;
+    };
     for (const auto& [idx, off] : seeds) {
       if (off < cost_[idx]) {
         cost_[idx] = static_cast<float>(off);
-        queue.emplace(cost_[idx], idx);
+        push(cost_[idx], idx);
       }
     }
-    while (!queue.empty()) {
-      const auto [c, idx] = queue.top();
-      queue.pop();
-      if (c > cost_[idx]) continue;
-      neighbours(idx, [&, c = c, idx = idx](int to, const std::array<int, 3>& d) {
-        ++edges;
-        const int squares = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];  // moves along 1-3 axes
-        // A king move's metric: exact on the lattice for the 2-norm's directions and for
-        // inf + e l1 (a vector's king path costs |d|_inf + e |d|_1 in whole moves).
-        const float w =
-            static_cast<float>(h_ * (blend_ > 0.0 ? 1.0 + blend_ * squares
-                                                  : (manhattan_ ? squares : std::sqrt(squares))));
-        if (c + w < cost_[to]) {
-          cost_[to] = c + w;
-          parent_[to] = idx;
-          queue.emplace(cost_[to], to);
-        }
-      });
+    std::vector<Item> items;
+    for (std::size_t current = 0; pending > 0; ++current) {
+      items.swap(buckets[current % ring]);
+      pending -= items.size();
+      std::sort(items.begin(), items.end());
+      for (const auto& [c, idx] : items) {
+        if (c > cost_[idx]) continue;
+        neighbours(idx, [&, c = c, idx = idx](int to, float w) {
+          ++edges;
+          if (c + w < cost_[to]) {
+            cost_[to] = c + w;
+            parent_[to] = idx;
+            push(cost_[to], to);
+          }
+        });
+      }
+      items.clear();
     }
   }
   stats_.edges = edges / 2;
@@ -387,7 +429,23 @@ std::optional<std::pair<int, double>> CostToGo::best_lattice_link(const Eigen::V
   return std::nullopt;
 }
 
+bool CostToGo::inside_box(const Eigen::Vector3d& p) const {
+  // A box that holds p in no face's outside (within kTol) holds its bounds' index cell too.
+  const std::size_t c = static_cast<std::size_t>(cell_y(p.y())) * ix_ + cell_x(p.x());
+  for (const auto* index : {&aligned_index_, &turned_index_}) {
+    for (int b : (*index)[c]) {
+      if (!boxes_[static_cast<std::size_t>(b)].clears(p, p, kTol)) return true;
+    }
+  }
+  return false;
+}
+
 std::optional<double> CostToGo::cost_from(const Eigen::Vector3d& p) const {
+  // Inside a box, p sees nothing: every segment from it fails that box's face rule. Of Den
+  // Haag's 319,916 `footprint` corner waypoints, 248,518 have no cost, 247,331 of them inside
+  // a neighbouring box (of the same building, mostly); this answers those without the sight
+  // tests of up to 64 lattice points.
+  if (inside_box(p)) return std::nullopt;
   std::optional<double> best;
   if (sees(p, goal_)) best = metric(p - goal_);
   if (const auto link = best_lattice_link(p)) {

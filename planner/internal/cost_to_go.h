@@ -114,6 +114,8 @@ class CostToGo {
   std::optional<std::pair<int, double>> best_lattice_link(const Eigen::Vector3d& p) const;
   void add_waypoints(const Scene& scene);
   std::vector<int> boxes_meeting(const Eigen::AlignedBox3d& region) const;
+  // p is in no face's outside of some box (within the sight rule's tolerance).
+  bool inside_box(const Eigen::Vector3d& p) const;
 
   std::vector<TurnedBox> boxes_;
   Eigen::AlignedBox3d map_;
