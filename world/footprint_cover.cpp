@@ -199,6 +199,33 @@ struct Grid {
   double ya(int j) const { return y0 + j * cell; }
 };
 
+// Whether p lies in the solid by the vertical ray through it: inside_solid() over the
+// triangles `subset` lists (every triangle when null; in index order either way, so a subset
+// that holds every triangle the ray hits gives the same answer).
+bool inside_along_ray(const TriangleMesh& mesh, SolidRule rule, const Vec3& p,
+                      const std::vector<std::uint32_t>* subset, std::vector<Crossing>* crossings,
+                      std::vector<Interval>* solid) {
+  crossings->clear();
+  const std::size_t count = subset != nullptr ? subset->size() : mesh.triangles.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto& t = mesh.triangles[subset != nullptr ? (*subset)[k] : k];
+    Projected pt;
+    if (!make_projected(mesh.vertices[static_cast<std::size_t>(t[0])],
+                        mesh.vertices[static_cast<std::size_t>(t[1])],
+                        mesh.vertices[static_cast<std::size_t>(t[2])], &pt)) {
+      continue;
+    }
+    double z = 0;
+    if (vertical_hit(pt, p.x(), p.y(), &z)) crossings->push_back({z, pt.sign});
+  }
+  const double base = rule == SolidRule::kUnderSurface ? mesh.bounds().min().z() : 0.0;
+  solid_intervals(crossings, rule, base, solid);
+  for (const auto& [lo, hi] : *solid) {
+    if (p.z() >= lo && p.z() <= hi) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 MeshDefects analyse_mesh(const TriangleMesh& mesh, SolidRule* rule) {
@@ -253,23 +280,8 @@ MeshDefects analyse_mesh(const TriangleMesh& mesh, SolidRule* rule) {
 
 bool inside_solid(const TriangleMesh& mesh, SolidRule rule, const Eigen::Vector3d& p) {
   std::vector<Crossing> crossings;
-  for (const auto& t : mesh.triangles) {
-    Projected pt;
-    if (!make_projected(mesh.vertices[static_cast<std::size_t>(t[0])],
-                        mesh.vertices[static_cast<std::size_t>(t[1])],
-                        mesh.vertices[static_cast<std::size_t>(t[2])], &pt)) {
-      continue;
-    }
-    double z = 0;
-    if (vertical_hit(pt, p.x(), p.y(), &z)) crossings.push_back({z, pt.sign});
-  }
   std::vector<Interval> solid;
-  const double base = rule == SolidRule::kUnderSurface ? mesh.bounds().min().z() : 0.0;
-  solid_intervals(&crossings, rule, base, &solid);
-  for (const auto& [lo, hi] : solid) {
-    if (p.z() >= lo && p.z() <= hi) return true;
-  }
-  return false;
+  return inside_along_ray(mesh, rule, p, nullptr, &crossings, &solid);
 }
 
 FootprintCover footprint_cover(const TriangleMesh& mesh, double max_error_m) {
@@ -744,14 +756,92 @@ FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, d
   }
 
   // 4. Shrink every box to the bounds of the solid inside it (the union still contains the
-  // solid: each box keeps all of its own part of it).
+  // solid: each box keeps all of its own part of it). Triangles are looked up by buckets of
+  // kBucketColumns x kBucketColumns columns (each triangle in every bucket its bounds meet), so
+  // a box or a ray visits only the triangles over it; the bounds come out the same, since a
+  // triangle that meets a box, or that a vertical ray hits, meets it in x-y too (and the
+  // ray's hits come in the same order). Measured (cover_bench, best of 3, three runs of each
+  // build interleaved): Den Haag's whole tile 1.40-1.46 -> 1.24-1.25 s, its street scene
+  // 1.46-1.67 -> 1.31-1.32 s; the boxes are byte for byte the same.
+  constexpr int kBucketColumns = 16;
+  const int bnx = (g.nx + kBucketColumns - 1) / kBucketColumns;
+  const int bny = (g.ny + kBucketColumns - 1) / kBucketColumns;
+  const auto bucket_x = [&](double x) { return g.cell_x(x) / kBucketColumns; };
+  const auto bucket_y = [&](double y) { return g.cell_y(y) / kBucketColumns; };
+  struct Buckets {
+    std::vector<std::size_t> start;  // size bnx * bny + 1
+    std::vector<std::uint32_t> ids;  // triangle indexes
+  };
+  std::vector<Buckets> buckets(meshes.size());
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const TriangleMesh& mesh = *meshes[m];
+    Buckets& bk = buckets[m];
+    const std::size_t count = static_cast<std::size_t>(bnx) * static_cast<std::size_t>(bny);
+    bk.start.assign(count + 1, 0);
+    std::vector<std::array<int, 4>> span(mesh.triangles.size(), {0, -1, 0, -1});
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      const auto& tri = mesh.triangles[t];
+      const Vec3& a = mesh.vertices[static_cast<std::size_t>(tri[0])];
+      const Vec3& b = mesh.vertices[static_cast<std::size_t>(tri[1])];
+      const Vec3& c = mesh.vertices[static_cast<std::size_t>(tri[2])];
+      // A triangle with a non-finite vertex meets no box and no ray (its comparisons fail).
+      if (!a.allFinite() || !b.allFinite() || !c.allFinite()) continue;
+      span[t] = {
+          bucket_x(std::min({a.x(), b.x(), c.x()})), bucket_x(std::max({a.x(), b.x(), c.x()})),
+          bucket_y(std::min({a.y(), b.y(), c.y()})), bucket_y(std::max({a.y(), b.y(), c.y()}))};
+      for (int j = span[t][2]; j <= span[t][3]; ++j)
+        for (int i = span[t][0]; i <= span[t][1]; ++i)
+          ++bk.start[static_cast<std::size_t>(j) * static_cast<std::size_t>(bnx) +
+                     static_cast<std::size_t>(i) + 1];
+    }
+    for (std::size_t k = 0; k < count; ++k) bk.start[k + 1] += bk.start[k];
+    bk.ids.resize(bk.start[count]);
+    std::vector<std::size_t> fill(bk.start.begin(), bk.start.end() - 1);
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      for (int j = span[t][2]; j <= span[t][3]; ++j)
+        for (int i = span[t][0]; i <= span[t][1]; ++i)
+          bk.ids[fill[static_cast<std::size_t>(j) * static_cast<std::size_t>(bnx) +
+                      static_cast<std::size_t>(i)]++] = static_cast<std::uint32_t>(t);
+    }
+  }
+  // The triangles of mesh m whose buckets meet the x-y range, each once (in index order).
+  std::vector<std::uint32_t> near;
+  std::vector<std::uint32_t> seen_stamp;
+  std::uint32_t stamp = 0;
+  const auto triangles_near = [&](std::size_t m, double x0, double x1, double y0, double y1) {
+    const Buckets& bk = buckets[m];
+    near.clear();
+    if (seen_stamp.size() < meshes[m]->triangles.size()) {
+      seen_stamp.assign(meshes[m]->triangles.size(), 0);
+      stamp = 0;
+    }
+    if (++stamp == 0) {
+      std::fill(seen_stamp.begin(), seen_stamp.end(), 0);
+      stamp = 1;
+    }
+    for (int j = bucket_y(y0); j <= bucket_y(y1); ++j)
+      for (int i = bucket_x(x0); i <= bucket_x(x1); ++i) {
+        const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(bnx) +
+                              static_cast<std::size_t>(i);
+        for (std::size_t q = bk.start[k]; q < bk.start[k + 1]; ++q) {
+          const std::uint32_t t = bk.ids[q];
+          if (seen_stamp[t] == stamp) continue;
+          seen_stamp[t] = stamp;
+          near.push_back(t);
+        }
+      }
+  };
+  std::vector<Crossing> ray;
+  std::vector<Interval> ray_solid;
   for (const Box& box : boxes) {
     Box all;  // empty: the union over the meshes of the bounds of their solid in the box
     for (std::size_t m = 0; m < meshes.size(); ++m) {
       const TriangleMesh& mesh = *meshes[m];
       const bool open = rules[m] == SolidRule::kUnderSurface;
       Box tight;
-      for (const auto& t : mesh.triangles) {
+      triangles_near(m, box.min().x(), box.max().x(), box.min().y(), box.max().y());
+      for (const std::uint32_t t_index : near) {
+        const auto& t = mesh.triangles[t_index];
         const Vec3& a = mesh.vertices[static_cast<std::size_t>(t[0])];
         const Vec3& b = mesh.vertices[static_cast<std::size_t>(t[1])];
         const Vec3& c = mesh.vertices[static_cast<std::size_t>(t[2])];
@@ -789,7 +879,10 @@ FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, d
             }
             Vec3 centre = box.center();
             centre[axis] = plane;
-            if (inside_solid(mesh, rules[m], centre)) {
+            // inside_solid() over the triangles whose buckets hold the ray.
+            triangles_near(m, centre.x(), centre.x(), centre.y(), centre.y());
+            const bool inside = inside_along_ray(mesh, rules[m], centre, &near, &ray, &ray_solid);
+            if (inside) {
               Box face = box;
               face.min()[axis] = plane;
               face.max()[axis] = plane;
