@@ -199,6 +199,76 @@ struct Grid {
   double ya(int j) const { return y0 + j * cell; }
 };
 
+// A mesh's triangles by buckets of kColumns x kColumns columns of the raster grid, each
+// triangle in every bucket its x-y bounds meet (a triangle with a non-finite vertex in none: it
+// meets no box and no ray, its comparisons fail).
+class TriangleBuckets {
+ public:
+  TriangleBuckets(const TriangleMesh& mesh, const Grid& g)
+      : g_(g),
+        nx_((g.nx + kColumns - 1) / kColumns),
+        ny_((g.ny + kColumns - 1) / kColumns),
+        stamp_of_(mesh.triangles.size(), 0) {
+    const std::size_t buckets = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+    std::vector<std::array<int, 4>> span(mesh.triangles.size(), {0, -1, 0, -1});
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      const auto& tri = mesh.triangles[t];
+      const Vec3& a = mesh.vertices[static_cast<std::size_t>(tri[0])];
+      const Vec3& b = mesh.vertices[static_cast<std::size_t>(tri[1])];
+      const Vec3& c = mesh.vertices[static_cast<std::size_t>(tri[2])];
+      if (!a.allFinite() || !b.allFinite() || !c.allFinite()) continue;
+      span[t] = {
+          bucket_x(std::min({a.x(), b.x(), c.x()})), bucket_x(std::max({a.x(), b.x(), c.x()})),
+          bucket_y(std::min({a.y(), b.y(), c.y()})), bucket_y(std::max({a.y(), b.y(), c.y()}))};
+    }
+    // Counted, then filled (flat, as ColumnLists).
+    start_.assign(buckets + 1, 0);
+    for (const auto& sp : span)
+      for (int j = sp[2]; j <= sp[3]; ++j)
+        for (int i = sp[0]; i <= sp[1]; ++i) ++start_[index(i, j) + 1];
+    for (std::size_t k = 0; k < buckets; ++k) start_[k + 1] += start_[k];
+    ids_.resize(start_[buckets]);
+    std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t t = 0; t < span.size(); ++t)
+      for (int j = span[t][2]; j <= span[t][3]; ++j)
+        for (int i = span[t][0]; i <= span[t][1]; ++i)
+          ids_[fill[index(i, j)]++] = static_cast<std::uint32_t>(t);
+  }
+
+  // The triangles whose buckets meet [x0, x1] x [y0, y1], each once, in index order within
+  // a bucket.
+  void near(double x0, double x1, double y0, double y1, std::vector<std::uint32_t>* out) {
+    out->clear();
+    if (++stamp_ == 0) {
+      std::fill(stamp_of_.begin(), stamp_of_.end(), 0);
+      stamp_ = 1;
+    }
+    for (int j = bucket_y(y0); j <= bucket_y(y1); ++j)
+      for (int i = bucket_x(x0); i <= bucket_x(x1); ++i)
+        for (std::size_t q = start_[index(i, j)]; q < start_[index(i, j) + 1]; ++q) {
+          const std::uint32_t t = ids_[q];
+          if (stamp_of_[t] == stamp_) continue;
+          stamp_of_[t] = stamp_;
+          out->push_back(t);
+        }
+  }
+
+ private:
+  static constexpr int kColumns = 16;
+  int bucket_x(double x) const { return g_.cell_x(x) / kColumns; }
+  int bucket_y(double y) const { return g_.cell_y(y) / kColumns; }
+  std::size_t index(int i, int j) const {
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
+           static_cast<std::size_t>(i);
+  }
+  Grid g_;
+  int nx_, ny_;
+  std::vector<std::size_t> start_;  // size nx_ * ny_ + 1
+  std::vector<std::uint32_t> ids_;
+  std::vector<std::uint32_t> stamp_of_;  // per triangle: the query that last took it
+  std::uint32_t stamp_ = 0;
+};
+
 // Whether p lies in the solid by the vertical ray through it: inside_solid() over the
 // triangles `subset` lists (every triangle when null; in index order either way, so a subset
 // that holds every triangle the ray hits gives the same answer).
@@ -756,81 +826,15 @@ FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, d
   }
 
   // 4. Shrink every box to the bounds of the solid inside it (the union still contains the
-  // solid: each box keeps all of its own part of it). Triangles are looked up by buckets of
-  // kBucketColumns x kBucketColumns columns (each triangle in every bucket its bounds meet), so
-  // a box or a ray visits only the triangles over it; the bounds come out the same, since a
-  // triangle that meets a box, or that a vertical ray hits, meets it in x-y too (and the
-  // ray's hits come in the same order). Measured (cover_bench, best of 3, three runs of each
-  // build interleaved): Den Haag's whole tile 1.40-1.46 -> 1.24-1.25 s, its street scene
+  // solid: each box keeps all of its own part of it). Triangles are looked up by buckets
+  // (TriangleBuckets), so a box or a ray visits only the triangles over it; the bounds come out
+  // the same, since a triangle that meets a box, or that a vertical ray hits, meets it in x-y
+  // too (and the ray's hits come in the same order). Measured (cover_bench, best of 3, three runs
+  // of each build interleaved): Den Haag's whole tile 1.40-1.46 -> 1.24-1.25 s, its street scene
   // 1.46-1.67 -> 1.31-1.32 s; the boxes are byte for byte the same.
-  constexpr int kBucketColumns = 16;
-  const int bnx = (g.nx + kBucketColumns - 1) / kBucketColumns;
-  const int bny = (g.ny + kBucketColumns - 1) / kBucketColumns;
-  const auto bucket_x = [&](double x) { return g.cell_x(x) / kBucketColumns; };
-  const auto bucket_y = [&](double y) { return g.cell_y(y) / kBucketColumns; };
-  struct Buckets {
-    std::vector<std::size_t> start;  // size bnx * bny + 1
-    std::vector<std::uint32_t> ids;  // triangle indexes
-  };
-  std::vector<Buckets> buckets(meshes.size());
-  for (std::size_t m = 0; m < meshes.size(); ++m) {
-    const TriangleMesh& mesh = *meshes[m];
-    Buckets& bk = buckets[m];
-    const std::size_t count = static_cast<std::size_t>(bnx) * static_cast<std::size_t>(bny);
-    bk.start.assign(count + 1, 0);
-    std::vector<std::array<int, 4>> span(mesh.triangles.size(), {0, -1, 0, -1});
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-      const auto& tri = mesh.triangles[t];
-      const Vec3& a = mesh.vertices[static_cast<std::size_t>(tri[0])];
-      const Vec3& b = mesh.vertices[static_cast<std::size_t>(tri[1])];
-      const Vec3& c = mesh.vertices[static_cast<std::size_t>(tri[2])];
-      // A triangle with a non-finite vertex meets no box and no ray (its comparisons fail).
-      if (!a.allFinite() || !b.allFinite() || !c.allFinite()) continue;
-      span[t] = {
-          bucket_x(std::min({a.x(), b.x(), c.x()})), bucket_x(std::max({a.x(), b.x(), c.x()})),
-          bucket_y(std::min({a.y(), b.y(), c.y()})), bucket_y(std::max({a.y(), b.y(), c.y()}))};
-      for (int j = span[t][2]; j <= span[t][3]; ++j)
-        for (int i = span[t][0]; i <= span[t][1]; ++i)
-          ++bk.start[static_cast<std::size_t>(j) * static_cast<std::size_t>(bnx) +
-                     static_cast<std::size_t>(i) + 1];
-    }
-    for (std::size_t k = 0; k < count; ++k) bk.start[k + 1] += bk.start[k];
-    bk.ids.resize(bk.start[count]);
-    std::vector<std::size_t> fill(bk.start.begin(), bk.start.end() - 1);
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-      for (int j = span[t][2]; j <= span[t][3]; ++j)
-        for (int i = span[t][0]; i <= span[t][1]; ++i)
-          bk.ids[fill[static_cast<std::size_t>(j) * static_cast<std::size_t>(bnx) +
-                      static_cast<std::size_t>(i)]++] = static_cast<std::uint32_t>(t);
-    }
-  }
-  // The triangles of mesh m whose buckets meet the x-y range, each once (in index order).
+  std::vector<TriangleBuckets> buckets;
+  for (const TriangleMesh* mesh : meshes) buckets.emplace_back(*mesh, g);
   std::vector<std::uint32_t> near;
-  std::vector<std::uint32_t> seen_stamp;
-  std::uint32_t stamp = 0;
-  const auto triangles_near = [&](std::size_t m, double x0, double x1, double y0, double y1) {
-    const Buckets& bk = buckets[m];
-    near.clear();
-    if (seen_stamp.size() < meshes[m]->triangles.size()) {
-      seen_stamp.assign(meshes[m]->triangles.size(), 0);
-      stamp = 0;
-    }
-    if (++stamp == 0) {
-      std::fill(seen_stamp.begin(), seen_stamp.end(), 0);
-      stamp = 1;
-    }
-    for (int j = bucket_y(y0); j <= bucket_y(y1); ++j)
-      for (int i = bucket_x(x0); i <= bucket_x(x1); ++i) {
-        const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(bnx) +
-                              static_cast<std::size_t>(i);
-        for (std::size_t q = bk.start[k]; q < bk.start[k + 1]; ++q) {
-          const std::uint32_t t = bk.ids[q];
-          if (seen_stamp[t] == stamp) continue;
-          seen_stamp[t] = stamp;
-          near.push_back(t);
-        }
-      }
-  };
   std::vector<Crossing> ray;
   std::vector<Interval> ray_solid;
   for (const Box& box : boxes) {
@@ -839,7 +843,7 @@ FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, d
       const TriangleMesh& mesh = *meshes[m];
       const bool open = rules[m] == SolidRule::kUnderSurface;
       Box tight;
-      triangles_near(m, box.min().x(), box.max().x(), box.min().y(), box.max().y());
+      buckets[m].near(box.min().x(), box.max().x(), box.min().y(), box.max().y(), &near);
       for (const std::uint32_t t_index : near) {
         const auto& t = mesh.triangles[t_index];
         const Vec3& a = mesh.vertices[static_cast<std::size_t>(t[0])];
@@ -880,7 +884,7 @@ FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, d
             Vec3 centre = box.center();
             centre[axis] = plane;
             // inside_solid() over the triangles whose buckets hold the ray.
-            triangles_near(m, centre.x(), centre.x(), centre.y(), centre.y());
+            buckets[m].near(centre.x(), centre.x(), centre.y(), centre.y(), &near);
             const bool inside = inside_along_ray(mesh, rules[m], centre, &near, &ray, &ray_solid);
             if (inside) {
               Box face = box;

@@ -304,8 +304,9 @@ void CostToGo::search(const Eigen::Vector3d& goal) {
     const int i = idx % nx_, j = (idx / nx_) % ny_, k = idx / layer;
     const bool inner = i > 0 && j > 0 && k > 0 && i < nx_ - 1 && j < ny_ - 1 && k < nz_ - 1;
     for (const Move& m : moves) {
-      if (!inner && !edge_free(i, j, k, m.d[0], m.d[1], m.d[2])) continue;
-      if (blocked_[static_cast<std::size_t>(idx + m.element)] & m.bit) continue;
+      if (inner ? (blocked_[static_cast<std::size_t>(idx + m.element)] & m.bit) != 0
+                : !edge_free(i, j, k, m.d[0], m.d[1], m.d[2]))
+        continue;
       const int to = idx + m.to;
       if (blocked_[static_cast<std::size_t>(to)] & 1) continue;
       visit(to, m.weight);
