@@ -9,10 +9,23 @@ outcome=$2
 shift 2
 dir=$(dirname "$outcome")
 mkdir -p "$dir"
-# Stopped from outside (snakemake killed, scancel): no outcome, so a restart runs it again.
-trap 'exit 143' TERM INT HUP
+# Stopped from outside (sweep run stopped, snakemake killed, scancel): the run is stopped too
+# (`timeout` runs it in a process group of its own, which a signal to this one misses, and a
+# trap waits for a foreground command: hence `&` and `wait`), and no outcome is written, so a
+# restart runs it again.
+child=
+stop() {
+  if [ -n "$child" ]; then
+    kill -TERM "$child" 2>/dev/null
+    wait "$child"
+  fi
+  exit 143
+}
+trap stop TERM INT HUP
 start=$(date +%s.%N)
-timeout --kill-after=10 "$timeout_s" "$@" >"$dir/log.txt" 2>&1
+timeout --kill-after=10 "$timeout_s" "$@" >"$dir/log.txt" 2>&1 &
+child=$!
+wait "$child"
 rc=$?
 end=$(date +%s.%N)
 case $rc in

@@ -29,6 +29,9 @@ class FolderLock {
   ~FolderLock();
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
+  /// The lock's descriptor (close-on-exec). A child process that keeps it open past exec
+  /// holds the lock with this one: it is released when the last of them closes it.
+  int descriptor() const { return fd_; }
 
  private:
   int fd_ = -1;

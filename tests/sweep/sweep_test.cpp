@@ -116,6 +116,71 @@ int outcomes_done(const fs::path& dir) {
   return n;
 }
 
+// Processes (not this one) whose command line mentions `dir`: Snakemake (--directory), the
+// jobs (run_one.sh's outcome path) and the runs (--out).
+int processes_mentioning(const fs::path& dir) {
+  int n = 0;
+  const std::string needle = fs::absolute(dir).string();
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (std::stol(name) == static_cast<long>(getpid())) continue;
+    std::string cmdline;
+    try {
+      cmdline = uavrhc::read_file(e.path() / "cmdline");
+    } catch (...) {
+      continue;  // gone meanwhile
+    }
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find(needle) != std::string::npos) ++n;
+  }
+  return n;
+}
+
+// `uavrhc sweep run DIR --cores 1` in a process group of its own, its output in `log`;
+// returns its pid (the group's id) once `done` runs have an outcome (at most 5 min).
+pid_t start_sweep_until(const fs::path& dir, const fs::path& log, int done) {
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    setpgid(0, 0);
+    execl("/bin/sh", "sh", "-c",
+          (std::string(UAVRHC_EXE) + " sweep run " + dir.string() + " --cores 1 --no-render > " +
+           log.string() + " 2>&1")
+              .c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  while (outcomes_done(dir) < done &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::minutes(5)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return pid;
+}
+
+// Waits (at most 2 min) until the process group `pid` and every process of the sweep in
+// `dir` are gone; true if they are.
+bool all_gone(pid_t pid, const fs::path& dir) {
+  int raw = 0;
+  waitpid(pid, &raw, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  while ((kill(-pid, 0) == 0 || processes_mentioning(dir) > 0) &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::minutes(2)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return kill(-pid, 0) != 0 && processes_mentioning(dir) == 0;
+}
+
+std::map<std::string, std::string> outcomes_of(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& id : ids_of(dir)) {
+    const fs::path f = dir / "runs" / id / "outcome.json";
+    if (fs::exists(f)) out[id] = uavrhc::read_file(f);
+  }
+  return out;
+}
+
 // Every runs row against its run's summary.json; returns the number of rows checked.
 int check_rows_against_summaries(const fs::path& dir) {
   const auto rows = query(dir / "results.sqlite",
@@ -376,41 +441,34 @@ TEST_CASE(
       0);
   REQUIRE(ids_of(dir).size() == 12);
 
-  // Start it with one core, stop it (SIGTERM, as a cluster's time limit would) midway.
-  const pid_t pid = fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    setpgid(0, 0);
-    const std::string log = (scratch() / "first.log").string();
-    execl("/bin/sh", "sh", "-c",
-          (std::string(UAVRHC_EXE) + " sweep run " + dir.string() + " --cores 1 --no-render > " +
-           log + " 2>&1")
-              .c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  while (outcomes_done(dir) < 4 &&
-         std::chrono::steady_clock::now() - t0 < std::chrono::minutes(5)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  kill(-pid, SIGTERM);
-  int raw = 0;
-  waitpid(pid, &raw, 0);
-  // Snakemake and its jobs (same process group) finish after the shell: wait until all are
-  // gone before looking at what is done.
-  const auto t1 = std::chrono::steady_clock::now();
-  while (kill(-pid, 0) == 0 && std::chrono::steady_clock::now() - t1 < std::chrono::minutes(2)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  REQUIRE(kill(-pid, 0) != 0);
-  std::map<std::string, std::string> before;
-  for (const auto& id : ids_of(dir)) {
-    const fs::path f = dir / "runs" / id / "outcome.json";
-    if (fs::exists(f)) before[id] = uavrhc::read_file(f);
-  }
-  INFO(uavrhc::read_file(scratch() / "first.log"));
-  REQUIRE(before.size() >= 4);
+  // Start it with one core, stop it (SIGTERM, as a cluster's time limit would) midway: it
+  // ends, and with it every process of the sweep, without collecting. (Snakemake 7.21 on
+  // SIGTERM can wait forever for its own lock: `sweep run` hands it SIGINT instead.)
+  const fs::path first_log = scratch() / "first.log";
+  const pid_t first = start_sweep_until(dir, first_log, 4);
+  // Meanwhile the folder is taken: a second sweep run into it is refused.
+  const Result meanwhile = uavrhc_cli("sweep run " + dir.string() + " --cores 1 --no-render");
+  CHECK(meanwhile.status == 2);
+  CHECK_THAT(meanwhile.err,
+             Catch::Contains("another uavrhc run is writing into this output folder"));
+  kill(-first, SIGTERM);
+  REQUIRE(all_gone(first, dir));
+  INFO(uavrhc::read_file(first_log));
+  CHECK_THAT(uavrhc::read_file(first_log), Catch::Contains("sweep stopped by SIGTERM"));
+  CHECK_FALSE(fs::exists(dir / "results.sqlite"));
+  const std::map<std::string, std::string> stopped = outcomes_of(dir);
+  REQUIRE(stopped.size() >= 4);
+  REQUIRE(stopped.size() < 11);
+
+  // Start it again and kill `sweep run` outright (SIGKILL: no handler runs) after one more run:
+  // Snakemake is told (SIGINT, its parent-death signal), and nothing of the sweep runs on.
+  const fs::path second_log = scratch() / "second.log";
+  const pid_t again = start_sweep_until(dir, second_log, static_cast<int>(stopped.size()) + 1);
+  kill(-again, SIGKILL);
+  REQUIRE(all_gone(again, dir));
+  const std::map<std::string, std::string> before = outcomes_of(dir);
+  INFO(uavrhc::read_file(second_log));
+  for (const auto& [id, text] : stopped) CHECK(before.at(id) == text);
   REQUIRE(before.size() < 12);
 
   const Result second = uavrhc_cli("sweep run " + dir.string() + " --cores 2 --no-render");
