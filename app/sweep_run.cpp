@@ -108,6 +108,7 @@ pid_t spawn_snakemake(std::vector<std::string>& args, int lock_fd) {
     [[maybe_unused]] const ssize_t n = ::write(report[1], &err, sizeof err);
     ::_exit(127);
   }
+  ::setpgid(pid, pid);  // here too: a stop before the child's own call still finds the group
   ::close(report[1]);
   int err = 0;
   ssize_t n;
