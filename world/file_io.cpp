@@ -56,7 +56,7 @@ FolderLock::FolderLock(const std::filesystem::path& folder) {
     fd_ = -1;
     throw Error(
         fmt::format("{}: another uavrhc run is writing into this output folder; wait for "
-                    "it or give another --out",
+                    "it or use another folder",
                     folder.string()));
   }
 }
