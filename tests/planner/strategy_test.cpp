@@ -147,13 +147,34 @@ TEST_CASE("bad input: horizon 0, zero time limit, inevitable collision, walled-i
   auto [s, o] = blocked_scene();
   REQUIRE_THROWS_WITH(run(s, o, "fixed", 0), Catch::Contains("horizon N >= 1"));
 
+  // No solve can give a plan: the vehicle, at rest, holds its position step after step until
+  // the run ends as "no progress".
   Scene zero = s;
   zero.planner.time_limit_s = 0.0;
+  zero.planner.stall_steps = 6;
   const RunResult z = run(zero, o, "fixed", 5);
   CHECK_FALSE(z.reached);
-  REQUIRE(z.solves.size() == 1);
-  CHECK(z.solves[0].status == SolveStatus::kNoSolutionTimeLimit);
-  CHECK_THAT(z.reason, Catch::Contains("no_solution_time_limit"));
+  REQUIRE(z.solves.size() == 6);
+  for (const SolveRecord& r : z.solves) {
+    CHECK(r.status == SolveStatus::kNoSolutionTimeLimit);
+    CHECK(r.fallback);
+  }
+  CHECK_THAT(z.reason, Catch::Contains("no_solution_time_limit at rest: held position (6 times, "
+                                       "k = 0..5)") &&
+                           Catch::Contains("no progress"));
+  REQUIRE(z.trajectory.samples.size() == 7);
+  for (const TrajectorySample& t : z.trajectory.samples) {
+    CHECK(t.position == s.mission.start.position);
+  }
+
+  // Moving, with no plan and none to fall back on, the run ends at once.
+  Scene moving = zero;
+  moving.mission.start.velocity = Eigen::Vector3d(1, 0, 0);
+  const RunResult m = run(moving, o, "fixed", 5);
+  CHECK_FALSE(m.reached);
+  REQUIRE(m.solves.size() == 1);
+  CHECK_THAT(m.reason, Catch::Contains("no_solution_time_limit (N = 5") &&
+                           Catch::Contains("no previous plan left to fall back on"));
 
   // Moving at v_max straight at a wall 3 m away: no input avoids it.
   Scene crash = s;
