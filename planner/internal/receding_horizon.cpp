@@ -516,36 +516,38 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
       // the start held its face to a millimetre, kFlownTol); without it, the start is walled in.
       const int index = k - previous_k;
       const bool infeasible = solved.record.status == SolveStatus::kInfeasible;
-      if (infeasible && (!previous || index >= previous->horizon())) {
+      const bool plan_left = previous && index < previous->horizon();
+      if (infeasible && !plan_left) {
         run.solves.push_back(solved.record);
         events.add("infeasible (N = " + std::to_string(horizon) + "): no plan avoids the obstacles",
                    k);
         break;
       }
-      if (!previous || index >= previous->horizon()) {
-        if (x.velocity.lpNorm<Eigen::Infinity>() > kRestSpeed) {
-          run.solves.push_back(solved.record);
-          events.add(to_string(solved.record.status) + " (N = " + std::to_string(horizon) +
-                         ", time limit " + std::to_string(ps.time_limit_s) +
-                         " s) and no previous plan left to fall back on",
-                     k);
-          break;
-        }
+      if (!plan_left && x.velocity.lpNorm<Eigen::Infinity>() > kRestSpeed) {
+        run.solves.push_back(solved.record);
+        events.add(to_string(solved.record.status) + " (N = " + std::to_string(horizon) +
+                       ", time limit " + std::to_string(ps.time_limit_s) +
+                       " s) and no previous plan left to fall back on",
+                   k);
+        break;
+      }
+      solved.record.fallback = true;
+      if (plan_left) {
+        u = previous->inputs[static_cast<std::size_t>(index)];
+        events.add(to_string(solved.record.status) + ": fell back to the previous plan", k);
+      } else {
         // At rest (the start, or the end of a plan, which ends at rest) with no plan in time:
         // staying put is safe, so the vehicle holds for a step and the next solve tries again
         // (from the graph's guess first). Measured: in 10 pairs x 6 street cities at N = 12,
         // one or two flights a run ended at k = 0 when the second round of constraint
         // generation found no plan in the time the first left it. A limit no solve meets ends
-        // the run as "no progress" after stall_steps.
-        u = -x.velocity / ps.dt;  // brakes what is left of the speed (at most kRestSpeed)
-        const double most = 0.5 * scene.mission.vehicle.a_max;  // inside every limit norm's set
+        // the run as "no progress" after stall_steps. The input brakes what is left of the
+        // speed (at most kRestSpeed), within a_max / 2: inside the inf box and every `poly`
+        // set (whose inradius is at least a_max / sqrt(3), the 4-facet cube's).
+        u = -x.velocity / ps.dt;
+        const double most = 0.5 * scene.mission.vehicle.a_max;
         if (u.norm() > most) u *= most / u.norm();
-        solved.record.fallback = true;
         events.add(to_string(solved.record.status) + " at rest: held position", k);
-      } else {
-        u = previous->inputs[static_cast<std::size_t>(index)];
-        solved.record.fallback = true;
-        events.add(to_string(solved.record.status) + ": fell back to the previous plan", k);
       }
     }
     run.solves.push_back(solved.record);
