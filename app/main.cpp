@@ -369,6 +369,7 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
       j["at_z"] = {{"z", at->z},
                    {"cell_m", at->cell_m},
                    {"solid_m2", at->solid_m2},
+                   {"enclosed_m2", at->enclosed_m2},
                    {"free_air_m2", at->free_air_m2},
                    {"blocked_m2", at->blocked_m2},
                    {"blocked_fraction", at->blocked_fraction()},
@@ -430,10 +431,11 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
       d.inconsistent_edges, set.solids_winding, set.solids_parity, set.solids_open);
   if (at) {
     std::cout << fmt::format(
-        "at z = {} m over the map ({} m raster): real solid {:.0f} m^2, free air {:.0f} m^2; "
+        "at z = {} m over the map ({} m raster): real solid {:.0f} m^2, enclosed air {:.0f} "
+        "m^2 (no vehicle outside reaches it), free air {:.0f} m^2; "
         "raw boxes block {:.0f} m^2 of free air ({:.2f} %); real solid in no box {:.1f} m^2 "
         "({:.3f} %)\n",
-        at->z, at->cell_m, at->solid_m2, at->free_air_m2, at->blocked_m2,
+        at->z, at->cell_m, at->solid_m2, at->enclosed_m2, at->free_air_m2, at->blocked_m2,
         100.0 * at->blocked_fraction(), at->uncovered_m2, 100.0 * at->uncovered_fraction());
   }
   return kExitOk;

@@ -80,7 +80,7 @@ void diagnose_tile(const uavrhc::Scene& scene, const uavrhc::ObstacleSet& set, d
       for (int i = i0; i < i1; ++i) {
         const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(at.nx) +
                               static_cast<std::size_t>(i);
-        if (at.solid[k] || owner[k] >= 0) continue;
+        if (at.solid[k] || at.enclosed[k] || owner[k] >= 0) continue;
         const Eigen::Vector3d centre(scene.world.map.min().x() + (i + 0.5) * cell,
                                      scene.world.map.min().y() + (j + 0.5) * cell, z);
         if (!ob.raw.contains(centre)) continue;

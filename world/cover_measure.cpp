@@ -62,6 +62,72 @@ void mark_under(const Vec3& a, const Vec3& b, const Vec3& c, double z, double ba
   }
 }
 
+// Enclosed air (raster_at_z): the components of non-solid cells that touch no edge of the
+// raster, kept where a building's triangle lies above every cell.
+void mark_enclosed(const std::vector<Building>& buildings, double z, const Raster& g,
+                   AltitudeRaster* out) {
+  const std::vector<std::uint8_t>& solid = out->solid;
+  const std::size_t nx = static_cast<std::size_t>(g.nx), ny = static_cast<std::size_t>(g.ny);
+  const std::size_t n = nx * ny;
+  out->enclosed.assign(n, 0);
+  // 1: reached from the edge, 2: in a component not yet decided, 3: enclosed candidate.
+  std::vector<std::uint8_t> state(n, 0);
+  std::vector<std::size_t> queue;
+  auto flood = [&](std::size_t seed, std::uint8_t mark, std::vector<std::size_t>* cells) {
+    queue.assign(1, seed);
+    state[seed] = mark;
+    while (!queue.empty()) {
+      const std::size_t k = queue.back();
+      queue.pop_back();
+      if (cells != nullptr) cells->push_back(k);
+      const std::size_t i = k % nx, j = k / nx;
+      const std::size_t next[4] = {i > 0 ? k - 1 : n, i + 1 < nx ? k + 1 : n, j > 0 ? k - nx : n,
+                                   j + 1 < ny ? k + nx : n};
+      for (std::size_t m : next) {
+        if (m < n && state[m] == 0 && solid[m] == 0) {
+          state[m] = mark;
+          queue.push_back(m);
+        }
+      }
+    }
+  };
+  for (std::size_t i = 0; i < nx; ++i) {
+    for (std::size_t k : {i, (ny - 1) * nx + i}) {
+      if (state[k] == 0 && solid[k] == 0) flood(k, 1, nullptr);
+    }
+  }
+  for (std::size_t j = 0; j < ny; ++j) {
+    for (std::size_t k : {j * nx, j * nx + nx - 1}) {
+      if (state[k] == 0 && solid[k] == 0) flood(k, 1, nullptr);
+    }
+  }
+  bool any = false;
+  for (std::size_t k = 0; k < n && !any; ++k) any = state[k] == 0 && solid[k] == 0;
+  if (!any) return;
+  // Which cells have a building's triangle above them.
+  std::vector<std::uint8_t> roofed(n, 0);
+  for (const Building& b : buildings) {
+    if (b.terrain) continue;
+    const TriangleMesh& m = b.mesh;
+    for (const auto& t : m.triangles) {
+      mark_under(m.vertices[static_cast<std::size_t>(t[0])],
+                 m.vertices[static_cast<std::size_t>(t[1])],
+                 m.vertices[static_cast<std::size_t>(t[2])], z, -INFINITY, g, &roofed);
+    }
+  }
+  std::vector<std::size_t> cells;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (state[k] != 0 || solid[k] != 0) continue;
+    cells.clear();
+    flood(k, 2, &cells);
+    const bool covered =
+        std::all_of(cells.begin(), cells.end(), [&](std::size_t c) { return roofed[c] != 0; });
+    if (covered) {
+      for (std::size_t c : cells) out->enclosed[c] = 1;
+    }
+  }
+}
+
 }  // namespace
 
 AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
@@ -86,6 +152,7 @@ AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
   out.nx = g.nx;
   out.ny = g.ny;
   out.solid.assign(n, 0);
+  out.enclosed.assign(n, 0);
   out.boxed.assign(n, 0);
   if (n == 0) return out;
   std::vector<std::uint8_t>& solid = out.solid;
@@ -194,6 +261,8 @@ AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
     }
   }
 
+  mark_enclosed(buildings, z, g, &out);
+
   std::vector<std::uint8_t>& boxed = out.boxed;
   for (const TurnedBox& turned : boxes) {
     const Eigen::AlignedBox3d& local = turned.local();
@@ -247,18 +316,21 @@ AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
   const AltitudeRaster r = raster_at_z(buildings, boxes, region, z, cell_m);
   const std::vector<std::uint8_t>& solid = r.solid;
   const std::vector<std::uint8_t>& boxed = r.boxed;
+  const std::vector<std::uint8_t>& enclosed = r.enclosed;
   const std::size_t n = solid.size();
   if (n == 0) return out;
-  std::size_t s = 0, blocked = 0, uncovered = 0;
+  std::size_t s = 0, e = 0, blocked = 0, uncovered = 0;
   for (std::size_t k = 0; k < n; ++k) {
     s += solid[k];
-    if (boxed[k] && !solid[k]) ++blocked;
+    e += enclosed[k];
+    if (boxed[k] && !solid[k] && !enclosed[k]) ++blocked;
     if (solid[k] && !boxed[k]) ++uncovered;
   }
   const double a = cell_m * cell_m;
   out.region_m2 = static_cast<double>(n) * a;
   out.solid_m2 = static_cast<double>(s) * a;
-  out.free_air_m2 = out.region_m2 - out.solid_m2;
+  out.enclosed_m2 = static_cast<double>(e) * a;
+  out.free_air_m2 = out.region_m2 - out.solid_m2 - out.enclosed_m2;
   out.blocked_m2 = static_cast<double>(blocked) * a;
   out.uncovered_m2 = static_cast<double>(uncovered) * a;
   return out;

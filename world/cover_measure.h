@@ -17,7 +17,8 @@ struct AltitudeCoverage {
   double region_m2 = 0.0;     ///< the region's area on the plane
   double solid_m2 = 0.0;      ///< real solid on the plane: buildings' cross-sections and the
                               ///< ground under the terrain surface
-  double free_air_m2 = 0.0;   ///< region minus solid
+  double enclosed_m2 = 0.0;   ///< air no vehicle outside reaches (raster_at_z): not free air
+  double free_air_m2 = 0.0;   ///< region minus solid minus enclosed air
   double blocked_m2 = 0.0;    ///< free air inside some box (box area outside every real solid)
   double uncovered_m2 = 0.0;  ///< real solid in no box
   double blocked_fraction() const { return free_air_m2 > 0 ? blocked_m2 / free_air_m2 : 0.0; }
@@ -29,11 +30,18 @@ struct AltitudeCoverage {
 struct AltitudeRaster {
   int nx = 0, ny = 0;
   double cell_m = 0.0;
-  std::vector<std::uint8_t> solid;  ///< 1: the cell's centre is real solid on the plane
-  std::vector<std::uint8_t> boxed;  ///< 1: the cell's centre is in some box
+  std::vector<std::uint8_t> solid;     ///< 1: the cell's centre is real solid on the plane
+  std::vector<std::uint8_t> enclosed;  ///< 1: the cell's centre is enclosed air (not solid)
+  std::vector<std::uint8_t> boxed;     ///< 1: the cell's centre is in some box
 };
 
-/// The rasters measure_at_z() counts (see there).
+/// The rasters measure_at_z() counts (see there). Enclosed air: a connected part of the
+/// plane's cells that are not solid (by their four neighbours) that touches no edge of the
+/// region and has a building's triangle above every one of its cells, such as a hollow
+/// building's inside under its roof. A vehicle outside reaches none of it, so it is not free
+/// air; a courtyard open to the sky in any cell is free air. A plane's approximation of
+/// reachability: air reached only through openings above or below the plane (and under a
+/// roof) counts as enclosed.
 AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
                            const std::vector<Eigen::AlignedBox3d>& boxes,
                            const Eigen::AlignedBox3d& region, double z, double cell_m);

@@ -59,6 +59,7 @@ TEST_CASE("boxes --at-z measures scene one's boxes against its buildings", "[app
   }
   CHECK(j["at_z"]["solid_m2"].get<double>() == Approx(solid).epsilon(0.005));
   CHECK(j["at_z"]["blocked_m2"].get<double>() == 0.0);
+  CHECK(j["at_z"]["enclosed_m2"].get<double>() == 0.0);  // no hollow building in scene one
   CHECK(j["at_z"]["uncovered_m2"].get<double>() == 0.0);
   CHECK(j["defects"]["solids_winding"].get<int>() == 6);
   CHECK(j["defects"]["boundary_edges"].get<int>() == 0);
@@ -67,6 +68,7 @@ TEST_CASE("boxes --at-z measures scene one's boxes against its buildings", "[app
   REQUIRE(table.status == 0);
   CHECK_THAT(table.out, Catch::Contains("buildings' bounds before clipping: min ["));
   CHECK_THAT(table.out, Catch::Contains("at z = 5 m over the map (0.1 m raster)"));
+  CHECK_THAT(table.out, Catch::Contains("enclosed air 0 m^2"));
   CHECK_THAT(table.out, Catch::Contains("mesh defects: "));
   CHECK(run_cli("boxes " + kScene + " --at-z nan").status == 2);
   CHECK(run_cli("boxes " + kScene + " --at-z high").status == 2);

@@ -759,3 +759,48 @@ TEST_CASE("the measurement rasteriser against closed forms", "[world][cover]") {
   CHECK(measure_at_z({b}, std::vector<AlignedBox3d>{}, region, 5.0, 0.05).uncovered_fraction() ==
         Approx(1.0));
 }
+
+TEST_CASE("the measurement rasteriser: a hollow building's inside is enclosed, a courtyard free",
+          "[world][cover]") {
+  // courtyard_ring(): four closed bars around a 14 x 14 m courtyard, 15 m high, turned by 30
+  // degrees. A closed roof slab over the whole ring (1 m on top) makes it a hollow building.
+  const std::vector<Piece> ring = courtyard_ring();
+  const Piece& bar = ring.front();
+  const Piece roof{AlignedBox3d(Vector3d(0, 0, 15), Vector3d(30, 30, 16)), bar.angle, bar.offset};
+  // Two roof halves with a 2 m slot between them: the inside sees the sky through the slot.
+  const Piece west{AlignedBox3d(Vector3d(0, 0, 15), Vector3d(14, 30, 16)), bar.angle, bar.offset};
+  const Piece east{AlignedBox3d(Vector3d(16, 0, 15), Vector3d(30, 30, 16)), bar.angle, bar.offset};
+  auto building = [](std::vector<Piece> pieces) {
+    Building b;
+    b.name = "ring";
+    b.mesh = union_mesh(pieces);
+    return b;
+  };
+  const AlignedBox3d region(Vector3d(60, 40, 0), Vector3d(140, 120, 20));
+  const std::vector<AlignedBox3d> none;
+  const double courtyard = 14.0 * 14.0, walls = 30.0 * 30.0 - courtyard;
+  const AltitudeCoverage open = measure_at_z({building(ring)}, none, region, 5.0, 0.05);
+  CHECK(open.solid_m2 == Approx(walls).epsilon(0.01));
+  CHECK(open.enclosed_m2 == 0.0);
+  CHECK(open.free_air_m2 == Approx(80.0 * 80.0 - walls).epsilon(0.001));
+  std::vector<Piece> hollow = ring;
+  hollow.push_back(roof);
+  const AltitudeCoverage closed = measure_at_z({building(hollow)}, none, region, 5.0, 0.05);
+  CHECK(closed.solid_m2 == Approx(walls).epsilon(0.01));
+  CHECK(closed.enclosed_m2 == Approx(courtyard).epsilon(0.01));
+  CHECK(closed.free_air_m2 == Approx(80.0 * 80.0 - walls - courtyard).epsilon(0.001));
+  // The bounding box blocks only the free air around the ring, not the enclosed inside.
+  const AlignedBox3d bbox = building(hollow).mesh.bounds();
+  const AltitudeCoverage boxed = measure_at_z({building(hollow)}, {bbox}, region, 5.0, 0.05);
+  const double bbox_area = bbox.sizes().x() * bbox.sizes().y();
+  CHECK(boxed.blocked_m2 == Approx(bbox_area - walls - courtyard).epsilon(0.01));
+  // In the roof slab (the ring stands 2 m up: the slab is at 17..18 m) all is solid, nothing
+  // enclosed; with a slot in the roof the inside is free air.
+  const AltitudeCoverage in_roof = measure_at_z({building(hollow)}, none, region, 17.5, 0.05);
+  CHECK(in_roof.solid_m2 == Approx(30.0 * 30.0).epsilon(0.01));
+  CHECK(in_roof.enclosed_m2 == 0.0);
+  std::vector<Piece> slotted = ring;
+  slotted.push_back(west);
+  slotted.push_back(east);
+  CHECK(measure_at_z({building(slotted)}, none, region, 5.0, 0.05).enclosed_m2 == 0.0);
+}
