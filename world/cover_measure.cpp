@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <numeric>
 #include <utility>
@@ -70,15 +71,16 @@ void mark_enclosed(const std::vector<Building>& buildings, double z, const Raste
   const std::size_t nx = static_cast<std::size_t>(g.nx), ny = static_cast<std::size_t>(g.ny);
   const std::size_t n = nx * ny;
   out->enclosed.assign(n, 0);
-  // 1: reached from the edge, 2: in a component not yet decided, 3: enclosed candidate.
+  // 1: reached from the edge, 2: in a component away from the edge.
   std::vector<std::uint8_t> state(n, 0);
-  std::vector<std::size_t> queue;
+  // Breadth first: the queue holds a front, not a path (a raster of 10^7-10^8 cells).
+  std::deque<std::size_t> queue;
   auto flood = [&](std::size_t seed, std::uint8_t mark, std::vector<std::size_t>* cells) {
     queue.assign(1, seed);
     state[seed] = mark;
     while (!queue.empty()) {
-      const std::size_t k = queue.back();
-      queue.pop_back();
+      const std::size_t k = queue.front();
+      queue.pop_front();
       if (cells != nullptr) cells->push_back(k);
       const std::size_t i = k % nx, j = k / nx;
       const std::size_t next[4] = {i > 0 ? k - 1 : n, i + 1 < nx ? k + 1 : n, j > 0 ? k - nx : n,
