@@ -315,9 +315,11 @@ MilpSolution solve_cbc_in_process(const MilpModel& model, const SolveOptions& op
       }
     }
   }
-  // A solve the handlers stopped can read as "infeasible" (Clp's stopped LP): it ran out of
-  // time, with the best incumbent reported on the way if CBC's result has none.
-  if (deadline.fired.load() && result.status != SolveStatus::kOptimal) {
+  // A solve the handlers stopped can read as "infeasible" (Clp's stopped LP) or as "optimal"
+  // (measured: a 4,000-item knapsack stopped at its 2 s limit came back as CBC status 0 with
+  // the MIP start, one run in four): it ran out of time, with the best incumbent reported on
+  // the way if CBC's result has none. Nothing stopped is a proof.
+  if (deadline.fired.load()) {
     if (!result.has_solution() && !best_values.empty()) {
       result.values = best_values;
       result.objective = model.objective_value(best_values);
