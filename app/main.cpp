@@ -325,6 +325,14 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
   std::optional<AltitudeCoverage> at;
   if (at_z) {
     if (!std::isfinite(*at_z)) throw Error("--at-z: expected a finite altitude in metres");
+    const Eigen::Vector3d size = scene.world.map.sizes();
+    if (raster_cells(scene.world.map, kAtZCell) > kMaxRasterCells) {
+      throw Error(fmt::format(
+          "{}: /map: {:.0f} x {:.0f} m is too large for --at-z's {} m raster ({:.3g} cells, at "
+          "most {:.3g}); measure a smaller map",
+          scene_file.string(), size.x(), size.y(), kAtZCell,
+          raster_cells(scene.world.map, kAtZCell), kMaxRasterCells));
+    }
     std::vector<TurnedBox> raw;
     for (const ObstacleBox& b : set.boxes) raw.push_back(b.raw);
     at = measure_at_z(scene.world.buildings, raw, scene.world.map, *at_z, kAtZCell);

@@ -1,5 +1,7 @@
 #include "world/cover_measure.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -8,6 +10,8 @@
 #include <numeric>
 #include <utility>
 #include <vector>
+
+#include "world/error.h"
 
 namespace uavrhc {
 namespace {
@@ -70,7 +74,6 @@ void mark_enclosed(const std::vector<Building>& buildings, double z, const Raste
   const std::vector<std::uint8_t>& solid = out->solid;
   const std::size_t nx = static_cast<std::size_t>(g.nx), ny = static_cast<std::size_t>(g.ny);
   const std::size_t n = nx * ny;
-  out->enclosed.assign(n, 0);
   // 1: reached from the edge, 2: in a component away from the edge.
   std::vector<std::uint8_t> state(n, 0);
   // Breadth first: the queue holds a front, not a path (a raster of 10^7-10^8 cells).
@@ -132,6 +135,12 @@ void mark_enclosed(const std::vector<Building>& buildings, double z, const Raste
 
 }  // namespace
 
+double raster_cells(const Eigen::AlignedBox3d& region, double cell_m) {
+  const double nx = std::floor(region.sizes().x() / cell_m);
+  const double ny = std::floor(region.sizes().y() / cell_m);
+  return std::max(0.0, nx) * std::max(0.0, ny);
+}
+
 AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
                            const std::vector<Eigen::AlignedBox3d>& boxes,
                            const Eigen::AlignedBox3d& region, double z, double cell_m) {
@@ -142,6 +151,13 @@ AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
 AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
                            const std::vector<TurnedBox>& boxes, const Eigen::AlignedBox3d& region,
                            double z, double cell_m) {
+  const double cells = raster_cells(region, cell_m);
+  if (!(cell_m > 0.0) || !std::isfinite(cells) || cells > kMaxRasterCells) {
+    throw Error(
+        fmt::format("raster_at_z: a {:.6g} m raster over {:.6g} x {:.6g} m is {:.3g} cells "
+                    "(at most {:.3g}, cell > 0)",
+                    cell_m, region.sizes().x(), region.sizes().y(), cells, kMaxRasterCells));
+  }
   AltitudeRaster out;
   out.cell_m = cell_m;
   Raster g;

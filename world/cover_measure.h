@@ -35,6 +35,12 @@ struct AltitudeRaster {
   std::vector<std::uint8_t> boxed;     ///< 1: the cell's centre is in some box
 };
 
+/// Cells a raster may have at most (raster_at_z() throws Error above it). Measured: Den
+/// Haag's whole tile at 0.1 m, 5.8 * 10^7 cells, peaks at 360 MB, so 4 * 10^8 is some 2.5 GB.
+inline constexpr double kMaxRasterCells = 4e8;
+/// Cells of the raster over `region` at `cell_m` (as raster_at_z() lays it out).
+double raster_cells(const Eigen::AlignedBox3d& region, double cell_m);
+
 /// The rasters measure_at_z() counts (see there). Enclosed air: a connected part of the
 /// plane's cells that are not solid (by their four neighbours) that touches no edge of the
 /// region and has a building's triangle above every one of its cells, such as a hollow

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -72,4 +73,19 @@ TEST_CASE("boxes --at-z measures scene one's boxes against its buildings", "[app
   CHECK_THAT(table.out, Catch::Contains("mesh defects: "));
   CHECK(run_cli("boxes " + kScene + " --at-z nan").status == 2);
   CHECK(run_cli("boxes " + kScene + " --at-z high").status == 2);
+
+  // A map the 0.1 m raster cannot hold (2,000 km square: 4 * 10^14 cells) is bad input, named,
+  // not an allocation failure (it was "internal error: std::bad_alloc", exit 1).
+  nlohmann::json huge = nlohmann::json::parse(std::ifstream(kScene));
+  huge["map"]["min"] = {-1e6, -1e6, 0};
+  huge["map"]["max"] = {1e6, 1e6, 40};
+  huge["buildings"][0]["mesh"] =
+      (fs::path(UAVRHC_SCENES_DIR) / huge["buildings"][0]["mesh"].get<std::string>()).string();
+  const fs::path huge_file = uavrhc::test::make_scratch("uavrhc_boxes_cli_huge") / "huge.json";
+  std::ofstream(huge_file) << huge.dump();
+  const CliResult big = run_cli("boxes " + huge_file.string() + " --at-z 5");
+  CHECK(big.status == 2);
+  CHECK_THAT(big.err, Catch::Contains(huge_file.string() + ": /map: ") &&
+                          Catch::Contains("too large for --at-z's 0.1 m raster"));
+  CHECK(run_cli("boxes " + huge_file.string()).status == 0);  // without --at-z it loads
 }
