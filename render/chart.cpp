@@ -74,6 +74,28 @@ std::vector<std::pair<std::size_t, std::size_t>> legend_rows(const std::vector<s
   return rows;
 }
 
+// The legend, centred under the title in as many rows as the width needs; `swatch(i, x, cy,
+// w)` draws item i's marker in [x, x + w] at height cy.
+template <typename Swatch>
+void draw_legend(Canvas& canvas, double legend_y, double row_h, double u, int width,
+                 const std::vector<std::string>& labels, Swatch swatch) {
+  const double s = 0.9 * u, sw = 9.0 * u, gap = 2.5 * u, item_gap = 10.0 * u;
+  const auto rows = legend_rows(labels, u, 0.94 * width);
+  for (std::size_t row = 0; row < rows.size(); ++row) {
+    const auto [first, last] = rows[row];
+    double total = item_gap * static_cast<double>(last - first - 1);
+    for (std::size_t i = first; i < last; ++i) total += sw + gap + text_width(labels[i], s);
+    double x = 0.5 * (width - total);
+    const double cy = legend_y + 6.0 * u + static_cast<double>(row) * row_h;
+    for (std::size_t i = first; i < last; ++i) {
+      swatch(i, x, cy, sw);
+      x += sw + gap;
+      canvas.text(labels[i], x, cy, s, grey(0.15f), HAlign::kLeft, VAlign::kMiddle);
+      x += text_width(labels[i], s) + item_gap;
+    }
+  }
+}
+
 // `legend_rows` rows of legend; the plot's bottom leaves room for `label_lines` lines of
 // category labels at `label_scale` (times u) and the x axis name below them.
 Frame chart_frame(int width, int height, bool title, bool right_axis, int legend_rows = 1,
@@ -101,6 +123,19 @@ Frame chart_frame(int width, int height, bool title, bool right_axis, int legend
   }
   return f;
 }
+
+// A white off-screen page and the canvas drawn on it (members in this order: the canvas is
+// freed first, while its context is still current).
+struct Page {
+  OffscreenContext context;
+  Canvas canvas;
+  Page(int width, int height) : context(white(width, height)), canvas(width, height) {}
+  static OffscreenContext white(int width, int height) {
+    OffscreenContext c(width, height, 4);
+    c.clear({1.0f, 1.0f, 1.0f, 1.0f});
+    return c;
+  }
+};
 
 void draw_title(Canvas& canvas, const std::string& title, const Frame& f) {
   if (title.empty()) return;
@@ -246,9 +281,8 @@ Image render_bar_line_chart(const BarLineChartData& data, int width, int height)
   const double label_h = text_height(categories.scale * u) + 1.5 * u;
   const auto& r = f.plot;
   const Rgba ink = grey(0.15f);
-  OffscreenContext context(width, height, 4);
-  context.clear({1.0f, 1.0f, 1.0f, 1.0f});
-  Canvas canvas(width, height);
+  Page page(width, height);
+  Canvas& canvas = page.canvas;
 
   // The ticks the layout chose its axis maxima from (ticks of the maximum itself can differ:
   // 0..9 by 1.5 re-ticked is 0..10 by 2, above the plot).
@@ -332,7 +366,141 @@ Image render_bar_line_chart(const BarLineChartData& data, int width, int height)
   }
   draw_title(canvas, data.title, f);
   canvas.flush({});
-  return context.read_pixels();
+  return page.context.read_pixels();
+}
+
+namespace {
+
+void check_grouped(const GroupedBarChartData& data, int width, int height) {
+  constexpr const char* kWhat = "grouped bar chart";
+  check_size(kWhat, width, height);
+  if (data.categories.empty()) {
+    throw Error(fmt::format("{}: no categories: expected at least one", kWhat));
+  }
+  if (data.series.empty()) throw Error(fmt::format("{}: no series: expected at least one", kWhat));
+  for (const BarSeries& series : data.series) {
+    if (series.values.size() != data.categories.size()) {
+      throw Error(fmt::format("{}: series \"{}\" has {} values: expected one per category ({})",
+                              kWhat, series.label, series.values.size(), data.categories.size()));
+    }
+    for (std::size_t i = 0; i < series.values.size(); ++i) {
+      const double v = series.values[i];
+      if (std::isinf(v) || v < 0.0) {
+        throw Error(
+            fmt::format("{}: series \"{}\" value {} = {}: expected a finite value >= 0 "
+                        "(NaN: none)",
+                        kWhat, series.label, i, v));
+      }
+    }
+  }
+}
+
+std::vector<std::string> series_labels(const GroupedBarChartData& data) {
+  std::vector<std::string> labels;
+  for (const BarSeries& series : data.series) labels.push_back(series.label);
+  return labels;
+}
+
+// The frame with room for the legend's rows and the wrapped category labels.
+Frame grouped_frame(const GroupedBarChartData& data, int width, int height,
+                    CategoryLabels* labels) {
+  const auto rows = legend_rows(series_labels(data), unit_scale(width, height), 0.94 * width);
+  const int legend = static_cast<int>(rows.size());
+  const bool title = !data.title.empty();
+  const Frame first = chart_frame(width, height, title, false, legend);
+  const double slot = (first.plot[2] - first.plot[0]) / data.categories.size();
+  *labels = wrap_categories(data.categories, slot, first.u);
+  return chart_frame(width, height, title, false, legend, labels->max_lines, labels->scale);
+}
+
+double grouped_max(const GroupedBarChartData& data) {
+  double most = 0.0;
+  for (const BarSeries& series : data.series) {
+    for (double v : series.values) {
+      if (!std::isnan(v)) most = std::max(most, v);
+    }
+  }
+  return most > 0.0 ? most : 1.0;
+}
+
+}  // namespace
+
+GroupedBarChartLayout grouped_bar_chart_layout(const GroupedBarChartData& data, int width,
+                                               int height) {
+  check_grouped(data, width, height);
+  CategoryLabels labels;
+  const Frame f = grouped_frame(data, width, height, &labels);
+  GroupedBarChartLayout l;
+  l.plot_rect = f.plot;
+  l.axis_max = render_detail::nice_ticks_from_zero(grouped_max(data) * 1.12, 6).values.back();
+  const auto& r = f.plot;
+  const double slot = (r[2] - r[0]) / data.categories.size();
+  const double bar = 0.8 * slot / data.series.size();
+  for (std::size_t s = 0; s < data.series.size(); ++s) {
+    l.bars.emplace_back();
+    for (std::size_t i = 0; i < data.categories.size(); ++i) {
+      const double v = data.series[s].values[i];
+      const double x0 = r[0] + i * slot + 0.1 * slot + s * bar;
+      const double top = std::isnan(v) ? r[3] : r[3] - (r[3] - r[1]) * v / l.axis_max;
+      l.bars.back().push_back({x0, top, x0 + bar, r[3]});
+    }
+  }
+  return l;
+}
+
+Image render_grouped_bar_chart(const GroupedBarChartData& data, int width, int height) {
+  const GroupedBarChartLayout l = grouped_bar_chart_layout(data, width, height);
+  CategoryLabels categories;
+  const Frame f = grouped_frame(data, width, height, &categories);
+  const double u = f.u;
+  const double label_h = text_height(categories.scale * u) + 1.5 * u;
+  const auto& r = f.plot;
+  const Rgba ink = grey(0.15f);
+  Page page(width, height);
+  Canvas& canvas = page.canvas;
+  const auto ticks = render_detail::nice_ticks_from_zero(grouped_max(data) * 1.12, 6);
+  auto y_of = [&](double v) { return r[3] - (r[3] - r[1]) * v / l.axis_max; };
+  std::vector<std::string> tick_labels;
+  for (double v : ticks.values) tick_labels.push_back(ticks.label(v));
+  draw_y_axis(canvas, f, ticks.values, tick_labels, data.y_label, -1, true, ink, y_of);
+  canvas.flush({});
+  // Values above the bars: small enough for the bar's width.
+  const double bar_w = l.bars.front().front()[2] - l.bars.front().front()[0];
+  for (std::size_t s = 0; s < data.series.size(); ++s) {
+    const Rgba color = rgba(path_palette(static_cast<int>(s)));
+    for (std::size_t i = 0; i < data.categories.size(); ++i) {
+      const auto& b = l.bars[s][i];
+      const double v = data.series[s].values[i];
+      const std::string text = std::isnan(v) ? "-" : fmt::format("{:.{}f}", v, data.decimals);
+      if (!std::isnan(v)) canvas.rect(b[0], b[1], b[2], b[3], color);
+      const double scale =
+          std::min(0.75 * u, 0.75 * u * 0.95 * bar_w / std::max(1.0, text_width(text, 0.75 * u)));
+      canvas.text(text, 0.5 * (b[0] + b[2]), b[1] - 2.0 * u, scale, ink, HAlign::kCenter,
+                  VAlign::kBottom);
+    }
+  }
+  const double slot = (r[2] - r[0]) / data.categories.size();
+  for (std::size_t i = 0; i < data.categories.size(); ++i) {
+    const auto& lines = categories.lines[i];
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      canvas.text(lines[k], r[0] + (i + 0.5) * slot, r[3] + 5.0 * u + k * label_h,
+                  categories.scale * u, ink, HAlign::kCenter);
+    }
+  }
+  canvas.flush({});
+  draw_frame(canvas, f);
+  canvas.text(
+      data.x_label, 0.5 * (r[0] + r[2]),
+      r[3] + 8.0 * u + text_height(categories.scale * u) + (categories.max_lines - 1) * label_h,
+      0.95 * u, ink, HAlign::kCenter);
+  draw_legend(canvas, f.legend_y, f.legend_row_h, u, width, series_labels(data),
+              [&](std::size_t i, double x, double cy, double sw) {
+                canvas.rect(x, cy - 3.0 * u, x + sw, cy + 3.0 * u,
+                            rgba(path_palette(static_cast<int>(i))));
+              });
+  draw_title(canvas, data.title, f);
+  canvas.flush({});
+  return page.context.read_pixels();
 }
 
 Image render_line_chart(const LineChartData& data, int width, int height) {
@@ -394,9 +562,8 @@ Image render_line_chart(const LineChartData& data, int width, int height) {
   auto px = [&](double x) { return r[0] + (r[2] - r[0]) * (x - x_lo) / (x_hi - x_lo); };
   auto py = [&](double a) { return r[3] - (r[3] - r[1]) * (a - ya) / (yb - ya); };
 
-  OffscreenContext context(width, height, 4);
-  context.clear({1.0f, 1.0f, 1.0f, 1.0f});
-  Canvas canvas(width, height);
+  Page page(width, height);
+  Canvas& canvas = page.canvas;
   draw_y_axis(canvas, f, y_ticks, y_labels, data.y_label, -1, true, ink, py);
   const auto xt = render_detail::nice_ticks(x_lo, x_hi, 8);
   for (double v : xt.values) {
@@ -421,28 +588,15 @@ Image render_line_chart(const LineChartData& data, int width, int height) {
   draw_frame(canvas, f);
   canvas.text(data.x_label, 0.5 * (r[0] + r[2]), r[3] + 8.0 * u + text_height(0.85 * u), 0.95 * u,
               ink, HAlign::kCenter);
-  {
-    // Centred under the title, in as many rows as the width needs.
-    const double s = 0.9 * u, sw = 9.0 * u, gap = 2.5 * u, item_gap = 10.0 * u;
-    for (std::size_t row = 0; row < rows.size(); ++row) {
-      const auto [first, last] = rows[row];
-      double total = item_gap * static_cast<double>(last - first - 1);
-      for (std::size_t i = first; i < last; ++i) total += sw + gap + text_width(labels[i], s);
-      double x = 0.5 * (width - total);
-      const double cy = f.legend_y + 6.0 * u + static_cast<double>(row) * f.legend_row_h;
-      for (std::size_t i = first; i < last; ++i) {
-        const Rgba color = rgba(path_palette(static_cast<int>(i)));
-        canvas.line(x, cy, x + sw, cy, 1.3 * u, color);
-        canvas.circle(x + 0.5 * sw, cy, 2.4 * u, color);
-        x += sw + gap;
-        canvas.text(labels[i], x, cy, s, ink, HAlign::kLeft, VAlign::kMiddle);
-        x += text_width(labels[i], s) + item_gap;
-      }
-    }
-  }
+  draw_legend(canvas, f.legend_y, f.legend_row_h, u, width, labels,
+              [&](std::size_t i, double x, double cy, double sw) {
+                const Rgba color = rgba(path_palette(static_cast<int>(i)));
+                canvas.line(x, cy, x + sw, cy, 1.3 * u, color);
+                canvas.circle(x + 0.5 * sw, cy, 2.4 * u, color);
+              });
   draw_title(canvas, data.title, f);
   canvas.flush({});
-  return context.read_pixels();
+  return page.context.read_pixels();
 }
 
 }  // namespace uavrhc

@@ -38,6 +38,38 @@ BarLineChartLayout bar_line_chart_layout(const BarLineChartData& data, int width
 /// a value is negative or not finite, there are no categories, or the size is not positive.
 Image render_bar_line_chart(const BarLineChartData& data, int width = 1600, int height = 1000);
 
+/// One series of a grouped bar chart: one value per category.
+struct BarSeries {
+  std::string label;
+  std::vector<double> values;  ///< >= 0; NaN: no value (drawn as a dash, never as a 0 bar)
+};
+
+/// Bars grouped by category, one bar per series in each group (e.g. reach rate per tile, one
+/// bar per strategy), with the values printed above the bars.
+struct GroupedBarChartData {
+  std::string title;
+  std::vector<std::string> categories;
+  std::vector<BarSeries> series;
+  std::string x_label;
+  std::string y_label;
+  int decimals = 2;  ///< of the printed values
+};
+
+/// Where render_grouped_bar_chart() puts its bars: bars[series][category], pixels x0, y0, x1,
+/// y1 (top-left origin; a missing value's bar has zero height at the axis).
+struct GroupedBarChartLayout {
+  std::array<double, 4> plot_rect{};
+  std::vector<std::vector<std::array<double, 4>>> bars;
+  double axis_max = 0.0;
+};
+
+/// @throws Error when a series' value count differs from the category count, a value is
+/// negative or infinite, there are no categories or series, or the size is not positive.
+GroupedBarChartLayout grouped_bar_chart_layout(const GroupedBarChartData& data, int width,
+                                               int height);
+Image render_grouped_bar_chart(const GroupedBarChartData& data, int width = 1600,
+                               int height = 1000);
+
 /// One series of a line chart.
 struct LineSeries {
   std::string label;

@@ -1,6 +1,8 @@
 #include "render/chart.h"
 
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
 
 #include "render_test_util.h"
 #include "world/error.h"
@@ -86,4 +88,55 @@ TEST_CASE("line chart: size and input checks", "[render][chart]") {
   bad = data;
   bad.series[0].x.pop_back();
   REQUIRE_THROWS_WITH(uavrhc::render_line_chart(bad), Catch::Contains("equal"));
+}
+
+TEST_CASE("grouped bar chart: bars per series, heights, colours, missing values",
+          "[render][chart]") {
+  uavrhc::GroupedBarChartData data;
+  data.title = "Reach per tile";
+  data.categories = {"denhaag (bbox)", "delft (footprint)", "grid1"};
+  data.series = {{"fixed8", {100.0, 90.0, 50.0}},
+                 {"adaptive", {95.0, std::numeric_limits<double>::quiet_NaN(), 25.0}}};
+  data.y_label = "reached %";
+  const auto layout = uavrhc::grouped_bar_chart_layout(data, 1200, 700);
+  const Image image = uavrhc::render_grouped_bar_chart(data, 1200, 700);
+  REQUIRE(image.width == 1200);
+  REQUIRE(layout.bars.size() == 2);
+  const auto& plot = layout.plot_rect;
+  CHECK(layout.axis_max >= 100.0);
+  for (std::size_t s = 0; s < 2; ++s) {
+    REQUIRE(layout.bars[s].size() == 3);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const auto& b = layout.bars[s][i];
+      const double v = data.series[s].values[i];
+      CHECK(b[3] == Approx(plot[3]));
+      if (std::isnan(v)) {
+        CHECK(b[1] == Approx(plot[3]));  // no bar: never drawn as a 0 that reads as a value
+        continue;
+      }
+      CHECK((b[3] - b[1]) / (plot[3] - plot[1]) == Approx(v / layout.axis_max));
+      // The bar has its series' colour (the path palette, in series order).
+      const Eigen::Vector2d inside{0.5 * (b[0] + b[2]), b[3] - 6.0};
+      CHECK(colour_distance(image, inside, uavrhc::path_palette(static_cast<int>(s))) <= 4);
+    }
+  }
+  // In each group the series' bars stand side by side, and groups do not overlap.
+  CHECK(layout.bars[1][0][0] >= layout.bars[0][0][2] - 1e-9);
+  CHECK(layout.bars[0][1][0] > layout.bars[1][0][2]);
+  // Where the missing bar would stand (above its dash): background.
+  const auto& gap = layout.bars[1][1];
+  const double up = plot[3] - 0.3 * (plot[3] - plot[1]);
+  CHECK(colour_distance(image, {0.5 * (gap[0] + gap[2]), up}, {1.0f, 1.0f, 1.0f}) == 0);
+  // And a real bar at that height is coloured (the check above can fail).
+  const auto& real = layout.bars[0][1];
+  CHECK(colour_distance(image, {0.5 * (real[0] + real[2]), up}, uavrhc::path_palette(0)) <= 4);
+  uavrhc::GroupedBarChartData bad = data;
+  bad.series[0].values.pop_back();
+  REQUIRE_THROWS_WITH(uavrhc::render_grouped_bar_chart(bad),
+                      Catch::Contains("series \"fixed8\" has 2 values"));
+  bad = data;
+  bad.series[1].values[0] = -1.0;
+  REQUIRE_THROWS_WITH(uavrhc::render_grouped_bar_chart(bad), Catch::Contains("value 0 = -1"));
+  bad.series.clear();
+  REQUIRE_THROWS_WITH(uavrhc::render_grouped_bar_chart(bad), Catch::Contains("no series"));
 }
