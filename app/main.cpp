@@ -423,6 +423,7 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
                         scene.world.obstacles.boxes_per_building),
       to_string(scene.world.obstacles.orientation),
       turned > 0 ? fmt::format(" ({} boxes turned to their walls)", turned) : "");
+  std::cout << app::chosen_lines(scene.chosen);
   std::cout << fmt::format("buildings' bounds before clipping: {}\n",
                            bounds_text(set.building_bounds));
   if (!set.terrain_bounds.isEmpty()) {

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <type_traits>
+#include <variant>
 
 #include "app/internal/verification_json.h"
 
@@ -35,7 +37,41 @@ using ordered_json = nlohmann::ordered_json;
 // Rounds for readable JSON and tables without changing what a reader can compare (1e-9).
 double clean(double x) { return std::abs(x) < 1e-12 ? 0.0 : x; }
 
+// {"/planner/time_limit_s": {"value": 0.4, "reason": "..."}, ...}: what the run chose.
+ordered_json chosen_json(const std::vector<ChosenValue>& chosen) {
+  ordered_json j = ordered_json::object();
+  for (const ChosenValue& c : chosen) {
+    ordered_json value;
+    std::visit([&value](const auto& v) { value = v; }, c.value);
+    j[c.field] = {{"value", value}, {"reason", c.reason}};
+  }
+  return j;
+}
+
+std::string value_text(const ChosenValue::Value& value) {
+  return std::visit(
+      [](const auto& v) -> std::string {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, std::string>) {
+          return v;
+        } else if constexpr (std::is_same_v<T, int>) {
+          return std::to_string(v);
+        } else {
+          return fmt::format("{:g}", v);
+        }
+      },
+      value);
+}
+
 }  // namespace
+
+std::string chosen_lines(const std::vector<ChosenValue>& chosen) {
+  std::string out;
+  for (const ChosenValue& c : chosen) {
+    out += fmt::format("  chosen: {} = {} ({})\n", c.field, value_text(c.value), c.reason);
+  }
+  return out;
+}
 
 std::string strategy_label(const RunResult& r) {
   const int n = r.horizon.value_or(0);
@@ -71,7 +107,7 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
   j["n0"] = r.n0 ? ordered_json(*r.n0) : ordered_json(nullptr);
   j["m_star_source"] =
       r.m_star_source.empty() ? ordered_json(nullptr) : ordered_json(r.m_star_source);
-  j["terminal_cost"] = to_string(scene.planner.terminal_cost);
+  j["terminal_cost"] = to_string(r.settings.terminal_cost.value_or(TerminalCost::kGoal));
   if (r.graph_built) {
     ordered_json g;
     g["cell_m"] = r.graph_cell_m;
@@ -83,6 +119,8 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
     j["cost_to_go_graph"] = nullptr;
   }
   j["reason"] = r.reason;
+  j["preset"] = to_string(r.settings.preset);
+  j["chosen"] = chosen_json(r.chosen);
   j["dt"] = scene.planner.dt;
   j["avoidance"] = to_string(scene.planner.avoidance);
   j["formulation"] = to_string(scene.planner.formulation);
@@ -172,6 +210,7 @@ std::string human_summary(const Scene& scene, const StrategyOutcome& o) {
   if (f.preflight_s > 0) out += fmt::format(", pre-flight {:.3f} s", f.preflight_s);
   if (r.m_star) out += fmt::format("; M_min = {}, M* = {}", r.m_min, *r.m_star);
   out += "\n";
+  out += chosen_lines(r.chosen);
   const VerificationReport& v = o.verification;
   if (v.collision_free) {
     out += fmt::format(

@@ -48,7 +48,10 @@ std::string table_csv(const std::vector<StrategyOutcome>& outcomes);
 /// table.md: the paper's Table 2 layout, plus collision-free and pre-flight columns.
 std::string table_markdown(const Scene& scene, const std::vector<StrategyOutcome>& outcomes);
 
-/// The short human summary `run` prints.
+/// One line per value the run chose for itself ("  chosen: /planner/time_limit_s = 0.4 (...)").
+std::string chosen_lines(const std::vector<ChosenValue>& chosen);
+
+/// The short human summary `run` prints, the chosen values among its closing lines.
 std::string human_summary(const Scene& scene, const StrategyOutcome& outcome);
 
 }  // namespace uavrhc::app

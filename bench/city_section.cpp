@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/kino_reference.h"
+#include "bench/street_pairs.h"
 #include "planner/city_generator.h"
 #include "planner/planner.h"
 #include "planner/scene.h"
@@ -28,126 +28,6 @@ namespace {
 
 using nlohmann::json;
 
-// The reference: a 26-connected grid of cell centres (offset half a cell from the planner's
-// lattice points), a cell free when its centre is outside every inflated box shrunk by one
-// cell (so that the slots between touching inflated boxes, where the vehicle's centre may fly
-// at exactly its clearance, stay open: the reference errs short, not long), a move allowed
-// when every cell of the block it spans is free; breadth-first in king moves (the inf-norm:
-// with per-axis limits a diagonal is as fast as an axis), then the time at the limits of a
-// rest-to-rest flight of that length. Written apart from planner/cost_to_go.cpp.
-class ReferenceGrid {
- public:
-  ReferenceGrid(const Scene& scene, const ObstacleSet& obstacles, double cell)
-      : h_(cell), origin_(scene.world.map.min()) {
-    const Eigen::Vector3d size = scene.world.map.sizes();
-    n_[0] = std::max(1, static_cast<int>(size.x() / h_));
-    n_[1] = std::max(1, static_cast<int>(size.y() / h_));
-    n_[2] = std::max(1, static_cast<int>(size.z() / h_));
-    free_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], 1);
-    for (const ObstacleBox& b : obstacles.boxes) {
-      // A turned box: the cells of its world bounds whose centres lie more than h inside it,
-      // in its own frame.
-      const bool turned = !b.inflated.axis_aligned();
-      const Eigen::AlignedBox3d bounds =
-          turned ? b.inflated.grown(-h_).bounds() : b.inflated.local();
-      if (bounds.isEmpty()) continue;
-      int lo[3], hi[3];
-      for (int a = 0; a < 3; ++a) {
-        // centres c = origin + (i + 0.5) h strictly inside (min + h, max - h)
-        const double from = bounds.min()[a] + (turned ? 0.0 : h_);
-        const double to = bounds.max()[a] - (turned ? 0.0 : h_);
-        lo[a] = std::max(0, static_cast<int>(std::floor((from - origin_[a]) / h_ - 0.5)) + 1);
-        hi[a] = std::min(n_[a] - 1, static_cast<int>(std::ceil((to - origin_[a]) / h_ - 0.5)) - 1);
-      }
-      for (int k = lo[2]; k <= hi[2]; ++k)
-        for (int j = lo[1]; j <= hi[1]; ++j)
-          for (int i = lo[0]; i <= hi[0]; ++i) {
-            if (turned && !b.inflated.interior_contains(
-                              origin_ + h_ * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5), h_)) {
-              continue;
-            }
-            free_[index(i, j, k)] = 0;
-          }
-    }
-  }
-
-  int index(int i, int j, int k) const { return (k * n_[1] + j) * n_[0] + i; }
-  bool cell_of(const Eigen::Vector3d& p, int* c) const {
-    for (int a = 0; a < 3; ++a) {
-      c[a] = static_cast<int>(std::floor((p[a] - origin_[a]) / h_));
-      c[a] = std::clamp(c[a], 0, n_[a] - 1);
-    }
-    return free_[index(c[0], c[1], c[2])] != 0;
-  }
-  Eigen::Vector3d centre(const int* c) const {
-    return origin_ + h_ * Eigen::Vector3d(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5);
-  }
-
-  // Hops from the goal's cell to every cell (-1: unreached).
-  std::vector<int> hops_from(const Eigen::Vector3d& goal) const {
-    std::vector<int> hops(free_.size(), -1);
-    int g[3];
-    if (!cell_of(goal, g)) return hops;
-    std::vector<int> frontier{index(g[0], g[1], g[2])}, next;
-    hops[frontier[0]] = 0;
-    for (int level = 0; !frontier.empty(); ++level) {
-      next.clear();
-      for (int idx : frontier) {
-        const int i = idx % n_[0], j = (idx / n_[0]) % n_[1], k = idx / (n_[0] * n_[1]);
-        for (int dk = -1; dk <= 1; ++dk)
-          for (int dj = -1; dj <= 1; ++dj)
-            for (int di = -1; di <= 1; ++di) {
-              if (!di && !dj && !dk) continue;
-              const int t[3] = {i + di, j + dj, k + dk};
-              if (t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] >= n_[0] || t[1] >= n_[1] ||
-                  t[2] >= n_[2])
-                continue;
-              const int to = index(t[0], t[1], t[2]);
-              if (hops[to] >= 0 || !block_free(i, j, k, di, dj, dk)) continue;
-              hops[to] = level + 1;
-              next.push_back(to);
-            }
-      }
-      std::swap(frontier, next);
-    }
-    return hops;
-  }
-
-  // Inf-norm length from p to the goal: the straight bits to and from the cell centres plus
-  // the king moves; nullopt when unreached.
-  std::optional<double> length(const std::vector<int>& hops, const Eigen::Vector3d& p,
-                               const Eigen::Vector3d& goal) const {
-    int c[3], g[3];
-    if (!cell_of(p, c) || !cell_of(goal, g)) return std::nullopt;
-    const int h = hops[index(c[0], c[1], c[2])];
-    if (h < 0) return std::nullopt;
-    return (p - centre(c)).lpNorm<Eigen::Infinity>() + h * h_ +
-           (goal - centre(g)).lpNorm<Eigen::Infinity>();
-  }
-
- private:
-  bool block_free(int i, int j, int k, int di, int dj, int dk) const {
-    for (int a = std::min(0, dk); a <= std::max(0, dk); ++a)
-      for (int b = std::min(0, dj); b <= std::max(0, dj); ++b)
-        for (int c = std::min(0, di); c <= std::max(0, di); ++c) {
-          if (!free_[index(i + c, j + b, k + a)]) return false;
-        }
-    return true;
-  }
-
-  double h_;
-  Eigen::Vector3d origin_;
-  int n_[3];
-  std::vector<unsigned char> free_;
-};
-
-// Time of a rest-to-rest flight of inf-norm length L at v_max and a_max, in steps (not rounded).
-double reference_steps(double length, const Vehicle& v, double dt) {
-  const double t = length >= v.v_max * v.v_max / v.a_max ? length / v.v_max + v.v_max / v.a_max
-                                                         : 2.0 * std::sqrt(length / v.a_max);
-  return t / dt;
-}
-
 struct CityCase {
   std::string name;
   Scene scene;
@@ -159,13 +39,6 @@ struct Config {
   StrategySpec spec;
   TerminalCost cost;
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // Whether `cfg` is in the comma-separated `wanted` ("8", "8:cost_to_go", "adaptive:goal").
 bool wanted(const Config& cfg, const std::string& wanted) {
@@ -331,58 +204,9 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
   json out = json::array();
   for (CityCase& c : cases) {
     const CollisionChecker checker(c.scene.world.buildings);
-    // About 3 million cells: 0.5 m on Delft and Fuerth, 1.25 m on Den Haag.
-    const double cell = std::clamp(std::cbrt(c.scene.world.map.sizes().prod() / 3e6), 0.5, 2.0);
-    const ReferenceGrid grid(c.scene, c.obstacles, cell);
-    const Vehicle& vehicle = c.scene.mission.vehicle;
-    const KinoReference kino(c.obstacles, c.scene.world.map, vehicle.v_max, vehicle.a_max,
-                             c.scene.planner.dt);
-    // Pairs: drawn with a fixed seed from the free cells at the scene's start altitude.
-    std::mt19937 rng(7);
-    auto u01 = [&rng] { return static_cast<double>(rng()) / 4294967296.0; };
-    const double z = c.scene.mission.start.position.z();
-    const Eigen::Vector3d lo = c.scene.world.map.min(), size = c.scene.world.map.sizes();
-    const double diagonal = std::hypot(size.x(), size.y());
-    auto free_point = [&](Eigen::Vector3d* p) {
-      for (int tries = 0; tries < 5000; ++tries) {
-        *p = Eigen::Vector3d(lo.x() + 2 + (size.x() - 4) * u01(),
-                             lo.y() + 2 + (size.y() - 4) * u01(), z);
-        int cell_index[3];
-        if (!grid.cell_of(*p, cell_index)) continue;
-        bool clear = true;
-        for (const ObstacleBox& b : c.obstacles.boxes) {
-          if (b.inflated.exterior_distance(*p) < 0.5) clear = false;
-        }
-        if (clear) return true;
-      }
-      return false;
-    };
-    struct Pair {
-      Eigen::Vector3d start, goal;
-      double m_ref;
-      std::optional<int> m_kin;
-    };
-    std::vector<Pair> chosen;
-    int far_enough = 0, unconnected = 0;
-    for (int tries = 0; tries < 400 && static_cast<int>(chosen.size()) < pairs; ++tries) {
-      Pair p;
-      if (!free_point(&p.start) || !free_point(&p.goal)) break;
-      if ((p.start - p.goal).head<2>().norm() < 0.6 * diagonal) continue;
-      ++far_enough;
-      const auto hops = grid.hops_from(p.goal);
-      const auto length = grid.length(hops, p.start, p.goal);
-      if (!length) {
-        ++unconnected;  // not connected at this altitude
-        continue;
-      }
-      p.m_ref = reference_steps(*length, c.scene.mission.vehicle, c.scene.planner.dt);
-      p.m_kin = kino.steps(p.start, p.goal);
-      chosen.push_back(p);
-    }
-    if (static_cast<int>(chosen.size()) < pairs) {
-      std::printf("| %s: %zu of %d pairs found (%d far enough apart, %d of them unconnected) |\n",
-                  c.name.c_str(), chosen.size(), pairs, far_enough, unconnected);
-    }
+    std::string note;
+    const std::vector<StreetPair> chosen = draw_street_pairs(c.scene, {&c.obstacles}, pairs, &note);
+    if (!note.empty()) std::printf("| %s: %s |\n", c.name.c_str(), note.c_str());
     for (const Config& cfg : all_configs) {
       if (!wanted(cfg, configs)) continue;
       int reached = 0, clear = 0, fallbacks = 0, infeasible = 0;
@@ -393,7 +217,7 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       std::vector<double> inflight, inflight_cpu, binaries, rows;
       double inflight_cpu_max = 0.0;
       int rounds_max = 0;
-      for (const Pair& p : chosen) {
+      for (const StreetPair& p : chosen) {
         Scene s = c.scene;
         s.mission.start.position = p.start;
         s.mission.goal.position = p.goal;

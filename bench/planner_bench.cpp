@@ -10,7 +10,9 @@
 //   (e) city scale at street level: whole tiles and street-grid cities, N seeded pairs each
 //       (bench/city_section.cpp);
 //   (f) the solver's per-solve overhead: fork per solve, worker, in process
-//       (bench/solver_section.cpp; `--only solver`).
+//       (bench/solver_section.cpp; `--only solver`);
+//   (g) defaults that fly any tile: scenes with only map, buildings, start and goal
+//       (bench/defaults_section.cpp; `--only defaults`).
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -26,6 +28,7 @@
 #include <vector>
 
 #include "bench/city_section.h"
+#include "bench/defaults_section.h"
 #include "bench/solver_section.h"
 #include "planner/city_generator.h"
 #include "planner/internal/receding_horizon.h"
@@ -51,6 +54,7 @@ struct Args {
   std::string city;     ///< one city of the city section (empty: all)
   std::string configs;  ///< the city section's configurations, e.g. "8:cost_to_go,adaptive"
   std::string city_set;  ///< planner settings for every city, e.g. "candidates=6,metric=limits"
+  bench::DefaultsOptions defaults;  ///< the defaults section's (--strategies, --covers, --scene)
   bool want(const std::string& section) const { return only.empty() || only == section; }
 };
 
@@ -382,6 +386,12 @@ int main(int argc, char** argv) {
       args.pairs = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--configs" && i + 1 < argc) {
       args.configs = argv[++i];
+    } else if (a == "--strategies" && i + 1 < argc) {
+      args.defaults.strategies = argv[++i];
+    } else if (a == "--covers" && i + 1 < argc) {
+      args.defaults.covers = argv[++i];
+    } else if (a == "--scene" && i + 1 < argc) {
+      args.defaults.scenes.emplace_back(argv[++i]);
     } else if (a == "--city-set" && i + 1 < argc) {
       // Given more than once, the settings add up (a later key wins), as one comma list.
       args.city_set += (args.city_set.empty() ? "" : ",") + std::string(argv[++i]);
@@ -389,8 +399,10 @@ int main(int argc, char** argv) {
       std::fprintf(
           stderr,
           "usage: planner_bench [--out DIR] [--quick] "
-          "[--only table2|versus|scaling|levers|city|solver] [--pairs N] [--city NAME] "
-          "[--configs 5|8|12|adaptive[:goal|:cost_to_go],...] [--city-set KEY=VALUE,...]\n");
+          "[--only table2|versus|scaling|levers|city|solver|defaults] [--pairs N] [--city NAME] "
+          "[--configs 5|8|12|adaptive[:goal|:cost_to_go],...] [--city-set KEY=VALUE,...] "
+          "[--strategies fixed8,adaptive,fuel,realtime] [--covers bbox,footprint] "
+          "[--scene FILE ...]\n");
       return 2;
     }
   }
@@ -441,6 +453,12 @@ int main(int argc, char** argv) {
     if (args.want("city"))
       j["city"] = bench::city_section(root, args.pairs, args.city, args.configs, args.city_set);
     if (args.want("solver")) j["solver"] = bench::solver_section(root, args.quick);
+    if (args.want("defaults")) {
+      args.defaults.pairs = args.pairs;
+      args.defaults.only = args.city;
+      args.defaults.out = args.out;
+      j["defaults"] = bench::defaults_section(root, args.defaults);
+    }
     const double total =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     j["bench_s"] = total;

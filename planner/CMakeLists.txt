@@ -18,6 +18,7 @@ uavrhc_add_library(planner
     internal/cbc_worker_solver.cpp
     internal/cbc_worker_solver.h
     internal/cost_to_go.cpp
+    internal/defaults.cpp
     internal/default_solver.h
     internal/horizon_problem.cpp
     internal/limit_polytope.cpp

@@ -17,6 +17,7 @@ Scene generate_city(const CityOptions& o) {
       Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(o.size_x, o.size_y, o.ceiling));
   scene.mission.start.position = {5, 5, 0};
   scene.mission.goal.position = {o.size_x - 5, o.size_y - 5, 20};
+  scene.planner.preset = Preset::kPaper;
 
   // A grid with enough cells for the buildings plus the two kept free at the corners.
   const int cells_needed = o.buildings + 2;
@@ -77,15 +78,7 @@ Scene generate_street_city(const StreetCityOptions& o) {
   };
   scene.mission.start.position = crossing(0, 0);
   scene.mission.goal.position = crossing(o.blocks_x, o.blocks_y);
-  // As the street scenes of the real tiles: cost-to-go, adaptive N in [5, 8] (at N = 10-12 a
-  // Delft solve carries 300-800 binaries and outlasts a 1 s limit), 0.45 s per solve (every
-  // in-flight solve within 0.5 s; a solve out of time flies the previous plan, which ends at rest).
-  scene.planner.terminal_cost = TerminalCost::kCostToGo;
-  scene.planner.time_limit_s = 0.45;
-  scene.planner.preflight_time_limit_s = 1.5;
-  scene.planner.generation_margin_m = 1.0;
-  scene.planner.adaptive.n_min = 5;
-  scene.planner.adaptive.n_max = 8;
+  // Every planner setting at its default (issue 30): the `auto` preset chooses them.
   std::mt19937 rng(o.seed);
   auto uniform = [&rng](double lo, double hi) {
     return lo + (hi - lo) * (static_cast<double>(rng()) / 4294967296.0);

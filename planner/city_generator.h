@@ -20,8 +20,8 @@ struct CityOptions {
 
 /// A reproducible city scene: `buildings` boxes on a jittered grid (same seed, same city), the
 /// start at the south-west corner on the ground, the goal at the north-east corner at 20 m,
-/// both at rest, paper defaults for the vehicle and planner. Cells next to start and goal are
-/// kept free so both are valid.
+/// both at rest, the paper's settings for the vehicle and planner (`preset` "paper"). Cells next to
+/// start and goal are kept free so both are valid.
 Scene generate_city(const CityOptions& options);
 
 /// Parameters of a generated street-grid city (issue 10): blocks on a regular grid with streets
@@ -39,8 +39,9 @@ struct StreetCityOptions {
 };
 
 /// A reproducible street-grid city: the start at the south-west intersection, the goal at the
-/// north-east one, both at half the ceiling and at rest; planner settings as the street scenes
-/// of the real tiles (cost_to_go, adaptive N in [5, 12], 1 s per solve), paper defaults otherwise.
+/// north-east one, both at half the ceiling and at rest; every planner setting at its default
+/// (the `auto` preset chooses them, as for a scene file that gives only map, buildings, start
+/// and goal).
 /// Same seed, same city (raw mt19937 draws).
 Scene generate_street_city(const StreetCityOptions& options);
 

@@ -60,6 +60,11 @@ struct RunResult {
   /// Where M* comes from: "search" (the pre-flight solves proved it) or "graph" (the
   /// cost-to-go path's time at the limits, when the search could not prove it in time).
   std::string m_star_source;
+  /// The planner settings the run flew with: the scene's, every value it left out chosen.
+  PlannerSettings settings;
+  /// What the scene left out and the run chose for itself (issue 30), in the order chosen:
+  /// the scene reader's choices (Scene::chosen) first. A value the scene sets is not here.
+  std::vector<ChosenValue> chosen;
   /// The cost-to-go graph, when the run built one (cost_to_go, or the M* fallback).
   bool graph_built = false;
   double graph_build_s = 0.0;

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "planner/planner_settings.h"
 #include "world/mission.h"
@@ -18,6 +19,9 @@ struct Scene {
   World world;
   Mission mission;
   PlannerSettings planner;
+  /// What the scene file left out and its reader chose (the cover and orientation of mesh
+  /// buildings under the `auto` preset); the planner adds its own choices to RunResult::chosen.
+  std::vector<ChosenValue> chosen;
 };
 
 /// Reads a scene file (DESIGN.md's format): parses and checks every field, imports the meshes.

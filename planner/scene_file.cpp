@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "planner/internal/defaults.h"
 #include "planner/scene.h"
 #include "world/error.h"
 #include "world/file_io.h"
@@ -194,6 +195,7 @@ void read_vehicle(Node node, Vehicle* vehicle) {
 
 void read_planner(Node node, PlannerSettings* p) {
   node.object();
+  if (node.has("preset")) p->preset = node.at("preset").choice(kPresetNames);
   if (node.has("dt")) p->dt = node.at("dt").in_range(1e-3, 100);
   if (node.has("weights")) {
     Node w = node.at("weights").object();
@@ -216,6 +218,9 @@ void read_planner(Node node, PlannerSettings* p) {
     p->terminal_cost = node.at("terminal_cost").choice(kTerminalCostNames);
   }
   if (node.has("terminal_rest")) p->terminal_rest = node.at("terminal_rest").boolean();
+  if (node.has("horizon_rule")) {
+    p->horizon_rule = node.at("horizon_rule").choice(kHorizonRuleNames);
+  }
   if (node.has("generation_margin_m")) {
     p->generation_margin_m = node.at("generation_margin_m").in_range(0, 1000);
   }
@@ -419,6 +424,17 @@ Scene parse_scene(const std::string& json_text, const std::filesystem::path& fil
   if (top.has("obstacles")) read_obstacles(top.at("obstacles"), &world.obstacles);
   if (top.has("buildings")) read_buildings(top.at("buildings"), file, &world);
   top.finish();
+  // What the scene left out of its obstacles: the buildings' cover (the boxes are made from it,
+  // before any planning). A mesh entry that is not terrain is a mesh building.
+  bool mesh_buildings = false;
+  if (root.contains("buildings")) {
+    for (const json& entry : root.at("buildings")) {
+      mesh_buildings |= entry.contains("mesh") && !entry.value("terrain", false);
+    }
+  }
+  const json* obstacles = root.contains("obstacles") ? &root.at("obstacles") : nullptr;
+  choose_world_defaults(scene, mesh_buildings, obstacles && obstacles->contains("cover"),
+                        obstacles && obstacles->contains("orientation"));
   return scene;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 
+#include "planner/internal/defaults.h"
 #include "planner/internal/flight.h"
 #include "planner/internal/terminal_target.h"
 #include "planner/min_steps.h"
@@ -43,7 +44,13 @@ Trajectory start_only(const Scene& scene) {
 }
 
 HorizonUpdate constant(int n) {
-  return [n](int, int, const HorizonPlan&) { return n; };
+  return [n](int, int, const HorizonSolve&) { return n; };
+}
+
+HorizonUpdate budget(const BudgetRule& rule) {
+  return [rule](int, int horizon, const HorizonSolve& solved) {
+    return rule.next(horizon, solved.record);
+  };
 }
 
 void add_reason(RunResult& r, const std::string& text) {
@@ -99,7 +106,9 @@ class FullHorizon final : public Strategy {
   }
 };
 
-// Algorithm 1 with N = ceil(M* / divisor): `fuel` (2) and `realtime` (3).
+// Algorithm 1 with N = ceil(M* / divisor): `fuel` (2) and `realtime` (3). With the budget rule
+// that N is the rule's ceiling, and the flight starts at the floor: a city's M* of 60 would
+// make every solve outlast its step.
 class FractionOfOptimum final : public Strategy {
  public:
   FractionOfOptimum(std::string name, int divisor) : name_(std::move(name)), divisor_(divisor) {}
@@ -107,10 +116,17 @@ class FractionOfOptimum final : public Strategy {
 
  private:
   void fly(Flight& f) const override {
+    const HorizonRule rule = f.horizon_rule();
+    if (f.scene.planner.preset == Preset::kAuto) f.cost_to_go();  // the M* fallback, built first
     if (!f.optimum(/*graph_fallback=*/true)) return;
     const int n = std::max(1, (*f.result.m_star + divisor_ - 1) / divisor_);
     f.result.horizon = n;
-    f.fly(n, constant(n));
+    if (rule == HorizonRule::kPaper) {
+      f.fly(n, constant(n));
+      return;
+    }
+    const BudgetRule budgeted = budget_rule(f.scene, f.horizon_bounds(n));
+    f.fly(budgeted.floor, budget(budgeted));
   }
   std::string name_;
   int divisor_;
@@ -123,14 +139,24 @@ class AdaptiveHorizon final : public Strategy {
 
  private:
   void fly(Flight& f) const override {
+    if (f.horizon_rule() == HorizonRule::kBudget) {
+      // The budget rule needs no M*: N_0 bounds it, and it starts at the floor.
+      const int n0 =
+          f.result.m_min + reference_horizon(f.scene, static_cast<int>(f.obstacles.boxes.size()));
+      f.result.n0 = n0;
+      const BudgetRule rule = budget_rule(f.scene, f.horizon_bounds(n0));
+      f.fly(rule.floor, budget(rule));
+      return;
+    }
     if (!f.optimum(/*graph_fallback=*/true)) return;
     const AdaptiveSettings& a = f.scene.planner.adaptive;
     const int m_star = *f.result.m_star, n0 = *f.result.n0;
-    const int top = a.n_max > 0 ? std::min(a.n_max, std::max(1, n0)) : std::max(1, n0);
-    const int n = std::clamp(static_cast<int>(std::ceil(a.w_ini * m_star - 1e-9)),
-                             std::clamp(a.n_min, 1, top), top);
-    f.fly(n, [&](int, int, const HorizonPlan& plan) {
-      return adaptive_update(f.scene, f.obstacles, plan, m_star, n0).next_horizon;
+    const HorizonClamp clamp = f.horizon_bounds(n0);
+    const int n = std::clamp(static_cast<int>(std::ceil(a.w_ini * m_star - 1e-9)), clamp.floor,
+                             clamp.ceiling);
+    f.fly(n, [&](int, int horizon, const HorizonSolve& solved) {
+      if (!solved.plan) return horizon;
+      return adaptive_update(f.scene, f.obstacles, *solved.plan, m_star, n0).next_horizon;
     });
   }
 };
@@ -149,15 +175,33 @@ const CostToGo& Strategy::Flight::cost_to_go() {
   return *graph;
 }
 
+HorizonRule Strategy::Flight::horizon_rule() {
+  choose_horizon_bounds(scene, result.chosen);
+  return *scene.planner.horizon_rule;
+}
+
+HorizonClamp Strategy::Flight::horizon_bounds(int n0) {
+  choose_horizon_bounds(scene, result.chosen);
+  return horizon_clamp(scene.planner.adaptive, n0);
+}
+
 void Strategy::Flight::fly(int initial_horizon, const HorizonUpdate& update) {
   run_receding_horizon(scene, obstacles, initial_horizon, update, context, result);
 }
 
 std::optional<FullPlan> Strategy::Flight::optimum(bool graph_fallback) {
   RunResult& r = result;
+  choose_preflight_budget(scene, r.graph_build_s, graph_fallback, r.chosen);
   int n0 = r.m_min + reference_horizon(scene, static_cast<int>(obstacles.boxes.size()));
-  FullPlan full =
-      find_full_plan(scene, obstacles, r.m_min, n0, context, graph ? &*graph : nullptr, r.solves);
+  // No pre-flight time (the `auto` preset's choice where the goal is out of sight): no search.
+  const bool search = !graph_fallback || *scene.planner.preflight_time_limit_s > 0.0;
+  FullPlan full;
+  if (search) {
+    full =
+        find_full_plan(scene, obstacles, r.m_min, n0, context, graph ? &*graph : nullptr, r.solves);
+  } else {
+    full.reason = "no pre-flight search (preflight_time_limit_s = 0)";
+  }
   if (full.plan && (full.proven || !graph_fallback)) {
     r.m_star = full.m_star;
     r.m_star_source = "search";
@@ -178,20 +222,23 @@ std::optional<FullPlan> Strategy::Flight::optimum(bool graph_fallback) {
       r.m_star = std::max(r.m_min, graph_steps(path, scene));
       n0 = std::max(n0, *r.m_star);
       r.m_star_source = "graph";
-      add_reason(r, "M* = " + std::to_string(*r.m_star) + " from the cost-to-go graph (" +
-                        (full.plan ? std::string("the search found a plan but could not prove it")
-                                   : full.reason) +
-                        ")");
+      if (search) {
+        add_reason(r, "M* = " + std::to_string(*r.m_star) + " from the cost-to-go graph (" +
+                          (full.plan ? std::string("the search found a plan but could not prove it")
+                                     : full.reason) +
+                          ")");
+      }
     }
   }
   r.n0 = n0;
   return full;
 }
 
-RunResult Strategy::run(const Scene& scene, const ObstacleSet& obstacles,
+RunResult Strategy::run(const Scene& given, const ObstacleSet& obstacles,
                         const RunOptions& options) const {
-  validate_query(scene, obstacles);
-  Flight f{scene, obstacles, options, SolveContext{}, RunResult{}, std::nullopt, false, {}};
+  validate_query(given, obstacles);
+  Flight f{given, obstacles, options, SolveContext{}, RunResult{}, std::nullopt, false, {}};
+  const Scene& scene = f.scene;
   f.context.verbose = options.verbose;
   f.context.export_model_dir = options.export_model_dir;
   f.context.levers = options.levers;
@@ -199,6 +246,8 @@ RunResult Strategy::run(const Scene& scene, const ObstacleSet& obstacles,
   f.context.boxes = &f.boxes;
   RunResult& r = f.result;
   r.strategy = name();
+  r.chosen = scene.chosen;
+  choose_planner_defaults(f.scene, f.boxes, r.chosen);
   r.m_min = minimum_steps(scene);
   if (at_goal(scene.mission.start, scene)) {
     r.trajectory = start_only(scene);
@@ -207,12 +256,14 @@ RunResult Strategy::run(const Scene& scene, const ObstacleSet& obstacles,
     r.m_star = 0;
     r.horizon = fixed_horizon();
     r.reason = "the start is already at the goal";
+    r.settings = scene.planner;
     return std::move(f.result);
   }
   if (scene.planner.terminal_cost == TerminalCost::kCostToGo) {
     f.context.cost_to_go = &f.cost_to_go();
   }
   fly(f);
+  r.settings = scene.planner;
   for (const SolveRecord& s : r.solves) {
     if (s.preflight) r.preflight_solve_s += s.solve_s;
   }

@@ -24,7 +24,7 @@ FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_
   FullPlan out;
   out.proven = true;
   SolveContext context = in_flight;
-  const double budget = scene.planner.preflight_time_limit_s;
+  const double budget = scene.planner.preflight_time_limit_s.value();
   double spent = 0.0;
   const auto& w = scene.planner.weights;
   const int retries = std::max(0, scene.planner.adaptive.n0_retries);
@@ -99,9 +99,35 @@ AdaptiveUpdate adaptive_update(const Scene& scene, const ObstacleSet& obstacles,
   u.rho_obs = total > 0 ? static_cast<double>(u.region_obstacles) / total : 0.0;
   u.w_env = a.w_dis * u.rho_dis + a.w_obs * u.rho_obs;
   const int n = static_cast<int>(std::ceil(a.w_n * u.w_env * m_star - 1e-9));
-  const int top = a.n_max > 0 ? std::min(a.n_max, std::max(1, n0)) : std::max(1, n0);
-  u.next_horizon = std::clamp(n, std::clamp(a.n_min, 1, top), top);
+  const HorizonClamp clamp = horizon_clamp(a, n0);
+  u.next_horizon = std::clamp(n, clamp.floor, clamp.ceiling);
   return u;
+}
+
+HorizonClamp horizon_clamp(const AdaptiveSettings& a, int n0) {
+  const int n_max = a.n_max.value_or(0);
+  const int top = n_max > 0 ? std::min(n_max, std::max(1, n0)) : std::max(1, n0);
+  return {std::clamp(a.n_min.value_or(1), 1, top), top};
+}
+
+int BudgetRule::next(int horizon, const SolveRecord& solved) const {
+  int n = horizon;
+  if (solved.status != SolveStatus::kOptimal || solved.binaries > shrink_above) {
+    --n;  // near the budget, or past it: a smaller problem next
+  } else if (solved.binaries <= grow_below) {
+    ++n;  // well inside it: look further ahead
+  }
+  return std::clamp(n, floor, ceiling);
+}
+
+BudgetRule budget_rule(const Scene& scene, HorizonClamp clamp) {
+  const double binaries = kBinariesPerSecond * scene.planner.time_limit_s.value();
+  BudgetRule rule;
+  rule.floor = clamp.floor;
+  rule.ceiling = clamp.ceiling;
+  rule.shrink_above = static_cast<int>(std::min(binaries, 1e9));
+  rule.grow_below = rule.shrink_above / 2;
+  return rule;
 }
 
 }  // namespace uavrhc

@@ -45,6 +45,37 @@ struct AdaptiveUpdate {
   int region_obstacles = 0;  ///< On(k)
 };
 
+/// The adaptive horizon's bounds: [min(n_min, ceiling), ceiling] with ceiling = min(n_max,
+/// N_0), or N_0 when n_max is 0 (unset values: the paper's 1 and 0).
+struct HorizonClamp {
+  int floor = 1;
+  int ceiling = 1;
+};
+HorizonClamp horizon_clamp(const AdaptiveSettings& adaptive, int n0);
+
+/// The `auto` preset's horizon rule (issue 30): the horizon follows what its solves cost, so
+/// that each stays within its time limit wherever the vehicle is. The cost is read off the
+/// model CBC was given, the binaries of its last round: deterministic (the same scene gives
+/// the same horizons on any machine, unlike the solve's seconds) and, on these problems, what
+/// the solve's time grows with. After a solve proven optimal with at most `grow_below`
+/// binaries, N grows by one step; after one with more than `shrink_above`, or one that its time
+/// limit stopped (or that found nothing), N shrinks by one; always within [floor, ceiling].
+struct BudgetRule {
+  int floor = 1;
+  int ceiling = 1;
+  int grow_below = 0;
+  int shrink_above = 0;
+  int next(int horizon, const SolveRecord& solved) const;
+};
+
+/// Binaries CBC proves per second of time limit on the horizon problems, measured on the
+/// street tiles (README, "Defaults"): the budget rule shrinks the horizon past
+/// kBinariesPerSecond * time_limit_s binaries and grows it below half that.
+inline constexpr double kBinariesPerSecond = 250.0;
+
+/// The budget rule of the scene's (resolved) time limit within `clamp`.
+BudgetRule budget_rule(const Scene& scene, HorizonClamp clamp);
+
 /// N = clamp(ceil(w_n * w_env * M*), 1, N_0) with w_env = w_dis * rho_dis + w_obs * rho_obs,
 /// rho_dis = |p[k|k] - p[k+N|k]|_2 / |p_f - p_0|_2 and rho_obs = On(k) / On, On(k) = boxes
 /// meeting the box of half-width N * dt * v_max around p[k|k].

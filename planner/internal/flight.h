@@ -13,7 +13,9 @@ namespace uavrhc {
 /// One run of one strategy: the query, the shared solve settings, the cost-to-go (built at
 /// most once) and the result the strategy writes. Strategy::run() makes it, fly() uses it.
 struct Strategy::Flight {
-  const Scene& scene;
+  /// The query's scene, with what it left out chosen as the flight needs it (defaults.h): every
+  /// part of the flight reads this copy.
+  Scene scene;
   const ObstacleSet& obstacles;
   const RunOptions& options;
   SolveContext context;
@@ -25,6 +27,12 @@ struct Strategy::Flight {
 
   /// The cost-to-go, built on first use (its build statistics go into the result).
   const CostToGo& cost_to_go();
+
+  /// How the strategy chooses its horizon (planner.horizon_rule), chosen on first use with the
+  /// horizon's bounds.
+  HorizonRule horizon_rule();
+  /// The adaptive horizon's bounds for N_0 = `n0`, n_min and n_max chosen on first use.
+  HorizonClamp horizon_bounds(int n0);
 
   /// Flies Algorithm 1 from the start with `initial_horizon`, then `update`.
   void fly(int initial_horizon, const HorizonUpdate& update);

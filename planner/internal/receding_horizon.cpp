@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "planner/internal/cbc_solver.h"
+#include "planner/internal/defaults.h"
 #include "planner/internal/terminal_target.h"
 #include "world/error.h"
 #include "world/file_io.h"
@@ -212,7 +213,7 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
   const PlannerSettings& ps = scene.planner;
   const int n = r.horizon;
   const double margin = ps.generation_margin_m.value_or(scene.mission.vehicle.v_max * ps.dt);
-  const double time_limit_s = context.time_limit_s.value_or(ps.time_limit_s);
+  const double time_limit_s = context.time_limit_s.value_or(time_limit_or_default(ps));
   // The run's boxes, or this problem's own (they are the same: avoidance_boxes).
   std::vector<TurnedBox> own;
   if (context.boxes == nullptr) own = avoidance_boxes(scene, obstacles, context.levers);
@@ -482,7 +483,6 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
                                         target ? &*target : nullptr);
     pressed = solved.record.status != SolveStatus::kOptimal;
     Eigen::Vector3d u;
-    int next_horizon = horizon;
     if (solved.plan) {
       const HorizonPlan& plan = *solved.plan;
       if (solved.record.status == SolveStatus::kFeasibleTimeLimit) {
@@ -501,7 +501,6 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
         break;
       }
       u = plan.inputs.front();
-      next_horizon = update(k, horizon, plan);
       if (target && plan.terminal_node >= 0) {
         const auto q = static_cast<std::size_t>(plan.terminal_node);
         previous_node = CostToGo::Node{target->nodes[q], target->costs[q]};
@@ -526,7 +525,7 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
       if (!plan_left && x.velocity.lpNorm<Eigen::Infinity>() > kRestSpeed) {
         run.solves.push_back(solved.record);
         events.add(to_string(solved.record.status) + " (N = " + std::to_string(horizon) +
-                       ", time limit " + std::to_string(ps.time_limit_s) +
+                       ", time limit " + std::to_string(time_limit_or_default(ps)) +
                        " s) and no previous plan left to fall back on",
                    k);
         break;
@@ -550,6 +549,7 @@ void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int 
         events.add(to_string(solved.record.status) + " at rest: held position", k);
       }
     }
+    const int next_horizon = update(k, horizon, solved);
     run.solves.push_back(solved.record);
     us.push_back(u);
     xs.push_back(step_dynamics(x, u, ps.dt));

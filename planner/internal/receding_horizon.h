@@ -77,8 +77,9 @@ std::optional<int> plan_arrival(const HorizonPlan& plan, const Scene& scene);
 /// last position held where the plan runs out.
 std::vector<Eigen::Vector3d> shifted_guess(const HorizonPlan& plan, int shift, int horizon);
 
-/// After a solve whose plan does not reach the goal: the N of the next solve.
-using HorizonUpdate = std::function<int(int k, int horizon, const HorizonPlan& plan)>;
+/// After a solve at step k with horizon N that did not end the flight (its plan, if it has
+/// one, does not reach the goal): the N of the next solve.
+using HorizonUpdate = std::function<int(int k, int horizon, const HorizonSolve& solved)>;
 
 /// The notes of a run: each kind of event once, with its count and first and last step.
 class RunEvents {

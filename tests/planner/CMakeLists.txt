@@ -9,5 +9,6 @@ uavrhc_add_test(planner_test
     levers_test.cpp
     cost_to_go_test.cpp
     turned_box_test.cpp
+    defaults_test.cpp
   LIBS uavrhc::planner uavrhc::world)
 

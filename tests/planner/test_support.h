@@ -26,6 +26,9 @@ inline Scene open_scene(const Eigen::Vector3d& map_min, const Eigen::Vector3d& m
   s.mission.vehicle.a_max = 5.0;
   s.mission.vehicle.radius = 0.5;
   s.planner.time_limit_s = 60.0;
+  // The paper's settings: these tests check the paper's method and this project's formulation
+  // of it (the `auto` preset's choices have tests of their own, defaults_test.cpp).
+  s.planner.preset = Preset::kPaper;
   return s;
 }
 

@@ -182,7 +182,9 @@ void print_table(const std::string& relative, Avoidance avoidance, const SceneRu
   std::ostringstream s;
   s << "\n"
     << relative << " (" << runs.scene.world.buildings.size() << " buildings), "
-    << to_string(avoidance) << " avoidance, time limit " << runs.scene.planner.time_limit_s
+    << to_string(avoidance) << " avoidance, time limit "
+    << (runs.outcomes.empty() ? 0.0
+                              : runs.outcomes.front().result.settings.time_limit_s.value_or(0))
     << " s/solve\n";
   s << "  strategy   reached  M    solves at_limit  contacts(real) contacts(boxes)  "
        "min_clear_m  plan_s  verify_s\n";

@@ -1,6 +1,9 @@
-// City scale at street level (issue 10): the whole real tiles (scenes/cities/*_street.json, the
-// ceiling below most roofs, cost_to_go) and seeded street-grid cities, flown with fixed N = 8 and
-// adaptive; every flight must reach and be collision free against the real triangles.
+// City scale at street level (issues 10 and 30): the whole real tiles (scenes/cities/*_street.json:
+// map, buildings, start and goal, the ceiling below most roofs, nothing else) and seeded
+// street-grid cities, flown with every planner setting at its default (the `auto` preset) by
+// fixed N = 8, adaptive, fuel and realtime; every flight must reach and be collision free
+// against the real triangles. The per-solve limit is the default 0.4 dt: a flight under a
+// loaded machine may stop more solves at their limit, and must reach all the same.
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <iostream>
@@ -22,22 +25,17 @@ namespace {
 const fs::path kScenesDir = UAVRHC_SCENES_DIR;
 const fs::path kCitiesData = fs::path(UAVRHC_SHARED_DATA_DIR) / "cities";
 
-// Per-solve limits well above the solves' measured times (bench: in-flight max <= 1 s), so the
-// flights do not depend on the machine's load.
-constexpr double kTestTimeLimit = 5.0;
-
-void fly_and_verify(const std::string& name, Scene scene) {
-  scene.planner.time_limit_s = kTestTimeLimit;
-  scene.planner.preflight_time_limit_s = kTestTimeLimit;
+void fly_and_verify(const std::string& name, const Scene& scene) {
   const ObstacleSet obstacles = extract_obstacles(scene);
   const CollisionChecker checker(scene.world.buildings);
   VerificationOptions vo;
   vo.radius = scene.mission.vehicle.radius;
   int flights = 0;
-  for (const bool adaptive : {false, true}) {
-    const RunResult r = run_strategy({adaptive ? "adaptive" : "fixed", 8}, scene, obstacles);
+  for (const StrategySpec& spec : {StrategySpec{"fixed", 8}, StrategySpec{"adaptive"},
+                                   StrategySpec{"fuel"}, StrategySpec{"realtime"}}) {
+    const RunResult r = run_strategy(spec, scene, obstacles);
     const VerificationReport v = checker.verify(r.trajectory, vo);
-    const std::string label = name + (adaptive ? ", adaptive" : ", fixed N = 8");
+    const std::string label = name + ", " + spec.name;
     std::cout << "  [" << label << "] reached " << r.reached
               << ", M = " << (r.arrival_step ? std::to_string(*r.arrival_step) : "-") << ", "
               << r.solves_count() << " solves, in-flight max " << r.inflight_max_s()
@@ -46,13 +44,15 @@ void fly_and_verify(const std::string& name, Scene scene) {
     INFO(label << ": " << r.reason);
     CHECK(r.reached);
     CHECK(v.collision_free);
+    // The goal is out of sight across a city: the planner chose the cost-to-go itself.
+    CHECK(r.settings.terminal_cost == TerminalCost::kCostToGo);
     for (const SolveRecord& s : r.solves) {
       if (!s.preflight) CHECK(s.status != SolveStatus::kInfeasible);
     }
     CHECK(r.trajectory.samples.size() > 10);
     ++flights;
   }
-  CHECK(flights == 2);
+  CHECK(flights == 4);
 }
 
 void tile(const std::string& file) {
@@ -61,7 +61,10 @@ void tile(const std::string& file) {
     return;
   }
   const Scene scene = load_scene(kScenesDir / "cities" / file);
-  REQUIRE(scene.planner.terminal_cost == TerminalCost::kCostToGo);
+  // A minimal scene: every planner setting left to the defaults.
+  REQUIRE(scene.planner.preset == Preset::kAuto);
+  REQUIRE_FALSE(scene.planner.time_limit_s.has_value());
+  REQUIRE_FALSE(scene.planner.terminal_cost.has_value());
   fly_and_verify(file, scene);
 }
 

@@ -51,7 +51,8 @@ TEST_CASE("a valid scene parses with its defaults", "[world][scene]") {
   CHECK(scene.planner.goal_tol_position == 0.01);
   CHECK(scene.planner.adaptive.w_dis == 0.6);
   CHECK(!scene.planner.adaptive.n_ref.has_value());
-  CHECK(scene.planner.adaptive.n_min == 1);
+  CHECK(scene.planner.preset == uavrhc::Preset::kAuto);
+  CHECK_FALSE(scene.planner.adaptive.n_min.has_value());  // the preset chooses (defaults.h)
   CHECK(scene.world.obstacles.boxes_per_building == 1);
 }
 
@@ -136,13 +137,13 @@ TEST_CASE("a malformed regular expression is a scene error", "[world][scene][err
 TEST_CASE("issue 10 fields: terminal cost, rest, pre-flight limit, cost-to-go, n_max",
           "[world][scene]") {
   const uavrhc::Scene d = parse_scene(kValid, "scenes/x.json");
-  CHECK(d.planner.terminal_cost == uavrhc::TerminalCost::kGoal);
+  CHECK_FALSE(d.planner.terminal_cost.has_value());  // the preset chooses
   CHECK(d.planner.terminal_rest);
-  CHECK(d.planner.preflight_time_limit_s == 10.0);
+  CHECK_FALSE(d.planner.preflight_time_limit_s.has_value());
   CHECK(d.planner.cost_to_go.metric == uavrhc::CostToGoSettings::Metric::kInfL1);  // README
   CHECK(d.planner.cost_to_go.cell_m == 0.0);
   CHECK(d.planner.cost_to_go.candidates == 12);
-  CHECK(d.planner.adaptive.n_max == 0);
+  CHECK_FALSE(d.planner.adaptive.n_max.has_value());
   const uavrhc::Scene s = parse_scene(
       with(R"("dt": 1)", R"("dt": 1, "terminal_cost": "cost_to_go", "terminal_rest": false,
            "preflight_time_limit_s": 2.5, "adaptive": {"n_min": 5, "n_max": 12},
@@ -174,6 +175,17 @@ TEST_CASE("issue 10 fields: terminal cost, rest, pre-flight limit, cost-to-go, n
   REQUIRE_THROWS_WITH(
       parse_scene(with(R"("dt": 1)", R"("dt": 1, "terminal_rest": "yes")"), "s.json"),
       R"(s.json: /planner/terminal_rest: expected true or false, got "yes")");
+}
+
+TEST_CASE("issue 30 fields: the preset and the horizon rule", "[world][scene]") {
+  const uavrhc::Scene p = parse_scene(
+      with(R"("dt": 1)", R"("dt": 1, "preset": "paper", "horizon_rule": "budget")"), "s.json");
+  CHECK(p.planner.preset == uavrhc::Preset::kPaper);
+  CHECK(p.planner.horizon_rule == uavrhc::HorizonRule::kBudget);
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("dt": 1)", R"("dt": 1, "preset": "city")"), "s.json"),
+                      R"(s.json: /planner/preset: expected one of "auto", "paper", got "city")");
+  REQUIRE_THROWS_WITH(parse_scene(with(R"("dt": 1)", R"("dt": 1, "horizon_rule": 3)"), "s.json"),
+                      R"(s.json: /planner/horizon_rule: expected one of "paper", "budget", got 3)");
 }
 
 TEST_CASE("turned boxes and the generation margin: defaults, values, errors", "[world][scene]") {
