@@ -19,7 +19,6 @@
 
 #include "planner/internal/cbc_in_process.h"
 #include "planner/internal/cbc_worker_solver.h"
-#include "planner/internal/default_solver.h"
 #include "planner/internal/milp_wire.h"
 #include "planner/milp_solver.h"
 #include "planner/planner.h"
@@ -238,10 +237,11 @@ json solver_section(const std::filesystem::path& root, bool quick) {
   json jr = json::array();
   std::vector<double> reference;
   for (const Mode& mode : all) {
-    auto rec = std::make_unique<Recording>(mode.make());
-    Recording* r = rec.get();
-    auto previous = internal::replace_thread_default_solver(std::move(rec));
-    const RunResult run = run_strategy({"fixed", 8}, scene, boxes);
+    Recording recording(mode.make());
+    Recording* r = &recording;
+    RunOptions options;
+    options.solver = r;
+    const RunResult run = run_strategy({"fixed", 8}, scene, boxes, options);
     std::vector<double> xs;
     for (const auto& s : run.trajectory.samples) {
       for (int a = 0; a < 3; ++a) xs.push_back(s.position[a]);
@@ -273,7 +273,6 @@ json solver_section(const std::filesystem::path& root, bool quick) {
                   {"first_wall_minus_cpu_s", first_over},
                   {"mean_wall_minus_cpu_after_first_s", rest_over},
                   {"same_trajectory", xs == reference}});
-    internal::replace_thread_default_solver(std::move(previous));
   }
   out["receding"] = jr;
 

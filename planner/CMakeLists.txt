@@ -19,7 +19,6 @@ uavrhc_add_library(planner
     internal/cbc_worker_solver.h
     internal/cost_to_go.cpp
     internal/defaults.cpp
-    internal/default_solver.h
     internal/horizon_problem.cpp
     internal/limit_polytope.cpp
     internal/milp_wire.h
@@ -41,6 +40,7 @@ uavrhc_add_library(planner
     planner_types.h
     scene.h
     strategy.h
+    termination.h
   PUBLIC_DEPS uavrhc::world Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::CBC nlohmann_json::nlohmann_json fmt::fmt)
 target_sources(uavrhc_planner PRIVATE $<TARGET_OBJECTS:uavrhc_cbc_core>)

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <utility>
@@ -7,24 +8,47 @@
 
 #include "planner/milp_model.h"
 #include "planner/planner_types.h"
+#include "planner/termination.h"
 
 namespace uavrhc {
 
-/// What one solve may use: a wall-clock limit, threads, a gap, a start. Solver-neutral; the
+/// Solver-neutral hints on how to search, for solvers that have such settings (each a
+/// measured speed-up on the horizon MILPs, README "levers"; the solver maps them to its own
+/// settings: CBC's in cbc_solver.cpp).
+struct SolverHints {
+  /// The solver's presolve (CBC `-preprocess`).
+  bool presolve = true;
+  /// A light root: one round of probing cuts only, strong branching on 2 candidates and
+  /// pseudo-costs trusted after one branch (CBC `-cuts off -probing on -passC 1 -passT 1
+  /// -strong 2 -trust 1`).
+  bool light_root = false;
+  /// Root heuristics (CBC `-heuristics off -feas off` when false): with the MIP start as the
+  /// incumbent they only cost time.
+  bool heuristics = true;
+};
+
+/// What one solve may use: a wall-clock limit, threads, a gap, a start. Solver-neutral; a
 /// solver's own knobs go in `solver_arguments`.
 struct SolveOptions {
-  /// Wall-clock seconds from the call to its return (the deadline). <= 0: no solve at all,
-  /// status no_solution_time_limit.
+  /// Wall-clock seconds from the call to its return. The solve stops at the earlier of this and
+  /// `termination`'s deadline; none left (<= 0): no solve at all, status
+  /// no_solution_time_limit.
   double time_limit_s = 30.0;
+  /// The caller's deadline (the flight's, the pre-flight search's): carried down from there.
+  Termination termination;
   int threads = 1;
   double relative_gap = 1e-6;
   bool verbose = false;  ///< the solver's log on stdout
   /// Values by column name (a partial start is completed by the solver; an infeasible one is
   /// ignored).
   std::vector<std::pair<std::string, double>> mip_start;
+  SolverHints hints;
   /// Solver-specific arguments, passed as they are (CBC: command-line arguments, inserted
-  /// before `-solve`).
+  /// after the hints' and before `-solve`).
   std::vector<std::string> solver_arguments;
+
+  /// The seconds this solve has: min(time_limit_s, what termination leaves).
+  double limit_s() const { return std::min(time_limit_s, termination.seconds_left()); }
 };
 
 /// The outcome of one MILP solve. Statuses are values: a solver that crashed or failed

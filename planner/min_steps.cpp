@@ -1,9 +1,9 @@
 #include "planner/min_steps.h"
 
 #include <cmath>
+#include <memory>
 #include <string>
 
-#include "planner/internal/cbc_solver.h"
 #include "planner/internal/limit_polytope.h"
 #include "planner/milp_model.h"
 #include "world/error.h"
@@ -15,7 +15,7 @@ namespace {
 
 // Is there an input sequence of exactly m steps from `from` to `to`?
 bool feasible_in(int m, const State& from, const State& to, const Vehicle& veh, double dt,
-                 const Eigen::AlignedBox3d& map) {
+                 const Eigen::AlignedBox3d& map, MilpSolver& solver) {
   MilpModel model;
   std::vector<int> p(3 * static_cast<std::size_t>(m) + 3), v(p.size()), u(3 * m);
   for (int j = 0; j < 3; ++j) {
@@ -64,9 +64,10 @@ bool feasible_in(int m, const State& from, const State& to, const Vehicle& veh, 
       }
     }
   }
-  CbcOptions options;
+  SolveOptions options;
   options.time_limit_s = 60.0;
-  const MilpSolution s = solve_with_cbc(model, options);
+  options.hints.presolve = false;  // as the planner's LPs: measured faster on these models
+  const MilpSolution s = solver.solve(model, options);
   // A failed solver is not "no trajectory": it must not read as bad input (exit 2).
   if (s.status == SolveStatus::kError) throw SolverFailure("minimum_steps: " + s.message);
   return s.status == SolveStatus::kOptimal;
@@ -75,7 +76,7 @@ bool feasible_in(int m, const State& from, const State& to, const Vehicle& veh, 
 }  // namespace
 
 int minimum_steps_between(const State& from, const State& to, const Vehicle& vehicle, double dt,
-                          const Eigen::AlignedBox3d& map, int max_steps) {
+                          const Eigen::AlignedBox3d& map, MilpSolver& solver, int max_steps) {
   const double dp = (to.position - from.position).lpNorm<Eigen::Infinity>();
   const double dv = (to.velocity - from.velocity).lpNorm<Eigen::Infinity>();
   if (dp == 0.0 && dv == 0.0) return 0;
@@ -96,16 +97,27 @@ int minimum_steps_between(const State& from, const State& to, const Vehicle& veh
   const int first = std::max(lower, bound - 1);
   const int last = max_steps > 0 ? max_steps : lower + 1000;
   for (int m = first; m <= last; ++m) {
-    if (feasible_in(m, from, to, vehicle, dt, map)) return m;
+    if (feasible_in(m, from, to, vehicle, dt, map, solver)) return m;
   }
   throw Error("minimum_steps: no obstacle-free trajectory reaches the goal state within " +
               std::to_string(last) +
               " steps; check goal.velocity against vehicle.v_max and the map bounds");
 }
 
-int minimum_steps(const Scene& scene) {
+int minimum_steps_between(const State& from, const State& to, const Vehicle& vehicle, double dt,
+                          const Eigen::AlignedBox3d& map, int max_steps) {
+  const std::unique_ptr<MilpSolver> solver = make_cbc_solver();
+  return minimum_steps_between(from, to, vehicle, dt, map, *solver, max_steps);
+}
+
+int minimum_steps(const Scene& scene, MilpSolver& solver) {
   return minimum_steps_between(scene.mission.start, scene.mission.goal, scene.mission.vehicle,
-                               scene.planner.dt, scene.world.map, scene.planner.max_steps);
+                               scene.planner.dt, scene.world.map, solver, scene.planner.max_steps);
+}
+
+int minimum_steps(const Scene& scene) {
+  const std::unique_ptr<MilpSolver> solver = make_cbc_solver();
+  return minimum_steps(scene, *solver);
 }
 
 }  // namespace uavrhc

@@ -5,22 +5,6 @@
 
 namespace uavrhc {
 
-std::string to_string(SolveStatus status) {
-  switch (status) {
-    case SolveStatus::kOptimal:
-      return "optimal";
-    case SolveStatus::kFeasibleTimeLimit:
-      return "feasible_time_limit";
-    case SolveStatus::kInfeasible:
-      return "infeasible";
-    case SolveStatus::kNoSolutionTimeLimit:
-      return "no_solution_time_limit";
-    case SolveStatus::kError:
-      return "error";
-  }
-  return "error";
-}
-
 int RunResult::solves_count() const { return static_cast<int>(solves.size()); }
 
 double RunResult::total_solve_s() const {

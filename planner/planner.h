@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "planner/cost.h"
+#include "planner/milp_solver.h"
 #include "planner/min_steps.h"
 #include "planner/planner_types.h"
 #include "planner/scene.h"
@@ -34,6 +35,10 @@ struct SolveRecord {
 
 /// How a run is carried out (the strategy itself is planner/strategy.h's).
 struct RunOptions {
+  /// The solver of every MILP and LP of the run (not owned; one run at a time per solver, see
+  /// MilpSolver). Null: the run makes a CBC solver of its own (make_cbc_solver()), whose worker
+  /// process starts with the run: pass one to reuse it across runs.
+  MilpSolver* solver = nullptr;
   bool verbose = false;  ///< CBC's log on stdout
   /// Writes every P(k, N) as k<k>_N<N>.lp and k<k>_N<N>.mps into this folder.
   std::optional<std::filesystem::path> export_model_dir;

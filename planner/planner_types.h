@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "world/enum_names.h"
+
 namespace uavrhc {
 
 /// The outcome of one MILP solve, as a value (never an exception).
@@ -34,7 +36,14 @@ struct PlannerLevers {
   bool split_variables = true;
 };
 
+inline constexpr EnumName<SolveStatus> kSolveStatusNames[] = {
+    {SolveStatus::kOptimal, "optimal"},
+    {SolveStatus::kFeasibleTimeLimit, "feasible_time_limit"},
+    {SolveStatus::kInfeasible, "infeasible"},
+    {SolveStatus::kNoSolutionTimeLimit, "no_solution_time_limit"},
+    {SolveStatus::kError, "error"}};
+
 /// "optimal", "feasible_time_limit", "infeasible", "no_solution_time_limit", "error".
-std::string to_string(SolveStatus status);
+inline std::string to_string(SolveStatus status) { return name_of(kSolveStatusNames, status); }
 
 }  // namespace uavrhc

@@ -237,8 +237,10 @@ std::optional<FullPlan> Strategy::Flight::optimum(bool graph_fallback) {
 RunResult Strategy::run(const Scene& given, const ObstacleSet& obstacles,
                         const RunOptions& options) const {
   validate_query(given, obstacles);
-  Flight f{given, obstacles, options, SolveContext{}, RunResult{}, std::nullopt, false, {}};
+  Flight f{given, obstacles, options, SolveContext{}, RunResult{}, std::nullopt, false, {}, {}};
   const Scene& scene = f.scene;
+  if (options.solver == nullptr) f.own_solver = make_cbc_solver();
+  f.context.solver = options.solver != nullptr ? options.solver : f.own_solver.get();
   f.context.verbose = options.verbose;
   f.context.export_model_dir = options.export_model_dir;
   f.context.levers = options.levers;
@@ -248,7 +250,7 @@ RunResult Strategy::run(const Scene& given, const ObstacleSet& obstacles,
   r.strategy = name();
   r.chosen = scene.chosen;
   choose_planner_defaults(f.scene, f.boxes, r.chosen);
-  r.m_min = minimum_steps(scene);
+  r.m_min = minimum_steps(scene, *f.context.solver);
   if (at_goal(scene.mission.start, scene)) {
     r.trajectory = start_only(scene);
     r.reached = true;

@@ -40,7 +40,8 @@ FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_
       guess = path_guess(*graph, scene.mission.start.position, scene.mission.vehicle,
                          scene.planner.dt, horizon);
     }
-    context.time_limit_s = std::max(0.0, budget - spent);
+    // Each solve has what the solves before it left of the budget.
+    context.termination = Termination::after(budget - spent);
     HorizonSolve solved =
         solve_horizon(scene, obstacles, scene.mission.start, 0, horizon, {guess}, context);
     spent += solved.record.solve_s;
@@ -74,7 +75,7 @@ FullPlan find_full_plan(const Scene& scene, const ObstacleSet& obstacles, int m_
     if (grow) {
       const State& last = solved.plan->states.back();
       const int missing = minimum_steps_between(last, scene.mission.goal, scene.mission.vehicle,
-                                                scene.planner.dt, scene.world.map);
+                                                scene.planner.dt, scene.world.map, *context.solver);
       next = horizon + std::max(1, missing);
     }
     horizon = std::min(next, cap);

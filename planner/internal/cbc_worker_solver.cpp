@@ -15,6 +15,7 @@
 #include <cstring>
 #include <limits>
 
+#include "planner/internal/cbc_solver.h"
 #include "planner/internal/milp_wire.h"
 #include "world/internal/helper_process.h"
 
@@ -218,8 +219,9 @@ CbcWorkerSolver::Read CbcWorkerSolver::read_frame(Frame& frame, Clock::time_poin
   }
 }
 
-MilpSolution CbcWorkerSolver::solve(const MilpModel& model, const SolveOptions& options) {
+MilpSolution CbcWorkerSolver::solve(const MilpModel& model, const SolveOptions& given) {
   const auto start = Clock::now();
+  const SolveOptions options = cbc_request(given);  // the limit left, the hints as arguments
   if (!(options.time_limit_s > 0.0)) {
     MilpSolution none;
     none.status = SolveStatus::kNoSolutionTimeLimit;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct Strategy::Flight {
   bool grounded = false;  ///< no M*: the vehicle never took off (the reason says why)
   /// avoidance_boxes() of the query, made once (context.boxes points here).
   std::vector<TurnedBox> boxes;
+  /// The run's own solver when RunOptions::solver is null (context.solver points at one).
+  std::unique_ptr<MilpSolver> own_solver;
 
   /// The cost-to-go, built on first use (its build statistics go into the result).
   const CostToGo& cost_to_go();

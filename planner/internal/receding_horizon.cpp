@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
-#include "planner/internal/cbc_solver.h"
 #include "planner/internal/defaults.h"
 #include "planner/internal/terminal_target.h"
 #include "world/error.h"
@@ -51,7 +51,8 @@ std::vector<Eigen::Vector3d> shifted_guess(const HorizonPlan& plan, int shift, i
 
 std::vector<double> complete_start(const MilpModel& model,
                                    const std::vector<std::pair<std::string, double>>& start,
-                                   const CbcOptions& options, MilpSolution& spent) {
+                                   MilpSolver& solver, const SolveOptions& options,
+                                   MilpSolution& spent) {
   MilpModel fixed = model;
   std::unordered_map<std::string, int> index;
   for (int j = 0; j < fixed.num_columns(); ++j) index.emplace(fixed.columns()[j].name, j);
@@ -63,10 +64,11 @@ std::vector<double> complete_start(const MilpModel& model,
     c.integer = false;
   }
   if (fixed.num_integer() != 0) return {};  // a partial start: left to CBC
-  CbcOptions lp = options;
+  SolveOptions lp = options;
   lp.mip_start.clear();
-  lp.extra_arguments.clear();
-  const MilpSolution s = solve_with_cbc(fixed, lp);
+  lp.hints.light_root = false;
+  lp.hints.heuristics = true;
+  const MilpSolution s = solver.solve(fixed, lp);
   spent.solve_s += s.solve_s;
   spent.cpu_s += s.cpu_s;
   if (s.status != SolveStatus::kOptimal) return {};
@@ -87,58 +89,46 @@ constexpr double kRestSpeed = 1e-3;
 // Rebuilds of a problem for its MIP start's crossed pairs, at most.
 constexpr int kStartRounds = 4;
 
-std::vector<std::string> cbc_arguments(const PlannerLevers& lv, bool optimised, bool with_start) {
-  std::vector<std::string> args;
-  if (!optimised) return args;
-  if (lv.light_cuts) {
-    // Measured: CBC's 20-100 root cut passes cost more than the nodes they save here;
-    // probing is the one generator that pays (without it 10-100x the nodes). Strong branching
-    // on 2 candidates, trusting pseudo-costs after one: 31 % less CBC time over 68 street
-    // models of 60-230 binaries (Delft, N = 8 and 12) than CBC's 5 and 10 (none: 5x nodes).
-    args = {"-cuts",  "off", "-probing", "on", "-passC", "1",
-            "-passT", "1",   "-strong",  "2",  "-trust", "1"};
-  }
-  if (with_start && lv.no_heuristics_with_start) {
-    // With the shifted plan as incumbent the root heuristics only cost time.
-    for (const char* a : {"-heuristics", "off", "-feas", "off"}) args.emplace_back(a);
-  }
-  return args;
-}
-
-CbcOptions cbc_options(const Scene& scene, const SolveContext& context, double time_limit_s) {
+// The solve's options: the scene's threads and gap, the solve's deadline and, for the optimised
+// formulation, the levers' hints (the baseline gives the solver its defaults).
+SolveOptions solve_options(const Scene& scene, const SolveContext& context,
+                           const Termination& deadline, bool with_start) {
   const PlannerSettings& ps = scene.planner;
-  CbcOptions options;
-  options.time_limit_s = time_limit_s;
+  const PlannerLevers& lv = context.levers;
+  const bool optimised = ps.formulation == Formulation::kOptimised;
+  SolveOptions options;
+  options.time_limit_s = deadline.seconds_left();
+  options.termination = deadline;
   options.threads = ps.threads;
   options.relative_gap = ps.relative_gap;
   options.verbose = context.verbose;
-  options.tuned = ps.formulation == Formulation::kOptimised && context.levers.preprocess_off;
+  options.hints.presolve = !(optimised && lv.preprocess_off);
+  options.hints.light_root = optimised && lv.light_cuts;
+  options.hints.heuristics = !(optimised && with_start && lv.no_heuristics_with_start);
   return options;
 }
 
-// One CBC solve of `problem` within `time_limit_s`, from `start` (every column's value, a
-// point of the model) or, without one, from `partial` (binaries only, completed by CBC).
+// One solve of `problem` by the run's solver before `deadline`, from `start` (every column's
+// value, a point of the model) or, without one, from `partial` (binaries only, completed by the
+// solver).
 MilpSolution solve_once(const Scene& scene, const HorizonProblem& problem,
                         const std::vector<double>& start,
                         const std::vector<std::pair<std::string, double>>& partial,
-                        double time_limit_s, const SolveContext& context) {
-  const bool optimised = scene.planner.formulation == Formulation::kOptimised;
-  const PlannerLevers& lv = context.levers;
-  CbcOptions options = cbc_options(scene, context, time_limit_s);
+                        const Termination& deadline, const SolveContext& context) {
+  SolveOptions options =
+      solve_options(scene, context, deadline, !start.empty() || !partial.empty());
   for (std::size_t j = 0; j < start.size(); ++j) {
     options.mip_start.emplace_back(problem.model().columns()[j].name, start[j]);
   }
   if (start.empty()) options.mip_start = partial;
-  options.extra_arguments = cbc_arguments(lv, optimised, !options.mip_start.empty());
-  MilpSolution solution = solve_with_cbc(problem.model(), options);
+  MilpSolution solution = context.solver->solve(problem.model(), options);
   if (!options.mip_start.empty() && solution.status == SolveStatus::kInfeasible) {
     // Measured: CBC 2.10.8 can report "infeasible" for a feasible model when handed a MIP
     // start. Only a cold solve is trusted with that verdict. A solver failure (kError: the
     // worker crashed) is not retried: the run reports it.
     const double first_s = solution.solve_s, first_cpu_s = solution.cpu_s;
-    options.mip_start.clear();
-    options.extra_arguments = cbc_arguments(lv, optimised, false);
-    solution = solve_with_cbc(problem.model(), options);
+    options = solve_options(scene, context, deadline, false);
+    solution = context.solver->solve(problem.model(), options);
     solution.solve_s += first_s;
     solution.cpu_s += first_cpu_s;
   }
@@ -213,7 +203,10 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
   const PlannerSettings& ps = scene.planner;
   const int n = r.horizon;
   const double margin = ps.generation_margin_m.value_or(scene.mission.vehicle.v_max * ps.dt);
-  const double time_limit_s = context.time_limit_s.value_or(time_limit_or_default(ps));
+  // The solve's deadline: its caller's, or planner.time_limit_s from now.
+  const Termination deadline = context.termination.has_deadline()
+                                   ? context.termination
+                                   : Termination::after(time_limit_or_default(ps));
   // The run's boxes, or this problem's own (they are the same: avoidance_boxes).
   std::vector<TurnedBox> own;
   if (context.boxes == nullptr) own = avoidance_boxes(scene, obstacles, context.levers);
@@ -274,8 +267,8 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
         partial = std::move(fixed);
         break;
       }
-      std::vector<double> x = complete_start(
-          problem.model(), fixed, cbc_options(scene, context, time_limit_s - elapsed()), spent);
+      std::vector<double> x = complete_start(problem.model(), fixed, *context.solver,
+                                             solve_options(scene, context, deadline, false), spent);
       if (x.empty()) continue;
       const HorizonPlan p = problem.plan(x);
       const std::vector<std::pair<int, int>> crossed = problem.violated(p);
@@ -291,8 +284,7 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
     }
     r.cpu_s += spent.cpu_s;
     if (rebuild) continue;
-    const double left = time_limit_s - elapsed();
-    const MilpSolution solution = solve_once(scene, problem, start, partial, left, context);
+    const MilpSolution solution = solve_once(scene, problem, start, partial, deadline, context);
     r.cpu_s += solution.cpu_s;
     r.nodes += solution.nodes;
     r.status = solution.status;
@@ -328,7 +320,7 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
       out.plan = std::move(plan);
       break;
     }
-    if (solution.status != SolveStatus::kOptimal || elapsed() >= time_limit_s) {
+    if (solution.status != SolveStatus::kOptimal || deadline.expired()) {
       fly_start();  // out of time with a plan of a relaxation, which crosses a box
       break;
     }
@@ -355,7 +347,14 @@ HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, con
     write_file_atomically(*context.export_model_dir / (stem + ".mps"), whole.model().write_mps());
   }
   const bool optimised = scene.planner.formulation == Formulation::kOptimised;
-  solve_in_rounds(scene, obstacles, current, guesses, context,
+  // A direct call without the run's solver gets one of its own.
+  std::unique_ptr<MilpSolver> own;
+  SolveContext with_solver = context;
+  if (with_solver.solver == nullptr) {
+    own = make_cbc_solver();
+    with_solver.solver = own.get();
+  }
+  solve_in_rounds(scene, obstacles, current, guesses, with_solver,
                   optimised && context.levers.constraint_generation, target, out);
   return out;
 }

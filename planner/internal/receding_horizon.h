@@ -7,20 +7,25 @@
 #include <string>
 #include <vector>
 
-#include "planner/internal/cbc_solver.h"
 #include "planner/internal/cost_to_go.h"
 #include "planner/internal/horizon_problem.h"
+#include "planner/milp_solver.h"
 #include "planner/planner.h"
+#include "planner/termination.h"
 
 namespace uavrhc {
 
 /// What every solve of a run shares.
 struct SolveContext {
+  /// The run's solver (RunOptions::solver, or the CBC solver the run made); null: a CBC solver
+  /// made for the solve (direct callers of solve_horizon() in tests and benches).
+  MilpSolver* solver = nullptr;
   bool verbose = false;
   std::optional<std::filesystem::path> export_model_dir;
   PlannerLevers levers;
-  /// The whole time of one solve (all its rounds); unset: planner.time_limit_s.
-  std::optional<double> time_limit_s;
+  /// When one solve (all its rounds) must end: its caller's deadline. Without one, the solve
+  /// has planner.time_limit_s from its start.
+  Termination termination;
   /// The scene's cost-to-go (built once per run) when planner.terminal_cost is cost_to_go.
   const CostToGo* cost_to_go = nullptr;
   /// The obstacles' avoidance_boxes(), made once per run; null: made per problem. Measured:
@@ -33,14 +38,16 @@ struct SolveContext {
 };
 
 /// A MIP start completed: the columns of `start` (the integer columns, by name, as
-/// HorizonProblem::mip_start gives them) fixed and the rest solved as an LP with `options`.
+/// HorizonProblem::mip_start gives them) fixed and the rest solved as an LP by `solver` with
+/// `options`.
 /// Every column's value, or empty when no point of the model has those integers (the guess
 /// cannot be flown), some integer column is not fixed, or the LP runs out of time. A complete
 /// start is CBC's first incumbent before its root, so a solve the deadline stops still has
 /// it. The LP's wall and CPU seconds are added to `spent`.
 std::vector<double> complete_start(const MilpModel& model,
                                    const std::vector<std::pair<std::string, double>>& start,
-                                   const CbcOptions& options, MilpSolution& spent);
+                                   MilpSolver& solver, const SolveOptions& options,
+                                   MilpSolution& spent);
 
 /// Constraint generation's first sight pairs: (box, `step`) for every box that some link from
 /// `from` (the guess's end) to a node of `nodes` passes within `margin` of by the sight rule:

@@ -188,20 +188,37 @@ TEST_CASE("a worker killed with SIGKILL during a solve is the error status, then
   CHECK(worker.workers_started() == 2);
 }
 
-TEST_CASE("solve_with_cbc keeps one worker per thread and its statuses", "[solver][worker]") {
-  CbcOptions zero;
-  zero.time_limit_s = 0.0;
-  CHECK(solve_with_cbc(small_ip(), zero).status == SolveStatus::kNoSolutionTimeLimit);
-  const MilpSolution s = solve_with_cbc(small_ip(), CbcOptions{});
+TEST_CASE("the hints become CBC's arguments, before the solver's own, and the limit what is left",
+          "[solver][worker]") {
+  // The one place that writes CBC's command line (cbc_solver.cpp), for the worker and in
+  // process alike. The flags are CBC's (README "levers"); each hint is one group.
+  SolveOptions o;
+  o.solver_arguments = {"-cuts", "off"};
+  CHECK(internal::cbc_request(o).solver_arguments == std::vector<std::string>{"-cuts", "off"});
+  o.hints.presolve = false;
+  CHECK(internal::cbc_request(o).solver_arguments ==
+        std::vector<std::string>{"-preprocess", "off", "-cuts", "off"});
+  o.hints.light_root = true;
+  o.hints.heuristics = false;
+  CHECK(internal::cbc_request(o).solver_arguments ==
+        std::vector<std::string>{"-preprocess", "off",    "-cuts",  "off",    "-probing",
+                                 "on",          "-passC", "1",      "-passT", "1",
+                                 "-strong",     "2",      "-trust", "1",      "-heuristics",
+                                 "off",         "-feas",  "off",    "-cuts",  "off"});
+  // The request is what the call has left: the earlier of its own limit and its caller's.
+  o.time_limit_s = 30.0;
+  o.termination = Termination::after(2.0);
+  const SolveOptions request = internal::cbc_request(o);
+  CHECK(request.time_limit_s <= 2.0);
+  CHECK(request.time_limit_s > 1.0);
+  CHECK_FALSE(request.termination.has_deadline());
+  // A passed deadline is no solve at all, whatever the call's own limit.
+  SolveOptions passed;
+  passed.termination = Termination::after(0.0);
+  CHECK(make_cbc_solver()->solve(small_ip(), passed).status == SolveStatus::kNoSolutionTimeLimit);
+  const MilpSolution s = make_cbc_solver()->solve(small_ip(), SolveOptions{});
   CHECK(s.status == SolveStatus::kOptimal);
   CHECK(s.objective == -13.0);
-  // `tuned` is `-preprocess off` before the extra arguments, as CBC saw them before.
-  CbcOptions o;
-  o.extra_arguments = {"-cuts", "off"};
-  CHECK(to_solve_options(o).solver_arguments ==
-        std::vector<std::string>{"-preprocess", "off", "-cuts", "off"});
-  o.tuned = false;
-  CHECK(to_solve_options(o).solver_arguments == std::vector<std::string>{"-cuts", "off"});
 }
 
 TEST_CASE("the worker's wire format round-trips and refuses truncated frames", "[solver][wire]") {

@@ -1,6 +1,6 @@
 // Two planners in two threads of one process give byte-identical trajectories to two
 // sequential runs (run under ThreadSanitizer by `make sanitize`). Each thread's solves go to
-// its own solver worker process (solve_with_cbc keeps one per thread; no fork of the planner).
+// its own solver worker process (each run makes its own solver; no fork of the planner).
 #include <catch2/catch.hpp>
 #include <cstdint>
 #include <cstring>

@@ -16,6 +16,7 @@
 #include "planner/planner.h"
 #include "planner/scene.h"
 #include "planner/strategy.h"
+#include "test_solver.h"
 #include "test_support.h"
 #include "world/obstacle_boxes.h"
 
@@ -232,9 +233,8 @@ TEST_CASE("a MIP start from rest along the graph's path rounds the corner and co
   const auto fixed = problem.mip_start(guess);
   REQUIRE_FALSE(fixed.empty());
   MilpSolution spent;
-  CbcOptions options;
-  options.time_limit_s = 30.0;
-  const std::vector<double> x = complete_start(problem.model(), fixed, options, spent);
+  const std::vector<double> x = complete_start(problem.model(), fixed, test::test_solver(),
+                                               test::planner_options(30.0), spent);
   REQUIRE(x.size() == static_cast<std::size_t>(problem.model().num_columns()));
   CHECK(problem.model().max_violation(x) < 1e-6);
   CHECK(spent.solve_s > 0.0);
@@ -250,7 +250,9 @@ TEST_CASE("a MIP start from rest along the graph's path rounds the corner and co
   // chosen): no point of the model has them, and the start does not complete.
   auto broken = fixed;
   for (auto& [name, value] : broken) value = 1.0 - value;
-  CHECK(complete_start(problem.model(), broken, options, spent).empty());
+  CHECK(complete_start(problem.model(), broken, test::test_solver(), test::planner_options(30.0),
+                       spent)
+            .empty());
 }
 
 TEST_CASE("paper scene one with cost_to_go: every N from 3 to 19 reaches, N = 5 within 5 %",

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <string>
 
-#include "planner/internal/cbc_solver.h"
 #include "planner/internal/horizon_problem.h"
 #include "planner/internal/receding_horizon.h"
+#include "test_solver.h"
 #include "test_support.h"
 
 using namespace uavrhc;
@@ -45,7 +45,7 @@ TEST_CASE("CBC's optimum of P(0, N) equals glpsol's on random scenes", "[planner
       s.planner.avoidance = mode;
       const int n = 4 + static_cast<int>(seed % 5);  // N = 4..8 keeps glpsol fast
       const HorizonProblem p(s, o, s.mission.start, n);
-      const MilpSolution r = solve_with_cbc(p.model(), CbcOptions{});
+      const MilpSolution r = test::solve(p.model());
       REQUIRE(r.status == SolveStatus::kOptimal);
       const bool use_mps = seed % 2 == 1;
       std::ofstream(dir / "p.lp") << p.model().write_lp();

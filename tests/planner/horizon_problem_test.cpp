@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "planner/internal/cbc_solver.h"
 #include "planner/internal/terminal_target.h"
+#include "test_solver.h"
 #include "test_support.h"
 
 using namespace uavrhc;
@@ -16,7 +16,7 @@ namespace {
 
 double solve_optimum(const Scene& s, const ObstacleSet& o, int n) {
   const HorizonProblem p(s, o, s.mission.start, n);
-  const MilpSolution r = solve_with_cbc(p.model(), CbcOptions{});
+  const MilpSolution r = test::solve(p.model());
   REQUIRE(r.status == SolveStatus::kOptimal);
   return r.objective;
 }
@@ -97,7 +97,7 @@ TEST_CASE("segments keep chords clear and cost at least as much as samples", "[p
   const double samples = solve_optimum(s, o, 10);
   s.planner.avoidance = Avoidance::kSegments;
   const HorizonProblem p(s, o, s.mission.start, 10);
-  const MilpSolution r = solve_with_cbc(p.model(), CbcOptions{});
+  const MilpSolution r = test::solve(p.model());
   REQUIRE(r.status == SolveStatus::kOptimal);
   CHECK(r.objective >= samples - 1e-6);
   const HorizonPlan plan = p.plan(r.values);
@@ -162,7 +162,7 @@ TEST_CASE("constraint generation defers pairs and reports the ones a plan crosse
   const HorizonProblem relaxed(s, o, s.mission.start, n, PlannerLevers{}, &none);
   CHECK(relaxed.binaries() == 0);
   CHECK(relaxed.deferred() > 0);
-  const MilpSolution free_flight = solve_with_cbc(relaxed.model(), CbcOptions{});
+  const MilpSolution free_flight = test::solve(relaxed.model());
   REQUIRE(free_flight.status == SolveStatus::kOptimal);
   // Without the box the optimum flies the straight line through it.
   const auto crossed = relaxed.violated(relaxed.plan(free_flight.values));
@@ -173,7 +173,7 @@ TEST_CASE("constraint generation defers pairs and reports the ones a plan crosse
     CHECK(step <= n);
   }
   // The whole problem's optimum crosses nothing and costs more.
-  const MilpSolution avoided = solve_with_cbc(whole.model(), CbcOptions{});
+  const MilpSolution avoided = test::solve(whole.model());
   REQUIRE(avoided.status == SolveStatus::kOptimal);
   CHECK(whole.violated(whole.plan(avoided.values)).empty());
   CHECK(avoided.objective > free_flight.objective + 1.0);
@@ -251,9 +251,9 @@ TEST_CASE("the ground floor drops the low boxes' binaries and keeps the optimum"
   CHECK(over.binaries() == bare.binaries());
   CHECK(over.binaries() < plain.binaries() / 4);
 
-  const MilpSolution a = solve_with_cbc(plain.model(), CbcOptions{});
-  const MilpSolution b = solve_with_cbc(over.model(), CbcOptions{});
-  const MilpSolution c = solve_with_cbc(bare.model(), CbcOptions{});
+  const MilpSolution a = test::solve(plain.model());
+  const MilpSolution b = test::solve(over.model());
+  const MilpSolution c = test::solve(bare.model());
   REQUIRE(a.status == SolveStatus::kOptimal);
   REQUIRE(b.status == SolveStatus::kOptimal);
   REQUIRE(c.status == SolveStatus::kOptimal);
@@ -284,7 +284,7 @@ TEST_CASE("a start a millimetre past the face it flew by still uses that face",
     CAPTURE(n);
     const HorizonProblem p(s, o, s.mission.start, n);
     REQUIRE_FALSE(p.trivially_infeasible());
-    const MilpSolution r = solve_with_cbc(p.model(), CbcOptions{});
+    const MilpSolution r = test::solve(p.model());
     REQUIRE(r.status == SolveStatus::kOptimal);
     const HorizonPlan plan = p.plan(r.values);
     // Independent of the model: the flown chords sampled against the box's interior.

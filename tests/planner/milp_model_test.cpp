@@ -6,9 +6,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "planner/internal/cbc_solver.h"
 #include "planner/planner.h"
 #include "small_ip.h"
+#include "test_solver.h"
 
 using namespace uavrhc;
 using uavrhc::test::small_ip;
@@ -16,7 +16,7 @@ using uavrhc::test::small_ip_optimum;
 
 TEST_CASE("CBC solves a small integer program to the brute-force optimum", "[planner][milp]") {
   const MilpModel m = small_ip();
-  const MilpSolution s = solve_with_cbc(m, CbcOptions{});
+  const MilpSolution s = test::solve(m);
   REQUIRE(s.status == SolveStatus::kOptimal);
   CHECK(s.objective == Approx(small_ip_optimum()).margin(1e-9));
   CHECK(s.objective == Approx(-13.0));
@@ -27,10 +27,9 @@ TEST_CASE("solve statuses are values with the documented names", "[planner][milp
   MilpModel m;
   const int b = m.add_binary("b");
   m.add_row("r", {b}, {1.0}, MilpModel::Sense::kGe, 2.0);
-  CHECK(solve_with_cbc(m, CbcOptions{}).status == SolveStatus::kInfeasible);
-  CbcOptions zero;
-  zero.time_limit_s = 0.0;
-  CHECK(solve_with_cbc(small_ip(), zero).status == SolveStatus::kNoSolutionTimeLimit);
+  CHECK(test::solve(m).status == SolveStatus::kInfeasible);
+  CHECK(test::solve(small_ip(), test::planner_options(0.0)).status ==
+        SolveStatus::kNoSolutionTimeLimit);
   CHECK(to_string(SolveStatus::kOptimal) == "optimal");
   CHECK(to_string(SolveStatus::kFeasibleTimeLimit) == "feasible_time_limit");
   CHECK(to_string(SolveStatus::kInfeasible) == "infeasible");

@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <map>
 
-#include "planner/internal/default_solver.h"
 #include "planner/milp_solver.h"
 #include "planner/planner.h"
 #include "test_support.h"
@@ -47,20 +46,13 @@ class WrongVerdict : public MilpSolver {
   int milp_calls_ = 0;
 };
 
-// Runs `fixed` N with the thread's solver wrapped in WrongVerdict, restoring it after.
+// Runs `fixed` N with CBC wrapped in WrongVerdict as the run's solver.
 RunResult run_with_wrong_verdicts(const Scene& s, const ObstacleSet& o, int n,
                                   std::vector<int> fail) {
-  auto wrapped = std::make_unique<WrongVerdict>(make_cbc_solver(), std::move(fail));
-  auto real = internal::replace_thread_default_solver(std::move(wrapped));
-  RunResult r;
-  try {
-    r = run(s, o, "fixed", n);
-  } catch (...) {
-    internal::replace_thread_default_solver(std::move(real));
-    throw;
-  }
-  internal::replace_thread_default_solver(std::move(real));
-  return r;
+  WrongVerdict wrapped(make_cbc_solver(), std::move(fail));
+  RunOptions options;
+  options.solver = &wrapped;
+  return run_strategy({"fixed", n}, s, o, options);
 }
 
 }  // namespace

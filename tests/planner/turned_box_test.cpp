@@ -9,11 +9,11 @@
 #include <random>
 #include <vector>
 
-#include "planner/internal/cbc_solver.h"
 #include "planner/internal/cost_to_go.h"
 #include "planner/internal/horizon_problem.h"
 #include "planner/internal/receding_horizon.h"
 #include "planner/internal/terminal_target.h"
+#include "test_solver.h"
 #include "test_support.h"
 #include "world/collision_check.h"
 
@@ -37,7 +37,7 @@ Vector3d quarter(const Vector3d& p) { return {-p.y(), p.x(), p.z()}; }
 
 double solve_optimum(const Scene& s, const ObstacleSet& o, int n) {
   const HorizonProblem p(s, o, s.mission.start, n);
-  const MilpSolution r = solve_with_cbc(p.model(), CbcOptions{});
+  const MilpSolution r = test::solve(p.model());
   REQUIRE(r.status == SolveStatus::kOptimal);
   return r.objective;
 }
@@ -375,7 +375,7 @@ TEST_CASE("turned boxes: constraint generation keeps P(k, N)'s optimum with the 
       const auto guess = path_guess(graph, current.position, s.mission.vehicle, s.planner.dt, n);
       const TerminalTarget target = terminal_target(graph, s, current, n, guess, std::nullopt);
       SolveContext with;
-      with.time_limit_s = 120.0;
+      with.termination = Termination::after(240.0);  // both solves within it
       with.cost_to_go = &graph;
       with.boxes = &boxes;
       SolveContext without = with;
