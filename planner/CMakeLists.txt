@@ -11,6 +11,7 @@ uavrhc_set_warnings(uavrhc_cbc_core)
 uavrhc_add_library(planner
   SOURCES
     city_generator.cpp
+    closed_loop.cpp
     cost.cpp
     internal/adaptive.cpp
     internal/cbc_in_process.h
@@ -31,6 +32,7 @@ uavrhc_add_library(planner
     strategy.cpp
   HEADERS
     city_generator.h
+    closed_loop.h
     cost.h
     milp_model.h
     milp_solver.h

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "planner/closed_loop.h"
 #include "planner/cost.h"
 #include "planner/milp_solver.h"
 #include "planner/min_steps.h"
@@ -39,6 +40,11 @@ struct RunOptions {
   /// MilpSolver). Null: the run makes a CBC solver of its own (make_cbc_solver()), whose worker
   /// process starts with the run: pass one to reuse it across runs.
   MilpSolver* solver = nullptr;
+  /// The vehicle the flight flies (not owned); null: the exact double integrator, so that the
+  /// flown trajectory is the plan.
+  Plant* plant = nullptr;
+  /// What the controller observes (not owned); null: the true state.
+  Sensing* sensing = nullptr;
   bool verbose = false;  ///< CBC's log on stdout
   /// Writes every P(k, N) as k<k>_N<N>.lp and k<k>_N<N>.mps into this folder.
   std::optional<std::filesystem::path> export_model_dir;
@@ -51,8 +57,12 @@ struct RunResult {
   std::string strategy;  ///< the strategy's registry name
   /// fixed N; the N used by fuel and realtime; for full the N of the solve whose plan is flown.
   std::optional<int> horizon;
-  /// Executed closed loop, k = 0..arrival (or the last step reached).
+  /// The flown closed loop, k = 0..arrival (or the last step reached): the plant's true states
+  /// and the inputs applied.
   Trajectory trajectory;
+  /// planned[k]: the state the controller's plan predicted for step k + 1 (with the exact
+  /// plant, trajectory's sample k + 1).
+  std::vector<State> planned;
   bool reached = false;
   std::optional<int> arrival_step;  ///< M
   double cost = 0.0;                ///< trajectory_cost() of `trajectory`

@@ -186,7 +186,20 @@ HorizonClamp Strategy::Flight::horizon_bounds(int n0) {
 }
 
 void Strategy::Flight::fly(int initial_horizon, const HorizonUpdate& update) {
-  run_receding_horizon(scene, obstacles, initial_horizon, update, context, result);
+  RecedingHorizonController controller(scene, obstacles, context, initial_horizon, update,
+                                       result.solves);
+  ExactDoubleIntegrator exact;
+  PerfectSensing perfect;
+  Plant& plant = options.plant != nullptr ? *options.plant : exact;
+  Sensing& sensing = options.sensing != nullptr ? *options.sensing : perfect;
+  const Termination steps =
+      Termination{}.with_steps(scene.planner.max_steps, scene.planner.stall_steps);
+  const FlightRecord flight = uavrhc::fly(plant, sensing, controller, steps, scene);
+  result.reached = flight.reached;
+  result.arrival_step = flight.arrival_step;
+  if (!flight.notes.empty()) add_reason(result, flight.notes);
+  result.trajectory = flown_trajectory(flight, scene.planner.dt);
+  result.planned = flight.planned;
 }
 
 std::optional<FullPlan> Strategy::Flight::optimum(bool graph_fallback) {

@@ -14,16 +14,8 @@
 #include "planner/internal/terminal_target.h"
 #include "world/error.h"
 #include "world/file_io.h"
-#include "world/parabola.h"
 
 namespace uavrhc {
-
-State step_dynamics(const State& x, const Eigen::Vector3d& u, double dt) {
-  State next;
-  next.position = parabola_position(x.position, x.velocity, u, dt);
-  next.velocity = parabola_velocity(x.velocity, u, dt);
-  return next;
-}
 
 bool at_goal(const State& state, const Scene& scene) {
   return (state.position - scene.mission.goal.position).lpNorm<Eigen::Infinity>() <=
@@ -359,212 +351,161 @@ HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, con
   return out;
 }
 
-namespace {
-
-Trajectory make_trajectory(double dt, const std::vector<State>& xs,
-                           const std::vector<Eigen::Vector3d>& us) {
-  Trajectory t;
-  t.dt = dt;
-  for (std::size_t k = 0; k < xs.size(); ++k) {
-    TrajectorySample s;
-    s.k = static_cast<int>(k);
-    s.t = static_cast<double>(k) * dt;
-    s.position = xs[k].position;
-    s.velocity = xs[k].velocity;
-    s.acceleration = k < us.size() ? us[k] : Eigen::Vector3d::Zero();
-    t.samples.push_back(s);
+RecedingHorizonController::RecedingHorizonController(const Scene& scene,
+                                                     const ObstacleSet& obstacles,
+                                                     const SolveContext& context,
+                                                     int initial_horizon, HorizonUpdate update,
+                                                     std::vector<SolveRecord>& solves)
+    : scene_(scene),
+      obstacles_(obstacles),
+      context_(context),
+      graph_(scene.planner.terminal_cost == TerminalCost::kCostToGo ? context.cost_to_go : nullptr),
+      rest_(terminal_rest(scene)),
+      update_(std::move(update)),
+      solves_(solves),
+      horizon_(std::max(1, initial_horizon)) {
+  if (scene.planner.terminal_cost == TerminalCost::kCostToGo && graph_ == nullptr) {
+    throw Error("RecedingHorizonController: terminal_cost cost_to_go needs the scene's cost-to-go");
   }
-  return t;
 }
 
-}  // namespace
-
-void RunEvents::add(const std::string& kind, int k) {
-  for (Event& e : events_) {
-    if (e.kind == kind) {
-      ++e.count;
-      e.last = k;
-      return;
-    }
+double RecedingHorizonController::distance_to_goal(const Observation& o) const {
+  // Progress: the cost-to-go where there is one (a detour may lead away from the goal).
+  if (graph_ != nullptr) {
+    if (const auto c = graph_->cost_from(o.state.position)) return *c;
   }
-  events_.push_back({kind, 1, k, k});
+  return (o.state.position - scene_.mission.goal.position).norm();
 }
 
-std::string RunEvents::text() const {
-  std::string out;
-  for (const Event& e : events_) {
-    if (!out.empty()) out += "; ";
-    out += e.kind;
-    if (e.count == 1) {
-      out += " (k = " + std::to_string(e.first) + ")";
-    } else {
-      out += " (" + std::to_string(e.count) + " times, k = " + std::to_string(e.first) + ".." +
-             std::to_string(e.last) + ")";
+bool RecedingHorizonController::committed() const {
+  return reaching_ && arrival_index_ < reaching_->arrival;
+}
+
+Command RecedingHorizonController::planned_step(const HorizonPlan& plan, int i) const {
+  Command c;
+  c.u = plan.inputs[static_cast<std::size_t>(i)];
+  c.predicted = plan.states[static_cast<std::size_t>(i) + 1];
+  return c;
+}
+
+std::vector<std::vector<Eigen::Vector3d>> RecedingHorizonController::guesses(
+    const State& x, int k, bool* graph_guess) const {
+  std::vector<std::vector<Eigen::Vector3d>> out;
+  *graph_guess = false;
+  if (previous_) out.push_back(shifted_guess(*previous_, k - previous_k_, horizon_));
+  if (graph_ != nullptr && x.velocity.lpNorm<Eigen::Infinity>() <= kRestSpeed &&
+      (out.empty() || (out.front().back() - x.position).lpNorm<Eigen::Infinity>() <= kRestSpeed)) {
+    // At rest with a guess that stays (or none): first the graph's path, flown rest to rest
+    // within the horizon. Measured on the street tiles: a solve out of time flies its MIP
+    // start, and the shifted plan of a vehicle at rest stays at rest, so a solve CBC could not
+    // finish in time recurred step after step until "no progress".
+    std::vector<Eigen::Vector3d> along =
+        path_guess(*graph_, x.position, scene_.mission.vehicle, scene_.planner.dt, horizon_);
+    if (along.size() == static_cast<std::size_t>(horizon_) + 1) {
+      out.insert(out.begin(), std::move(along));
+      *graph_guess = true;
     }
   }
   return out;
 }
 
-void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int initial_horizon,
-                          const HorizonUpdate& update, const SolveContext& context,
-                          RunResult& run) {
-  const PlannerSettings& ps = scene.planner;
-  const CostToGo* graph =
-      ps.terminal_cost == TerminalCost::kCostToGo ? context.cost_to_go : nullptr;
-  if (ps.terminal_cost == TerminalCost::kCostToGo && graph == nullptr) {
-    throw Error("run_receding_horizon: terminal_cost cost_to_go needs the scene's cost-to-go");
+Command RecedingHorizonController::step(const Observation& o, FlightEvents& events) {
+  if (committed()) return planned_step(reaching_->plan, arrival_index_++);
+  reaching_.reset();
+  const State& x = o.state;
+  const int k = o.k;
+  bool graph_guess = false;
+  const std::vector<std::vector<Eigen::Vector3d>> starts = guesses(x, k, &graph_guess);
+  const std::vector<Eigen::Vector3d> no_guess;
+  const std::vector<Eigen::Vector3d>& guess = starts.empty() ? no_guess : starts.front();
+  std::optional<TerminalTarget> target;
+  if (graph_ != nullptr) {
+    target = terminal_target(*graph_, scene_, x, horizon_, guess, previous_node_);
   }
-  const bool rest = terminal_rest(scene);
-  RunEvents events;
-  std::vector<State> xs{scene.mission.start};
-  std::vector<Eigen::Vector3d> us;
-  std::optional<HorizonPlan> previous;
-  std::optional<CostToGo::Node> previous_node;
-  int previous_k = 0;
-  int horizon = std::max(1, initial_horizon);
-  int k = 0;
-  // Progress: the cost-to-go where there is one (a detour may lead away from the goal).
-  auto distance_to_goal = [&](const Eigen::Vector3d& p) {
-    if (graph != nullptr) {
-      if (const auto c = graph->cost_from(p)) return *c;
+  // Starts are completed here (complete_start) under time pressure (the last solve was not
+  // proven optimal) and for the graph's guess; otherwise CBC completes the shifted plan itself:
+  // measured, 20 % less time on the generated city's fixed N = 10 run.
+  SolveContext solve_context = context_;
+  solve_context.complete_starts = graph_guess || pressed_;
+  solve_context.termination = Termination::after(*scene_.planner.time_limit_s);
+  HorizonSolve solved = solve_horizon(scene_, obstacles_, x, k, horizon_, starts, solve_context,
+                                      target ? &*target : nullptr);
+  pressed_ = solved.record.status != SolveStatus::kOptimal;
+  Command command;
+  if (solved.plan) {
+    const HorizonPlan& plan = *solved.plan;
+    if (solved.record.status == SolveStatus::kFeasibleTimeLimit) {
+      events.add("time limit: flew the best plan found, not a proven optimum", k);
     }
-    return (p - scene.mission.goal.position).norm();
-  };
-  double best_distance = distance_to_goal(scene.mission.start.position);
-  bool pressed = false;  // the last solve was not proven optimal
-  int best_k = 0;
-  while (true) {
-    const State& x = xs.back();
-    if (at_goal(x, scene)) {
-      run.reached = true;
-      run.arrival_step = k;
-      break;
+    if (const auto arrival = plan_arrival(plan, scene_)) {
+      // The plan reaches the goal: flown out as it is, without more solves.
+      solves_.push_back(solved.record);
+      reaching_ = Reaching{plan, *arrival};
+      arrival_index_ = 0;
+      return planned_step(reaching_->plan, arrival_index_++);
     }
-    if (k >= ps.max_steps) {
-      events.add("not reached after max_steps = " + std::to_string(ps.max_steps) + " steps", k);
-      break;
+    command = planned_step(plan, 0);
+    if (target && plan.terminal_node >= 0) {
+      const auto q = static_cast<std::size_t>(plan.terminal_node);
+      previous_node_ = CostToGo::Node{target->nodes[q], target->costs[q]};
     }
-    if (k - best_k >= ps.stall_steps) {
-      events.add("no progress: no closer approach to the goal for " +
-                     std::to_string(ps.stall_steps) + " steps (stall_steps)",
-                 k);
-      break;
-    }
-    std::vector<std::vector<Eigen::Vector3d>> guesses;
-    bool graph_guess = false;
-    if (previous) guesses.push_back(shifted_guess(*previous, k - previous_k, horizon));
-    if (graph != nullptr && x.velocity.lpNorm<Eigen::Infinity>() <= kRestSpeed &&
-        (guesses.empty() ||
-         (guesses.front().back() - x.position).lpNorm<Eigen::Infinity>() <= kRestSpeed)) {
-      // At rest with a guess that stays (or none): first the graph's path, flown rest to rest
-      // within the horizon. Measured on the street tiles: a solve out of time flies its MIP
-      // start, and the shifted plan of a vehicle at rest stays at rest, so a solve CBC could
-      // not finish in time recurred step after step until "no progress".
-      std::vector<Eigen::Vector3d> along =
-          path_guess(*graph, x.position, scene.mission.vehicle, ps.dt, horizon);
-      if (along.size() == static_cast<std::size_t>(horizon) + 1) {
-        guesses.insert(guesses.begin(), std::move(along));
-        graph_guess = true;
-      }
-    }
-    const std::vector<Eigen::Vector3d> no_guess;
-    const std::vector<Eigen::Vector3d>& guess = guesses.empty() ? no_guess : guesses.front();
-    std::optional<TerminalTarget> target;
-    if (graph != nullptr) {
-      target = terminal_target(*graph, scene, x, horizon, guess, previous_node);
-    }
-    // Starts are completed here (complete_start) under time pressure (the last solve was not
-    // proven optimal) and for the graph's guess; otherwise CBC completes the shifted plan
-    // itself: measured, 20 % less time on the generated city's fixed N = 10 run.
-    SolveContext solve_context = context;
-    solve_context.complete_starts = graph_guess || pressed;
-    HorizonSolve solved = solve_horizon(scene, obstacles, x, k, horizon, guesses, solve_context,
-                                        target ? &*target : nullptr);
-    pressed = solved.record.status != SolveStatus::kOptimal;
-    Eigen::Vector3d u;
-    if (solved.plan) {
-      const HorizonPlan& plan = *solved.plan;
-      if (solved.record.status == SolveStatus::kFeasibleTimeLimit) {
-        events.add("time limit: flew the best plan found, not a proven optimum", k);
-      }
-      if (const auto arrival = plan_arrival(plan, scene)) {
-        run.solves.push_back(solved.record);
-        State y = x;
-        for (int i = 0; i < *arrival; ++i) {
-          us.push_back(plan.inputs[static_cast<std::size_t>(i)]);
-          y = step_dynamics(y, us.back(), ps.dt);
-          xs.push_back(y);
-        }
-        run.reached = true;
-        run.arrival_step = k + *arrival;
-        break;
-      }
-      u = plan.inputs.front();
-      if (target && plan.terminal_node >= 0) {
-        const auto q = static_cast<std::size_t>(plan.terminal_node);
-        previous_node = CostToGo::Node{target->nodes[q], target->costs[q]};
-      }
-      previous = plan;
-      previous_k = k;
-    } else {
-      // No plan: out of time, or infeasible. The previous plan, verified and ending at rest
-      // where it sees its node, is flown on while it lasts. With it the shifted plan is a point
-      // of this problem (recursive feasibility), so "infeasible" here means a case that argument
-      // misses or a wrong verdict (measured: twice in 60 Delft flights among turned boxes, until
-      // the start held its face to a millimetre, kFlownTol); without it, the start is walled in.
-      const int index = k - previous_k;
-      const bool infeasible = solved.record.status == SolveStatus::kInfeasible;
-      const bool plan_left = previous && index < previous->horizon();
-      if (infeasible && !plan_left) {
-        run.solves.push_back(solved.record);
-        events.add("infeasible (N = " + std::to_string(horizon) + "): no plan avoids the obstacles",
-                   k);
-        break;
-      }
-      if (!plan_left && x.velocity.lpNorm<Eigen::Infinity>() > kRestSpeed) {
-        run.solves.push_back(solved.record);
-        events.add(to_string(solved.record.status) + " (N = " + std::to_string(horizon) +
-                       ", time limit " + std::to_string(time_limit_or_default(ps)) +
-                       " s) and no previous plan left to fall back on",
-                   k);
-        break;
-      }
-      solved.record.fallback = true;
-      if (plan_left) {
-        u = previous->inputs[static_cast<std::size_t>(index)];
-        events.add(to_string(solved.record.status) + ": fell back to the previous plan", k);
-      } else {
-        // At rest (the start, or the end of a plan, which ends at rest) with no plan in time:
-        // staying put is safe, so the vehicle holds for a step and the next solve tries again
-        // (from the graph's guess first). Measured: in 10 pairs x 6 street cities at N = 12,
-        // one or two flights a run ended at k = 0 when the second round of constraint
-        // generation found no plan in the time the first left it. A limit no solve meets ends
-        // the run as "no progress" after stall_steps. The input brakes what is left of the
-        // speed (at most kRestSpeed), within a_max / 2: inside the inf box and every `poly`
-        // set (whose inradius is at least a_max / sqrt(3), the 4-facet cube's).
-        u = -x.velocity / ps.dt;
-        const double most = 0.5 * scene.mission.vehicle.a_max;
-        if (u.norm() > most) u *= most / u.norm();
-        events.add(to_string(solved.record.status) + " at rest: held position", k);
-      }
-    }
-    const int next_horizon = update(k, horizon, solved);
-    run.solves.push_back(solved.record);
-    us.push_back(u);
-    xs.push_back(step_dynamics(x, u, ps.dt));
-    ++k;
-    const double distance = distance_to_goal(xs.back().position);
-    if (distance < best_distance - 1e-6) {
-      best_distance = distance;
-      best_k = k;
-    }
-    // With plans that end at rest the shifted plan solves P(k + 1, N - 1): a horizon that
-    // shrinks by more than one step could lose it.
-    horizon = std::max({1, next_horizon, rest ? horizon - 1 : 1});
+    previous_ = plan;
+    previous_k_ = k;
+  } else if (!fallback(x, k, solved, events, command)) {
+    solves_.push_back(solved.record);
+    command.stop = true;
+    return command;
   }
-  const std::string notes = events.text();
-  if (!notes.empty()) run.reason += (run.reason.empty() ? "" : "; ") + notes;
-  run.trajectory = make_trajectory(ps.dt, xs, us);
+  const int next = update_(k, horizon_, solved);
+  solves_.push_back(solved.record);
+  // With plans that end at rest the shifted plan solves P(k + 1, N - 1): a horizon that
+  // shrinks by more than one step could lose it.
+  horizon_ = std::max({1, next, rest_ ? horizon_ - 1 : 1});
+  return command;
+}
+
+bool RecedingHorizonController::fallback(const State& x, int k, HorizonSolve& solved,
+                                         FlightEvents& events, Command& command) {
+  // No plan: out of time, or infeasible. The previous plan, verified and ending at rest where
+  // it sees its node, is flown on while it lasts. With it the shifted plan is a point of this
+  // problem (recursive feasibility), so "infeasible" here means a case that argument misses or
+  // a wrong verdict (measured: twice in 60 Delft flights among turned boxes, until the start
+  // held its face to a millimetre, kFlownTol); without it, the start is walled in.
+  const int index = k - previous_k_;
+  const bool infeasible = solved.record.status == SolveStatus::kInfeasible;
+  const bool plan_left = previous_ && index < previous_->horizon();
+  if (infeasible && !plan_left) {
+    events.add("infeasible (N = " + std::to_string(horizon_) + "): no plan avoids the obstacles",
+               k);
+    return false;
+  }
+  if (!plan_left && x.velocity.lpNorm<Eigen::Infinity>() > kRestSpeed) {
+    events.add(to_string(solved.record.status) + " (N = " + std::to_string(horizon_) +
+                   ", time limit " + std::to_string(time_limit_or_default(scene_.planner)) +
+                   " s) and no previous plan left to fall back on",
+               k);
+    return false;
+  }
+  solved.record.fallback = true;
+  if (plan_left) {
+    command = planned_step(*previous_, index);
+    events.add(to_string(solved.record.status) + ": fell back to the previous plan", k);
+    return true;
+  }
+  // At rest (the start, or the end of a plan, which ends at rest) with no plan in time: staying
+  // put is safe, so the vehicle holds for a step and the next solve tries again (from the
+  // graph's guess first). Measured: in 10 pairs x 6 street cities at N = 12, one or two
+  // flights a run ended at k = 0 when the second round of constraint generation found no plan
+  // in the time the first left it. A limit no solve meets ends the run as "no progress" after
+  // stall_steps. The input brakes what is left of the speed (at most kRestSpeed), within
+  // a_max / 2: inside the inf box and every `poly` set (whose inradius is at least
+  // a_max / sqrt(3), the 4-facet cube's).
+  command.u = -x.velocity / scene_.planner.dt;
+  const double most = 0.5 * scene_.mission.vehicle.a_max;
+  if (command.u.norm() > most) command.u *= most / command.u.norm();
+  command.predicted = step_dynamics(x, command.u, scene_.planner.dt);
+  events.add(to_string(solved.record.status) + " at rest: held position", k);
+  return true;
 }
 
 }  // namespace uavrhc

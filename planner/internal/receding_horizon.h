@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "planner/closed_loop.h"
 #include "planner/internal/cost_to_go.h"
 #include "planner/internal/horizon_problem.h"
 #include "planner/milp_solver.h"
@@ -88,33 +89,52 @@ std::vector<Eigen::Vector3d> shifted_guess(const HorizonPlan& plan, int shift, i
 /// one, does not reach the goal): the N of the next solve.
 using HorizonUpdate = std::function<int(int k, int horizon, const HorizonSolve& solved)>;
 
-/// The notes of a run: each kind of event once, with its count and first and last step.
-class RunEvents {
+/// Algorithm 1 as the closed loop's controller (planner/closed_loop.h): at every step solve
+/// P(k, N) from the observed state and command the plan's first input; a plan that reaches the
+/// goal is flown out without more solves (committed()); a solve without a solution falls back
+/// to the previous plan's next input while one is left, or, at rest, holds the position. Each
+/// solve is appended to `solves`, its events to the flight's.
+class RecedingHorizonController final : public Controller {
  public:
-  void add(const std::string& kind, int k);
-  /// "kind (k = 3)" or "kind (23 times, k = 3..40)", joined by "; ", in order of first event.
-  std::string text() const;
+  /// `context` must hold the run's solver (and its cost-to-go with terminal_cost cost_to_go).
+  /// @throws Error for a cost_to_go scene without the graph.
+  RecedingHorizonController(const Scene& scene, const ObstacleSet& obstacles,
+                            const SolveContext& context, int initial_horizon, HorizonUpdate update,
+                            std::vector<SolveRecord>& solves);
+
+  Command step(const Observation& observation, FlightEvents& events) override;
+  bool committed() const override;
+  double distance_to_goal(const Observation& observation) const override;
 
  private:
-  struct Event {
-    std::string kind;
-    int count = 0;
-    int first = 0;
-    int last = 0;
+  struct Reaching {
+    HorizonPlan plan;
+    int arrival = 0;  ///< plan_arrival(): its inputs 0..arrival-1 are flown
   };
-  std::vector<Event> events_;
+
+  Command planned_step(const HorizonPlan& plan, int i) const;
+  // The MIP starts of the solve at step k: the shifted previous plan, and at rest the graph's
+  // path first (`graph_guess`).
+  std::vector<std::vector<Eigen::Vector3d>> guesses(const State& x, int k, bool* graph_guess) const;
+  // No plan from the solve: the previous plan's next input, or, at rest, a hold; false when
+  // neither is possible (the flight ends).
+  bool fallback(const State& x, int k, HorizonSolve& solved, FlightEvents& events,
+                Command& command);
+
+  const Scene& scene_;
+  const ObstacleSet& obstacles_;
+  SolveContext context_;
+  const CostToGo* graph_;
+  bool rest_;
+  HorizonUpdate update_;
+  std::vector<SolveRecord>& solves_;
+  int horizon_;
+  std::optional<HorizonPlan> previous_;
+  int previous_k_ = 0;
+  std::optional<CostToGo::Node> previous_node_;
+  bool pressed_ = false;  ///< the last solve was not proven optimal
+  std::optional<Reaching> reaching_;
+  int arrival_index_ = 0;
 };
-
-/// Flies Algorithm 1: solve P(k, N); when the plan reaches, execute it and stop; otherwise
-/// apply its first input. Stops as not reached after `max_steps`, after `stall_steps` without
-/// a new closest approach, or on an infeasible problem; a solve without a solution falls back
-/// to the previous plan's next input while one is left. Sets the result's trajectory, reached
-/// and arrival_step; appends its solves and its events (to `reason`).
-void run_receding_horizon(const Scene& scene, const ObstacleSet& obstacles, int initial_horizon,
-                          const HorizonUpdate& update, const SolveContext& context,
-                          RunResult& result);
-
-/// Applies x[k+1] = A x[k] + B u[k] exactly.
-State step_dynamics(const State& x, const Eigen::Vector3d& u, double dt);
 
 }  // namespace uavrhc

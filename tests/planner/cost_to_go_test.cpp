@@ -331,7 +331,7 @@ TEST_CASE("every plan ends at rest and the adaptive horizon shrinks one step at 
 }
 
 TEST_CASE("run notes list each kind of event once with its count and steps", "[planner][notes]") {
-  RunEvents events;
+  FlightEvents events;
   for (int k = 3; k <= 40; ++k) events.add("time limit", k);
   events.add("fell back", 7);
   CHECK(events.text() == "time limit (38 times, k = 3..40); fell back (k = 7)");
