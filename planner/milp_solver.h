@@ -86,6 +86,11 @@ class MilpSolver {
   /// the solver, the best incumbent found before it is returned (feasible_time_limit).
   virtual MilpSolution solve(const MilpModel& model, const SolveOptions& options) = 0;
 
+  /// Starts now what the first solve would start (CBC's worker process, its libraries loaded),
+  /// so that it overlaps the caller's own set-up (a scene's loading). Never throws; a failure
+  /// is the first solve's status. Optional: the first solve starts it anyway.
+  virtual void prepare() {}
+
   /// A short description ("cbc (worker /path/uavrhc-solver-worker)", "cbc (in process)").
   virtual std::string describe() const = 0;
 

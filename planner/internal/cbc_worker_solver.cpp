@@ -99,6 +99,11 @@ CbcWorkerSolver::~CbcWorkerSolver() {
   reap_stopped(true);
 }
 
+void CbcWorkerSolver::prepare() {
+  reap_stopped(false);
+  if (pid_.load() == 0) start_worker();  // a failure is the next solve's to report
+}
+
 std::string CbcWorkerSolver::describe() const { return "cbc (worker " + path_ + ")"; }
 
 std::string CbcWorkerSolver::start_worker() {

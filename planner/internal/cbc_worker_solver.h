@@ -21,6 +21,7 @@ class CbcWorkerSolver : public MilpSolver {
   ~CbcWorkerSolver() override;
 
   MilpSolution solve(const MilpModel& model, const SolveOptions& options) override;
+  void prepare() override;
   std::string describe() const override;
 
   /// Test hook: the pid of the running worker (0 when none), safe to read from any thread.
