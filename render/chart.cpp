@@ -233,6 +233,28 @@ CategoryLabels wrap_categories(const std::vector<std::string>& categories, doubl
   return out;
 }
 
+// The category labels under the plot (one slot per category, each label's lines centred) and
+// the x axis name below them.
+void draw_categories(Canvas& canvas, const Frame& f, const CategoryLabels& categories,
+                     const std::string& x_label) {
+  const double u = f.u;
+  const auto& r = f.plot;
+  const Rgba ink = grey(0.15f);
+  const double label_h = text_height(categories.scale * u) + 1.5 * u;
+  const double slot = (r[2] - r[0]) / categories.lines.size();
+  for (std::size_t i = 0; i < categories.lines.size(); ++i) {
+    const auto& lines = categories.lines[i];
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      canvas.text(lines[k], r[0] + (i + 0.5) * slot, r[3] + 5.0 * u + k * label_h,
+                  categories.scale * u, ink, HAlign::kCenter);
+    }
+  }
+  canvas.text(
+      x_label, 0.5 * (r[0] + r[2]),
+      r[3] + 8.0 * u + text_height(categories.scale * u) + (categories.max_lines - 1) * label_h,
+      0.95 * u, ink, HAlign::kCenter);
+}
+
 // The bar chart's frame with room for its wrapped category labels.
 Frame bar_chart_frame(const BarLineChartData& data, int width, int height, CategoryLabels* labels) {
   const bool title = !data.title.empty(), line = !data.line_values.empty();
@@ -278,7 +300,6 @@ Image render_bar_line_chart(const BarLineChartData& data, int width, int height)
   CategoryLabels categories;
   const Frame f = bar_chart_frame(data, width, height, &categories);
   const double u = f.u;
-  const double label_h = text_height(categories.scale * u) + 1.5 * u;
   const auto& r = f.plot;
   const Rgba ink = grey(0.15f);
   Page page(width, height);
@@ -306,12 +327,8 @@ Image render_bar_line_chart(const BarLineChartData& data, int width, int height)
     canvas.text(render_detail::format_value(data.bar_values[i]), 0.5 * (b[0] + b[2]),
                 b[1] - 3.0 * u, 0.8 * u, ink, HAlign::kCenter, VAlign::kBottom);
     canvas.line(0.5 * (b[0] + b[2]), r[3], 0.5 * (b[0] + b[2]), r[3] + 3.0 * u, 0.7 * u, ink);
-    const auto& lines = categories.lines[i];
-    for (std::size_t k = 0; k < lines.size(); ++k) {
-      canvas.text(lines[k], r[0] + (i + 0.5) * slot, r[3] + 5.0 * u + k * label_h,
-                  categories.scale * u, ink, HAlign::kCenter);
-    }
   }
+  draw_categories(canvas, f, categories, data.x_label);
   canvas.flush({});
 
   if (has_line) {
@@ -341,10 +358,6 @@ Image render_bar_line_chart(const BarLineChartData& data, int width, int height)
     }
   }
   draw_frame(canvas, f);
-  canvas.text(
-      data.x_label, 0.5 * (r[0] + r[2]),
-      r[3] + 8.0 * u + text_height(categories.scale * u) + (categories.max_lines - 1) * label_h,
-      0.95 * u, ink, HAlign::kCenter);
   // Legend, centred under the title.
   {
     const double s = 0.9 * u, sw = 9.0 * u, gap = 2.5 * u, item_gap = 10.0 * u;
@@ -453,7 +466,6 @@ Image render_grouped_bar_chart(const GroupedBarChartData& data, int width, int h
   CategoryLabels categories;
   const Frame f = grouped_frame(data, width, height, &categories);
   const double u = f.u;
-  const double label_h = text_height(categories.scale * u) + 1.5 * u;
   const auto& r = f.plot;
   const Rgba ink = grey(0.15f);
   Page page(width, height);
@@ -479,20 +491,9 @@ Image render_grouped_bar_chart(const GroupedBarChartData& data, int width, int h
                   VAlign::kBottom);
     }
   }
-  const double slot = (r[2] - r[0]) / data.categories.size();
-  for (std::size_t i = 0; i < data.categories.size(); ++i) {
-    const auto& lines = categories.lines[i];
-    for (std::size_t k = 0; k < lines.size(); ++k) {
-      canvas.text(lines[k], r[0] + (i + 0.5) * slot, r[3] + 5.0 * u + k * label_h,
-                  categories.scale * u, ink, HAlign::kCenter);
-    }
-  }
+  draw_categories(canvas, f, categories, data.x_label);
   canvas.flush({});
   draw_frame(canvas, f);
-  canvas.text(
-      data.x_label, 0.5 * (r[0] + r[2]),
-      r[3] + 8.0 * u + text_height(categories.scale * u) + (categories.max_lines - 1) * label_h,
-      0.95 * u, ink, HAlign::kCenter);
   draw_legend(canvas, f.legend_y, f.legend_row_h, u, width, series_labels(data),
               [&](std::size_t i, double x, double cy, double sw) {
                 canvas.rect(x, cy - 3.0 * u, x + sw, cy + 3.0 * u,
