@@ -6,16 +6,22 @@ uavrhc_add_library(world
     file_io.cpp
     footprint_cover.cpp
     free_points.cpp
+    internal/contained_boxes.cpp
+    internal/cover_columns.cpp
+    internal/cover_greedy.cpp
     internal/gltf_reader.cpp
     internal/helper_process.cpp
     internal/json_limits.cpp
     internal/mesh_wire.cpp
+    internal/solid_bounds.cpp
     kinematics.cpp
     mesh.cpp
     mesh_import.cpp
     obstacle_boxes.cpp
+    solidity.cpp
     terrain.cpp
     trajectory.cpp
+    vertex_weld.cpp
   HEADERS
     collision_check.h
     cover_bound.h
@@ -31,10 +37,13 @@ uavrhc_add_library(world
     mission.h
     obstacle_boxes.h
     parabola.h
+    solidity.h
     terrain.h
     trajectory.h
     turned_box.h
+    vertex_weld.h
     world.h
+    xy_grid.h
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt fcl ccd)
 

@@ -6,36 +6,9 @@
 #include <vector>
 
 #include "world/mesh.h"
+#include "world/solidity.h"
 
 namespace uavrhc {
-
-/// How a building's solid is read from its triangles (chosen by analyse_mesh()).
-enum class SolidRule {
-  /// Every edge is used as often in one direction as in the other (a closed, consistently
-  /// wound surface, non-manifold edges allowed): inside where the winding number is not 0, so
-  /// overlapping closed parts form their union.
-  kWinding,
-  /// Every edge has an even number of triangles but some are wound inconsistently: inside where
-  /// a vertical ray crosses the surface an odd number of times.
-  kParity,
-  /// An open surface (some edge with an odd number of triangles): the volume under its
-  /// triangles down to the building's lowest point (its base).
-  kUnderSurface,
-};
-
-/// Defects of a building's surface as it came. The import already welds vertices at exactly
-/// the same position; for the topology, vertices that round to the same millimetre are one
-/// vertex too. None stops the cover: together they select a SolidRule (see there).
-struct MeshDefects {
-  int duplicate_vertices = 0;   ///< vertices on the millimetre of an earlier one (welded here)
-  int collapsed_triangles = 0;  ///< triangles with two corners welded together (skipped)
-  int boundary_edges = 0;       ///< edges of exactly one triangle: an open surface
-  int nonmanifold_edges = 0;    ///< edges of three or more triangles
-  int inconsistent_edges = 0;   ///< edges whose two triangles traverse them the same way
-};
-
-/// Welds the mesh's vertices to the millimetre, counts its defects and picks the solid rule.
-MeshDefects analyse_mesh(const TriangleMesh& mesh, SolidRule* rule);
 
 /// The result of footprint_cover().
 struct FootprintCover {
@@ -73,9 +46,5 @@ FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, d
 /// by their first member. Terrain, empty and outside buildings are in no group.
 std::vector<std::vector<std::size_t>> cover_clusters(const std::vector<Building>& buildings,
                                                      const Eigen::AlignedBox3d& map);
-
-/// Whether point `p` lies in the solid of `mesh` under `rule` (vertical ray through p; the
-/// kUnderSurface base is the mesh's lowest point). Exposed for tests.
-bool inside_solid(const TriangleMesh& mesh, SolidRule rule, const Eigen::Vector3d& p);
 
 }  // namespace uavrhc

@@ -10,6 +10,7 @@
 
 #include "world/error.h"
 #include "world/footprint_cover.h"
+#include "world/internal/contained_boxes.h"
 #include "world/kinematics.h"
 #include "world/terrain.h"
 
@@ -498,12 +499,7 @@ ObstacleSet extract_obstacles(const World& world, double inflation) {
       for (const Box& box : local) boxes.emplace_back(box, frame.yaw());
       stats.defects = analyse_mesh(b.mesh, &stats.rule);
     }
-    MeshDefects& d = set.defects;
-    d.duplicate_vertices += stats.defects.duplicate_vertices;
-    d.collapsed_triangles += stats.defects.collapsed_triangles;
-    d.boundary_edges += stats.defects.boundary_edges;
-    d.nonmanifold_edges += stats.defects.nonmanifold_edges;
-    d.inconsistent_edges += stats.defects.inconsistent_edges;
+    set.defects += stats.defects;
     if (!b.mesh.empty()) {
       ++(stats.rule == SolidRule::kWinding  ? set.solids_winding
          : stats.rule == SolidRule::kParity ? set.solids_parity
@@ -538,68 +534,10 @@ ObstacleSet extract_obstacles(const World& world, double inflation) {
       owner_stats.push_back(owner);
     }
   }
-  // World bounds of every candidate, computed once.
-  std::vector<Box> bounds_of(candidates.size());
-  for (std::size_t i = 0; i < candidates.size(); ++i) bounds_of[i] = candidates[i].raw.bounds();
-  // Sorting by min x lets the containment scan stop early; ties keep the earlier box.
-  std::vector<std::size_t> order(candidates.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return bounds_of[a].min().x() < bounds_of[b].min().x();
-  });
-  // A box that contains bi contains its centre: only boxes listed in the bucket of bi's centre
-  // can (a grid of buckets over x, y keeps this near linear with thousands of boxes).
-  Box all;
-  for (const Box& b : bounds_of) all.extend(b);
-  constexpr double kBucketM = 16.0;
-  const int bx =
-      all.isEmpty() ? 1 : std::max(1, static_cast<int>(std::ceil(all.sizes().x() / kBucketM)));
-  const int by =
-      all.isEmpty() ? 1 : std::max(1, static_cast<int>(std::ceil(all.sizes().y() / kBucketM)));
-  const auto bucket = [&](double v, int axis, int n) {
-    return std::clamp(static_cast<int>(std::floor((v - all.min()[axis]) / kBucketM)), 0, n - 1);
-  };
-  std::vector<std::vector<std::size_t>> buckets(static_cast<std::size_t>(bx) *
-                                                static_cast<std::size_t>(by));
-  for (std::size_t oj = 0; oj < order.size(); ++oj) {  // each bucket in sorted order
-    const Box& b = bounds_of[order[oj]];
-    for (int y = bucket(b.min().y(), 1, by); y <= bucket(b.max().y(), 1, by); ++y) {
-      for (int x = bucket(b.min().x(), 0, bx); x <= bucket(b.max().x(), 0, bx); ++x) {
-        buckets[static_cast<std::size_t>(y) * static_cast<std::size_t>(bx) +
-                static_cast<std::size_t>(x)]
-            .push_back(order[oj]);
-      }
-    }
-  }
-  // Whether box j holds box i: in one frame as axis-aligned boxes, across frames by the corners
-  // of i (a box is convex).
-  const auto holds = [&](std::size_t j, std::size_t i) {
-    const TurnedBox& bj = candidates[j].raw;
-    const TurnedBox& bi = candidates[i].raw;
-    if (bj.same_frame(bi)) return bj.local().contains(bi.local());
-    for (const Eigen::Vector3d& p : bi.corners()) {
-      if (!bj.contains(p)) return false;
-    }
-    return true;
-  };
-  std::vector<bool> removed(candidates.size(), false);
-  for (std::size_t oi = 0; oi < order.size(); ++oi) {
-    const std::size_t i = order[oi];
-    const Box& bi = bounds_of[i];
-    const Eigen::Vector3d c = bi.center();
-    const auto& list =
-        buckets[static_cast<std::size_t>(bucket(c.y(), 1, by)) * static_cast<std::size_t>(bx) +
-                static_cast<std::size_t>(bucket(c.x(), 0, bx))];
-    for (const std::size_t j : list) {
-      if (bounds_of[j].min().x() > bi.min().x()) break;  // cannot contain bi
-      if (j == i || removed[j] || !holds(j, i)) continue;
-      const bool identical = candidates[j].raw.same_frame(candidates[i].raw) &&
-                             candidates[j].raw.local().isApprox(candidates[i].raw.local(), 0.0);
-      if (identical && j > i) continue;  // identical: keep the earlier one
-      removed[i] = true;
-      break;
-    }
-  }
+  std::vector<TurnedBox> raw;
+  raw.reserve(candidates.size());
+  for (const ObstacleBox& ob : candidates) raw.push_back(ob.raw);
+  const std::vector<bool> removed = internal::contained_boxes(raw);
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     if (removed[i]) {
       ++set.removed_contained;
