@@ -76,6 +76,7 @@
 
 #include "world/error.h"
 #include "world/parabola.h"
+#include "world/vertex_weld.h"
 
 namespace uavrhc {
 namespace {
@@ -259,14 +260,7 @@ bool is_inside(const Obstacle& obstacle, const Vec3& x) {
 
 /// Every edge of the mesh, welded by exact vertex position, is shared by exactly two triangles.
 bool is_closed(const TriangleMesh& mesh) {
-  std::map<std::array<double, 3>, int> welded;
-  std::vector<int> id(mesh.vertices.size());
-  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const Vec3& v = mesh.vertices[i];
-    id[i] =
-        welded.emplace(std::array<double, 3>{v.x(), v.y(), v.z()}, static_cast<int>(welded.size()))
-            .first->second;
-  }
+  const std::vector<int> id = weld_vertices(mesh.vertices, kExactWeld);
   std::map<std::pair<int, int>, int> edges;
   for (const auto& tri : mesh.triangles) {
     for (int e = 0; e < 3; ++e) {

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <tuple>
 #include <unordered_map>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "world/footprint_cover.h"
+#include "world/xy_grid.h"
 
 namespace uavrhc {
 namespace {
@@ -90,19 +92,20 @@ class FarTest {
     Box all;
     for (const Tri& t : tris_) all.extend(t.bounds);
     if (all.isEmpty()) return;
-    cell_ = std::max(2.0 * e_, std::sqrt(all.sizes().x() * all.sizes().y() / 4.0e5));
-    x0_ = all.min().x() - e_;
-    y0_ = all.min().y() - e_;
-    nx_ = static_cast<int>(std::ceil((all.sizes().x() + 2 * e_) / cell_)) + 1;
-    ny_ = static_cast<int>(std::ceil((all.sizes().y() + 2 * e_) / cell_)) + 1;
-    cells_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), {});
+    // Pieces by the cells their bounds grown by e meet: a point's cell lists every piece
+    // within e of it. Cells of 2 e, fewer for large meshes (at most about 4 * 10^5).
+    XyGrid g;
+    g.cell = std::max(2.0 * e_, std::sqrt(all.sizes().x() * all.sizes().y() / 4.0e5));
+    g.x0 = all.min().x() - e_;
+    g.y0 = all.min().y() - e_;
+    g.nx = static_cast<int>(std::ceil((all.sizes().x() + 2 * e_) / g.cell)) + 1;
+    g.ny = static_cast<int>(std::ceil((all.sizes().y() + 2 * e_) / g.cell)) + 1;
+    cells_.emplace(g);
     for (std::size_t k = 0; k < tris_.size(); ++k) {
       const Box& b = tris_[k].bounds;
-      const int i0 = cx(b.min().x() - e_), i1 = cx(b.max().x() + e_);
-      const int j0 = cy(b.min().y() - e_), j1 = cy(b.max().y() + e_);
-      for (int j = j0; j <= j1; ++j) {
-        for (int i = i0; i <= i1; ++i) cells_[index(i, j)].push_back(static_cast<std::uint32_t>(k));
-      }
+      cells_->insert(
+          static_cast<std::uint32_t>(k),
+          g.cells_over(b.min().x() - e_, b.max().x() + e_, b.min().y() - e_, b.max().y() + e_));
     }
   }
 
@@ -110,17 +113,14 @@ class FarTest {
   // Adds the primitives it looked at (pieces and triangles) to *work.
   bool far(const Vec3& p, long long* work) const {
     const double limit = e_ * e_ * (1.0 + 1e-9) + 1e-12;
-    if (!cells_.empty()) {
-      const int i = static_cast<int>(std::floor((p.x() - x0_) / cell_));
-      const int j = static_cast<int>(std::floor((p.y() - y0_) / cell_));
-      if (i >= 0 && j >= 0 && i < nx_ && j < ny_) {
-        const auto& cell = cells_[index(i, j)];
-        *work += static_cast<long long>(cell.size());
-        for (const std::uint32_t k : cell) {
-          const Tri& t = tris_[k];
-          if (box_dist2(p, t.bounds) > limit) continue;
-          if (triangle_dist2(p, t.a, t.b, t.c) <= limit) return false;
-        }
+    int i = 0, j = 0;
+    if (cells_ && cells_->grid().find(p.x(), p.y(), &i, &j)) {
+      const auto& cell = cells_->at(i, j);
+      *work += static_cast<long long>(cell.size());
+      for (const std::uint32_t k : cell) {
+        const Tri& t = tris_[k];
+        if (box_dist2(p, t.bounds) > limit) continue;
+        if (triangle_dist2(p, t.a, t.b, t.c) <= limit) return false;
       }
     }
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
@@ -137,25 +137,13 @@ class FarTest {
     t.bounds.extend(a).extend(b).extend(c);
     tris_.push_back(t);
   }
-  int cx(double x) const {
-    return std::clamp(static_cast<int>(std::floor((x - x0_) / cell_)), 0, nx_ - 1);
-  }
-  int cy(double y) const {
-    return std::clamp(static_cast<int>(std::floor((y - y0_) / cell_)), 0, ny_ - 1);
-  }
-  std::size_t index(int i, int j) const {
-    return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) +
-           static_cast<std::size_t>(i);
-  }
 
   const std::vector<const TriangleMesh*>& meshes_;
   double e_;
   std::vector<SolidRule> rules_;
   std::vector<Box> bounds_;
   std::vector<Tri> tris_;
-  double cell_ = 1.0, x0_ = 0.0, y0_ = 0.0;
-  int nx_ = 0, ny_ = 0;
-  std::vector<std::vector<std::uint32_t>> cells_;
+  std::optional<XyBuckets<std::uint32_t>> cells_;  // none without pieces
 };
 
 struct KeyHash {

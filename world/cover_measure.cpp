@@ -12,23 +12,13 @@
 #include <vector>
 
 #include "world/error.h"
+#include "world/vertex_weld.h"
+#include "world/xy_grid.h"
 
 namespace uavrhc {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-
-struct Raster {
-  double x0 = 0, y0 = 0, r = 1;
-  int nx = 0, ny = 0;
-  double cx(int i) const { return x0 + (i + 0.5) * r; }
-  double cy(int j) const { return y0 + (j + 0.5) * r; }
-  // First cell index whose centre is >= v (clamped to [0, n]).
-  int first_at_or_after(double v, double origin, int n) const {
-    const double k = std::ceil((v - origin) / r - 0.5);
-    return static_cast<int>(std::clamp(k, 0.0, static_cast<double>(n)));
-  }
-};
 
 int find(std::vector<int>* parent, int i) {
   while ((*parent)[static_cast<std::size_t>(i)] != i) {
@@ -39,38 +29,174 @@ int find(std::vector<int>* parent, int i) {
   return i;
 }
 
+// The raster's cells of one plane: the cells of `g`, sampled at their centres.
+struct Plane {
+  const XyGrid& g;
+  double z;
+  std::uint8_t& at(std::vector<std::uint8_t>* cells, int i, int j) const {
+    return (*cells)[g.index(i, j)];
+  }
+};
+
 // Marks the cells whose centre lies in the triangle's projection and below the triangle (its
 // height there >= z), and above `base`.
-void mark_under(const Vec3& a, const Vec3& b, const Vec3& c, double z, double base, const Raster& g,
+void mark_under(const Vec3& a, const Vec3& b, const Vec3& c, double base, const Plane& plane,
                 std::vector<std::uint8_t>* cells) {
+  const XyGrid& g = plane.g;
+  const double z = plane.z;
   if (z < base || !a.allFinite() || !b.allFinite() || !c.allFinite()) return;
   const double det = (b.x() - a.x()) * (c.y() - a.y()) - (c.x() - a.x()) * (b.y() - a.y());
   if (det == 0.0) return;
   if (std::max({a.z(), b.z(), c.z()}) < z) return;
-  const int i0 = g.first_at_or_after(std::min({a.x(), b.x(), c.x()}), g.x0, g.nx);
-  const int i1 = g.first_at_or_after(std::max({a.x(), b.x(), c.x()}), g.x0, g.nx);
-  const int j0 = g.first_at_or_after(std::min({a.y(), b.y(), c.y()}), g.y0, g.ny);
-  const int j1 = g.first_at_or_after(std::max({a.y(), b.y(), c.y()}), g.y0, g.ny);
+  const int i0 = g.first_centre_column(std::min({a.x(), b.x(), c.x()}));
+  const int i1 = g.first_centre_column(std::max({a.x(), b.x(), c.x()}));
+  const int j0 = g.first_centre_row(std::min({a.y(), b.y(), c.y()}));
+  const int j1 = g.first_centre_row(std::max({a.y(), b.y(), c.y()}));
   for (int j = j0; j < j1 + 1 && j < g.ny; ++j) {
     for (int i = i0; i < i1 + 1 && i < g.nx; ++i) {
-      const double px = g.cx(i) - a.x();
-      const double py = g.cy(j) - a.y();
+      const double px = g.centre_x(i) - a.x();
+      const double py = g.centre_y(j) - a.y();
       // Barycentric coordinates (u for b, v for c).
       const double u = (px * (c.y() - a.y()) - py * (c.x() - a.x())) / det;
       const double v = (py * (b.x() - a.x()) - px * (b.y() - a.y())) / det;
       if (u < 0 || v < 0 || u + v > 1) continue;
       const double h = a.z() + u * (b.z() - a.z()) + v * (c.z() - a.z());
-      if (h >= z)
-        (*cells)[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) +
-                 static_cast<std::size_t>(i)] = 1;
+      if (h >= z) plane.at(cells, i, j) = 1;
+    }
+  }
+}
+
+// mark_under() for the listed triangles of a mesh (every one when `tris` is null).
+void mark_under_mesh(const TriangleMesh& m, const std::vector<std::size_t>* tris, double base,
+                     const Plane& plane, std::vector<std::uint8_t>* cells) {
+  const std::size_t count = tris != nullptr ? tris->size() : m.triangles.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto& t = m.triangles[tris != nullptr ? (*tris)[k] : k];
+    mark_under(m.vertices[static_cast<std::size_t>(t[0])],
+               m.vertices[static_cast<std::size_t>(t[1])],
+               m.vertices[static_cast<std::size_t>(t[2])], base, plane, cells);
+  }
+}
+
+// A building's connected components (by shared vertex positions, kExactWeld: what the file
+// joins), each the list of its triangles, with the welded id of every vertex.
+struct Components {
+  std::vector<int> id;
+  std::map<int, std::vector<std::size_t>> triangles;  // by root: deterministic
+};
+
+Components components_of(const TriangleMesh& m) {
+  Components out;
+  int distinct = 0;
+  out.id = weld_vertices(m.vertices, kExactWeld, &distinct);
+  distinct = static_cast<int>(m.vertices.size()) - distinct;
+  std::vector<int> parent(static_cast<std::size_t>(distinct));
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const auto& t : m.triangles) {
+    const int r0 = find(&parent, out.id[static_cast<std::size_t>(t[0])]);
+    for (int k = 1; k < 3; ++k) {
+      const int rk = find(&parent, out.id[static_cast<std::size_t>(t[k])]);
+      if (rk != r0) parent[static_cast<std::size_t>(rk)] = r0;
+    }
+  }
+  for (std::size_t ti = 0; ti < m.triangles.size(); ++ti) {
+    out.triangles[find(&parent, out.id[static_cast<std::size_t>(m.triangles[ti][0])])].push_back(
+        ti);
+  }
+  return out;
+}
+
+// Whether every edge of the component's triangles has an even number of them.
+bool closed_component(const TriangleMesh& m, const std::vector<int>& id,
+                      const std::vector<std::size_t>& tris) {
+  std::map<std::pair<int, int>, int> edge_count;
+  for (std::size_t ti : tris) {
+    const auto& t = m.triangles[ti];
+    for (int k = 0; k < 3; ++k) {
+      const int a = id[static_cast<std::size_t>(t[k])];
+      const int c = id[static_cast<std::size_t>(t[(k + 1) % 3])];
+      ++edge_count[{std::min(a, c), std::max(a, c)}];
+    }
+  }
+  bool closed = true;
+  for (const auto& [e, count] : edge_count) closed = closed && count % 2 == 0;
+  return closed;
+}
+
+// A closed component cut by the plane into segments, filled scanline by scanline (even-odd).
+// `rows` is scratch space, one list of crossings per row.
+void fill_section(const TriangleMesh& m, const std::vector<std::size_t>& tris, const Plane& plane,
+                  std::vector<std::vector<double>>* rows, std::vector<std::uint8_t>* solid) {
+  const XyGrid& g = plane.g;
+  const double z = plane.z;
+  for (auto& row : *rows) row.clear();
+  int jmin = g.ny, jmax = -1;
+  for (std::size_t ti : tris) {
+    const auto& t = m.triangles[ti];
+    Vec3 v[3];
+    for (int k = 0; k < 3; ++k) v[k] = m.vertices[static_cast<std::size_t>(t[k])];
+    // Plane sections: a vertex is above when its z > plane.
+    Vec3 ends[2];
+    int found = 0;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& p = v[k];
+      const Vec3& q = v[(k + 1) % 3];
+      if ((p.z() > z) != (q.z() > z)) ends[found++] = p + (z - p.z()) / (q.z() - p.z()) * (q - p);
+    }
+    if (found != 2) continue;
+    const Vec3& p = ends[0];
+    const Vec3& q = ends[1];
+    if (!p.allFinite() || !q.allFinite() || p.y() == q.y()) continue;
+    // Rows whose centre y lies in [ylo, yhi).
+    const int ja = g.first_centre_row(std::min(p.y(), q.y()));
+    const int jb = g.first_centre_row(std::max(p.y(), q.y()));
+    for (int j = ja; j < jb; ++j) {
+      const double y = g.centre_y(j);
+      (*rows)[static_cast<std::size_t>(j)].push_back(p.x() + (y - p.y()) / (q.y() - p.y()) *
+                                                                 (q.x() - p.x()));
+    }
+    if (ja < jb) {
+      jmin = std::min(jmin, ja);
+      jmax = std::max(jmax, jb - 1);
+    }
+  }
+  for (int j = jmin; j <= jmax; ++j) {
+    std::vector<double>& xs = (*rows)[static_cast<std::size_t>(j)];
+    std::sort(xs.begin(), xs.end());
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+      const int ia = g.first_centre_column(xs[k]);
+      const int ib = g.first_centre_column(xs[k + 1]);
+      for (int i = ia; i < ib; ++i) plane.at(solid, i, j) = 1;
+    }
+  }
+}
+
+// The real solid of one building on the plane: terrain where its surface lies above a cell;
+// per component, a closed one's section, an open one's triangles above and its base below.
+void mark_solid(const Building& b, const Plane& plane, std::vector<std::vector<double>>* rows,
+                std::vector<std::uint8_t>* solid) {
+  const TriangleMesh& m = b.mesh;
+  if (m.empty()) return;
+  if (b.terrain) {
+    mark_under_mesh(m, nullptr, -INFINITY, plane, solid);
+    return;
+  }
+  const double base = m.bounds().min().z();
+  const Components components = components_of(m);
+  for (const auto& [root, tris] : components.triangles) {
+    if (closed_component(m, components.id, tris)) {
+      fill_section(m, tris, plane, rows, solid);
+    } else {
+      mark_under_mesh(m, &tris, base, plane, solid);
     }
   }
 }
 
 // Enclosed air (raster_at_z): the components of non-solid cells that touch no edge of the
 // raster, kept where a building's triangle lies above every cell.
-void mark_enclosed(const std::vector<Building>& buildings, double z, const Raster& g,
+void mark_enclosed(const std::vector<Building>& buildings, const Plane& plane,
                    AltitudeRaster* out) {
+  const XyGrid& g = plane.g;
   const std::vector<std::uint8_t>& solid = out->solid;
   const std::size_t nx = static_cast<std::size_t>(g.nx), ny = static_cast<std::size_t>(g.ny);
   const std::size_t n = nx * ny;
@@ -112,13 +238,7 @@ void mark_enclosed(const std::vector<Building>& buildings, double z, const Raste
   // Which cells have a building's triangle above them.
   std::vector<std::uint8_t> roofed(n, 0);
   for (const Building& b : buildings) {
-    if (b.terrain) continue;
-    const TriangleMesh& m = b.mesh;
-    for (const auto& t : m.triangles) {
-      mark_under(m.vertices[static_cast<std::size_t>(t[0])],
-                 m.vertices[static_cast<std::size_t>(t[1])],
-                 m.vertices[static_cast<std::size_t>(t[2])], z, -INFINITY, g, &roofed);
-    }
+    if (!b.terrain) mark_under_mesh(b.mesh, nullptr, -INFINITY, plane, &roofed);
   }
   std::vector<std::size_t> cells;
   for (std::size_t k = 0; k < n; ++k) {
@@ -129,6 +249,35 @@ void mark_enclosed(const std::vector<Building>& buildings, double z, const Raste
         std::all_of(cells.begin(), cells.end(), [&](std::size_t c) { return roofed[c] != 0; });
     if (covered) {
       for (std::size_t c : cells) out->enclosed[c] = 1;
+    }
+  }
+}
+
+// Marks the cells whose centre the box holds on the plane (closed, like the fill).
+void mark_boxed(const TurnedBox& turned, const Plane& plane, std::vector<std::uint8_t>* boxed) {
+  const XyGrid& g = plane.g;
+  const double z = plane.z;
+  const Eigen::AlignedBox3d& local = turned.local();
+  if (local.isEmpty() || !(z >= local.min().z() && z <= local.max().z()) ||
+      !local.min().allFinite() || !local.max().allFinite()) {
+    return;
+  }
+  const Eigen::AlignedBox3d box = turned.bounds();
+  const int ia = g.first_centre_column(box.min().x());
+  const int ib = g.first_centre_column(std::nextafter(box.max().x(), INFINITY));
+  const int ja = g.first_centre_row(box.min().y());
+  const int jb = g.first_centre_row(std::nextafter(box.max().y(), INFINITY));
+  for (int j = ja; j < jb; ++j) {
+    if (turned.axis_aligned()) {
+      std::fill(boxed->begin() + static_cast<std::ptrdiff_t>(g.index(ia, j)),
+                boxed->begin() + static_cast<std::ptrdiff_t>(g.index(ib, j)), std::uint8_t{1});
+      continue;
+    }
+    // Every cell centre in the bounds, tested in the box's frame.
+    for (int i = ia; i < ib; ++i) {
+      if (turned.contains(Eigen::Vector3d(g.centre_x(i), g.centre_y(j), z))) {
+        plane.at(boxed, i, j) = 1;
+      }
     }
   }
 }
@@ -158,163 +307,27 @@ AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
                     "(at most {:.3g}, cell > 0)",
                     cell_m, region.sizes().x(), region.sizes().y(), cells, kMaxRasterCells));
   }
-  AltitudeRaster out;
-  out.cell_m = cell_m;
-  Raster g;
+  // Cells of cell_m from the region's min corner, whole cells only (the grid may be empty).
+  XyGrid g;
   g.x0 = region.min().x();
   g.y0 = region.min().y();
-  g.r = cell_m;
+  g.cell = cell_m;
   g.nx = std::max(0, static_cast<int>(std::floor(region.sizes().x() / cell_m)));
   g.ny = std::max(0, static_cast<int>(std::floor(region.sizes().y() / cell_m)));
-  const std::size_t n = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny);
+  AltitudeRaster out;
+  out.cell_m = cell_m;
   out.nx = g.nx;
   out.ny = g.ny;
+  const std::size_t n = g.size();
   out.solid.assign(n, 0);
   out.enclosed.assign(n, 0);
   out.boxed.assign(n, 0);
   if (n == 0) return out;
-  std::vector<std::uint8_t>& solid = out.solid;
+  const Plane plane{g, z};
   std::vector<std::vector<double>> rows(static_cast<std::size_t>(g.ny));
-
-  for (const Building& b : buildings) {
-    const TriangleMesh& m = b.mesh;
-    if (m.empty()) continue;
-    const double base = b.terrain ? -INFINITY : m.bounds().min().z();
-    if (b.terrain) {
-      for (const auto& t : m.triangles) {
-        mark_under(m.vertices[static_cast<std::size_t>(t[0])],
-                   m.vertices[static_cast<std::size_t>(t[1])],
-                   m.vertices[static_cast<std::size_t>(t[2])], z, base, g, &solid);
-      }
-      continue;
-    }
-    // Components by shared vertex positions.
-    std::map<std::tuple<double, double, double>, int> weld;
-    std::vector<int> id(m.vertices.size());
-    for (std::size_t v = 0; v < m.vertices.size(); ++v) {
-      const Vec3& p = m.vertices[v];
-      id[v] = weld.emplace(std::make_tuple(p.x(), p.y(), p.z()), static_cast<int>(weld.size()))
-                  .first->second;
-    }
-    std::vector<int> parent(weld.size());
-    std::iota(parent.begin(), parent.end(), 0);
-    for (const auto& t : m.triangles) {
-      const int r0 = find(&parent, id[static_cast<std::size_t>(t[0])]);
-      for (int k = 1; k < 3; ++k) {
-        const int rk = find(&parent, id[static_cast<std::size_t>(t[k])]);
-        if (rk != r0) parent[static_cast<std::size_t>(rk)] = r0;
-      }
-    }
-    std::map<int, std::vector<std::size_t>> components;
-    for (std::size_t ti = 0; ti < m.triangles.size(); ++ti) {
-      components[find(&parent, id[static_cast<std::size_t>(m.triangles[ti][0])])].push_back(ti);
-    }
-    for (const auto& [root, tris] : components) {
-      std::map<std::pair<int, int>, int> edge_count;
-      for (std::size_t ti : tris) {
-        const auto& t = m.triangles[ti];
-        for (int k = 0; k < 3; ++k) {
-          const int a = id[static_cast<std::size_t>(t[k])];
-          const int c = id[static_cast<std::size_t>(t[(k + 1) % 3])];
-          ++edge_count[{std::min(a, c), std::max(a, c)}];
-        }
-      }
-      bool closed = true;
-      for (const auto& [e, count] : edge_count) closed = closed && count % 2 == 0;
-      if (!closed) {
-        for (std::size_t ti : tris) {
-          const auto& t = m.triangles[ti];
-          mark_under(m.vertices[static_cast<std::size_t>(t[0])],
-                     m.vertices[static_cast<std::size_t>(t[1])],
-                     m.vertices[static_cast<std::size_t>(t[2])], z, base, g, &solid);
-        }
-        continue;
-      }
-      // Plane sections: a vertex is above when its z > plane.
-      for (auto& row : rows) row.clear();
-      int jmin = g.ny, jmax = -1;
-      for (std::size_t ti : tris) {
-        const auto& t = m.triangles[ti];
-        Vec3 v[3];
-        for (int k = 0; k < 3; ++k) v[k] = m.vertices[static_cast<std::size_t>(t[k])];
-        Vec3 ends[2];
-        int found = 0;
-        for (int k = 0; k < 3; ++k) {
-          const Vec3& p = v[k];
-          const Vec3& q = v[(k + 1) % 3];
-          if ((p.z() > z) != (q.z() > z))
-            ends[found++] = p + (z - p.z()) / (q.z() - p.z()) * (q - p);
-        }
-        if (found != 2) continue;
-        const Vec3& p = ends[0];
-        const Vec3& q = ends[1];
-        if (!p.allFinite() || !q.allFinite() || p.y() == q.y()) continue;
-        const double ylo = std::min(p.y(), q.y());
-        const double yhi = std::max(p.y(), q.y());
-        // Rows whose centre y lies in [ylo, yhi).
-        const int ja = g.first_at_or_after(ylo, g.y0, g.ny);
-        const int jb = g.first_at_or_after(yhi, g.y0, g.ny);
-        for (int j = ja; j < jb; ++j) {
-          const double y = g.cy(j);
-          rows[static_cast<std::size_t>(j)].push_back(p.x() + (y - p.y()) / (q.y() - p.y()) *
-                                                                  (q.x() - p.x()));
-        }
-        if (ja < jb) {
-          jmin = std::min(jmin, ja);
-          jmax = std::max(jmax, jb - 1);
-        }
-      }
-      for (int j = jmin; j <= jmax; ++j) {
-        std::vector<double>& xs = rows[static_cast<std::size_t>(j)];
-        std::sort(xs.begin(), xs.end());
-        for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
-          const int ia = g.first_at_or_after(xs[k], g.x0, g.nx);
-          const int ib = g.first_at_or_after(xs[k + 1], g.x0, g.nx);
-          for (int i = ia; i < ib; ++i) {
-            solid[static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) +
-                  static_cast<std::size_t>(i)] = 1;
-          }
-        }
-      }
-    }
-  }
-
-  mark_enclosed(buildings, z, g, &out);
-
-  std::vector<std::uint8_t>& boxed = out.boxed;
-  for (const TurnedBox& turned : boxes) {
-    const Eigen::AlignedBox3d& local = turned.local();
-    if (local.isEmpty() || !(z >= local.min().z() && z <= local.max().z()) ||
-        !local.min().allFinite() || !local.max().allFinite()) {
-      continue;
-    }
-    const Eigen::AlignedBox3d box = turned.bounds();
-    if (!turned.axis_aligned()) {
-      // Every cell centre in the bounds, tested in the box's frame (closed, like the fill).
-      const int ia = g.first_at_or_after(box.min().x(), g.x0, g.nx);
-      const int ib = g.first_at_or_after(std::nextafter(box.max().x(), INFINITY), g.x0, g.nx);
-      const int ja = g.first_at_or_after(box.min().y(), g.y0, g.ny);
-      const int jb = g.first_at_or_after(std::nextafter(box.max().y(), INFINITY), g.y0, g.ny);
-      for (int j = ja; j < jb; ++j) {
-        for (int i = ia; i < ib; ++i) {
-          if (turned.contains(Eigen::Vector3d(g.cx(i), g.y0 + (j + 0.5) * g.r, z))) {
-            boxed[static_cast<std::size_t>(j) * g.nx + static_cast<std::size_t>(i)] = 1;
-          }
-        }
-      }
-      continue;
-    }
-    const int ia = g.first_at_or_after(box.min().x(), g.x0, g.nx);
-    const int ib = g.first_at_or_after(std::nextafter(box.max().x(), INFINITY), g.x0, g.nx);
-    const int ja = g.first_at_or_after(box.min().y(), g.y0, g.ny);
-    const int jb = g.first_at_or_after(std::nextafter(box.max().y(), INFINITY), g.y0, g.ny);
-    for (int j = ja; j < jb; ++j) {
-      std::fill(
-          boxed.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * g.nx + ia),
-          boxed.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(j) * g.nx + ib),
-          std::uint8_t{1});
-    }
-  }
+  for (const Building& b : buildings) mark_solid(b, plane, &rows, &out.solid);
+  mark_enclosed(buildings, plane, &out);
+  for (const TurnedBox& turned : boxes) mark_boxed(turned, plane, &out.boxed);
   return out;
 }
 

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <map>
 #include <numeric>
@@ -17,7 +16,6 @@
 #include <sstream>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <utility>
 
 #include "world/error.h"
@@ -25,6 +23,7 @@
 #include "world/internal/helper_process.h"
 #include "world/internal/mesh_parts.h"
 #include "world/internal/mesh_wire.h"
+#include "world/vertex_weld.h"
 
 namespace uavrhc {
 namespace {
@@ -366,22 +365,6 @@ constexpr double kMaxCoordinate = 1e7;
 // ---------------------------------------------------------------------------------------------
 // Format-independent part: filters, transform, welding, splitting, grouping, names.
 
-struct PositionHash {
-  std::size_t operator()(const Eigen::Vector3d& p) const {
-    std::size_t h = 1469598103934665603ull;
-    for (int i = 0; i < 3; ++i) {
-      std::uint64_t bits = 0;
-      const double v = p[i] == 0.0 ? 0.0 : p[i];  // -0 == +0
-      std::memcpy(&bits, &v, 8);
-      h = (h ^ bits) * 1099511628211ull;
-    }
-    return h;
-  }
-};
-struct PositionEqual {
-  bool operator()(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const { return a == b; }
-};
-
 // One mesh instance in world coordinates, welded by position.
 struct Instance {
   int node = 0;
@@ -569,12 +552,10 @@ bool part_kept(const Part& part, const MeshSource& source, const Filters& filter
   return keep;
 }
 
-using Weld = std::unordered_map<Eigen::Vector3d, int, PositionHash, PositionEqual>;
-
-// The part's vertices, checked and transformed, welded into its instance; its triangles
-// without the degenerate ones.
+// The part's vertices, checked and transformed, welded into its instance (exactly: kExactWeld,
+// so that no coordinate moves); its triangles without the degenerate ones.
 void add_part(const std::filesystem::path& path, const Part& part, const SceneTransform& transform,
-              Instance* inst, Weld* weld, ImportStats* st) {
+              Instance* inst, VertexWeld* weld, ImportStats* st) {
   const Eigen::Matrix3d a = transform.linear * part.world.topLeftCorner<3, 3>();
   const Eigen::Vector3d b = transform.linear * part.world.topRightCorner<3, 1>() + transform.offset;
   std::vector<int> index_of(part.positions.size());
@@ -595,9 +576,9 @@ void add_part(const std::filesystem::path& path, const Part& part, const SceneTr
                       path.string(), base_name(part), v, p.x(), p.y(), p.z(), transform.unit_factor,
                       kMaxCoordinate));
     }
-    auto [w, fresh] = weld->emplace(p, static_cast<int>(inst->mesh.vertices.size()));
+    bool fresh = false;
+    index_of[v] = weld->add(p, &fresh);
     if (fresh) inst->mesh.vertices.push_back(p);
-    index_of[v] = w->second;
   }
   for (std::size_t f = 0; f < part.triangles.size(); ++f) {
     const auto& t = part.triangles[f];
@@ -632,7 +613,7 @@ std::vector<Instance> collect_instances(const MeshSource& source, const FileCont
                                         ImportStats* st) {
   std::vector<Instance> instances;
   std::map<std::pair<int, int>, std::size_t> instance_of;
-  std::vector<Weld> welds;
+  std::vector<VertexWeld> welds;
   for (const Part& part : content.parts) {
     ++st->meshes_read;
     st->point_primitives += part.points;
@@ -647,7 +628,7 @@ std::vector<Instance> collect_instances(const MeshSource& source, const FileCont
         instance_of.emplace(std::make_pair(part.node, part.mesh_id), instances.size());
     if (inserted) {
       instances.push_back({part.node, part.node_name, part.mesh_name, {}});
-      welds.emplace_back();
+      welds.emplace_back(kExactWeld);
     }
     add_part(source.path, part, transform, &instances[it->second], &welds[it->second], st);
   }

@@ -8,6 +8,7 @@
 
 #include "planner/internal/limit_polytope.h"
 #include "world/error.h"
+#include "world/xy_grid.h"
 
 namespace uavrhc {
 
@@ -166,51 +167,26 @@ std::optional<TurnedBox> box_union(const TurnedBox& ta, const TurnedBox& tb) {
 
 namespace {
 
-// The boxes whose closed bounds meet a query box, over an x-y grid (boxes grow when merged:
-// they are re-inserted, and stale entries are filtered by the caller's own test).
-class BoxGrid {
- public:
-  /// @pre boxes is not empty.
-  explicit BoxGrid(const std::vector<TurnedBox>& boxes) {
-    for (const auto& b : boxes) bounds_.extend(b.bounds());
-    const double area = std::max(1.0, bounds_.sizes().head<2>().prod());
-    cell_ = std::max(1.0, std::sqrt(area / std::max<std::size_t>(1, boxes.size())) * 2.0);
-    nx_ = std::max(1, std::min(4096, static_cast<int>(bounds_.sizes().x() / cell_) + 1));
-    ny_ = std::max(1, std::min(4096, static_cast<int>(bounds_.sizes().y() / cell_) + 1));
-    cells_.assign(static_cast<std::size_t>(nx_) * ny_, {});
-    for (std::size_t i = 0; i < boxes.size(); ++i) insert(static_cast<int>(i), boxes[i]);
+// The boxes whose closed bounds meet a query box, over the world's x-y grid (boxes grow when
+// merged: they are re-inserted, and stale entries are filtered by the caller's own test); cells
+// twice the boxes' mean spacing, at most 4096 a side.
+// Boxes must not be empty.
+XyBuckets<int> box_grid(const std::vector<TurnedBox>& boxes) {
+  Eigen::AlignedBox3d bounds;
+  for (const auto& b : boxes) bounds.extend(b.bounds());
+  XyGrid g;
+  g.x0 = bounds.min().x();
+  g.y0 = bounds.min().y();
+  const double area = std::max(1.0, bounds.sizes().head<2>().prod());
+  g.cell = std::max(1.0, std::sqrt(area / std::max<std::size_t>(1, boxes.size())) * 2.0);
+  g.nx = std::max(1, std::min(4096, static_cast<int>(bounds.sizes().x() / g.cell) + 1));
+  g.ny = std::max(1, std::min(4096, static_cast<int>(bounds.sizes().y() / g.cell) + 1));
+  XyBuckets<int> grid(g);
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    grid.insert(static_cast<int>(i), g.cells_over(boxes[i].bounds()));
   }
-  void insert(int id, const TurnedBox& b) {
-    visit(b.bounds(), [&](std::vector<int>& cell) { cell.push_back(id); });
-  }
-  // Ids (ascending, unique) of the boxes inserted over cells that `b` meets.
-  std::vector<int> near(const TurnedBox& b) {
-    std::vector<int> out;
-    visit(b.bounds(),
-          [&](std::vector<int>& cell) { out.insert(out.end(), cell.begin(), cell.end()); });
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    return out;
-  }
-
- private:
-  template <typename F>
-  void visit(const Eigen::AlignedBox3d& b, F&& f) {
-    auto cell = [&](double v, double o, int n) {
-      return std::clamp(static_cast<int>(std::floor((v - o) / cell_)), 0, n - 1);
-    };
-    const int i0 = cell(b.min().x(), bounds_.min().x(), nx_);
-    const int i1 = cell(b.max().x(), bounds_.min().x(), nx_);
-    const int j0 = cell(b.min().y(), bounds_.min().y(), ny_);
-    const int j1 = cell(b.max().y(), bounds_.min().y(), ny_);
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) f(cells_[static_cast<std::size_t>(j) * nx_ + i]);
-  }
-  Eigen::AlignedBox3d bounds_;
-  double cell_ = 1.0;
-  int nx_ = 1, ny_ = 1;
-  std::vector<std::vector<int>> cells_;
-};
+  return grid;
+}
 
 // Boxes of one frame that touch (only those can merge).
 bool touch(const TurnedBox& ta, const TurnedBox& tb) {
@@ -239,10 +215,14 @@ std::vector<TurnedBox> avoidance_boxes(const Scene& scene, const ObstacleSet& ob
   const int n = static_cast<int>(boxes.size());
   if (n < 2) return boxes;  // nothing to merge (and no bounds to grid)
   std::vector<char> alive(static_cast<std::size_t>(n), 1);
-  BoxGrid grid(boxes);
+  XyBuckets<int> grid = box_grid(boxes);
+  // Ids (ascending, unique) of the boxes inserted over cells that box i meets.
+  auto near = [&](int i) {
+    return grid.ids_over(grid.grid().cells_over(boxes[static_cast<std::size_t>(i)].bounds()));
+  };
   // The first j > i (alive) whose union with i is a box, or -1.
   auto partner_after = [&](int i) {
-    for (int j : grid.near(boxes[static_cast<std::size_t>(i)])) {
+    for (int j : near(i)) {
       if (j <= i || !alive[static_cast<std::size_t>(j)]) continue;
       if (!touch(boxes[static_cast<std::size_t>(i)], boxes[static_cast<std::size_t>(j)])) continue;
       if (box_union(boxes[static_cast<std::size_t>(i)], boxes[static_cast<std::size_t>(j)])) {
@@ -255,7 +235,7 @@ std::vector<TurnedBox> avoidance_boxes(const Scene& scene, const ObstacleSet& ob
     boxes[static_cast<std::size_t>(i)] =
         *box_union(boxes[static_cast<std::size_t>(i)], boxes[static_cast<std::size_t>(j)]);
     alive[static_cast<std::size_t>(j)] = 0;
-    grid.insert(i, boxes[static_cast<std::size_t>(i)]);
+    grid.insert(i, grid.grid().cells_over(boxes[static_cast<std::size_t>(i)].bounds()));
   };
   for (int i = 0; i < n; ++i) {
     if (!alive[static_cast<std::size_t>(i)]) continue;
@@ -265,7 +245,7 @@ std::vector<TurnedBox> avoidance_boxes(const Scene& scene, const ObstacleSet& ob
       // A row before `row` that now merges with it comes first.
       for (bool earlier = true; earlier;) {
         earlier = false;
-        for (int r : grid.near(boxes[static_cast<std::size_t>(row)])) {
+        for (int r : near(row)) {
           if (r >= row || !alive[static_cast<std::size_t>(r)]) continue;
           if (!touch(boxes[static_cast<std::size_t>(r)], boxes[static_cast<std::size_t>(row)])) {
             continue;
