@@ -4,6 +4,7 @@ uavrhc_add_library(world
     cover_bound.cpp
     cover_measure.cpp
     file_io.cpp
+    flight_limits.cpp
     footprint_cover.cpp
     free_points.cpp
     internal/contained_boxes.cpp
@@ -13,6 +14,7 @@ uavrhc_add_library(world
     internal/helper_process.cpp
     internal/json_limits.cpp
     internal/mesh_wire.cpp
+    internal/obstacle_index.cpp
     internal/solid_bounds.cpp
     kinematics.cpp
     mesh.cpp
@@ -29,6 +31,7 @@ uavrhc_add_library(world
     enum_names.h
     error.h
     file_io.h
+    flight_limits.h
     footprint_cover.h
     free_points.h
     kinematics.h

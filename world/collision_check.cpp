@@ -52,16 +52,6 @@
 
 #include "world/collision_check.h"
 
-#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
-#include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/capsule.h>
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/math/bv/AABB.h>
-#include <fcl/math/bv/OBBRSS.h>
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/collision_object.h>
-#include <fcl/narrowphase/distance.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -70,13 +60,14 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <optional>
 #include <queue>
 #include <unordered_map>
 #include <utility>
 
 #include "world/error.h"
+#include "world/internal/obstacle_index.h"
 #include "world/parabola.h"
-#include "world/vertex_weld.h"
 
 namespace uavrhc {
 namespace {
@@ -86,7 +77,8 @@ constexpr double kMaxTrajectorySpeed = 1e5;         // m/s
 constexpr double kMaxTrajectoryAcceleration = 1e6;  // m/s^2
 
 using Vec3 = Eigen::Vector3d;
-using MeshBvh = fcl::BVHModel<fcl::OBBRSSd>;
+using internal::Nearest;
+using internal::ObstacleIndex;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -105,177 +97,6 @@ struct Step {
   }
   double time(double f) const { return t0 + f * dt; }
 };
-
-/// The swept sphere of a chord: a capsule (FCL's is centred on its local z axis), or a sphere
-/// for a chord of zero length.
-struct Sweep {
-  std::shared_ptr<fcl::CollisionGeometryd> geometry;
-  fcl::Transform3d pose = fcl::Transform3d::Identity();
-};
-
-Sweep make_sweep(const Vec3& from, const Vec3& to, double radius) {
-  Sweep sweep;
-  const Vec3 d = to - from;
-  const double length = d.norm();
-  if (length <= 1e-12 * std::max(1.0, from.norm())) {
-    sweep.geometry = std::make_shared<fcl::Sphered>(radius);
-    sweep.pose.translation() = from;
-  } else {
-    sweep.geometry = std::make_shared<fcl::Capsuled>(radius, length);
-    sweep.pose.linear() =
-        Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d / length).toRotationMatrix();
-    sweep.pose.translation() = 0.5 * (from + to);
-  }
-  return sweep;
-}
-
-struct Obstacle {
-  std::string name;
-  Eigen::AlignedBox3d bounds;
-  bool is_box = false;
-  Vec3 centre = Vec3::Zero();  // boxes live in their own frame, centred here
-  bool closed = false;
-  std::shared_ptr<fcl::CollisionGeometryd> geometry;
-  std::vector<Vec3> vertices;  // meshes: for the inside test
-  std::vector<std::array<int, 3>> triangles;
-  std::unique_ptr<fcl::CollisionObjectd> object;  // in the broadphase
-};
-
-fcl::Transform3d in_obstacle_frame(const Obstacle& obstacle, const fcl::Transform3d& pose) {
-  if (!obstacle.is_box) return pose;
-  fcl::Transform3d local = pose;
-  local.translation() -= obstacle.centre;
-  return local;
-}
-
-bool touches(const Obstacle& obstacle, const Sweep& sweep) {
-  fcl::CollisionRequestd request;
-  fcl::CollisionResultd result;
-  fcl::collide(obstacle.geometry.get(), fcl::Transform3d::Identity(), sweep.geometry.get(),
-               in_obstacle_frame(obstacle, sweep.pose), request, result);
-  return result.isCollision();
-}
-
-struct Nearest {
-  double distance = kInf;     // negative: the geometries intersect
-  Vec3 point = Vec3::Zero();  // on the obstacle, world frame
-  int obstacle = -1;
-};
-
-Nearest nearest_on(const Obstacle& obstacle, const Sweep& sweep) {
-  fcl::DistanceRequestd request(true);
-  request.gjk_solver_type = fcl::GST_INDEP;
-  request.distance_tolerance = 1e-10;
-  fcl::DistanceResultd result;
-  fcl::distance(obstacle.geometry.get(), fcl::Transform3d::Identity(), sweep.geometry.get(),
-                in_obstacle_frame(obstacle, sweep.pose), request, result);
-  Nearest nearest;
-  if (result.min_distance <= 0.0) {
-    nearest.distance = -1.0;
-    return nearest;
-  }
-  nearest.distance = result.min_distance;
-  // The obstacle is the first object and sits at identity (its own frame): nearest_points[0] is
-  // on it in that frame whatever FCL's frame convention for the second object.
-  nearest.point = result.nearest_points[0];
-  if (obstacle.is_box) nearest.point += obstacle.centre;
-  return nearest;
-}
-
-/// Distance from a point to the obstacle's surface (and the nearest surface point).
-Nearest point_distance(const Obstacle& obstacle, const Vec3& x) {
-  if (obstacle.is_box) {
-    // Exact and cheap for a box: clamp outside, nearest face inside.
-    const Vec3& lo = obstacle.bounds.min();
-    const Vec3& hi = obstacle.bounds.max();
-    Nearest nearest;
-    if (!obstacle.bounds.contains(x)) {
-      nearest.point = x.cwiseMax(lo).cwiseMin(hi);
-      nearest.distance = (x - nearest.point).norm();
-      return nearest;
-    }
-    nearest.distance = kInf;
-    for (int axis = 0; axis < 3; ++axis) {
-      for (double face : {lo[axis], hi[axis]}) {
-        const double d = std::abs(x[axis] - face);
-        if (d < nearest.distance) {
-          nearest.distance = d;
-          nearest.point = x;
-          nearest.point[axis] = face;
-        }
-      }
-    }
-    return nearest;
-  }
-  Sweep point;
-  point.geometry = std::make_shared<fcl::Sphered>(0.0);
-  point.pose.translation() = x;
-  Nearest nearest = nearest_on(obstacle, point);
-  if (nearest.distance < 0.0) {  // on the surface
-    nearest.distance = 0.0;
-    nearest.point = x;
-  }
-  return nearest;
-}
-
-/// Möller–Trumbore: does the ray x + s dir (s > 0) cross the triangle?
-bool ray_hits(const Vec3& x, const Vec3& dir, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 e1 = b - a;
-  const Vec3 e2 = c - a;
-  const Vec3 h = dir.cross(e2);
-  const double det = e1.dot(h);
-  if (std::abs(det) < 1e-300) return false;
-  const double inv = 1.0 / det;
-  const Vec3 s = x - a;
-  const double u = inv * s.dot(h);
-  if (u < 0.0 || u > 1.0) return false;
-  const Vec3 q = s.cross(e1);
-  const double v = inv * dir.dot(q);
-  if (v < 0.0 || u + v > 1.0) return false;
-  return inv * e2.dot(q) > 0.0;
-}
-
-bool is_inside(const Obstacle& obstacle, const Vec3& x) {
-  if (!obstacle.bounds.contains(x)) return false;
-  if (obstacle.is_box) return true;
-  if (!obstacle.closed) return false;
-  // Generic directions make a ray through an edge or vertex practically impossible; the vote
-  // absorbs the rare one that does.
-  static const std::array<Vec3, 3> kDirections = {Vec3(0.5773, 0.5877, 0.5668).normalized(),
-                                                  Vec3(-0.6421, 0.3127, 0.7001).normalized(),
-                                                  Vec3(0.2171, -0.8814, -0.4195).normalized()};
-  int votes = 0;
-  for (const Vec3& dir : kDirections) {
-    int crossings = 0;
-    for (const auto& tri : obstacle.triangles) {
-      if (ray_hits(x, dir, obstacle.vertices[tri[0]], obstacle.vertices[tri[1]],
-                   obstacle.vertices[tri[2]])) {
-        ++crossings;
-      }
-    }
-    votes += crossings % 2;
-  }
-  return votes >= 2;
-}
-
-/// Every edge of the mesh, welded by exact vertex position, is shared by exactly two triangles.
-bool is_closed(const TriangleMesh& mesh) {
-  const std::vector<int> id = weld_vertices(mesh.vertices, kExactWeld);
-  std::map<std::pair<int, int>, int> edges;
-  for (const auto& tri : mesh.triangles) {
-    for (int e = 0; e < 3; ++e) {
-      const int a = id[tri[e]];
-      const int b = id[tri[(e + 1) % 3]];
-      if (a == b) return false;  // degenerate triangle: not a clean closed surface
-      ++edges[{std::min(a, b), std::max(a, b)}];
-    }
-  }
-  if (edges.empty()) return false;
-  for (const auto& [edge, count] : edges) {
-    if (count != 2) return false;
-  }
-  return true;
-}
 
 /// A piece of a step, [f0, f1] as fractions of dt (dyadic, so ends of neighbours compare equal).
 struct Piece {
@@ -297,139 +118,8 @@ bool continues(const Piece& last, const Piece& next) {
 
 }  // namespace
 
-// A mesh as an obstacle: its triangles in a BVH (closed: an inside test by rays).
-static Obstacle mesh_obstacle(const std::string& name, const TriangleMesh& mesh) {
-  Obstacle obstacle;
-  obstacle.name = name;
-  obstacle.bounds = mesh.bounds();
-  obstacle.closed = is_closed(mesh);
-  obstacle.vertices = mesh.vertices;
-  obstacle.triangles = mesh.triangles;
-  auto bvh = std::make_shared<MeshBvh>();
-  std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
-  std::vector<fcl::Triangle> triangles;
-  triangles.reserve(mesh.triangles.size());
-  for (const auto& tri : mesh.triangles) triangles.emplace_back(tri[0], tri[1], tri[2]);
-  bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-  bvh->addSubModel(vertices, triangles);
-  bvh->endModel();
-  bvh->computeLocalAABB();
-  obstacle.geometry = bvh;
-  return obstacle;
-}
-
 struct CollisionChecker::Impl {
-  std::vector<Obstacle> obstacles;
-  fcl::DynamicAABBTreeCollisionManagerd manager;
-
-  void add(Obstacle obstacle) {
-    obstacle.object = std::make_unique<fcl::CollisionObjectd>(obstacle.geometry);
-    if (obstacle.is_box) obstacle.object->setTranslation(obstacle.centre);
-    obstacle.object->computeAABB();
-    obstacles.push_back(std::move(obstacle));
-  }
-
-  void finish() {
-    for (size_t i = 0; i < obstacles.size(); ++i) {
-      obstacles[i].object->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i + 1)));
-      manager.registerObject(obstacles[i].object.get());
-    }
-    manager.setup();
-  }
-
-  static int index_of(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b) {
-    void* data = a->getUserData() != nullptr ? a->getUserData() : b->getUserData();
-    return static_cast<int>(reinterpret_cast<std::intptr_t>(data)) - 1;
-  }
-
-  /// Obstacles whose surface the sweep touches.
-  void touched(const Sweep& sweep, std::vector<int>* hits) const {
-    hits->clear();
-    if (obstacles.empty()) return;
-    fcl::CollisionObjectd query(sweep.geometry, sweep.pose);
-    struct Data {
-      const Impl* impl;
-      const Sweep* sweep;
-      std::vector<int>* hits;
-    } data{this, &sweep, hits};
-    manager.collide(&query, &data,
-                    [](fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* raw) {
-                      auto* d = static_cast<Data*>(raw);
-                      const int i = index_of(a, b);
-                      if (touches(d->impl->obstacles[i], *d->sweep)) d->hits->push_back(i);
-                      return false;
-                    });
-    std::sort(hits->begin(), hits->end());  // deterministic order whatever the tree does
-  }
-
-  /// Closed obstacles that contain the point.
-  void containing(const Vec3& x, std::vector<int>* found) const {
-    found->clear();
-    if (obstacles.empty()) return;
-    fcl::CollisionObjectd query(std::make_shared<fcl::Sphered>(0.0),
-                                fcl::Transform3d(Eigen::Translation3d(x)));
-    struct Data {
-      const Impl* impl;
-      Vec3 x;
-      std::vector<int>* found;
-    } data{this, x, found};
-    manager.collide(&query, &data,
-                    [](fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* raw) {
-                      auto* d = static_cast<Data*>(raw);
-                      const int i = index_of(a, b);
-                      if (is_inside(d->impl->obstacles[i], d->x)) d->found->push_back(i);
-                      return false;
-                    });
-    std::sort(found->begin(), found->end());
-  }
-
-  /// A lower bound on the sweep's distance to every obstacle: the distance between AABBs.
-  double aabb_distance(const Sweep& sweep) const {
-    if (obstacles.empty()) return kInf;
-    fcl::CollisionObjectd query(sweep.geometry, sweep.pose);
-    struct Data {
-      double best;
-      const fcl::AABBd* box;
-    } data{kInf, &query.getAABB()};
-    manager.distance(
-        &query, &data,
-        [](fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* raw, double& dist) {
-          auto* d = static_cast<Data*>(raw);
-          const fcl::CollisionObjectd* other = a->getUserData() != nullptr ? a : b;
-          d->best = std::min(d->best, other->getAABB().distance(*d->box));
-          dist = d->best;
-          return d->best <= 0.0;
-        });
-    return data.best;
-  }
-
-  /// The nearest obstacle to the sweep (distance negative when it intersects one).
-  Nearest nearest(const Sweep& sweep) const {
-    Nearest best;
-    if (obstacles.empty()) return best;
-    fcl::CollisionObjectd query(sweep.geometry, sweep.pose);
-    struct Data {
-      const Impl* impl;
-      const Sweep* sweep;
-      Nearest* best;
-    } data{this, &sweep, &best};
-    manager.distance(
-        &query, &data,
-        [](fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* raw, double& dist) {
-          auto* d = static_cast<Data*>(raw);
-          const int i = index_of(a, b);
-          Nearest n = nearest_on(d->impl->obstacles[i], *d->sweep);
-          n.obstacle = i;
-          // Ties go to the lower index so the answer does not depend on the tree's order.
-          if (n.distance < d->best->distance ||
-              (n.distance == d->best->distance && i < d->best->obstacle)) {
-            *d->best = n;
-          }
-          dist = std::max(0.0, d->best->distance);
-          return d->best->distance < 0.0;  // intersecting: nothing is nearer
-        });
-    return best;
-  }
+  ObstacleIndex index;
 
   /// The verdict's pieces that touch or lie inside a building, grouped into episodes.
   std::vector<Episode> find_episodes(const std::vector<Step>& steps, double r,
@@ -462,9 +152,9 @@ CollisionChecker::CollisionChecker(const std::vector<Building>& buildings)
             building.mesh.vertices[v].z(), kMaxCoordinate));
       }
     }
-    impl_->add(mesh_obstacle(building.name, building.mesh));
+    impl_->index.add_mesh(building.name, building.mesh);
   }
-  impl_->finish();
+  impl_->index.finish();
 }
 
 CollisionChecker::CollisionChecker(const std::vector<Eigen::AlignedBox3d>& boxes,
@@ -491,20 +181,12 @@ CollisionChecker::CollisionChecker(const std::vector<TurnedBox>& turned,
       // A turned box: its closed 12-triangle mesh in the world frame.
       TriangleMesh mesh = box_mesh(box);
       for (Vec3& v : mesh.vertices) v = boxes[i].to_world(v);
-      impl_->add(mesh_obstacle(names[i], mesh));
+      impl_->index.add_mesh(names[i], mesh);
       continue;
     }
-    Obstacle obstacle;
-    obstacle.name = names[i];
-    obstacle.bounds = box;
-    obstacle.is_box = true;
-    obstacle.closed = true;
-    obstacle.centre = box.center();
-    const Vec3 size = box.sizes();
-    obstacle.geometry = std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z());
-    impl_->add(std::move(obstacle));
+    impl_->index.add_box(names[i], box);
   }
-  impl_->finish();
+  impl_->index.finish();
 }
 
 CollisionChecker::~CollisionChecker() = default;
@@ -583,12 +265,12 @@ struct ContactsFound {
 
 /// The fraction of dt at which the episode's first piece first touches the obstacle:
 /// bisection on the capsule from the piece's start (never later than the true first contact).
-double first_contact_fraction(const Obstacle& obstacle, const Step& step, const Piece& first,
-                              double r) {
+double first_contact_fraction(const ObstacleIndex& index, int obstacle, const Step& step,
+                              const Piece& first, double r) {
   if (first.inside) return first.f0;
   auto touches_until = [&](double f) {
-    return touches(obstacle,
-                   make_sweep(step.at(first.f0), step.at(f), r + step.deviation(first.f0, f)));
+    return index.touches(obstacle,
+                         {step.at(first.f0), step.at(f), r + step.deviation(first.f0, f)});
   };
   if (touches_until(first.f0)) return first.f0;
   double lo = first.f0;
@@ -603,20 +285,20 @@ double first_contact_fraction(const Obstacle& obstacle, const Step& step, const 
 /// The least signed centre-to-surface distance (negative inside) over the episode, sampled at
 /// its first contact, at the ends of its span in each step and at a golden-section minimum
 /// within each span. Sets `contact->inside` and lowers `deepest`.
-double least_signed_distance(const Obstacle& obstacle, int obstacle_index,
+double least_signed_distance(const ObstacleIndex& index, int obstacle,
                              const std::vector<Step>& steps, const Episode& episode,
                              double f_contact, Contact* contact, Deepest* deepest) {
   double least = kInf;
   auto consider = [&](double signed_distance, int k, double f, const Vec3& point) {
     if (signed_distance < least) least = signed_distance;
     if (signed_distance < deepest->signed_distance) {
-      *deepest = {signed_distance, k, steps[k].time(f), point, obstacle_index};
+      *deepest = {signed_distance, k, steps[k].time(f), point, obstacle};
     }
   };
   auto sample = [&](int k, double f) {
     const Vec3 x = steps[k].at(f);
-    const Nearest n = point_distance(obstacle, x);
-    const bool in = is_inside(obstacle, x);
+    const Nearest n = index.point_distance(obstacle, x);
+    const bool in = index.is_inside(obstacle, x);
     contact->inside = contact->inside || in;
     consider(in ? -n.distance : n.distance, k, f, n.point);
   };
@@ -638,8 +320,8 @@ double least_signed_distance(const Obstacle& obstacle, int obstacle_index,
     constexpr double kGolden = 0.6180339887498949;
     auto signed_at = [&](double f) {
       const Vec3 x = steps[k].at(f);
-      const double d = point_distance(obstacle, x).distance;
-      return is_inside(obstacle, x) ? -d : d;
+      const double d = index.point_distance(obstacle, x).distance;
+      return index.is_inside(obstacle, x) ? -d : d;
     };
     double lo = span_lo, hi = span_hi;
     double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
@@ -658,16 +340,15 @@ double least_signed_distance(const Obstacle& obstacle, int obstacle_index,
 
 /// One contact per episode (at most `max_contacts` listed; every episode counts for
 /// `all_at_start`, the listed ones for the deepest point).
-ContactsFound describe_contacts(const std::vector<Obstacle>& obstacles,
-                                const std::vector<Step>& steps,
+ContactsFound describe_contacts(const ObstacleIndex& index, const std::vector<Step>& steps,
                                 const std::vector<Episode>& episodes, double r, double start_time,
                                 int max_contacts) {
   ContactsFound found;
   for (const Episode& episode : episodes) {
-    const Obstacle& obstacle = obstacles[episode.obstacle];
+    const int obstacle = episode.obstacle;
     const Piece& first = episode.pieces.front();
     const Step& step = steps[first.k];
-    const double f_contact = first_contact_fraction(obstacle, step, first, r);
+    const double f_contact = first_contact_fraction(index, obstacle, step, first, r);
     const bool at_start = first.k == 0 && f_contact == 0.0;
     found.all_at_start = found.all_at_start && at_start;
     // Past the listing limit an episode only counts for all_at_start, except that the first one
@@ -678,11 +359,11 @@ ContactsFound describe_contacts(const std::vector<Obstacle>& obstacles,
     Contact contact;
     contact.k = first.k;
     contact.t = at_start ? start_time : step.time(f_contact);
-    contact.obstacle = obstacle.name;
+    contact.obstacle = index.name(obstacle);
     const Vec3 centre = step.at(f_contact);
-    contact.point = point_distance(obstacle, centre).point;
-    const double least = least_signed_distance(obstacle, episode.obstacle, steps, episode,
-                                               f_contact, &contact, &found.deepest);
+    contact.point = index.point_distance(obstacle, centre).point;
+    const double least =
+        least_signed_distance(index, obstacle, steps, episode, f_contact, &contact, &found.deepest);
     contact.depth = r - least;
     if (listed) found.contacts.push_back(contact);
   }
@@ -734,7 +415,7 @@ std::vector<Episode> CollisionChecker::Impl::find_episodes(const std::vector<Ste
       stack.pop_back();
       const double deviation = step.deviation(f0, f1);
       const Vec3 p0 = step.at(f0);
-      touched(make_sweep(p0, step.at(f1), r + deviation), &hits);
+      index.touched({p0, step.at(f1), r + deviation}, &hits);
       ++*chords_checked;
       if (!hits.empty() && deviation > leaf_deviation) {
         const double fm = 0.5 * (f0 + f1);
@@ -744,7 +425,7 @@ std::vector<Episode> CollisionChecker::Impl::find_episodes(const std::vector<Ste
       }
       for (int i : hits) add_piece(i, {k, f0, f1, false});
       // Touching no surface of a building, the piece is wholly inside it or wholly outside.
-      containing(p0, &inside);
+      index.containing(p0, &inside);
       for (int i : inside) {
         if (!std::binary_search(hits.begin(), hits.end(), i)) add_piece(i, {k, f0, f1, true});
       }
@@ -768,7 +449,7 @@ void CollisionChecker::Impl::search_min_clearance(const std::vector<Step>& steps
     const Vec3 a = step.at(f0);
     const Vec3 b = step.at(f1);
     const double deviation = step.deviation(f0, f1);
-    Nearest n = nearest(make_sweep(a, b, probe));
+    Nearest n = index.nearest({a, b, probe});
     if (n.obstacle < 0) return;  // nothing in reach (cannot happen with obstacles present)
     if (n.distance < 0.0) {      // the chord is within `probe` of a surface: a lower bound only
       queue.push({-r - deviation, k, f0, f1, true});
@@ -784,7 +465,7 @@ void CollisionChecker::Impl::search_min_clearance(const std::vector<Step>& steps
                            : 0.0;
       report->min_clearance_k = k;
       report->min_clearance_t = step.time(f0 + u * (f1 - f0));
-      report->min_clearance_obstacle = obstacles[n.obstacle].name;
+      report->min_clearance_obstacle = index.name(n.obstacle);
       report->min_clearance_point = n.point;
     }
     queue.push({n.distance - deviation - r, k, f0, f1, true});
@@ -793,7 +474,7 @@ void CollisionChecker::Impl::search_min_clearance(const std::vector<Step>& steps
   // need an exact distance.
   for (int k = 0; k < static_cast<int>(steps.size()); ++k) {
     const Step& step = steps[k];
-    const double aabb = aabb_distance(make_sweep(step.at(0.0), step.at(1.0), probe));
+    const double aabb = index.aabb_distance({step.at(0.0), step.at(1.0), probe});
     queue.push({aabb + probe - step.deviation(0.0, 1.0) - r, k, 0.0, 1.0, false});
   }
   double lower_bound = kInf;
@@ -832,7 +513,7 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
   VerificationReport report;
   const std::vector<Episode> episodes =
       impl.find_episodes(steps, r, 0.5 * eps, &report.chords_checked);
-  ContactsFound found = describe_contacts(impl.obstacles, steps, episodes, r,
+  ContactsFound found = describe_contacts(impl.index, steps, episodes, r,
                                           trajectory.samples.front().t, options.max_contacts);
   report.collision_free = episodes.empty();
   report.touches_only_at_start = !episodes.empty() && found.all_at_start;
@@ -843,12 +524,12 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
     report.min_clearance_m = deepest.signed_distance - r;
     report.min_clearance_k = deepest.k;
     report.min_clearance_t = deepest.t;
-    report.min_clearance_obstacle = impl.obstacles[deepest.obstacle].name;
+    report.min_clearance_obstacle = impl.index.name(deepest.obstacle);
     report.min_clearance_point = deepest.point;
     return report;
   }
   if (!options.compute_clearance) return report;
-  if (impl.obstacles.empty()) {
+  if (impl.index.empty()) {
     report.min_clearance_m = kInf;
     return report;
   }
@@ -858,59 +539,9 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
 
 void check_flight_limits(const Trajectory& trajectory, const FlightLimits& limits,
                          VerificationReport* report) {
-  report->within_limits = true;
-  report->limit_violation.clear();
-  const double dt = trajectory.dt;
-  const auto& samples = trajectory.samples;
-  for (std::size_t k = 0; k < samples.size() && report->within_limits; ++k) {
-    const TrajectorySample& s = samples[k];
-    const double v_max = limits.v_max;
-    const double speed =
-        limits.speed_norm_2 ? s.velocity.norm() : s.velocity.lpNorm<Eigen::Infinity>();
-    // Velocity is linear in time between samples: its norm peaks at a sample.
-    if (speed > v_max * (1 + 1e-6) + 1e-9) {
-      report->within_limits = false;
-      report->limit_violation =
-          fmt::format("speed {:.6g} m/s at step {} (t = {:.3f} s) exceeds v_max = {} m/s ({})",
-                      speed, k, s.t, v_max, limits.speed_norm_2 ? "2-norm" : "per axis");
-    }
-    if (report->within_limits) {
-      const Eigen::AlignedBox3d& map = limits.map;
-      const bool last = k + 1 == samples.size();
-      for (int j = 0; j < 3 && report->within_limits; ++j) {
-        // Extremes of p_j(tau) = p + v tau + a tau^2 / 2 on [0, dt] (the sample alone on the
-        // last row). Samples must lie in the map; the parabola may bulge out of it by its
-        // largest distance from the chord, |a| dt^2 / 8, as the planner's (its map
-        // constraints hold at the samples).
-        double lo = s.position[j];
-        double hi = lo;
-        double slack = 1e-6;
-        if (!last) {
-          const double p1 = parabola_position(s.position, s.velocity, s.acceleration, dt)[j];
-          lo = std::min(lo, p1);
-          hi = std::max(hi, p1);
-          if (s.acceleration[j] != 0.0) {
-            const double tau = -s.velocity[j] / s.acceleration[j];
-            if (tau > 0 && tau < dt) {
-              const double pe = parabola_position(s.position, s.velocity, s.acceleration, tau)[j];
-              lo = std::min(lo, pe);
-              hi = std::max(hi, pe);
-            }
-          }
-          slack += std::abs(s.acceleration[j]) * dt * dt / 8;
-        }
-        const bool sample_out =
-            s.position[j] < map.min()[j] - 1e-6 || s.position[j] > map.max()[j] + 1e-6;
-        if (sample_out || lo < map.min()[j] - slack || hi > map.max()[j] + slack) {
-          report->within_limits = false;
-          report->limit_violation = fmt::format(
-              "the trajectory leaves the map at step {} (t = {:.3f} s): {} {:.6g} .. {:.6g} "
-              "outside [{}, {}]",
-              k, s.t, "xyz"[j], lo, hi, map.min()[j], map.max()[j]);
-        }
-      }
-    }
-  }
+  const std::optional<std::string> violation = first_limit_violation(trajectory, limits);
+  report->within_limits = !violation;
+  report->limit_violation = violation.value_or("");
 }
 
 CollisionChecker raw_box_checker(const std::vector<ObstacleBox>& boxes) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "world/flight_limits.h"
 #include "world/mesh.h"
 #include "world/obstacle_boxes.h"
 #include "world/trajectory.h"
@@ -29,17 +30,6 @@ struct VerificationOptions {
                             ///< clearance is below eps; the clearance is accurate to eps
   bool compute_clearance = true;
   int max_contacts = 100;  ///< stop listing contacts after this many (the verdict is exact)
-};
-
-/// What a flown trajectory must respect besides the buildings.
-struct FlightLimits {
-  /// The samples must lie in this box, and the parabola between them within it grown by
-  /// |a_j| dt^2 / 8 per axis (the planner's constraints hold at the samples).
-  Eigen::AlignedBox3d map;
-  /// |v| <= v_max (1 + 1e-6) at every sample (velocity is linear between samples), per axis or
-  /// in the 2-norm with `speed_norm_2`.
-  double v_max = 0.0;
-  bool speed_norm_2 = false;
 };
 
 /// The verdict on a trajectory. Its samples must lie within +-1e7 m, +-1e5 m/s, +-1e6 m/s^2
@@ -91,8 +81,8 @@ class CollisionChecker {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Sets `report->within_limits` and `limit_violation` (the first violation in step order):
-/// `verify` of the program reports such a trajectory, never as "collision free".
+/// Sets `report->within_limits` and `limit_violation` (first_limit_violation()): `verify` of the
+/// program reports such a trajectory, never as "collision free".
 void check_flight_limits(const Trajectory& trajectory, const FlightLimits& limits,
                          VerificationReport* report);
 
