@@ -11,6 +11,7 @@
 #include "world/error.h"
 #include "world/footprint_cover.h"
 #include "world/internal/contained_boxes.h"
+#include "world/internal/polygon_clip.h"
 #include "world/kinematics.h"
 #include "world/terrain.h"
 
@@ -45,29 +46,6 @@ struct Cell {
   int axis = 0;
   double plane = 0.0;
 };
-
-// Sutherland-Hodgman against one half-space; `keep_low` keeps x[axis] <= plane. Points on the
-// plane are set to it exactly, so the two halves meet without a gap.
-Polygon clip(const Polygon& poly, int axis, double plane, bool keep_low) {
-  Polygon out;
-  const auto inside = [&](const Eigen::Vector3d& p) {
-    return keep_low ? p[axis] <= plane : p[axis] >= plane;
-  };
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Eigen::Vector3d& a = poly[i];
-    const Eigen::Vector3d& b = poly[(i + 1) % poly.size()];
-    const bool ia = inside(a);
-    const bool ib = inside(b);
-    if (ia) out.push_back(a);
-    if (ia != ib) {
-      const double t = (plane - a[axis]) / (b[axis] - a[axis]);
-      Eigen::Vector3d p = a + t * (b - a);
-      p[axis] = plane;
-      out.push_back(p);
-    }
-  }
-  return out;
-}
 
 enum class Side { kLow, kHigh, kBoth, kOn };
 
@@ -111,8 +89,9 @@ std::pair<std::vector<Polygon>, std::vector<Polygon>> split_pieces(
         on.push_back(&p);
         break;
       case Side::kBoth: {
-        Polygon a = clip(p, axis, plane, true);
-        Polygon b = clip(p, axis, plane, false);
+        Polygon a, b;
+        internal::clip_axis(p, axis, plane, true, &a);
+        internal::clip_axis(p, axis, plane, false, &b);
         if (a.size() >= 3) low.push_back(std::move(a));
         if (b.size() >= 3) high.push_back(std::move(b));
         break;
@@ -399,75 +378,173 @@ TriangleMesh to_frame(const TriangleMesh& mesh, const TurnedBox& frame) {
   return out;
 }
 
+namespace {
+
+// The boxes before containment, each with the index into ObstacleSet::buildings of the stats
+// it counts for.
+struct Candidates {
+  std::vector<ObstacleBox> boxes;
+  std::vector<std::size_t> owner_stats;
+};
+
+// Adds the building's box clipped to the map's bounds in the box's frame (still a box, and it
+// still holds the part of the building inside the map), extended below the floor when it
+// stands on it; a box wholly outside the map is counted as dropped.
+void add_candidate(const TurnedBox& turned, const Building& b, std::size_t index,
+                   std::size_t stats_index, const World& world, Candidates* out, ObstacleSet* set) {
+  const Box& map = world.map;
+  const Box world_bounds = turned.bounds();
+  for (int a = 0; a < 3; ++a) {
+    if (world_bounds.min()[a] > map.max()[a] || world_bounds.max()[a] < map.min()[a]) {
+      ++set->dropped_outside_map;
+      return;
+    }
+  }
+  Box box = turned.local().intersection(turned.local_bounds(map));
+  if (box.isEmpty()) {
+    ++set->dropped_outside_map;
+    return;
+  }
+  // A bottom at the floor would let the planner slip under the building at z = floor.
+  if (box.min().z() - map.min().z() <= world.obstacles.ground_tolerance) {
+    box.min().z() = map.min().z() - world.obstacles.ground_extension;
+  }
+  ObstacleBox ob;
+  ob.building = b.name;
+  ob.building_index = static_cast<int>(index);
+  ob.raw = TurnedBox(box, turned.yaw());
+  out->boxes.push_back(ob);
+  out->owner_stats.push_back(stats_index);
+}
+
+// Footprint covers per cluster of touching buildings (cover_clusters()), in the frame of the
+// cluster's walls with "walls"; each box goes to the member whose bounds (in that frame) hold
+// most of it. Per building, its boxes.
+std::vector<std::vector<TurnedBox>> footprint_boxes(const World& world, bool walls) {
+  std::vector<std::vector<TurnedBox>> assigned(world.buildings.size());
+  for (const auto& c : cover_clusters(world.buildings, world.map)) {
+    if (c.empty()) continue;
+    std::vector<const TriangleMesh*> meshes;
+    for (std::size_t i : c) meshes.push_back(&world.buildings[i].mesh);
+    const TurnedBox frame(Box(), walls ? wall_yaw(meshes) : 0.0);
+    std::vector<TriangleMesh> local;
+    if (!frame.axis_aligned()) {
+      local.reserve(meshes.size());
+      for (const TriangleMesh* m : meshes) local.push_back(to_frame(*m, frame));
+      for (std::size_t k = 0; k < meshes.size(); ++k) meshes[k] = &local[k];
+    }
+    std::vector<Box> own;  // each member's bounds in the frame
+    for (const TriangleMesh* m : meshes) own.push_back(m->bounds());
+    for (const Box& box : footprint_cover(meshes, world.obstacles.max_error_m).boxes) {
+      std::size_t owner = 0;
+      double best = -1.0;
+      for (std::size_t k = 0; k < c.size(); ++k) {
+        const double v = volume(box.intersection(own[k]));
+        if (v > best) {
+          best = v;
+          owner = k;
+        }
+      }
+      assigned[c[owner]].emplace_back(box, frame.yaw());
+    }
+  }
+  return assigned;
+}
+
+// A building's boxes (not terrain): its share of the footprint covers, or its bounding box or
+// decomposition (`bbox`), in its walls' frame with "walls". Sets its defects and rule.
+std::vector<TurnedBox> building_boxes(const Building& b, const World& world, bool walls,
+                                      std::vector<TurnedBox>* footprint, BuildingBoxStats* stats,
+                                      ObstacleSet* set) {
+  std::vector<TurnedBox> boxes;
+  stats->defects = analyse_mesh(b.mesh, &stats->rule);
+  if (world.obstacles.cover == CoverMode::kFootprint) {
+    if (!b.mesh.empty() && !b.mesh.bounds().intersects(world.map)) {
+      // Wholly outside the map: counted as one dropped box, without computing its cover.
+      ++set->dropped_outside_map;
+    } else {
+      boxes = std::move(*footprint);
+    }
+    return boxes;
+  }
+  const TurnedBox frame(Box(), walls && !b.mesh.empty() ? wall_yaw({&b.mesh}) : 0.0);
+  const std::vector<Box> local = frame.axis_aligned()
+                                     ? decompose_building(b.mesh, world.obstacles)
+                                     : decompose_building(to_frame(b.mesh, frame), world.obstacles);
+  for (const Box& box : local) boxes.emplace_back(box, frame.yaw());
+  return boxes;
+}
+
+// Adds a building's figures to the set's: defects, solids by rule, volumes.
+void count_building(const Building& b, const std::vector<TurnedBox>& boxes, BuildingBoxStats* stats,
+                    ObstacleSet* set) {
+  set->defects += stats->defects;
+  if (!b.mesh.empty()) {
+    ++(stats->rule == SolidRule::kWinding  ? set->solids_winding
+       : stats->rule == SolidRule::kParity ? set->solids_parity
+                                           : set->solids_open);
+  }
+  stats->mesh_box_volume = volume(b.mesh.bounds());
+  for (const TurnedBox& box : boxes) stats->boxes_volume += volume(box.local());
+  stats->excess_volume = std::max(0.0, stats->boxes_volume - enclosed_volume(b.mesh));
+}
+
+// One height field over the map for all terrain entries (`terrain`, their stats at
+// `stats_index`); its columns are named after the first terrain building.
+void add_terrain_columns(const World& world, const std::vector<const TriangleMesh*>& terrain,
+                         std::size_t stats_index, Candidates* out) {
+  const Box& map = world.map;
+  TerrainColumnSettings ts;
+  ts.cell_m = world.obstacles.terrain_cell_m;
+  ts.bottom_z = map.min().z() - world.obstacles.ground_extension;
+  ts.min_top_z = map.min().z();
+  ts.merge_tolerance_m = world.obstacles.max_error_m;
+  std::size_t first = 0;
+  while (!world.buildings[first].terrain) ++first;
+  for (const Box& box : terrain_columns(terrain, map, ts)) {
+    ObstacleBox ob;
+    ob.building = world.buildings[first].name;
+    ob.building_index = static_cast<int>(first);
+    Box raw = box.intersection(map);
+    raw.min().z() = ts.bottom_z;
+    if (raw.isEmpty()) continue;
+    ob.raw = TurnedBox(raw);
+    out->boxes.push_back(ob);
+    out->owner_stats.push_back(stats_index);
+  }
+}
+
+// The candidates not contained in another, inflated, into the set.
+void keep_uncontained(Candidates* candidates, ObstacleSet* set) {
+  std::vector<TurnedBox> raw;
+  raw.reserve(candidates->boxes.size());
+  for (const ObstacleBox& ob : candidates->boxes) raw.push_back(ob.raw);
+  const std::vector<bool> removed = internal::contained_boxes(raw);
+  for (std::size_t i = 0; i < candidates->boxes.size(); ++i) {
+    if (removed[i]) {
+      ++set->removed_contained;
+      continue;
+    }
+    ObstacleBox& ob = candidates->boxes[i];
+    ob.inflated = ob.raw.grown(set->inflation);
+    BuildingBoxStats& owner = set->buildings[candidates->owner_stats[i]];
+    ++owner.boxes;
+    if (owner.terrain) ++set->terrain_boxes;
+    set->boxes.push_back(std::move(ob));
+  }
+}
+
+}  // namespace
+
 ObstacleSet extract_obstacles(const World& world, double inflation) {
   ObstacleSet set;
   set.inflation = inflation;
-  const Box& map = world.map;
-  std::vector<ObstacleBox> candidates;
-  std::vector<std::size_t> owner_stats;  // index into set.buildings per candidate
-  std::vector<const TriangleMesh*> terrain;
-  std::vector<std::size_t> terrain_owner;
-  const auto add_candidate = [&](const TurnedBox& turned, const Building& b, std::size_t index) {
-    const Box world_bounds = turned.bounds();
-    for (int a = 0; a < 3; ++a) {
-      if (world_bounds.min()[a] > map.max()[a] || world_bounds.max()[a] < map.min()[a]) {
-        ++set.dropped_outside_map;
-        return;
-      }
-    }
-    // Clipped to the map's bounds in the box's frame: still a box, and it still holds the
-    // part of the building inside the map.
-    Box box = turned.local().intersection(turned.local_bounds(map));
-    if (box.isEmpty()) {
-      ++set.dropped_outside_map;
-      return;
-    }
-    // A bottom at the floor would let the planner slip under the building at z = floor.
-    if (box.min().z() - map.min().z() <= world.obstacles.ground_tolerance) {
-      box.min().z() = map.min().z() - world.obstacles.ground_extension;
-    }
-    ObstacleBox ob;
-    ob.building = b.name;
-    ob.building_index = static_cast<int>(index);
-    ob.raw = TurnedBox(box, turned.yaw());
-    candidates.push_back(ob);
-    owner_stats.push_back(set.buildings.size());
-  };
   const bool walls = world.obstacles.orientation == BoxOrientation::kWalls;
-  // Footprint covers per cluster of touching buildings (cover_clusters()); each box goes to the
-  // member whose bounds hold most of it.
-  const bool footprint = world.obstacles.cover == CoverMode::kFootprint;
-  const std::size_t n = world.buildings.size();
-  std::vector<std::vector<TurnedBox>> assigned(n);
-  if (footprint) {
-    const std::vector<std::vector<std::size_t>> clusters = cover_clusters(world.buildings, map);
-    for (const auto& c : clusters) {
-      if (c.empty()) continue;
-      std::vector<const TriangleMesh*> meshes;
-      for (std::size_t i : c) meshes.push_back(&world.buildings[i].mesh);
-      const TurnedBox frame(Box(), walls ? wall_yaw(meshes) : 0.0);
-      std::vector<TriangleMesh> local;
-      if (!frame.axis_aligned()) {
-        local.reserve(meshes.size());
-        for (const TriangleMesh* m : meshes) local.push_back(to_frame(*m, frame));
-        for (std::size_t k = 0; k < meshes.size(); ++k) meshes[k] = &local[k];
-      }
-      std::vector<Box> own;  // each member's bounds in the frame
-      for (const TriangleMesh* m : meshes) own.push_back(m->bounds());
-      for (const Box& box : footprint_cover(meshes, world.obstacles.max_error_m).boxes) {
-        std::size_t owner = 0;
-        double best = -1.0;
-        for (std::size_t k = 0; k < c.size(); ++k) {
-          const double v = volume(box.intersection(own[k]));
-          if (v > best) {
-            best = v;
-            owner = k;
-          }
-        }
-        assigned[c[owner]].emplace_back(box, frame.yaw());
-      }
-    }
-  }
+  std::vector<std::vector<TurnedBox>> footprint;
+  if (world.obstacles.cover == CoverMode::kFootprint) footprint = footprint_boxes(world, walls);
+  Candidates candidates;
+  std::vector<const TriangleMesh*> terrain;
+  std::size_t terrain_stats = 0;
   for (std::size_t i = 0; i < world.buildings.size(); ++i) {
     const Building& b = world.buildings[i];
     BuildingBoxStats stats;
@@ -476,79 +553,23 @@ ObstacleSet extract_obstacles(const World& world, double inflation) {
     stats.terrain = b.terrain;
     if (b.terrain) {
       set.terrain_bounds.extend(b.mesh.bounds());
+      if (terrain.empty()) terrain_stats = set.buildings.size();
       terrain.push_back(&b.mesh);
-      terrain_owner.push_back(set.buildings.size());
       set.buildings.push_back(stats);
       continue;
     }
     set.building_bounds.extend(b.mesh.bounds());
-    std::vector<TurnedBox> boxes;
-    if (world.obstacles.cover == CoverMode::kFootprint && !b.mesh.empty() &&
-        !b.mesh.bounds().intersects(map)) {
-      // Wholly outside the map: counted as one dropped box, without computing its cover.
-      ++set.dropped_outside_map;
-      stats.defects = analyse_mesh(b.mesh, &stats.rule);
-    } else if (footprint) {
-      boxes = std::move(assigned[i]);
-      stats.defects = analyse_mesh(b.mesh, &stats.rule);
-    } else {
-      const TurnedBox frame(Box(), walls && !b.mesh.empty() ? wall_yaw({&b.mesh}) : 0.0);
-      const std::vector<Box> local =
-          frame.axis_aligned() ? decompose_building(b.mesh, world.obstacles)
-                               : decompose_building(to_frame(b.mesh, frame), world.obstacles);
-      for (const Box& box : local) boxes.emplace_back(box, frame.yaw());
-      stats.defects = analyse_mesh(b.mesh, &stats.rule);
+    std::vector<TurnedBox> none;
+    const std::vector<TurnedBox> boxes =
+        building_boxes(b, world, walls, footprint.empty() ? &none : &footprint[i], &stats, &set);
+    count_building(b, boxes, &stats, &set);
+    for (const TurnedBox& box : boxes) {
+      add_candidate(box, b, i, set.buildings.size(), world, &candidates, &set);
     }
-    set.defects += stats.defects;
-    if (!b.mesh.empty()) {
-      ++(stats.rule == SolidRule::kWinding  ? set.solids_winding
-         : stats.rule == SolidRule::kParity ? set.solids_parity
-                                            : set.solids_open);
-    }
-    stats.mesh_box_volume = volume(b.mesh.bounds());
-    for (const TurnedBox& box : boxes) stats.boxes_volume += volume(box.local());
-    stats.excess_volume = std::max(0.0, stats.boxes_volume - enclosed_volume(b.mesh));
-    for (const TurnedBox& box : boxes) add_candidate(box, b, i);
     set.buildings.push_back(stats);
   }
-  if (!terrain.empty()) {
-    // One height field over the map for all terrain entries; its columns are named after the
-    // first terrain building.
-    TerrainColumnSettings ts;
-    ts.cell_m = world.obstacles.terrain_cell_m;
-    ts.bottom_z = map.min().z() - world.obstacles.ground_extension;
-    ts.min_top_z = map.min().z();
-    ts.merge_tolerance_m = world.obstacles.max_error_m;
-    std::size_t first = 0;
-    while (!world.buildings[first].terrain) ++first;
-    const std::size_t owner = terrain_owner.front();
-    for (const Box& box : terrain_columns(terrain, map, ts)) {
-      ObstacleBox ob;
-      ob.building = world.buildings[first].name;
-      ob.building_index = static_cast<int>(first);
-      Box raw = box.intersection(map);
-      raw.min().z() = ts.bottom_z;
-      if (raw.isEmpty()) continue;
-      ob.raw = TurnedBox(raw);
-      candidates.push_back(ob);
-      owner_stats.push_back(owner);
-    }
-  }
-  std::vector<TurnedBox> raw;
-  raw.reserve(candidates.size());
-  for (const ObstacleBox& ob : candidates) raw.push_back(ob.raw);
-  const std::vector<bool> removed = internal::contained_boxes(raw);
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (removed[i]) {
-      ++set.removed_contained;
-      continue;
-    }
-    ObstacleBox& ob = candidates[i];
-    ob.inflated = ob.raw.grown(set.inflation);
-    ++set.buildings[owner_stats[i]].boxes;
-    if (set.buildings[owner_stats[i]].terrain) ++set.terrain_boxes;
-    set.boxes.push_back(std::move(ob));
-  }
+  if (!terrain.empty()) add_terrain_columns(world, terrain, terrain_stats, &candidates);
+  keep_uncontained(&candidates, &set);
   return set;
 }
 
