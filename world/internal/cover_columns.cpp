@@ -31,6 +31,17 @@ struct ColumnCrossing {
   Crossing c;
 };
 
+// The least and greatest coordinate `axis` of a polygon's points (not empty).
+std::pair<double, double> extent(const Polygon& poly, int axis) {
+  double lo = poly[0][axis];
+  double hi = lo;
+  for (const Vec3& p : poly) {
+    lo = std::min(lo, p[axis]);
+    hi = std::max(hi, p[axis]);
+  }
+  return {lo, hi};
+}
+
 // The triangle clipped to row j's band, then to each column of the band's x-range: one record
 // per column it meets (its heights there), and the crossing of the column's central ray.
 void clip_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const CoverSolid& solid,
@@ -49,23 +60,13 @@ void clip_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const CoverSolid
     if (tmp.empty()) continue;
     clip_axis(tmp, 1, g.y_at(j + 1), true, &band);
     if (band.empty()) continue;
-    double bx0 = band[0].x();
-    double bx1 = bx0;
-    for (const Vec3& p : band) {
-      bx0 = std::min(bx0, p.x());
-      bx1 = std::max(bx1, p.x());
-    }
+    const auto [bx0, bx1] = extent(band, 0);
     for (int i = std::max(i0, g.column(bx0)); i <= std::min(i1, g.column(bx1)); ++i) {
       clip_axis(band, 0, g.x_at(i), false, &tmp);
       if (tmp.empty()) continue;
       clip_axis(tmp, 0, g.x_at(i + 1), true, &poly);
       if (poly.empty()) continue;
-      double lo = poly[0].z();
-      double hi = lo;
-      for (const Vec3& p : poly) {
-        lo = std::min(lo, p.z());
-        hi = std::max(hi, p.z());
-      }
+      const auto [lo, hi] = extent(poly, 2);
       const std::size_t col = g.index(i, j);
       // Under an open surface everything down to the base is solid, also in the columns its
       // edge only clips (where the ray through the centre misses it).

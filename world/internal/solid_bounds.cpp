@@ -32,11 +32,12 @@ struct Scratch {
   Polygon poly, tmp;
 };
 
-// The solid under an open surface inside `box`: triangles above the box's bottom count over its
-// footprint, down to the base and up to the box's top. Empty when there is none.
-Box open_solid_in(const Box& box, const CoverSolid& solid, TriangleBuckets* buckets, Scratch* s) {
+// Calls f(a, b, c, bounds) for every triangle of the solid whose buckets meet the box's
+// footprint.
+template <typename F>
+void for_each_near(const Box& box, const CoverSolid& solid, TriangleBuckets* buckets, Scratch* s,
+                   F&& f) {
   const TriangleMesh& mesh = *solid.mesh;
-  Box tight;
   buckets->near(box.min().x(), box.max().x(), box.min().y(), box.max().y(), &s->near);
   for (const std::uint32_t t_index : s->near) {
     const auto& t = mesh.triangles[t_index];
@@ -45,12 +46,22 @@ Box open_solid_in(const Box& box, const CoverSolid& solid, TriangleBuckets* buck
     const Vec3& c = mesh.vertices[static_cast<std::size_t>(t[2])];
     Box tb;
     tb.extend(a).extend(b).extend(c);
-    Box prism = box;
-    prism.max().z() = std::max(box.max().z(), tb.max().z());
-    if (!prism.intersects(tb)) continue;
-    if (!clip_to(a, b, c, prism, &s->poly, &s->tmp)) continue;
-    for (const Vec3& p : s->poly) tight.extend(Vec3(p.x(), p.y(), std::min(p.z(), box.max().z())));
+    f(a, b, c, tb);
   }
+}
+
+// The solid under an open surface inside `box`: triangles above the box's bottom count over its
+// footprint, down to the base and up to the box's top. Empty when there is none.
+Box open_solid_in(const Box& box, const CoverSolid& solid, TriangleBuckets* buckets, Scratch* s) {
+  Box tight;
+  for_each_near(box, solid, buckets, s,
+                [&](const Vec3& a, const Vec3& b, const Vec3& c, const Box& tb) {
+                  Box prism = box;
+                  prism.max().z() = std::max(box.max().z(), tb.max().z());
+                  if (!prism.intersects(tb) || !clip_to(a, b, c, prism, &s->poly, &s->tmp)) return;
+                  for (const Vec3& p : s->poly)
+                    tight.extend(Vec3(p.x(), p.y(), std::min(p.z(), box.max().z())));
+                });
   if (tight.isEmpty()) return tight;
   tight.min().z() = std::max(box.min().z(), solid.base);
   tight.max().z() = std::min(tight.max().z(), box.max().z());
@@ -63,18 +74,11 @@ Box open_solid_in(const Box& box, const CoverSolid& solid, TriangleBuckets* buck
 Box closed_solid_in(const Box& box, const CoverSolid& solid, TriangleBuckets* buckets, Scratch* s) {
   const TriangleMesh& mesh = *solid.mesh;
   Box tight;
-  buckets->near(box.min().x(), box.max().x(), box.min().y(), box.max().y(), &s->near);
-  for (const std::uint32_t t_index : s->near) {
-    const auto& t = mesh.triangles[t_index];
-    const Vec3& a = mesh.vertices[static_cast<std::size_t>(t[0])];
-    const Vec3& b = mesh.vertices[static_cast<std::size_t>(t[1])];
-    const Vec3& c = mesh.vertices[static_cast<std::size_t>(t[2])];
-    Box tb;
-    tb.extend(a).extend(b).extend(c);
-    if (!box.intersects(tb)) continue;
-    if (!clip_to(a, b, c, box, &s->poly, &s->tmp)) continue;
-    for (const Vec3& p : s->poly) tight.extend(p);
-  }
+  for_each_near(box, solid, buckets, s,
+                [&](const Vec3& a, const Vec3& b, const Vec3& c, const Box& tb) {
+                  if (!box.intersects(tb) || !clip_to(a, b, c, box, &s->poly, &s->tmp)) return;
+                  for (const Vec3& p : s->poly) tight.extend(p);
+                });
   // A face that no triangle reaches lies wholly inside or wholly outside the solid.
   for (int axis = 0; axis < 3; ++axis) {
     for (int side = 0; side < 2; ++side) {
