@@ -155,42 +155,47 @@ struct KeyHash {
   }
 };
 
-// Surface points, in walking order: along every edge from one end to the other, e / 8 apart
-// (edges as the meshes list them, then again from the highest lower end down), then a barycentric
-// lattice on every triangle; each point once (to the millimetre). `walks` gets the two walks'
-// orders; the triangles' lattice is e / 2 apart. The greedy keeps points that conflict with all
-// before them, so a walk along a rotated eave takes every point a little over 2 e on from the last.
-std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes, double e,
-                                 std::size_t max_points,
-                                 std::vector<std::vector<std::size_t>>* walks) {
-  // Generated at most (then thinned to max_points): huge meshes get a weaker bound, never
-  // unbounded memory.
-  const std::size_t max_generated = 4 * max_points;
-  std::vector<Vec3> out;
-  std::unordered_map<std::array<long long, 3>, std::size_t, KeyHash> seen;
-  const double step = 0.5 * e;
-  const double edge_step = e / 8.0;  // a walk's points land within e / 8 beyond 2 e
-  const auto key_of = [](const Vec3& p) {
-    return std::array<long long, 3>{std::llround(p.x() * 1e3), std::llround(p.y() * 1e3),
-                                    std::llround(p.z() * 1e3)};
-  };
-  const auto add = [&](const Vec3& p) {
-    const auto key = key_of(p);
-    const auto it = seen.find(key);
-    if (it != seen.end()) return it->second;
-    if (out.size() >= max_generated) return kNone;
-    seen.emplace(key, out.size());
-    out.push_back(p);
-    return out.size() - 1;
-  };
-  struct Edge {
-    Vec3 a, b;
-  };
+using Key = std::array<long long, 3>;
+
+// A point's key: its position to the millimetre.
+Key key_of(const Vec3& p) {
+  return {std::llround(p.x() * 1e3), std::llround(p.y() * 1e3), std::llround(p.z() * 1e3)};
+}
+
+bool valid(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return a.allFinite() && b.allFinite() && c.allFinite();
+}
+
+// Points each kept once (to the millimetre), at most `max_points` of them: huge meshes get a
+// weaker bound, never unbounded memory.
+class PointSet {
+ public:
+  explicit PointSet(std::size_t max_points) : max_points_(max_points) {}
+  // The point's index (an earlier one's at its millimetre), kNone past the limit.
+  std::size_t add(const Vec3& p) {
+    const Key key = key_of(p);
+    const auto it = seen_.find(key);
+    if (it != seen_.end()) return it->second;
+    if (points.size() >= max_points_) return kNone;
+    seen_.emplace(key, points.size());
+    points.push_back(p);
+    return points.size() - 1;
+  }
+  std::vector<Vec3> points;
+
+ private:
+  std::size_t max_points_;
+  std::unordered_map<Key, std::size_t, KeyHash> seen_;
+};
+
+struct Edge {
+  Vec3 a, b;
+};
+
+// Every edge of the meshes once (its ends to the millimetre), as the meshes list them.
+std::vector<Edge> distinct_edges(const std::vector<const TriangleMesh*>& meshes) {
   std::vector<Edge> edges;
   std::unordered_set<std::array<long long, 6>, KeyHash> edge_seen;
-  const auto valid = [](const Vec3& a, const Vec3& b, const Vec3& c) {
-    return a.allFinite() && b.allFinite() && c.allFinite();
-  };
   for (const TriangleMesh* m : meshes) {
     for (const auto& t : m->triangles) {
       const Vec3* v[3] = {&m->vertices[static_cast<std::size_t>(t[0])],
@@ -207,29 +212,39 @@ std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes,
       }
     }
   }
-  std::vector<std::size_t> by_height(edges.size());
-  for (std::size_t k = 0; k < by_height.size(); ++k) by_height[k] = k;
-  // Highest first by their lower end (eaves and ridges before the walls' diagonals), longer
-  // first among equals.
-  std::stable_sort(by_height.begin(), by_height.end(), [&](std::size_t x, std::size_t y) {
+  return edges;
+}
+
+// The edges highest first by their lower end (eaves and ridges before the walls' diagonals),
+// longer first among equals.
+std::vector<std::size_t> by_height(const std::vector<Edge>& edges) {
+  std::vector<std::size_t> order(edges.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
     const double zx = std::min(edges[x].a.z(), edges[x].b.z());
     const double zy = std::min(edges[y].a.z(), edges[y].b.z());
     if (zx != zy) return zx > zy;
     return (edges[x].b - edges[x].a).squaredNorm() > (edges[y].b - edges[y].a).squaredNorm();
   });
-  walks->assign(2, {});
-  for (int w = 0; w < 2; ++w) {
-    for (std::size_t q = 0; q < edges.size(); ++q) {
-      const Edge& edge = edges[w == 0 ? q : by_height[q]];
-      const int n =
-          std::clamp(static_cast<int>(std::ceil((edge.b - edge.a).norm() / edge_step)), 1, 1600);
-      for (int i = 0; i <= n; ++i) {
-        const std::size_t k = add(edge.a + (static_cast<double>(i) / n) * (edge.b - edge.a));
-        if (k != kNone) (*walks)[static_cast<std::size_t>(w)].push_back(k);
-      }
+  return order;
+}
+
+// Points along the edges in `order`, `step` apart, appended to `walk`.
+void walk_edges(const std::vector<Edge>& edges, const std::vector<std::size_t>* order, double step,
+                PointSet* points, std::vector<std::size_t>* walk) {
+  for (std::size_t q = 0; q < edges.size(); ++q) {
+    const Edge& edge = edges[order == nullptr ? q : (*order)[q]];
+    const int n = std::clamp(static_cast<int>(std::ceil((edge.b - edge.a).norm() / step)), 1, 1600);
+    for (int i = 0; i <= n; ++i) {
+      const std::size_t k = points->add(edge.a + (static_cast<double>(i) / n) * (edge.b - edge.a));
+      if (k != kNone) walk->push_back(k);
     }
   }
-  const std::size_t edge_points = out.size();  // the walks' points come first in `out`
+}
+
+// A barycentric lattice on every triangle, `step` apart, appended to every walk.
+void add_lattices(const std::vector<const TriangleMesh*>& meshes, double step, PointSet* points,
+                  std::vector<std::vector<std::size_t>>* walks) {
   for (const TriangleMesh* m : meshes) {
     for (const auto& t : m->triangles) {
       const Vec3& a = m->vertices[static_cast<std::size_t>(t[0])];
@@ -240,65 +255,84 @@ std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes,
       const int n = std::clamp(static_cast<int>(std::ceil(longest / step)), 1, 400);
       for (int i = 1; i < n; ++i) {
         for (int j = 1; i + j < n; ++j) {
-          const std::size_t k = add(a + (static_cast<double>(i) / n) * (b - a) +
-                                    (static_cast<double>(j) / n) * (c - a));
+          const std::size_t k = points->add(a + (static_cast<double>(i) / n) * (b - a) +
+                                            (static_cast<double>(j) / n) * (c - a));
           if (k == kNone) continue;
           for (auto& walk : *walks) walk.push_back(k);
         }
       }
     }
   }
-  // A walk lists a point once, at its first visit.
+}
+
+// Each walk lists a point once, at its first visit.
+void list_once(std::size_t points, std::vector<std::vector<std::size_t>>* walks) {
   for (auto& walk : *walks) {
-    std::vector<char> listed(out.size(), 0);
+    std::vector<char> listed(points, 0);
     std::vector<std::size_t> once;
     for (const std::size_t k : walk) {
       if (!listed[k]) once.push_back(k), listed[k] = 1;
     }
     walk = std::move(once);
   }
-  if (out.size() > max_points) {
-    // Evenly thinned, the triangles' lattice first (the walks keep their steps while they fit);
-    // every walk keeps the points that are kept, in its order.
-    const std::size_t on_edges = edge_points;
-    std::vector<char> keep(out.size(), 0);
-    const auto thin = [&](std::size_t first, std::size_t last, std::size_t budget) {
-      const double stride = static_cast<double>(last - first) / static_cast<double>(budget);
-      for (std::size_t k = 0; k < budget; ++k) {
-        keep[first + static_cast<std::size_t>(static_cast<double>(k) * stride)] = 1;
-      }
-    };
-    if (on_edges >= max_points) {
-      thin(0, on_edges, max_points);
-    } else {
-      std::fill(keep.begin(), keep.begin() + static_cast<std::ptrdiff_t>(on_edges), 1);
-      thin(on_edges, out.size(), max_points - on_edges);
-    }
-    for (auto& walk : *walks) {
-      walk.erase(std::remove_if(walk.begin(), walk.end(), [&](std::size_t k) { return !keep[k]; }),
-                 walk.end());
-    }
-  }
-  return out;
 }
 
-}  // namespace
+// Evenly thinned to `max_points`, the triangles' lattice first (the walks keep their steps
+// while they fit; the walks' points are the first `on_edges`); every walk keeps the points
+// that are kept, in its order.
+void thin(std::size_t points, std::size_t on_edges, std::size_t max_points,
+          std::vector<std::vector<std::size_t>>* walks) {
+  std::vector<char> keep(points, 0);
+  const auto keep_evenly = [&](std::size_t first, std::size_t last, std::size_t budget) {
+    const double stride = static_cast<double>(last - first) / static_cast<double>(budget);
+    for (std::size_t k = 0; k < budget; ++k) {
+      keep[first + static_cast<std::size_t>(static_cast<double>(k) * stride)] = 1;
+    }
+  };
+  if (on_edges >= max_points) {
+    keep_evenly(0, on_edges, max_points);
+  } else {
+    std::fill(keep.begin(), keep.begin() + static_cast<std::ptrdiff_t>(on_edges), 1);
+    keep_evenly(on_edges, points, max_points - on_edges);
+  }
+  for (auto& walk : *walks) {
+    walk.erase(std::remove_if(walk.begin(), walk.end(), [&](std::size_t k) { return !keep[k]; }),
+               walk.end());
+  }
+}
 
-CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, double max_error_m,
-                             const CoverBoundLimits& limits) {
-  CoverBound best;
-  const double e = max_error_m;
-  std::vector<std::vector<std::size_t>> walks;
-  const std::vector<Vec3> points =
-      surface_points(meshes, e, std::max<std::size_t>(1, limits.points), &walks);
-  best.candidates = static_cast<int>(walks[0].size());
-  if (points.empty()) return best;
-  const FarTest test(meshes, e);
+// Surface points, in walking order: along every edge from one end to the other, e / 8 apart
+// (edges as the meshes list them, then again from the highest lower end down), then a barycentric
+// lattice on every triangle; each point once (to the millimetre). `walks` gets the two walks'
+// orders; the triangles' lattice is e / 2 apart. The greedy keeps points that conflict with all
+// before them, so a walk along a rotated eave takes every point a little over 2 e on from the last.
+std::vector<Vec3> surface_points(const std::vector<const TriangleMesh*>& meshes, double e,
+                                 std::size_t max_points,
+                                 std::vector<std::vector<std::size_t>>* walks) {
+  // Generated at most (then thinned to max_points).
+  PointSet points(4 * max_points);
+  const double edge_step = e / 8.0;  // a walk's points land within e / 8 beyond 2 e
+  const std::vector<Edge> edges = distinct_edges(meshes);
+  const std::vector<std::size_t> highest_first = by_height(edges);
+  walks->assign(2, {});
+  walk_edges(edges, nullptr, edge_step, &points, &(*walks)[0]);
+  walk_edges(edges, &highest_first, edge_step, &points, &(*walks)[1]);
+  const std::size_t edge_points = points.points.size();  // the walks' points come first
+  add_lattices(meshes, 0.5 * e, &points, walks);
+  list_once(points.points.size(), walks);
+  if (points.points.size() > max_points) {
+    thin(points.points.size(), edge_points, max_points, walks);
+  }
+  return std::move(points.points);
+}
 
-  // Whether p and q conflict: some point of their bounding box is certified far.
-  long long work = 0;
-  const auto conflict = [&](const Vec3& p, const Vec3& q) {
-    if ((p - q).squaredNorm() <= e * e) return false;
+// Whether two surface points conflict: some point of their bounding box is certified far.
+// Counts the work of the far tests.
+class Conflicts {
+ public:
+  Conflicts(const FarTest& test, double e) : test_(test), e_(e) {}
+  bool operator()(const Vec3& p, const Vec3& q) {
+    if ((p - q).squaredNorm() <= e_ * e_) return false;
     const Vec3 lo = p.cwiseMin(q);
     const Vec3 hi = p.cwiseMax(q);
     const Vec3 mid = 0.5 * (lo + hi);
@@ -310,13 +344,22 @@ CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, dou
         if (corner != (pass == 0)) continue;
         Vec3 x;
         for (int a = 0; a < 3; ++a) x[a] = c[a] == 0 ? lo[a] : c[a] == 1 ? mid[a] : hi[a];
-        if (test.far(x, &work)) return true;
+        if (test_.far(x, &work)) return true;
       }
     }
     return false;
-  };
+  }
+  long long work = 0;
 
-  // Six orders: the two walks, from the top down, along both diagonals, and a fixed shuffle.
+ private:
+  const FarTest& test_;
+  double e_;
+};
+
+// Six orders of the points: the two walks, from the top down, along both diagonals, and a
+// fixed shuffle.
+std::vector<std::vector<std::size_t>> point_orders(
+    const std::vector<std::vector<std::size_t>>& walks, const std::vector<Vec3>& points) {
   std::vector<std::vector<std::size_t>> orders = walks;
   const auto sorted = [&](auto less) {
     std::vector<std::size_t> o = walks[0];
@@ -333,44 +376,67 @@ CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, dou
   for (std::size_t k = orders.back().size(); k > 1; --k) {
     std::swap(orders.back()[k - 1], orders.back()[rng() % k]);
   }
+  return orders;
+}
 
+// The greedy in one order: a point joins the set when it conflicts with every point already
+// in it (members nearby first: a point that does not conflict is nearly always close). Stops
+// when the work passes `max_work` (the set so far conflicts pairwise: still a bound).
+std::vector<Vec3> conflicting_set(const std::vector<std::size_t>& order,
+                                  const std::vector<Vec3>& points, double e, long long max_work,
+                                  Conflicts* conflict) {
   const double hash_cell = 2.0 * e;
-  const auto key_of = [&](const Vec3& p) {
-    return std::array<long long, 3>{static_cast<long long>(std::floor(p.x() / hash_cell)),
-                                    static_cast<long long>(std::floor(p.y() / hash_cell)),
-                                    static_cast<long long>(std::floor(p.z() / hash_cell))};
+  const auto cell_of = [&](const Vec3& p) {
+    return Key{static_cast<long long>(std::floor(p.x() / hash_cell)),
+               static_cast<long long>(std::floor(p.y() / hash_cell)),
+               static_cast<long long>(std::floor(p.z() / hash_cell))};
   };
-  for (const auto& order : orders) {
-    std::vector<Vec3> set;
-    std::unordered_map<std::array<long long, 3>, std::vector<std::size_t>, KeyHash> near;
-    std::vector<char> tested;
-    for (const std::size_t k : order) {
-      if (work > limits.work) break;  // the set so far conflicts pairwise: still a bound
-      const Vec3& p = points[k];
-      // Members nearby first: a point that does not conflict is nearly always close.
-      const auto key = key_of(p);
-      tested.assign(set.size(), 0);
-      bool joins = true;
-      for (int d = 0; d < 27 && joins; ++d) {
-        const std::array<long long, 3> cell = {key[0] + d % 3 - 1, key[1] + (d / 3) % 3 - 1,
-                                               key[2] + d / 9 - 1};
-        const auto it = near.find(cell);
-        if (it == near.end()) continue;
-        for (const std::size_t s : it->second) {
-          tested[s] = 1;
-          if (!conflict(p, set[s])) {
-            joins = false;
-            break;
-          }
+  std::vector<Vec3> set;
+  std::unordered_map<Key, std::vector<std::size_t>, KeyHash> near;
+  std::vector<char> tested;
+  for (const std::size_t k : order) {
+    if (conflict->work > max_work) break;
+    const Vec3& p = points[k];
+    const Key key = cell_of(p);
+    tested.assign(set.size(), 0);
+    bool joins = true;
+    for (int d = 0; d < 27 && joins; ++d) {
+      const Key cell = {key[0] + d % 3 - 1, key[1] + (d / 3) % 3 - 1, key[2] + d / 9 - 1};
+      const auto it = near.find(cell);
+      if (it == near.end()) continue;
+      for (const std::size_t s : it->second) {
+        tested[s] = 1;
+        if (!(*conflict)(p, set[s])) {
+          joins = false;
+          break;
         }
       }
-      for (std::size_t s = 0; s < set.size() && joins; ++s) {
-        if (!tested[s] && !conflict(p, set[s])) joins = false;
-      }
-      if (!joins) continue;
-      near[key].push_back(set.size());
-      set.push_back(p);
     }
+    for (std::size_t s = 0; s < set.size() && joins; ++s) {
+      if (!tested[s] && !(*conflict)(p, set[s])) joins = false;
+    }
+    if (!joins) continue;
+    near[key].push_back(set.size());
+    set.push_back(p);
+  }
+  return set;
+}
+
+}  // namespace
+
+CoverBound cover_lower_bound(const std::vector<const TriangleMesh*>& meshes, double max_error_m,
+                             const CoverBoundLimits& limits) {
+  CoverBound best;
+  const double e = max_error_m;
+  std::vector<std::vector<std::size_t>> walks;
+  const std::vector<Vec3> points =
+      surface_points(meshes, e, std::max<std::size_t>(1, limits.points), &walks);
+  best.candidates = static_cast<int>(walks[0].size());
+  if (points.empty()) return best;
+  const FarTest test(meshes, e);
+  Conflicts conflict(test, e);
+  for (const auto& order : point_orders(walks, points)) {
+    std::vector<Vec3> set = conflicting_set(order, points, e, limits.work, &conflict);
     if (static_cast<int>(set.size()) > best.boxes) {
       best.boxes = static_cast<int>(set.size());
       best.witnesses = std::move(set);

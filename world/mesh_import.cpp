@@ -174,19 +174,26 @@ FileContent read_with_assimp(const std::filesystem::path& path) {
 // element's properties present (a list holds as many entries as its count says) and face
 // indices below the vertex count (assimp aborts in its Triangulate step on a face shorter than
 // its count).
-void check_ply(const std::filesystem::path& path, const std::string& header) {
+struct PlyElement {
+  std::string name;
+  long long count = 0;
+  std::vector<bool> is_list;  // per property
+};
+
+struct PlyHeader {
+  std::vector<PlyElement> elements;
+  bool ascii = false;
+};
+
+// The header by its grammar: ply, one format, then comments, elements and their properties.
+PlyHeader read_ply_header(const std::filesystem::path& path, const std::string& header) {
   static const std::set<std::string> kTypes = {
       "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
       "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
   std::istringstream h(header);
   std::string line;
-  struct Element {
-    std::string name;
-    long long count = 0;
-    std::vector<bool> is_list;
-  };
-  std::vector<Element> elements;
-  bool ascii = false, has_format = false;
+  PlyHeader out;
+  bool has_format = false;
   int number = 0;
   const auto bad = [&](const std::string& expected) {
     return Error(fmt::format("{}: PLY header line {} \"{}\": expected {}", path.string(), number,
@@ -210,23 +217,23 @@ void check_ply(const std::filesystem::path& path, const std::string& header) {
         throw bad("one \"format ascii|binary_little_endian|binary_big_endian 1.0\"");
       }
       has_format = true;
-      ascii = w[1] == "ascii";
+      out.ascii = w[1] == "ascii";
     } else if (w[0] == "element") {
-      Element e;
+      PlyElement e;
       char* end = nullptr;
       e.count = w.size() == 3 ? std::strtoll(w[2].c_str(), &end, 10) : -1;
       if (w.size() != 3 || *end != '\0' || e.count < 0 || e.count > (1LL << 32)) {
         throw bad("\"element NAME COUNT\" (a count up to 2^32)");
       }
       e.name = w[1];
-      elements.push_back(e);
+      out.elements.push_back(e);
     } else if (w[0] == "property") {
       const bool list =
           w.size() == 5 && w[1] == "list" && kTypes.count(w[2]) > 0 && kTypes.count(w[3]) > 0;
-      if (elements.empty() || !(list || (w.size() == 3 && kTypes.count(w[1]) > 0))) {
+      if (out.elements.empty() || !(list || (w.size() == 3 && kTypes.count(w[1]) > 0))) {
         throw bad("\"property TYPE NAME\" or \"property list TYPE TYPE NAME\" after an element");
       }
-      elements.back().is_list.push_back(list);
+      out.elements.back().is_list.push_back(list);
     } else {
       throw bad("ply, format, comment, obj_info, element or property");
     }
@@ -235,11 +242,36 @@ void check_ply(const std::filesystem::path& path, const std::string& header) {
     throw Error(fmt::format("{}: PLY header has no format line: expected \"format ascii 1.0\"",
                             path.string()));
   }
-  if (!ascii) return;
+  return out;
+}
+
+// One list property of element e's item i in an ASCII body: its count, then its entries (a
+// face's below the vertex count).
+void check_ply_list(const std::filesystem::path& path, const PlyElement& e, long long i, double n,
+                    long long vertices, std::istream* body) {
+  if (!(n >= 0 && n <= 1e6 && std::floor(n) == n)) {
+    throw Error(fmt::format("{}: PLY element '{}' {}: list count {} is not a count", path.string(),
+                            e.name, i, n));
+  }
+  for (long long k = 0; k < static_cast<long long>(n); ++k) {
+    double index = 0;
+    if (!(*body >> index)) {
+      throw Error(fmt::format("{}: PLY element '{}' {}: its list of {} ends early", path.string(),
+                              e.name, i, n));
+    }
+    if (e.name == "face" && !(index >= 0 && index < static_cast<double>(vertices))) {
+      throw Error(fmt::format("{}: PLY face {}: index {} is not below the {} vertices",
+                              path.string(), i, index, vertices));
+    }
+  }
+}
+
+// An ASCII body against its header: every element's items and lists where the header says.
+void check_ply_body(const std::filesystem::path& path, const PlyHeader& header) {
   const std::string text = read_binary(path);
   std::istringstream body(text.substr(std::min(text.size(), text.find("end_header") + 10)));
   long long vertices = 0;
-  for (const Element& e : elements) {
+  for (const PlyElement& e : header.elements) {
     if (e.name == "vertex") vertices = e.count;
     // An element without properties has no bytes in the body: not walked (a count up to 2^32
     // of nothing would be billions of empty turns).
@@ -251,25 +283,15 @@ void check_ply(const std::filesystem::path& path, const std::string& header) {
           throw Error(fmt::format("{}: PLY body ends inside element '{}' {} of {}", path.string(),
                                   e.name, i, e.count));
         }
-        if (!list) continue;
-        if (!(n >= 0 && n <= 1e6 && std::floor(n) == n)) {
-          throw Error(fmt::format("{}: PLY element '{}' {}: list count {} is not a count",
-                                  path.string(), e.name, i, n));
-        }
-        for (long long k = 0; k < static_cast<long long>(n); ++k) {
-          double index = 0;
-          if (!(body >> index)) {
-            throw Error(fmt::format("{}: PLY element '{}' {}: its list of {} ends early",
-                                    path.string(), e.name, i, n));
-          }
-          if (e.name == "face" && !(index >= 0 && index < static_cast<double>(vertices))) {
-            throw Error(fmt::format("{}: PLY face {}: index {} is not below the {} vertices",
-                                    path.string(), i, index, vertices));
-          }
-        }
+        if (list) check_ply_list(path, e, i, n, vertices, &body);
       }
     }
   }
+}
+
+void check_ply(const std::filesystem::path& path, const std::string& header) {
+  const PlyHeader h = read_ply_header(path, header);
+  if (h.ascii) check_ply_body(path, h);
 }
 
 // Whether a tag's attribute text has ` count = "N"` (whitespace, then count, = and a quoted
