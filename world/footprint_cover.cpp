@@ -1,5 +1,7 @@
 #include "world/footprint_cover.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <utility>
 #include <vector>
@@ -73,14 +75,18 @@ FootprintCover footprint_cover(const std::vector<const TriangleMesh*>& meshes, d
     out.boxes.push_back(bounds);  // nothing to raster: the bounds, as `bbox` would give
     return out;
   }
-  const XyGrid grid = internal::column_grid(bounds, max_error_m);
+  internal::CoverBudget budget(
+      kMaxCoverWork, fmt::format("a footprint cover of {:.1f} x {:.1f} m at max_error_m {:g} m",
+                                 bounds.sizes().x(), bounds.sizes().y(), max_error_m));
+  const XyGrid grid = internal::column_grid(bounds, max_error_m, budget.context());
   out.cell_m = grid.cell;
-  const internal::ColumnLists must = internal::required_heights(solids, grid);
-  internal::AllowedHeights allowed(must, grid, max_error_m);
-  std::vector<ColumnBox> boxes = internal::grow_boxes(must, grid, &allowed);
+  const internal::ColumnLists must = internal::required_heights(solids, grid, &budget);
+  internal::AllowedHeights allowed(must, grid, max_error_m, &budget);
+  std::vector<ColumnBox> boxes = internal::grow_boxes(must, grid, &allowed, &budget);
   internal::merge_neighbours(&boxes, &allowed, max_error_m);
-  internal::trim_to_residual(&boxes, must, grid);
-  out.boxes = without_contained(internal::shrink_to_solid(in_metres(boxes, grid), solids, grid));
+  internal::trim_to_residual(&boxes, must, grid, &budget);
+  out.boxes =
+      without_contained(internal::shrink_to_solid(in_metres(boxes, grid), solids, grid, &budget));
   return out;
 }
 

@@ -417,6 +417,25 @@ void add_candidate(const TurnedBox& turned, const Building& b, std::size_t index
   out->owner_stats.push_back(stats_index);
 }
 
+// Errors of the scene's world name its file first.
+std::string file_prefix(const World& world) {
+  return world.file.empty() ? std::string() : world.file.string() + ": ";
+}
+
+// The footprint cover of a cluster; past a cap, an Error naming the scene, the field and the
+// buildings.
+FootprintCover cluster_cover(const World& world, const std::vector<std::size_t>& cluster,
+                             const std::vector<const TriangleMesh*>& meshes) {
+  try {
+    return footprint_cover(meshes, world.obstacles.max_error_m);
+  } catch (const Error& e) {
+    const std::string more =
+        cluster.size() > 1 ? fmt::format(" and {} touching it", cluster.size() - 1) : "";
+    throw Error(fmt::format("{}/obstacles/max_error_m: building '{}'{}: {}", file_prefix(world),
+                            world.buildings[cluster.front()].name, more, e.what()));
+  }
+}
+
 // Footprint covers per cluster of touching buildings (cover_clusters()), in the frame of the
 // cluster's walls with "walls"; each box goes to the member whose bounds (in that frame) hold
 // most of it. Per building, its boxes.
@@ -435,7 +454,7 @@ std::vector<std::vector<TurnedBox>> footprint_boxes(const World& world, bool wal
     }
     std::vector<Box> own;  // each member's bounds in the frame
     for (const TriangleMesh* m : meshes) own.push_back(m->bounds());
-    for (const Box& box : footprint_cover(meshes, world.obstacles.max_error_m).boxes) {
+    for (const Box& box : cluster_cover(world, c, meshes).boxes) {
       std::size_t owner = 0;
       double best = -1.0;
       for (std::size_t k = 0; k < c.size(); ++k) {

@@ -1,8 +1,12 @@
 #include "world/internal/cover_columns.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
+#include "world/error.h"
+#include "world/footprint_cover.h"
 #include "world/internal/polygon_clip.h"
 
 namespace uavrhc::internal {
@@ -11,9 +15,6 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 using Polygon = std::vector<Vec3>;
 
-// Columns per building at most: a building larger than this gets wider columns (and a looser
-// error bound) rather than unbounded memory.
-constexpr double kMaxColumns = 2.0e6;
 // Column width = max_error / this. Measured on the three tiles: 3 gives the same boxes and
 // blocked air as 4 or 6 (within 5 %) in a third (a tenth) of the time.
 constexpr double kColumnsPerError = 3.0;
@@ -44,10 +45,17 @@ std::pair<double, double> extent(const Polygon& poly, int axis) {
 
 // The triangle clipped to row j's band, then to each column of the band's x-range: one record
 // per column it meets (its heights there), and the crossing of the column's central ray.
-void clip_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const CoverSolid& solid,
-                   std::size_t solid_index, const XyGrid& g, std::vector<Record>* records,
-                   std::vector<ColumnCrossing>* crossings) {
+// Scratch polygons of the clipping.
+struct ClipScratch {
   Polygon poly, tmp, band;
+};
+
+void clip_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const CoverSolid& solid,
+                   std::size_t solid_index, const XyGrid& g, ClipScratch* scratch,
+                   std::vector<Record>* records, std::vector<ColumnCrossing>* crossings) {
+  Polygon& poly = scratch->poly;
+  Polygon& tmp = scratch->tmp;
+  Polygon& band = scratch->band;
   Projected pt;
   const bool flat = !make_projected(a, b, c, &pt);
   const int i0 = g.column(std::min({a.x(), b.x(), c.x()}));
@@ -164,21 +172,50 @@ bool uncovered_span(double a, double b, const std::vector<Interval>& cover, doub
   return any;
 }
 
-XyGrid column_grid(const Eigen::AlignedBox3d& bounds, double max_error_m) {
+void CoverBudget::exhausted() const {
+  throw Error(fmt::format(
+      "{}: more than {:.3g} column tests and triangle looks (the cover's time cap): expected a "
+      "larger max_error_m, or \"cover\": \"bbox\"",
+      context_, static_cast<double>(kMaxCoverWork)));
+}
+
+XyGrid column_grid(const Eigen::AlignedBox3d& bounds, double max_error_m,
+                   const std::string& context) {
   XyGrid g;
   g.x0 = bounds.min().x();
   g.y0 = bounds.min().y();
   const double sx = std::max(bounds.sizes().x(), 1e-9);
   const double sy = std::max(bounds.sizes().y(), 1e-9);
-  g.cell = std::max(max_error_m / kColumnsPerError, std::sqrt(sx * sy / kMaxColumns));
+  // Wider columns for huge buildings, never past the width where the guarantee degenerates.
+  const double widest = std::sqrt(sx * sy / kMaxCoverColumns);
+  if (!(widest <= kMaxCoverCellPerError * max_error_m)) {
+    throw Error(fmt::format(
+        "{}: needs {:.3g} columns of {:g} m (max_error_m * {:g}) at least, more than the cap of "
+        "{:.3g} columns (memory): expected a max_error_m of at least {:g} m, or \"cover\": "
+        "\"bbox\"",
+        context, sx * sy / std::pow(kMaxCoverCellPerError * max_error_m, 2),
+        kMaxCoverCellPerError * max_error_m, kMaxCoverCellPerError, kMaxCoverColumns,
+        std::ceil(widest / kMaxCoverCellPerError * 1e3) / 1e3));
+  }
+  g.cell = std::max(max_error_m / kColumnsPerError, widest);
   g.nx = std::max(1, static_cast<int>(std::ceil(sx / g.cell)));
   g.ny = std::max(1, static_cast<int>(std::ceil(sy / g.cell)));
   return g;
 }
 
-ColumnLists required_heights(const std::vector<CoverSolid>& solids, const XyGrid& grid) {
+ColumnLists required_heights(const std::vector<CoverSolid>& solids, const XyGrid& grid,
+                             CoverBudget* budget) {
   std::vector<Record> records;
   std::vector<ColumnCrossing> crossings;
+  ClipScratch scratch;
+  const auto check_records = [&]() {
+    if (static_cast<double>(records.size()) > kMaxCoverRecords) {
+      throw Error(fmt::format(
+          "{}: its triangles leave more than {:.3g} height intervals in the {:.3g} columns of "
+          "{:g} m (memory): expected a larger max_error_m, or \"cover\": \"bbox\"",
+          budget->context(), kMaxCoverRecords, static_cast<double>(grid.size()), grid.cell));
+    }
+  };
   for (std::size_t m = 0; m < solids.size(); ++m) {
     const TriangleMesh& mesh = *solids[m].mesh;
     for (const auto& t : mesh.triangles) {
@@ -186,15 +223,22 @@ ColumnLists required_heights(const std::vector<CoverSolid>& solids, const XyGrid
       const Vec3& b = mesh.vertices[static_cast<std::size_t>(t[1])];
       const Vec3& c = mesh.vertices[static_cast<std::size_t>(t[2])];
       if (!a.allFinite() || !b.allFinite() || !c.allFinite()) continue;  // cannot be rastered
-      clip_triangle(a, b, c, solids[m], m, grid, &records, &crossings);
+      const std::size_t before = records.size();
+      clip_triangle(a, b, c, solids[m], m, grid, &scratch, &records, &crossings);
+      budget->spend(static_cast<long long>(records.size() - before));
+      check_records();
     }
   }
+  const std::size_t clipped = records.size();
   add_ray_intervals(&crossings, solids, &records);
+  budget->spend(static_cast<long long>(records.size() - clipped));
+  check_records();
   return column_lists(&records, grid.size());
 }
 
-AllowedHeights::AllowedHeights(const ColumnLists& must, const XyGrid& grid, double max_error_m)
-    : must_(must), grid_(grid), allowed_(grid.size()), done_(grid.size(), false) {
+AllowedHeights::AllowedHeights(const ColumnLists& must, const XyGrid& grid, double max_error_m,
+                               CoverBudget* budget)
+    : must_(must), grid_(grid), budget_(budget), allowed_(grid.size()), done_(grid.size(), false) {
   const double e = max_error_m;
   const int reach = static_cast<int>(std::ceil(e / grid.cell));
   for (int dj = -reach; dj <= reach; ++dj) {
@@ -210,6 +254,7 @@ AllowedHeights::AllowedHeights(const ColumnLists& must, const XyGrid& grid, doub
 const std::vector<Interval>& AllowedHeights::at(std::size_t col) {
   if (done_[col]) return allowed_[col];
   done_[col] = true;
+  budget_->spend(static_cast<long long>(stencil_.size()));
   const int i = grid_.column_of(col);
   const int j = grid_.row_of(col);
   scratch_.clear();
@@ -226,6 +271,7 @@ const std::vector<Interval>& AllowedHeights::at(std::size_t col) {
 }
 
 bool AllowedHeights::carries(std::size_t col, double lo, double hi) {
+  budget_->spend(1);
   for (const Interval& v : at(col)) {
     if (v.first <= lo && hi <= v.second) return true;
   }

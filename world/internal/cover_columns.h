@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -21,6 +22,24 @@ struct CoverSolid {
   const TriangleMesh* mesh = nullptr;
   SolidRule rule = SolidRule::kWinding;
   double base = 0.0;
+};
+
+/// The work a cover may still do (kMaxCoverWork): the phases spend() it, and the first spend
+/// past it throws Error naming `context` (the cover) and the cap, so a cover's time is bounded
+/// whatever its triangles.
+class CoverBudget {
+ public:
+  CoverBudget(long long work, std::string context) : left_(work), context_(std::move(context)) {}
+  void spend(long long n) {
+    left_ -= n;
+    if (left_ < 0) exhausted();
+  }
+  const std::string& context() const { return context_; }
+
+ private:
+  [[noreturn]] void exhausted() const;
+  long long left_;
+  std::string context_;
 };
 
 /// Sorts and merges overlapping (or touching) intervals in place.
@@ -41,13 +60,18 @@ struct ColumnLists {
 };
 
 /// The columns over `bounds` for an error of `max_error_m`: max_error_m / 3 wide, wider for a
-/// building of more than 2 million such columns.
-XyGrid column_grid(const Eigen::AlignedBox3d& bounds, double max_error_m);
+/// building of more than kMaxCoverColumns such columns.
+/// @throws Error (naming `context`) when that would take columns wider than
+///         kMaxCoverCellPerError * max_error_m.
+XyGrid column_grid(const Eigen::AlignedBox3d& bounds, double max_error_m,
+                   const std::string& context);
 
 /// The exact heights the solids take in each column: every triangle clipped to the column
 /// (down to the base under an open surface), and the solid intervals of the vertical ray
-/// through the column's centre.
-ColumnLists required_heights(const std::vector<CoverSolid>& solids, const XyGrid& grid);
+/// through the column's centre. Each interval spends one unit of `budget`.
+/// @throws Error past kMaxCoverRecords intervals, before they are sorted.
+ColumnLists required_heights(const std::vector<CoverSolid>& solids, const XyGrid& grid,
+                             CoverBudget* budget);
 
 /// The heights each column may carry: within max_error_m of a solid height of a nearby column.
 /// A point in column (i, j) and one in column (i + di, j + dj) are at most (|di| + 1) cells
@@ -56,7 +80,8 @@ ColumnLists required_heights(const std::vector<CoverSolid>& solids, const XyGrid
 /// of a rotated building's bounds) cost nothing. Non-copyable (a cache).
 class AllowedHeights {
  public:
-  AllowedHeights(const ColumnLists& must, const XyGrid& grid, double max_error_m);
+  AllowedHeights(const ColumnLists& must, const XyGrid& grid, double max_error_m,
+                 CoverBudget* budget);
   AllowedHeights(const AllowedHeights&) = delete;
   AllowedHeights& operator=(const AllowedHeights&) = delete;
 
@@ -74,6 +99,7 @@ class AllowedHeights {
 
   const ColumnLists& must_;
   XyGrid grid_;
+  CoverBudget* budget_;
   std::vector<Offset> stencil_;
   std::vector<std::vector<Interval>> allowed_;
   std::vector<bool> done_;

@@ -12,6 +12,10 @@ namespace {
 // Per column, the required heights no box holds yet (sorted, disjoint).
 using Uncovered = std::vector<std::vector<Interval>>;
 
+long long area_of(const CellRange& r) {
+  return static_cast<long long>(r.i1 - r.i0 + 1) * static_cast<long long>(r.j1 - r.j0 + 1);
+}
+
 // One step of growth along x (both sides), then one along y: each side moves by one column or
 // row where every new column may carry [lo, hi]. Return whether anything grew.
 bool grow_x(CellRange* r, double lo, double hi, const XyGrid& g, AllowedHeights* allowed) {
@@ -80,11 +84,12 @@ int gain_of(const CellRange& r, double lo, double hi, const XyGrid& g, const Unc
 // The three growth orders' rectangles: the one that covers the most columns with uncovered
 // heights in [lo, hi] wins (ties: the earlier order).
 CellRange best_rectangle(int si, int sj, double lo, double hi, const XyGrid& g,
-                         AllowedHeights* allowed, const Uncovered& uncovered) {
+                         AllowedHeights* allowed, const Uncovered& uncovered, CoverBudget* budget) {
   int best_gain = -1;
   CellRange best{si, si, sj, sj};
   for (int order = 0; order < 3; ++order) {
     const CellRange r = grow_rectangle(order, si, sj, lo, hi, g, allowed);
+    budget->spend(area_of(r));
     const int gain = gain_of(r, lo, hi, g, uncovered);
     if (gain > best_gain) {
       best_gain = gain;
@@ -164,6 +169,7 @@ struct Trim {
   const BoxesOverColumns& over;
   std::vector<bool>& alive;
   std::vector<Interval>& others;
+  CoverBudget& budget;
 };
 
 // Whether another live box still lies over column (i, j) (boxes shrink as the trim goes on).
@@ -177,6 +183,7 @@ bool residual(const Trim& t, std::size_t k, const ColumnBox& c, int i, int j) {
   auto [p, q] = t.must.at(col);
   bool gathered = false;
   const auto [o0, o1] = t.over.at(col);
+  t.budget.spend(1 + (o1 - o0));
   for (; p != q; ++p) {
     const double a = std::max(p->first, c.lo);
     const double b = std::min(p->second, c.hi);
@@ -240,8 +247,8 @@ bool trim_box(const Trim& t, std::size_t k) {
 
 }  // namespace
 
-std::vector<ColumnBox> grow_boxes(const ColumnLists& must, const XyGrid& g,
-                                  AllowedHeights* allowed) {
+std::vector<ColumnBox> grow_boxes(const ColumnLists& must, const XyGrid& g, AllowedHeights* allowed,
+                                  CoverBudget* budget) {
   const std::size_t columns = g.size();
   Uncovered uncovered(columns);
   std::priority_queue<std::pair<double, std::size_t>> seeds;
@@ -262,7 +269,8 @@ std::vector<ColumnBox> grow_boxes(const ColumnLists& must, const XyGrid& g,
     double lo = uncovered[col].back().first;
     const double hi = top;
     const CellRange r =
-        best_rectangle(g.column_of(col), g.row_of(col), lo, hi, g, allowed, uncovered);
+        best_rectangle(g.column_of(col), g.row_of(col), lo, hi, g, allowed, uncovered, budget);
+    budget->spend(2 * area_of(r));  // the reach down and the cover
     // Reach down to the lowest uncovered height that joins the box's, where every column may
     // carry it (floors of grouped parts differ by centimetres: no slivers left below).
     const double low = lowest_joining(r, lo, hi, g, uncovered);
@@ -303,7 +311,8 @@ void merge_neighbours(std::vector<ColumnBox>* boxes, AllowedHeights* allowed, do
   }
 }
 
-void trim_to_residual(std::vector<ColumnBox>* boxes, const ColumnLists& must, const XyGrid& g) {
+void trim_to_residual(std::vector<ColumnBox>* boxes, const ColumnLists& must, const XyGrid& g,
+                      CoverBudget* budget) {
   // Bounded memory: the lists of boxes over each column hold at most this many entries.
   constexpr std::size_t kMaxOverlap = 50'000'000;
   std::vector<ColumnBox>& cands = *boxes;
@@ -313,6 +322,7 @@ void trim_to_residual(std::vector<ColumnBox>* boxes, const ColumnLists& must, co
         static_cast<std::size_t>(c.i1 - c.i0 + 1) * static_cast<std::size_t>(c.j1 - c.j0 + 1);
   }
   if (cands.size() <= 1 || overlap > kMaxOverlap) return;
+  budget->spend(static_cast<long long>(overlap));
   const BoxesOverColumns over(cands, g);
   std::vector<std::size_t> order(cands.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
@@ -323,7 +333,7 @@ void trim_to_residual(std::vector<ColumnBox>* boxes, const ColumnLists& must, co
                    [&](std::size_t x, std::size_t y) { return area(cands[x]) < area(cands[y]); });
   std::vector<bool> alive(cands.size(), true);
   std::vector<Interval> others;
-  const Trim trim{must, g, cands, over, alive, others};
+  const Trim trim{must, g, cands, over, alive, others, *budget};
   for (const std::size_t k : order) {
     if (!trim_box(trim, k)) alive[k] = false;
   }

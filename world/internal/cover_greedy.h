@@ -22,7 +22,7 @@ struct ColumnBox {
 /// down to the lowest uncovered height that joins it; its heights are then covered there.
 /// Every required height of `must` ends in some box.
 std::vector<ColumnBox> grow_boxes(const ColumnLists& must, const XyGrid& grid,
-                                  AllowedHeights* allowed);
+                                  AllowedHeights* allowed, CoverBudget* budget);
 
 /// Greedy merging, first fit: a box absorbs a neighbour (heights within 2 max_error_m) when
 /// their common bounding box may be carried by every column of it (a few passes; skipped for
@@ -34,7 +34,8 @@ void merge_neighbours(std::vector<ColumnBox>* boxes, AllowedHeights* allowed, do
 /// each against the others as they are at that moment, so the union keeps covering every
 /// required height; a shrunk box lies inside the one it was, so it stays within the error.
 /// Skipped (the cover stays valid, only less tight) when the boxes' columns add up to more than
-/// 5 * 10^7.
-void trim_to_residual(std::vector<ColumnBox>* boxes, const ColumnLists& must, const XyGrid& grid);
+/// 5 * 10^7. The growth and the trim spend `budget` by the columns they visit.
+void trim_to_residual(std::vector<ColumnBox>* boxes, const ColumnLists& must, const XyGrid& grid,
+                      CoverBudget* budget);
 
 }  // namespace uavrhc::internal

@@ -26,6 +26,7 @@ bool clip_to(const Vec3& a, const Vec3& b, const Vec3& c, const Box& box, Polygo
 
 // Scratch space of the shrink.
 struct Scratch {
+  CoverBudget* budget;
   std::vector<std::uint32_t> near;
   std::vector<Crossing> ray;
   std::vector<Interval> ray_solid;
@@ -39,6 +40,7 @@ void for_each_near(const Box& box, const CoverSolid& solid, TriangleBuckets* buc
                    F&& f) {
   const TriangleMesh& mesh = *solid.mesh;
   buckets->near(box.min().x(), box.max().x(), box.min().y(), box.max().y(), &s->near);
+  s->budget->spend(static_cast<long long>(s->near.size()));
   for (const std::uint32_t t_index : s->near) {
     const auto& t = mesh.triangles[t_index];
     const Vec3& a = mesh.vertices[static_cast<std::size_t>(t[0])];
@@ -91,6 +93,7 @@ Box closed_solid_in(const Box& box, const CoverSolid& solid, TriangleBuckets* bu
       centre[axis] = plane;
       // inside_solid() over the triangles whose buckets hold the ray.
       buckets->near(centre.x(), centre.x(), centre.y(), centre.y(), &s->near);
+      s->budget->spend(static_cast<long long>(s->near.size()));
       if (inside_along_ray(mesh, solid.rule, centre, &s->near, &s->ray, &s->ray_solid)) {
         Box face = box;
         face.min()[axis] = plane;
@@ -142,7 +145,7 @@ void TriangleBuckets::near(double x0, double x1, double y0, double y1,
 
 std::vector<Eigen::AlignedBox3d> shrink_to_solid(const std::vector<Eigen::AlignedBox3d>& boxes,
                                                  const std::vector<CoverSolid>& solids,
-                                                 const XyGrid& columns) {
+                                                 const XyGrid& columns, CoverBudget* budget) {
   // Triangles are looked up by buckets, so a box or a ray visits only the triangles over it; the
   // bounds come out the same, since a triangle that meets a box, or that a vertical ray hits,
   // meets it in x-y too (and the ray's hits come in the same order). Measured (cover_bench,
@@ -152,6 +155,7 @@ std::vector<Eigen::AlignedBox3d> shrink_to_solid(const std::vector<Eigen::Aligne
   buckets.reserve(solids.size());
   for (const CoverSolid& s : solids) buckets.emplace_back(*s.mesh, columns);
   Scratch scratch;
+  scratch.budget = budget;
   std::vector<Box> out;
   for (const Box& box : boxes) {
     Box all;  // empty: the union over the solids of the bounds of their solid in the box

@@ -40,8 +40,9 @@ class TriangleBuckets {
 /// dropped. Under an open surface the solid inside a box is its triangles over the box's
 /// footprint down to the base; for closed ones, a face of the box that no triangle reaches lies
 /// wholly inside or wholly outside the solid, tested at its centre.
+/// Every triangle looked at spends one unit of `budget`.
 std::vector<Eigen::AlignedBox3d> shrink_to_solid(const std::vector<Eigen::AlignedBox3d>& boxes,
                                                  const std::vector<CoverSolid>& solids,
-                                                 const XyGrid& columns);
+                                                 const XyGrid& columns, CoverBudget* budget);
 
 }  // namespace uavrhc::internal

@@ -1,0 +1,54 @@
+// Issue 34, the world's items end to end: the uavrhc program's exit status and message.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <string>
+
+#include "hardening_support.h"
+#include "shell.h"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using hardening::scratch;
+using hardening::write;
+using nlohmann::json;
+
+namespace {
+
+// Runs the program (killed after 60 s: what hung before fails instead of hanging the suite).
+uavrhc::test::ShellResult run_cli(const std::string& args) {
+  return uavrhc::test::shell("timeout -s KILL 60 " + std::string(UAVRHC_EXE) + " " + args,
+                             scratch());
+}
+
+fs::path scene_file(const std::string& name, const json& scene) {
+  return write(name + ".json", scene.dump());
+}
+
+json base_scene(const json& buildings, const json& patch = json::object()) {
+  json s = {{"map", {{"min", {0, 0, 0}}, {"max", {100, 100, 30}}}},
+            {"buildings", buildings},
+            {"start", {{"position", {10, 50, 10}}}},
+            {"goal", {{"position", {90, 50, 10}}}},
+            {"planner", {{"time_limit_s", 5}}}};
+  s.merge_patch(patch);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("boxes: a footprint cover past its column cap exits 2 naming the field and the cap",
+          "[hardening][cli][cover]") {
+  // 150 x 150 m at 0.1 m ran past 400 s and 1 GB.
+  const json box = {{"name", "big"}, {"box", {{"min", {10, 10, 0}}, {"max", {160, 160, 10}}}}};
+  const json s = base_scene(json::array({box}),
+                            {{"map", {{"max", {170, 170, 30}}}},
+                             {"start", {{"position", {5, 5, 5}}}},
+                             {"goal", {{"position", {165, 165, 5}}}},
+                             {"obstacles", {{"cover", "footprint"}, {"max_error_m", 0.1}}}});
+  const auto r = run_cli("boxes " + scene_file("fine", s).string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("fine.json: /obstacles/max_error_m: building 'big'") &&
+                        Contains("more than the cap of 2e+06 columns") &&
+                        Contains("at least 0.213 m"));
+}
+

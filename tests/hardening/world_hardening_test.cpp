@@ -1,0 +1,86 @@
+// Issue 34, the world's items, through the library: every size checked before it is allocated,
+// and errors that name the field and the cap. Each case failed (hung, ran out of memory or gave
+// a wrong answer) on the code before the fix.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "hardening_support.h"
+#include "planner/scene.h"
+#include "world/collision_check.h"
+#include "world/cover_measure.h"
+#include "world/error.h"
+#include "world/footprint_cover.h"
+#include "world/mesh.h"
+#include "world/mesh_import.h"
+#include "world/obstacle_boxes.h"
+#include "world/trajectory.h"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using hardening::scratch;
+using hardening::write;
+using nlohmann::json;
+
+namespace {
+
+// A scene of one box building; `patch` is merged into it (JSON merge patch).
+json box_scene(const json& box_min, const json& box_max, const json& patch = json::object()) {
+  json s = {{"map", {{"min", {-10, -10, 0}}, {"max", {170, 170, 30}}}},
+            {"buildings",
+             json::array({{{"name", "big"}, {"box", {{"min", box_min}, {"max", box_max}}}}})},
+            {"start", {{"position", {-5, -5, 5}}}},
+            {"goal", {{"position", {165, 165, 5}}}}};
+  s.merge_patch(patch);
+  return s;
+}
+
+uavrhc::Scene parse(const json& scene, const std::string& name) {
+  return uavrhc::parse_scene(scene.dump(), scratch() / name);
+}
+
+}  // namespace
+
+// ---- item 3: footprint covers that never end ------------------------------------------------
+
+TEST_CASE("a footprint cover that would need columns wider than max_error_m / 2 is bad input",
+          "[hardening][cover]") {
+  // 150 x 150 x 10 m at 0.1 m: 2 * 10^6 columns of 0.106 m, wider than 0.1 / sqrt(2), where
+  // no column may carry anything: it ran past 400 s and 1 GB.
+  const json fine = {{"obstacles", {{"cover", "footprint"}, {"max_error_m", 0.1}}}};
+  const uavrhc::Scene scene = parse(box_scene({0, 0, 0}, {150, 150, 10}, fine), "fine.json");
+  // sqrt(150^2 / 2e6) = 0.10607 m columns at least, so max_error_m >= 0.2122 m.
+  CHECK_THROWS_WITH(uavrhc::extract_obstacles(scene),
+                    Contains("fine.json: /obstacles/max_error_m: building 'big'") &&
+                        Contains("cap of 2e+06 columns") &&
+                        Contains("expected a max_error_m of at least 0.213 m"));
+  // The same building where the cap allows it is covered by one box, its own.
+  const json coarse = {{"obstacles", {{"cover", "footprint"}, {"max_error_m", 0.3}}}};
+  const uavrhc::ObstacleSet set =
+      uavrhc::extract_obstacles(parse(box_scene({0, 0, 0}, {150, 150, 10}, coarse), "c.json"));
+  REQUIRE(set.boxes.size() == 1);
+  const Eigen::AlignedBox3d raw = set.boxes[0].raw.local();
+  CHECK(raw.min().x() == Approx(0.0).margin(1e-9));
+  CHECK(raw.max().x() == Approx(150.0).margin(1e-9));
+  CHECK(raw.max().y() == Approx(150.0).margin(1e-9));
+  CHECK(raw.max().z() == Approx(10.0).margin(1e-9));
+}
+
+TEST_CASE("a building wider than the default cover allows names the max_error_m that fits",
+          "[hardening][cover]") {
+  // 1,010 m at the default 1 m: past 60 s before (990 m took 4 s at columns of 0.7 m).
+  json s = box_scene({0, 0, 0}, {1010, 1010, 10}, {{"obstacles", {{"cover", "footprint"}}}});
+  s["map"] = {{"min", {-10, -10, 0}}, {"max", {1030, 1030, 30}}};
+  s["goal"] = {{"position", {1025, 1025, 5}}};
+  // sqrt(1010^2 / 2e6) / 0.5 = 1.4284 m.
+  CHECK_THROWS_WITH(uavrhc::extract_obstacles(parse(s, "wide.json")),
+                    Contains("/obstacles/max_error_m") && Contains("1010.0 x 1010.0 m") &&
+                        Contains("at least 1.429 m"));
+}
+
