@@ -520,7 +520,13 @@ void add_terrain_columns(const World& world, const std::vector<const TriangleMes
   ts.merge_tolerance_m = world.obstacles.max_error_m;
   std::size_t first = 0;
   while (!world.buildings[first].terrain) ++first;
-  for (const Box& box : terrain_columns(terrain, map, ts)) {
+  std::vector<Box> columns;
+  try {
+    columns = terrain_columns(terrain, map, ts);
+  } catch (const Error& e) {
+    throw Error(file_prefix(world) + e.what());
+  }
+  for (const Box& box : columns) {
     ObstacleBox ob;
     ob.building = world.buildings[first].name;
     ob.building_index = static_cast<int>(first);

@@ -1,10 +1,13 @@
 #include "world/terrain.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
+#include "world/error.h"
 #include "world/internal/polygon_clip.h"
 #include "world/xy_grid.h"
 
@@ -17,40 +20,106 @@ using internal::clip_axis;
 
 constexpr double kNone = -std::numeric_limits<double>::infinity();
 
-// The height field: per cell of `g` the highest terrain point over it (kNone: none). Cell edges
-// stop at the region's max corner (the last cells may be narrower).
+// The height field over the cells the terrain meets: per cell of `window` (a rectangle of the
+// grid `g` over the whole region) the highest terrain point over it (kNone: none). Cell edges
+// stop at the region's max corner (the last cells may be narrower). Cells outside the window
+// hold no terrain, so they get no column and merge with none: the columns are those of a field
+// over the whole region.
 struct HeightField {
   XyGrid g;
   Eigen::AlignedBox3d region;
+  CellRange window;
   std::vector<double> top;
-  double edge_x(int i) const { return std::min(g.x_at(i), region.max().x()); }
-  double edge_y(int j) const { return std::min(g.y_at(j), region.max().y()); }
-  double at(int i, int j) const { return top[g.index(i, j)]; }
+  int width() const { return window.i1 - window.i0 + 1; }
+  int height() const { return window.j1 - window.j0 + 1; }
+  // Local cell (i, j) of the window.
+  std::size_t local(int i, int j) const {
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(width()) +
+           static_cast<std::size_t>(i);
+  }
+  double edge_x(int i) const { return std::min(g.x_at(window.i0 + i), region.max().x()); }
+  double edge_y(int j) const { return std::min(g.y_at(window.j0 + j), region.max().y()); }
+  double at(int i, int j) const { return top[local(i, j)]; }
 };
 
-// Raises the cells the triangle crosses to its highest clipped point over each.
-void raise_cells(const Vec3& a, const Vec3& b, const Vec3& d, HeightField* field,
-                 std::vector<Vec3>* poly, std::vector<Vec3>* tmp) {
-  const Eigen::AlignedBox3d& region = field->region;
+// The global cells a triangle's bounds meet; false when it lies outside the region or is not
+// finite (NaN fails every comparison).
+bool triangle_cells(const Vec3& a, const Vec3& b, const Vec3& d, const XyGrid& g,
+                    const Eigen::AlignedBox3d& region, CellRange* cells) {
   const double xmin = std::min({a.x(), b.x(), d.x()});
   const double xmax = std::max({a.x(), b.x(), d.x()});
   const double ymin = std::min({a.y(), b.y(), d.y()});
   const double ymax = std::max({a.y(), b.y(), d.y()});
-  if (!(xmax >= field->g.x0 && ymax >= field->g.y0 && xmin <= region.max().x() &&
-        ymin <= region.max().y()) ||
+  if (!(xmax >= g.x0 && ymax >= g.y0 && xmin <= region.max().x() && ymin <= region.max().y()) ||
       !a.allFinite() || !b.allFinite() || !d.allFinite()) {
-    return;  // outside the region, or not finite (NaN fails every comparison)
+    return false;
   }
-  const CellRange cells = field->g.cells_over(xmin, xmax, ymin, ymax);
-  for (int j = cells.j0; j <= cells.j1; ++j) {
-    for (int i = cells.i0; i <= cells.i1; ++i) {
+  *cells = g.cells_over(xmin, xmax, ymin, ymax);
+  return true;
+}
+
+// Calls f(a, b, d, cells) for every terrain triangle in the region, with its global cells.
+template <typename F>
+void for_each_triangle(const std::vector<const TriangleMesh*>& meshes, const XyGrid& g,
+                       const Eigen::AlignedBox3d& region, F&& f) {
+  for (const TriangleMesh* mesh : meshes) {
+    for (const auto& t : mesh->triangles) {
+      const Vec3& a = mesh->vertices[static_cast<std::size_t>(t[0])];
+      const Vec3& b = mesh->vertices[static_cast<std::size_t>(t[1])];
+      const Vec3& d = mesh->vertices[static_cast<std::size_t>(t[2])];
+      CellRange cells;
+      if (triangle_cells(a, b, d, g, region, &cells)) f(a, b, d, cells);
+    }
+  }
+}
+
+double cell_count(const CellRange& r) {
+  return (static_cast<double>(r.i1) - r.i0 + 1) * (static_cast<double>(r.j1) - r.j0 + 1);
+}
+
+// The window of cells the terrain meets, checked against the caps before anything is
+// allocated: its cells (memory) and the cells its triangles' bounds cross (time).
+CellRange terrain_window(const std::vector<const TriangleMesh*>& meshes, const XyGrid& g,
+                         const Eigen::AlignedBox3d& region) {
+  CellRange window{g.nx, -1, g.ny, -1};
+  double visits = 0.0;
+  for_each_triangle(meshes, g, region,
+                    [&](const Vec3&, const Vec3&, const Vec3&, const CellRange& c) {
+                      window = {std::min(window.i0, c.i0), std::max(window.i1, c.i1),
+                                std::min(window.j0, c.j0), std::max(window.j1, c.j1)};
+                      visits += cell_count(c);
+                    });
+  if (window.i1 < window.i0) return window;
+  const double cells = cell_count(window);
+  if (cells > kMaxTerrainCells) {
+    throw Error(fmt::format(
+        "/obstacles/terrain_cell_m: a {:g} m height field over the terrain's {:.6g} x {:.6g} m "
+        "in the map is {:.3g} cells (at most {:.3g}): expected a terrain_cell_m of at least "
+        "{:.3g} m, or a smaller map",
+        g.cell, (window.i1 - window.i0 + 1) * g.cell, (window.j1 - window.j0 + 1) * g.cell, cells,
+        kMaxTerrainCells, g.cell * std::sqrt(cells / kMaxTerrainCells)));
+  }
+  if (visits > kMaxTerrainVisits) {
+    throw Error(fmt::format(
+        "/obstacles/terrain_cell_m: the terrain's triangles cross {:.3g} cells of {:g} m (at "
+        "most {:.3g}): expected a larger terrain_cell_m, or fewer overlapping triangles",
+        visits, g.cell, kMaxTerrainVisits));
+  }
+  return window;
+}
+
+// Raises the cells the triangle crosses (global `cells`) to its highest clipped point over each.
+void raise_cells(const Vec3& a, const Vec3& b, const Vec3& d, const CellRange& cells,
+                 HeightField* field, std::vector<Vec3>* poly, std::vector<Vec3>* tmp) {
+  for (int j = cells.j0 - field->window.j0; j <= cells.j1 - field->window.j0; ++j) {
+    for (int i = cells.i0 - field->window.i0; i <= cells.i1 - field->window.i0; ++i) {
       poly->assign({a, b, d});
       clip_axis(*poly, 0, field->edge_x(i), false, tmp);
       clip_axis(*tmp, 0, field->edge_x(i + 1), true, poly);
       clip_axis(*poly, 1, field->edge_y(j), false, tmp);
       clip_axis(*tmp, 1, field->edge_y(j + 1), true, poly);
       if (poly->empty()) continue;
-      double& h = field->top[field->g.index(i, j)];
+      double& h = field->top[field->local(i, j)];
       for (const Vec3& p : *poly) h = std::max(h, p.z());
     }
   }
@@ -60,21 +129,22 @@ void raise_cells(const Vec3& a, const Vec3& b, const Vec3& d, HeightField* field
 // within the tolerance, then as many rows up as the whole width does.
 std::vector<Eigen::AlignedBox3d> merge_columns(const HeightField& f,
                                                const TerrainColumnSettings& settings) {
-  const XyGrid& g = f.g;
+  const int nx = f.width();
+  const int ny = f.height();
   std::vector<Eigen::AlignedBox3d> out;
   std::vector<bool> used(f.top.size(), false);
   const auto open = [&](int i, int j) {
-    const std::size_t k = g.index(i, j);
+    const std::size_t k = f.local(i, j);
     return !used[k] && f.top[k] > kNone && f.top[k] > settings.min_top_z;
   };
   const double tol = settings.merge_tolerance_m;
-  for (int j = 0; j < g.ny; ++j) {
-    for (int i = 0; i < g.nx; ++i) {
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
       if (!open(i, j)) continue;
       double lo = f.at(i, j);
       double hi = lo;
       int i1 = i;
-      while (i1 + 1 < g.nx && open(i1 + 1, j) &&
+      while (i1 + 1 < nx && open(i1 + 1, j) &&
              std::max(hi, f.at(i1 + 1, j)) - std::min(lo, f.at(i1 + 1, j)) <= tol) {
         ++i1;
         lo = std::min(lo, f.at(i1, j));
@@ -82,7 +152,7 @@ std::vector<Eigen::AlignedBox3d> merge_columns(const HeightField& f,
       }
       int j1 = j;
       for (;;) {
-        if (j1 + 1 >= g.ny) break;
+        if (j1 + 1 >= ny) break;
         double rlo = lo, rhi = hi;
         bool ok = true;
         for (int k = i; k <= i1 && ok; ++k) {
@@ -100,7 +170,7 @@ std::vector<Eigen::AlignedBox3d> merge_columns(const HeightField& f,
         hi = rhi;
       }
       for (int jj = j; jj <= j1; ++jj) {
-        for (int ii = i; ii <= i1; ++ii) used[g.index(ii, jj)] = true;
+        for (int ii = i; ii <= i1; ++ii) used[f.local(ii, jj)] = true;
       }
       out.emplace_back(Vec3(f.edge_x(i), f.edge_y(j), settings.bottom_z),
                        Vec3(f.edge_x(i1 + 1), f.edge_y(j1 + 1), std::max(hi, settings.bottom_z)));
@@ -121,17 +191,27 @@ std::vector<Eigen::AlignedBox3d> terrain_columns(const std::vector<const Triangl
   g.cell = settings.cell_m;
   g.x0 = region.min().x();
   g.y0 = region.min().y();
-  g.nx = std::max(1, static_cast<int>(std::ceil((region.max().x() - g.x0) / g.cell - 1e-9)));
-  g.ny = std::max(1, static_cast<int>(std::ceil((region.max().y() - g.y0) / g.cell - 1e-9)));
-  field.top.assign(g.size(), kNone);
-  std::vector<Vec3> poly, tmp;
-  for (const TriangleMesh* mesh : meshes) {
-    for (const auto& t : mesh->triangles) {
-      raise_cells(mesh->vertices[static_cast<std::size_t>(t[0])],
-                  mesh->vertices[static_cast<std::size_t>(t[1])],
-                  mesh->vertices[static_cast<std::size_t>(t[2])], &field, &poly, &tmp);
-    }
+  // Counted in double first: a 2e6 m map at 0.5 m is 4e6 cells a side, an int would do, but
+  // not without the check (the cell is at least 0.5 m by the scene's range, not here).
+  const double nx = std::max(1.0, std::ceil((region.max().x() - g.x0) / g.cell - 1e-9));
+  const double ny = std::max(1.0, std::ceil((region.max().y() - g.y0) / g.cell - 1e-9));
+  if (!(nx <= kMaxTerrainSide && ny <= kMaxTerrainSide)) {
+    throw Error(fmt::format(
+        "/obstacles/terrain_cell_m: a {:g} m height field over the map's {:.6g} x {:.6g} m has "
+        "{:.3g} x {:.3g} cells (at most {:.3g} a side): expected a larger terrain_cell_m",
+        g.cell, region.sizes().x(), region.sizes().y(), nx, ny, kMaxTerrainSide));
   }
+  g.nx = static_cast<int>(nx);
+  g.ny = static_cast<int>(ny);
+  field.window = terrain_window(meshes, g, region);
+  if (field.window.i1 < field.window.i0) return {};  // no terrain in the region
+  field.top.assign(
+      static_cast<std::size_t>(field.width()) * static_cast<std::size_t>(field.height()), kNone);
+  std::vector<Vec3> poly, tmp;
+  for_each_triangle(meshes, g, region,
+                    [&](const Vec3& a, const Vec3& b, const Vec3& d, const CellRange& cells) {
+                      raise_cells(a, b, d, cells, &field, &poly, &tmp);
+                    });
   return merge_columns(field, settings);
 }
 

@@ -52,3 +52,14 @@ TEST_CASE("boxes: a footprint cover past its column cap exits 2 naming the field
                         Contains("at least 0.213 m"));
 }
 
+TEST_CASE("boxes: terrain over a +-1e6 m map exits 2 naming the cell field and the cap",
+          "[hardening][cli][terrain]") {
+  write("ground.obj", "v -1e6 -1e6 1\nv 1e6 -1e6 1\nv -1e6 1e6 1\nf 1 2 3\n");
+  const json s = base_scene(json::array({{{"mesh", "ground.obj"}, {"terrain", true}}}),
+                            {{"map", {{"min", {-1e6, -1e6, 0}}, {"max", {1e6, 1e6, 50}}}}});
+  const auto r = run_cli("boxes " + scene_file("ground", s).string());
+  CHECK(r.status == 2);  // "internal error: std::bad_alloc", exit 1, before
+  CHECK_THAT(r.err,
+             Contains("ground.json: /obstacles/terrain_cell_m") && Contains("(at most 2.5e+07)"));
+}
+

@@ -84,3 +84,42 @@ TEST_CASE("a building wider than the default cover allows names the max_error_m 
                         Contains("at least 1.429 m"));
 }
 
+// ---- item 5: terrain on a large valid map ---------------------------------------------------
+
+namespace {
+
+// A +-1e6 m map with one terrain triangle (OBJ) of the given corners.
+uavrhc::Scene terrain_scene(const std::string& name, double lo, double hi, double cell = 5.0) {
+  const std::string obj = "v " + std::to_string(lo) + " " + std::to_string(lo) + " 2\nv " +
+                          std::to_string(hi) + " " + std::to_string(lo) + " 2\nv " +
+                          std::to_string(lo) + " " + std::to_string(hi) + " 2\nf 1 2 3\n";
+  write(name + ".obj", obj);
+  json s = {{"map", {{"min", {-1e6, -1e6, 0}}, {"max", {1e6, 1e6, 50}}}},
+            {"buildings", json::array({{{"mesh", name + ".obj"}, {"terrain", true}}})},
+            {"start", {{"position", {0, 0, 20}}}},
+            {"goal", {{"position", {100, 100, 20}}}},
+            {"obstacles", {{"terrain_cell_m", cell}}}};
+  return parse(s, name + ".json");
+}
+
+}  // namespace
+
+TEST_CASE("terrain over a +-1e6 m map: the height field's size is checked before it is made",
+          "[hardening][terrain]") {
+  // One triangle across the whole map at 5 m: 1.6e11 cells ("internal error: std::bad_alloc").
+  CHECK_THROWS_WITH(uavrhc::extract_obstacles(terrain_scene("huge", -1e6, 1e6)),
+                    Contains("huge.json: /obstacles/terrain_cell_m") &&
+                        Contains("is 1.6e+11 cells (at most 2.5e+07)"));
+  // A small triangle in the same map: the field spans the terrain only; its columns are the
+  // triangle's 5 m cells (x and y from 10 to 30), 2 m high, from the floor's extension (1 m
+  // below it) up.
+  const uavrhc::ObstacleSet set = uavrhc::extract_obstacles(terrain_scene("small", 11, 29));
+  REQUIRE(set.terrain_boxes >= 1);
+  Eigen::AlignedBox3d all;
+  for (const auto& b : set.boxes) all.extend(b.raw.local());
+  CHECK(all.min().x() == Approx(10.0));  // map min -1e6, 5 m cells: an edge at 10
+  CHECK(all.max().x() == Approx(30.0));
+  CHECK(all.max().z() == Approx(2.0));
+  CHECK(all.min().z() == Approx(-1.0));
+}
+
