@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 
 #include "world/error.h"
@@ -425,6 +426,9 @@ int find_root(std::vector<int>* parent, int i) {
   return i;
 }
 
+// One mesh per connected component of triangles (shared vertices), in order of each
+// component's first triangle. Linear in the mesh: one remap table for all components (a vertex
+// belongs to exactly one), where one per component made 10,000 disjoint triangles take 1.2 GB.
 std::vector<TriangleMesh> connected_components(const TriangleMesh& mesh) {
   std::vector<int> parent(mesh.vertices.size());
   std::iota(parent.begin(), parent.end(), 0);
@@ -435,21 +439,17 @@ std::vector<TriangleMesh> connected_components(const TriangleMesh& mesh) {
       if (a != b) parent[b] = a;
     }
   }
-  std::map<int, int> component_of_root;  // ordered by first triangle: deterministic
+  std::unordered_map<int, int> component_of_root;  // numbered by first triangle: deterministic
   std::vector<TriangleMesh> out;
-  std::vector<std::vector<int>> remap;
+  std::vector<int> slot_of(mesh.vertices.size(), -1);  // a vertex's index in its component
   for (const auto& t : mesh.triangles) {
     const int root = find_root(&parent, t[0]);
     auto [it, inserted] = component_of_root.emplace(root, static_cast<int>(out.size()));
-    if (inserted) {
-      out.emplace_back();
-      remap.emplace_back(mesh.vertices.size(), -1);
-    }
+    if (inserted) out.emplace_back();
     TriangleMesh& c = out[static_cast<std::size_t>(it->second)];
-    std::vector<int>& r = remap[static_cast<std::size_t>(it->second)];
     std::array<int, 3> tri{};
     for (int k = 0; k < 3; ++k) {
-      int& slot = r[static_cast<std::size_t>(t[k])];
+      int& slot = slot_of[static_cast<std::size_t>(t[k])];
       if (slot < 0) {
         slot = static_cast<int>(c.vertices.size());
         c.vertices.push_back(mesh.vertices[static_cast<std::size_t>(t[k])]);

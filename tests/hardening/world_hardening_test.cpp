@@ -84,6 +84,52 @@ TEST_CASE("a building wider than the default cover allows names the max_error_m 
                         Contains("at least 1.429 m"));
 }
 
+// ---- item 4: split "component" in linear memory ---------------------------------------------
+
+TEST_CASE("ten thousand disjoint triangles split by component take linear memory",
+          "[hardening][mesh]") {
+  // A remap table per component made this 1.2 GB (20,000: 4.7 GB). Imported in a child
+  // process, whose peak resident memory the parent reads.
+  std::string obj;
+  constexpr int kTriangles = 10000;
+  for (int i = 0; i < kTriangles; ++i) {
+    const std::string x = std::to_string(2 * (i % 100)), y = std::to_string(2 * (i / 100));
+    obj += "v " + x + " " + y + " 0\nv " + x + ".5 " + y + " 0\nv " + x + " " + y + ".5 1\n";
+  }
+  for (int i = 0; i < kTriangles; ++i) {
+    obj += "f " + std::to_string(3 * i + 1) + " " + std::to_string(3 * i + 2) + " " +
+           std::to_string(3 * i + 3) + "\n";
+  }
+  const fs::path path = write("disjoint.obj", obj);
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    uavrhc::MeshSource src;
+    src.path = path;
+    src.split = uavrhc::SplitMode::kComponent;
+    int status = 3;
+    try {
+      const auto buildings = uavrhc::import_mesh(src, nullptr);
+      status = buildings.size() == kTriangles && buildings.back().mesh.vertices.size() == 3 &&
+                       buildings.back().mesh.triangles.size() == 1
+                   ? 0
+                   : 4;
+    } catch (...) {
+      status = 5;
+    }
+    ::_exit(status);
+  }
+  int raw = 0;
+  REQUIRE(::waitpid(child, &raw, 0) == child);
+  REQUIRE(WIFEXITED(raw));
+  CHECK(WEXITSTATUS(raw) == 0);  // 10,000 buildings of one triangle and three vertices
+  struct rusage usage {};
+  REQUIRE(::getrusage(RUSAGE_CHILDREN, &usage) == 0);
+  const double peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+  INFO("peak resident memory of the import: " << peak_mb << " MB");
+  CHECK(peak_mb < 300.0);
+}
+
 // ---- item 5: terrain on a large valid map ---------------------------------------------------
 
 namespace {
