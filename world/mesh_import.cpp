@@ -489,6 +489,14 @@ struct Filters {
 };
 
 void check_mesh_path(const std::filesystem::path& path) {
+  // A JSON string may hold "\u0000"; the OS would read the path only up to it (another file).
+  const std::string& text = path.native();
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
+    throw Error(fmt::format(
+        "the mesh path has a NUL character at byte {} (\"{}\" would be read): expected a path "
+        "without NUL characters",
+        nul, text.substr(0, nul)));
+  }
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
     throw Error(fmt::format("mesh file not found: {}{}", path.string(), file_unit_hint(path)));

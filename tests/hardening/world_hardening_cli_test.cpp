@@ -63,3 +63,23 @@ TEST_CASE("boxes: terrain over a +-1e6 m map exits 2 naming the cell field and t
              Contains("ground.json: /obstacles/terrain_cell_m") && Contains("(at most 2.5e+07)"));
 }
 
+namespace {
+
+// The OBJ cube [40, 60]^2 x [0, 20] without its west wall's upper north triangle.
+fs::path holed_cube() {
+  return write("holed.obj",
+               "v 40 40 0\nv 60 40 0\nv 60 60 0\nv 40 60 0\nv 40 40 20\nv 60 40 20\nv 60 60 20\n"
+               "v 40 60 20\nf 1 4 3\nf 1 3 2\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\n"
+               "f 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\n");
+}
+
+}  // namespace
+
+TEST_CASE("boxes: a NUL in a mesh path exits 2 naming the field", "[hardening][cli][mesh]") {
+  holed_cube();
+  const json s = base_scene(json::array({{{"mesh", std::string("holed.obj\0.txt", 14)}}}));
+  const auto r = run_cli("boxes " + scene_file("nul", s).string());
+  CHECK(r.status == 2);  // read holed.obj before
+  CHECK_THAT(r.err, Contains("nul.json: /buildings/0/mesh: the mesh path has a NUL character"));
+}
+

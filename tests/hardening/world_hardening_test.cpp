@@ -169,3 +169,16 @@ TEST_CASE("terrain over a +-1e6 m map: the height field's size is checked before
   CHECK(all.min().z() == Approx(-1.0));
 }
 
+// ---- item 13: a NUL in a mesh path, trajectory rows ------------------------------------------
+
+TEST_CASE("a mesh path with an embedded NUL is bad input naming the field", "[hardening][mesh]") {
+  write("cube.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  // The OS would have read cube.obj (the path up to the NUL) for "cube.obj\0.png".
+  json s = box_scene({0, 0, 0}, {1, 1, 1});
+  s["buildings"] = json::array({{{"mesh", std::string("cube.obj\0.png", 13)}}});
+  CHECK_THROWS_WITH(parse(s, "nul.json"), Contains("nul.json: /buildings/0/mesh") &&
+                                              Contains("has a NUL character") &&
+                                              Contains("cube.obj\" would be read") &&
+                                              Contains("expected a path without NUL"));
+}
+
