@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -37,12 +38,21 @@ struct Trajectory {
 /// rename). @throws Error when the file cannot be written.
 void write_trajectory_csv(const std::filesystem::path& file, const Trajectory& trajectory);
 
+/// Rows a trajectory file may hold: ten times the longest run the planner flies
+/// (`planner.max_steps` <= 10,000), so that verification answers in seconds.
+inline constexpr int kMaxTrajectoryRows = 100000;
+/// Bytes a trajectory file may hold (checked before it is read): kMaxTrajectoryRows rows of up
+/// to 671 bytes (eleven numbers at 17 significant digits take at most 265).
+inline constexpr std::uintmax_t kMaxTrajectoryBytes = 64ull << 20;
+
 /// Reads a trajectory CSV in the format above; `dt` is taken from the t column. A UTF-8 byte
 /// order mark is skipped. Ranges: |t| <= 1e7 s, positions within +-1e6 m, velocities
-/// +-1e4 m/s, accelerations +-1e5 m/s^2, dt >= 1e-6 s.
+/// +-1e4 m/s, accelerations +-1e5 m/s^2, dt >= 1e-6 s; at most kMaxTrajectoryRows rows and
+/// kMaxTrajectoryBytes bytes.
 /// @throws Error naming the file, the row and what was expected: wrong header, malformed or
-///         out-of-range number, non-uniform t, or dynamics that do not hold between two rows
-///         (tolerance `dynamics_tol`, infinity norm); a FIFO or device instead of a file.
+///         out-of-range number, non-uniform t, too many rows or bytes, or dynamics that do not
+///         hold between two rows (tolerance `dynamics_tol`, infinity norm); a FIFO or device
+///         instead of a file.
 Trajectory read_trajectory_csv(const std::filesystem::path& file, double dynamics_tol = 1e-4);
 
 /// The same from text in memory; `name` labels the messages.

@@ -83,3 +83,22 @@ TEST_CASE("boxes: a NUL in a mesh path exits 2 naming the field", "[hardening][c
   CHECK_THAT(r.err, Contains("nul.json: /buildings/0/mesh: the mesh path has a NUL character"));
 }
 
+namespace {
+
+const std::string kHeader = "k,t,x,y,z,vx,vy,vz,ax,ay,az\n";
+
+}  // namespace
+
+TEST_CASE("verify: a trajectory past the row cap exits 2 naming the line and the cap",
+          "[hardening][cli][verify]") {
+  const json wall = {{"name", "wall"}, {"box", {{"min", {49, 0, 0}}, {"max", {51, 100, 100}}}}};
+  const fs::path scene = scene_file("rows", base_scene(json::array({wall})));
+  std::string rows = kHeader;
+  for (int k = 0; k <= 100000; ++k) {
+    rows += std::to_string(k) + "," + std::to_string(k) + ",10,50,10,0,0,0,0,0,0\n";
+  }
+  const auto r = run_cli("verify " + scene.string() + " " + write("long.csv", rows).string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("long.csv: line 100002: expected at most 100000 rows"));
+}
+

@@ -182,3 +182,26 @@ TEST_CASE("a mesh path with an embedded NUL is bad input naming the field", "[ha
                                               Contains("expected a path without NUL"));
 }
 
+TEST_CASE("a trajectory file has a row cap and a size cap checked before it is read",
+          "[hardening][trajectory]") {
+  const std::string header = "k,t,x,y,z,vx,vy,vz,ax,ay,az\n";
+  std::string rows = header;
+  for (int k = 0; k <= uavrhc::kMaxTrajectoryRows; ++k) {
+    rows += std::to_string(k) + "," + std::to_string(k) + ",0,0,0,0,0,0,0,0,0\n";
+  }
+  // kMaxTrajectoryRows + 1 rows: the last one is refused, naming its line and the cap.
+  CHECK_THROWS_WITH(uavrhc::parse_trajectory_csv(rows, "long.csv"),
+                    Contains("long.csv: line 100002: expected at most 100000 rows"));
+  // kMaxTrajectoryRows rows are read.
+  const std::string fits =
+      rows.substr(0, rows.rfind("\n" + std::to_string(uavrhc::kMaxTrajectoryRows) + ",") + 1);
+  CHECK(uavrhc::parse_trajectory_csv(fits, "fits.csv").samples.size() ==
+        static_cast<std::size_t>(uavrhc::kMaxTrajectoryRows));
+  // A file past the byte cap (sparse: nothing is written) is refused by its size.
+  const fs::path big = write("big.csv", header);
+  fs::resize_file(big, uavrhc::kMaxTrajectoryBytes + 1);
+  CHECK_THROWS_WITH(uavrhc::read_trajectory_csv(big),
+                    Contains("big.csv: 67108865 bytes: expected a trajectory file of at most "
+                             "67108864 bytes"));
+}
+
