@@ -106,27 +106,50 @@ Components components_of(const TriangleMesh& m) {
   return out;
 }
 
-// Whether every edge of the component's triangles has an even number of them.
-bool closed_component(const TriangleMesh& m, const std::vector<int>& id,
-                      const std::vector<std::size_t>& tris) {
-  std::map<std::pair<int, int>, int> edge_count;
+// How a component's solid is read: an open surface; closed with every edge used as often in
+// each direction (consistently wound: by the winding number, so an inner shell wound inwards is
+// a cavity); closed but wound inconsistently (by parity).
+enum class Closure { kOpen, kWinding, kParity };
+
+Closure closure_of(const TriangleMesh& m, const std::vector<int>& id,
+                   const std::vector<std::size_t>& tris) {
+  struct Use {
+    int count = 0;
+    int net = 0;  // uses low -> high minus uses high -> low
+  };
+  std::map<std::pair<int, int>, Use> edges;
   for (std::size_t ti : tris) {
     const auto& t = m.triangles[ti];
     for (int k = 0; k < 3; ++k) {
       const int a = id[static_cast<std::size_t>(t[k])];
       const int c = id[static_cast<std::size_t>(t[(k + 1) % 3])];
-      ++edge_count[{std::min(a, c), std::max(a, c)}];
+      Use& u = edges[{std::min(a, c), std::max(a, c)}];
+      ++u.count;
+      u.net += a < c ? 1 : -1;
     }
   }
-  bool closed = true;
-  for (const auto& [e, count] : edge_count) closed = closed && count % 2 == 0;
-  return closed;
+  bool even = true, balanced = true;
+  for (const auto& [e, u] : edges) {
+    even = even && u.count % 2 == 0;
+    balanced = balanced && u.net == 0;
+  }
+  return !even ? Closure::kOpen : balanced ? Closure::kWinding : Closure::kParity;
 }
 
-// A closed component cut by the plane into segments, filled scanline by scanline (even-odd).
-// `rows` is scratch space, one list of crossings per row.
-void fill_section(const TriangleMesh& m, const std::vector<std::size_t>& tris, const Plane& plane,
-                  std::vector<std::vector<double>>* rows, std::vector<std::uint8_t>* solid) {
+// Where a row's scanline crosses a plane section, and which way: +1 entering the solid (its
+// surface faces -x there), -1 leaving.
+struct RowCrossing {
+  double x;
+  int sign;
+};
+
+// The section of closed components cut by the plane, filled scanline by scanline: with
+// `winding`, where the crossings' signs sum to a number other than 0 (the union of
+// overlapping parts, without their cavities); otherwise even-odd. `rows` is scratch space,
+// one list of crossings per row.
+void fill_section(const TriangleMesh& m, const std::vector<std::size_t>& tris, bool winding,
+                  const Plane& plane, std::vector<std::vector<RowCrossing>>* rows,
+                  std::vector<std::uint8_t>* solid) {
   const XyGrid& g = plane.g;
   const double z = plane.z;
   for (auto& row : *rows) row.clear();
@@ -147,13 +170,19 @@ void fill_section(const TriangleMesh& m, const std::vector<std::size_t>& tris, c
     const Vec3& p = ends[0];
     const Vec3& q = ends[1];
     if (!p.allFinite() || !q.allFinite() || p.y() == q.y()) continue;
+    // The section runs along z x n (the solid on its left, seen from above); crossing it in +x
+    // enters the solid where it runs towards -y.
+    const Vec3 n = (v[1] - v[0]).cross(v[2] - v[0]);
+    const double along = (q - p).dot(Vec3(-n.y(), n.x(), 0.0));
+    const double dy = along >= 0.0 ? q.y() - p.y() : p.y() - q.y();  // oriented
+    const int sign = dy < 0.0 ? 1 : -1;
     // Rows whose centre y lies in [ylo, yhi).
     const int ja = g.first_centre_row(std::min(p.y(), q.y()));
     const int jb = g.first_centre_row(std::max(p.y(), q.y()));
     for (int j = ja; j < jb; ++j) {
       const double y = g.centre_y(j);
-      (*rows)[static_cast<std::size_t>(j)].push_back(p.x() + (y - p.y()) / (q.y() - p.y()) *
-                                                                 (q.x() - p.x()));
+      (*rows)[static_cast<std::size_t>(j)].push_back(
+          {p.x() + (y - p.y()) / (q.y() - p.y()) * (q.x() - p.x()), sign});
     }
     if (ja < jb) {
       jmin = std::min(jmin, ja);
@@ -161,19 +190,24 @@ void fill_section(const TriangleMesh& m, const std::vector<std::size_t>& tris, c
     }
   }
   for (int j = jmin; j <= jmax; ++j) {
-    std::vector<double>& xs = (*rows)[static_cast<std::size_t>(j)];
-    std::sort(xs.begin(), xs.end());
-    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
-      const int ia = g.first_centre_column(xs[k]);
-      const int ib = g.first_centre_column(xs[k + 1]);
+    std::vector<RowCrossing>& xs = (*rows)[static_cast<std::size_t>(j)];
+    std::sort(xs.begin(), xs.end(),
+              [](const RowCrossing& a, const RowCrossing& b) { return a.x < b.x; });
+    int w = 0;
+    for (std::size_t k = 0; k + 1 < xs.size(); ++k) {
+      w += winding ? xs[k].sign : 1;
+      if (winding ? w == 0 : w % 2 == 0) continue;
+      const int ia = g.first_centre_column(xs[k].x);
+      const int ib = g.first_centre_column(xs[k + 1].x);
       for (int i = ia; i < ib; ++i) plane.at(solid, i, j) = 1;
     }
   }
 }
 
 // The real solid of one building on the plane: terrain where its surface lies above a cell;
-// per component, a closed one's section, an open one's triangles above and its base below.
-void mark_solid(const Building& b, const Plane& plane, std::vector<std::vector<double>>* rows,
+// the consistently wound closed components together by their winding number, each
+// inconsistently wound one by parity, each open one by its triangles above and its base below.
+void mark_solid(const Building& b, const Plane& plane, std::vector<std::vector<RowCrossing>>* rows,
                 std::vector<std::uint8_t>* solid) {
   const TriangleMesh& m = b.mesh;
   if (m.empty()) return;
@@ -183,13 +217,21 @@ void mark_solid(const Building& b, const Plane& plane, std::vector<std::vector<d
   }
   const double base = m.bounds().min().z();
   const Components components = components_of(m);
+  std::vector<std::size_t> wound;  // the triangles of every consistently wound component
   for (const auto& [root, tris] : components.triangles) {
-    if (closed_component(m, components.id, tris)) {
-      fill_section(m, tris, plane, rows, solid);
-    } else {
-      mark_under_mesh(m, &tris, base, plane, solid);
+    switch (closure_of(m, components.id, tris)) {
+      case Closure::kWinding:
+        wound.insert(wound.end(), tris.begin(), tris.end());
+        break;
+      case Closure::kParity:
+        fill_section(m, tris, false, plane, rows, solid);
+        break;
+      case Closure::kOpen:
+        mark_under_mesh(m, &tris, base, plane, solid);
+        break;
     }
   }
+  if (!wound.empty()) fill_section(m, wound, true, plane, rows, solid);
 }
 
 // Enclosed air (raster_at_z): the components of non-solid cells that touch no edge of the
@@ -324,7 +366,7 @@ AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
   out.boxed.assign(n, 0);
   if (n == 0) return out;
   const Plane plane{g, z};
-  std::vector<std::vector<double>> rows(static_cast<std::size_t>(g.ny));
+  std::vector<std::vector<RowCrossing>> rows(static_cast<std::size_t>(g.ny));
   for (const Building& b : buildings) mark_solid(b, plane, &rows, &out.solid);
   mark_enclosed(buildings, plane, &out);
   for (const TurnedBox& turned : boxes) mark_boxed(turned, plane, &out.boxed);

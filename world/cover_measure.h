@@ -58,10 +58,12 @@ AltitudeRaster raster_at_z(const std::vector<Building>& buildings,
 
 /// Measures boxes against the real triangles on the plane z = `z` over `region` (x, y), with
 /// a raster of `cell_m` cells. Independent of the covers' own code: each building is split
-/// into connected components; a closed component (every edge of an even number of triangles)
-/// is cut by the plane into segments that are filled scanline by scanline (even-odd), an open
-/// one counts where one of its triangles lies above the point and the building's base below
-/// it; terrain counts where its surface lies above the point.
+/// into connected components (shared vertex positions); the closed components whose every edge
+/// is used as often in each direction are cut by the plane together and filled scanline by
+/// scanline where the winding number is not 0 (overlapping parts form their union, an inner
+/// shell wound inwards is a cavity); a closed component wound inconsistently is filled
+/// even-odd on its own; an open one counts where one of its triangles lies above the point and
+/// the building's base below it; terrain counts where its surface lies above the point.
 AltitudeCoverage measure_at_z(const std::vector<Building>& buildings,
                               const std::vector<Eigen::AlignedBox3d>& boxes,
                               const Eigen::AlignedBox3d& region, double z, double cell_m);

@@ -205,3 +205,33 @@ TEST_CASE("a trajectory file has a row cap and a size cap checked before it is r
                              "67108864 bytes"));
 }
 
+// ---- item 13: a hollow building's cavity is not solid ---------------------------------------
+
+TEST_CASE("boxes --at-z: a hollow building's cavity is enclosed air and not uncovered solid",
+          "[hardening][cover]") {
+  // A 10 m cube with a 4 m cavity: the outer shell wound outwards, the inner one inwards (the
+  // winding rule's cavity, as the footprint cover reads it).
+  uavrhc::Building hollow;
+  hollow.name = "hollow";
+  hollow.mesh =
+      uavrhc::box_mesh(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10, 10, 10)));
+  uavrhc::TriangleMesh cavity =
+      uavrhc::box_mesh(Eigen::AlignedBox3d(Eigen::Vector3d(3, 3, 3), Eigen::Vector3d(7, 7, 7)));
+  for (auto& t : cavity.triangles) std::swap(t[1], t[2]);
+  hollow.mesh.append(cavity);
+  const Eigen::AlignedBox3d region(Eigen::Vector3d(-5, -5, 0), Eigen::Vector3d(15, 15, 10));
+  // No boxes: the real solid on z = 5 is the ring, 100 - 16 = 84 m^2; the cavity's 16 m^2 are
+  // enclosed air (before: 100 m^2 of solid, the cavity counted).
+  const uavrhc::AltitudeCoverage none =
+      uavrhc::measure_at_z({hollow}, std::vector<Eigen::AlignedBox3d>{}, region, 5.0, 0.1);
+  CHECK(none.solid_m2 == Approx(84.0).margin(1e-6));
+  CHECK(none.enclosed_m2 == Approx(16.0).margin(1e-6));
+  CHECK(none.uncovered_m2 == Approx(84.0).margin(1e-6));
+  // The footprint cover leaves the cavity open (but for max_error_m around it): no real solid
+  // in no box.
+  const uavrhc::FootprintCover cover = uavrhc::footprint_cover(hollow.mesh, 1.0);
+  const uavrhc::AltitudeCoverage covered =
+      uavrhc::measure_at_z({hollow}, cover.boxes, region, 5.0, 0.1);
+  CHECK(covered.uncovered_m2 == Approx(0.0).margin(1e-6));
+  CHECK(covered.solid_m2 == Approx(84.0).margin(1e-6));
+}
