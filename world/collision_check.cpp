@@ -81,6 +81,9 @@ using internal::Nearest;
 using internal::ObstacleIndex;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// The clearance search's second probe, in units of the tolerance: a capsule of 1 um at the
+// default 1 mm (FCL's own GJK, GST_INDEP, agreed with the closed form to 1e-7 m).
+constexpr double kThinProbe = 1e-3;
 
 /// One step of the motion, parametrised by the fraction f = tau / dt in [0, 1].
 struct Step {
@@ -124,6 +127,10 @@ struct CollisionChecker::Impl {
   /// The verdict's pieces that touch or lie inside a building, grouped into episodes.
   std::vector<Episode> find_episodes(const std::vector<Step>& steps, double r,
                                      double leaf_deviation, int* chords_checked) const;
+  /// The nearest building to the chord's capsule of radius `radius`; when even that
+  /// intersects a surface, distance 0 (the centre line is within `radius` of it) with the
+  /// building's point nearest the chord's middle.
+  Nearest nearest_to_chord(const Vec3& a, const Vec3& b, double radius) const;
   /// Sets the report's minimum clearance of a collision-free motion (obstacles present).
   void search_min_clearance(const std::vector<Step>& steps, double r, double eps,
                             VerificationReport* report) const;
@@ -436,6 +443,16 @@ std::vector<Episode> CollisionChecker::Impl::find_episodes(const std::vector<Ste
 
 // --- Minimum clearance: best-first branch and bound over pieces. ----------------------------
 
+Nearest CollisionChecker::Impl::nearest_to_chord(const Vec3& a, const Vec3& b,
+                                                 double radius) const {
+  Nearest n = index.nearest({a, b, radius});
+  if (n.obstacle >= 0 && n.distance < 0.0) {
+    n.point = index.point_distance(n.obstacle, 0.5 * (a + b)).point;
+    n.distance = 0.0;
+  }
+  return n;
+}
+
 void CollisionChecker::Impl::search_min_clearance(const std::vector<Step>& steps, double r,
                                                   double eps, VerificationReport* report) const {
   const double leaf_deviation = 0.5 * eps;
@@ -449,13 +466,21 @@ void CollisionChecker::Impl::search_min_clearance(const std::vector<Step>& steps
     const Vec3 a = step.at(f0);
     const Vec3 b = step.at(f1);
     const double deviation = step.deviation(f0, f1);
+    double used = probe;
     Nearest n = index.nearest({a, b, probe});
     if (n.obstacle < 0) return;  // nothing in reach (cannot happen with obstacles present)
-    if (n.distance < 0.0) {      // the chord is within `probe` of a surface: a lower bound only
+    if (n.distance < 0.0 && deviation <= leaf_deviation) {
+      // A leaf within `probe` of a surface after a clear verdict: the centre passes at about r
+      // (a tangent flight). Measured again with a thin capsule, so that the leaf gets its
+      // distance and its building (it stopped the search at -r, near no building, before).
+      used = kThinProbe * eps;
+      n = nearest_to_chord(a, b, used);
+    }
+    if (n.distance < 0.0) {  // the chord is within `used` of a surface: a lower bound only
       queue.push({-r - deviation, k, f0, f1, true});
       return;
     }
-    n.distance += probe;  // centre line to surface
+    n.distance += used;  // centre line to surface
     const double upper = n.distance + deviation - r;
     if (upper < best_upper) {
       best_upper = upper;
@@ -499,7 +524,9 @@ void CollisionChecker::Impl::search_min_clearance(const std::vector<Step>& steps
     evaluate(node.k, node.f0, fm);
     evaluate(node.k, fm, node.f1);
   }
-  report->min_clearance_m = std::min(lower_bound, best_upper);
+  // Collision free: the sphere never meets a building (no real contact is missed), so the true
+  // clearance is at least 0 and a negative lower bound is raised to it.
+  report->min_clearance_m = std::max(0.0, std::min(lower_bound, best_upper));
 }
 
 VerificationReport CollisionChecker::verify(const Trajectory& trajectory,

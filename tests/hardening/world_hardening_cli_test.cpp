@@ -89,6 +89,19 @@ const std::string kHeader = "k,t,x,y,z,vx,vy,vz,ax,ay,az\n";
 
 }  // namespace
 
+TEST_CASE("verify: a tangent trajectory reports clearance 0 near the wall",
+          "[hardening][cli][verify]") {
+  const json wall = {{"name", "wall"}, {"box", {{"min", {49, 0, 0}}, {"max", {51, 100, 100}}}}};
+  const fs::path scene = scene_file("wall", base_scene(json::array({wall})));
+  const fs::path csv =
+      write("tangent.csv", kHeader + "0,0,48.5,10,10,0,5,0,0,0,0\n1,1,48.5,15,10,0,5,0,0,0,0\n" +
+                               "2,2,48.5,20,10,0,5,0,0,0,0\n");
+  const auto r = run_cli("verify " + scene.string() + " " + csv.string());
+  CHECK(r.status == 0);
+  CHECK_THAT(r.out, Contains("collision free; min clearance 0.000 m") && Contains("near 'wall'"));
+  CHECK_THAT(r.out, !Contains("-0.500") && !Contains("near ''"));
+}
+
 TEST_CASE("verify: a trajectory past the row cap exits 2 naming the line and the cap",
           "[hardening][cli][verify]") {
   const json wall = {{"name", "wall"}, {"box", {{"min", {49, 0, 0}}, {"max", {51, 100, 100}}}}};

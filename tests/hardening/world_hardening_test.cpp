@@ -205,6 +205,56 @@ TEST_CASE("a trajectory file has a row cap and a size cap checked before it is r
                              "67108864 bytes"));
 }
 
+namespace {
+
+// Constant velocity from `from`, one sample a second.
+uavrhc::Trajectory straight(const Eigen::Vector3d& from, const Eigen::Vector3d& v, int steps) {
+  uavrhc::Trajectory t;
+  for (int k = 0; k <= steps; ++k) {
+    uavrhc::TrajectorySample s;
+    s.k = k;
+    s.t = k;
+    s.position = from + k * v;
+    s.velocity = v;
+    t.samples.push_back(s);
+  }
+  return t;
+}
+
+}  // namespace
+
+// ---- item 11: a tangent trajectory ----------------------------------------------------------
+
+TEST_CASE("a trajectory exactly one radius from a wall has clearance 0 near the wall",
+          "[hardening][verify]") {
+  uavrhc::Building wall;
+  wall.name = "wall";
+  wall.mesh = uavrhc::box_mesh(
+      Eigen::AlignedBox3d(Eigen::Vector3d(49, 0, 0), Eigen::Vector3d(51, 100, 100)));
+  uavrhc::VerificationOptions vo;
+  vo.radius = 0.5;
+  // The centre at x = 48.5 flies north: true clearance 0 ("min clearance -0.500 m near ''").
+  const uavrhc::VerificationReport tangent =
+      uavrhc::CollisionChecker({wall}).verify(straight({48.5, 10, 10}, {0, 5, 0}, 2), vo);
+  if (tangent.collision_free) {
+    CHECK(tangent.min_clearance_m >= 0.0);
+    CHECK(tangent.min_clearance_m <= vo.tolerance);
+    CHECK(tangent.min_clearance_obstacle == "wall");
+    CHECK(tangent.min_clearance_point.x() == Approx(49.0).margin(1e-6));
+  } else {
+    // A contact is allowed within the tolerance band: then its depth is at most eps.
+    REQUIRE_FALSE(tangent.contacts.empty());
+    CHECK(tangent.contacts[0].depth <= vo.tolerance);
+  }
+  // 1 cm farther: clear by 1 cm, reported within [0.009, 0.010] m.
+  const uavrhc::VerificationReport near =
+      uavrhc::CollisionChecker({wall}).verify(straight({48.49, 10, 10}, {0, 5, 0}, 2), vo);
+  CHECK(near.collision_free);
+  CHECK(near.min_clearance_m <= 0.01 + 1e-6);
+  CHECK(near.min_clearance_m >= 0.01 - vo.tolerance - 1e-6);
+  CHECK(near.min_clearance_obstacle == "wall");
+}
+
 // ---- item 13: a hollow building's cavity is not solid ---------------------------------------
 
 TEST_CASE("boxes --at-z: a hollow building's cavity is enclosed air and not uncovered solid",
