@@ -295,7 +295,13 @@ int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool
         "COLLISION: first contact at step {} (t = {:.3f} s) with '{}' at "
         "({:.3f}, {:.3f}, {:.3f}), depth {:.3f} m{}; {} contact(s)\n",
         c.k, c.t, c.obstacle, c.point.x(), c.point.y(), c.point.z(), c.depth,
-        c.inside ? " (inside the building)" : "", report.contacts.size());
+        !c.inside                            ? ""
+        : c.rule == SolidRule::kUnderSurface ? " (inside the building: under its open surface)"
+                                             : " (inside the building)",
+        report.contacts.size());
+  }
+  if (const std::string note = solids_note(report); !note.empty()) {
+    std::cout << "  " << note << "\n";
   }
   if (boxes_too) {
     const ObstacleSet obstacles = extract_obstacles(scene);

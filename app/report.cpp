@@ -184,6 +184,7 @@ std::string human_summary(const Scene& scene, const StrategyOutcome& o) {
     out += fmt::format("  COLLISION: {} contact(s); first at step {} (t = {:.3f} s) with '{}'\n",
                        v.contacts.size(), c.k, c.t, c.obstacle);
   }
+  if (const std::string note = solids_note(v); !note.empty()) out += "  " + note + "\n";
   return out;
 }
 

@@ -274,7 +274,9 @@ struct ContactsFound {
 /// bisection on the capsule from the piece's start (never later than the true first contact).
 double first_contact_fraction(const ObstacleIndex& index, int obstacle, const Step& step,
                               const Piece& first, double r) {
-  if (first.inside) return first.f0;
+  // Inside from the piece's start (it may touch a surface inside the solid too: the walls
+  // between an open surface's prisms, solid_boundary()): the contact starts there.
+  if (first.inside || index.is_inside(obstacle, step.at(first.f0))) return first.f0;
   auto touches_until = [&](double f) {
     return index.touches(obstacle,
                          {step.at(first.f0), step.at(f), r + step.deviation(first.f0, f)});
@@ -367,6 +369,7 @@ ContactsFound describe_contacts(const ObstacleIndex& index, const std::vector<St
     contact.k = first.k;
     contact.t = at_start ? start_time : step.time(f_contact);
     contact.obstacle = index.name(obstacle);
+    contact.rule = index.rule(obstacle);
     const Vec3 centre = step.at(f_contact);
     contact.point = index.point_distance(obstacle, centre).point;
     const double least =
@@ -538,6 +541,12 @@ VerificationReport CollisionChecker::verify(const Trajectory& trajectory,
   const std::vector<Step> steps = trajectory_steps(trajectory);
 
   VerificationReport report;
+  for (int i = 0; i < impl.index.size(); ++i) {
+    const SolidRule rule = impl.index.rule(i);
+    ++(rule == SolidRule::kWinding  ? report.solids_winding
+       : rule == SolidRule::kParity ? report.solids_parity
+                                    : report.solids_open);
+  }
   const std::vector<Episode> episodes =
       impl.find_episodes(steps, r, 0.5 * eps, &report.chords_checked);
   ContactsFound found = describe_contacts(impl.index, steps, episodes, r,
@@ -569,6 +578,21 @@ void check_flight_limits(const Trajectory& trajectory, const FlightLimits& limit
   const std::optional<std::string> violation = first_limit_violation(trajectory, limits);
   report->within_limits = !violation;
   report->limit_violation = violation.value_or("");
+}
+
+std::string solids_note(const VerificationReport& report) {
+  if (report.solids_parity == 0 && report.solids_open == 0) return "";
+  std::string note = fmt::format("solids as the covers read them: {} closed (winding number)",
+                                 report.solids_winding);
+  if (report.solids_parity > 0) {
+    note += fmt::format(", {} closed but inconsistently wound (ray parity)", report.solids_parity);
+  }
+  if (report.solids_open > 0) {
+    note +=
+        fmt::format(", {} open surface{} (the volume under {} triangles)", report.solids_open,
+                    report.solids_open == 1 ? "" : "s", report.solids_open == 1 ? "its" : "their");
+  }
+  return note;
 }
 
 CollisionChecker raw_box_checker(const std::vector<ObstacleBox>& boxes) {

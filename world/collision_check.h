@@ -9,6 +9,7 @@
 #include "world/flight_limits.h"
 #include "world/mesh.h"
 #include "world/obstacle_boxes.h"
+#include "world/solidity.h"
 #include "world/trajectory.h"
 #include "world/turned_box.h"
 
@@ -21,7 +22,10 @@ struct Contact {
   std::string obstacle;  ///< building name
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< a witness point on the building
   double depth = 0.0;   ///< penetration estimate, m (radius minus the centre's distance)
-  bool inside = false;  ///< the sphere's centre is inside a closed building
+  bool inside = false;  ///< the sphere's centre is inside the building's solid
+  /// How the building's solid is read (SolidRule, as the covers read it): under an open surface
+  /// the volume under its triangles is the building.
+  SolidRule rule = SolidRule::kWinding;
 };
 
 struct VerificationOptions {
@@ -51,9 +55,24 @@ struct VerificationReport {
   std::string min_clearance_obstacle;
   Eigen::Vector3d min_clearance_point = Eigen::Vector3d::Zero();  ///< on the building
   int chords_checked = 0;  ///< capsule tests of the verdict (chords after subdivision)
+  /// The buildings checked against, by how their solid is read (analyse_mesh(), the rule of
+  /// the covers): closed and consistently wound (winding number), closed but wound
+  /// inconsistently (parity), open surfaces (the volume under their triangles down to their
+  /// lowest point is solid: a flight into a building through a missing wall or floor collides).
+  int solids_winding = 0;
+  int solids_parity = 0;
+  int solids_open = 0;
 };
 
-/// Checks the true continuous motion of a sphere against building triangles (FCL).
+/// One line on how the report's buildings were read, e.g. "solids as the covers read them: 159
+/// closed (winding number), 1 open surface (the volume under its triangles)"; empty when
+/// every solid is closed and consistently wound (or there are none).
+std::string solids_note(const VerificationReport& report);
+
+/// Checks the true continuous motion of a sphere against the buildings' solids, each read from
+/// its triangles by the rule the covers use (SolidRule): a building is its closed surface's
+/// inside (winding number, or parity), or for an open surface the volume under its triangles
+/// (FCL against solid_boundary()).
 /// Non-copyable (owns the BVHs), movable.
 ///
 /// @code

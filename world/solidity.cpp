@@ -72,7 +72,37 @@ MeshDefects analyse_mesh(const TriangleMesh& mesh, SolidRule* rule) {
 bool inside_solid(const TriangleMesh& mesh, SolidRule rule, const Eigen::Vector3d& p) {
   std::vector<internal::Crossing> crossings;
   std::vector<internal::Interval> solid;
-  return internal::inside_along_ray(mesh, rule, p, nullptr, &crossings, &solid);
+  const double base = rule == SolidRule::kUnderSurface ? mesh.bounds().min().z() : 0.0;
+  return internal::inside_along_ray(mesh, rule, base, p, nullptr, &crossings, &solid);
+}
+
+TriangleMesh solid_boundary(const TriangleMesh& mesh, SolidRule rule) {
+  if (rule != SolidRule::kUnderSurface || mesh.empty()) return mesh;
+  const double base = mesh.bounds().min().z();
+  TriangleMesh out;
+  out.vertices = mesh.vertices;
+  out.triangles.reserve(mesh.triangles.size() * 8);
+  // Each vertex's shadow on the base, after the vertices.
+  const int n = static_cast<int>(mesh.vertices.size());
+  out.vertices.reserve(2 * mesh.vertices.size());
+  for (const Eigen::Vector3d& v : mesh.vertices) out.vertices.emplace_back(v.x(), v.y(), base);
+  const auto add = [&](int a, int b, int c) {
+    const Eigen::Vector3d& pa = out.vertices[static_cast<std::size_t>(a)];
+    const Eigen::Vector3d& pb = out.vertices[static_cast<std::size_t>(b)];
+    const Eigen::Vector3d& pc = out.vertices[static_cast<std::size_t>(c)];
+    if ((pb - pa).cross(pc - pa).squaredNorm() > 0.0) out.triangles.push_back({a, b, c});
+  };
+  for (const auto& t : mesh.triangles) {
+    out.triangles.push_back(t);
+    for (int k = 0; k < 3; ++k) {  // the wall under each edge
+      const int p = t[static_cast<std::size_t>(k)];
+      const int q = t[static_cast<std::size_t>((k + 1) % 3)];
+      add(p, q, n + q);
+      add(p, n + q, n + p);
+    }
+    add(n + t[0], n + t[1], n + t[2]);  // the shadow on the base
+  }
+  return out;
 }
 
 namespace internal {
@@ -98,9 +128,9 @@ void solid_intervals(std::vector<Crossing>* crossings, SolidRule rule, double ba
   }
 }
 
-bool inside_along_ray(const TriangleMesh& mesh, SolidRule rule, const Eigen::Vector3d& p,
-                      const std::vector<std::uint32_t>* subset, std::vector<Crossing>* crossings,
-                      std::vector<Interval>* solid) {
+bool inside_along_ray(const TriangleMesh& mesh, SolidRule rule, double base,
+                      const Eigen::Vector3d& p, const std::vector<std::uint32_t>* subset,
+                      std::vector<Crossing>* crossings, std::vector<Interval>* solid) {
   crossings->clear();
   const std::size_t count = subset != nullptr ? subset->size() : mesh.triangles.size();
   for (std::size_t k = 0; k < count; ++k) {
@@ -114,7 +144,6 @@ bool inside_along_ray(const TriangleMesh& mesh, SolidRule rule, const Eigen::Vec
     double z = 0;
     if (vertical_hit(pt, p.x(), p.y(), &z)) crossings->push_back({z, pt.sign});
   }
-  const double base = rule == SolidRule::kUnderSurface ? mesh.bounds().min().z() : 0.0;
   solid_intervals(crossings, rule, base, solid);
   for (const auto& [lo, hi] : *solid) {
     if (p.z() >= lo && p.z() <= hi) return true;

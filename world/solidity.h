@@ -46,4 +46,13 @@ MeshDefects analyse_mesh(const TriangleMesh& mesh, SolidRule* rule);
 /// lowest point. Costs one look at every triangle.
 bool inside_solid(const TriangleMesh& mesh, SolidRule rule, const Eigen::Vector3d& p);
 
+/// The surface that bounds the solid of `mesh` under `rule`: the mesh itself for kWinding
+/// and kParity; for kUnderSurface, every triangle with the walls under its edges down to the
+/// base and its shadow on the base (zero-area walls and shadows left out). The solid under an
+/// open surface is the union of these prisms (a vertical ray meets it from its highest
+/// crossing down to the base), so a sphere meets the solid exactly when it touches one of
+/// these triangles or its centre lies inside (inside_solid()). The triangles of adjacent
+/// prisms' shared walls lie inside the solid, where touching them is a contact anyway.
+TriangleMesh solid_boundary(const TriangleMesh& mesh, SolidRule rule);
+
 }  // namespace uavrhc

@@ -18,6 +18,8 @@ nlohmann::ordered_json verification_json(const VerificationReport& v) {
                              {"point", vec_json(v.min_clearance_point)}};
   ver["touches_only_at_start"] = v.touches_only_at_start;
   ver["chords_checked"] = v.chords_checked;
+  ver["solids"] = {
+      {"winding", v.solids_winding}, {"parity", v.solids_parity}, {"open", v.solids_open}};
   nlohmann::ordered_json violations = nlohmann::ordered_json::array();
   for (const Contact& c : v.contacts) {
     violations.push_back({{"k", c.k},
@@ -25,7 +27,8 @@ nlohmann::ordered_json verification_json(const VerificationReport& v) {
                           {"obstacle", c.obstacle},
                           {"point", vec_json(c.point)},
                           {"depth_m", c.depth},
-                          {"inside", c.inside}});
+                          {"inside", c.inside},
+                          {"open_surface", c.rule == SolidRule::kUnderSurface}});
   }
   ver["violations"] = violations;
   return ver;

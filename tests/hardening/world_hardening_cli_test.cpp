@@ -89,6 +89,29 @@ const std::string kHeader = "k,t,x,y,z,vx,vy,vz,ax,ay,az\n";
 
 }  // namespace
 
+TEST_CASE("verify: into a cube through a missing wall triangle is a collision and says why",
+          "[hardening][cli][verify]") {
+  holed_cube();
+  const fs::path scene =
+      scene_file("holed", base_scene(json::array({{{"mesh", "holed.obj"}, {"name", "cube"}}})));
+  // East at y = 55, z = 15 from x = 30: through the hole, 10 m into the cube.
+  const fs::path into =
+      write("into.csv", kHeader + "0,0,30,55,15,10,0,0,0,0,0\n1,1,40,55,15,10,0,0,0,0,0\n" +
+                            "2,2,50,55,15,10,0,0,0,0,0\n");
+  auto r = run_cli("verify " + scene.string() + " " + into.string());
+  CHECK(r.status == 1);  // "collision free; min clearance 2.5 m", exit 0, before
+  CHECK_THAT(r.out, Contains("COLLISION: first contact at step 0") &&
+                        Contains("(inside the building: under its open surface)") &&
+                        Contains("1 open surface (the volume under its triangles)"));
+  // Beside it (4.5 m north of the cube): collision free, with the same note.
+  const fs::path beside =
+      write("beside.csv", kHeader + "0,0,30,65,15,10,0,0,0,0,0\n1,1,40,65,15,10,0,0,0,0,0\n" +
+                              "2,2,50,65,15,10,0,0,0,0,0\n");
+  r = run_cli("verify " + scene.string() + " " + beside.string());
+  CHECK(r.status == 0);
+  CHECK_THAT(r.out, Contains("collision free; min clearance 4.500 m") && Contains("near 'cube'"));
+}
+
 TEST_CASE("verify: a tangent trajectory reports clearance 0 near the wall",
           "[hardening][cli][verify]") {
   const json wall = {{"name", "wall"}, {"box", {{"min", {49, 0, 0}}, {"max", {51, 100, 100}}}}};
@@ -115,3 +138,17 @@ TEST_CASE("verify: a trajectory past the row cap exits 2 naming the line and the
   CHECK_THAT(r.err, Contains("long.csv: line 100002: expected at most 100000 rows"));
 }
 
+TEST_CASE("run: the summary says how the buildings' solids were read", "[hardening][cli][verify]") {
+  holed_cube();
+  const fs::path scene =
+      scene_file("holed_run", base_scene(json::array({{{"mesh", "holed.obj"}, {"name", "cube"}}})));
+  const fs::path out = scratch() / "holed_run_out";
+  const auto r = run_cli("run " + scene.string() + " --strategy fixed --horizon 8 --no-render " +
+                         "--no-viewer --out " + out.string());
+  CHECK(r.status == 0);
+  CHECK_THAT(r.out, Contains("verified collision free") &&
+                        Contains("1 open surface (the volume under its triangles)"));
+  std::ifstream in(out / "summary.json");
+  const json summary = json::parse(in);
+  CHECK(summary["verification"]["solids"] == json({{"winding", 0}, {"parity", 0}, {"open", 1}}));
+}

@@ -223,6 +223,60 @@ uavrhc::Trajectory straight(const Eigen::Vector3d& from, const Eigen::Vector3d& 
 
 }  // namespace
 
+// ---- item 2: no "collision free" through a hole ---------------------------------------------
+
+namespace {
+
+// The 20 m cube [40, 60]^2 x [0, 20] as 12 triangles (box_mesh's order: floor, roof, walls),
+// without the listed ones.
+uavrhc::Building cube_without(std::vector<int> drop) {
+  uavrhc::Building b;
+  b.name = "cube";
+  b.mesh = uavrhc::box_mesh(
+      Eigen::AlignedBox3d(Eigen::Vector3d(40, 40, 0), Eigen::Vector3d(60, 60, 20)));
+  std::sort(drop.rbegin(), drop.rend());
+  for (int k : drop) b.mesh.triangles.erase(b.mesh.triangles.begin() + k);
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("a flight into a cube through a missing wall triangle or a missing floor collides",
+          "[hardening][verify]") {
+  uavrhc::VerificationOptions vo;
+  vo.radius = 0.5;
+  // West wall (x = 40): triangles 10 and 11; 11 spans its upper north half. Flying east at
+  // y = 55, z = 15 from x = 30 to x = 50 enters through that hole and ends 10 m inside.
+  const uavrhc::Trajectory into = straight({30, 55, 15}, {10, 0, 0}, 2);
+  const uavrhc::VerificationReport hole =
+      uavrhc::CollisionChecker({cube_without({11})}).verify(into, vo);
+  CHECK_FALSE(hole.collision_free);  // "collision free; min clearance 2.5 m" before
+  REQUIRE(hole.contacts.size() == 1);
+  CHECK(hole.contacts[0].inside);
+  CHECK(hole.contacts[0].rule == uavrhc::SolidRule::kUnderSurface);
+  // The sphere reaches the wall's plane at x = 39.5: t = 0.95 s (never later).
+  CHECK(hole.contacts[0].t <= 0.95 + 1e-9);
+  CHECK(hole.contacts[0].t >= 0.95 - 1e-3);
+  CHECK(hole.solids_open == 1);
+  CHECK_THAT(uavrhc::solids_note(hole),
+             Contains("1 open surface (the volume under its triangles)"));
+  // Wholly inside a cube without a floor (Delft's LoD1 blocks): in from the start.
+  const uavrhc::Trajectory inside = straight({45, 50, 10}, {5, 0, 0}, 2);
+  const uavrhc::VerificationReport floorless =
+      uavrhc::CollisionChecker({cube_without({0, 1})}).verify(inside, vo);
+  CHECK_FALSE(floorless.collision_free);
+  REQUIRE(floorless.contacts.size() == 1);
+  CHECK(floorless.contacts[0].t == 0.0);
+  CHECK(floorless.contacts[0].inside);
+  CHECK(floorless.touches_only_at_start);  // it starts inside
+  // The same flights beside the holed cube (y = 65, 4.5 m clear of the north wall) are clear.
+  const uavrhc::VerificationReport beside = uavrhc::CollisionChecker({cube_without({11})})
+                                                .verify(straight({30, 65, 15}, {10, 0, 0}, 2), vo);
+  CHECK(beside.collision_free);
+  CHECK(beside.min_clearance_m == Approx(4.5).margin(1e-3));
+  CHECK(beside.min_clearance_obstacle == "cube");
+}
+
 // ---- item 11: a tangent trajectory ----------------------------------------------------------
 
 TEST_CASE("a trajectory exactly one radius from a wall has clearance 0 near the wall",

@@ -18,7 +18,8 @@
 #include <map>
 #include <utility>
 
-#include "world/vertex_weld.h"
+#include "world/internal/vertical_ray.h"
+#include "world/solidity.h"
 
 namespace uavrhc::internal {
 namespace {
@@ -58,10 +59,9 @@ struct Obstacle {
   Eigen::AlignedBox3d bounds;
   bool is_box = false;
   Vec3 centre = Vec3::Zero();  // boxes live in their own frame, centred here
-  bool closed = false;
+  SolidRule rule = SolidRule::kWinding;
+  TriangleMesh mesh;  // meshes: the triangles as given, for the inside test
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
-  std::vector<Vec3> vertices;  // meshes: for the inside test
-  std::vector<std::array<int, 3>> triangles;
   std::unique_ptr<fcl::CollisionObjectd> object;  // in the broadphase
 };
 
@@ -137,77 +137,32 @@ Nearest surface_distance(const Obstacle& obstacle, const Vec3& x) {
 }
 
 /// Möller–Trumbore: does the ray x + s dir (s > 0) cross the triangle?
-bool ray_hits(const Vec3& x, const Vec3& dir, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 e1 = b - a;
-  const Vec3 e2 = c - a;
-  const Vec3 h = dir.cross(e2);
-  const double det = e1.dot(h);
-  if (std::abs(det) < 1e-300) return false;
-  const double inv = 1.0 / det;
-  const Vec3 s = x - a;
-  const double u = inv * s.dot(h);
-  if (u < 0.0 || u > 1.0) return false;
-  const Vec3 q = s.cross(e1);
-  const double v = inv * dir.dot(q);
-  if (v < 0.0 || u + v > 1.0) return false;
-  return inv * e2.dot(q) > 0.0;
-}
-
 bool holds_inside(const Obstacle& obstacle, const Vec3& x) {
   if (!obstacle.bounds.contains(x)) return false;
   if (obstacle.is_box) return true;
-  if (!obstacle.closed) return false;
-  // Generic directions make a ray through an edge or vertex practically impossible; the vote
-  // absorbs the rare one that does.
-  static const std::array<Vec3, 3> kDirections = {Vec3(0.5773, 0.5877, 0.5668).normalized(),
-                                                  Vec3(-0.6421, 0.3127, 0.7001).normalized(),
-                                                  Vec3(0.2171, -0.8814, -0.4195).normalized()};
-  int votes = 0;
-  for (const Vec3& dir : kDirections) {
-    int crossings = 0;
-    for (const auto& tri : obstacle.triangles) {
-      if (ray_hits(x, dir, obstacle.vertices[tri[0]], obstacle.vertices[tri[1]],
-                   obstacle.vertices[tri[2]])) {
-        ++crossings;
-      }
-    }
-    votes += crossings % 2;
-  }
-  return votes >= 2;
+  // By the rule the covers read the solid with (world/solidity.h): a point under an open
+  // surface is inside too.
+  std::vector<Crossing> crossings;
+  std::vector<Interval> solid;
+  return inside_along_ray(obstacle.mesh, obstacle.rule, obstacle.bounds.min().z(), x, nullptr,
+                          &crossings, &solid);
 }
 
-/// Every edge of the mesh, welded by exact vertex position, is shared by exactly two triangles.
-bool is_closed(const TriangleMesh& mesh) {
-  const std::vector<int> id = weld_vertices(mesh.vertices, kExactWeld);
-  std::map<std::pair<int, int>, int> edges;
-  for (const auto& tri : mesh.triangles) {
-    for (int e = 0; e < 3; ++e) {
-      const int a = id[tri[e]];
-      const int b = id[tri[(e + 1) % 3]];
-      if (a == b) return false;  // degenerate triangle: not a clean closed surface
-      ++edges[{std::min(a, b), std::max(a, b)}];
-    }
-  }
-  if (edges.empty()) return false;
-  for (const auto& [edge, count] : edges) {
-    if (count != 2) return false;
-  }
-  return true;
-}
-
-// A mesh as an obstacle: its triangles in a BVH (closed: an inside test by rays).
+// A mesh as an obstacle: the boundary of its solid (solid_boundary(): under an open surface,
+// the walls and the base of the volume under it too) in a BVH, and its triangles for the inside
+// test.
 Obstacle mesh_obstacle(const std::string& name, const TriangleMesh& mesh) {
   Obstacle obstacle;
   obstacle.name = name;
   obstacle.bounds = mesh.bounds();
-  obstacle.closed = is_closed(mesh);
-  obstacle.vertices = mesh.vertices;
-  obstacle.triangles = mesh.triangles;
+  analyse_mesh(mesh, &obstacle.rule);
+  obstacle.mesh = mesh;
+  const TriangleMesh boundary = solid_boundary(mesh, obstacle.rule);
   auto bvh = std::make_shared<MeshBvh>();
-  std::vector<fcl::Vector3d> vertices(mesh.vertices.begin(), mesh.vertices.end());
+  std::vector<fcl::Vector3d> vertices(boundary.vertices.begin(), boundary.vertices.end());
   std::vector<fcl::Triangle> triangles;
-  triangles.reserve(mesh.triangles.size());
-  for (const auto& tri : mesh.triangles) triangles.emplace_back(tri[0], tri[1], tri[2]);
+  triangles.reserve(boundary.triangles.size());
+  for (const auto& tri : boundary.triangles) triangles.emplace_back(tri[0], tri[1], tri[2]);
   bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
   bvh->addSubModel(vertices, triangles);
   bvh->endModel();
@@ -346,7 +301,6 @@ void ObstacleIndex::add_box(const std::string& name, const Eigen::AlignedBox3d& 
   obstacle.name = name;
   obstacle.bounds = box;
   obstacle.is_box = true;
-  obstacle.closed = true;
   obstacle.centre = box.center();
   const Vec3 size = box.sizes();
   obstacle.geometry = std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z());
@@ -356,6 +310,12 @@ void ObstacleIndex::add_box(const std::string& name, const Eigen::AlignedBox3d& 
 void ObstacleIndex::finish() { impl_->finish(); }
 
 bool ObstacleIndex::empty() const { return impl_->obstacles.empty(); }
+
+int ObstacleIndex::size() const { return static_cast<int>(impl_->obstacles.size()); }
+
+SolidRule ObstacleIndex::rule(int obstacle) const {
+  return impl_->obstacles[static_cast<std::size_t>(obstacle)].rule;
+}
 
 const std::string& ObstacleIndex::name(int obstacle) const {
   return impl_->obstacles[static_cast<std::size_t>(obstacle)].name;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "world/mesh.h"
+#include "world/solidity.h"
 
 namespace uavrhc::internal {
 
@@ -42,8 +43,9 @@ class ObstacleIndex {
   ObstacleIndex(const ObstacleIndex&) = delete;
   ObstacleIndex& operator=(const ObstacleIndex&) = delete;
 
-  /// A mesh (its vertices finite, its indices valid: checked by the caller). It has an inside
-  /// when it is closed (every edge, vertices welded by exact position, of two triangles).
+  /// A mesh (its vertices finite, its indices valid: checked by the caller), as the solid its
+  /// triangles allow (SolidRule, read by analyse_mesh() as the covers read it): contacts with
+  /// the solid's boundary (solid_boundary()), and inside it by the rule.
   void add_mesh(const std::string& name, const TriangleMesh& mesh);
   /// A closed axis-aligned box (finite, not empty).
   void add_box(const std::string& name, const Eigen::AlignedBox3d& box);
@@ -51,7 +53,10 @@ class ObstacleIndex {
   void finish();
 
   bool empty() const;
+  int size() const;
   const std::string& name(int obstacle) const;
+  /// How the obstacle's solid is read (a box: kWinding).
+  SolidRule rule(int obstacle) const;
 
   /// The obstacles whose surface the chord's capsule touches.
   void touched(const Chord& chord, std::vector<int>* hits) const;

@@ -94,7 +94,8 @@ Box closed_solid_in(const Box& box, const CoverSolid& solid, TriangleBuckets* bu
       // inside_solid() over the triangles whose buckets hold the ray.
       buckets->near(centre.x(), centre.x(), centre.y(), centre.y(), &s->near);
       s->budget->spend(static_cast<long long>(s->near.size()));
-      if (inside_along_ray(mesh, solid.rule, centre, &s->near, &s->ray, &s->ray_solid)) {
+      if (inside_along_ray(mesh, solid.rule, solid.base, centre, &s->near, &s->ray,
+                           &s->ray_solid)) {
         Box face = box;
         face.min()[axis] = plane;
         face.max()[axis] = plane;

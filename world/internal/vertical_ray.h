@@ -82,10 +82,10 @@ void solid_intervals(std::vector<Crossing>* crossings, SolidRule rule, double ba
 
 /// Whether p lies in the solid by the vertical ray through it: inside_solid() over the
 /// triangles `subset` lists (every triangle when null; in index order either way, so a subset
-/// that holds every triangle the ray hits gives the same answer). `crossings` and `solid` are
-/// scratch space.
-bool inside_along_ray(const TriangleMesh& mesh, SolidRule rule, const Eigen::Vector3d& p,
-                      const std::vector<std::uint32_t>* subset, std::vector<Crossing>* crossings,
-                      std::vector<Interval>* solid);
+/// that holds every triangle the ray hits gives the same answer); `base` is the kUnderSurface
+/// solid's bottom (the mesh's lowest point). `crossings` and `solid` are scratch space.
+bool inside_along_ray(const TriangleMesh& mesh, SolidRule rule, double base,
+                      const Eigen::Vector3d& p, const std::vector<std::uint32_t>* subset,
+                      std::vector<Crossing>* crossings, std::vector<Interval>* solid);
 
 }  // namespace uavrhc::internal
