@@ -45,6 +45,15 @@ uavrhc::Scene parse(const json& scene, const std::string& name) {
   return uavrhc::parse_scene(scene.dump(), scratch() / name);
 }
 
+// A box building of 12 triangles (box_mesh: outwards).
+uavrhc::Building box_building(const std::string& name, const Eigen::Vector3d& lo,
+                              const Eigen::Vector3d& hi) {
+  uavrhc::Building b;
+  b.name = name;
+  b.mesh = uavrhc::box_mesh(Eigen::AlignedBox3d(lo, hi));
+  return b;
+}
+
 }  // namespace
 
 // ---- item 3: footprint covers that never end ------------------------------------------------
@@ -230,10 +239,7 @@ namespace {
 // The 20 m cube [40, 60]^2 x [0, 20] as 12 triangles (box_mesh's order: floor, roof, walls),
 // without the listed ones.
 uavrhc::Building cube_without(std::vector<int> drop) {
-  uavrhc::Building b;
-  b.name = "cube";
-  b.mesh = uavrhc::box_mesh(
-      Eigen::AlignedBox3d(Eigen::Vector3d(40, 40, 0), Eigen::Vector3d(60, 60, 20)));
+  uavrhc::Building b = box_building("cube", {40, 40, 0}, {60, 60, 20});
   std::sort(drop.rbegin(), drop.rend());
   for (int k : drop) b.mesh.triangles.erase(b.mesh.triangles.begin() + k);
   return b;
@@ -281,10 +287,7 @@ TEST_CASE("a flight into a cube through a missing wall triangle or a missing flo
 
 TEST_CASE("a trajectory exactly one radius from a wall has clearance 0 near the wall",
           "[hardening][verify]") {
-  uavrhc::Building wall;
-  wall.name = "wall";
-  wall.mesh = uavrhc::box_mesh(
-      Eigen::AlignedBox3d(Eigen::Vector3d(49, 0, 0), Eigen::Vector3d(51, 100, 100)));
+  const uavrhc::Building wall = box_building("wall", {49, 0, 0}, {51, 100, 100});
   uavrhc::VerificationOptions vo;
   vo.radius = 0.5;
   // The centre at x = 48.5 flies north: true clearance 0 ("min clearance -0.500 m near ''").
@@ -315,10 +318,7 @@ TEST_CASE("boxes --at-z: a hollow building's cavity is enclosed air and not unco
           "[hardening][cover]") {
   // A 10 m cube with a 4 m cavity: the outer shell wound outwards, the inner one inwards (the
   // winding rule's cavity, as the footprint cover reads it).
-  uavrhc::Building hollow;
-  hollow.name = "hollow";
-  hollow.mesh =
-      uavrhc::box_mesh(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10, 10, 10)));
+  uavrhc::Building hollow = box_building("hollow", {0, 0, 0}, {10, 10, 10});
   uavrhc::TriangleMesh cavity =
       uavrhc::box_mesh(Eigen::AlignedBox3d(Eigen::Vector3d(3, 3, 3), Eigen::Vector3d(7, 7, 7)));
   for (auto& t : cavity.triangles) std::swap(t[1], t[2]);
