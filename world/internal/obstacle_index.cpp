@@ -16,10 +16,12 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <utility>
 
 #include "world/internal/vertical_ray.h"
 #include "world/solidity.h"
+#include "world/xy_grid.h"
 
 namespace uavrhc::internal {
 namespace {
@@ -61,6 +63,10 @@ struct Obstacle {
   Vec3 centre = Vec3::Zero();  // boxes live in their own frame, centred here
   SolidRule rule = SolidRule::kWinding;
   TriangleMesh mesh;  // meshes: the triangles as given, for the inside test
+  // Meshes of many triangles: the triangles by the x-y cells their bounds meet, so that the
+  // inside test's vertical ray looks only at those over its cell (a terrain TIN of 5,595
+  // triangles was looked at whole for every piece flown over it).
+  std::optional<XyBuckets<std::uint32_t>> cells;
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
   std::unique_ptr<fcl::CollisionObjectd> object;  // in the broadphase
 };
@@ -144,8 +150,37 @@ bool holds_inside(const Obstacle& obstacle, const Vec3& x) {
   // surface is inside too.
   std::vector<Crossing> crossings;
   std::vector<Interval> solid;
-  return inside_along_ray(obstacle.mesh, obstacle.rule, obstacle.bounds.min().z(), x, nullptr,
+  // The ray at (x, y) meets only triangles whose bounds hold (x, y): all of them are listed in
+  // its cell, in index order, so the answer is that of all the triangles.
+  const std::vector<std::uint32_t>* near =
+      obstacle.cells ? &obstacle.cells->at(obstacle.cells->grid().column(x.x()),
+                                           obstacle.cells->grid().row(x.y()))
+                     : nullptr;
+  return inside_along_ray(obstacle.mesh, obstacle.rule, obstacle.bounds.min().z(), x, near,
                           &crossings, &solid);
+}
+
+// The triangles by cells of about kTrianglesPerCell each (at most 1024 a side), for meshes of
+// more than that.
+std::optional<XyBuckets<std::uint32_t>> triangle_cells(const TriangleMesh& mesh,
+                                                       const Eigen::AlignedBox3d& bounds) {
+  constexpr double kTrianglesPerCell = 16.0;
+  const double n = static_cast<double>(mesh.triangles.size());
+  if (n <= kTrianglesPerCell) return std::nullopt;
+  XyGrid g;
+  g.x0 = bounds.min().x();
+  g.y0 = bounds.min().y();
+  const double area = std::max(1e-6, bounds.sizes().x() * bounds.sizes().y());
+  g.cell = std::max(1e-3, std::sqrt(area * kTrianglesPerCell / n));
+  g.nx = static_cast<int>(std::clamp(std::ceil(bounds.sizes().x() / g.cell), 1.0, 1024.0));
+  g.ny = static_cast<int>(std::clamp(std::ceil(bounds.sizes().y() / g.cell), 1.0, 1024.0));
+  XyBuckets<std::uint32_t> cells(g);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    Eigen::AlignedBox3d tb;
+    for (const int v : mesh.triangles[t]) tb.extend(mesh.vertices[static_cast<std::size_t>(v)]);
+    cells.insert(static_cast<std::uint32_t>(t), g.cells_over(tb));
+  }
+  return cells;
 }
 
 // A mesh as an obstacle: the boundary of its solid (solid_boundary(): under an open surface,
@@ -157,6 +192,7 @@ Obstacle mesh_obstacle(const std::string& name, const TriangleMesh& mesh) {
   obstacle.bounds = mesh.bounds();
   analyse_mesh(mesh, &obstacle.rule);
   obstacle.mesh = mesh;
+  obstacle.cells = triangle_cells(mesh, obstacle.bounds);
   const TriangleMesh boundary = solid_boundary(mesh, obstacle.rule);
   auto bvh = std::make_shared<MeshBvh>();
   std::vector<fcl::Vector3d> vertices(boundary.vertices.begin(), boundary.vertices.end());
