@@ -8,22 +8,26 @@
 // so the sphere of radius r swept along that piece of the parabola lies inside the capsule of
 // the chord with radius r + e.
 //
+// Solids. A building is the solid its triangles allow, read by the rule the covers use
+// (SolidRule, world/solidity.h: winding number, parity, or under an open surface the volume
+// below its triangles down to its lowest point). Its boundary, solid_boundary(), is what FCL
+// sees (internal/obstacle_index.cpp).
+//
 // Verdict. Each step starts as one chord; its capsule (radius r + e) is tested with fcl::collide
-// against each building's triangles (one BVHModel<OBBRSS> per building; planner boxes as
+// against each building's solid boundary (one BVHModel<OBBRSS> per building; planner boxes as
 // fcl::Box, queried in the box's own frame) behind a DynamicAABBTree broadphase over the
 // buildings. A capsule that touches nothing proves its piece clear. A capsule that touches
 // something is halved until e <= eps/2; a leaf that still touches is a contact. Hence:
-//   - a real contact (the centre closer than r to a triangle at some instant) is never missed;
-//   - a contact is reported only if the centre comes within r + eps of a triangle (chord
-//     within r + eps/2, parabola within eps/2 of the chord): a false alarm needs a true
-//     clearance in [0, eps).
-// A piece whose capsule touches no triangle can still lie wholly inside a closed building, so
-// its start is tested for being inside every closed building whose bounds contain it (ray
-// parity along three fixed generic directions, majority vote; a mesh is closed when every edge
-// of it, vertices welded by position, is shared by exactly two triangles; boxes are closed).
-// Open meshes get no inside test.
+//   - a real contact (the centre closer than r to the solid at some instant) is never missed;
+//   - a contact is reported only if the centre comes within r + eps of the solid (chord within
+//     r + eps/2, parabola within eps/2 of the chord): a false alarm needs a true clearance in
+//     [0, eps).
+// A piece whose capsule touches no boundary can still lie wholly inside a building, so its
+// start is tested by the building's rule along the vertical ray (boxes: by their bounds).
 //
-// Time of first contact. Within the first leaf of a contact, bisection (to 1e-9 dt) on
+// Time of first contact. The first piece's start when it lies inside the solid (a touching piece
+// too: the walls between an open surface's prisms lie inside it); else, within the first leaf,
+// bisection (to 1e-9 dt) on
 // s -> "the capsule from p(tau0) to p(s), radius r + ||a|| (s - tau0)^2 / 8, touches the
 // building": never later than the true first contact, earlier at most by the time the vehicle
 // needs to close eps.
@@ -31,8 +35,9 @@
 // Contacts. Consecutive touching (or wholly inside) pieces with the same building form one
 // contact: step k, time t, building, witness point (the building's point nearest the centre at
 // t) and depth, r minus the least signed centre-to-surface distance (negative inside) found by a
-// golden-section search along the contact's span in each step: exact for convex buildings, an
-// underestimate possible for concave ones.
+// golden-section search along the contact's span in each step: exact for convex closed
+// buildings, an underestimate possible for concave ones and under open surfaces (the walls
+// between their prisms count as surface).
 //
 // Minimum clearance (when collision free; otherwise it is minus the largest depth). Best-first
 // branch and bound over pieces: a piece whose chord lies at distance d from the nearest
@@ -43,7 +48,9 @@
 // reported + eps, with (k, t, building, point) where the best upper bound was found. FCL's
 // distance uses its own GJK (GST_INDEP, tolerance 1e-10): libccd's GJK returned distances
 // 6e-3 m too large on random capsule-box cases and wrong ones for a bare segment square to a
-// face; GST_INDEP agreed with the closed form to 1e-7 m on 24,000 random cases.
+// face; GST_INDEP agreed with the closed form to 1e-7 m on 24,000 random cases. A leaf whose
+// capsule of radius r touches a surface after a clear verdict (a tangent flight) is measured
+// again with a capsule of kThinProbe eps; a clear report's clearance is at least 0.
 //
 // Not fcl::continuousCollide: against meshes its conservative advancement crashes or misses and
 // its naive solver misses corner clips (TOOLCHAIN.md); the capsule test is exact for a chord and
