@@ -4,18 +4,26 @@ uavrhc_add_library(world
     cover_bound.cpp
     cover_measure.cpp
     file_io.cpp
+    flight_limits.cpp
     footprint_cover.cpp
     free_points.cpp
+    internal/contained_boxes.cpp
+    internal/cover_columns.cpp
+    internal/cover_greedy.cpp
     internal/gltf_reader.cpp
     internal/helper_process.cpp
     internal/json_limits.cpp
     internal/mesh_wire.cpp
+    internal/obstacle_index.cpp
+    internal/solid_bounds.cpp
     kinematics.cpp
     mesh.cpp
     mesh_import.cpp
     obstacle_boxes.cpp
+    solidity.cpp
     terrain.cpp
     trajectory.cpp
+    vertex_weld.cpp
   HEADERS
     collision_check.h
     cover_bound.h
@@ -23,6 +31,7 @@ uavrhc_add_library(world
     enum_names.h
     error.h
     file_io.h
+    flight_limits.h
     footprint_cover.h
     free_points.h
     kinematics.h
@@ -31,10 +40,13 @@ uavrhc_add_library(world
     mission.h
     obstacle_boxes.h
     parabola.h
+    solidity.h
     terrain.h
     trajectory.h
     turned_box.h
+    vertex_weld.h
     world.h
+    xy_grid.h
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt fcl ccd)
 

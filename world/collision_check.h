@@ -6,8 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "world/flight_limits.h"
 #include "world/mesh.h"
 #include "world/obstacle_boxes.h"
+#include "world/solidity.h"
 #include "world/trajectory.h"
 #include "world/turned_box.h"
 
@@ -20,7 +22,10 @@ struct Contact {
   std::string obstacle;  ///< building name
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< a witness point on the building
   double depth = 0.0;   ///< penetration estimate, m (radius minus the centre's distance)
-  bool inside = false;  ///< the sphere's centre is inside a closed building
+  bool inside = false;  ///< the sphere's centre is inside the building's solid
+  /// How the building's solid is read (SolidRule, as the covers read it): under an open surface
+  /// the volume under its triangles is the building.
+  SolidRule rule = SolidRule::kWinding;
 };
 
 struct VerificationOptions {
@@ -29,17 +34,6 @@ struct VerificationOptions {
                             ///< clearance is below eps; the clearance is accurate to eps
   bool compute_clearance = true;
   int max_contacts = 100;  ///< stop listing contacts after this many (the verdict is exact)
-};
-
-/// What a flown trajectory must respect besides the buildings.
-struct FlightLimits {
-  /// The samples must lie in this box, and the parabola between them within it grown by
-  /// |a_j| dt^2 / 8 per axis (the planner's constraints hold at the samples).
-  Eigen::AlignedBox3d map;
-  /// |v| <= v_max (1 + 1e-6) at every sample (velocity is linear between samples), per axis or
-  /// in the 2-norm with `speed_norm_2`.
-  double v_max = 0.0;
-  bool speed_norm_2 = false;
 };
 
 /// The verdict on a trajectory. Its samples must lie within +-1e7 m, +-1e5 m/s, +-1e6 m/s^2
@@ -61,9 +55,24 @@ struct VerificationReport {
   std::string min_clearance_obstacle;
   Eigen::Vector3d min_clearance_point = Eigen::Vector3d::Zero();  ///< on the building
   int chords_checked = 0;  ///< capsule tests of the verdict (chords after subdivision)
+  /// The buildings checked against, by how their solid is read (analyse_mesh(), the rule of
+  /// the covers): closed and consistently wound (winding number), closed but wound
+  /// inconsistently (parity), open surfaces (the volume under their triangles down to their
+  /// lowest point is solid: a flight into a building through a missing wall or floor collides).
+  int solids_winding = 0;
+  int solids_parity = 0;
+  int solids_open = 0;
 };
 
-/// Checks the true continuous motion of a sphere against building triangles (FCL).
+/// One line on how the report's buildings were read, e.g. "solids as the covers read them: 159
+/// closed (winding number), 1 open surface (the volume under its triangles)"; empty when
+/// every solid is closed and consistently wound (or there are none).
+std::string solids_note(const VerificationReport& report);
+
+/// Checks the true continuous motion of a sphere against the buildings' solids, each read from
+/// its triangles by the rule the covers use (SolidRule): a building is its closed surface's
+/// inside (winding number, or parity), or for an open surface the volume under its triangles
+/// (FCL against solid_boundary()).
 /// Non-copyable (owns the BVHs), movable.
 ///
 /// @code
@@ -91,8 +100,8 @@ class CollisionChecker {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Sets `report->within_limits` and `limit_violation` (the first violation in step order):
-/// `verify` of the program reports such a trajectory, never as "collision free".
+/// Sets `report->within_limits` and `limit_violation` (first_limit_violation()): `verify` of the
+/// program reports such a trajectory, never as "collision free".
 void check_flight_limits(const Trajectory& trajectory, const FlightLimits& limits,
                          VerificationReport* report);
 

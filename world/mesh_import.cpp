@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <map>
 #include <numeric>
@@ -25,6 +24,7 @@
 #include "world/internal/helper_process.h"
 #include "world/internal/mesh_parts.h"
 #include "world/internal/mesh_wire.h"
+#include "world/vertex_weld.h"
 
 namespace uavrhc {
 namespace {
@@ -175,19 +175,26 @@ FileContent read_with_assimp(const std::filesystem::path& path) {
 // element's properties present (a list holds as many entries as its count says) and face
 // indices below the vertex count (assimp aborts in its Triangulate step on a face shorter than
 // its count).
-void check_ply(const std::filesystem::path& path, const std::string& header) {
+struct PlyElement {
+  std::string name;
+  long long count = 0;
+  std::vector<bool> is_list;  // per property
+};
+
+struct PlyHeader {
+  std::vector<PlyElement> elements;
+  bool ascii = false;
+};
+
+// The header by its grammar: ply, one format, then comments, elements and their properties.
+PlyHeader read_ply_header(const std::filesystem::path& path, const std::string& header) {
   static const std::set<std::string> kTypes = {
       "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
       "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
   std::istringstream h(header);
   std::string line;
-  struct Element {
-    std::string name;
-    long long count = 0;
-    std::vector<bool> is_list;
-  };
-  std::vector<Element> elements;
-  bool ascii = false, has_format = false;
+  PlyHeader out;
+  bool has_format = false;
   int number = 0;
   const auto bad = [&](const std::string& expected) {
     return Error(fmt::format("{}: PLY header line {} \"{}\": expected {}", path.string(), number,
@@ -211,23 +218,23 @@ void check_ply(const std::filesystem::path& path, const std::string& header) {
         throw bad("one \"format ascii|binary_little_endian|binary_big_endian 1.0\"");
       }
       has_format = true;
-      ascii = w[1] == "ascii";
+      out.ascii = w[1] == "ascii";
     } else if (w[0] == "element") {
-      Element e;
+      PlyElement e;
       char* end = nullptr;
       e.count = w.size() == 3 ? std::strtoll(w[2].c_str(), &end, 10) : -1;
       if (w.size() != 3 || *end != '\0' || e.count < 0 || e.count > (1LL << 32)) {
         throw bad("\"element NAME COUNT\" (a count up to 2^32)");
       }
       e.name = w[1];
-      elements.push_back(e);
+      out.elements.push_back(e);
     } else if (w[0] == "property") {
       const bool list =
           w.size() == 5 && w[1] == "list" && kTypes.count(w[2]) > 0 && kTypes.count(w[3]) > 0;
-      if (elements.empty() || !(list || (w.size() == 3 && kTypes.count(w[1]) > 0))) {
+      if (out.elements.empty() || !(list || (w.size() == 3 && kTypes.count(w[1]) > 0))) {
         throw bad("\"property TYPE NAME\" or \"property list TYPE TYPE NAME\" after an element");
       }
-      elements.back().is_list.push_back(list);
+      out.elements.back().is_list.push_back(list);
     } else {
       throw bad("ply, format, comment, obj_info, element or property");
     }
@@ -236,11 +243,36 @@ void check_ply(const std::filesystem::path& path, const std::string& header) {
     throw Error(fmt::format("{}: PLY header has no format line: expected \"format ascii 1.0\"",
                             path.string()));
   }
-  if (!ascii) return;
+  return out;
+}
+
+// One list property of element e's item i in an ASCII body: its count, then its entries (a
+// face's below the vertex count).
+void check_ply_list(const std::filesystem::path& path, const PlyElement& e, long long i, double n,
+                    long long vertices, std::istream* body) {
+  if (!(n >= 0 && n <= 1e6 && std::floor(n) == n)) {
+    throw Error(fmt::format("{}: PLY element '{}' {}: list count {} is not a count", path.string(),
+                            e.name, i, n));
+  }
+  for (long long k = 0; k < static_cast<long long>(n); ++k) {
+    double index = 0;
+    if (!(*body >> index)) {
+      throw Error(fmt::format("{}: PLY element '{}' {}: its list of {} ends early", path.string(),
+                              e.name, i, n));
+    }
+    if (e.name == "face" && !(index >= 0 && index < static_cast<double>(vertices))) {
+      throw Error(fmt::format("{}: PLY face {}: index {} is not below the {} vertices",
+                              path.string(), i, index, vertices));
+    }
+  }
+}
+
+// An ASCII body against its header: every element's items and lists where the header says.
+void check_ply_body(const std::filesystem::path& path, const PlyHeader& header) {
   const std::string text = read_binary(path);
   std::istringstream body(text.substr(std::min(text.size(), text.find("end_header") + 10)));
   long long vertices = 0;
-  for (const Element& e : elements) {
+  for (const PlyElement& e : header.elements) {
     if (e.name == "vertex") vertices = e.count;
     // An element without properties has no bytes in the body: not walked (a count up to 2^32
     // of nothing would be billions of empty turns).
@@ -252,25 +284,15 @@ void check_ply(const std::filesystem::path& path, const std::string& header) {
           throw Error(fmt::format("{}: PLY body ends inside element '{}' {} of {}", path.string(),
                                   e.name, i, e.count));
         }
-        if (!list) continue;
-        if (!(n >= 0 && n <= 1e6 && std::floor(n) == n)) {
-          throw Error(fmt::format("{}: PLY element '{}' {}: list count {} is not a count",
-                                  path.string(), e.name, i, n));
-        }
-        for (long long k = 0; k < static_cast<long long>(n); ++k) {
-          double index = 0;
-          if (!(body >> index)) {
-            throw Error(fmt::format("{}: PLY element '{}' {}: its list of {} ends early",
-                                    path.string(), e.name, i, n));
-          }
-          if (e.name == "face" && !(index >= 0 && index < static_cast<double>(vertices))) {
-            throw Error(fmt::format("{}: PLY face {}: index {} is not below the {} vertices",
-                                    path.string(), i, index, vertices));
-          }
-        }
+        if (list) check_ply_list(path, e, i, n, vertices, &body);
       }
     }
   }
+}
+
+void check_ply(const std::filesystem::path& path, const std::string& header) {
+  const PlyHeader h = read_ply_header(path, header);
+  if (h.ascii) check_ply_body(path, h);
 }
 
 // Whether a tag's attribute text has ` count = "N"` (whitespace, then count, = and a quoted
@@ -366,22 +388,6 @@ constexpr double kMaxCoordinate = 1e7;
 // ---------------------------------------------------------------------------------------------
 // Format-independent part: filters, transform, welding, splitting, grouping, names.
 
-struct PositionHash {
-  std::size_t operator()(const Eigen::Vector3d& p) const {
-    std::size_t h = 1469598103934665603ull;
-    for (int i = 0; i < 3; ++i) {
-      std::uint64_t bits = 0;
-      const double v = p[i] == 0.0 ? 0.0 : p[i];  // -0 == +0
-      std::memcpy(&bits, &v, 8);
-      h = (h ^ bits) * 1099511628211ull;
-    }
-    return h;
-  }
-};
-struct PositionEqual {
-  bool operator()(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const { return a == b; }
-};
-
 // One mesh instance in world coordinates, welded by position.
 struct Instance {
   int node = 0;
@@ -420,6 +426,9 @@ int find_root(std::vector<int>* parent, int i) {
   return i;
 }
 
+// One mesh per connected component of triangles (shared vertices), in order of each
+// component's first triangle. Linear in the mesh: one remap table for all components (a vertex
+// belongs to exactly one), where one per component made 10,000 disjoint triangles take 1.2 GB.
 std::vector<TriangleMesh> connected_components(const TriangleMesh& mesh) {
   std::vector<int> parent(mesh.vertices.size());
   std::iota(parent.begin(), parent.end(), 0);
@@ -430,21 +439,17 @@ std::vector<TriangleMesh> connected_components(const TriangleMesh& mesh) {
       if (a != b) parent[b] = a;
     }
   }
-  std::map<int, int> component_of_root;  // ordered by first triangle: deterministic
+  std::unordered_map<int, int> component_of_root;  // numbered by first triangle: deterministic
   std::vector<TriangleMesh> out;
-  std::vector<std::vector<int>> remap;
+  std::vector<int> slot_of(mesh.vertices.size(), -1);  // a vertex's index in its component
   for (const auto& t : mesh.triangles) {
     const int root = find_root(&parent, t[0]);
     auto [it, inserted] = component_of_root.emplace(root, static_cast<int>(out.size()));
-    if (inserted) {
-      out.emplace_back();
-      remap.emplace_back(mesh.vertices.size(), -1);
-    }
+    if (inserted) out.emplace_back();
     TriangleMesh& c = out[static_cast<std::size_t>(it->second)];
-    std::vector<int>& r = remap[static_cast<std::size_t>(it->second)];
     std::array<int, 3> tri{};
     for (int k = 0; k < 3; ++k) {
-      int& slot = r[static_cast<std::size_t>(t[k])];
+      int& slot = slot_of[static_cast<std::size_t>(t[k])];
       if (slot < 0) {
         slot = static_cast<int>(c.vertices.size());
         c.vertices.push_back(mesh.vertices[static_cast<std::size_t>(t[k])]);
@@ -484,6 +489,14 @@ struct Filters {
 };
 
 void check_mesh_path(const std::filesystem::path& path) {
+  // A JSON string may hold "\u0000"; the OS would read the path only up to it (another file).
+  const std::string& text = path.native();
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
+    throw Error(fmt::format(
+        "the mesh path has a NUL character at byte {} (\"{}\" would be read): expected a path "
+        "without NUL characters",
+        nul, text.substr(0, nul)));
+  }
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
     throw Error(fmt::format("mesh file not found: {}{}", path.string(), file_unit_hint(path)));
@@ -569,12 +582,10 @@ bool part_kept(const Part& part, const MeshSource& source, const Filters& filter
   return keep;
 }
 
-using Weld = std::unordered_map<Eigen::Vector3d, int, PositionHash, PositionEqual>;
-
-// The part's vertices, checked and transformed, welded into its instance; its triangles
-// without the degenerate ones.
+// The part's vertices, checked and transformed, welded into its instance (exactly: kExactWeld,
+// so that no coordinate moves); its triangles without the degenerate ones.
 void add_part(const std::filesystem::path& path, const Part& part, const SceneTransform& transform,
-              Instance* inst, Weld* weld, ImportStats* st) {
+              Instance* inst, VertexWeld* weld, ImportStats* st) {
   const Eigen::Matrix3d a = transform.linear * part.world.topLeftCorner<3, 3>();
   const Eigen::Vector3d b = transform.linear * part.world.topRightCorner<3, 1>() + transform.offset;
   std::vector<int> index_of(part.positions.size());
@@ -595,9 +606,9 @@ void add_part(const std::filesystem::path& path, const Part& part, const SceneTr
                       path.string(), base_name(part), v, p.x(), p.y(), p.z(), transform.unit_factor,
                       kMaxCoordinate));
     }
-    auto [w, fresh] = weld->emplace(p, static_cast<int>(inst->mesh.vertices.size()));
+    bool fresh = false;
+    index_of[v] = weld->add(p, &fresh);
     if (fresh) inst->mesh.vertices.push_back(p);
-    index_of[v] = w->second;
   }
   for (std::size_t f = 0; f < part.triangles.size(); ++f) {
     const auto& t = part.triangles[f];
@@ -632,7 +643,7 @@ std::vector<Instance> collect_instances(const MeshSource& source, const FileCont
                                         ImportStats* st) {
   std::vector<Instance> instances;
   std::map<std::pair<int, int>, std::size_t> instance_of;
-  std::vector<Weld> welds;
+  std::vector<VertexWeld> welds;
   for (const Part& part : content.parts) {
     ++st->meshes_read;
     st->point_primitives += part.points;
@@ -647,7 +658,7 @@ std::vector<Instance> collect_instances(const MeshSource& source, const FileCont
         instance_of.emplace(std::make_pair(part.node, part.mesh_id), instances.size());
     if (inserted) {
       instances.push_back({part.node, part.node_name, part.mesh_name, {}});
-      welds.emplace_back();
+      welds.emplace_back(kExactWeld);
     }
     add_part(source.path, part, transform, &instances[it->second], &welds[it->second], st);
   }
