@@ -20,7 +20,11 @@ uavrhc_add_library(planner
     internal/cbc_worker_solver.h
     internal/cost_to_go.cpp
     internal/defaults.cpp
+    internal/avoidance_boxes.cpp
     internal/horizon_problem.cpp
+    internal/horizon_readback.cpp
+    internal/reachable_sets.cpp
+    internal/terminal_tie.cpp
     internal/limit_polytope.cpp
     internal/milp_wire.h
     internal/receding_horizon.cpp

@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "planner/internal/avoidance_boxes.h"
+#include "planner/internal/reachable_sets.h"
 #include "planner/milp_model.h"
 #include "planner/planner_types.h"
 #include "planner/scene.h"
@@ -46,20 +48,6 @@ struct TerminalTarget {
 
 /// Whether plans must end at rest: planner.terminal_rest, for a goal at rest.
 bool terminal_rest(const Scene& scene);
-
-/// Per-axis box of positions reachable exactly `i` steps after `current` (i = 0..horizon),
-/// under |v_j| <= v_max and |a_j| <= a_max per axis, intersected with the map. A superset of
-/// the true reachable set for both limit norms (`poly` is inside the per-axis box).
-std::vector<Eigen::AlignedBox3d> reachable_boxes(const State& current, int horizon,
-                                                 const Vehicle& vehicle, double dt,
-                                                 const Eigen::AlignedBox3d& map);
-
-/// The boxes P(k, N) avoids: the inflated obstacle boxes, in order. In the optimised
-/// formulation with `levers.merge_boxes`, two boxes whose union is a box (one contains the
-/// other, or they agree on two axes and meet on the third, like the halves of a wall) are
-/// replaced by that union until no such pair is left; the free space is unchanged.
-std::vector<TurnedBox> avoidance_boxes(const Scene& scene, const ObstacleSet& obstacles,
-                                       const PlannerLevers& levers);
 
 /// A set of (box, step) pairs of a horizon problem: box o at step i (1..N).
 class PairSet {
@@ -179,8 +167,6 @@ class HorizonProblem {
     double floor_z = 0.0;
     std::vector<Eigen::AlignedBox3d> reach;  // steps 0..N
   };
-  static std::vector<Eigen::AlignedBox3d> floored_reach(const Scene& scene, const State& current,
-                                                        int n, double floor_z);
   int add_quantity(const std::string& name, double lo, double hi, double target, double weight);
   void add_quantities(const Scene& scene, const Shape& shape);
   void add_dynamics(double dt);
