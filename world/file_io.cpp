@@ -47,9 +47,14 @@ FolderLock::FolderLock(const std::filesystem::path& folder) {
         fmt::format("{}: cannot create the output folder: {}", folder.string(), ec.message()));
   }
   const std::string lock = (folder / ".uavrhc.lock").string();
-  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  // O_NOFOLLOW: a symbolic link at the lock's name (dangling or not) is refused, not followed,
+  // so the lock never creates or takes a file elsewhere.
+  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd_ < 0) {
-    throw Error(fmt::format("{}: cannot create the lock file: {}", lock, std::strerror(errno)));
+    const int err = errno;
+    throw Error(fmt::format("{}: cannot create the lock file: {}", lock,
+                            err == ELOOP ? std::string("it is a symbolic link (remove it)")
+                                         : std::string(std::strerror(err))));
   }
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd_);
