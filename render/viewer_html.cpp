@@ -132,6 +132,18 @@ std::vector<std::uint32_t> feature_edges(const std::vector<QuantKey>& vertices,
 // triangles that collapse on the grid dropped.
 Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
                 const std::string& what, bool with_edges) {
+  // The grid: `quantum`, doubled until the layer's span fits int32 offsets (a stray vertex far
+  // from the map coarsens this layer instead of stopping the page).
+  Eigen::AlignedBox3d extent;
+  for (const TriangleMesh* mesh : meshes) {
+    for (const auto& tri : mesh->triangles) {
+      for (int c = 0; c < 3; ++c) extent.extend(mesh->vertices[tri[c]]);
+    }
+  }
+  const double kMaxOffset = 0.5 * static_cast<double>(std::numeric_limits<std::int32_t>::max());
+  if (!extent.isEmpty() && std::isfinite(extent.sizes().maxCoeff())) {
+    while (extent.sizes().maxCoeff() / quantum > kMaxOffset) quantum *= 2.0;
+  }
   std::vector<QuantKey> vertices;
   std::vector<std::uint32_t> indices;
   std::unordered_map<QuantKey, std::uint32_t, QuantKeyHash> index_of;
@@ -194,6 +206,7 @@ Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
   edge_bytes.reserve(edges.size() * 4);
   for (std::uint32_t i : edges) put_u32(&edge_bytes, i);
   Json j;
+  j["quantum"] = quantum;
   j["origin"] = Json::array({lo.x, lo.y, lo.z});
   j["vertices"] = vertices.size();
   j["triangles"] = indices.size() / 3;
@@ -203,10 +216,68 @@ Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
   return j;
 }
 
-void check_request(const ViewerRequest& request) {
+// Every '<', '>' and '&' of a JSON text as a \u escape, and U+2028 / U+2029 too (line ends to
+// older JavaScript): they occur only inside strings, where the escape means the same. Without
+// them a string could open "<!--", after which the HTML parser pairs a later "<script" with the
+// element's "</script>" and the page's own script never starts, or close the element itself.
+std::string script_safe(const std::string& json) {
+  std::string out;
+  out.reserve(json.size());
+  for (std::size_t i = 0; i < json.size(); ++i) {
+    const char c = json[i];
+    if (c == '<') {
+      out += "\\u003c";
+    } else if (c == '>') {
+      out += "\\u003e";
+    } else if (c == '&') {
+      out += "\\u0026";
+    } else if (c == '\xe2' && i + 2 < json.size() && json[i + 1] == '\x80' &&
+               (json[i + 2] == '\xa8' || json[i + 2] == '\xa9')) {
+      out += json[i + 2] == '\xa8' ? "\\u2028" : "\\u2029";
+      i += 2;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::size_t triangle_count(const ViewerRequest& request) {
+  std::size_t n = 0;
+  for (const Building& b : request.world->buildings) {
+    if (!b.terrain) n += b.mesh.triangles.size();
+  }
+  for (const TriangleMesh& m : request.terrain) n += m.triangles.size();
+  return n;
+}
+
+}  // namespace
+
+void check_viewer_request(const ViewerRequest& request) {
   if (request.world == nullptr || request.mission == nullptr) {
     throw Error("viewer request: world or mission is null: expected both");
   };
+  const std::size_t triangles = triangle_count(request);
+  if (triangles > kViewerMaxTriangles) {
+    throw Error(fmt::format(
+        "viewer: scene \"{}\" has {} triangles (buildings and terrain): more than the viewer's "
+        "{} (the file would be about {} MB); write the outputs without the viewer "
+        "(--no-viewer), or view a part of the map",
+        request.world->name, triangles, kViewerMaxTriangles, triangles / 10000));
+  }
+  if (request.paths.size() > kViewerMaxPaths) {
+    throw Error(fmt::format("viewer: {} paths: more than the viewer's {}", request.paths.size(),
+                            kViewerMaxPaths));
+  }
+  std::size_t samples = 0;
+  for (const PathInput& p : request.paths) samples += p.trajectory.samples.size();
+  if (samples > kViewerMaxPathSamples) {
+    throw Error(fmt::format(
+        "viewer: {} path samples in all: more than the viewer's {} (the file would be about {} "
+        "MB); view fewer or shorter trajectories",
+        samples, kViewerMaxPathSamples, samples / 8000));
+  }
+
   if (!(request.quantum_m > 0.0) || !std::isfinite(request.quantum_m)) {
     throw Error(fmt::format("viewer request: quantum_m {}: expected a positive number of metres",
                             request.quantum_m));
@@ -228,6 +299,8 @@ void check_request(const ViewerRequest& request) {
     }
   }
 }
+
+namespace {
 
 // Fills the template's markers in one pass over the template (a value is never searched for
 // markers); each marker must occur exactly once (a template defect otherwise).
@@ -284,7 +357,7 @@ std::string html_escape(const std::string& s) {
 }  // namespace
 
 std::string viewer_html(const ViewerRequest& request) {
-  check_request(request);
+  check_viewer_request(request);
   const World& world = *request.world;
   const Mission& mission = *request.mission;
   const double q = request.quantum_m;
@@ -368,12 +441,7 @@ std::string viewer_html(const ViewerRequest& request) {
   }
   data["paths"] = paths;
 
-  // "</" only occurs inside JSON strings, where "<\/" means the same: the script element
-  // cannot be closed by a label.
-  std::string json = data.dump();
-  for (std::size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 3)) {
-    json.replace(at, 2, "<\\/");
-  }
+  const std::string json = script_safe(data.dump());
 
   std::string three;
   three.reserve(render_detail::three_min_js().size() + render_detail::orbit_controls_js().size() +

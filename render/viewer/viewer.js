@@ -143,7 +143,7 @@
 
   // ---- Geometry layers ----------------------------------------------------------------
   function meshGeometry(layer) {
-    const q = D.quantum, o = layer.origin;
+    const q = layer.quantum, o = layer.origin;  // per layer: a wide one has a coarser grid
     const ints = new Int32Array(bytes(layer.positions));
     const pos = new Float32Array(ints.length);
     for (let i = 0; i < ints.length; i += 3) {
