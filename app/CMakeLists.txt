@@ -1,6 +1,7 @@
 find_package(SQLite3 REQUIRED)
-add_executable(uavrhc main.cpp report.cpp figures.cpp viewer_output.cpp sweep_plan.cpp
-                      sweep_collect.cpp sweep_run.cpp internal/sqlite_db.cpp
+add_executable(uavrhc main.cpp report.cpp figures.cpp viewer_output.cpp names.cpp preflight.cpp
+                      output_stage.cpp sweep_plan.cpp sweep_collect.cpp sweep_run.cpp
+                      internal/sqlite_db.cpp internal/sweep_files.cpp
                       internal/verification_json.cpp)
 target_link_libraries(uavrhc PRIVATE uavrhc::planner uavrhc::render uavrhc::world CLI11::CLI11
                                      fmt::fmt nlohmann_json::nlohmann_json
@@ -18,7 +19,8 @@ install(TARGETS uavrhc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 find_package(ompl QUIET)
 if(OMPL_FOUND)
   list(GET OMPL_LIBRARIES 0 _ompl_library)
-  add_executable(uavrhc_ompl ompl_peer.cpp internal/verification_json.cpp)
+  add_executable(uavrhc_ompl ompl_peer.cpp ompl_args.cpp names.cpp output_stage.cpp
+                             internal/verification_json.cpp)
   set_target_properties(uavrhc_ompl PROPERTIES OUTPUT_NAME uavrhc-ompl)
   target_include_directories(uavrhc_ompl PRIVATE ${PROJECT_SOURCE_DIR})
   target_include_directories(uavrhc_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

@@ -13,6 +13,14 @@ namespace {
 constexpr int kWidth = 1600;
 constexpr int kHeight = 1200;
 
+constexpr View kRunViews[] = {View::kIso, View::kTop, View::kFront};
+constexpr View kCompareViews[] = {View::kIso, View::kTop};
+
+std::string run_figure(View view) { return to_string(view) + ".png"; }
+std::string compare_figure(View view) { return fmt::format("paths_{}.png", to_string(view)); }
+std::string adaptive_figure(int n) { return fmt::format("adaptive_vs_N{}.png", n); }
+constexpr const char* kChartFile = "chart.png";
+
 PathInput path_of(const StrategyOutcome& o) {
   return PathInput{o.result.trajectory, strategy_label(o.result), std::nullopt};
 }
@@ -22,6 +30,20 @@ void render_to(const RenderRequest& request, const std::filesystem::path& file) 
 }
 
 }  // namespace
+
+std::vector<std::string> run_figure_files() {
+  std::vector<std::string> files;
+  for (View view : kRunViews) files.push_back(run_figure(view));
+  return files;
+}
+
+std::vector<std::string> compare_figure_files(const std::vector<int>& horizons) {
+  std::vector<std::string> files;
+  for (View view : kCompareViews) files.push_back(compare_figure(view));
+  for (int n : horizons) files.push_back(adaptive_figure(n));
+  files.push_back(kChartFile);
+  return files;
+}
 
 void write_run_figures(const Scene& scene, const ObstacleSet& obstacles,
                        const StrategyOutcome& outcome, const std::filesystem::path& dir) {
@@ -33,11 +55,11 @@ void write_run_figures(const Scene& scene, const ObstacleSet& obstacles,
   request.width = kWidth;
   request.height = kHeight;
   request.translucent_buildings = true;
-  for (View view : {View::kIso, View::kTop, View::kFront}) {
+  for (View view : kRunViews) {
     request.view = view;
     request.title = fmt::format("{}: {} ({} view)", scene.world.name,
                                 strategy_label(outcome.result), to_string(view));
-    render_to(request, dir / (to_string(view) + ".png"));
+    render_to(request, dir / run_figure(view));
   }
 }
 
@@ -54,10 +76,10 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
 
   // Figure 1: every strategy, iso and top.
   for (const StrategyOutcome& o : outcomes) request.paths.push_back(path_of(o));
-  for (View view : {View::kIso, View::kTop}) {
+  for (View view : kCompareViews) {
     request.view = view;
     request.title = fmt::format("{}: all strategies ({} view)", scene.world.name, to_string(view));
-    render_to(request, dir / fmt::format("paths_{}.png", to_string(view)));
+    render_to(request, dir / compare_figure(view));
   }
 
   // Figure 2: the adaptive path against each fixed N, same colours as Figure 1.
@@ -79,7 +101,7 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
       request.view = View::kIso;
       request.title =
           fmt::format("{}: adaptive against N = {}", scene.world.name, r.horizon.value_or(0));
-      render_to(request, dir / fmt::format("adaptive_vs_N{}.png", r.horizon.value_or(0)));
+      render_to(request, dir / adaptive_figure(r.horizon.value_or(0)));
     }
   }
 
@@ -103,7 +125,7 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
   }
   chart.title = fmt::format("{}: cost and mean in-flight solve time per strategy{}",
                             scene.world.name, any_not_reached ? " (* goal not reached)" : "");
-  write_png(dir / "chart.png", render_bar_line_chart(chart, kWidth, 1000));
+  write_png(dir / kChartFile, render_bar_line_chart(chart, kWidth, 1000));
 }
 
 void write_render(const Scene& scene, const std::optional<ObstacleSet>& boxes,

@@ -13,6 +13,12 @@
 
 namespace uavrhc::app {
 
+/// The files write_run_figures() writes into its folder.
+std::vector<std::string> run_figure_files();
+
+/// The files write_compare_figures() writes, with these fixed horizons and an adaptive run.
+std::vector<std::string> compare_figure_files(const std::vector<int>& horizons);
+
 /// `run`: iso.png, top.png and front.png of the executed path.
 void write_run_figures(const Scene& scene, const ObstacleSet& obstacles,
                        const StrategyOutcome& outcome, const std::filesystem::path& dir);

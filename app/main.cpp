@@ -15,7 +15,10 @@
 #include <string>
 #include <vector>
 
+#include "app/cli_checks.h"
 #include "app/figures.h"
+#include "app/names.h"
+#include "app/preflight.h"
 #include "app/report.h"
 #include "app/sweep.h"
 #include "app/viewer_output.h"
@@ -69,23 +72,7 @@ struct Overrides {
 
   void add_to(CLI::App* cmd) {
     // The scene table's ranges (CLI::Range and NonNegativeNumber let NaN through).
-    const auto range = [](double lo, double hi) {
-      return CLI::Validator(
-          [lo, hi](std::string& text) -> std::string {
-            std::size_t used = 0;
-            double x = 0;
-            try {
-              x = std::stod(text, &used);
-            } catch (const std::exception&) {
-              used = 0;
-            }
-            if (used == 0 || used != text.size() || !(x >= lo && x <= hi)) {
-              return fmt::format("expected a number in [{:g}, {:g}], got '{}'", lo, hi, text);
-            }
-            return {};
-          },
-          fmt::format("in [{:g}, {:g}]", lo, hi));
-    };
+    const auto range = [](double lo, double hi) { return app::number_in(lo, hi); };
     add_enum_option(cmd, "--terminal-cost", terminal_cost, kTerminalCostNames);
     cmd->add_option("--time-limit", time_limit_s, "CBC time limit per solve, s (0: no search)")
         ->check(range(0, 86400));
@@ -148,9 +135,13 @@ app::StrategyOutcome plan_and_verify(const Scene& scene, const ObstacleSet& obst
 }
 
 void write_outcome(const Scene& scene, const app::StrategyOutcome& o, const fs::path& dir) {
-  write_trajectory_csv(dir / "trajectory.csv", o.result.trajectory);
-  write_file_atomically(dir / "steps.csv", app::steps_csv(o.result));
-  write_file_atomically(dir / "summary.json", app::summary_json(scene, o));
+  // Formatted before the first file is written: a run's files appear together or not at all.
+  const std::string steps = app::steps_csv(o.result), summary = app::summary_json(scene, o);
+  app::output_stage("writing the outcome into " + dir.string(), [&] {
+    write_trajectory_csv(dir / "trajectory.csv", o.result.trajectory);
+    write_file_atomically(dir / "steps.csv", steps);
+    write_file_atomically(dir / "summary.json", summary);
+  });
 }
 
 // A solve that ended with the solver's error status (a crashed or failed solver): the run
@@ -177,8 +168,10 @@ int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::s
             std::optional<fs::path> export_dir, bool no_viewer,
             const std::optional<fs::path>& patch_file) {
   const std::unique_ptr<Strategy> planner = make_strategy({strategy, horizon});
-  Scene scene = patch_file ? load_scene(scene_file, *patch_file) : load_scene(scene_file);
+  Scene scene = patch_file ? app::load_named_scene(scene_file, *patch_file)
+                           : app::load_named_scene(scene_file);
   overrides.apply(&scene);
+  if (horizon != 0) app::require_horizon("--horizon", horizon, scene);
   const ObstacleSet obstacles = extract_obstacles(scene);
   validate_query(scene, obstacles);
   RunOptions options;
@@ -187,12 +180,17 @@ int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::s
   const CollisionChecker checker(scene.world.buildings);
   const fs::path dir = out.value_or(default_out(scene_file, "_" + strategy));
   const FolderLock lock(dir);  // one run owns the folder
+  app::require_run_outputs(scene, obstacles, dir, no_render, no_viewer);
   const app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, *planner, options, "");
   write_outcome(scene, o, dir);
   if (!no_render) {
-    app::write_run_figures(scene, obstacles, o, dir);
+    app::output_stage("writing the figures into " + dir.string(),
+                      [&] { app::write_run_figures(scene, obstacles, o, dir); });
   }
-  if (!no_viewer) app::write_run_viewer(scene, obstacles, o, dir);
+  if (!no_viewer) {
+    app::output_stage("writing " + (dir / "viewer.html").string(),
+                      [&] { app::write_run_viewer(scene, obstacles, o, dir); });
+  }
   if (!quiet) {
     std::cout << app::human_summary(scene, o) << "  outputs in " << dir.string() << "\n";
   }
@@ -224,8 +222,9 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
                 const std::string& horizons_text, std::optional<fs::path> out, bool no_render,
                 bool quiet, bool verbose, bool no_viewer) {
   const std::vector<int> horizons = parse_horizons(horizons_text);
-  Scene scene = load_scene(scene_file);
+  Scene scene = app::load_named_scene(scene_file);
   overrides.apply(&scene);
+  app::require_horizons("--horizons", horizons, scene);
   const ObstacleSet obstacles = extract_obstacles(scene);
   validate_query(scene, obstacles);
   const CollisionChecker checker(scene.world.buildings);
@@ -239,12 +238,16 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
   for (const char* name : {"fuel", "realtime", "adaptive", "full"}) {
     jobs.emplace_back(make_strategy({name}), name);
   }
+  std::vector<std::string> folders;
+  for (const auto& job : jobs) folders.push_back(job.second);
+  app::require_compare_outputs(scene, obstacles, dir, folders, horizons, no_render, no_viewer);
   RunOptions options;
   options.verbose = verbose;
   std::vector<app::StrategyOutcome> outcomes;
+  // Every strategy is planned before the first file is written (an error while planning one
+  // is then bad input with nothing written).
   for (const auto& [strategy, folder] : jobs) {
     app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, *strategy, options, folder);
-    write_outcome(scene, o, dir / folder);
     if (!quiet) {
       std::cerr << fmt::format("  {:<18} {}\n", app::strategy_label(o.result),
                                o.result.reached ? fmt::format("M = {}, cost {:.2f}",
@@ -253,11 +256,20 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
     }
     outcomes.push_back(std::move(o));
   }
-  write_file_atomically(dir / "table.csv", app::table_csv(outcomes));
+  for (const app::StrategyOutcome& o : outcomes) write_outcome(scene, o, dir / o.folder);
   const std::string table = app::table_markdown(scene, outcomes);
-  write_file_atomically(dir / "table.md", table);
-  if (!no_render) app::write_compare_figures(scene, obstacles, outcomes, dir);
-  if (!no_viewer) app::write_compare_viewer(scene, obstacles, outcomes, dir);
+  app::output_stage("writing the tables into " + dir.string(), [&] {
+    write_file_atomically(dir / "table.csv", app::table_csv(outcomes));
+    write_file_atomically(dir / "table.md", table);
+  });
+  if (!no_render) {
+    app::output_stage("writing the figures into " + dir.string(),
+                      [&] { app::write_compare_figures(scene, obstacles, outcomes, dir); });
+  }
+  if (!no_viewer) {
+    app::output_stage("writing " + (dir / "viewer.html").string(),
+                      [&] { app::write_compare_viewer(scene, obstacles, outcomes, dir); });
+  }
   if (!quiet) std::cout << table << "\noutputs in " << dir.string() << "\n";
   // compare succeeds when every planned trajectory is collision free; strategies that do not
   // reach the goal (small N) are a finding of the comparison, not a failure.
@@ -269,7 +281,7 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
 
 int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool boxes_too,
                bool quiet) {
-  const Scene scene = load_scene(scene_file);
+  const Scene scene = app::load_named_scene(scene_file);
   const Trajectory trajectory = read_trajectory_csv(trajectory_file);
   const CollisionChecker checker(scene.world.buildings);
   const VerificationReport report = verify_flight(checker, scene, trajectory);
@@ -320,7 +332,7 @@ std::string bounds_text(const Eigen::AlignedBox3d& b) {
 constexpr double kAtZCell = 0.1;
 
 int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at_z) {
-  const Scene scene = load_scene(scene_file);
+  const Scene scene = app::load_named_scene(scene_file);
   const ObstacleSet set = extract_obstacles(scene);
   std::optional<AltitudeCoverage> at;
   if (at_z) {
@@ -468,7 +480,7 @@ bool parse_size(const std::string& text, int* width, int* height) {
 int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajectories,
                const std::string& view, const std::string& size, std::optional<fs::path> out,
                bool show_boxes, bool opaque, std::optional<std::string> title) {
-  const Scene scene = load_scene(scene_file);
+  const Scene scene = app::load_named_scene(scene_file);
   int width = 0, height = 0;
   if (!parse_size(size, &width, &height)) {
     throw Error(
@@ -492,7 +504,7 @@ int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajecto
 
 int cmd_view(const fs::path& scene_file, const std::vector<fs::path>& trajectories,
              std::optional<fs::path> out, bool opaque, std::optional<std::string> title) {
-  const Scene scene = load_scene(scene_file);
+  const Scene scene = app::load_named_scene(scene_file);
   std::vector<std::pair<Trajectory, std::string>> paths;
   for (const fs::path& t : trajectories) {
     std::string label = t.parent_path().filename().string();
@@ -500,6 +512,7 @@ int cmd_view(const fs::path& scene_file, const std::vector<fs::path>& trajectori
     paths.emplace_back(read_trajectory_csv(t), label);
   }
   const fs::path file = out.value_or(default_out(scene_file, "") / "viewer.html");
+  app::require_file_target(file, "the viewer (--out)");
   app::write_view(scene, extract_obstacles(scene), paths, !opaque, title.value_or(scene.world.name),
                   file);
   std::cout << file.string() << "\n";
@@ -623,6 +636,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    app::require_utf8_arguments(argc, argv);  // names are UTF-8 (app/names.h)
     auto opt_path = [](const std::optional<std::string>& s) {
       return s ? std::optional<fs::path>(*s) : std::nullopt;
     };
@@ -655,6 +669,10 @@ int main(int argc, char** argv) {
     }
   } catch (const SolverFailure& e) {
     std::cerr << "uavrhc: solver failure: " << e.what() << "\n";
+    return kExitFailed;
+  } catch (const app::OutputFailure& e) {
+    // After planning: the results exist, a file of them could not be written.
+    std::cerr << "uavrhc: output failed: " << e.what() << "\n";
     return kExitFailed;
   } catch (const Error& e) {
     std::cerr << "uavrhc: error: " << e.what() << "\n";

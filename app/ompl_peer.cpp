@@ -44,6 +44,9 @@
 #include <vector>
 
 #include "app/internal/verification_json.h"
+#include "app/names.h"
+#include "app/ompl_args.h"
+#include "app/output_stage.h"
 #include "app/sweep.h"
 #include "planner/cost.h"
 #include "planner/scene.h"
@@ -212,7 +215,8 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
   // Before any OMPL object exists: every sampler derives its seed from this one.
   ompl::RNG::setSeed(seed);
   ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_ERROR);
-  Scene scene = patch ? load_scene(scene_file, *patch) : load_scene(scene_file);
+  Scene scene =
+      patch ? app::load_named_scene(scene_file, *patch) : app::load_named_scene(scene_file);
   if (scene.mission.vehicle.limit_norm != LimitNorm::kInf) {
     throw Error(
         fmt::format("{}: /vehicle/limit_norm: uavrhc-ompl times paths under per-axis "
@@ -229,6 +233,9 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
   validate_query(scene, obstacles);
   std::vector<Box> boxes;
   for (const ObstacleBox& b : obstacles.boxes) boxes.push_back(b.inflated);
+  // The folder is this run's, and every output name free, before planning (as `uavrhc run`).
+  const FolderLock lock(out);
+  app::require_outcome_targets(out);
 
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
@@ -295,18 +302,15 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
   VerificationReport v = checker.verify(trajectory, vo);
   check_flight_limits(trajectory, {scene.world.map, scene.mission.vehicle.v_max, false}, &v);
 
-  const FolderLock lock(out);
-  write_trajectory_csv(out / "trajectory.csv", trajectory);
   const std::string status_text = exact ? "exact_solution"
                                   : status == ob::PlannerStatus::APPROXIMATE_SOLUTION
                                       ? "approximate_solution"
                                       : std::string(status.asString());
-  write_file_atomically(
-      out / "steps.csv",
+  const std::string steps =
       "k,horizon,obstacles,binaries,constraints,status,objective,solve_s,nodes,preflight,"
       "fallback,rounds,cpu_s\n" +
-          fmt::format("0,0,{},0,0,{},{:.10g},{:.6f},{},0,0,0,{:.6f}\n", boxes.size(), status_text,
-                      geometric_length, plan_s, data.numVertices(), cpu_s));
+      fmt::format("0,0,{},0,0,{},{:.10g},{:.6f},{},0,0,0,{:.6f}\n", boxes.size(), status_text,
+                  geometric_length, plan_s, data.numVertices(), cpu_s);
   nlohmann::ordered_json j;
   j["scene"] = scene.world.name;
   j["scene_file"] = scene.world.file.string();
@@ -331,7 +335,12 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
   j["limit_norm"] = to_string(scene.mission.vehicle.limit_norm);
   j["timing"] = "rest-to-rest per segment, constant acceleration per step (uavrhc-ompl)";
   j["verification"] = app::verification_json(v);
-  write_file_atomically(out / "summary.json", j.dump(2) + "\n");
+  const std::string summary = j.dump(2) + "\n";
+  app::output_stage("writing the outcome into " + out.string(), [&] {
+    write_trajectory_csv(out / "trajectory.csv", trajectory);
+    write_file_atomically(out / "steps.csv", steps);
+    write_file_atomically(out / "summary.json", summary);
+  });
   if (!quiet) {
     std::cout << fmt::format(
         "{} {}: {} in {:.2f} s; path {:.1f} m, {} waypoints; arrival {}; {}; outputs in {}\n",
@@ -351,20 +360,8 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
 int main(int argc, char** argv) {
   remove_temporary_files_on_signal();
   CLI::App cli{"uavrhc-ompl: the scene's query planned by OMPL through the planner's boxes"};
-  std::string scene_file, planner = "rrtstar", out;
-  std::optional<std::string> patch;
-  double time_s = 1.0;
-  std::uint64_t seed = 1;
-  bool quiet = false, verbose = false;
-  std::vector<std::string> names(std::begin(app::kOmplPlanners), std::end(app::kOmplPlanners));
-  cli.add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  cli.add_option("--planner", planner, "OMPL planner")->check(CLI::IsMember(names));
-  cli.add_option("--time", time_s, "planning time, s")->check(CLI::Range(1e-3, 3600.0));
-  cli.add_option("--seed", seed, "OMPL's RNG seed");
-  cli.add_option("--patch", patch, "JSON merge patch (RFC 7386) applied to the scene first");
-  cli.add_option("--out", out, "output folder")->required();
-  cli.add_flag("--quiet", quiet, "print nothing on success");
-  cli.add_flag("--verbose", verbose, "OMPL's log");
+  app::OmplArgs a;
+  app::add_ompl_options(&cli, &a);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -373,14 +370,20 @@ int main(int argc, char** argv) {
     cli.exit(e);
     return 2;
   }
+  // As uavrhc: 2 bad input; 1 a failed run, an output that could not be written after planning,
+  // an internal error (not a diagnosis of the input).
   try {
-    return run(scene_file, patch ? std::optional<fs::path>(*patch) : std::nullopt, planner, time_s,
-               seed, out, quiet, verbose);
+    app::require_utf8_arguments(argc, argv);
+    return run(a.scene_file, a.patch ? std::optional<fs::path>(*a.patch) : std::nullopt, a.planner,
+               a.time_s, a.seed, a.out, a.quiet, a.verbose);
+  } catch (const app::OutputFailure& e) {
+    std::cerr << "uavrhc-ompl: output failed: " << e.what() << "\n";
+    return 1;
   } catch (const Error& e) {
     std::cerr << "uavrhc-ompl: error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "uavrhc-ompl: internal error: " << e.what() << "\n";
-    return 2;
+    return 1;
   }
 }

@@ -1,6 +1,7 @@
 // `uavrhc sweep plan|collect|run`: grids of runs (issue 14). README, "Sweeps".
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -12,6 +13,10 @@ namespace uavrhc::app {
 inline constexpr const char* kOmplPlanners[] = {
     "rrtstar", "informed_rrtstar", "bitstar", "abitstar", "aitstar",
     "prmstar", "lazyprmstar",      "fmt",     "lbtrrt",   "sst"};
+
+/// The largest seed uavrhc-ompl takes: OMPL 1.5.2 keeps 32 bits of it (and takes 0 as 1, so
+/// the smallest is 1).
+constexpr std::uint64_t kMaxOmplSeed = 4294967295ULL;
 
 /// Most runs a spec may expand to (a hostile or mistyped grid is refused before it expands).
 constexpr long long kMaxSweepRuns = 100000;

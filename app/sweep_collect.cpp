@@ -17,12 +17,13 @@
 #include <vector>
 
 #include "app/internal/sqlite_db.h"
+#include "app/internal/sweep_files.h"
+#include "app/output_stage.h"
 #include "app/sweep.h"
 #include "render/chart.h"
 #include "render/image.h"
 #include "world/error.h"
 #include "world/file_io.h"
-#include "world/internal/json_limits.h"
 #include "world/trajectory.h"
 
 namespace fs = std::filesystem;
@@ -33,31 +34,18 @@ namespace {
 using internal::Database;
 using nlohmann::json;
 
-json read_json(const fs::path& file) {
-  const std::string text = read_file(file);
-  uavrhc::internal::check_json_depth(text, file.string());
-  try {
-    return json::parse(text);
-  } catch (const json::exception& e) {
-    throw Error(fmt::format("{}: not valid JSON: {}", file.string(), e.what()));
+// A sweep file is at most `cap` bytes (a hostile folder cannot make collect read without end).
+void require_size(const fs::path& file, std::uintmax_t cap) {
+  std::error_code ec;
+  if (fs::is_regular_file(file, ec) && fs::file_size(file, ec) > cap) {
+    throw Error(
+        fmt::format("{}: larger than {} bytes: not a file this sweep wrote", file.string(), cap));
   }
 }
 
-std::optional<double> opt_number(const json& j, const char* key) {
-  if (!j.is_object() || !j.contains(key) || !j.at(key).is_number()) return std::nullopt;
-  return j.at(key).get<double>();
-}
-std::optional<std::int64_t> opt_int(const json& j, const char* key) {
-  if (!j.is_object() || !j.contains(key) || !j.at(key).is_number()) return std::nullopt;
-  return static_cast<std::int64_t>(j.at(key).get<double>());
-}
-std::optional<std::int64_t> opt_bool(const json& j, const char* key) {
-  if (!j.is_object() || !j.contains(key) || !j.at(key).is_boolean()) return std::nullopt;
-  return j.at(key).get<bool>() ? 1 : 0;
-}
-std::optional<std::string> opt_text(const json& j, const char* key) {
-  if (!j.is_object() || !j.contains(key) || !j.at(key).is_string()) return std::nullopt;
-  return j.at(key).get<std::string>();
+std::string read_capped(const fs::path& file, std::uintmax_t cap) {
+  require_size(file, cap);
+  return read_file(file);
 }
 
 // The leaves of the overrides object as "key=value", sorted.
@@ -81,15 +69,11 @@ std::vector<std::string> override_parts(const json& overrides) {
 
 // The method's label: the strategy and the override values that vary over the sweep (the
 // ones every run shares would only lengthen every label).
-std::string method_label(const json& method, const std::vector<std::string>& parts,
+std::string method_label(const PlannedRun& run, const std::vector<std::string>& parts,
                          const std::set<std::string>& common) {
-  const std::string s = method.at("strategy").get<std::string>();
-  std::string label = s;
-  if (s == "fixed") label = fmt::format("fixed N={}", method.at("horizon").get<int>());
-  if (s == "ompl") {
-    label = fmt::format("ompl {} {:g}s", method.at("planner").get<std::string>(),
-                        method.at("time_s").get<double>());
-  }
+  std::string label = run.strategy;
+  if (run.strategy == "fixed") label = fmt::format("fixed N={}", *run.horizon);
+  if (run.strategy == "ompl") label = fmt::format("ompl {} {:g}s", *run.planner, *run.time_s);
   std::string o;
   for (const std::string& p : parts) {
     if (common.count(p) == 0) o += (o.empty() ? "" : " ") + p;
@@ -150,9 +134,6 @@ Cell cell(const std::optional<T>& v) {
   return *v;
 }
 
-constexpr const char* kStepsHeader =
-    "k,horizon,obstacles,binaries,constraints,status,objective,solve_s,nodes,preflight,fallback,"
-    "rounds,cpu_s";
 constexpr Column kSolveColumns[] = {
     {"run_id", "TEXT"},       {"k", "INTEGER"},         {"horizon", "INTEGER"},
     {"obstacles", "INTEGER"}, {"binaries", "INTEGER"},  {"constraints", "INTEGER"},
@@ -160,6 +141,7 @@ constexpr Column kSolveColumns[] = {
     {"nodes", "INTEGER"},     {"preflight", "INTEGER"}, {"fallback", "INTEGER"},
     {"rounds", "INTEGER"},    {"cpu_s", "REAL"},
 };
+constexpr std::size_t kSolveColumnCount = sizeof(kSolveColumns) / sizeof(kSolveColumns[0]);
 
 struct RunRow {
   std::vector<Cell> cells;
@@ -175,45 +157,6 @@ struct RunRow {
   bool within_limits = false;
   std::vector<double> solve_times;
 };
-
-std::vector<std::vector<Cell>> read_steps(const fs::path& file, const std::string& run_id) {
-  std::vector<std::vector<Cell>> rows;
-  std::istringstream in(read_file(file));
-  std::string line;
-  if (!std::getline(in, line) || line != kStepsHeader) {
-    throw Error(fmt::format("{}: line 1: expected the header '{}'", file.string(), kStepsHeader));
-  }
-  int number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty()) continue;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string item;
-    while (std::getline(ss, item, ',')) f.push_back(item);
-    if (f.size() != 13) {
-      throw Error(
-          fmt::format("{}: line {}: expected 13 fields, got {}", file.string(), number, f.size()));
-    }
-    std::vector<Cell> row{run_id};
-    try {
-      for (std::size_t i = 0; i < f.size(); ++i) {
-        const std::string type = kSolveColumns[i + 1].type;
-        if (type == "TEXT") {
-          row.emplace_back(f[i]);
-        } else if (type == "REAL") {
-          row.emplace_back(std::stod(f[i]));
-        } else {
-          row.emplace_back(static_cast<std::int64_t>(std::stoll(f[i])));
-        }
-      }
-    } catch (const std::exception&) {
-      throw Error(fmt::format("{}: line {}: a field is not a number", file.string(), number));
-    }
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
 
 double path_length(const Trajectory& t) {
   double length = 0;
@@ -248,6 +191,9 @@ void bind_cell(internal::Statement* st, int i, const Cell& c) {
   }
 }
 
+// The figures, in figures/.
+constexpr const char* kFigureFiles[] = {"reach_rate.png", "cost_ratio.png", "solve_times.png"};
+
 std::string create_table(const char* name, const Column* columns, std::size_t n) {
   std::string sql = fmt::format("CREATE TABLE {} (", name);
   for (std::size_t i = 0; i < n; ++i) {
@@ -277,20 +223,24 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
     throw Error(fmt::format("{}: not found (run `uavrhc sweep plan SPEC --out {}` first)",
                             plan_file.string(), dir.string()));
   }
-  const json plan = read_json(plan_file);
-  if (!plan.is_object() || !plan.contains("runs") || !plan.at("runs").is_array()) {
-    throw Error(fmt::format("{}: /runs: expected the list of runs", plan_file.string()));
+  const SweepPlan plan =
+      parse_sweep_plan(read_capped(plan_file, kMaxPlanBytes), plan_file.string());
+  // Every output name free before anything is read further (README: nothing is written when
+  // the input is bad, and an output that then fails is exit 1).
+  const fs::path db_file = dir / "results.sqlite";
+  const fs::path tmp = dir / fmt::format("results.sqlite.tmp{}", ::getpid());
+  for (const fs::path& f : {db_file, tmp, dir / "results.csv", dir / "summary.md"}) {
+    require_file_target(f, "the sweep's results");
+  }
+  if (!no_render) {
+    require_folder_target(dir / "figures");
+    for (const char* png : kFigureFiles) require_file_target(dir / "figures" / png, "a figure");
   }
   std::vector<RunRow> rows;
-  std::vector<std::vector<Cell>> solves;
   // Override values every run shares.
   std::set<std::string> common;
-  for (std::size_t i = 0; i < plan.at("runs").size(); ++i) {
-    const json& r = plan.at("runs").at(i);
-    if (!r.is_object() || !r.contains("overrides") || !r.at("overrides").is_object()) {
-      throw Error(fmt::format("{}: /runs/{}/overrides: expected an object", plan_file.string(), i));
-    }
-    const std::vector<std::string> parts = override_parts(r.at("overrides"));
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    const std::vector<std::string> parts = override_parts(plan.runs[i].overrides);
     if (i == 0) {
       common.insert(parts.begin(), parts.end());
     } else {
@@ -301,93 +251,125 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
       common = std::move(kept);
     }
   }
-  for (std::size_t i = 0; i < plan.at("runs").size(); ++i) {
-    const json& r = plan.at("runs").at(i);
+
+  // The database is built in a temporary file beside (removed unless it is renamed into
+  // place at the end) and the solves go into it as they are read: a sweep's millions of
+  // solves are never held in memory. Its own failures are output failures (exit 1); a bad
+  // file of a run is bad input (exit 2) and leaves no output.
+  struct RemoveUnlessKept {
+    const fs::path& file;
+    bool kept = false;
+    ~RemoveUnlessKept() {
+      std::error_code ec;
+      if (!kept) fs::remove(file, ec);
+    }
+  } tmp_guard{tmp};
+  const auto database = [&](auto&& step) { output_stage("writing " + tmp.string(), step); };
+  std::optional<Database> db;
+  std::optional<internal::Statement> ins_s;
+  database([&] {
+    db.emplace(tmp, true);
+    db->exec("PRAGMA journal_mode=OFF; PRAGMA synchronous=OFF; BEGIN;");
+    db->exec(create_table("runs", kRunColumns, kRunColumnCount));
+    db->exec(create_table("solves", kSolveColumns, kSolveColumnCount));
+    db->exec("CREATE TABLE sweep (key TEXT PRIMARY KEY, value TEXT);");
+    ins_s.emplace(db->prepare(insert_sql("solves", kSolveColumnCount)));
+  });
+  std::size_t solves_total = 0;
+  for (const PlannedRun& r : plan.runs) {
     RunRow row;
-    std::string id, scene;
-    json method, overrides;
-    try {
-      id = r.at("id").get<std::string>();
-      scene = r.at("scene").get<std::string>();
-      method = r.at("method");
-      overrides = r.at("overrides");
-      row.case_id = r.at("case").get<std::string>();
-    } catch (const json::exception&) {
-      throw Error(fmt::format("{}: /runs/{}: expected a run as `sweep plan` writes it",
-                              plan_file.string(), i));
+    row.case_id = r.case_id;
+    row.label = method_label(r, override_parts(r.overrides), common);
+    const fs::path run_dir = dir / "runs" / r.id;
+    std::optional<RunOutcome> outcome;
+    if (fs::exists(run_dir / "outcome.json")) {
+      const fs::path f = run_dir / "outcome.json";
+      outcome = parse_run_outcome(read_capped(f, kMaxRunFileBytes), f.string());
     }
-    if (id.size() != 16 || id.find_first_not_of("0123456789abcdef") != std::string::npos) {
-      throw Error(fmt::format("{}: /runs/{}/id: expected 16 hex digits", plan_file.string(), i));
-    }
-    row.label = method_label(method, override_parts(overrides), common);
-    const fs::path run_dir = dir / "runs" / id;
-    json outcome, summary;
-    if (fs::exists(run_dir / "outcome.json")) outcome = read_json(run_dir / "outcome.json");
-    row.status = opt_text(outcome, "status").value_or("missing");
+    row.status = outcome ? outcome->status : "missing";
     const bool has_summary =
-        row.status != "missing" && row.status != "timeout" && fs::exists(run_dir / "summary.json");
-    if (has_summary) summary = read_json(run_dir / "summary.json");
-    const json verification = summary.is_object() && summary.contains("verification")
-                                  ? summary.at("verification")
-                                  : json();
-    const auto point = [&](const char* key, int axis) -> Cell {
-      if (!r.contains(key) || !r.at(key).is_array()) return std::monostate{};
-      return r.at(key).at(axis).get<double>();
-    };
-    const std::optional<std::int64_t> arrival = opt_int(summary, "arrival_step");
-    const std::optional<double> dt = opt_number(summary, "dt");
-    if (arrival && dt) row.arrival_time_s = static_cast<double>(*arrival) * *dt;
-    row.reached = opt_bool(summary, "reached").value_or(0) == 1;
-    row.cost = opt_number(summary, "cost");
-    row.total_solve_s = opt_number(summary, "total_solve_s");
-    row.max_solve_s = opt_number(summary, "max_solve_s");
-    row.collision_free = opt_bool(verification, "collision_free").value_or(0) == 1;
-    row.within_limits = opt_bool(verification, "within_limits").value_or(0) == 1;
+        outcome && row.status != "timeout" && fs::exists(run_dir / "summary.json");
+    std::optional<RunSummary> summary;
+    if (has_summary) {
+      const fs::path f = run_dir / "summary.json";
+      summary = parse_run_summary(read_capped(f, kMaxRunFileBytes), f.string());
+      if (summary->arrival_step) {
+        row.arrival_time_s = static_cast<double>(*summary->arrival_step) * summary->dt;
+      }
+      row.reached = summary->reached;
+      row.cost = summary->cost;
+      row.total_solve_s = summary->total_solve_s;
+      row.max_solve_s = summary->max_solve_s;
+      row.collision_free = summary->collision_free;
+      row.within_limits = summary->within_limits;
+    }
     std::optional<double> length;
     if (has_summary && fs::exists(run_dir / "trajectory.csv")) {
-      length = path_length(read_trajectory_csv(run_dir / "trajectory.csv"));
+      const fs::path f = run_dir / "trajectory.csv";
+      require_size(f, kMaxRunFileBytes);
+      length = path_length(read_trajectory_csv(f));
     }
     if (has_summary && fs::exists(run_dir / "steps.csv")) {
-      for (auto& s : read_steps(run_dir / "steps.csv", id)) {
-        row.solve_times.push_back(std::get<double>(s[8]));
-        solves.push_back(std::move(s));
-      }
+      const fs::path f = run_dir / "steps.csv";
+      parse_steps_csv(read_capped(f, kMaxRunFileBytes), f.string(), [&](const SolveRow& s) {
+        if (++solves_total > kMaxSweepSolves) {
+          throw Error(
+              fmt::format("{}: more than {} solves in all (steps.csv rows): collect the "
+                          "sweep in parts",
+                          f.string(), kMaxSweepSolves));
+        }
+        row.solve_times.push_back(s.solve_s);
+        database([&] {
+          const Cell cells[] = {r.id,          s.k,        s.horizon,   s.obstacles, s.binaries,
+                                s.constraints, s.status,   s.objective, s.solve_s,   s.nodes,
+                                s.preflight,   s.fallback, s.rounds,    s.cpu_s};
+          for (std::size_t i = 0; i < kSolveColumnCount; ++i) {
+            bind_cell(&*ins_s, static_cast<int>(i + 1), cells[i]);
+          }
+          ins_s->step();
+          ins_s->reset();
+        });
+      });
     }
-    row.cells = {id,
+    const auto coordinate = [](const std::optional<Eigen::Vector3d>& p, int axis) -> Cell {
+      if (!p) return std::monostate{};
+      return (*p)[axis];
+    };
+    row.cells = {r.id,
                  row.case_id,
-                 scene,
-                 cell(opt_int(r, "pair")),
-                 point("start", 0),
-                 point("start", 1),
-                 point("start", 2),
-                 point("goal", 0),
-                 point("goal", 1),
-                 point("goal", 2),
-                 method.at("strategy").get<std::string>(),
-                 cell(opt_int(method, "horizon")),
-                 cell(opt_text(method, "planner")),
-                 cell(opt_number(method, "time_s")),
-                 cell(opt_int(method, "seed")),
-                 overrides.dump(),
-                 cell(opt_int(r, "repeat")),
+                 r.scene,
+                 cell(r.pair),
+                 coordinate(r.start, 0),
+                 coordinate(r.start, 1),
+                 coordinate(r.start, 2),
+                 coordinate(r.goal, 0),
+                 coordinate(r.goal, 1),
+                 coordinate(r.goal, 2),
+                 r.strategy,
+                 cell(r.horizon),
+                 cell(r.planner),
+                 cell(r.time_s),
+                 cell(r.seed),
+                 r.overrides.dump(),
+                 Cell(r.repeat),
                  row.label,
                  row.status,
-                 cell(opt_int(outcome, "exit_status")),
-                 cell(opt_number(outcome, "wall_s")),
-                 has_summary ? Cell(std::int64_t{row.reached}) : Cell(),
-                 cell(arrival),
+                 outcome ? Cell(outcome->exit_status) : Cell(),
+                 outcome ? Cell(outcome->wall_s) : Cell(),
+                 summary ? Cell(std::int64_t{row.reached}) : Cell(),
+                 summary ? cell(summary->arrival_step) : Cell(),
                  cell(row.arrival_time_s),
                  cell(row.cost),
                  Cell(),  // cost_ratio, below
                  cell(length),
-                 cell(opt_int(summary, "solves")),
+                 summary ? Cell(summary->solves) : Cell(),
                  cell(row.total_solve_s),
-                 cell(opt_number(summary, "mean_solve_s")),
+                 summary ? Cell(summary->mean_solve_s) : Cell(),
                  cell(row.max_solve_s),
-                 cell(opt_bool(verification, "collision_free")),
-                 cell(opt_bool(verification, "within_limits")),
-                 cell(opt_number(verification, "min_clearance_m")),
-                 cell(opt_text(summary, "reason"))};
+                 summary ? Cell(std::int64_t{row.collision_free}) : Cell(),
+                 summary ? Cell(std::int64_t{row.within_limits}) : Cell(),
+                 summary ? cell(summary->min_clearance_m) : Cell(),
+                 summary ? Cell(summary->reason) : Cell()};
     rows.push_back(std::move(row));
   }
   // Cost ratio to the best reached, collision-free run of the same case (scene and query).
@@ -400,20 +382,12 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
   for (RunRow& row : rows) {
     if (!row.reached || !row.cost) continue;
     const auto it = best.find(row.case_id);
-    if (it != best.end() && it->second > 0) row.cells[25] = *row.cost / it->second;
+    if (it == best.end() || !(it->second > 0)) continue;
+    const double ratio = *row.cost / it->second;
+    if (std::isfinite(ratio)) row.cells[25] = ratio;
   }
-
-  // The database: written beside, then renamed, so a reader never sees half of it.
-  const fs::path db_file = dir / "results.sqlite";
-  const fs::path tmp = dir / fmt::format("results.sqlite.tmp{}", ::getpid());
-  fs::remove(tmp);
-  {
-    Database db(tmp, true);
-    db.exec("PRAGMA journal_mode=OFF; PRAGMA synchronous=OFF; BEGIN;");
-    db.exec(create_table("runs", kRunColumns, kRunColumnCount));
-    db.exec(create_table("solves", kSolveColumns, sizeof(kSolveColumns) / sizeof(Column)));
-    db.exec("CREATE TABLE sweep (key TEXT PRIMARY KEY, value TEXT);");
-    auto ins = db.prepare(insert_sql("runs", kRunColumnCount));
+  database([&] {
+    auto ins = db->prepare(insert_sql("runs", kRunColumnCount));
     for (const RunRow& row : rows) {
       for (std::size_t i = 0; i < row.cells.size(); ++i) {
         bind_cell(&ins, static_cast<int>(i + 1), row.cells[i]);
@@ -421,13 +395,7 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
       ins.step();
       ins.reset();
     }
-    auto ins_s = db.prepare(insert_sql("solves", sizeof(kSolveColumns) / sizeof(Column)));
-    for (const auto& s : solves) {
-      for (std::size_t i = 0; i < s.size(); ++i) bind_cell(&ins_s, static_cast<int>(i + 1), s[i]);
-      ins_s.step();
-      ins_s.reset();
-    }
-    auto meta = db.prepare("INSERT INTO sweep VALUES (?, ?)");
+    auto meta = db->prepare("INSERT INTO sweep VALUES (?, ?)");
     const auto put = [&](const std::string& k, const std::string& v) {
       meta.bind(1, k);
       meta.bind(2, v);
@@ -435,13 +403,14 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
       meta.reset();
     };
     put("schema_version", "1");
-    put("sweep", plan.value("sweep", ""));
+    put("sweep", plan.sweep);
     put("runs_total", std::to_string(rows.size()));
-    db.exec(
+    db->exec(
         "CREATE INDEX solves_run ON solves(run_id); CREATE INDEX runs_case ON runs(case_id);"
         " CREATE INDEX runs_label ON runs(label); COMMIT;");
-  }
-  fs::rename(tmp, db_file);
+    ins_s.reset();
+    db.reset();
+  });
 
   std::string csv;
   for (std::size_t i = 0; i < kRunColumnCount; ++i)
@@ -452,7 +421,6 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
       csv += (i ? "," : "") + csv_cell(row.cells[i]);
     csv += "\n";
   }
-  write_file_atomically(dir / "results.csv", csv);
 
   // Side by side, one line per method, in the plan's order.
   std::vector<std::string> labels;
@@ -537,14 +505,27 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
     }
   }
   const std::string header =
-      fmt::format("{}: {} of {} runs done\n\n", plan.value("sweep", ""), done_total, rows.size());
-  write_file_atomically(dir / "summary.md", header + table);
+      fmt::format("{}: {} of {} runs done\n\n", plan.sweep, done_total, rows.size());
+  // The outputs, once every input is read: the database first (renamed into place), then the
+  // CSV, the table and the figures; a failure among them is exit 1, naming the file.
+  output_stage("writing " + db_file.string(), [&] {
+    std::error_code ec;
+    fs::rename(tmp, db_file, ec);
+    if (ec) throw Error(fmt::format("cannot rename {} into place: {}", tmp.string(), ec.message()));
+    tmp_guard.kept = true;
+  });
+  output_stage("writing the results into " + dir.string(), [&] {
+    write_file_atomically(dir / "results.csv", csv);
+    write_file_atomically(dir / "summary.md", header + table);
+  });
   if (!no_render) {
-    write_png(dir / "figures" / "reach_rate.png", render_bar_line_chart(reach));
-    write_png(dir / "figures" / "cost_ratio.png", render_bar_line_chart(ratio));
-    if (!times.series.empty()) {
-      write_png(dir / "figures" / "solve_times.png", render_line_chart(times));
-    }
+    output_stage("writing the figures into " + (dir / "figures").string(), [&] {
+      write_png(dir / "figures" / kFigureFiles[0], render_bar_line_chart(reach));
+      write_png(dir / "figures" / kFigureFiles[1], render_bar_line_chart(ratio));
+      if (!times.series.empty()) {
+        write_png(dir / "figures" / kFigureFiles[2], render_line_chart(times));
+      }
+    });
   }
   if (!quiet) {
     std::cout << header << table << "\noutputs in " << dir.string()

@@ -13,6 +13,10 @@
 #include <utility>
 #include <vector>
 
+#include "app/internal/json_field.h"
+#include "app/internal/sweep_files.h"
+#include "app/names.h"
+#include "app/output_stage.h"
 #include "app/sweep.h"
 #include "planner/scene.h"
 #include "planner/strategy.h"
@@ -27,102 +31,14 @@ namespace fs = std::filesystem;
 namespace uavrhc::app {
 namespace {
 
+using internal::Field;
+using internal::kMaxAxisValues;
+using internal::show;
 using nlohmann::json;
 
 constexpr std::size_t kMaxSpecBytes = 1 << 20;
-constexpr std::size_t kMaxAxisValues = 1000;
 constexpr int kMaxScenes = 1000;
 constexpr int kMaxPairs = 10000;
-
-std::string show(const json& v) {
-  std::string t = v.dump();
-  return t.size() > 60 ? t.substr(0, 57) + "..." : t;
-}
-
-// A strict view of one spec value: every error names the spec file and the JSON pointer, and
-// finish() rejects fields that were not asked about.
-class Field {
- public:
-  Field(const json& v, const std::string* file, std::string pointer)
-      : v_(v), file_(file), pointer_(std::move(pointer)) {}
-  [[noreturn]] void fail(const std::string& what) const {
-    throw Error(fmt::format("{}: {}: {}", *file_, pointer_.empty() ? "/" : pointer_, what));
-  }
-  [[noreturn]] void expected(const std::string& what) const {
-    fail(fmt::format("expected {}, got {}", what, show(v_)));
-  }
-  const json& value() const { return v_; }
-  const std::string& pointer() const { return pointer_; }
-  Field object() const {
-    if (!v_.is_object()) expected("an object");
-    return *this;
-  }
-  bool has(const std::string& key) {
-    known_.insert(key);
-    if (!v_.contains(key)) return false;
-    if (v_.at(key).is_null()) at(key).fail("null is not a value here (omit the field)");
-    return true;
-  }
-  Field at(const std::string& key) {
-    known_.insert(key);
-    if (!v_.contains(key)) Field(v_, file_, pointer_ + "/" + key).fail("missing (required)");
-    return Field(v_.at(key), file_, pointer_ + "/" + key);
-  }
-  Field element(std::size_t i) const {
-    return Field(v_.at(i), file_, fmt::format("{}/{}", pointer_, i));
-  }
-  void finish() const {
-    for (const auto& item : v_.items()) {
-      if (known_.count(item.key()) == 0) {
-        std::string allowed;
-        for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
-        Field(item.value(), file_, pointer_ + "/" + item.key())
-            .fail(fmt::format("unknown field (allowed here: {})", allowed));
-      }
-    }
-  }
-  std::string string() const {
-    if (!v_.is_string() || v_.get<std::string>().empty()) expected("a non-empty string");
-    if (v_.get<std::string>().size() > 4096) fail("a string longer than 4096 characters");
-    return v_.get<std::string>();
-  }
-  long long integer(long long lo, long long hi) const {
-    const std::string what = fmt::format("an integer in [{}, {}]", lo, hi);
-    if (!v_.is_number()) expected(what);
-    const double x = v_.get<double>();
-    if (!(x >= static_cast<double>(lo) && x <= static_cast<double>(hi)) || std::floor(x) != x) {
-      expected(what);
-    }
-    return v_.is_number_unsigned() ? static_cast<long long>(v_.get<std::uint64_t>())
-                                   : v_.get<long long>();
-  }
-  double number(double lo, double hi, bool open_lo = false) const {
-    const std::string what = fmt::format("a number in {}{:g}, {:g}]", open_lo ? "(" : "[", lo, hi);
-    if (!v_.is_number()) expected(what);
-    const double x = v_.get<double>();
-    if (!(open_lo ? x > lo : x >= lo) || !(x <= hi)) expected(what);
-    return x;
-  }
-  // A value or a list of values (a grid axis), each checked by `one`.
-  template <typename F>
-  auto axis(F one) const -> std::vector<decltype(one(*this))> {
-    std::vector<decltype(one(*this))> out;
-    if (!v_.is_array()) {
-      out.push_back(one(*this));
-      return out;
-    }
-    if (v_.empty()) expected("a value or a non-empty list of values");
-    if (v_.size() > kMaxAxisValues) fail(fmt::format("more than {} values", kMaxAxisValues));
-    for (std::size_t i = 0; i < v_.size(); ++i) out.push_back(one(element(i)));
-    return out;
-  }
-
- private:
-  const json& v_;
-  const std::string* file_;
-  std::string pointer_;
-  std::set<std::string> known_;
-};
 
 // One concrete method: a uavrhc strategy with its horizon, or an OMPL planner with its time.
 struct Method {
@@ -170,6 +86,7 @@ struct Spec {
   std::vector<OverrideAxis> axes;
   int repeat = 1;
   double run_timeout_s = 600;
+  long long runs = 0;  // what the grid expands to
 };
 
 // The planner's registry, and the OMPL peer.
@@ -207,7 +124,10 @@ std::vector<Method> read_strategy(Field f) {
     if (f.has("time")) {
       times = f.at("time").axis([](const Field& e) { return e.number(0, 3600, true); });
     }
-    if (f.has("seed")) seed = static_cast<std::uint64_t>(f.at("seed").integer(0, 1LL << 53));
+    // OMPL 1.5.2 keeps 32 bits of its seed and takes 0 as 1 (uavrhc-ompl --seed).
+    if (f.has("seed")) {
+      seed = static_cast<std::uint64_t>(f.at("seed").integer(1, kMaxOmplSeed));
+    }
     f.finish();
     for (const std::string& p : planners) {
       for (double t : times) out.push_back({s, std::nullopt, p, t, seed});
@@ -246,6 +166,17 @@ void read_overrides(Field f, const std::string& file, Spec* spec) {
                           "axis), got {}",
                           where, kMaxAxisValues, show(*it)));
         }
+        // Values the scene reads alike (1 and 1.0: nlohmann orders numbers by value) would be
+        // two runs of one scene under two ids.
+        std::set<json> seen;
+        for (std::size_t i = 0; i < it->size(); ++i) {
+          if (!seen.insert(it->at(i)).second) {
+            throw Error(fmt::format(
+                "{}/{}: {} equals an earlier value of this axis (numbers compare by value: 1 "
+                "and 1.0 are one value): list each value once",
+                where, i, show(it->at(i))));
+          }
+        }
         spec->axes.push_back({p, std::vector<json>(it->begin(), it->end())});
       } else if (it->is_null()) {
         throw Error(
@@ -259,14 +190,13 @@ void read_overrides(Field f, const std::string& file, Spec* spec) {
             [](const OverrideAxis& a, const OverrideAxis& b) { return a.path < b.path; });
 }
 
-Spec read_spec(const fs::path& file) {
+// The spec's text, read from `file` (its folder resolves the scenes; its name is in messages).
+Spec parse_spec(const std::string& text, const fs::path& file) {
   const std::string name = file.string();
-  if (!fs::exists(file)) throw Error(fmt::format("{}: sweep spec not found", name));
-  if (fs::is_regular_file(file) && fs::file_size(file) > kMaxSpecBytes) {
+  if (text.size() > kMaxSpecBytes) {
     throw Error(fmt::format("{}: larger than {} bytes", name, kMaxSpecBytes));
   }
-  const std::string text = read_file(file);
-  internal::check_json_depth(text, name);
+  uavrhc::internal::check_json_depth(text, name);
   json root;
   try {
     root = json::parse(text);
@@ -326,6 +256,16 @@ Spec read_spec(const fs::path& file) {
   if (top.has("repeat")) spec.repeat = static_cast<int>(top.at("repeat").integer(1, 1000));
   if (top.has("run_timeout_s")) spec.run_timeout_s = top.at("run_timeout_s").number(0, 86400, true);
   top.finish();
+  for (std::size_t i = 0; i < spec.methods.size(); ++i) {
+    const Method& m = spec.methods[i];
+    if (m.strategy == "ompl" &&
+        m.seed + static_cast<std::uint64_t>(spec.repeat - 1) > kMaxOmplSeed) {
+      throw Error(fmt::format(
+          "{}: /strategies: an OMPL seed of {} with repeat {} passes {}, OMPL's largest seed "
+          "(the seed grows by one a repeat)",
+          name, m.seed, spec.repeat, kMaxOmplSeed));
+    }
+  }
 
   // The grid's size before it expands, without overflow.
   long long runs = 1;
@@ -343,7 +283,17 @@ Spec read_spec(const fs::path& file) {
   times(static_cast<long long>(spec.methods.size()));
   for (const OverrideAxis& a : spec.axes) times(static_cast<long long>(a.values.size()));
   times(spec.repeat);
+  spec.runs = runs;
   return spec;
+}
+
+Spec read_spec(const fs::path& file) {
+  const std::string name = file.string();
+  if (!fs::exists(file)) throw Error(fmt::format("{}: sweep spec not found", name));
+  if (fs::is_regular_file(file) && fs::file_size(file) > kMaxSpecBytes) {
+    throw Error(fmt::format("{}: larger than {} bytes", name, kMaxSpecBytes));
+  }
+  return parse_spec(read_file(file), file);
 }
 
 // FNV-1a, 64 bits: fully specified, so ids are the same on every machine.
@@ -360,6 +310,10 @@ json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); 
 
 }  // namespace
 
+long long check_sweep_spec(const std::string& text, const fs::path& file) {
+  return parse_spec(text, file).runs;
+}
+
 int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::path& programs_dir,
                bool quiet) {
   const Spec spec = read_spec(spec_file);
@@ -373,7 +327,10 @@ int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::pat
                     "built (install libompl-dev and re-run cmake)",
                     spec_file.string(), ompl.string()));
   }
-  const fs::path dir = fs::absolute(out_dir);
+  const fs::path dir = fs::absolute(out_dir).lexically_normal();
+  // runs.json records these paths for the workflow: they must reach it as they are.
+  require_workflow_path(dir, "--out", false);
+  require_utf8(uavrhc.string(), "the uavrhc program's path");
 
   // Each scene's queries: its own start and goal, or the drawn pairs.
   struct Query {
@@ -514,8 +471,16 @@ int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::pat
   doc["run_timeout_s"] = spec.run_timeout_s;
   doc["runs_total"] = runs.size();
   doc["runs"] = runs;
-  for (const auto& [file, text] : patches) write_file_atomically(file, text);
-  write_file_atomically(dir / "runs.json", doc.dump(1) + "\n");
+  // Every name free before the first file is written; a write that fails after it is exit 1.
+  require_folder_target(dir);
+  require_folder_target(dir / "patches");
+  require_file_target(dir / "runs.json", "the sweep's plan");
+  for (const auto& [file, text] : patches) require_file_target(file, "a run's patch");
+  const std::string plan_text = doc.dump(1) + "\n";
+  output_stage("writing the plan into " + dir.string(), [&] {
+    for (const auto& [file, text] : patches) write_file_atomically(file, text);
+    write_file_atomically(dir / "runs.json", plan_text);
+  });
   if (!quiet) {
     std::cout << fmt::format("{}: {} runs planned in {}\n", spec.name, runs.size(),
                              (dir / "runs.json").string());

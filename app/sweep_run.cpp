@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "app/names.h"
 #include "app/sweep.h"
 #include "world/error.h"
 #include "world/file_io.h"
@@ -57,7 +58,11 @@ std::string on_path(const std::string& name) {
     const std::string dir = dirs.substr(from, to - from);
     const std::string file = (dir.empty() ? std::string(".") : dir) + "/" + name;
     std::error_code ec;
-    if (::access(file.c_str(), X_OK) == 0 && !fs::is_directory(file, ec)) return file;
+    // Absolute: Snakemake is started in the sweep folder, where a relative PATH entry
+    // would name another file.
+    if (::access(file.c_str(), X_OK) == 0 && !fs::is_directory(file, ec)) {
+      return fs::absolute(file).string();
+    }
     from = to + 1;
   }
   return {};
@@ -68,9 +73,11 @@ std::string on_path(const std::string& name) {
 // defaults and unblocked (a shell's background job inherits SIGINT ignored, and Python then
 // keeps it ignored), and SIGINT when this process dies (even by SIGKILL), so that it never
 // runs on orphaned. It keeps `lock_fd` open, so the folder stays locked until it ends too.
-// Forked, not posix_spawn'ed, for the parent-death signal (prctl); this process has no other
-// thread here, and the child calls only async-signal-safe functions before exec.
-pid_t spawn_snakemake(std::vector<std::string>& args, int lock_fd) {
+// It starts in `workdir` (the sweep folder), so that no path of the user's reaches its command
+// line, config or patterns. Forked, not posix_spawn'ed, for the parent-death signal (prctl);
+// this process has no other thread here, and the child calls only async-signal-safe functions
+// before exec.
+pid_t spawn_snakemake(std::vector<std::string>& args, int lock_fd, const fs::path& workdir) {
   const std::string program = on_path("snakemake");
   if (program.empty())
     throw Error("snakemake: not found on PATH (Debian: apt-get install snakemake)");
@@ -98,6 +105,11 @@ pid_t spawn_snakemake(std::vector<std::string>& args, int lock_fd) {
     sigset_t none;
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    if (::chdir(workdir.c_str()) != 0) {
+      const int err = -errno;  // negative: the folder, not the program
+      [[maybe_unused]] const ssize_t n = ::write(report[1], &err, sizeof err);
+      ::_exit(127);
+    }
     const int null = ::open("/dev/null", O_RDONLY);
     if (null >= 0 && null != 0) {
       ::dup2(null, 0);
@@ -117,6 +129,10 @@ pid_t spawn_snakemake(std::vector<std::string>& args, int lock_fd) {
   ::close(report[0]);
   if (n == static_cast<ssize_t>(sizeof err)) {
     while (::waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+    }
+    if (err < 0) {
+      throw Error(fmt::format("snakemake: cannot start it in {}: {}", workdir.string(),
+                              std::strerror(-err)));
     }
     throw Error(fmt::format("snakemake: cannot start {}: {}", program, std::strerror(err)));
   }
@@ -175,42 +191,40 @@ int sweep_run(const fs::path& dir, int cores, const std::optional<std::string>& 
   if (!fs::exists(snakefile)) {
     throw Error(fmt::format("--snakefile: {} not found", snakefile.string()));
   }
-  const fs::path abs = fs::absolute(dir);
+  const fs::path abs = fs::absolute(dir).lexically_normal();
+  // Before Snakemake starts: a name its job scripts cannot carry is refused, not mangled.
+  require_workflow_path(abs, "sweep run: DIR", slurm.has_value());
+  require_workflow_path(fs::absolute(snakefile), "--snakefile", slurm.has_value());
   // One sweep run owns the folder. The kernel drops this lock however the run ends, so
   // Snakemake's own lock (left behind by a SIGKILL) is not needed: --nolock. A run's outcome
   // is written whole or not at all (run_one.sh), so one that exists is done, even where
   // Snakemake was stopped before it marked it so: --ignore-incomplete, not
   // --rerun-incomplete (which would run it again).
   const FolderLock lock(abs);
-  std::vector<std::string> args = {"snakemake",
-                                   "--snakefile",
-                                   fs::absolute(snakefile).string(),
-                                   "--directory",
-                                   abs.string(),
-                                   "--config",
-                                   "out=" + abs.string(),
-                                   "--cores",
-                                   std::to_string(cores),
-                                   "--ignore-incomplete",
-                                   "--keep-going",
-                                   "--nocolor",
-                                   "--nolock"};
+  // No --directory and no --config: Snakemake starts in DIR (spawn_snakemake), and the
+  // workflow's paths are relative to it (workflows/sweep.smk).
+  std::vector<std::string> args = {
+      "snakemake",    "--snakefile",         fs::absolute(snakefile).string(),
+      "--cores",      std::to_string(cores), "--ignore-incomplete",
+      "--keep-going", "--nocolor",           "--nolock"};
   if (slurm) {
     fs::create_directories(abs / "logs");
     // Snakemake 7.21's generic cluster mode (its --slurm executor needs Slurm's accounting).
+    // The log path is relative: sbatch runs in DIR, and the command is shell text that
+    // Snakemake formats ({...}), where DIR's name has no place.
     args.insert(
         args.end(),
         {"--cluster",
          fmt::format("sbatch --parsable --cpus-per-task=1 --job-name=uavrhc-sweep "
-                     "--output={}/logs/slurm-%j.out {}",
-                     abs.string(), *slurm),
+                     "--output=logs/slurm-%j.out {}",
+                     *slurm),
          "--cluster-cancel", "scancel", "--jobs", std::to_string(jobs), "--latency-wait", "30"});
   }
   if (quiet) args.push_back("--quiet");
   int rc = 0, stopped_by = 0;
   {
     const BlockedStopSignals blocked;
-    const pid_t pid = spawn_snakemake(args, lock.descriptor());
+    const pid_t pid = spawn_snakemake(args, lock.descriptor(), abs);
     rc = wait_for_snakemake(pid, blocked.set(), stopped_by);
   }
   if (stopped_by != 0) {

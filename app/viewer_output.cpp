@@ -22,6 +22,10 @@ ViewerRequest request_for(const Scene& scene, const ObstacleSet& obstacles) {
 
 }  // namespace
 
+void check_viewer_scene(const Scene& scene, const ObstacleSet& obstacles) {
+  check_viewer_request(request_for(scene, obstacles));
+}
+
 void write_run_viewer(const Scene& scene, const ObstacleSet& obstacles,
                       const StrategyOutcome& outcome, const std::filesystem::path& dir) {
   ViewerRequest request = request_for(scene, obstacles);

@@ -12,6 +12,12 @@
 
 namespace uavrhc::app {
 
+/// What the viewer of this scene would refuse (its caps: render/viewer_html.h), checked
+/// before planning. The paths of a run or a comparison stay within the caps by the scene's own
+/// limits (max_steps, the number of strategies).
+/// @throws Error as check_viewer_request().
+void check_viewer_scene(const Scene& scene, const ObstacleSet& obstacles);
+
 /// `run`: viewer.html with the executed path (the colour of its PNG figures).
 void write_run_viewer(const Scene& scene, const ObstacleSet& obstacles,
                       const StrategyOutcome& outcome, const std::filesystem::path& dir);

@@ -1,18 +1,23 @@
 # uavrhc sweeps on Snakemake 7.21 (README, "Sweeps"): one job per run of DIR/runs.json.
 #   uavrhc sweep plan SPEC --out DIR
-#   snakemake -s workflows/sweep.smk --directory DIR --config out=DIR --cores 2
+#   snakemake -s workflows/sweep.smk --directory DIR --cores 2
 #   uavrhc sweep collect DIR
 # (`uavrhc sweep run DIR --cores N [--slurm]` runs the last two.) Each job is an ordinary
 # `uavrhc run ... --out DIR/runs/<id>` (or `uavrhc-ompl`); its target is DIR/runs/<id>/
 # outcome.json, written by run_one.sh whatever the run's exit status (timed out, failed, bad
 # input included), so a finished run is never retried and a restarted sweep runs only the
 # runs without an outcome.
+#
+# The sweep folder is the working directory (`sweep run` starts Snakemake in it; by hand,
+# --directory): every pattern below is relative to it, so the folder's name never enters a
+# wildcard pattern, the --config parser (YAML) or a shell command unquoted. The shell
+# commands quote every path (`:q`, shlex.quote).
 import json
 import os
 import shlex
 
-OUT = os.path.abspath(config["out"])
-PLAN = json.load(open(os.path.join(OUT, "runs.json")))
+OUT = os.getcwd()
+PLAN = json.load(open("runs.json"))
 RUNS = {r["id"]: r for r in PLAN["runs"]}
 ORDER = [r["id"] for r in PLAN["runs"]]
 TIMEOUT = PLAN["run_timeout_s"]
@@ -32,12 +37,12 @@ def command(wildcards):
 
 rule all:
     input:
-        expand(os.path.join(OUT, "runs", "{id}", "outcome.json"), id=ORDER),
+        expand("runs/{id}/outcome.json", id=ORDER),
 
 
 rule run:
     output:
-        os.path.join(OUT, "runs", "{id}", "outcome.json"),
+        "runs/{id}/outcome.json",
     params:
         cmd=command,
         timeout=TIMEOUT,
@@ -46,4 +51,4 @@ rule run:
     resources:
         runtime=int(TIMEOUT / 60) + 2,
     shell:
-        "bash {params.run_one} {params.timeout} {output} {params.cmd}"
+        "bash {params.run_one:q} {params.timeout} {output:q} {params.cmd}"

@@ -1,10 +1,14 @@
 // Issue 13 end to end: the uavrhc program on hostile inputs; exit status and message.
+#include <fmt/format.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "hardening_support.h"
 #include "shell.h"
@@ -26,15 +30,18 @@ CliResult run_cli(const std::string& args) {
                              scratch());
 }
 
-// A 100 m wall across x in [49, 51] in a 100 x 100 x 50 map.
+// One building `box` in a 100 x 100 x 50 map, from (10, 50, 10) to (90, 50, 10).
+json box_scene(const json& box) {
+  return {{"map", {{"min", {0, 0, 0}}, {"max", {100, 100, 50}}}},
+          {"buildings", json::array({box})},
+          {"start", {{"position", {10, 50, 10}}}},
+          {"goal", {{"position", {90, 50, 10}}}},
+          {"planner", {{"time_limit_s", 5}}}};
+}
+
+// A 100 m wall across x in [49, 51].
 fs::path wall_scene(const json& patch = json::object()) {
-  json s = {
-      {"map", {{"min", {0, 0, 0}}, {"max", {100, 100, 50}}}},
-      {"buildings",
-       json::array({{{"name", "wall"}, {"box", {{"min", {49, 0, 0}}, {"max", {51, 100, 100}}}}}})},
-      {"start", {{"position", {10, 50, 10}}}},
-      {"goal", {{"position", {90, 50, 10}}}},
-      {"planner", {{"time_limit_s", 5}}}};
+  json s = box_scene({{"name", "wall"}, {"box", {{"min", {49, 0, 0}}, {"max", {51, 100, 100}}}}});
   s.merge_patch(patch);
   static int n = 0;
   return write("scene" + std::to_string(++n) + ".json", s.dump());
@@ -213,4 +220,210 @@ TEST_CASE("run: a solver worker killed during a solve is a solver failure, exit 
     const std::string steps = uavrhc::read_file(scratch() / folder / "steps.csv");
     CHECK_THAT(steps, Contains(",error,"));
   }
+}
+
+// ---- Issue 34: the second round (bounds, names, outputs) ----
+
+namespace {
+
+using uavrhc::test::quoted;
+
+// A block in the middle: fixed N = 8 flies round it in 10 steps.
+json block_scene() {
+  return box_scene({{"name", "block"}, {"box", {{"min", {45, 45, 0}}, {"max", {55, 55, 30}}}}});
+}
+
+// Every entry of `dir` but the lock (what a run left behind).
+std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> out;
+  if (!fs::exists(dir)) return out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().filename() != ".uavrhc.lock") out.push_back(e.path().filename().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("run and compare: horizons bounded by the scene's max_steps, each taken once",
+          "[hardening][cli][horizon]") {
+  const fs::path scene = write("block.json", block_scene().dump());
+  const fs::path out = scratch() / "horizon_never";
+  // 2147483647: an internal error (vector max_size); 1e6: bad_alloc after 21 s; 10,000 hung.
+  for (const char* n : {"2147483647", "1000000", "10000", "201"}) {
+    CAPTURE(n);
+    const CliResult r = run_cli("run " + scene.string() + " --strategy fixed --horizon " + n +
+                                " --no-render --out " + out.string());
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Contains(std::string("--horizon: expected an integer in [1, 200]") +
+                               " (at most 1000 and at most the scene's planner.max_steps = 200)"));
+  }
+  // The scene's own max_steps is the bound (1000 at most).
+  CliResult r =
+      run_cli("run " + scene.string() +
+              " --strategy fixed --horizon 60 --max-steps 50 --no-render --out " + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("--horizon: expected an integer in [1, 50]"));
+  r = run_cli("run " + scene.string() +
+              " --strategy fixed --horizon 1001 --max-steps 5000 --no-render --out " +
+              out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("--horizon: expected an integer in [1, 1000]"));
+  // Duplicates overwrote one fixed_N5 folder but listed three rows.
+  r = run_cli("compare " + scene.string() + " --horizons 5,8,5 --no-render --out " + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("--horizons: 5 is listed twice"));
+  // 1,000 entries hung.
+  std::string many;
+  for (int n = 1; n <= 1000; ++n) many += (n > 1 ? "," : "") + std::to_string(n % 200 + 1);
+  r = run_cli("compare " + scene.string() + " --horizons " + many + " --no-render --out " +
+              out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("--horizons: 1000 horizons: expected at most 20"));
+  r = run_cli("compare " + scene.string() + " --horizons 5,300 --no-render --out " + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("--horizons: expected an integer in [1, 200]") && Contains("got 300"));
+  CHECK(entries(out).empty());
+}
+
+TEST_CASE("names that are not UTF-8 are refused before anything is written",
+          "[hardening][cli][utf8]") {
+  const fs::path scene = write("utf8_block.json", block_scene().dump());
+  // A scene file named with Latin-1 bytes, a --title, a folder: each "internal error:
+  // [json.exception.type_error.316]", exit 1; `run` left trajectory.csv and steps.csv.
+  const fs::path latin = write("caf\xe9_scene.json", block_scene().dump());
+  const fs::path out = scratch() / "utf8_out";
+  CliResult r = run_cli("run " + quoted(latin.string()) +
+                        " --strategy fixed --horizon 8 --no-render --out " + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("argument 2 of the command line") && Contains("caf\\xE9_scene.json") &&
+                        Contains("is not valid UTF-8 (byte 0xE9"));
+  r = run_cli("boxes " + quoted(latin.string()) + " --json");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("is not valid UTF-8") && !Contains("json.exception"));
+  CHECK(r.out.empty());
+  r = run_cli("view " + scene.string() + " --title " + quoted("bad\xff title") + " --out " +
+              (out / "v.html").string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("--title: its value: 'bad\\xFF title' is not valid UTF-8"));
+  r = run_cli("run " + scene.string() + " --strategy fixed --horizon 8 --no-render --out " +
+              quoted((scratch() / "out\xc3").string()));
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("--out: its value") && Contains("is not valid UTF-8"));
+  CHECK_FALSE(fs::exists(out));
+  // A name inside a mesh file (an OBJ object in Latin-1) is the same rule: named by the scene
+  // file, the building's entry and the mesh.
+  std::string cube = "o caf\xe9\n";
+  for (int i = 0; i < 8; ++i) {
+    cube += fmt::format("v {} {} {}\n", 45 + 10 * (i & 1), 45 + 10 * ((i >> 1) & 1),
+                        30 * ((i >> 2) & 1));
+  }
+  cube += "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n";
+  write("latin_named.obj", cube);
+  json named = block_scene();
+  named["buildings"] = json::array({{{"mesh", "latin_named.obj"}, {"split", "node"}}});
+  const fs::path named_scene = write("latin_named.json", named.dump());
+  r = run_cli("boxes " + named_scene.string() + " --json");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains(named_scene.string() + ": /buildings/0: the name of a building") &&
+                        Contains("is not valid UTF-8"));
+  CHECK(r.out.empty());
+  r = run_cli("run " + named_scene.string() + " --strategy fixed --horizon 8 --no-render --out " +
+              out.string());
+  CHECK(r.status == 2);
+  CHECK_FALSE(fs::exists(out / "trajectory.csv"));
+}
+
+TEST_CASE("run: every output is checked before planning, a failed write after it is exit 1",
+          "[hardening][cli][outputs]") {
+  const fs::path scene = write("outputs_block.json", block_scene().dump());
+  const std::string args = " --strategy fixed --horizon 8 --no-render --out ";
+  // viewer.html a folder: exit 2 after trajectory.csv, steps.csv and summary.json were written.
+  const fs::path taken = scratch() / "viewer_is_a_folder";
+  fs::create_directories(taken / "viewer.html");
+  CliResult r = run_cli("run " + scene.string() + args + taken.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains((taken / "viewer.html").string() + ": is a folder, where the viewer"));
+  CHECK(entries(taken) == std::vector<std::string>{"viewer.html"});
+  // The same for compare's strategy folders and tables.
+  const fs::path compare_taken = scratch() / "compare_taken";
+  write("compare_taken/fixed_N5", "a file where a folder goes");
+  r = run_cli("compare " + scene.string() + " --horizons 5,8 --no-render --no-viewer --out " +
+              compare_taken.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains((compare_taken / "fixed_N5").string() + ": is not a folder"));
+  CHECK(entries(compare_taken) == std::vector<std::string>{"fixed_N5"});
+  // A write that fails once results exist (here the viewer's temporary file is a folder:
+  // `exec` keeps the shell's pid, which names it): exit 1 naming the file, not bad input.
+  const fs::path late = scratch() / "late_failure";
+  fs::create_directories(late);
+  r = uavrhc::test::shell("mkdir " + late.string() + "/viewer.html.tmp$$ && exec " +
+                              std::string(UAVRHC_EXE) + " run " + scene.string() + args +
+                              late.string(),
+                          scratch());
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Contains("uavrhc: output failed: writing " + (late / "viewer.html").string()));
+  CHECK(json::parse(uavrhc::read_file(late / "summary.json"))["reached"] == true);
+  // A valid mesh 5e6 m away: the viewer refused its span (exit 2) after the results were
+  // written; now its layer has a coarser grid and the run succeeds.
+  write("far.obj", "v 5000000 0 0\nv 5000010 0 0\nv 5000000 10 5\nf 1 2 3\n");
+  json far = block_scene();
+  far["buildings"].push_back({{"mesh", "far.obj"}});
+  const fs::path far_scene = write("far_block.json", far.dump());
+  const fs::path far_out = scratch() / "far_out";
+  r = run_cli("run " + far_scene.string() + args + far_out.string());
+  CHECK(r.status == 0);
+  CHECK(r.err.empty());
+  const std::string html = uavrhc::read_file(far_out / "viewer.html");
+  CHECK_THAT(html, Contains("\"quantum\":0.008,"));
+}
+
+TEST_CASE("a dangling .uavrhc.lock link is refused, never followed", "[hardening][cli][lock]") {
+  const fs::path dir = scratch() / "dangling_lock";
+  fs::create_directories(dir);
+  const fs::path target = scratch() / "created_by_the_lock";
+  fs::create_symlink(target, dir / ".uavrhc.lock");
+  const CliResult r =
+      run_cli("run " + write("lock_block.json", block_scene().dump()).string() +
+              " --strategy fixed --horizon 8 --no-render --no-viewer --out " + dir.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains((dir / ".uavrhc.lock").string() +
+                             ": cannot create the lock file: it is a symbolic link"));
+  CHECK_FALSE(fs::exists(fs::symlink_status(target)));
+  CHECK_FALSE(fs::exists(dir / "trajectory.csv"));
+}
+
+TEST_CASE("the viewer has a cap: past it, exit 2 before planning with --no-viewer as the way",
+          "[hardening][cli][viewer]") {
+  // 200,002 triangles in a binary STL (a strip of slivers on a roof): 97 MB of viewer for 10^6.
+  const std::uint32_t n = 200002;
+  std::string stl(80, '\0');
+  stl.append(reinterpret_cast<const char*>(&n), 4);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const float x = 45.0f + 10.0f * static_cast<float>(i) / n, dx = 10.0f / n;
+    const float t[12] = {0, 0, 1, x, 45, 30, x + dx, 45, 30, x, 55, 30};
+    stl.append(reinterpret_cast<const char*>(t), sizeof t);
+    stl.append(2, '\0');
+  }
+  write("many.stl", stl);
+  json many = block_scene();
+  many["buildings"].push_back({{"mesh", "many.stl"}});
+  const fs::path scene = write("many_block.json", many.dump());
+  const fs::path out = scratch() / "capped";
+  CliResult r = run_cli("run " + scene.string() +
+                        " --strategy fixed --horizon 8 --no-render --quiet --out " + out.string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("has 200014 triangles (buildings and terrain): more than the "
+                             "viewer's 200000") &&
+                        Contains("--no-viewer"));
+  CHECK(entries(out).empty());
+  r = run_cli("view " + scene.string() + " --out " + (out / "v.html").string());
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("more than the viewer's 200000"));
+  r = run_cli("run " + scene.string() +
+              " --strategy fixed --horizon 8 --no-render --no-viewer --quiet --out " +
+              out.string());
+  CHECK(r.status == 0);
+  CHECK(entries(out) == std::vector<std::string>{"steps.csv", "summary.json", "trajectory.csv"});
 }

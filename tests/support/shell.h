@@ -30,6 +30,13 @@ inline std::filesystem::path make_scratch(const std::string& prefix) {
   return d;
 }
 
+/// `text` as one word of a /bin/sh command (single quotes; a quote inside as '\'').
+inline std::string quoted(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 /// Runs `command` through /bin/sh; its standard error is kept in `dir`/stderr.txt.
 inline ShellResult shell(const std::string& command, const std::filesystem::path& dir) {
   const std::filesystem::path err_file = dir / "stderr.txt";

@@ -14,11 +14,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <thread>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "shell.h"
@@ -32,6 +35,7 @@ using nlohmann::json;
 namespace {
 
 using Result = uavrhc::test::ShellResult;
+using uavrhc::test::quoted;
 
 const fs::path& scratch() {
   static const fs::path dir = uavrhc::test::make_scratch("uavrhc_sweep_test");
@@ -370,6 +374,14 @@ TEST_CASE("sweep plan refuses bad specs with exit 2, naming the file and field",
       {R"({"scenes": [")" + one + R"(", ")" + one + R"("]})", "", "same parameters"},
       {"{" + s + R"(, "strategies": [{"strategy": "fixed", "horizon": [5, 5]}]})", "",
        "same parameters"},
+      {"{" + s + R"(, "overrides": {"planner": {"max_steps": [40, 40.0]}}})",
+       "/overrides/planner/max_steps/1", "equals an earlier value of this axis"},
+      {"{" + s + R"(, "overrides": {"map": {"min": [[0, 0, 0], [0.0, 0, 0]]}}})",
+       "/overrides/map/min/1", "equals an earlier value"},
+      {"{" + s + R"(, "strategies": [{"strategy": "ompl", "seed": 0}]})", "/strategies/0/seed",
+       "integer in [1, 4294967295]"},
+      {"{" + s + R"(, "strategies": [{"strategy": "ompl", "seed": 4294967295}], "repeat": 2})",
+       "/strategies", "OMPL's largest seed"},
       {"{" + s + ", }", "", "not valid JSON"},
       {std::string(100, '[') + std::string(100, ']'), "", "deeper"},
   }));
@@ -526,11 +538,13 @@ TEST_CASE("the same sweep on a local Slurm cluster gives the same database",
     return;
   }
   const fs::path spec = write_spec("slurm.json", scene_one_spec(""));
-  const fs::path local = scratch() / "slurm_local", cluster = scratch() / "slurm_cluster";
+  // The cluster's folder has a name that broke the workflow's shell commands, patterns and
+  // --config (issue 34); under --slurm it must also survive Snakemake's job scripts.
+  const fs::path local = scratch() / "slurm_local",
+                 cluster = scratch() / "slurm cluster;x #{id} k: v";
   for (const fs::path& d : {local, cluster}) {
-    REQUIRE(
-        uavrhc_cli("sweep plan " + spec.string() + " --out " + d.string() + " --quiet").status ==
-        0);
+    REQUIRE(uavrhc_cli("sweep plan " + spec.string() + " --out " + quoted(d.string()) + " --quiet")
+                .status == 0);
   }
   REQUIRE(uavrhc_cli("sweep run " + local.string() + " --cores 2 --no-render --quiet").status == 0);
 
@@ -542,7 +556,7 @@ TEST_CASE("the same sweep on a local Slurm cluster gives the same database",
   if (start.status != 0) shell(env + UAVRHC_SLURM_SCRIPT + " stop");  // what did start
   REQUIRE(start.status == 0);
   const std::string conf = "SLURM_CONF=" + slurm_dir + "/slurm.conf ";
-  const Result run = shell(conf + UAVRHC_EXE + " sweep run " + cluster.string() +
+  const Result run = shell(conf + UAVRHC_EXE + " sweep run " + quoted(cluster.string()) +
                            " --slurm --jobs 4 --no-render --quiet");
   const Result stop = shell(env + UAVRHC_SLURM_SCRIPT + " stop");
   INFO(run.out << run.err << stop.out << stop.err);
@@ -603,5 +617,236 @@ TEST_CASE("the OMPL peer on scene one: a path that uavrhc verify passes, within 
   CHECK(t.steps() * t.dt >= 13.0);
   const std::string steps = uavrhc::read_file(out / "steps.csv");
   CHECK(std::count(steps.begin(), steps.end(), '\n') == 2);
+}
+#endif
+
+// ---- Issue 34: hostile folder names, damaged folders, the OMPL peer's arguments ----
+
+namespace {
+
+// One run on scene one (fixed N = 8, 17 steps): the smallest sweep through the real workflow.
+fs::path one_run_spec() {
+  return write_spec("one_run.json", json({{"scenes", {scene("paper_scene_one.json")}},
+                                          {"strategies", {{{"strategy", "fixed"}, {"horizon", 8}}}},
+                                          {"overrides", {{"planner", {{"max_steps", 40}}}}},
+                                          {"run_timeout_s", 120}})
+                                        .dump());
+}
+
+// Files named `name` anywhere under `dir`.
+int files_named(const fs::path& dir, const std::string& name) {
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) n += e.path().filename() == name;
+  return n;
+}
+
+std::set<std::string> names_in(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.insert(e.path().filename().string());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("sweep run: hostile folder names reach snakemake intact, nothing runs elsewhere",
+          "[sweep][snakemake][names]") {
+  if (snakemake_missing()) return;
+  const fs::path spec = one_run_spec();
+  const fs::path parent = scratch() / "hostile";
+  fs::create_directories(parent);
+  // `a #b` ran the runs of another sweep, `a/` (the rest of --config's YAML was a comment).
+  const fs::path other = parent / "a";
+  REQUIRE(
+      uavrhc_cli("sweep plan " + spec.string() + " --out " + quoted(other.string()) + " --quiet")
+          .status == 0);
+  const std::vector<std::string> hostile = {
+      "sw;touch INJECTED;x", "with space", "a #b", "{id}", "k: v", "it's", "a$(touch INJECTED)"};
+  for (const std::string& name : hostile) {
+    CAPTURE(name);
+    const fs::path dir = parent / name;
+    REQUIRE(
+        uavrhc_cli("sweep plan " + spec.string() + " --out " + quoted(dir.string()) + " --quiet")
+            .status == 0);
+    const Result r =
+        uavrhc_cli("sweep run " + quoted(dir.string()) + " --cores 1 --no-render --quiet");
+    INFO(r.out << r.err);
+    CHECK(r.status == 0);
+    const std::string id = *ids_of(dir).begin();
+    CHECK(read_json(dir / "runs" / id / "outcome.json")["status"] == "ok");
+    CHECK(query(dir / "results.sqlite", "SELECT status, reached FROM runs") ==
+          std::vector<std::vector<std::string>>{{"ok", "1"}});
+  }
+  // No command ran but the runs' own: no INJECTED file, no outcome in `a/`, and nothing written
+  // beside the sweep folders (a space wrote a run's folder into the parent).
+  CHECK(files_named(scratch(), "INJECTED") == 0);
+  CHECK(outcomes_done(other) == 0);
+  std::set<std::string> expected(hostile.begin(), hostile.end());
+  expected.insert("a");
+  CHECK(names_in(parent) == expected);
+}
+
+TEST_CASE("sweep plan and run refuse folder names the workflow cannot carry, before it starts",
+          "[sweep][names]") {
+  const fs::path spec = one_run_spec();
+  // A control character breaks Snakemake's logs and its job scripts: refused by plan (and run).
+  Result r = uavrhc_cli("sweep plan " + spec.string() + " --out " +
+                        quoted((scratch() / "tab\there").string()));
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Catch::Contains("--out: '") && Catch::Contains("tab\\x09here") &&
+                        Catch::Contains("control character 0x09"));
+  CHECK_FALSE(fs::exists(scratch() / "tab\there"));
+  // Under a cluster Snakemake 7.21 writes the folder into its job scripts with Python's repr():
+  // ' turns it into a double-quoted word ($ and ` expand), and \ or a character outside ASCII
+  // come out as escapes the shell does not read back.
+  for (const std::string name : {"it's", "a$(touch INJECTED)", "back\\slash", "caf\xc3\xa9"}) {
+    CAPTURE(name);
+    const fs::path dir = scratch() / "cluster" / name;
+    REQUIRE(
+        uavrhc_cli("sweep plan " + spec.string() + " --out " + quoted(dir.string()) + " --quiet")
+            .status == 0);
+    r = uavrhc_cli("sweep run " + quoted(dir.string()) + " --slurm --no-render --quiet");
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("sweep run: DIR: '") &&
+                          Catch::Contains("under --slurm expected printable ASCII without"));
+    CHECK_FALSE(fs::exists(dir / ".snakemake"));
+    CHECK_FALSE(fs::exists(dir / ".uavrhc.lock"));
+  }
+  CHECK(files_named(scratch(), "INJECTED") == 0);
+}
+
+TEST_CASE("sweep collect: a damaged folder is exit 2 naming the file and field, nothing written",
+          "[sweep][collect]") {
+  // One run planned, run with the plan's own command and given the outcome run_one.sh writes
+  // (no snakemake needed).
+  const fs::path base = scratch() / "collect_base";
+  REQUIRE(
+      uavrhc_cli("sweep plan " + one_run_spec().string() + " --out " + base.string() + " --quiet")
+          .status == 0);
+  const json planned = read_json(base / "runs.json")["runs"][0];
+  const std::string id = planned["id"];
+  std::string command = quoted(planned["program"]);
+  for (const auto& a : planned["args"]) command += " " + quoted(a.get<std::string>());
+  REQUIRE(shell(command + " --out " + (base / "runs" / id).string()).status == 0);
+  uavrhc::write_file_atomically(base / "runs" / id / "outcome.json",
+                                R"({"status": "ok", "exit_status": 0, "wall_s": 0.5})");
+  REQUIRE(uavrhc_cli("sweep collect " + base.string() + " --quiet").status == 0);  // the control
+  for (const char* f : {"results.sqlite", "results.csv", "summary.md"}) fs::remove(base / f);
+  fs::remove_all(base / "figures");
+
+  const std::string run = "runs/" + id + "/";
+  using Edit = std::function<void(const fs::path&)>;
+  const auto edit_json = [](const std::string& file, std::function<void(json&)> change) {
+    return [file, change](const fs::path& dir) {
+      json j = read_json(dir / file);
+      change(j);
+      uavrhc::write_file_atomically(dir / file, j.dump());
+    };
+  };
+  const auto edit_text = [](const std::string& file, std::string from, std::string to) {
+    return [file, from, to](const fs::path& dir) {
+      std::string t = uavrhc::read_file(dir / file);
+      const std::size_t at = t.find(from);
+      REQUIRE(at != std::string::npos);
+      uavrhc::write_file_atomically(dir / file, t.replace(at, from.size(), to));
+    };
+  };
+  // {edit, file, what the message says after "<dir>/<file>: "}
+  const std::vector<std::tuple<Edit, std::string, std::string>> cases = {
+      {edit_json("runs.json", [](json& j) { j["runs"][0]["method"] = "fixed"; }), "runs.json",
+       "/runs/0/method: expected an object"},
+      {edit_json("runs.json", [](json& j) { j["runs"][0]["method"].erase("horizon"); }),
+       "runs.json", "/runs/0/method/horizon: missing (required)"},
+      {edit_json("runs.json",
+                 [](json& j) { j["runs"][0]["start"] = j["runs"][0]["goal"] = json::array(); }),
+       "runs.json", "/runs/0/start: expected [x, y, z]"},
+      {edit_json("runs.json", [](json& j) { j["sweep"] = 5; }), "runs.json",
+       "/sweep: expected a string"},
+      {edit_json("runs.json", [](json& j) { j["runs"] = json::array(); }), "runs.json",
+       "/runs: expected a non-empty list of runs"},
+      {edit_json("runs.json", [](json& j) { j["runs"].push_back(j["runs"][0]); }), "runs.json",
+       "/runs/1/id: this id is another run's too"},
+      {edit_json("runs.json", [](json& j) { j["runs"][0]["repeat"] = -1; }), "runs.json",
+       "/runs/0/repeat: expected an integer in [0, 999]"},
+      {[](const fs::path& dir) { fs::create_directories(dir / "results.sqlite"); },
+       "results.sqlite", "is a folder"},
+      {edit_json(run + "outcome.json", [](json& j) { j["status"] = "done"; }), run + "outcome.json",
+       "/status: expected ok, failed, bad_input, timeout or crashed"},
+      {edit_json(run + "summary.json", [](json& j) { j["arrival_step"] = 1e300; }),
+       run + "summary.json", "/arrival_step: expected an integer in [0, 10000000]"},
+      {edit_json(run + "summary.json", [](json& j) { j["reached"] = "yes"; }), run + "summary.json",
+       "/reached: expected true or false"},
+      {edit_json(run + "summary.json", [](json& j) { j["verification"].erase("within_limits"); }),
+       run + "summary.json", "/verification/within_limits: missing (required)"},
+      {edit_json(run + "summary.json", [](json& j) { j["cost"] = -1; }), run + "summary.json",
+       "/cost: expected a number in [0, 1e+300]"},
+      {edit_text(run + "steps.csv", ",optimal,", ",optimal,nan,"), run + "steps.csv",
+       "line 2: expected 13 fields, got 14"},
+      {[run](const fs::path& dir) {
+         std::string t = uavrhc::read_file(dir / (run + "steps.csv"));
+         const std::size_t row = t.find('\n') + 1;  // solve_s is the 8th field
+         std::size_t at = row;
+         for (int i = 0; i < 7; ++i) at = t.find(',', at) + 1;
+         uavrhc::write_file_atomically(dir / (run + "steps.csv"),
+                                       t.replace(at, t.find(',', at) - at, "nan"));
+       },
+       run + "steps.csv",
+       "line 2: column 'solve_s': expected a finite number in [0, 1e+09], got "
+       "'nan'"},
+      {edit_text(run + "trajectory.csv", "k,t,x", "k,t,q"), run + "trajectory.csv", ""},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& [edit, file, message] = cases[i];
+    CAPTURE(i, file, message);
+    const fs::path dir = scratch() / ("collect_damaged_" + std::to_string(i));
+    fs::copy(base, dir, fs::copy_options::recursive);
+    edit(dir);
+    const Result r = uavrhc_cli("sweep collect " + dir.string());
+    INFO(r.err);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("uavrhc: error: " + (dir / file).string() + ": " + message));
+    CHECK_THAT(r.err, !Catch::Contains("internal error"));
+    CHECK_FALSE(fs::exists(dir / "results.csv"));
+    CHECK_FALSE(fs::exists(dir / "summary.md"));
+    CHECK_FALSE(fs::exists(dir / "figures"));
+    CHECK(std::none_of(fs::directory_iterator(dir), fs::directory_iterator(), [](const auto& e) {
+      return e.path().filename().string().rfind("results.sqlite.tmp", 0) == 0;
+    }));
+    if (file != "results.sqlite") CHECK_FALSE(fs::exists(dir / "results.sqlite"));
+  }
+}
+
+#ifdef UAVRHC_OMPL_EXE
+TEST_CASE("uavrhc-ompl checks its arguments strictly, and an internal error is exit 1",
+          "[sweep][ompl]") {
+  const std::string ompl = std::string(UAVRHC_OMPL_EXE) + " " + scene("paper_scene_one.json");
+  const fs::path out = scratch() / "ompl_never";
+  // --time nan timed out at once and wrote files; --seed -1 and 2^64 passed silently.
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--time nan", "--time: expected a number in [0.001, 3600], got 'nan'"},
+           {"--time inf", "--time: expected a number in [0.001, 3600]"},
+           {"--time 1e-9", "--time: expected a number in [0.001, 3600]"},
+           {"--seed -1", "--seed: expected an integer in [1, 4294967295] (digits only), got '-1'"},
+           {"--seed 18446744073709551616", "--seed: expected an integer in [1, 4294967295]"},
+           {"--seed 4294967296", "--seed: expected an integer in [1, 4294967295]"},
+           {"--seed 0", "--seed: expected an integer in [1, 4294967295]"},
+           {"--seed 0x10", "--seed: expected an integer in [1, 4294967295]"},
+       }) {
+    CAPTURE(args);
+    const Result r = shell(ompl + " " + args + " --out " + out.string());
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains(message));
+  }
+  CHECK_FALSE(fs::exists(out));
+  // Leading zeros are decimal (CLI11 reads "010" as octal 8 by itself).
+  const fs::path ten = scratch() / "ompl_seed_ten";
+  shell(ompl + " --seed 010 --time 0.05 --quiet --out " + ten.string());
+  CHECK(read_json(ten / "summary.json")["seed"] == 10);
+  // An exception that is not uavrhc's diagnosis of the input is exit 1, "internal error", as in
+  // uavrhc (it was 2, "bad input"). Here std::filesystem's own on a file name past NAME_MAX,
+  // which the scene loader lets through (planner/scene_file.cpp; the same in `uavrhc run`).
+  const Result r = shell(std::string(UAVRHC_OMPL_EXE) + " " + std::string(300, 'x') +
+                         ".json --out " + (scratch() / "ompl_internal").string());
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Catch::Contains("uavrhc-ompl: internal error: filesystem error"));
 }
 #endif
