@@ -275,7 +275,7 @@ void check_viewer_request(const ViewerRequest& request) {
     throw Error(fmt::format(
         "viewer: {} path samples in all: more than the viewer's {} (the file would be about {} "
         "MB); view fewer or shorter trajectories",
-        samples, kViewerMaxPathSamples, samples / 8000));
+        samples, kViewerMaxPathSamples, samples * 107 / 1000000));
   }
 
   if (!(request.quantum_m > 0.0) || !std::isfinite(request.quantum_m)) {

@@ -30,8 +30,8 @@ struct ViewerRequest {
 };
 
 /// The viewer's size caps (README "Hardening"): the file grows by about 100 bytes a triangle
-/// (positions, indices and feature edges, base64) and 128 bytes a path sample (12 float64,
-/// base64), so at the caps it stays under about 55 MB, which a browser still opens. A run's
+/// (positions, indices and feature edges, base64) and 107 bytes a path sample (10 float64,
+/// base64), so at the caps it stays under about 48 MB, which a browser still opens. A run's
 /// and a comparison's paths stay under the sample cap by the scene's own limits (at most
 /// 10,001 samples a path, 24 paths).
 inline constexpr std::size_t kViewerMaxTriangles = 200000;    ///< buildings and terrain

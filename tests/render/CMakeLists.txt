@@ -19,7 +19,7 @@ if(UAVRHC_PYTHON3)
                    --out "${_viewer_dir}")
   set_tests_properties(viewer_browser_fixture PROPERTIES FIXTURES_SETUP viewer_compare
                                                          TIMEOUT 300)
-  foreach(_case offline screenshot marker legend cli)
+  foreach(_case offline screenshot marker legend cli names)
     add_test(NAME viewer_browser_${_case}
              COMMAND "${UAVRHC_PYTHON3}"
                      "${CMAKE_CURRENT_SOURCE_DIR}/viewer_browser_test.py" ${_case}

@@ -16,6 +16,9 @@ writes it). CASE is one of:
               click shows it again
   cli         (no browser) `uavrhc view` writes the same bytes twice, `--no-viewer` writes
               none, a bad trajectory file is exit 2 with nothing written
+  names       a scene name, scene-file stem, --title and trajectory folder named `<!--<script>`
+              (and other markup): the page still starts (issue 34: "<!--" in the embedded JSON
+              made the parser pair a later "<script" with its end tag), and shows them as text
 Exit 77 (ctest: skipped) when Chromium is absent.
 """
 
@@ -24,6 +27,7 @@ import csv
 import json
 import math
 import os
+import pathlib
 import subprocess
 import sys
 import tempfile
@@ -513,16 +517,69 @@ def case_cli(args):
           f"written, --no-viewer honoured")
 
 
+def case_names(args):
+    """Names that are HTML markup inside the page's script element: the viewer starts and shows
+    them as text (title, legend), with no problem reported."""
+    sys.path.insert(0, os.path.join(args.source, "scripts"))
+    import chromium_cdp
+    chromium = chromium_cdp.find_chromium()
+    if chromium is None:
+        print("SKIPPED: chromium not found (Debian package chromium; scripts/install-deps.sh)")
+        sys.exit(SKIP)
+    hostile = "<!--<script>"
+    tmp = tempfile.mkdtemp(prefix="uavrhc_view_names_")
+    scene = {"map": {"min": [0, 0, 0], "max": [100, 100, 50]},
+             "buildings": [{"name": "</script><!--", "box": {"min": [45, 45, 0], "max": [55, 55, 30]}}],
+             "start": {"position": [10, 50, 10]}, "goal": {"position": [90, 50, 10]}}
+    scene_file = os.path.join(tmp, hostile + ".json")  # the scene's name is its stem
+    with open(scene_file, "w") as f:
+        json.dump(scene, f)
+    run_dir = os.path.join(tmp, hostile)  # a trajectory folder: the path's label in `view`
+    r = subprocess.run([args.exe, "run", scene_file, "--strategy", "fixed", "--horizon", "8",
+                        "--no-render", "--quiet", "--out", run_dir], capture_output=True, text=True)
+    check(r.returncode == 0, f"run exit {r.returncode}: {r.stderr}")
+    title = hostile + " & -->"
+    view = os.path.join(tmp, "view.html")
+    r = subprocess.run([args.exe, "view", scene_file, os.path.join(run_dir, "trajectory.csv"),
+                        "--title", title, "--out", view], capture_output=True, text=True)
+    check(r.returncode == 0, f"view exit {r.returncode}: {r.stderr}")
+    pages = [(os.path.join(run_dir, "viewer.html"), hostile + ": N = 8", "N = 8"),
+             (view, title, hostile)]
+    browser = chromium_cdp.Browser(chromium, WIDTH, HEIGHT)  # one browser, a tab a page
+    try:
+        for file, want_title, want_label in pages:
+            page = browser.open(pathlib.Path(os.path.abspath(file)).as_uri())  # percent-encoded
+            try:
+                state = page.wait_ready(timeout=30)
+            except chromium_cdp.CdpError as e:
+                fail(f"{file}: the viewer never started ({e}); problems: {page.problems}")
+            check(state is True, f"{file}: viewer not ready: {state}; problems: {page.problems}")
+            shown = page.evaluate("[document.getElementById('title').textContent, document.title,"
+                                  " document.getElementById('legend').textContent]")
+            check(shown[0] == want_title and shown[1] == want_title,
+                  f"{file}: title shown {shown[:2]!r}, expected {want_title!r}")
+            check(want_label in shown[2], f"{file}: legend {shown[2]!r} does not show {want_label!r}")
+            settle(page)
+            check(not page.problems, f"{file}: the page reported problems:\n  " +
+                  "\n  ".join(page.problems))
+            html = open(file, encoding="utf-8").read()
+            check(hostile not in html, f"{file}: '{hostile}' written into the page as markup")
+    finally:
+        browser.close()
+    print(f"names: two viewers with '{hostile}' as scene name, stem, title and label started "
+          "and show the names as text")
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=["offline", "screenshot", "marker", "legend", "cli"])
+    ap.add_argument("case", choices=["offline", "screenshot", "marker", "legend", "cli", "names"])
     ap.add_argument("--exe", required=True)
     ap.add_argument("--source", required=True)
     ap.add_argument("--dir", required=True)
     ap.add_argument("--scene", required=True)
     args = ap.parse_args()
     {"offline": case_offline, "screenshot": case_screenshot, "marker": case_marker,
-     "legend": case_legend, "cli": case_cli}[args.case](args)
+     "legend": case_legend, "cli": case_cli, "names": case_names}[args.case](args)
 
 
 if __name__ == "__main__":

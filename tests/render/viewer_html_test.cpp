@@ -180,3 +180,96 @@ TEST_CASE("viewer_html keeps labels inside their script and rejects bad requests
     REQUIRE_THROWS_WITH(uavrhc::viewer_html(request), Catch::Contains("quantum_m"));
   }
 }
+
+TEST_CASE("viewer_html: no name can end or comment out the data's script element",
+          "[render][viewer]") {
+  uavrhc::Scene scene = uavrhc::test::two_building_scene();
+  scene.world.name = "<!--<script> & -->";
+  ViewerRequest request;
+  request.world = &scene.world;
+  request.mission = &scene.mission;
+  request.title = "<!--<script>";
+  // U+2028 (LINE SEPARATOR) ended a string in JavaScript before ES2019.
+  const std::string label = "</script><!--<script>\xe2\x80\xa8&amp;>";
+  request.paths.push_back(
+      {uavrhc::test::fly(scene.mission.start.position, scene.mission.goal.position), label,
+       std::nullopt});
+  const std::string html = uavrhc::viewer_html(request);
+  const std::size_t a = html.find("const UAVRHC_DATA = "), b = html.find(";\n</script>", a);
+  REQUIRE(b != std::string::npos);
+  const std::string data = html.substr(a, b - a);
+  for (const char* raw : {"<", ">", "&", "\xe2\x80\xa8"}) {
+    CAPTURE(raw);
+    CHECK(data.find(raw) == std::string::npos);
+  }
+  const nlohmann::json d = embedded_data(html);
+  CHECK(d["scene"] == "<!--<script> & -->");
+  CHECK(d["title"] == "<!--<script>");
+  CHECK(d["paths"][0]["label"] == label);
+  CHECK(html.find("<title>&lt;!--&lt;script&gt;</title>") != std::string::npos);
+}
+
+TEST_CASE("viewer_html: a layer wider than int32 quanta is embedded on a coarser grid",
+          "[render][viewer]") {
+  uavrhc::Scene scene = uavrhc::test::two_building_scene();
+  // A stray building 5,000 km away: 5e9 quanta of 1 mm (it was "too large for int32").
+  uavrhc::Building far;
+  far.name = "far";
+  far.mesh = uavrhc::box_mesh(
+      Eigen::AlignedBox3d(Eigen::Vector3d(5e6, 0, 0), Eigen::Vector3d(5e6 + 10, 10, 10)));
+  scene.world.buildings.push_back(far);
+  ViewerRequest request;
+  request.world = &scene.world;
+  request.mission = &scene.mission;
+  const nlohmann::json d = embedded_data(uavrhc::viewer_html(request));
+  const auto& layer = d["buildings"];
+  const double q = layer["quantum"];
+  CHECK(q == 0.008);  // 1 mm doubled until 5e6 m / q <= 2^30
+  const auto ints = decode_array<std::int32_t>(layer["positions"]);
+  std::vector<Eigen::Vector3d> decoded;
+  for (std::size_t i = 0; i < ints.size(); i += 3) {
+    decoded.emplace_back((ints[i] + layer["origin"][0].get<double>()) * q,
+                         (ints[i + 1] + layer["origin"][1].get<double>()) * q,
+                         (ints[i + 2] + layer["origin"][2].get<double>()) * q);
+  }
+  for (const auto& b : scene.world.buildings) {
+    for (const auto& v : b.mesh.vertices) {
+      double best = 1e18;
+      for (const auto& w : decoded) best = std::min(best, (v - w).lpNorm<Eigen::Infinity>());
+      CHECK(best <= 0.5 * q + 1e-9);
+    }
+  }
+}
+
+TEST_CASE("viewer_html: its caps are refused before the page is built", "[render][viewer]") {
+  uavrhc::Scene scene = uavrhc::test::two_building_scene();
+  ViewerRequest request;
+  request.world = &scene.world;
+  request.mission = &scene.mission;
+  REQUIRE_NOTHROW(uavrhc::check_viewer_request(request));
+  SECTION("triangles") {
+    // 12 + 12 triangles already; one mesh more to pass the cap by one.
+    uavrhc::TriangleMesh& mesh = scene.world.buildings[0].mesh;
+    mesh.triangles.resize(uavrhc::kViewerMaxTriangles - 11, mesh.triangles.front());
+    REQUIRE_THROWS_WITH(uavrhc::check_viewer_request(request),
+                        Catch::Contains("has 200001 triangles") &&
+                            Catch::Contains("more than the viewer's 200000"));
+    REQUIRE_THROWS_WITH(uavrhc::viewer_html(request), Catch::Contains("200001 triangles"));
+  }
+  SECTION("paths and samples") {
+    uavrhc::Trajectory t =
+        uavrhc::test::fly(scene.mission.start.position, scene.mission.goal.position);
+    t.samples.resize(5000, t.samples.back());  // counted, not drawn
+    const std::size_t per_path = t.samples.size();
+    request.paths.assign(uavrhc::kViewerMaxPathSamples / per_path + 1, {t, "p", std::nullopt});
+    REQUIRE(request.paths.size() <= uavrhc::kViewerMaxPaths);
+    REQUIRE_THROWS_WITH(uavrhc::check_viewer_request(request),
+                        Catch::Contains("path samples in all: more than the viewer's 250000"));
+    request.paths.assign(
+        uavrhc::kViewerMaxPaths + 1,
+        {uavrhc::test::fly(scene.mission.start.position, scene.mission.goal.position), "p",
+         std::nullopt});
+    REQUIRE_THROWS_WITH(uavrhc::check_viewer_request(request),
+                        Catch::Contains("101 paths: more than the viewer's 100"));
+  }
+}
