@@ -1,10 +1,18 @@
 find_package(SQLite3 REQUIRED)
-add_executable(uavrhc main.cpp report.cpp figures.cpp viewer_output.cpp names.cpp preflight.cpp
-                      output_stage.cpp sweep_plan.cpp sweep_collect.cpp sweep_run.cpp
-                      internal/sqlite_db.cpp internal/sweep_files.cpp
-                      internal/verification_json.cpp)
-target_link_libraries(uavrhc PRIVATE uavrhc::planner uavrhc::render uavrhc::world CLI11::CLI11
-                                     fmt::fmt nlohmann_json::nlohmann_json
+# The parts more than one program uses (uavrhc, uavrhc-ompl and the fuzz harnesses of
+# tests/fuzz), compiled once: a static library, so that each program takes only what it calls.
+# Internal: not installed.
+add_library(uavrhc_app_core STATIC names.cpp output_stage.cpp ompl_args.cpp sweep_plan.cpp
+                                   internal/sweep_files.cpp internal/verification_json.cpp)
+target_include_directories(uavrhc_app_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(uavrhc_app_core PUBLIC uavrhc::planner uavrhc::world CLI11::CLI11 fmt::fmt
+                                             nlohmann_json::nlohmann_json)
+uavrhc_set_warnings(uavrhc_app_core)
+
+add_executable(uavrhc main.cpp report.cpp figures.cpp viewer_output.cpp preflight.cpp
+                      sweep_collect.cpp sweep_run.cpp internal/sqlite_db.cpp)
+target_link_libraries(uavrhc PRIVATE uavrhc_app_core uavrhc::planner uavrhc::render uavrhc::world
+                                     CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                                      SQLite::SQLite3)
 target_include_directories(uavrhc PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(uavrhc PRIVATE
@@ -19,13 +27,13 @@ install(TARGETS uavrhc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 find_package(ompl QUIET)
 if(OMPL_FOUND)
   list(GET OMPL_LIBRARIES 0 _ompl_library)
-  add_executable(uavrhc_ompl ompl_peer.cpp ompl_args.cpp names.cpp output_stage.cpp
-                             internal/verification_json.cpp)
+  add_executable(uavrhc_ompl ompl_peer.cpp)
   set_target_properties(uavrhc_ompl PROPERTIES OUTPUT_NAME uavrhc-ompl)
   target_include_directories(uavrhc_ompl PRIVATE ${PROJECT_SOURCE_DIR})
   target_include_directories(uavrhc_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-  target_link_libraries(uavrhc_ompl PRIVATE uavrhc::planner uavrhc::world CLI11::CLI11 fmt::fmt
-                                            nlohmann_json::nlohmann_json ${_ompl_library})
+  target_link_libraries(uavrhc_ompl PRIVATE uavrhc_app_core uavrhc::planner uavrhc::world
+                                            CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+                                            ${_ompl_library})
   uavrhc_set_warnings(uavrhc_ompl)
   install(TARGETS uavrhc_ompl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   message(STATUS "OMPL ${OMPL_VERSION}: building uavrhc-ompl")

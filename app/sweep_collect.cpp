@@ -219,7 +219,10 @@ double median(std::vector<double> v) {
 
 int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
   const fs::path plan_file = dir / "runs.json";
-  if (!fs::exists(plan_file)) {
+  // error_code forms throughout: a name past NAME_MAX is a missing file, not an exception.
+  std::error_code ec;
+  const auto exists = [&ec](const fs::path& f) { return fs::exists(f, ec); };
+  if (!exists(plan_file)) {
     throw Error(fmt::format("{}: not found (run `uavrhc sweep plan SPEC --out {}` first)",
                             plan_file.string(), dir.string()));
   }
@@ -282,13 +285,12 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
     row.label = method_label(r, override_parts(r.overrides), common);
     const fs::path run_dir = dir / "runs" / r.id;
     std::optional<RunOutcome> outcome;
-    if (fs::exists(run_dir / "outcome.json")) {
+    if (exists(run_dir / "outcome.json")) {
       const fs::path f = run_dir / "outcome.json";
       outcome = parse_run_outcome(read_capped(f, kMaxRunFileBytes), f.string());
     }
     row.status = outcome ? outcome->status : "missing";
-    const bool has_summary =
-        outcome && row.status != "timeout" && fs::exists(run_dir / "summary.json");
+    const bool has_summary = outcome && row.status != "timeout" && exists(run_dir / "summary.json");
     std::optional<RunSummary> summary;
     if (has_summary) {
       const fs::path f = run_dir / "summary.json";
@@ -304,12 +306,12 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
       row.within_limits = summary->within_limits;
     }
     std::optional<double> length;
-    if (has_summary && fs::exists(run_dir / "trajectory.csv")) {
+    if (has_summary && exists(run_dir / "trajectory.csv")) {
       const fs::path f = run_dir / "trajectory.csv";
       require_size(f, kMaxRunFileBytes);
       length = path_length(read_trajectory_csv(f));
     }
-    if (has_summary && fs::exists(run_dir / "steps.csv")) {
+    if (has_summary && exists(run_dir / "steps.csv")) {
       const fs::path f = run_dir / "steps.csv";
       parse_steps_csv(read_capped(f, kMaxRunFileBytes), f.string(), [&](const SolveRow& s) {
         if (++solves_total > kMaxSweepSolves) {

@@ -220,8 +220,12 @@ Spec parse_spec(const std::string& text, const fs::path& file) {
       const Field e = list.element(i);
       const std::string written = e.string();
       const fs::path resolved = (dir / written).lexically_normal();
-      if (!fs::is_regular_file(resolved)) {
-        e.fail(fmt::format("scene file not found: {}", resolved.string()));
+      // The error_code form: a name past NAME_MAX is "not found", not std::filesystem's
+      // exception (found by tests/fuzz/sweep_spec_fuzz.cpp).
+      std::error_code ec;
+      if (!fs::is_regular_file(resolved, ec)) {
+        e.fail(fmt::format("scene file not found: {}{}", resolved.string(),
+                           ec ? " (" + ec.message() + ")" : std::string()));
       }
       spec.scenes.emplace_back(fs::path(written).lexically_normal().generic_string(), resolved);
     }
@@ -289,8 +293,9 @@ Spec parse_spec(const std::string& text, const fs::path& file) {
 
 Spec read_spec(const fs::path& file) {
   const std::string name = file.string();
-  if (!fs::exists(file)) throw Error(fmt::format("{}: sweep spec not found", name));
-  if (fs::is_regular_file(file) && fs::file_size(file) > kMaxSpecBytes) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) throw Error(fmt::format("{}: sweep spec not found", name));
+  if (fs::is_regular_file(file, ec) && fs::file_size(file, ec) > kMaxSpecBytes) {
     throw Error(fmt::format("{}: larger than {} bytes", name, kMaxSpecBytes));
   }
   return parse_spec(read_file(file), file);
@@ -321,7 +326,8 @@ int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::pat
                                     [](const Method& m) { return m.strategy == "ompl"; });
   const fs::path uavrhc = fs::absolute(programs_dir / "uavrhc");
   const fs::path ompl = fs::absolute(programs_dir / "uavrhc-ompl");
-  if (any_ompl && !fs::exists(ompl)) {
+  std::error_code ec;
+  if (any_ompl && !fs::exists(ompl, ec)) {
     throw Error(
         fmt::format("{}: /strategies: names \"ompl\", but the OMPL adapter {} was not "
                     "built (install libompl-dev and re-run cmake)",

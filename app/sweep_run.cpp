@@ -184,11 +184,12 @@ int wait_for_snakemake(pid_t pid, const sigset_t& stops, int& stopped_by) {
 
 int sweep_run(const fs::path& dir, int cores, const std::optional<std::string>& slurm, int jobs,
               const fs::path& snakefile, bool no_render, bool quiet) {
-  if (!fs::exists(dir / "runs.json")) {
+  std::error_code ec;  // error_code forms: a name past NAME_MAX is not found, not an exception
+  if (!fs::exists(dir / "runs.json", ec)) {
     throw Error(fmt::format("{}: not found (run `uavrhc sweep plan SPEC --out {}` first)",
                             (dir / "runs.json").string(), dir.string()));
   }
-  if (!fs::exists(snakefile)) {
+  if (!fs::exists(snakefile, ec)) {
     throw Error(fmt::format("--snakefile: {} not found", snakefile.string()));
   }
   const fs::path abs = fs::absolute(dir).lexically_normal();
@@ -208,7 +209,9 @@ int sweep_run(const fs::path& dir, int cores, const std::optional<std::string>& 
       "--cores",      std::to_string(cores), "--ignore-incomplete",
       "--keep-going", "--nocolor",           "--nolock"};
   if (slurm) {
-    fs::create_directories(abs / "logs");
+    fs::create_directories(abs / "logs", ec);
+    if (ec)
+      throw Error(fmt::format("{}: cannot create it: {}", (abs / "logs").string(), ec.message()));
     // Snakemake 7.21's generic cluster mode (its --slurm executor needs Slurm's accounting).
     // The log path is relative: sbatch runs in DIR, and the command is shell text that
     // Snakemake formats ({...}), where DIR's name has no place.
