@@ -20,7 +20,7 @@ FUZZ_RUNS ?= 100000
 FUZZ_SECONDS ?= 900
 FUZZ_SEED ?= 0
 SMOKE_SEED ?= 1
-FUZZ_HARNESSES = scene gltf trajectory assimp
+FUZZ_HARNESSES = scene gltf trajectory assimp sweep_spec collect patch viewer ompl_args
 SAN_CMAKE = -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang-14 \
             -DCMAKE_CXX_COMPILER=clang++-14 -DUAVRHC_BUILD_BENCH=OFF
 # Leaks are reported (detect_leaks; tests/lsan.supp: justified third-party leaks); UBSan stops

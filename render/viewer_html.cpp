@@ -441,7 +441,18 @@ std::string viewer_html(const ViewerRequest& request) {
   }
   data["paths"] = paths;
 
-  const std::string json = script_safe(data.dump());
+  std::string dumped;
+  try {
+    dumped = data.dump();
+  } catch (const nlohmann::json::type_error& e) {
+    // A title, label or scene name that is not UTF-8 (uavrhc refuses those where they enter:
+    // app/names.h; a library caller gets the same answer as an Error).
+    throw Error(
+        fmt::format("viewer: a name (title, path label or scene name) is not valid "
+                    "UTF-8: {}",
+                    e.what()));
+  }
+  const std::string json = script_safe(dumped);
 
   std::string three;
   three.reserve(render_detail::three_min_js().size() + render_detail::orbit_controls_js().size() +

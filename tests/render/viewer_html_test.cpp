@@ -175,6 +175,11 @@ TEST_CASE("viewer_html keeps labels inside their script and rejects bad requests
     REQUIRE_THROWS_WITH(uavrhc::viewer_html(request),
                         Catch::Contains("path 1 (\"empty\") has no samples"));
   }
+  SECTION("a label that is not UTF-8 is an Error, not the JSON library's exception") {
+    request.paths.back().label = "caf\xe9";
+    REQUIRE_THROWS_AS(uavrhc::viewer_html(request), uavrhc::Error);
+    REQUIRE_THROWS_WITH(uavrhc::viewer_html(request), Catch::Contains("is not valid UTF-8"));
+  }
   SECTION("a bad quantum") {
     request.quantum_m = 0.0;
     REQUIRE_THROWS_WITH(uavrhc::viewer_html(request), Catch::Contains("quantum_m"));
