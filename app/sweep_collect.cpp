@@ -193,6 +193,9 @@ void bind_cell(internal::Statement* st, int i, const Cell& c) {
 
 // The figures, in figures/.
 constexpr const char* kFigureFiles[] = {"reach_rate.png", "cost_ratio.png", "solve_times.png"};
+// Most methods (labels) a figure shows: past it one bar or curve a method is unreadable, and
+// 100,000 labels took 4.3 GB and 190 s to end in a chart without room (summary.md lists them).
+constexpr std::size_t kMaxChartMethods = 40;
 
 std::string create_table(const char* name, const Column* columns, std::size_t n) {
   std::string sql = fmt::format("CREATE TABLE {} (", name);
@@ -450,6 +453,7 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
   times.x_label = "Fraction of solves";
   times.y_label = "Solve time [s]";
   times.log_y = true;
+  const bool draw = !no_render && labels.size() <= kMaxChartMethods;
   int done_total = 0;
   for (const std::string& label : labels) {
     const auto& list = by_label[label];
@@ -469,7 +473,9 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
       if (std::holds_alternative<double>(row->cells[25])) {
         ratios.push_back(std::get<double>(row->cells[25]));
       }
-      solve_times.insert(solve_times.end(), row->solve_times.begin(), row->solve_times.end());
+      if (draw) {
+        solve_times.insert(solve_times.end(), row->solve_times.begin(), row->solve_times.end());
+      }
     }
     done_total += done;
     const auto mean = [](const std::vector<double>& v) {
@@ -484,6 +490,7 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
         arrivals.empty() ? "-" : fmt::format("{:.1f}", mean(arrivals)), mean(planning), max_solve,
         free, within, ratios.empty() ? "-" : fmt::format("{:.3f}", median(ratios)), failed,
         timeout);
+    if (!draw) continue;
     reach.categories.push_back(label);
     reach.bar_values.push_back(rate);
     reach.line_values.push_back(mean(planning));
@@ -520,7 +527,13 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
     write_file_atomically(dir / "results.csv", csv);
     write_file_atomically(dir / "summary.md", header + table);
   });
-  if (!no_render) {
+  if (!no_render && !draw) {
+    std::cerr << fmt::format(
+        "uavrhc: note: figures not drawn: {} methods, a figure shows at most {} (summary.md "
+        "lists every one)\n",
+        labels.size(), kMaxChartMethods);
+  }
+  if (draw) {
     output_stage("writing the figures into " + (dir / "figures").string(), [&] {
       write_png(dir / "figures" / kFigureFiles[0], render_bar_line_chart(reach));
       write_png(dir / "figures" / kFigureFiles[1], render_bar_line_chart(ratio));

@@ -23,9 +23,10 @@ namespace uavrhc::app {
 long long check_sweep_spec(const std::string& text, const std::filesystem::path& file);
 
 /// Largest files `sweep collect` reads (a hostile folder cannot make it read without end):
-/// runs.json of 100,000 runs is about 120 MB; a run's files are far below theirs (a run has
-/// at most 10,001 trajectory rows and one steps.csv row a solve).
-inline constexpr std::uintmax_t kMaxPlanBytes = 512ull << 20;
+/// runs.json of 100,000 runs on scene one is 77 MB (its JSON document takes about ten times
+/// that while it is read); a run's files are far below theirs (a run has at most 10,001
+/// trajectory rows and one steps.csv row a solve).
+inline constexpr std::uintmax_t kMaxPlanBytes = 256ull << 20;
 inline constexpr std::uintmax_t kMaxRunFileBytes = 64ull << 20;
 /// Most solves (steps.csv rows) a collect takes, over every run.
 inline constexpr std::size_t kMaxSweepSolves = 10000000;

@@ -818,6 +818,42 @@ TEST_CASE("sweep collect: a damaged folder is exit 2 naming the file and field, 
   }
 }
 
+TEST_CASE("sweep collect draws no figure of more than 40 methods, and says so",
+          "[sweep][collect]") {
+  // 41 methods (fixed N = 1..41), each given one real run's files: 100,000 labels took 4.3 GB and
+  // 190 s to end in a chart without room.
+  const fs::path spec =
+      write_spec("methods41.json",
+                 json({{"scenes", {scene("paper_scene_one.json")}},
+                       {"strategies", {{{"strategy", "fixed"}, {"horizon", json::array()}}}}})
+                     .dump());
+  json doc = read_json(spec);
+  for (int n = 1; n <= 41; ++n) doc["strategies"][0]["horizon"].push_back(n);
+  uavrhc::write_file_atomically(spec, doc.dump());
+  const fs::path dir = scratch() / "methods41", one = scratch() / "methods41_run";
+  REQUIRE(
+      uavrhc_cli("sweep plan " + spec.string() + " --out " + dir.string() + " --quiet").status ==
+      0);
+  REQUIRE(uavrhc_cli("run " + scene("paper_scene_one.json") +
+                     " --strategy fixed --horizon 8 --no-render --no-viewer --quiet --out " +
+                     one.string())
+              .status == 0);
+  uavrhc::write_file_atomically(one / "outcome.json",
+                                R"({"status": "ok", "exit_status": 0, "wall_s": 0.5})");
+  for (const std::string& id : ids_of(dir)) {
+    for (const char* f : {"outcome.json", "summary.json", "steps.csv", "trajectory.csv"}) {
+      fs::create_directories(dir / "runs" / id);
+      fs::copy_file(one / f, dir / "runs" / id / f);
+    }
+  }
+  const Result r = uavrhc_cli("sweep collect " + dir.string() + " --quiet");
+  CHECK(r.status == 0);
+  CHECK_THAT(r.err, Catch::Contains("figures not drawn: 41 methods, a figure shows at most 40"));
+  CHECK_FALSE(fs::exists(dir / "figures"));
+  const std::string md = uavrhc::read_file(dir / "summary.md");
+  CHECK(std::count(md.begin(), md.end(), '\n') == 2 + 2 + 41);  // header, table head, rows
+}
+
 #ifdef UAVRHC_OMPL_EXE
 TEST_CASE("uavrhc-ompl checks its arguments strictly, and an internal error is exit 1",
           "[sweep][ompl]") {
