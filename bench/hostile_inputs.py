@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Issue 13's hostile inputs through the uavrhc program: exit status, wall seconds, message.
+"""Issues 13 and 34's hostile inputs through the uavrhc program (and uavrhc-ompl beside it):
+exit status, wall seconds, message.
 
 Usage: bench/hostile_inputs.py [path/to/uavrhc]   (default build/app/uavrhc)
 Prints a Markdown table; each answer is expected within 5 s (the tests assert the exit status
@@ -153,14 +154,47 @@ cases = [
     ("CSV with a UTF-8 BOM (valid)", ["verify", scene(), bom]),
 ]
 
+# Issue 34 (the second round; the world module's cases are its own).
+OMPL = os.path.join(os.path.dirname(UAVRHC), "uavrhc-ompl")
+block = scene({"buildings": [{"name": "block", "box": {"min": [45, 45, 0], "max": [55, 55, 30]}}]})
+taken = os.path.join(work, "taken")
+os.makedirs(os.path.join(taken, "viewer.html"))
+locked = os.path.join(work, "locked")
+os.makedirs(locked)
+os.symlink(os.path.join(work, "lock_target"), os.path.join(locked, ".uavrhc.lock"))
+latin = os.path.join(work.encode(), b"caf\xe9.json")
+with open(latin, "wb") as f:
+    f.write(open(block, "rb").read())
+spec = write("dup.json", json.dumps({"scenes": [block], "overrides": {"planner": {"max_steps": [40, 40.0]}}}))
+fixed8 = ["--strategy", "fixed", "--horizon", "8", "--no-render"]
+cases += [
+    ("--horizon 2147483647", ["run", block, "--strategy", "fixed", "--horizon", "2147483647",
+                              "--out", out]),
+    ("--horizon 10000", ["run", block, "--strategy", "fixed", "--horizon", "10000", "--out", out]),
+    ("--horizons 5,5,5", ["compare", block, "--horizons", "5,5,5", "--out", out]),
+    ("--horizons with 1,000 entries", ["compare", block, "--horizons",
+                                       ",".join(str(i % 200 + 1) for i in range(1000)),
+                                       "--out", out]),
+    ("--title not UTF-8, view", ["view", block, "--title", b"bad\xff", "--out", out + ".html"]),
+    ("scene file name not UTF-8, boxes --json", ["boxes", latin, "--json"]),
+    ("viewer.html is a folder, run", ["run", block] + fixed8 + ["--out", taken]),
+    ("dangling .uavrhc.lock link, run", ["run", block] + fixed8 + ["--out", locked]),
+    ("override axis [40, 40.0], sweep plan", ["sweep", "plan", spec, "--out", out + "_sweep"]),
+]
+if os.path.exists(OMPL):
+    cases += [(f"uavrhc-ompl {a}", [OMPL, block, *a.split(), "--out", out + "_ompl"])
+              for a in ("--time nan", "--seed -1", "--seed 18446744073709551616")]
+
 print("| case | exit | wall s | message |")
 print("|---|---|---|---|")
 slowest = 0.0
 for name, args in cases:
     t0 = time.monotonic()
     try:
-        r = subprocess.run([UAVRHC] + args, capture_output=True, text=True, timeout=60)
-        code, text = r.returncode, (r.stderr.strip() or r.stdout.strip())
+        argv = args if args[0] == OMPL else [UAVRHC] + args
+        r = subprocess.run(argv, capture_output=True, timeout=60)
+        code = r.returncode
+        text = (r.stderr.strip() or r.stdout.strip()).decode(errors="backslashreplace")
     except subprocess.TimeoutExpired:
         code, text = "timeout", "no answer within 60 s"
     wall = time.monotonic() - t0
