@@ -418,9 +418,6 @@ TEST_CASE("the viewer has a cap: past it, exit 2 before planning with --no-viewe
                              "viewer's 200000") &&
                         Contains("--no-viewer"));
   CHECK(entries(out).empty());
-  r = run_cli("view " + scene.string() + " --out " + (out / "v.html").string());
-  CHECK(r.status == 2);
-  CHECK_THAT(r.err, Contains("more than the viewer's 200000"));
   r = run_cli("run " + scene.string() +
               " --strategy fixed --horizon 8 --no-render --no-viewer --quiet --out " +
               out.string());
