@@ -236,7 +236,7 @@ int sweep_collect(const fs::path& dir, bool no_render, bool quiet) {
   const fs::path db_file = dir / "results.sqlite";
   const fs::path tmp = dir / fmt::format("results.sqlite.tmp{}", ::getpid());
   for (const fs::path& f : {db_file, tmp, dir / "results.csv", dir / "summary.md"}) {
-    require_file_target(f, "the sweep's results");
+    require_file_target(f, "a result file of the sweep");
   }
   if (!no_render) {
     require_folder_target(dir / "figures");
