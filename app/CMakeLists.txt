@@ -9,14 +9,20 @@ target_link_libraries(uavrhc_app_core PUBLIC uavrhc::planner uavrhc::world CLI11
                                              nlohmann_json::nlohmann_json)
 uavrhc_set_warnings(uavrhc_app_core)
 
-add_executable(uavrhc main.cpp report.cpp figures.cpp viewer_output.cpp preflight.cpp
-                      sweep_collect.cpp sweep_run.cpp internal/sqlite_db.cpp)
-target_link_libraries(uavrhc PRIVATE uavrhc_app_core uavrhc::planner uavrhc::render uavrhc::world
-                                     CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
-                                     SQLite::SQLite3)
-target_include_directories(uavrhc PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(uavrhc PRIVATE
+# The uavrhc program as a library (cli_main, app/cli.h): the program is its main(), and a test
+# builds a uavrhc with a strategy of its own registered (tests/app/test_strategy_main.cpp).
+add_library(uavrhc_cli STATIC cli.cpp report.cpp figures.cpp viewer_output.cpp preflight.cpp
+                              sweep_collect.cpp sweep_run.cpp internal/sqlite_db.cpp)
+target_link_libraries(uavrhc_cli PUBLIC uavrhc_app_core uavrhc::planner uavrhc::render
+                                        uavrhc::world CLI11::CLI11 fmt::fmt
+                                        nlohmann_json::nlohmann_json SQLite::SQLite3)
+target_include_directories(uavrhc_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(uavrhc_cli PRIVATE
   UAVRHC_SWEEP_SNAKEFILE="${PROJECT_SOURCE_DIR}/workflows/sweep.smk")
+uavrhc_set_warnings(uavrhc_cli)
+
+add_executable(uavrhc main.cpp)
+target_link_libraries(uavrhc PRIVATE uavrhc_cli)
 uavrhc_set_warnings(uavrhc)
 install(TARGETS uavrhc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

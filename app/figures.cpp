@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "planner/strategy.h"
 #include "render/chart.h"
 #include "render/image.h"
 #include "render/offscreen_context.h"
@@ -82,25 +83,27 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
     render_to(request, dir / compare_figure(view));
   }
 
-  // Figure 2: the adaptive path against each fixed N, same colours as Figure 1.
-  const StrategyOutcome* adaptive = nullptr;
-  int adaptive_index = 0;
+  // Figure 2: the path of the strategy drawn against the fixed horizons (the adaptive one) and
+  // each fixed N, same colours as Figure 1.
+  const StrategyOutcome* against = nullptr;
+  int against_index = 0;
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    if (outcomes[i].result.strategy == "adaptive") {
-      adaptive = &outcomes[i];
-      adaptive_index = static_cast<int>(i);
+    if (strategy_info(outcomes[i].result.strategy).against_fixed) {
+      against = &outcomes[i];
+      against_index = static_cast<int>(i);
     }
   }
-  if (adaptive != nullptr) {
+  if (against != nullptr) {
+    const std::string label = strategy_label(against->result);
     for (std::size_t i = 0; i < outcomes.size(); ++i) {
       const RunResult& r = outcomes[i].result;
-      if (r.strategy != "fixed") continue;
+      if (!strategy_info(r.strategy).fixed_horizon) continue;
       request.paths = {
           PathInput{r.trajectory, strategy_label(r), path_palette(static_cast<int>(i))},
-          PathInput{adaptive->result.trajectory, "Adaptive", path_palette(adaptive_index)}};
+          PathInput{against->result.trajectory, label, path_palette(against_index)}};
       request.view = View::kIso;
       request.title =
-          fmt::format("{}: adaptive against N = {}", scene.world.name, r.horizon.value_or(0));
+          fmt::format("{}: {} against N = {}", scene.world.name, label, r.horizon.value_or(0));
       render_to(request, dir / adaptive_figure(r.horizon.value_or(0)));
     }
   }
@@ -112,9 +115,8 @@ void write_compare_figures(const Scene& scene, const ObstacleSet& obstacles,
     const RunResult& r = o.result;
     // Short labels so that eleven categories fit side by side; "*" marks a run that did not
     // reach the goal (explained in the title).
-    std::string label = strategy_label(r);
-    if (r.strategy == "fuel") label = "Fuel";
-    if (r.strategy == "realtime") label = "Real-time";
+    const StrategyInfo& info = strategy_info(r.strategy);
+    std::string label = info.short_label.empty() ? strategy_label(r) : info.short_label;
     if (!r.reached) {
       label += "*";
       any_not_reached = true;

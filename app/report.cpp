@@ -9,6 +9,7 @@
 #include <variant>
 
 #include "app/internal/verification_json.h"
+#include "planner/strategy.h"
 
 namespace uavrhc::app {
 
@@ -74,13 +75,7 @@ std::string chosen_lines(const std::vector<ChosenValue>& chosen) {
 }
 
 std::string strategy_label(const RunResult& r) {
-  const int n = r.horizon.value_or(0);
-  if (r.strategy == "fixed") return fmt::format("N = {}", n);
-  if (r.strategy == "adaptive") return "Adaptive";
-  if (r.strategy == "full") return "Full";
-  if (r.strategy == "fuel") return fmt::format("Fuel (N = {})", n);
-  if (r.strategy == "realtime") return fmt::format("Real-time (N = {})", n);
-  return r.strategy;
+  return uavrhc::strategy_label(strategy_info(r.strategy), r.horizon);
 }
 
 std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
@@ -149,7 +144,7 @@ std::string table_csv(const std::vector<StrategyOutcome>& outcomes) {
   for (const StrategyOutcome& o : outcomes) {
     const RunResult& r = o.result;
     const SolveFigures f = figures(r);
-    const bool fixed_like = r.strategy == "fixed";
+    const bool fixed_like = strategy_info(r.strategy).fixed_horizon;
     out += fmt::format(
         "{},{},{},{:.6f},{:.6f},{:.6f},{},{:.6f},{},{:.6f},{},{},{},{},{:.4f}\n", r.strategy,
         fixed_like && r.horizon ? std::to_string(*r.horizon) : "", f.solves, f.total_s, f.mean_s,

@@ -72,7 +72,7 @@ std::vector<std::string> override_parts(const json& overrides) {
 std::string method_label(const PlannedRun& run, const std::vector<std::string>& parts,
                          const std::set<std::string>& common) {
   std::string label = run.strategy;
-  if (run.strategy == "fixed") label = fmt::format("fixed N={}", *run.horizon);
+  if (run.horizon) label = fmt::format("{} N={}", run.strategy, *run.horizon);
   if (run.strategy == "ompl") label = fmt::format("ompl {} {:g}s", *run.planner, *run.time_s);
   std::string o;
   for (const std::string& p : parts) {

@@ -134,7 +134,7 @@ std::vector<Method> read_strategy(Field f) {
     }
     return out;
   }
-  if (s == "fixed") {
+  if (strategy_info(s).fixed_horizon) {
     for (long long n : f.at("horizon").axis([](const Field& e) { return e.integer(1, 1000); })) {
       out.push_back({s, static_cast<int>(n), "", 0, 0});
     }

@@ -75,7 +75,6 @@ int graph_steps(const std::vector<Eigen::Vector3d>& path, const Scene& scene) {
 class FixedHorizon final : public Strategy {
  public:
   explicit FixedHorizon(int n) : n_(n) {}
-  std::string name() const override { return "fixed"; }
   std::optional<int> fixed_horizon() const override { return n_; }
 
  private:
@@ -88,9 +87,6 @@ class FixedHorizon final : public Strategy {
 
 // One solve whose horizon reaches the goal: the paper's N = M*, the optimum.
 class FullHorizon final : public Strategy {
- public:
-  std::string name() const override { return "full"; }
-
  private:
   void fly(Flight& f) const override {
     RunResult& r = f.result;
@@ -111,8 +107,7 @@ class FullHorizon final : public Strategy {
 // make every solve outlast its step.
 class FractionOfOptimum final : public Strategy {
  public:
-  FractionOfOptimum(std::string name, int divisor) : name_(std::move(name)), divisor_(divisor) {}
-  std::string name() const override { return name_; }
+  explicit FractionOfOptimum(int divisor) : divisor_(divisor) {}
 
  private:
   void fly(Flight& f) const override {
@@ -128,15 +123,11 @@ class FractionOfOptimum final : public Strategy {
     const BudgetRule budgeted = budget_rule(f.scene, f.horizon_bounds(n));
     f.fly(budgeted.floor, budget(budgeted));
   }
-  std::string name_;
   int divisor_;
 };
 
 // Algorithm 2: N_0 from M*, then N from the environment after every step.
 class AdaptiveHorizon final : public Strategy {
- public:
-  std::string name() const override { return "adaptive"; }
-
  private:
   void fly(Flight& f) const override {
     if (f.horizon_rule() == HorizonRule::kBudget) {
@@ -290,26 +281,85 @@ RunResult Strategy::run(const Scene& given, const ObstacleSet& obstacles,
   return std::move(f.result);
 }
 
-const std::vector<std::string>& strategy_names() {
-  static const std::vector<std::string> kNames{"full", "fixed", "adaptive", "fuel", "realtime"};
-  return kNames;
+namespace {
+
+std::vector<StrategyInfo> built_in_strategies() {
+  auto fixed = [](int n) -> std::unique_ptr<Strategy> {
+    if (n < 1) {
+      throw Error("strategy fixed: needs a horizon N >= 1 (--horizon), got " + std::to_string(n));
+    }
+    return std::make_unique<FixedHorizon>(n);
+  };
+  auto fraction = [](int divisor) {
+    return [divisor](int) -> std::unique_ptr<Strategy> {
+      return std::make_unique<FractionOfOptimum>(divisor);
+    };
+  };
+  return {
+      {"full", "Full", "", false, 4, false,
+       [](int) -> std::unique_ptr<Strategy> { return std::make_unique<FullHorizon>(); }},
+      {"fixed", "N = {N}", "", true, 0, false, fixed},
+      {"adaptive", "Adaptive", "", false, 3, true,
+       [](int) -> std::unique_ptr<Strategy> { return std::make_unique<AdaptiveHorizon>(); }},
+      {"fuel", "Fuel (N = {N})", "Fuel", false, 1, false, fraction(2)},
+      {"realtime", "Real-time (N = {N})", "Real-time", false, 2, false, fraction(3)},
+  };
+}
+
+// The registry: built-in rows first; register_strategy() appends. compare flies fuel,
+// realtime, adaptive and full in that order (compare_order), as it always has.
+std::vector<StrategyInfo>& registry() {
+  static std::vector<StrategyInfo> rows = built_in_strategies();
+  return rows;
+}
+
+std::string known_names() {
+  std::string known;
+  for (const StrategyInfo& s : registry()) known += (known.empty() ? "" : ", ") + s.name;
+  return known;
+}
+
+}  // namespace
+
+const std::vector<StrategyInfo>& strategy_registry() { return registry(); }
+
+const StrategyInfo& strategy_info(const std::string& name) {
+  for (const StrategyInfo& s : registry()) {
+    if (s.name == name) return s;
+  }
+  throw Error("unknown strategy '" + name + "': expected one of " + known_names());
+}
+
+void register_strategy(StrategyInfo info) {
+  if (info.name.empty() || info.label.empty() || !info.make) {
+    throw Error("register_strategy: a strategy needs a name, a label and a factory");
+  }
+  for (const StrategyInfo& s : registry()) {
+    if (s.name == info.name) throw Error("register_strategy: '" + info.name + "' is taken");
+  }
+  registry().push_back(std::move(info));
+}
+
+std::string strategy_label(const StrategyInfo& info, const std::optional<int>& horizon) {
+  std::string label = info.label;
+  const std::string n = horizon ? std::to_string(*horizon) : "-";
+  for (std::size_t at = label.find("{N}"); at != std::string::npos; at = label.find("{N}")) {
+    label.replace(at, 3, n);
+  }
+  return label;
+}
+
+std::vector<std::string> strategy_names() {
+  std::vector<std::string> names;
+  for (const StrategyInfo& s : registry()) names.push_back(s.name);
+  return names;
 }
 
 std::unique_ptr<Strategy> make_strategy(const StrategySpec& spec) {
-  if (spec.name == "full") return std::make_unique<FullHorizon>();
-  if (spec.name == "fixed") {
-    if (spec.horizon < 1) {
-      throw Error("strategy fixed: needs a horizon N >= 1 (--horizon), got " +
-                  std::to_string(spec.horizon));
-    }
-    return std::make_unique<FixedHorizon>(spec.horizon);
-  }
-  if (spec.name == "adaptive") return std::make_unique<AdaptiveHorizon>();
-  if (spec.name == "fuel") return std::make_unique<FractionOfOptimum>("fuel", 2);
-  if (spec.name == "realtime") return std::make_unique<FractionOfOptimum>("realtime", 3);
-  std::string known;
-  for (const std::string& n : strategy_names()) known += (known.empty() ? "" : ", ") + n;
-  throw Error("unknown strategy '" + spec.name + "': expected one of " + known);
+  const StrategyInfo& info = strategy_info(spec.name);
+  std::unique_ptr<Strategy> strategy = info.make(info.fixed_horizon ? spec.horizon : 0);
+  strategy->name_ = info.name;
+  return strategy;
 }
 
 RunResult run_strategy(const StrategySpec& spec, const Scene& scene, const ObstacleSet& obstacles,

@@ -89,7 +89,9 @@ PlannedRun read_run(Field r) {
   if (std::find(known.begin(), known.end(), run.strategy) == known.end()) {
     m.at("strategy").expected("a strategy of sweep plan");
   }
-  if (run.strategy == "fixed") run.horizon = m.at("horizon").integer(1, 1000);
+  if (run.strategy != "ompl" && strategy_info(run.strategy).fixed_horizon) {
+    run.horizon = m.at("horizon").integer(1, 1000);
+  }
   if (run.strategy == "ompl") {
     const Field p = m.at("planner");
     run.planner = p.string();

@@ -134,6 +134,31 @@ TEST_CASE("the strategy registry makes every listed strategy and rejects unknown
   CHECK(run(s, o, "fixed", 6).strategy == "fixed");
 }
 
+TEST_CASE("every row of the strategy table has a label; a row without one is refused",
+          "[planner][strategy][registry]") {
+  for (const StrategyInfo& info : strategy_registry()) {
+    CAPTURE(info.name);
+    CHECK_FALSE(info.label.empty());
+    CHECK(static_cast<bool>(info.make));
+    // Its label for a run says the horizon flown where it has one.
+    if (info.label.find("{N}") != std::string::npos) {
+      CHECK(strategy_label(info, 9).find('9') != std::string::npos);
+    }
+  }
+  CHECK(strategy_label(strategy_info("fixed"), 5) == "N = 5");
+  CHECK(strategy_label(strategy_info("fuel"), 10) == "Fuel (N = 10)");
+  CHECK(strategy_label(strategy_info("adaptive"), std::nullopt) == "Adaptive");
+  StrategyInfo unlabelled;
+  unlabelled.name = "unlabelled";
+  unlabelled.make = [](int) { return make_strategy({"adaptive"}); };
+  REQUIRE_THROWS_WITH(register_strategy(unlabelled), Catch::Contains("a label"));
+  StrategyInfo taken = unlabelled;
+  taken.name = "fixed";
+  taken.label = "Fixed again";
+  REQUIRE_THROWS_WITH(register_strategy(taken), Catch::Contains("'fixed' is taken"));
+  CHECK(strategy_names().size() == 5);  // neither was added
+}
+
 TEST_CASE("bad input: horizon 0, zero time limit, inevitable collision, walled-in goal",
           "[planner][strategy][errors]") {
   auto [s, o] = blocked_scene();

@@ -1,0 +1,718 @@
+// uavrhc: the command-line program (cli_main: app/cli.h). Thin: parse, call the modules, write
+// the outputs.
+// Exit status: 0 success; 1 the run failed (goal not reached, collision found, the solver
+// failed, an internal error); 2 bad input or usage (an Error naming the file and field).
+#include "app/cli.h"
+
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/cli_checks.h"
+#include "app/figures.h"
+#include "app/names.h"
+#include "app/preflight.h"
+#include "app/report.h"
+#include "app/sweep.h"
+#include "app/viewer_output.h"
+#include "planner/milp_solver.h"
+#include "planner/planner.h"
+#include "planner/scene.h"
+#include "planner/strategy.h"
+#include "render/scene_view.h"
+#include "world/collision_check.h"
+#include "world/cover_measure.h"
+#include "world/error.h"
+#include "world/file_io.h"
+#include "world/obstacle_boxes.h"
+#include "world/trajectory.h"
+
+namespace fs = std::filesystem;
+using namespace uavrhc;
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+
+// An enum's names from its table, for CLI11's IsMember check and the help text.
+template <typename Enum, std::size_t N>
+std::vector<std::string> names_of(const EnumName<Enum> (&table)[N]) {
+  std::vector<std::string> out;
+  for (const auto& entry : table) out.emplace_back(entry.second);
+  return out;
+}
+
+template <typename Enum, std::size_t N>
+void add_enum_option(CLI::App* cmd, const std::string& flag, std::optional<std::string>& value,
+                     const EnumName<Enum> (&table)[N]) {
+  const std::vector<std::string> names = names_of(table);
+  std::string help;
+  for (const std::string& n : names) help += (help.empty() ? "" : " | ") + n;
+  cmd->add_option(flag, value, help)->check(CLI::IsMember(names));
+}
+
+// Planner settings that the command line may override (unset: the scene file's value).
+struct Overrides {
+  std::optional<double> time_limit_s;
+  std::optional<std::string> avoidance;
+  std::optional<std::string> formulation;
+  std::optional<int> max_steps;
+  std::optional<int> n_ref;
+  std::optional<int> threads;
+  std::optional<std::string> limit_norm;
+  std::optional<std::string> terminal_cost;
+
+  void add_to(CLI::App* cmd) {
+    // The scene table's ranges (CLI::Range and NonNegativeNumber let NaN through).
+    const auto range = [](double lo, double hi) { return app::number_in(lo, hi); };
+    add_enum_option(cmd, "--terminal-cost", terminal_cost, kTerminalCostNames);
+    cmd->add_option("--time-limit", time_limit_s, "CBC time limit per solve, s (0: no search)")
+        ->check(range(0, 86400));
+    add_enum_option(cmd, "--avoidance", avoidance, kAvoidanceNames);
+    add_enum_option(cmd, "--formulation", formulation, kFormulationNames);
+    add_enum_option(cmd, "--limit-norm", limit_norm, kLimitNormNames);
+    cmd->add_option("--max-steps", max_steps, "steps before a run ends as not reached")
+        ->check(range(1, 10000));
+    cmd->add_option("--n-ref", n_ref, "N_ref of the adaptive strategy (overrides Table 1)")
+        ->check(range(0, 1000));
+    cmd->add_option("--threads", threads, "CBC threads")->check(range(1, 64));
+  }
+  void apply(Scene* scene) const {
+    if (time_limit_s) scene->planner.time_limit_s = *time_limit_s;
+    // The values passed IsMember on the same tables: value_named() finds them.
+    if (avoidance) scene->planner.avoidance = *value_named(kAvoidanceNames, *avoidance);
+    if (formulation) scene->planner.formulation = *value_named(kFormulationNames, *formulation);
+    if (limit_norm) scene->mission.vehicle.limit_norm = *value_named(kLimitNormNames, *limit_norm);
+    if (max_steps) scene->planner.max_steps = *max_steps;
+    if (n_ref) scene->planner.adaptive.n_ref = *n_ref;
+    if (threads) scene->planner.threads = *threads;
+    if (terminal_cost)
+      scene->planner.terminal_cost = *value_named(kTerminalCostNames, *terminal_cost);
+  }
+};
+
+// "full | fixed | adaptive | fuel | realtime": the registry's names.
+std::string strategy_list() {
+  std::string out;
+  for (const std::string& name : strategy_names()) out += (out.empty() ? "" : " | ") + name;
+  return out;
+}
+
+fs::path default_out(const fs::path& scene_file, const std::string& suffix) {
+  return fs::path("output") / (scene_file.stem().string() + suffix);
+}
+
+// The vehicle's sphere against the buildings, then the map and the speed limit.
+VerificationReport verify_flight(const CollisionChecker& checker, const Scene& scene,
+                                 const Trajectory& trajectory) {
+  VerificationOptions vo;
+  vo.radius = scene.mission.vehicle.radius;
+  VerificationReport report = checker.verify(trajectory, vo);
+  check_flight_limits(trajectory,
+                      {scene.world.map, scene.mission.vehicle.v_max,
+                       scene.mission.vehicle.limit_norm == LimitNorm::kPoly},
+                      &report);
+  return report;
+}
+
+// Plans one strategy and verifies what the planner returned against the real triangles.
+app::StrategyOutcome plan_and_verify(const Scene& scene, const ObstacleSet& obstacles,
+                                     const CollisionChecker& checker, const Strategy& strategy,
+                                     const RunOptions& options, std::string folder) {
+  app::StrategyOutcome o;
+  o.folder = std::move(folder);
+  o.result = strategy.run(scene, obstacles, options);
+  o.verification = verify_flight(checker, scene, o.result.trajectory);
+  return o;
+}
+
+void write_outcome(const Scene& scene, const app::StrategyOutcome& o, const fs::path& dir) {
+  // Formatted before the first file is written: a run's files appear together or not at all.
+  const std::string steps = app::steps_csv(o.result), summary = app::summary_json(scene, o);
+  app::output_stage("writing the outcome into " + dir.string(), [&] {
+    write_trajectory_csv(dir / "trajectory.csv", o.result.trajectory);
+    write_file_atomically(dir / "steps.csv", steps);
+    write_file_atomically(dir / "summary.json", summary);
+  });
+}
+
+// A solve that ended with the solver's error status (a crashed or failed solver): the run
+// failed, whatever the fallback plans reached (exit 1, never "bad input").
+int solver_failures(const app::StrategyOutcome& o) {
+  return static_cast<int>(
+      std::count_if(o.result.solves.begin(), o.result.solves.end(),
+                    [](const SolveRecord& s) { return s.status == SolveStatus::kError; }));
+}
+
+int outcome_status(const app::StrategyOutcome& o) {
+  if (const int failed = solver_failures(o); failed > 0) {
+    std::cerr << "uavrhc: solver failure: " << failed << " solve(s) ended with status error"
+              << (o.folder.empty() ? "" : " (" + o.folder + ")") << "\n";
+    return kExitFailed;
+  }
+  return o.result.reached && o.verification.collision_free && o.verification.within_limits
+             ? kExitOk
+             : kExitFailed;
+}
+
+int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::string& strategy,
+            int horizon, std::optional<fs::path> out, bool no_render, bool quiet, bool verbose,
+            std::optional<fs::path> export_dir, bool no_viewer,
+            const std::optional<fs::path>& patch_file) {
+  const std::unique_ptr<Strategy> planner = make_strategy({strategy, horizon});
+  // The solver's worker starts while the scene loads (the first solve does not wait for it).
+  const std::unique_ptr<MilpSolver> solver = make_cbc_solver();
+  solver->prepare();
+  Scene scene = patch_file ? app::load_named_scene(scene_file, *patch_file)
+                           : app::load_named_scene(scene_file);
+  overrides.apply(&scene);
+  if (horizon != 0) app::require_horizon("--horizon", horizon, scene);
+  const ObstacleSet obstacles = extract_obstacles(scene);
+  validate_query(scene, obstacles);
+  RunOptions options;
+  options.solver = solver.get();
+  options.verbose = verbose;
+  options.export_model_dir = export_dir;
+  const CollisionChecker checker(scene.world.buildings);
+  const fs::path dir = out.value_or(default_out(scene_file, "_" + strategy));
+  const FolderLock lock(dir);  // one run owns the folder
+  app::require_run_outputs(scene, obstacles, dir, no_render, no_viewer);
+  const app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, *planner, options, "");
+  write_outcome(scene, o, dir);
+  if (!no_render) {
+    app::output_stage("writing the figures into " + dir.string(),
+                      [&] { app::write_run_figures(scene, obstacles, o, dir); });
+  }
+  if (!no_viewer) {
+    app::output_stage("writing " + (dir / "viewer.html").string(),
+                      [&] { app::write_run_viewer(scene, obstacles, o, dir); });
+  }
+  if (!quiet) {
+    std::cout << app::human_summary(scene, o) << "  outputs in " << dir.string() << "\n";
+  }
+  return outcome_status(o);
+}
+
+std::vector<int> parse_horizons(const std::string& text) {
+  std::vector<int> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      std::size_t used = 0;
+      const int n = std::stoi(item, &used);
+      if (used != item.size() || n < 1) throw std::invalid_argument(item);
+      out.push_back(n);
+    } catch (const std::exception&) {
+      throw Error(
+          fmt::format("--horizons: expected a comma-separated list of positive integers "
+                      "such as 5,8,10,14,19, got '{}'",
+                      text));
+    }
+  }
+  if (out.empty()) throw Error("--horizons: expected at least one horizon");
+  return out;
+}
+
+int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
+                const std::string& horizons_text, std::optional<fs::path> out, bool no_render,
+                bool quiet, bool verbose, bool no_viewer) {
+  const std::vector<int> horizons = parse_horizons(horizons_text);
+  // One solver for every strategy (its worker started while the scene loads).
+  const std::unique_ptr<MilpSolver> solver = make_cbc_solver();
+  solver->prepare();
+  Scene scene = app::load_named_scene(scene_file);
+  overrides.apply(&scene);
+  app::require_horizons("--horizons", horizons, scene);
+  const ObstacleSet obstacles = extract_obstacles(scene);
+  validate_query(scene, obstacles);
+  const CollisionChecker checker(scene.world.buildings);
+  const fs::path dir = out.value_or(default_out(scene_file, ""));
+  const FolderLock lock(dir);  // one run owns the folder and its strategy folders
+
+  // The fixed horizons, then the registry's compare strategies in their order, each in its own
+  // folder.
+  std::vector<std::pair<std::unique_ptr<Strategy>, std::string>> jobs;
+  std::vector<const StrategyInfo*> ordered;
+  for (const StrategyInfo& info : strategy_registry()) {
+    if (!info.fixed_horizon) continue;
+    for (int n : horizons) {
+      jobs.emplace_back(make_strategy({info.name, n}), fmt::format("{}_N{}", info.name, n));
+    }
+  }
+  for (const StrategyInfo& info : strategy_registry()) {
+    if (info.compare_order > 0) ordered.push_back(&info);
+  }
+  std::stable_sort(ordered.begin(), ordered.end(),
+                   [](const StrategyInfo* a, const StrategyInfo* b) {
+                     return a->compare_order < b->compare_order;
+                   });
+  for (const StrategyInfo* info : ordered) {
+    jobs.emplace_back(make_strategy({info->name}), info->name);
+  }
+  std::vector<std::string> folders;
+  for (const auto& job : jobs) folders.push_back(job.second);
+  app::require_compare_outputs(scene, obstacles, dir, folders, horizons, no_render, no_viewer);
+  RunOptions options;
+  options.solver = solver.get();
+  options.verbose = verbose;
+  std::vector<app::StrategyOutcome> outcomes;
+  // Every strategy is planned before the first file is written (an error while planning one
+  // is then bad input with nothing written).
+  for (const auto& [strategy, folder] : jobs) {
+    app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, *strategy, options, folder);
+    if (!quiet) {
+      std::cerr << fmt::format("  {:<18} {}\n", app::strategy_label(o.result),
+                               o.result.reached ? fmt::format("M = {}, cost {:.2f}",
+                                                              *o.result.arrival_step, o.result.cost)
+                                                : "not reached: " + o.result.reason);
+    }
+    outcomes.push_back(std::move(o));
+  }
+  for (const app::StrategyOutcome& o : outcomes) write_outcome(scene, o, dir / o.folder);
+  const std::string table = app::table_markdown(scene, outcomes);
+  app::output_stage("writing the tables into " + dir.string(), [&] {
+    write_file_atomically(dir / "table.csv", app::table_csv(outcomes));
+    write_file_atomically(dir / "table.md", table);
+  });
+  if (!no_render) {
+    app::output_stage("writing the figures into " + dir.string(),
+                      [&] { app::write_compare_figures(scene, obstacles, outcomes, dir); });
+  }
+  if (!no_viewer) {
+    app::output_stage("writing " + (dir / "viewer.html").string(),
+                      [&] { app::write_compare_viewer(scene, obstacles, outcomes, dir); });
+  }
+  if (!quiet) std::cout << table << "\noutputs in " << dir.string() << "\n";
+  // compare succeeds when every planned trajectory is collision free; strategies that do not
+  // reach the goal (small N) are a finding of the comparison, not a failure.
+  for (const auto& o : outcomes) {
+    if (!o.verification.collision_free) return kExitFailed;
+  }
+  return kExitOk;
+}
+
+int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool boxes_too,
+               bool quiet) {
+  const Scene scene = app::load_named_scene(scene_file);
+  const Trajectory trajectory = read_trajectory_csv(trajectory_file);
+  const CollisionChecker checker(scene.world.buildings);
+  const VerificationReport report = verify_flight(checker, scene, trajectory);
+  VerificationOptions vo;
+  vo.radius = scene.mission.vehicle.radius;
+  std::cout << fmt::format(
+      "{}: {} steps against {} buildings (radius {} m): ", trajectory_file.string(),
+      trajectory.steps(), scene.world.buildings.size(), vo.radius);
+  if (!report.within_limits) {
+    // Never "collision free": the vehicle cannot fly it (it leaves the map or the speed limit).
+    std::cout << fmt::format(
+        "OUTSIDE THE LIMITS: {}; {}\n", report.limit_violation,
+        report.collision_free ? "no building contact" : "and it collides with a building");
+  } else if (report.collision_free) {
+    std::cout << fmt::format(
+        "collision free; min clearance {:.3f} m at step {} (t = {:.3f} s) "
+        "near '{}'\n",
+        report.min_clearance_m, report.min_clearance_k, report.min_clearance_t,
+        report.min_clearance_obstacle);
+  } else {
+    const Contact& c = report.contacts.front();
+    std::cout << fmt::format(
+        "COLLISION: first contact at step {} (t = {:.3f} s) with '{}' at "
+        "({:.3f}, {:.3f}, {:.3f}), depth {:.3f} m{}; {} contact(s)\n",
+        c.k, c.t, c.obstacle, c.point.x(), c.point.y(), c.point.z(), c.depth,
+        !c.inside                            ? ""
+        : c.rule == SolidRule::kUnderSurface ? " (inside the building: under its open surface)"
+                                             : " (inside the building)",
+        report.contacts.size());
+  }
+  if (const std::string note = solids_note(report); !note.empty()) {
+    std::cout << "  " << note << "\n";
+  }
+  if (boxes_too) {
+    const ObstacleSet obstacles = extract_obstacles(scene);
+    const VerificationReport box_report = raw_box_checker(obstacles.boxes).verify(trajectory, vo);
+    std::cout << fmt::format("  against the planner's {} raw boxes: {}\n", obstacles.boxes.size(),
+                             box_report.collision_free ? "collision free" : "COLLISION");
+  }
+  (void)quiet;
+  return report.collision_free && report.within_limits ? kExitOk : kExitFailed;
+}
+
+std::string bounds_text(const Eigen::AlignedBox3d& b) {
+  if (b.isEmpty()) return "none";
+  return fmt::format(
+      "min [{:.2f}, {:.2f}, {:.2f}] max [{:.2f}, {:.2f}, {:.2f}] ({:.1f} x {:.1f} x "
+      "{:.1f} m)",
+      b.min().x(), b.min().y(), b.min().z(), b.max().x(), b.max().y(), b.max().z(), b.sizes().x(),
+      b.sizes().y(), b.sizes().z());
+}
+
+// The raster cell of `boxes --at-z`, m.
+constexpr double kAtZCell = 0.1;
+
+int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at_z) {
+  const Scene scene = app::load_named_scene(scene_file);
+  const ObstacleSet set = extract_obstacles(scene);
+  std::optional<AltitudeCoverage> at;
+  if (at_z) {
+    if (!std::isfinite(*at_z)) throw Error("--at-z: expected a finite altitude in metres");
+    const Eigen::Vector3d size = scene.world.map.sizes();
+    if (raster_cells(scene.world.map, kAtZCell) > kMaxRasterCells) {
+      throw Error(fmt::format(
+          "{}: /map: {:.0f} x {:.0f} m is too large for --at-z's {} m raster ({:.3g} cells, at "
+          "most {:.3g}); measure a smaller map",
+          scene_file.string(), size.x(), size.y(), kAtZCell,
+          raster_cells(scene.world.map, kAtZCell), kMaxRasterCells));
+    }
+    std::vector<TurnedBox> raw;
+    for (const ObstacleBox& b : set.boxes) raw.push_back(b.raw);
+    at = measure_at_z(scene.world.buildings, raw, scene.world.map, *at_z, kAtZCell);
+  }
+  const MeshDefects& d = set.defects;
+  if (as_json) {
+    nlohmann::ordered_json j;
+    j["scene"] = scene.world.name;
+    j["inflation_m"] = set.inflation;
+    j["avoidance"] = to_string(scene.planner.avoidance);
+    // min and max in the box's frame (the world's when yaw_deg is 0).
+    auto box = [](const TurnedBox& t) {
+      const Eigen::AlignedBox3d& b = t.local();
+      return nlohmann::ordered_json{{"min", {b.min().x(), b.min().y(), b.min().z()}},
+                                    {"max", {b.max().x(), b.max().y(), b.max().z()}}};
+    };
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const ObstacleBox& b : set.boxes) {
+      list.push_back({{"building", b.building},
+                      {"building_index", b.building_index},
+                      {"yaw_deg", b.raw.yaw() * 180.0 / 3.14159265358979323846},
+                      {"raw", box(b.raw)},
+                      {"inflated", box(b.inflated)}});
+    }
+    j["boxes"] = list;
+    j["dropped_outside_map"] = set.dropped_outside_map;
+    j["removed_contained"] = set.removed_contained;
+    j["cover"] = to_string(scene.world.obstacles.cover);
+    j["orientation"] = to_string(scene.world.obstacles.orientation);
+    if (!set.building_bounds.isEmpty()) j["building_bounds"] = box(TurnedBox(set.building_bounds));
+    if (!set.terrain_bounds.isEmpty()) j["terrain_bounds"] = box(TurnedBox(set.terrain_bounds));
+    j["terrain_boxes"] = set.terrain_boxes;
+    j["defects"] = {{"duplicate_vertices", d.duplicate_vertices},
+                    {"collapsed_triangles", d.collapsed_triangles},
+                    {"boundary_edges", d.boundary_edges},
+                    {"nonmanifold_edges", d.nonmanifold_edges},
+                    {"inconsistent_edges", d.inconsistent_edges},
+                    {"solids_winding", set.solids_winding},
+                    {"solids_parity", set.solids_parity},
+                    {"solids_open", set.solids_open}};
+    if (at) {
+      j["at_z"] = {{"z", at->z},
+                   {"cell_m", at->cell_m},
+                   {"solid_m2", at->solid_m2},
+                   {"enclosed_m2", at->enclosed_m2},
+                   {"free_air_m2", at->free_air_m2},
+                   {"blocked_m2", at->blocked_m2},
+                   {"blocked_fraction", at->blocked_fraction()},
+                   {"uncovered_m2", at->uncovered_m2},
+                   {"uncovered_fraction", at->uncovered_fraction()}};
+    }
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  const ImportStats& s = scene.world.import_stats;
+  int triangles = 0;
+  double excess = 0.0, boxes_volume = 0.0;
+  for (const auto& b : set.buildings) {
+    triangles += b.triangles;
+    excess += b.excess_volume;
+    boxes_volume += b.boxes_volume;
+  }
+  std::cout << fmt::format("{} ({})\n", scene.world.name, scene.world.file.string());
+  std::cout << fmt::format(
+      "| buildings | triangles | boxes | dropped outside map | contained removed "
+      "| skipped points | skipped lines | skipped zero-area | excess volume m^3 "
+      "| excess % |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  std::cout << fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.0f} | {:.1f} |\n",
+                           scene.world.buildings.size(), triangles, set.boxes.size(),
+                           set.dropped_outside_map, set.removed_contained, s.point_primitives,
+                           s.line_primitives, s.degenerate_triangles, excess,
+                           boxes_volume > 0 ? 100.0 * excess / boxes_volume : 0.0);
+  std::cout << fmt::format(
+      "boxes inflated by {:.3f} m per side (radius {} + margin {}{}); `--json` "
+      "prints them\n",
+      set.inflation, scene.mission.vehicle.radius, scene.planner.margin,
+      scene.planner.avoidance == Avoidance::kSegments
+          ? fmt::format(" + a_max dt^2/8 = {:.3f}",
+                        scene.mission.vehicle.a_max * scene.planner.dt * scene.planner.dt / 8)
+          : "");
+  int turned = 0;
+  for (const ObstacleBox& b : set.boxes) turned += !b.raw.axis_aligned();
+  std::cout << fmt::format(
+      "cover: {}; orientation {}{}\n",
+      scene.world.obstacles.cover == CoverMode::kFootprint
+          ? fmt::format("footprint, max error {} m", scene.world.obstacles.max_error_m)
+          : fmt::format("bbox, up to {} box(es) per building",
+                        scene.world.obstacles.boxes_per_building),
+      to_string(scene.world.obstacles.orientation),
+      turned > 0 ? fmt::format(" ({} boxes turned to their walls)", turned) : "");
+  std::cout << app::chosen_lines(scene.chosen);
+  std::cout << fmt::format("buildings' bounds before clipping: {}\n",
+                           bounds_text(set.building_bounds));
+  if (!set.terrain_bounds.isEmpty()) {
+    std::cout << fmt::format("terrain bounds: {}; {} height-field columns ({} m cells)\n",
+                             bounds_text(set.terrain_bounds), set.terrain_boxes,
+                             scene.world.obstacles.terrain_cell_m);
+  }
+  std::cout << fmt::format("map: {}\n", bounds_text(scene.world.map));
+  std::cout << fmt::format(
+      "mesh defects: {} duplicate vertices (welded), {} collapsed triangles (skipped), {} "
+      "boundary edges, {} non-manifold edges, {} inconsistently wound edges; solids: {} by "
+      "winding number, {} by parity, {} open (volume under their surfaces)\n",
+      d.duplicate_vertices, d.collapsed_triangles, d.boundary_edges, d.nonmanifold_edges,
+      d.inconsistent_edges, set.solids_winding, set.solids_parity, set.solids_open);
+  if (at) {
+    std::cout << fmt::format(
+        "at z = {} m over the map ({} m raster): real solid {:.0f} m^2, enclosed air {:.0f} "
+        "m^2 (no vehicle outside reaches it), free air {:.0f} m^2; "
+        "raw boxes block {:.0f} m^2 of free air ({:.2f} %); real solid in no box {:.1f} m^2 "
+        "({:.3f} %)\n",
+        at->z, at->cell_m, at->solid_m2, at->enclosed_m2, at->free_air_m2, at->blocked_m2,
+        100.0 * at->blocked_fraction(), at->uncovered_m2, 100.0 * at->uncovered_fraction());
+  }
+  return kExitOk;
+}
+
+// WIDTHxHEIGHT, digits only, each in [16, 16384] (sscanf wrapped 4294968896 to 1600 and
+// accepted trailing junk).
+bool parse_size(const std::string& text, int* width, int* height) {
+  const std::size_t x = text.find('x');
+  if (x == std::string::npos) return false;
+  const auto number = [](const std::string& digits, int* out) {
+    if (digits.empty() || digits.size() > 5) return false;
+    for (char c : digits) {
+      if (c < '0' || c > '9') return false;
+    }
+    *out = std::stoi(digits);
+    return *out >= 16 && *out <= 16384;
+  };
+  return number(text.substr(0, x), width) && number(text.substr(x + 1), height);
+}
+
+int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajectories,
+               const std::string& view, const std::string& size, std::optional<fs::path> out,
+               bool show_boxes, bool opaque, std::optional<std::string> title) {
+  const Scene scene = app::load_named_scene(scene_file);
+  int width = 0, height = 0;
+  if (!parse_size(size, &width, &height)) {
+    throw Error(
+        fmt::format("--size: expected WIDTHxHEIGHT with each in [16, 16384] such as "
+                    "1600x1200, got '{}'",
+                    size));
+  }
+  std::vector<std::pair<Trajectory, std::string>> paths;
+  for (const fs::path& t : trajectories) {
+    std::string label = t.parent_path().filename().string();
+    if (label.empty()) label = t.stem().string();
+    paths.emplace_back(read_trajectory_csv(t), label);
+  }
+  const fs::path file = out.value_or(default_out(scene_file, "") / fmt::format("{}.png", view));
+  app::write_render(
+      scene, show_boxes ? std::optional<ObstacleSet>(extract_obstacles(scene)) : std::nullopt,
+      paths, view, width, height, !opaque, title.value_or(scene.world.name), file);
+  std::cout << file.string() << "\n";
+  return kExitOk;
+}
+
+int cmd_view(const fs::path& scene_file, const std::vector<fs::path>& trajectories,
+             std::optional<fs::path> out, bool opaque, std::optional<std::string> title) {
+  const Scene scene = app::load_named_scene(scene_file);
+  std::vector<std::pair<Trajectory, std::string>> paths;
+  for (const fs::path& t : trajectories) {
+    std::string label = t.parent_path().filename().string();
+    if (label.empty()) label = t.stem().string();
+    paths.emplace_back(read_trajectory_csv(t), label);
+  }
+  const fs::path file = out.value_or(default_out(scene_file, "") / "viewer.html");
+  app::require_file_target(file, "the viewer (--out)");
+  app::write_view(scene, extract_obstacles(scene), paths, !opaque, title.value_or(scene.world.name),
+                  file);
+  std::cout << file.string() << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int uavrhc::app::cli_main(int argc, char** argv) {
+  remove_temporary_files_on_signal();
+  CLI::App cli{"uavrhc: UAV path planning by receding-horizon MILP (Zhang et al., CCDC 2017)"};
+  cli.require_subcommand(1);
+  cli.set_version_flag("--version", "uavrhc 0.1.0");
+
+  std::string scene_file, strategy = "adaptive", horizons = "5,8,10,14,19", view = "iso",
+                          size = "1600x1200";
+  int horizon = 0;
+  std::optional<std::string> out, export_dir, title, patch;
+  bool no_render = false, quiet = false, verbose = false, as_json = false, boxes_too = false,
+       show_boxes = false, opaque = false, no_viewer = false;
+  std::string trajectory_file;
+  std::vector<std::string> trajectory_files;
+  Overrides overrides;
+
+  CLI::App* run = cli.add_subcommand("run", "plan one strategy, verify it, write its outputs");
+  run->add_option("SCENE", scene_file, "scene file (JSON)")->required();
+  run->add_option("--strategy", strategy, "one of: " + strategy_list());
+  run->add_option("--horizon", horizon, "N for --strategy fixed");
+  run->add_option("--out", out, "output folder (default output/<scene>_<strategy>)");
+  run->add_flag("--no-render", no_render, "do not write the PNG figures");
+  run->add_flag("--no-viewer", no_viewer, "do not write viewer.html");
+  run->add_flag("--quiet", quiet, "print nothing on success");
+  run->add_flag("--verbose", verbose, "show CBC's log");
+  run->add_option("--export-model", export_dir, "write every horizon MILP as .lp and .mps here");
+  run->add_option("--patch", patch, "JSON merge patch (RFC 7386) applied to the scene first");
+  overrides.add_to(run);
+
+  CLI::App* compare = cli.add_subcommand("compare",
+                                         "fixed horizons, fuel, real-time, adaptive "
+                                         "and full side by side (Table 2)");
+  compare->add_option("SCENE", scene_file, "scene file (JSON)")->required();
+  compare->add_option("--horizons", horizons, "fixed horizons, comma-separated");
+  compare->add_option("--out", out, "output folder (default output/<scene>)");
+  compare->add_flag("--no-render", no_render, "do not write the PNG figures");
+  compare->add_flag("--no-viewer", no_viewer, "do not write viewer.html");
+  compare->add_flag("--quiet", quiet, "print nothing on success");
+  compare->add_flag("--verbose", verbose, "show CBC's log");
+  overrides.add_to(compare);
+
+  CLI::App* verify = cli.add_subcommand("verify", "check a trajectory against the real buildings");
+  verify->add_option("SCENE", scene_file, "scene file (JSON)")->required();
+  verify->add_option("TRAJECTORY", trajectory_file, "trajectory CSV (k,t,x,y,z,vx,vy,vz,ax,ay,az)")
+      ->required();
+  verify->add_flag("--boxes", boxes_too, "also check against the planner's raw boxes");
+
+  CLI::App* render = cli.add_subcommand("render", "draw the scene and trajectories as a PNG");
+  render->add_option("SCENE", scene_file, "scene file (JSON)")->required();
+  render->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
+  render->add_option("--view", view, "iso | top | front | side")
+      ->check(CLI::IsMember(names_of(kViewNames)));
+  render->add_option("--size", size, "WIDTHxHEIGHT");
+  render->add_option("--out", out, "PNG file (default output/<scene>/<view>.png)");
+  render->add_flag("--boxes", show_boxes, "draw the planner's boxes as wireframes");
+  render->add_flag("--opaque", opaque, "opaque buildings (default translucent)");
+  render->add_option("--title", title, "figure title (default the scene name)");
+
+  CLI::App* view_cmd =
+      cli.add_subcommand("view", "write an interactive 3-D viewer (one HTML file)");
+  view_cmd->add_option("SCENE", scene_file, "scene file (JSON)")->required();
+  view_cmd->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
+  view_cmd->add_option("--out", out, "HTML file (default output/<scene>/viewer.html)");
+  view_cmd->add_flag("--opaque", opaque, "opaque buildings at start (default translucent)");
+  view_cmd->add_option("--title", title, "page title (default the scene name)");
+
+  CLI::App* boxes = cli.add_subcommand("boxes", "the planner's obstacle boxes");
+  boxes->add_option("SCENE", scene_file, "scene file (JSON)")->required();
+  boxes->add_flag("--json", as_json, "print the boxes as JSON, exactly as the planner uses them");
+  std::optional<double> at_z;
+  boxes->add_option("--at-z", at_z,
+                    "measure the free air the raw boxes block at this altitude against the real "
+                    "triangles");
+
+  // ---- sweep (issue 14): plan, collect, run ----
+  CLI::App* sweep = cli.add_subcommand("sweep", "grids of runs: plan, run (Snakemake), collect");
+  sweep->require_subcommand(1);
+  std::string sweep_spec, sweep_dir, sweep_snakefile = UAVRHC_SWEEP_SNAKEFILE;
+  std::optional<std::string> sweep_slurm;
+  int sweep_cores = 1, sweep_jobs = 8;
+  CLI::App* sweep_plan_cmd = sweep->add_subcommand("plan", "expand SPEC into DIR/runs.json");
+  sweep_plan_cmd->add_option("SPEC", sweep_spec, "sweep spec (JSON)")->required();
+  sweep_plan_cmd->add_option("--out", sweep_dir, "sweep folder")->required();
+  sweep_plan_cmd->add_flag("--quiet", quiet, "print nothing on success");
+  CLI::App* sweep_collect_cmd =
+      sweep->add_subcommand("collect", "merge DIR's runs into results.sqlite, .csv, figures");
+  sweep_collect_cmd->add_option("DIR", sweep_dir, "sweep folder")->required();
+  sweep_collect_cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
+  sweep_collect_cmd->add_flag("--quiet", quiet, "print nothing on success");
+  CLI::App* sweep_run_cmd = sweep->add_subcommand("run", "snakemake DIR's runs, then collect");
+  sweep_run_cmd->add_option("DIR", sweep_dir, "sweep folder (planned)")->required();
+  sweep_run_cmd->add_option("--cores", sweep_cores, "local cores")->check(CLI::Range(1, 1024));
+  sweep_run_cmd
+      ->add_option("--slurm", sweep_slurm,
+                   "submit each run with sbatch (value: extra sbatch arguments)")
+      ->expected(0, 1);
+  sweep_run_cmd->add_option("--jobs", sweep_jobs, "Slurm jobs in flight")
+      ->check(CLI::Range(1, 100000));
+  sweep_run_cmd->add_option("--snakefile", sweep_snakefile, "the workflow");
+  sweep_run_cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
+  sweep_run_cmd->add_flag("--quiet", quiet, "print nothing on success");
+  // ---- end sweep ----
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    cli.exit(e);
+    return kExitBadInput;
+  }
+
+  try {
+    app::require_utf8_arguments(argc, argv);  // names are UTF-8 (app/names.h)
+    auto opt_path = [](const std::optional<std::string>& s) {
+      return s ? std::optional<fs::path>(*s) : std::nullopt;
+    };
+    if (run->parsed()) {
+      return cmd_run(scene_file, overrides, strategy, horizon, opt_path(out), no_render, quiet,
+                     verbose, opt_path(export_dir), no_viewer, opt_path(patch));
+    }
+    if (sweep_plan_cmd->parsed()) {
+      return app::sweep_plan(sweep_spec, sweep_dir,
+                             fs::read_symlink("/proc/self/exe").parent_path(), quiet);
+    }
+    if (sweep_collect_cmd->parsed()) return app::sweep_collect(sweep_dir, no_render, quiet);
+    if (sweep_run_cmd->parsed()) {
+      return app::sweep_run(sweep_dir, sweep_cores, sweep_slurm, sweep_jobs, sweep_snakefile,
+                            no_render, quiet);
+    }
+    if (compare->parsed()) {
+      return cmd_compare(scene_file, overrides, horizons, opt_path(out), no_render, quiet, verbose,
+                         no_viewer);
+    }
+    if (verify->parsed()) return cmd_verify(scene_file, trajectory_file, boxes_too, quiet);
+    if (boxes->parsed()) return cmd_boxes(scene_file, as_json, at_z);
+    if (view_cmd->parsed()) {
+      std::vector<fs::path> files(trajectory_files.begin(), trajectory_files.end());
+      return cmd_view(scene_file, files, opt_path(out), opaque, title);
+    }
+    if (render->parsed()) {
+      std::vector<fs::path> files(trajectory_files.begin(), trajectory_files.end());
+      return cmd_render(scene_file, files, view, size, opt_path(out), show_boxes, opaque, title);
+    }
+  } catch (const SolverFailure& e) {
+    std::cerr << "uavrhc: solver failure: " << e.what() << "\n";
+    return kExitFailed;
+  } catch (const app::OutputFailure& e) {
+    // After planning: the results exist, a file of them could not be written.
+    std::cerr << "uavrhc: output failed: " << e.what() << "\n";
+    return kExitFailed;
+  } catch (const Error& e) {
+    std::cerr << "uavrhc: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    // Not a diagnosis of the input: an internal failure (a bug, memory, the file system).
+    std::cerr << "uavrhc: internal error: " << e.what() << "\n";
+    return kExitFailed;
+  }
+  return kExitBadInput;
+}
