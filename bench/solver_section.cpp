@@ -189,6 +189,55 @@ std::string ms(double s) {
   return b;
 }
 
+// Scene one's `full` (two solves: the M* search's, then the plan's) as `uavrhc run --strategy
+// full` flies it, in a worker of its own, and as `compare` flies it, in a worker that has
+// solved the fixed horizons and the other strategies first (issue 31: "find where the cold
+// 0.1 s goes"). The worker's CPU seconds tell a cold process from a loaded machine.
+json cold_start_block(const Scene& scene, const ObstacleSet& boxes) {
+  std::printf(
+      "\nCold start: paper scene one, `full` (the M* search's solve, then the plan's), each "
+      "case in a new worker:\n\n");
+  std::printf(
+      "| case | pre-flight solve (s) | plan solve (s) | total (s) | CBC CPU (s) |\n"
+      "|---|---|---|---|---|\n");
+  json rows = json::array();
+  const auto fly = [&](const std::string& name, Recording& rec) {
+    RunOptions options;
+    options.solver = &rec;
+    rec.cpu.clear();
+    const RunResult r = run_strategy({"full"}, scene, boxes, options);
+    double cpu = 0;
+    for (double c : rec.cpu) cpu += c;
+    std::printf("| %s | %.3f | %.3f | %.3f | %.3f |\n", name.c_str(), r.preflight_solve_s,
+                r.max_solve_s(), r.total_solve_s(), cpu);
+    rows.push_back({{"case", name},
+                    {"preflight_s", r.preflight_solve_s},
+                    {"plan_s", r.max_solve_s()},
+                    {"total_s", r.total_solve_s()},
+                    {"cpu_s", cpu}});
+  };
+  {
+    Recording alone(make_cbc_solver());
+    fly("alone (as `run`)", alone);
+    fly("alone, again in the same worker", alone);
+  }
+  {
+    Recording after(make_cbc_solver());
+    RunOptions options;
+    options.solver = &after;
+    for (int n : {5, 8, 10, 14, 19}) run_strategy({"fixed", n}, scene, boxes, options);
+    for (const char* name : {"fuel", "realtime", "adaptive"}) {
+      run_strategy({name}, scene, boxes, options);
+    }
+    fly("after the other strategies (as in `compare`)", after);
+  }
+  CbcSolverConfig in_process;
+  in_process.isolation = CbcIsolation::kInProcess;
+  Recording here(make_cbc_solver(in_process));
+  fly("in process", here);
+  return rows;
+}
+
 }  // namespace
 
 json solver_section(const std::filesystem::path& root, bool quick) {
@@ -299,6 +348,7 @@ json solver_section(const std::filesystem::path& root, bool quick) {
                   {"objective", s.has_solution() ? json(s.objective) : json(nullptr)}});
   }
   out["hard_root"] = jh;
+  out["cold_start"] = cold_start_block(scene, boxes);
   return out;
 }
 

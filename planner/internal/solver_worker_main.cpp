@@ -4,6 +4,7 @@
 //
 // Test hook: UAVRHC_SOLVER_WORKER_TEST_KILL_AT=N makes the worker kill itself (SIGKILL) on
 // receiving its N-th model, as a crash of CBC would end it.
+#include <malloc.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -54,6 +55,13 @@ void write_frame(uavrhc::internal::FrameKind kind, const std::string& bytes) {
 int main() {
   using namespace uavrhc;
   using internal::FrameKind;
+  // glibc's defaults (blocks of 128 KiB and more mmapped, a free heap top over 128 KiB given
+  // back) make a fresh process pay page faults and zeroed pages on every array CBC allocates
+  // and frees in its node loop, until its dynamic thresholds have grown: scene one's `full`
+  // took 0.36 s of CPU in a new worker and 0.20 s in one that had solved before
+  // (`planner_bench --only solver`, "Cold start"). Fixed thresholds keep that memory.
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
+  mallopt(M_TRIM_THRESHOLD, 32 << 20);
   const char* kill_at_env = std::getenv("UAVRHC_SOLVER_WORKER_TEST_KILL_AT");
   const long kill_at = kill_at_env != nullptr ? std::strtol(kill_at_env, nullptr, 10) : 0;
   write_frame(FrameKind::kHello, internal::encode_hello());
