@@ -13,6 +13,7 @@ uavrhc_add_library(planner
     city_generator.cpp
     closed_loop.cpp
     cost.cpp
+    disturbance.cpp
     internal/adaptive.cpp
     internal/cbc_in_process.h
     internal/cbc_solver.cpp
@@ -38,6 +39,7 @@ uavrhc_add_library(planner
     city_generator.h
     closed_loop.h
     cost.h
+    disturbance.h
     milp_model.h
     milp_solver.h
     min_steps.h

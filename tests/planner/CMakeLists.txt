@@ -11,5 +11,6 @@ uavrhc_add_test(planner_test
     turned_box_test.cpp
     defaults_test.cpp
     closed_loop_test.cpp
+    disturbance_test.cpp
   LIBS uavrhc::planner uavrhc::world)
 

@@ -1,0 +1,197 @@
+// The disturbed vehicle (issue 32): its fine-step integration against closed forms, the
+// Dryden gusts' sampled statistics against their autocorrelation functions, the seeds.
+#include "planner/disturbance.h"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <vector>
+
+#include "planner/planner.h"
+#include "planner/strategy.h"
+#include "test_support.h"
+
+using namespace uavrhc;
+
+namespace {
+
+// dv/dt = a + k (w - v), integrated by classical Runge-Kutta at a step of 1e-4 s: a reference
+// that shares no code with drag_step's closed form.
+State rk4(State x, const Eigen::Vector3d& a, const Eigen::Vector3d& w, double k, double t) {
+  const int n = static_cast<int>(std::lround(t / 1e-4));
+  const double h = t / n;
+  const auto f = [&](const Eigen::Vector3d& v) -> Eigen::Vector3d { return a + k * (w - v); };
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d v = x.velocity;
+    const Eigen::Vector3d k1 = f(v), k2 = f(v + 0.5 * h * k1), k3 = f(v + 0.5 * h * k2),
+                          k4 = f(v + h * k3);
+    // p' = v: its stages are the velocity's own.
+    x.position +=
+        h / 6.0 * (v + 2.0 * (v + 0.5 * h * k1) + 2.0 * (v + 0.5 * h * k2) + (v + h * k3));
+    x.velocity += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  return x;
+}
+
+}  // namespace
+
+TEST_CASE("with nothing on, the fine steps add up to the planner's parabola to 1e-9",
+          "[planner][disturbance]") {
+  DisturbedPlant plant{Disturbance{}};
+  State x;
+  x.position = {3, -2, 7};
+  x.velocity = {0.5, 1.5, -0.25};
+  plant.reset(x);
+  const std::vector<Eigen::Vector3d> inputs = {{1, 0, -1}, {-0.3, 0.7, 0.2}, {0, 0, 0}, {2, -2, 1}};
+  for (const Eigen::Vector3d& u : inputs) {
+    plant.step(u, 1.0);
+    // The closed form of a constant-acceleration step (PAPER.md section 1), written out here.
+    x.position += x.velocity + 0.5 * u;
+    x.velocity += u;
+    CHECK((plant.state().position - x.position).norm() < 1e-9);
+    CHECK((plant.state().velocity - x.velocity).norm() < 1e-9);
+  }
+  CHECK(plant.dense().size() == 4 * 100 + 1);  // 0.01 s steps, and the start
+  CHECK(plant.dense().back().t == Approx(4.0).margin(1e-12));
+}
+
+TEST_CASE("drag and wind: the closed-form step against Runge-Kutta, and a crosswind by hand",
+          "[planner][disturbance]") {
+  State x;
+  x.position = {1, 2, 3};
+  x.velocity = {4, -1, 0.5};
+  const Eigen::Vector3d a(0.3, -0.2, 1.0), w(-2, 5, 0);
+  for (double k : {0.05, 0.3, 2.0}) {
+    const State exact = drag_step(x, a, w, k, 0.7);
+    const State ref = rk4(x, a, w, k, 0.7);
+    CHECK((exact.position - ref.position).norm() < 1e-9);
+    CHECK((exact.velocity - ref.velocity).norm() < 1e-9);
+  }
+  // A vehicle at rest, commanded nothing, in a 5 m/s crosswind with drag 0.3 1/s: after one
+  // second v = w (1 - e^{-k t}), p = w (t - (1 - e^{-k t}) / k).
+  Disturbance d;
+  d.wind = {0, 5, 0};
+  d.drag_per_s = 0.3;
+  DisturbedPlant plant(d);
+  plant.reset(State{});
+  plant.step(Eigen::Vector3d::Zero(), 1.0);
+  const double e = std::exp(-0.3);
+  CHECK(plant.state().velocity.y() == Approx(5.0 * (1.0 - e)).epsilon(1e-12));
+  CHECK(plant.state().position.y() == Approx(5.0 * (1.0 - (1.0 - e) / 0.3)).epsilon(1e-12));
+  CHECK(plant.state().position.x() == 0.0);
+  // Drag 0: the same wind moves nothing (a point mass feels the air only through drag).
+  d.drag_per_s = 0.0;
+  DisturbedPlant vacuum(d);
+  vacuum.reset(State{});
+  vacuum.step(Eigen::Vector3d::Zero(), 1.0);
+  CHECK(vacuum.state().position.norm() == 0.0);
+}
+
+TEST_CASE("the acceleration error: a scale and a bias on the commanded input",
+          "[planner][disturbance]") {
+  Disturbance d;
+  d.accel_scale = {0.05, 0, -0.1};
+  d.accel_bias = {0, 0.2, 0};
+  DisturbedPlant plant(d);
+  plant.reset(State{});
+  plant.step({2, 1, 1}, 2.0);
+  const Eigen::Vector3d a(2.1, 1.2, 0.9);
+  CHECK((plant.state().velocity - 2.0 * a).norm() < 1e-12);
+  CHECK((plant.state().position - 2.0 * a).norm() < 1e-9);  // a t^2 / 2 with t = 2
+}
+
+TEST_CASE("Dryden gusts: sampled variance and autocorrelation match the MIL-F-8785C forms",
+          "[planner][disturbance]") {
+  // T = L / V = 1 s, sampled at 0.01 s for 20,000 s: about 10^4 correlation times, so the
+  // estimates' standard error is about 1.5 % of sigma^2; the tolerance is 5 %.
+  const double sigma = 2.0, length = 5.0, speed = 5.0, h = 0.01;
+  const int n = 2000000;
+  for (DrydenAxis::Form form : {DrydenAxis::Form::kLongitudinal, DrydenAxis::Form::kVertical}) {
+    NormalSource source(42);
+    DrydenAxis axis(form, sigma, length, speed, h, source);
+    std::vector<double> x(static_cast<std::size_t>(n));
+    for (double& v : x) {
+      v = axis.value();
+      axis.advance();
+    }
+    double mean = 0;
+    for (double v : x) mean += v;
+    mean /= n;
+    CHECK(std::abs(mean) < 0.05 * sigma);
+    for (double tau : {0.0, 0.5, 1.0, 2.0, 3.0}) {
+      const int lag = static_cast<int>(std::lround(tau / h));
+      double r = 0;
+      for (int i = 0; i + lag < n; ++i) r += x[i] * x[i + lag];
+      r /= n - lag;
+      INFO("form " << static_cast<int>(form) << ", tau " << tau << ": sampled " << r
+                   << ", closed form " << axis.autocorrelation(tau));
+      CHECK(std::abs(r - axis.autocorrelation(tau)) < 0.05 * sigma * sigma);
+    }
+    // The two forms differ where it shows: at tau = 2 T the vertical form is 0, the
+    // longitudinal e^{-2} sigma^2.
+    if (form == DrydenAxis::Form::kVertical) CHECK(axis.autocorrelation(2.0) == 0.0);
+  }
+}
+
+TEST_CASE("the same seed flies the same gusts; another seed others", "[planner][disturbance]") {
+  Disturbance d;
+  d.gust_sigma = {1, 1, 0.5};
+  d.drag_per_s = 0.3;
+  const auto flight = [&d](std::uint64_t seed) {
+    d.seed = seed;
+    DisturbedPlant plant(d);
+    plant.reset(State{});
+    for (int k = 0; k < 20; ++k) plant.step({0.1, 0, 0}, 1.0);
+    return plant.dense();
+  };
+  const auto a = flight(7), b = flight(7), c = flight(8);
+  REQUIRE(a.size() == b.size());
+  bool same = true, differs = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    same = same && a[i].state.position == b[i].state.position;
+    differs = differs || (a[i].state.position - c[i].state.position).norm() > 1e-3;
+  }
+  CHECK(same);
+  CHECK(differs);
+}
+
+TEST_CASE("measurement noise: zero-mean, its standard deviation, the true state untouched",
+          "[planner][disturbance]") {
+  Disturbance d;
+  d.noise_position_m = 0.2;
+  d.noise_velocity_m_s = 0.05;
+  NoisySensing sensing(d);
+  ExactDoubleIntegrator plant;
+  State x;
+  x.position = {10, 20, 30};
+  plant.reset(x);
+  double sum = 0, sum2 = 0, vsum2 = 0;
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    const Observation o = sensing.observe(k, plant);
+    const double e = o.state.position.x() - 10.0;
+    sum += e;
+    sum2 += e * e;
+    vsum2 += o.state.velocity.y() * o.state.velocity.y();
+  }
+  CHECK(std::abs(sum / n) < 0.01);
+  CHECK(std::sqrt(sum2 / n) == Approx(0.2).epsilon(0.03));
+  CHECK(std::sqrt(vsum2 / n) == Approx(0.05).epsilon(0.03));
+  CHECK(plant.state().position == x.position);
+}
+
+TEST_CASE("the planner on an undisturbed DisturbedPlant flies its plan to 1e-9",
+          "[planner][disturbance]") {
+  const Scene s = test::open_scene({0, 0, 0}, {200, 20, 10}, {5, 10, 5}, {185, 10, 5});
+  const ObstacleSet none;
+  DisturbedPlant plant{Disturbance{}};
+  RunOptions options;
+  options.plant = &plant;
+  const RunResult r = run_strategy({"fixed", 6}, s, none, options);
+  const RunResult exact = run_strategy({"fixed", 6}, s, none);
+  REQUIRE(r.reached);
+  REQUIRE(r.trajectory.samples.size() == exact.trajectory.samples.size());
+  for (std::size_t k = 0; k + 1 < r.trajectory.samples.size(); ++k) {
+    CHECK((r.trajectory.samples[k + 1].position - r.planned[k].position).norm() < 1e-9);
+    CHECK((r.trajectory.samples[k].position - exact.trajectory.samples[k].position).norm() < 1e-9);
+  }
+}
