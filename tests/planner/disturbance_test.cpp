@@ -132,7 +132,7 @@ TEST_CASE("Dryden gusts: sampled variance and autocorrelation match the MIL-F-87
   }
 }
 
-TEST_CASE("the same seed flies the same gusts; another seed others", "[planner][disturbance]") {
+TEST_CASE("the same seed flies the same gusts, another seed others", "[planner][disturbance]") {
   Disturbance d;
   d.gust_sigma = {1, 1, 0.5};
   d.drag_per_s = 0.3;
