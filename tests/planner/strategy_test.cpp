@@ -57,7 +57,7 @@ RunResult run_with_wrong_verdicts(const Scene& s, const ObstacleSet& o, int n,
 
 }  // namespace
 
-TEST_CASE("executed trajectories satisfy dynamics, limits, bounds and avoidance; full is best",
+TEST_CASE("executed trajectories satisfy dynamics, limits, bounds and avoidance, full is best",
           "[planner][strategy]") {
   for (Avoidance mode : {Avoidance::kSegments, Avoidance::kSamples}) {
     auto [s, o] = blocked_scene();
@@ -134,7 +134,7 @@ TEST_CASE("the strategy registry makes every listed strategy and rejects unknown
   CHECK(run(s, o, "fixed", 6).strategy == "fixed");
 }
 
-TEST_CASE("every row of the strategy table has a label; a row without one is refused",
+TEST_CASE("every row of the strategy table has a label, a row without one is refused",
           "[planner][strategy][registry]") {
   for (const StrategyInfo& info : strategy_registry()) {
     CAPTURE(info.name);
@@ -234,7 +234,7 @@ TEST_CASE("export writes every P(k, N) as LP and MPS", "[planner][strategy][expo
   }
 }
 
-TEST_CASE("an in-flight infeasible verdict flies the previous plan; at k = 0 it ends the run",
+TEST_CASE("an in-flight infeasible verdict flies the previous plan, at k = 0 it ends the run",
           "[planner][strategy][rest]") {
   auto [s, o] = blocked_scene();
   const RunResult clean = run(s, o, "fixed", 5);

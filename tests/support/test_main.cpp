@@ -1,6 +1,7 @@
 // The Catch2 main of every test binary: Catch2's own, plus the skip protocol of skip.h.
 #define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include <cstdlib>
 #include <set>
 #include <string>
@@ -52,7 +53,17 @@ void note_partial(const std::string& reason) {
 }  // namespace uavrhc::test
 
 int main(int argc, char* argv[]) {
-  const int failures = Catch::Session().run(argc, argv);
+  Catch::Session session;
+  if (const int bad = session.applyCommandLine(argc, argv); bad != 0) return bad;
+  const Catch::ConfigData& c = session.configData();
+  const bool listing = c.listTests || c.listTestNamesOnly || c.listTags || c.listReporters;
+  const int failures = session.run();
+  // A filter that matches no case (a name ctest split at a ';', a renamed case) ran nothing:
+  // that is a failure, never a pass.
+  if (!listing && !c.showHelp && !c.libIdentify && g_cases_run == 0) {
+    std::fprintf(stderr, "no test case matched the filter: nothing ran\n");
+    return 1;
+  }
   if (failures == 0 && g_cases_run > 0 && g_cases_skipped == g_cases_run) {
     return uavrhc::test::kSkipReturnCode;
   }

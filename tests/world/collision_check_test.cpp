@@ -180,7 +180,7 @@ const Box kUnit(Vec3(0, 0, 0), Vec3(1, 1, 1));
 
 // ---- hand-built cases --------------------------------------------------------------------
 
-TEST_CASE("a chord clipping a box corner by 1 cm collides; 1 cm clear does not",
+TEST_CASE("a chord clipping a box corner by 1 cm collides, 1 cm clear does not",
           "[world][collision]") {
   const double r = 0.5;
   const Vec3 corner(1, 1, 1);
