@@ -95,7 +95,7 @@ TEST_CASE("bad input exits 2 with the file and the field, and writes nothing",
   CHECK(run_cli("compare " + scene("paper_scene_one.json") + " --horizons 5,x").status == 2);
 }
 
-TEST_CASE("run writes trajectory.csv, steps.csv and summary.json as DESIGN.md specifies",
+TEST_CASE("run writes trajectory.csv, steps.csv and summary.json as docs/outputs.md specifies",
           "[app][cli][run]") {
   const fs::path out = scratch() / "run_fixed8";
   const CliResult r = run_cli("run " + scene("paper_scene_one.json") +
