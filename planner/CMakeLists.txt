@@ -13,7 +13,7 @@ uavrhc_add_library(planner
     city_generator.cpp
     closed_loop.cpp
     cost.cpp
-    disturbance.cpp
+    disturbed_plant.cpp
     internal/adaptive.cpp
     internal/cbc_in_process.h
     internal/cbc_solver.cpp
@@ -40,6 +40,7 @@ uavrhc_add_library(planner
     closed_loop.h
     cost.h
     disturbance.h
+    disturbed_plant.h
     milp_model.h
     milp_solver.h
     min_steps.h

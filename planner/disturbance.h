@@ -2,11 +2,6 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <random>
-#include <vector>
-
-#include "planner/closed_loop.h"
-#include "world/mission.h"
 
 namespace uavrhc {
 
@@ -15,16 +10,17 @@ namespace uavrhc {
 /// flight is the exact double integrator's.
 ///
 /// The vehicle's true state is its position and velocity in the world frame. Its autopilot
-/// applies the commanded acceleration u with a per-axis scale error and bias, and the air
-/// pulls it by linear drag toward the air's velocity w(t) = wind + gust(t):
+/// applies the commanded acceleration u with a per-axis scale error and bias. The air pulls
+/// the airframe by linear drag toward the air's velocity w(t) = wind + gust(t), at the rate
+/// `drag_per_s`; the autopilot cancels the drag of its own velocity (it knows its airframe, not
+/// the wind), so what is left is the wind's push:
 ///
-///     dv/dt = (1 + scale) u + bias + drag (w(t) - v),     dp/dt = v
+///     dv/dt = (1 + scale) u + bias + drag w(t)                 (drag_compensated, the default)
+///     dv/dt = (1 + scale) u + bias + drag (w(t) - v)           (drag_compensated false)
 ///
-/// A steady wind therefore acts through the drag (a point mass with drag 0 feels no wind),
-/// as on a real airframe: with drag 0.3 1/s a 5 m/s crosswind pushes a hovering vehicle at
-/// 1.5 m/s^2. Each fine step of `step_s` holds u and the gust constant and is integrated in
-/// closed form (exact for a constant-coefficient linear ODE), so that with every field at 0 a
-/// step is the planner's own parabola to rounding.
+/// With drag 0.3 1/s a 5 m/s crosswind pushes at 1.5 m/s^2. Each fine step of `step_s` holds
+/// u and the gust constant and is integrated in closed form (exact for this linear ODE), so
+/// that with nothing on a step is the planner's own parabola to rounding.
 struct Disturbance {
   Eigen::Vector3d wind = Eigen::Vector3d::Zero();  ///< mean air velocity, m/s
   /// Dryden gusts (MIL-F-8785C, MIL-HDBK-1797) per world axis: x and y with the longitudinal
@@ -37,98 +33,24 @@ struct Disturbance {
   double gust_speed_m_s = 5.0;
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();   ///< m/s^2
   Eigen::Vector3d accel_scale = Eigen::Vector3d::Zero();  ///< fraction: 0.05 is 5 % too much
-  double drag_per_s = 0.0;  ///< linear drag rate, 1/s (0: none; the wind then acts not at all)
+  double drag_per_s = 0.3;          ///< the airframe's linear drag rate, 1/s (a small multirotor)
+  bool drag_compensated = true;     ///< false: the autopilot leaves its own drag uncancelled
   double noise_position_m = 0.0;    ///< measurement noise, standard deviation per axis
   double noise_velocity_m_s = 0.0;  ///< measurement noise, standard deviation per axis
   std::uint64_t seed = 1;           ///< the gusts' and the noise's
   double step_s = 0.01;             ///< the fine integration step (at most dt)
+  /// The bound the planner assumes of a gust (robust tightening, the goal's tolerance): this
+  /// many standard deviations; beyond it the flight meets what it did not plan for.
+  double bound_sigmas = 3.0;
 
   bool moves_vehicle() const;  ///< anything but the measurement noise is on
   bool active() const;         ///< anything is on
 };
 
-/// Standard normal numbers from a seeded 64-bit Mersenne Twister by Box-Muller: the same
-/// sequence on every platform (std::normal_distribution's algorithm is the library's own).
-class NormalSource {
- public:
-  explicit NormalSource(std::uint64_t seed) : engine_(seed) {}
-  double next();
-
- private:
-  std::mt19937_64 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
-
-/// One axis of Dryden turbulence, sampled every `h` seconds by the exact discretisation of its
-/// forming filter, started in its stationary distribution. With T = L / V:
-///   longitudinal: H(s) ~ 1 / (1 + T s),                  R(tau) = sigma^2 e^{-tau/T}
-///   vertical / lateral: H(s) ~ (1 + sqrt(3) T s) / (1 + T s)^2,
-///                                                R(tau) = sigma^2 (1 - tau / (2 T)) e^{-tau/T}
-/// Exact: the sampled sequence has these autocorrelations at every lag n h.
-class DrydenAxis {
- public:
-  enum class Form { kLongitudinal, kVertical };
-  DrydenAxis(Form form, double sigma, double length_m, double speed_m_s, double h,
-             NormalSource& source);
-  double value() const;  ///< the gust now, m/s
-  void advance();        ///< one step of h
-  /// The closed-form autocorrelation R(tau) of this axis's form (the test's reference).
-  double autocorrelation(double tau) const;
-
- private:
-  Form form_;
-  double sigma_, t_;
-  NormalSource* source_;
-  Eigen::Matrix2d phi_;    ///< state transition over h
-  Eigen::Matrix2d noise_;  ///< Cholesky factor of the state noise's covariance over h
-  Eigen::Vector2d c_;      ///< output weights (scaled to the variance sigma^2)
-  Eigen::Vector2d x_ = Eigen::Vector2d::Zero();
-};
-
-/// A state at a time of the fine integration (the dense flown path).
-struct TimedState {
-  double t = 0.0;
-  State state;
-};
-
-/// The vehicle under a Disturbance (the plant of the closed loop).
-class DisturbedPlant final : public Plant {
- public:
-  explicit DisturbedPlant(const Disturbance& disturbance);
-  DisturbedPlant(const DisturbedPlant&) = delete;  // its gusts draw from its own source
-  DisturbedPlant& operator=(const DisturbedPlant&) = delete;
-  void reset(const State& start) override;
-  State state() const override { return x_; }
-  void step(const Eigen::Vector3d& u, double dt) override;
-  /// Every fine step's state since reset(), t from 0.
-  const std::vector<TimedState>& dense() const { return dense_; }
-  /// The air's velocity (wind and gust) now.
-  Eigen::Vector3d air() const;
-
- private:
-  Disturbance d_;
-  NormalSource source_;
-  std::vector<DrydenAxis> gusts_;
-  State x_;
-  double t_ = 0.0;
-  std::vector<TimedState> dense_;
-};
-
-/// The true state plus seeded Gaussian noise (Disturbance::noise_*), per axis.
-class NoisySensing final : public Sensing {
- public:
-  explicit NoisySensing(const Disturbance& disturbance);
-  Observation observe(int k, const Plant& plant) override;
-
- private:
-  double sigma_p_, sigma_v_;
-  NormalSource source_;
-};
-
-/// The state after `h` seconds of dv/dt = a + drag (w - v) from `x` (a, w constant), in
-/// closed form; drag 0 is the constant-acceleration parabola.
-State drag_step(const State& x, const Eigen::Vector3d& a, const Eigen::Vector3d& w, double drag,
-                double h);
+/// Per axis, the largest acceleration the disturbance adds to the command (m/s^2), for a
+/// vehicle that commands at most a_max and flies at most v_max: drag (|wind| + bound_sigmas
+/// sigma) (+ drag v_max uncompensated) + |scale| a_max + |bias|. Gusts past bound_sigmas
+/// exceed it (probability about 0.27 % a sample per axis at 3 sigma, a Gaussian's tail).
+Eigen::Vector3d disturbance_bound(const Disturbance& d, double v_max, double a_max);
 
 }  // namespace uavrhc

@@ -1,6 +1,6 @@
 // The disturbed vehicle (issue 32): its fine-step integration against closed forms, the
 // Dryden gusts' sampled statistics against their autocorrelation functions, the seeds.
-#include "planner/disturbance.h"
+#include "planner/disturbed_plant.h"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -66,24 +66,32 @@ TEST_CASE("drag and wind: the closed-form step against Runge-Kutta, and a crossw
     CHECK((exact.position - ref.position).norm() < 1e-9);
     CHECK((exact.velocity - ref.velocity).norm() < 1e-9);
   }
-  // A vehicle at rest, commanded nothing, in a 5 m/s crosswind with drag 0.3 1/s: after one
-  // second v = w (1 - e^{-k t}), p = w (t - (1 - e^{-k t}) / k).
+  // A vehicle at rest, commanded nothing, in a 5 m/s crosswind with drag 0.3 1/s. Its own
+  // drag cancelled (the default), the wind pushes at 0.3 * 5 = 1.5 m/s^2: after one second
+  // v = 1.5 m/s, p = 0.75 m.
   Disturbance d;
   d.wind = {0, 5, 0};
-  d.drag_per_s = 0.3;
+  DisturbedPlant pushed(d);
+  pushed.reset(State{});
+  pushed.step(Eigen::Vector3d::Zero(), 1.0);
+  CHECK(pushed.state().velocity.y() == Approx(1.5).epsilon(1e-12));
+  CHECK(pushed.state().position.y() == Approx(0.75).epsilon(1e-12));
+  CHECK(pushed.state().position.x() == 0.0);
+  // Its drag not cancelled: v = w (1 - e^{-k t}), p = w (t - (1 - e^{-k t}) / k).
+  d.drag_compensated = false;
   DisturbedPlant plant(d);
   plant.reset(State{});
   plant.step(Eigen::Vector3d::Zero(), 1.0);
   const double e = std::exp(-0.3);
   CHECK(plant.state().velocity.y() == Approx(5.0 * (1.0 - e)).epsilon(1e-12));
   CHECK(plant.state().position.y() == Approx(5.0 * (1.0 - (1.0 - e) / 0.3)).epsilon(1e-12));
-  CHECK(plant.state().position.x() == 0.0);
   // Drag 0: the same wind moves nothing (a point mass feels the air only through drag).
   d.drag_per_s = 0.0;
   DisturbedPlant vacuum(d);
   vacuum.reset(State{});
   vacuum.step(Eigen::Vector3d::Zero(), 1.0);
   CHECK(vacuum.state().position.norm() == 0.0);
+  CHECK_FALSE(Disturbance{}.moves_vehicle());  // the default drag, cancelled, in still air
 }
 
 TEST_CASE("the acceleration error: a scale and a bias on the commanded input",

@@ -1,4 +1,4 @@
-#include "planner/disturbance.h"
+#include "planner/disturbed_plant.h"
 
 #include <Eigen/Cholesky>
 #include <cmath>
@@ -42,7 +42,17 @@ Eigen::Vector2d draw2(NormalSource& s) {
 
 bool Disturbance::moves_vehicle() const {
   return !wind.isZero(0.0) || !gust_sigma.isZero(0.0) || !accel_bias.isZero(0.0) ||
-         !accel_scale.isZero(0.0) || drag_per_s != 0.0;
+         !accel_scale.isZero(0.0) || (!drag_compensated && drag_per_s != 0.0);
+}
+
+Eigen::Vector3d disturbance_bound(const Disturbance& d, double v_max, double a_max) {
+  Eigen::Vector3d b;
+  for (int i = 0; i < 3; ++i) {
+    const double air =
+        std::abs(d.wind[i]) + d.bound_sigmas * d.gust_sigma[i] + (d.drag_compensated ? 0.0 : v_max);
+    b[i] = d.drag_per_s * air + std::abs(d.accel_scale[i]) * a_max + std::abs(d.accel_bias[i]);
+  }
+  return b;
 }
 
 bool Disturbance::active() const {
@@ -155,7 +165,9 @@ void DisturbedPlant::step(const Eigen::Vector3d& u, double dt) {
   const Eigen::Vector3d a =
       (Eigen::Vector3d::Ones() + d_.accel_scale).cwiseProduct(u) + d_.accel_bias;
   for (int i = 0; i < n; ++i) {
-    x_ = drag_step(x_, a, air(), d_.drag_per_s, h);
+    const Eigen::Vector3d w = air();
+    x_ = d_.drag_compensated ? drag_step(x_, a + d_.drag_per_s * w, w, 0.0, h)
+                             : drag_step(x_, a, w, d_.drag_per_s, h);
     t_ += h;
     dense_.push_back({t_, x_});
     for (DrydenAxis& g : gusts_) g.advance();
