@@ -25,6 +25,12 @@ namespace uavrhc {
 /// trajectory is the plan), perfect sensing of the state (the whole map known before take-off),
 /// and the receding-horizon MILP of the strategies.
 
+/// A state at a time of a flight (a plant's fine integration: the dense flown path).
+struct TimedState {
+  double t = 0.0;
+  State state;
+};
+
 /// The vehicle (the plant of the closed loop).
 class Plant {
  public:

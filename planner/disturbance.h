@@ -43,8 +43,9 @@ struct Disturbance {
   /// many standard deviations; beyond it the flight meets what it did not plan for.
   double bound_sigmas = 3.0;
 
-  bool moves_vehicle() const;  ///< anything but the measurement noise is on
-  bool active() const;         ///< anything is on
+  bool moves_vehicle() const;        ///< anything but the measurement noise is on
+  bool measures_with_noise() const;  ///< the measurement noise is on
+  bool active() const;               ///< anything is on
 };
 
 /// Per axis, the largest acceleration the disturbance adds to the command (m/s^2), for a

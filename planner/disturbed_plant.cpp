@@ -55,9 +55,11 @@ Eigen::Vector3d disturbance_bound(const Disturbance& d, double v_max, double a_m
   return b;
 }
 
-bool Disturbance::active() const {
-  return moves_vehicle() || noise_position_m != 0.0 || noise_velocity_m_s != 0.0;
+bool Disturbance::measures_with_noise() const {
+  return noise_position_m != 0.0 || noise_velocity_m_s != 0.0;
 }
+
+bool Disturbance::active() const { return moves_vehicle() || measures_with_noise(); }
 
 double NormalSource::next() {
   if (has_spare_) {

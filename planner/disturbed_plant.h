@@ -50,12 +50,6 @@ class DrydenAxis {
   Eigen::Vector2d x_ = Eigen::Vector2d::Zero();
 };
 
-/// A state at a time of the fine integration (the dense flown path).
-struct TimedState {
-  double t = 0.0;
-  State state;
-};
-
 /// The vehicle under a Disturbance (the plant of the closed loop).
 class DisturbedPlant final : public Plant {
  public:

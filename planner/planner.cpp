@@ -61,4 +61,12 @@ long RunResult::total_nodes() const {
   return n;
 }
 
+double RunResult::max_deviation_m() const {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < planned.size() && k + 1 < trajectory.samples.size(); ++k) {
+    worst = std::max(worst, (trajectory.samples[k + 1].position - planned[k].position).norm());
+  }
+  return worst;
+}
+
 }  // namespace uavrhc

@@ -63,6 +63,9 @@ struct RunResult {
   /// planned[k]: the state the controller's plan predicted for step k + 1 (with the exact
   /// plant, trajectory's sample k + 1).
   std::vector<State> planned;
+  /// The flown path at the plant's fine step, t from 0 (a disturbed flight, issue 32; empty
+  /// when the flight is the plan, or the run's own plant keeps none).
+  std::vector<TimedState> flown_dense;
   bool reached = false;
   std::optional<int> arrival_step;  ///< M
   double cost = 0.0;                ///< trajectory_cost() of `trajectory`
@@ -99,6 +102,9 @@ struct RunResult {
   double inflight_mean_s() const;
   double inflight_max_s() const;
   long total_nodes() const;
+  /// The largest distance (2-norm) between a flown state and the one its plan predicted
+  /// (trajectory sample k + 1 against planned[k]), m; 0 when the flight is the plan.
+  double max_deviation_m() const;
   double total_cpu_s() const;  ///< CPU seconds of all solves
 };
 

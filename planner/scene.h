@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "planner/disturbance.h"
 #include "planner/planner_settings.h"
 #include "world/mission.h"
 #include "world/obstacle_boxes.h"
@@ -19,6 +20,8 @@ struct Scene {
   World world;
   Mission mission;
   PlannerSettings planner;
+  /// What the flown vehicle meets that the planner does not know (issue 32); none by default.
+  Disturbance disturbance;
   /// What the scene file left out and its reader chose (the cover and orientation of mesh
   /// buildings under the `auto` preset); the planner adds its own choices to RunResult::chosen.
   std::vector<ChosenValue> chosen;

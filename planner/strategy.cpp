@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 
+#include "planner/disturbed_plant.h"
 #include "planner/internal/defaults.h"
 #include "planner/internal/flight.h"
 #include "planner/internal/terminal_target.h"
@@ -179,13 +180,27 @@ HorizonClamp Strategy::Flight::horizon_bounds(int n0) {
 void Strategy::Flight::fly(int initial_horizon, const HorizonUpdate& update) {
   RecedingHorizonController controller(scene, obstacles, context, initial_horizon, update,
                                        result.solves);
+  // The vehicle and what is seen of it: the run's own, else the scene's disturbance, else the
+  // planner's model exactly (the flown path is then the plan).
   ExactDoubleIntegrator exact;
   PerfectSensing perfect;
-  Plant& plant = options.plant != nullptr ? *options.plant : exact;
-  Sensing& sensing = options.sensing != nullptr ? *options.sensing : perfect;
+  std::optional<DisturbedPlant> disturbed;
+  std::optional<NoisySensing> noisy;
+  if (options.plant == nullptr && scene.disturbance.moves_vehicle()) {
+    disturbed.emplace(scene.disturbance);
+  }
+  if (options.sensing == nullptr && scene.disturbance.measures_with_noise()) {
+    noisy.emplace(scene.disturbance);
+  }
+  Plant* plant_of_scene = disturbed ? static_cast<Plant*>(&*disturbed) : &exact;
+  Sensing* sensing_of_scene = noisy ? static_cast<Sensing*>(&*noisy) : &perfect;
+  Plant& plant = options.plant != nullptr ? *options.plant : *plant_of_scene;
+  Sensing& sensing = options.sensing != nullptr ? *options.sensing : *sensing_of_scene;
+  if (&plant != &exact || &sensing != &perfect) controller.replan_every_step();
   const Termination steps =
       Termination{}.with_steps(scene.planner.max_steps, scene.planner.stall_steps);
   const FlightRecord flight = uavrhc::fly(plant, sensing, controller, steps, scene);
+  if (disturbed) result.flown_dense = disturbed->dense();
   result.reached = flight.reached;
   result.arrival_step = flight.arrival_step;
   if (!flight.notes.empty()) add_reason(result, flight.notes);

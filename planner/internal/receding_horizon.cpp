@@ -437,7 +437,7 @@ Command RecedingHorizonController::step(const Observation& o, FlightEvents& even
     if (solved.record.status == SolveStatus::kFeasibleTimeLimit) {
       events.add("time limit: flew the best plan found, not a proven optimum", k);
     }
-    if (const auto arrival = plan_arrival(plan, scene_)) {
+    if (const auto arrival = replan_always_ ? std::nullopt : plan_arrival(plan, scene_)) {
       // The plan reaches the goal: flown out as it is, without more solves.
       solves_.push_back(solved.record);
       reaching_ = Reaching{plan, *arrival};

@@ -102,6 +102,11 @@ class RecedingHorizonController final : public Controller {
                             const SolveContext& context, int initial_horizon, HorizonUpdate update,
                             std::vector<SolveRecord>& solves);
 
+  /// Replans at every step, also along a plan that reaches the goal: for a vehicle whose
+  /// flight is not its plan (a disturbance, a plant the planner does not know), feedback from
+  /// the measured state all the way in.
+  void replan_every_step() { replan_always_ = true; }
+
   Command step(const Observation& observation, FlightEvents& events) override;
   bool committed() const override;
   double distance_to_goal(const Observation& observation) const override;
@@ -135,6 +140,7 @@ class RecedingHorizonController final : public Controller {
   bool pressed_ = false;  ///< the last solve was not proven optimal
   std::optional<Reaching> reaching_;
   int arrival_index_ = 0;
+  bool replan_always_ = false;
 };
 
 }  // namespace uavrhc

@@ -1,11 +1,10 @@
 // The disturbed vehicle (issue 32): its fine-step integration against closed forms, the
 // Dryden gusts' sampled statistics against their autocorrelation functions, the seeds.
-#include "planner/disturbed_plant.h"
-
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
 
+#include "planner/disturbed_plant.h"
 #include "planner/planner.h"
 #include "planner/strategy.h"
 #include "test_support.h"
@@ -202,4 +201,57 @@ TEST_CASE("the planner on an undisturbed DisturbedPlant flies its plan to 1e-9",
     CHECK((r.trajectory.samples[k + 1].position - r.planned[k].position).norm() < 1e-9);
     CHECK((r.trajectory.samples[k].position - exact.trajectory.samples[k].position).norm() < 1e-9);
   }
+}
+
+TEST_CASE("a crosswind along a wall: each step pushed 0.75 m, and the flown path enters the margin",
+          "[planner][disturbance]") {
+  // A wall (already inflated: its faces are the vehicle centre's limit) at y >= 9.5 along the
+  // straight line from start to goal at y = 9; a 5 m/s wind toward it (+y), drag 0.3 1/s
+  // cancelled for the vehicle's own speed: the wind's push is 1.5 m/s^2, whatever the state.
+  // By hand, one step of dt = 1 s: 0.5 * 1.5 * 1^2 = 0.75 m and 1.5 m/s toward the wall more
+  // than the plan said. The plan keeps the centre 0.5 m clear; the push is larger.
+  Scene s = test::open_scene({0, 0, 0}, {100, 30, 10}, {5, 9, 5}, {95, 9, 5});
+  s.planner.goal_tol_position = 1.0;  // the push moves the vehicle 0.75 m a step
+  s.planner.goal_tol_velocity = 2.0;
+  const ObstacleSet wall =
+      test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(20, 9.5, 0), Eigen::Vector3d(80, 20, 10))});
+  s.disturbance.wind = {0, 5, 0};
+  const RunResult r = run_strategy({"fixed", 8}, s, wall);
+  const auto& t = r.trajectory.samples;
+  REQUIRE(t.size() >= 10);
+  REQUIRE(r.planned.size() == t.size() - 1);
+  int compared = 0;
+  for (const SolveRecord& rec : r.solves) {
+    if (rec.preflight || rec.fallback ||
+        (rec.status != SolveStatus::kOptimal && rec.status != SolveStatus::kFeasibleTimeLimit)) {
+      continue;
+    }
+    const auto k = static_cast<std::size_t>(rec.k);
+    // Replanned from the measured state at every step: the plan's next state, pushed.
+    const Eigen::Vector3d dp = t[k + 1].position - r.planned[k].position;
+    const Eigen::Vector3d dv = t[k + 1].velocity - r.planned[k].velocity;
+    CHECK((dp - Eigen::Vector3d(0, 0.75, 0)).norm() < 1e-9);
+    CHECK((dv - Eigen::Vector3d(0, 1.5, 0)).norm() < 1e-9);
+    ++compared;
+  }
+  CHECK(compared >= 8);
+  CHECK(r.max_deviation_m() >= 0.75 - 1e-9);  // more where a fallback flew an older plan
+  // The dense path at 0.01 s: the flown samples are on it.
+  REQUIRE(r.flown_dense.size() == 100 * (t.size() - 1) + 1);
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    CHECK((r.flown_dense[100 * k].state.position - t[k].position).norm() < 1e-9);
+  }
+  // Without robust tightening the push carries the centre past the wall's inflated face.
+  double deepest = 0.0;
+  for (const TimedState& x : r.flown_dense) {
+    const Eigen::Vector3d& p = x.state.position;
+    if (p.x() > 20 && p.x() < 80) deepest = std::max(deepest, p.y() - 9.5);
+  }
+  INFO("deepest past the inflated face: " << deepest << " m; " << r.reason);
+  CHECK(deepest > 0.2);
+  // The same scene undisturbed: its flight is its plan, and stays out.
+  s.disturbance = Disturbance{};
+  const RunResult calm = run_strategy({"fixed", 8}, s, wall);
+  CHECK(calm.max_deviation_m() < 1e-9);
+  CHECK(calm.flown_dense.empty());
 }
