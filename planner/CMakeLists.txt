@@ -25,6 +25,7 @@ uavrhc_add_library(planner
     internal/horizon_problem.cpp
     internal/horizon_readback.cpp
     internal/reachable_sets.cpp
+    internal/robust_margins.cpp
     internal/terminal_tie.cpp
     internal/limit_polytope.cpp
     internal/milp_wire.h

@@ -146,6 +146,9 @@ struct PlannerSettings {
   double goal_tol_velocity = 0.01;  ///< m/s, infinity norm
   int max_steps = 200;              ///< a run that has not arrived by then is "not reached"
   double margin = 0.0;              ///< extra inflation of every box, m
+  /// Robust tightening along the horizon against the scene's disturbance within its bound
+  /// (issue 32; planner/internal/robust_margins.h). Off: the plans know no disturbance.
+  bool robust = false;
   /// Constraint generation's first round holds the (box, step) pairs whose step, grown by this
   /// much on every side, meets the box (later rounds add the pairs a plan crosses; the optimum
   /// is the same, only the work differs). Unset: `paper` v_max * dt, a step's length at full

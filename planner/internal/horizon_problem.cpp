@@ -68,6 +68,12 @@ HorizonProblem::HorizonProblem(const Scene& scene, std::vector<TurnedBox> boxes,
   split_ = optimised && levers.split_variables;
   shape.floor_z = target != nullptr ? target->floor_z : -std::numeric_limits<double>::infinity();
   shape.reach = floored_reach(scene, current, horizon, shape.floor_z);
+  robust_ = robust_margins(scene);
+  if (robust_.on) {
+    for (int g = 0; g < 2; ++g) {
+      for (const TurnedBox& b : boxes_) grown_[g].push_back(b.grown(robust_.box_growth(b, g + 1)));
+    }
+  }
 
   add_quantities(scene, shape);
   add_dynamics(ps.dt);
@@ -113,9 +119,11 @@ void HorizonProblem::add_quantities(const Scene& scene, const Shape& shape) {
   p_q_.resize(3 * static_cast<std::size_t>(n));
   v_q_.resize(3 * static_cast<std::size_t>(n));
   u_q_.resize(3 * static_cast<std::size_t>(n));
+  const auto tightened = [](double limit, double by) { return std::max(0.0, limit - by); };
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < 3; ++j) {
-      u_q_[3 * i + j] = add_quantity(idx("a", kAxis[j], i), -veh.a_max, veh.a_max, 0.0, w.b);
+      const double a = tightened(veh.a_max, robust_.input[RobustMargins::at(i)][j]);
+      u_q_[3 * i + j] = add_quantity(idx("a", kAxis[j], i), -a, a, 0.0, w.b);
     }
   }
   // With the terminal tie the positions are charged through it (add_terminal_tie), and the
@@ -126,18 +134,20 @@ void HorizonProblem::add_quantities(const Scene& scene, const Shape& shape) {
     const double weight = i < n ? w.a : w.c;
     const double p_weight = i < n ? goal_share * weight : target_ != nullptr ? 0.0 : weight;
     const bool rest = i == n && terminal_rest(scene);
+    const Eigen::Vector3d& in = robust_.position[RobustMargins::at(i)];
     for (int j = 0; j < 3; ++j) {
-      const double lo = optimised ? std::max(scene.world.map.min()[j], r.min()[j] - kGeomTol)
-                                  : scene.world.map.min()[j];
-      const double hi = optimised ? std::min(scene.world.map.max()[j], r.max()[j] + kGeomTol)
-                                  : scene.world.map.max()[j];
+      const double map_lo = scene.world.map.min()[j] + in[j];
+      const double map_hi = std::max(map_lo, scene.world.map.max()[j] - in[j]);
+      const double lo = optimised ? std::max(map_lo, r.min()[j] - kGeomTol) : map_lo;
+      const double hi = optimised ? std::min(map_hi, r.max()[j] + kGeomTol) : map_hi;
       const double floor = j == 2 ? std::min(std::max(lo, floor_z), hi) : lo;
       p_q_[3 * (i - 1) + j] =
           add_quantity(idx("p", kAxis[j], i), floor, hi, scene.mission.goal.position[j], p_weight);
     }
     for (int j = 0; j < 3; ++j) {
       // At rest (v = 0) the terminal state can stay where it is: P(k + 1) keeps a solution.
-      const double v_lo = rest ? 0.0 : -veh.v_max, v_hi = rest ? 0.0 : veh.v_max;
+      const double v = tightened(veh.v_max, robust_.velocity[RobustMargins::at(i)][j]);
+      const double v_lo = rest ? 0.0 : -v, v_hi = rest ? 0.0 : v;
       v_q_[3 * (i - 1) + j] =
           add_quantity(idx("v", kAxis[j], i), v_lo, v_hi, scene.mission.goal.velocity[j], weight);
     }
@@ -204,8 +214,9 @@ void HorizonProblem::add_avoidance(const Shape& shape, const PairSet* only) {
   auto p = [&](int i, int j) { return p_q_[3 * (i - 1) + j]; };
   std::vector<bool> used(boxes_.size(), false);
   for (std::size_t o = 0; o < boxes_.size(); ++o) {
-    const TurnedBox& box = boxes_[o];
+    const TurnedBox& box0 = box_at(o, 0);  // the measured state's
     for (int i = 1; i <= n; ++i) {
+      const TurnedBox& box = box_at(o, i);
       const auto& here = reach[static_cast<std::size_t>(i)];
       const auto& before = reach[static_cast<std::size_t>(i - 1)];
       const std::string tag = std::to_string(o) + "_" + std::to_string(i);
@@ -219,7 +230,7 @@ void HorizonProblem::add_avoidance(const Shape& shape, const PairSet* only) {
       for (int f = 0; f < 6; ++f) {
         // Step 1 starts at the current position (the region `before` is that point).
         const bool from =
-            i == 1 ? face_holds(current.position, box, f, kFlownTol) : face_usable(before, box, f);
+            i == 1 ? face_holds(current.position, box0, f, kFlownTol) : face_usable(before, box, f);
         const bool usable = face_usable(here, box, f) && (!segments_ || from);
         if (usable || !remove_faces) bs.faces.push_back(f);
       }
@@ -261,13 +272,14 @@ void HorizonProblem::add_avoidance(const Shape& shape, const PairSet* only) {
         sum_cols.push_back(b);
         for (int step = segments_ ? i - 1 : i; step <= i; ++step) {
           const auto& region = reach[static_cast<std::size_t>(step)];
+          const TurnedBox& held = step == 0 ? box0 : box;
           const std::string row = "o_" + tag + "_" + std::to_string(f) + (step < i ? "p" : "");
           double big_m = kBaselineBigM;
-          const double over = overshoot(region, box, f);
+          const double over = overshoot(region, held, f);
           if (optimised && over <= 0.0) continue;  // every reachable point satisfies the face
           if (tight_m) big_m = over + kBigMSlack;
-          if (step == 0 && optimised && face_holds(current.position, box, f, kFlownTol)) continue;
-          add_face_row(row, box, f, step, b, big_m);
+          if (step == 0 && optimised && face_holds(current.position, held, f, kFlownTol)) continue;
+          add_face_row(row, held, f, step, b, big_m);
         }
       }
       model_.add_row("n_" + tag, sum_cols, std::vector<double>(sum_cols.size(), 1.0),

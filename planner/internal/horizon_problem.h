@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <limits>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "planner/internal/avoidance_boxes.h"
 #include "planner/internal/reachable_sets.h"
+#include "planner/internal/robust_margins.h"
 #include "planner/milp_model.h"
 #include "planner/planner_types.h"
 #include "planner/scene.h"
@@ -190,6 +192,14 @@ class HorizonProblem {
   bool segments_ = true;
   State current_;
   std::vector<TurnedBox> boxes_;
+  // Robust tightening (issue 32): the boxes grown for step 1 and for steps 2.. (box_at()).
+  RobustMargins robust_;
+  std::array<std::vector<TurnedBox>, 2> grown_;
+  // Box o as the rows of `step` avoid it: as given at step 0 (the measured state), grown by the
+  // robust margin of the step otherwise.
+  const TurnedBox& box_at(std::size_t o, int step) const {
+    return robust_.on && step > 0 ? grown_[step == 1 ? 0 : 1][o] : boxes_[o];
+  }
   bool split_ = false;
   std::vector<Quantity> quantities_;
   std::vector<int> p_q_;  // quantity index, 3 per step 1..N: p_q_[3*(i-1)+j]

@@ -21,7 +21,8 @@ std::vector<std::pair<int, int>> HorizonProblem::violated(const HorizonPlan& pla
   constexpr double kTol = 1e-6;
   std::vector<std::pair<int, int>> out;
   for (const BoxStep& bs : deferred_) {
-    const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
+    const auto& box = box_at(static_cast<std::size_t>(bs.box), bs.step);
+    const auto& box_before = box_at(static_cast<std::size_t>(bs.box), bs.step == 1 ? 0 : bs.step);
     const Eigen::Vector3d& here = plan.states[static_cast<std::size_t>(bs.step)].position;
     const Eigen::Vector3d& before = plan.states[static_cast<std::size_t>(bs.step) - 1].position;
     // By a face, not by step_clear()'s world axes: a deferred pair's region meets the box, and
@@ -30,7 +31,7 @@ std::vector<std::pair<int, int>> HorizonProblem::violated(const HorizonPlan& pla
     const double before_tol = bs.step == 1 ? kFlownTol : kTol;
     const bool clear = std::any_of(bs.faces.begin(), bs.faces.end(), [&](int f) {
       return face_holds(here, box, f, kTol) &&
-             (!segments_ || face_holds(before, box, f, before_tol));
+             (!segments_ || face_holds(before, box_before, f, before_tol));
     });
     if (!clear) out.emplace_back(bs.box, bs.step);
   }
@@ -54,7 +55,8 @@ std::optional<std::pair<int, int>> HorizonProblem::first_crossing(const HorizonP
     const Eigen::Vector3d& here = plan.states[static_cast<std::size_t>(i)].position;
     const Eigen::Vector3d& before = plan.states[static_cast<std::size_t>(i) - 1].position;
     for (std::size_t o = 0; o < boxes_.size(); ++o) {
-      if (!step_clear(segments_ ? before : here, here, boxes_[o], kTol)) {
+      // Step 1's chord starts at the measured state, which only the box as given excludes.
+      if (!step_clear(segments_ ? before : here, here, box_at(o, i == 1 ? 0 : i), kTol)) {
         return std::make_pair(static_cast<int>(o), i);
       }
     }
@@ -100,7 +102,7 @@ std::vector<std::pair<std::string, double>> HorizonProblem::mip_start(
   const auto& cols = model_.columns();
   for (const BoxStep& bs : box_steps_) {
     if (bs.binaries.empty()) continue;
-    const auto& box = boxes_[static_cast<std::size_t>(bs.box)];
+    const auto& box = box_at(static_cast<std::size_t>(bs.box), bs.step);
     // For `segments`: both ends of the step.
     const Eigen::Vector3d& p = guess[static_cast<std::size_t>(bs.step)];
     const std::size_t chosen = roomiest_face(

@@ -255,3 +255,50 @@ TEST_CASE("a crosswind along a wall: each step pushed 0.75 m, and the flown path
   CHECK(calm.max_deviation_m() < 1e-9);
   CHECK(calm.flown_dense.empty());
 }
+
+TEST_CASE("robust tightening: along the same wall the flown path never enters the margin",
+          "[planner][disturbance][robust]") {
+  // A 2 m/s wind toward the wall: the push is at most 0.6 m/s^2, a step's error
+  // w = (0.3 m, 0.6 m/s). By hand (robust_margins.h): positions tightened 0.3 m at step 1 and
+  // 0.6 m from step 2, velocities 0.6 and 1.2 m/s, inputs 1.2 and 1.8 m/s^2 (u_0 not at all).
+  Scene s = test::open_scene({0, 0, 0}, {100, 30, 10}, {5, 9, 5}, {95, 9, 5});
+  s.planner.goal_tol_position = 1.0;
+  s.planner.goal_tol_velocity = 2.0;
+  const ObstacleSet wall =
+      test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(20, 9.5, 0), Eigen::Vector3d(80, 20, 10))});
+  s.disturbance.wind = {0, 2, 0};
+  s.planner.robust = true;
+  const RunResult r = run_strategy({"fixed", 8}, s, wall);
+  INFO(r.reason);
+  CHECK(r.reached);
+  int solved = 0;
+  for (const SolveRecord& rec : r.solves) {
+    if (rec.preflight) continue;
+    CHECK(rec.status == SolveStatus::kOptimal);  // every problem feasible, and proven
+    CHECK_FALSE(rec.fallback);
+    ++solved;
+  }
+  CHECK(solved >= 10);
+  double deepest = -1e9;
+  for (const TimedState& x : r.flown_dense) {
+    const Eigen::Vector3d& p = x.state.position;
+    if (p.x() > 20 && p.x() < 80) deepest = std::max(deepest, p.y() - 9.5);
+  }
+  INFO("closest to the inflated face: " << -deepest << " m");
+  CHECK(deepest < 0.0);
+  // The map and the speed limit hold for the flown path too.
+  for (const TimedState& x : r.flown_dense) {
+    CHECK(s.world.map.exteriorDistance(x.state.position) <= 1e-9);
+    CHECK(x.state.velocity.lpNorm<Eigen::Infinity>() <= s.mission.vehicle.v_max + 1e-9);
+  }
+  // The same flight without the tightening: pushed into the margin, and from inside it the
+  // problems are infeasible.
+  s.planner.robust = false;
+  const RunResult bare = run_strategy({"fixed", 8}, s, wall);
+  double bare_deepest = -1e9;
+  for (const TimedState& x : bare.flown_dense) {
+    const Eigen::Vector3d& p = x.state.position;
+    if (p.x() > 20 && p.x() < 80) bare_deepest = std::max(bare_deepest, p.y() - 9.5);
+  }
+  CHECK(bare_deepest > 0.0);
+}
