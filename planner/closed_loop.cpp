@@ -1,6 +1,7 @@
 #include "planner/closed_loop.h"
 
 #include "planner/internal/receding_horizon.h"
+#include "planner/internal/robust_margins.h"
 #include "world/parabola.h"
 
 namespace uavrhc {
@@ -57,6 +58,21 @@ Trajectory flown_trajectory(const FlightRecord& record, double dt) {
   return t;
 }
 
+Trajectory dense_trajectory(const std::vector<TimedState>& dense) {
+  Trajectory t;
+  t.dt = dense.size() >= 2 ? dense[1].t - dense[0].t : 1.0;
+  for (std::size_t i = 0; i < dense.size(); ++i) {
+    TrajectorySample s;
+    s.k = static_cast<int>(i);
+    s.t = dense[i].t;
+    s.position = dense[i].state.position;
+    s.velocity = dense[i].state.velocity;
+    if (i + 1 < dense.size()) s.acceleration = (dense[i + 1].state.velocity - s.velocity) / t.dt;
+    t.samples.push_back(s);
+  }
+  return t;
+}
+
 FlightRecord fly(Plant& plant, Sensing& sensing, Controller& controller,
                  const Termination& termination, const Scene& scene) {
   FlightRecord record;
@@ -68,7 +84,7 @@ FlightRecord fly(Plant& plant, Sensing& sensing, Controller& controller,
   double best = controller.distance_to_goal(observation);
   int best_k = 0;
   for (int k = 0;; ++k) {
-    if (at_goal(plant.state(), scene)) {
+    if (flown_at_goal(plant.state(), scene)) {
       record.reached = true;
       record.arrival_step = k;
       break;

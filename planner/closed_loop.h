@@ -129,8 +129,14 @@ struct FlightRecord {
 /// The flown trajectory of `record` at sample time `dt` (zero input on the last sample).
 Trajectory flown_trajectory(const FlightRecord& record, double dt);
 
+/// A dense flown path (a plant's fine steps, evenly spaced) as a trajectory at that step, each
+/// sample's acceleration the velocity's change over the next step (the step's mean): what
+/// verification judges of a disturbed flight. Fewer than two states: one sample, dt 1.
+Trajectory dense_trajectory(const std::vector<TimedState>& dense);
+
 /// Flies `controller` on `plant` through `sensing` from the scene's start until the true state
-/// is at the goal (|p - p_f|_inf <= tol_p, |v - v_f|_inf <= tol_v), the controller stops, or
+/// is at the goal (|p - p_f|_inf <= tol_p, |v - v_f|_inf <= tol_v, each grown by one step's error
+/// of the scene's disturbance: flown_at_goal()), the controller stops, or
 /// `termination`'s step limits end the flight (while the controller is not committed).
 FlightRecord fly(Plant& plant, Sensing& sensing, Controller& controller,
                  const Termination& termination, const Scene& scene);

@@ -11,16 +11,35 @@ double RobustMargins::box_growth(const TurnedBox& box, int step) const {
   return std::max(horizontal, m.z());
 }
 
-RobustMargins robust_margins(const Scene& scene) {
-  RobustMargins r;
+StepError step_error(const Scene& scene) {
+  StepError e;
   const Disturbance& d = scene.disturbance;
-  if (!scene.planner.robust || !d.active()) return r;
-  r.on = true;
+  if (!d.active()) return e;
   const Vehicle& veh = scene.mission.vehicle;
   const double dt = scene.planner.dt;
   const Eigen::Vector3d accel = disturbance_bound(d, veh.v_max, veh.a_max);
-  const Eigen::Vector3d wp = (0.5 * dt * dt * accel).array() + d.bound_sigmas * d.noise_position_m;
-  const Eigen::Vector3d wv = (dt * accel).array() + d.bound_sigmas * d.noise_velocity_m_s;
+  e.position = (0.5 * dt * dt * accel).array() + d.bound_sigmas * d.noise_position_m;
+  e.velocity = (dt * accel).array() + d.bound_sigmas * d.noise_velocity_m_s;
+  return e;
+}
+
+bool flown_at_goal(const State& state, const Scene& scene) {
+  const StepError e = step_error(scene);
+  const PlannerSettings& ps = scene.planner;
+  const Eigen::Vector3d dp = (state.position - scene.mission.goal.position).cwiseAbs();
+  const Eigen::Vector3d dv = (state.velocity - scene.mission.goal.velocity).cwiseAbs();
+  return (dp.array() <= ps.goal_tol_position + e.position.array()).all() &&
+         (dv.array() <= ps.goal_tol_velocity + e.velocity.array()).all();
+}
+
+RobustMargins robust_margins(const Scene& scene) {
+  RobustMargins r;
+  if (!scene.planner.robust || !scene.disturbance.active()) return r;
+  r.on = true;
+  const double dt = scene.planner.dt;
+  const StepError e = step_error(scene);
+  const Eigen::Vector3d& wp = e.position;
+  const Eigen::Vector3d& wv = e.velocity;
   r.position[1] = wp;
   r.position[2] = wp + 0.5 * wp + 0.25 * dt * wv;
   r.velocity[1] = wv;

@@ -38,7 +38,19 @@ struct RobustMargins {
   double box_growth(const TurnedBox& box, int step) const;
 };
 
+/// The largest error one step of the scene's disturbance can leave between the flown state and
+/// its plan, per axis, at its bound (zero without a disturbance).
+struct StepError {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< w_p, m
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< w_v, m/s
+};
+StepError step_error(const Scene& scene);
+
 /// The scene's margins: all zero unless planner.robust is on and a disturbance is.
 RobustMargins robust_margins(const Scene& scene);
+
+/// Whether the flown state has arrived: within the goal's tolerances grown by one step's
+/// error (a disturbed vehicle is only ever within that of its plan, which ends at the goal).
+bool flown_at_goal(const State& state, const Scene& scene);
 
 }  // namespace uavrhc
