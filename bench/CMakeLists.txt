@@ -13,7 +13,7 @@ endfunction()
 uavrhc_add_bench(load_bench SOURCES load_bench.cpp LIBS uavrhc::planner uavrhc::world)
 uavrhc_add_bench(verify_bench SOURCES verify_bench.cpp LIBS uavrhc::planner uavrhc::world)
 uavrhc_add_bench(render_bench SOURCES render_bench.cpp LIBS uavrhc::render uavrhc::planner uavrhc::world)
-uavrhc_add_bench(planner_bench SOURCES planner_bench.cpp city_section.cpp defaults_section.cpp street_pairs.cpp kino_reference.cpp solver_section.cpp
+uavrhc_add_bench(planner_bench SOURCES planner_bench.cpp city_section.cpp defaults_section.cpp disturbance_section.cpp street_pairs.cpp kino_reference.cpp solver_section.cpp
                  LIBS uavrhc::planner uavrhc::render uavrhc::world nlohmann_json::nlohmann_json)
 uavrhc_add_bench(cover_bench SOURCES cover_bench.cpp LIBS uavrhc::planner uavrhc::world)
 uavrhc_add_bench(viewer_bench SOURCES viewer_bench.cpp LIBS uavrhc::render uavrhc::planner uavrhc::world)

@@ -12,7 +12,10 @@
 //   (f) the solver's per-solve overhead: fork per solve, worker, in process
 //       (bench/solver_section.cpp; `--only solver`);
 //   (g) defaults that fly any tile: scenes with only map, buildings, start and goal
-//       (bench/defaults_section.cpp; `--only defaults`).
+//       (bench/defaults_section.cpp; `--only defaults`);
+//   (h) flights under wind, gusts and model error, with and without robust tightening
+//       (bench/disturbance_section.cpp; `--only disturbance [--pairs N] [--seeds N] [--grid
+//       full]`).
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -29,6 +32,7 @@
 
 #include "bench/city_section.h"
 #include "bench/defaults_section.h"
+#include "bench/disturbance_section.h"
 #include "bench/solver_section.h"
 #include "planner/city_generator.h"
 #include "planner/internal/receding_horizon.h"
@@ -49,12 +53,14 @@ using nlohmann::json;
 struct Args {
   std::filesystem::path out = "output/bench";
   bool quick = false;
-  std::string only;     ///< one section: table2, versus, scaling, levers, city, solver (empty: all)
-  int pairs = 2;        ///< start/goal pairs per city in the city section
-  std::string city;     ///< one city of the city section (empty: all)
-  std::string configs;  ///< the city section's configurations, e.g. "8:cost_to_go,adaptive"
+  std::string only;  ///< one section: table2, versus, scaling, levers, city, solver (empty: all)
+  int pairs = 2;     ///< start/goal pairs per city in the city section
+  bool pairs_given = false;
+  std::string city;      ///< one city of the city section (empty: all)
+  std::string configs;   ///< the city section's configurations, e.g. "8:cost_to_go,adaptive"
   std::string city_set;  ///< planner settings for every city, e.g. "candidates=6,metric=limits"
   bench::DefaultsOptions defaults;  ///< the defaults section's (--strategies, --covers, --scene)
+  bench::DisturbanceOptions disturbance;  ///< the disturbance section's (--seeds, --grid full)
   bool want(const std::string& section) const { return only.empty() || only == section; }
 };
 
@@ -384,6 +390,7 @@ int main(int argc, char** argv) {
       args.city = argv[++i];
     } else if (a == "--pairs" && i + 1 < argc) {
       args.pairs = std::max(1, std::atoi(argv[++i]));
+      args.pairs_given = true;
     } else if (a == "--configs" && i + 1 < argc) {
       args.configs = argv[++i];
     } else if (a == "--strategies" && i + 1 < argc) {
@@ -392,6 +399,11 @@ int main(int argc, char** argv) {
       args.defaults.covers = argv[++i];
     } else if (a == "--scene" && i + 1 < argc) {
       args.defaults.scenes.emplace_back(argv[++i]);
+    } else if (a == "--seeds" && i + 1 < argc) {
+      args.disturbance.seeds = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--grid" && i + 1 < argc && std::string(argv[i + 1]) == "full") {
+      args.disturbance.grid = true;
+      ++i;
     } else if (a == "--city-set" && i + 1 < argc) {
       // Given more than once, the settings add up (a later key wins), as one comma list.
       args.city_set += (args.city_set.empty() ? "" : ",") + std::string(argv[++i]);
@@ -399,7 +411,8 @@ int main(int argc, char** argv) {
       std::fprintf(
           stderr,
           "usage: planner_bench [--out DIR] [--quick] "
-          "[--only table2|versus|scaling|levers|city|solver|defaults] [--pairs N] [--city NAME] "
+          "[--only table2|versus|scaling|levers|city|solver|defaults|disturbance] [--pairs N] "
+          "[--city NAME] [--seeds N] [--grid full] "
           "[--configs 5|8|12|adaptive[:goal|:cost_to_go],...] [--city-set KEY=VALUE,...] "
           "[--strategies fixed8,adaptive,fuel,realtime] [--covers bbox,footprint] "
           "[--scene FILE ...]\n");
@@ -458,6 +471,11 @@ int main(int argc, char** argv) {
       args.defaults.only = args.city;
       args.defaults.out = args.out;
       j["defaults"] = bench::defaults_section(root, args.defaults);
+    }
+    if (args.want("disturbance")) {
+      // Street pairs only when asked for this section alone: `make bench` flies the paper scenes.
+      if (args.only == "disturbance") args.disturbance.pairs = args.pairs_given ? args.pairs : 0;
+      j["disturbance"] = bench::disturbance_section(root, args.disturbance);
     }
     const double total =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

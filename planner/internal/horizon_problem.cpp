@@ -46,14 +46,17 @@ bool terminal_rest(const Scene& scene) {
 
 HorizonProblem::HorizonProblem(const Scene& scene, const ObstacleSet& obstacles,
                                const State& current, int horizon, const PlannerLevers& levers,
-                               const PairSet* only, const TerminalTarget* target)
+                               const PairSet* only, const TerminalTarget* target,
+                               const Eigen::Vector3d& known_accel)
     : HorizonProblem(scene, avoidance_boxes(scene, obstacles, levers), current, horizon, levers,
-                     only, target) {}
+                     only, target, known_accel) {}
 
 HorizonProblem::HorizonProblem(const Scene& scene, std::vector<TurnedBox> boxes,
                                const State& current, int horizon, const PlannerLevers& levers,
-                               const PairSet* only, const TerminalTarget* target)
+                               const PairSet* only, const TerminalTarget* target,
+                               const Eigen::Vector3d& known_accel)
     : horizon_(horizon), current_(current), boxes_(std::move(boxes)), target_(target) {
+  known_accel_ = known_accel;
   if (horizon < 1) {
     throw Error("horizon problem: expected a horizon N >= 1, got " + std::to_string(horizon));
   }
@@ -122,8 +125,11 @@ void HorizonProblem::add_quantities(const Scene& scene, const Shape& shape) {
   const auto tightened = [](double limit, double by) { return std::max(0.0, limit - by); };
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < 3; ++j) {
+      // The total acceleration: the command (within its tightened limit, charged) plus the
+      // known part.
       const double a = tightened(veh.a_max, robust_.input[RobustMargins::at(i)][j]);
-      u_q_[3 * i + j] = add_quantity(idx("a", kAxis[j], i), -a, a, 0.0, w.b);
+      const double known = known_accel_[j];
+      u_q_[3 * i + j] = add_quantity(idx("a", kAxis[j], i), known - a, known + a, known, w.b);
     }
   }
   // With the terminal tie the positions are charged through it (add_terminal_tie), and the

@@ -100,12 +100,14 @@ class HorizonProblem {
   /// its visibility rows for box o are the pair (o, N + 1), deferred like the others.
   HorizonProblem(const Scene& scene, const ObstacleSet& obstacles, const State& current,
                  int horizon, const PlannerLevers& levers = {}, const PairSet* only = nullptr,
-                 const TerminalTarget* target = nullptr);
+                 const TerminalTarget* target = nullptr,
+                 const Eigen::Vector3d& known_accel = Eigen::Vector3d::Zero());
   /// The same with `boxes` = avoidance_boxes(scene, obstacles, levers), made once by the
   /// caller for many problems.
   HorizonProblem(const Scene& scene, std::vector<TurnedBox> boxes, const State& current,
                  int horizon, const PlannerLevers& levers = {}, const PairSet* only = nullptr,
-                 const TerminalTarget* target = nullptr);
+                 const TerminalTarget* target = nullptr,
+                 const Eigen::Vector3d& known_accel = Eigen::Vector3d::Zero());
   HorizonProblem(const HorizonProblem&) = delete;
   HorizonProblem& operator=(const HorizonProblem&) = delete;
   HorizonProblem(HorizonProblem&&) = default;
@@ -194,6 +196,7 @@ class HorizonProblem {
   std::vector<TurnedBox> boxes_;
   // Robust tightening (issue 32): the boxes grown for step 1 and for steps 2.. (box_at()).
   RobustMargins robust_;
+  Eigen::Vector3d known_accel_ = Eigen::Vector3d::Zero();  // SolveContext::known_accel
   std::array<std::vector<TurnedBox>, 2> grown_;
   // Box o as the rows of `step` avoid it: as given at step 0 (the measured state), grown by the
   // robust margin of the step otherwise.

@@ -237,7 +237,7 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
   int start_rounds = 0;
   while (true) {
     const HorizonProblem problem(scene, boxes, current, n, context.levers,
-                                 generate ? &active : nullptr, target);
+                                 generate ? &active : nullptr, target, context.known_accel);
     ++r.rounds;
     describe(r, problem);
     if (problem.trivially_infeasible()) {
@@ -412,6 +412,31 @@ std::vector<std::vector<Eigen::Vector3d>> RecedingHorizonController::guesses(
 Command RecedingHorizonController::step(const Observation& o, FlightEvents& events) {
   if (committed()) return planned_step(reaching_->plan, arrival_index_++);
   reaching_.reset();
+  if (replan_always_) {
+    Command c = decide(o, events);
+    if (!c.stop) {
+      c.u -= estimate_;  // the command: the planned total acceleration less the estimate
+      expected_ = c.predicted;
+    }
+    return c;
+  }
+  return decide(o, events);
+}
+
+void RecedingHorizonController::update_estimate(const Observation& o) {
+  // A constant acceleration error e over a step changes the velocity by e dt more than the
+  // plan predicted: the estimate moves half-way to what this step implies, within the
+  // disturbance's bound (a gust's estimate stays a convex mix of bounded values).
+  if (!expected_) return;
+  const double dt = scene_.planner.dt;
+  const Eigen::Vector3d bound = disturbance_bound(scene_.disturbance, scene_.mission.vehicle.v_max,
+                                                  scene_.mission.vehicle.a_max);
+  const Eigen::Vector3d implied = (o.state.velocity - expected_->velocity) / dt;
+  estimate_ = (estimate_ + 0.5 * implied).cwiseMax(-bound).cwiseMin(bound);
+}
+
+Command RecedingHorizonController::decide(const Observation& o, FlightEvents& events) {
+  if (replan_always_) update_estimate(o);
   const State& x = o.state;
   const int k = o.k;
   bool graph_guess = false;
@@ -428,6 +453,7 @@ Command RecedingHorizonController::step(const Observation& o, FlightEvents& even
   SolveContext solve_context = context_;
   solve_context.complete_starts = graph_guess || pressed_;
   solve_context.termination = Termination::after(*scene_.planner.time_limit_s);
+  solve_context.known_accel = estimate_;
   HorizonSolve solved = solve_horizon(scene_, obstacles_, x, k, horizon_, starts, solve_context,
                                       target ? &*target : nullptr);
   pressed_ = solved.record.status != SolveStatus::kOptimal;

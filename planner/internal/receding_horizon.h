@@ -36,6 +36,10 @@ struct SolveContext {
   /// to CBC, which completes them itself. The receding-horizon loop completes them under time
   /// pressure and for the graph's guess only.
   bool complete_starts = true;
+  /// An acceleration the vehicle meets beside its command (the controller's estimate of a
+  /// disturbance, issue 32): the problem plans the vehicle's total acceleration, its input
+  /// bounds and cost on the command (total - this).
+  Eigen::Vector3d known_accel = Eigen::Vector3d::Zero();
 };
 
 /// A MIP start completed: the columns of `start` (the integer columns, by name, as
@@ -118,6 +122,9 @@ class RecedingHorizonController final : public Controller {
   };
 
   Command planned_step(const HorizonPlan& plan, int i) const;
+  // The decision of step(): a solve from the observation (or a fallback).
+  Command decide(const Observation& observation, FlightEvents& events);
+  void update_estimate(const Observation& observation);
   // The MIP starts of the solve at step k: the shifted previous plan, and at rest the graph's
   // path first (`graph_guess`).
   std::vector<std::vector<Eigen::Vector3d>> guesses(const State& x, int k, bool* graph_guess) const;
@@ -141,6 +148,10 @@ class RecedingHorizonController final : public Controller {
   std::optional<Reaching> reaching_;
   int arrival_index_ = 0;
   bool replan_always_ = false;
+  // Offset-free feedback (replan_every_step): the disturbance's estimate, from the measured
+  // velocity against the one the last command predicted, and that prediction.
+  Eigen::Vector3d estimate_ = Eigen::Vector3d::Zero();
+  std::optional<State> expected_;
 };
 
 }  // namespace uavrhc

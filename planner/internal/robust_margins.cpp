@@ -37,9 +37,11 @@ RobustMargins robust_margins(const Scene& scene) {
   if (!scene.planner.robust || !scene.disturbance.active()) return r;
   r.on = true;
   const double dt = scene.planner.dt;
+  // The plans carry the controller's estimate of the disturbance, itself within the bound:
+  // what they do not know is at most twice the bound.
   const StepError e = step_error(scene);
-  const Eigen::Vector3d& wp = e.position;
-  const Eigen::Vector3d& wv = e.velocity;
+  const Eigen::Vector3d wp = 2.0 * e.position;
+  const Eigen::Vector3d wv = 2.0 * e.velocity;
   r.position[1] = wp;
   r.position[2] = wp + 0.5 * wp + 0.25 * dt * wv;
   r.velocity[1] = wv;

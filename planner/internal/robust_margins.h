@@ -15,12 +15,13 @@ namespace uavrhc {
 /// bound (planner/disturbance.h's disturbance_bound, plus bound_sigmas of the measurement
 /// noise).
 ///
-/// Per axis, a step's error w = (w_p, w_v) with w_p = d dt^2 / 2 + n_p, w_v = d dt + n_v (d
-/// the acceleration bound, n the noise's bound). The candidate that proves feasibility is the
-/// shifted plan corrected by the double integrator's deadbeat feedback
-/// K = -[1 / dt^2, 3 / (2 dt)], for which P_1 = A + B K = [[1/2, dt/4], [-1/dt, -1/2]] and
-/// P_j = 0 for j >= 2. The tightening of step j is the sum of |P_i w| for i < j, so it stops
-/// growing at step 2:
+/// Per axis, a step's error w = (w_p, w_v) with w_p = 2 (d dt^2 / 2 + n_p), w_v = 2 (d dt + n_v)
+/// (d the acceleration bound, n the noise's bound; twice: the plans carry the controller's
+/// estimate of the disturbance, itself within the bound, so what they miss is within twice it). The
+/// candidate that proves feasibility is the shifted plan corrected by the double integrator's
+/// deadbeat feedback K = -[1 / dt^2, 3 / (2 dt)], for which P_1 = A + B K = [[1/2, dt/4], [-1/dt,
+/// -1/2]] and P_j = 0 for j >= 2. The tightening of step j is the sum of |P_i w| for i < j, so it
+/// stops growing at step 2:
 ///   positions:  0, w_p, w_p + w_p / 2 + dt w_v / 4
 ///   velocities: 0, w_v, w_v + w_p / dt + w_v / 2
 ///   inputs u_j: 0 (the input flown now), |K w|, |K w| + |K P_1 w|

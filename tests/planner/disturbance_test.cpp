@@ -203,70 +203,57 @@ TEST_CASE("the planner on an undisturbed DisturbedPlant flies its plan to 1e-9",
   }
 }
 
-TEST_CASE("a crosswind along a wall: each step pushed 0.75 m, and the flown path enters the margin",
+TEST_CASE("a crosswind: each step pushed by what the estimate has not yet learnt, by hand",
           "[planner][disturbance]") {
-  // A wall (already inflated: its faces are the vehicle centre's limit) at y >= 9.5 along the
-  // straight line from start to goal at y = 9; a 5 m/s wind toward it (+y), drag 0.3 1/s
-  // cancelled for the vehicle's own speed: the wind's push is 1.5 m/s^2, whatever the state.
-  // By hand, one step of dt = 1 s: 0.5 * 1.5 * 1^2 = 0.75 m and 1.5 m/s toward the wall more
-  // than the plan said. The plan keeps the centre 0.5 m clear; the push is larger.
+  // An open flight; a 5 m/s wind across it (+y), drag 0.3 1/s cancelled for the vehicle's own
+  // speed: the wind's push is 1.5 m/s^2, whatever the state. The controller's estimate starts
+  // at 0 and moves half-way to what each step implies, so the push it has not learnt at step k
+  // is r_k = 1.5 / 2^k, and one step of dt = 1 s leaves the vehicle r_k / 2 m and r_k m/s off
+  // its plan (toward +y).
   Scene s = test::open_scene({0, 0, 0}, {100, 30, 10}, {5, 9, 5}, {95, 9, 5});
-  s.planner.goal_tol_position = 1.0;  // the push moves the vehicle 0.75 m a step
-  s.planner.goal_tol_velocity = 2.0;
-  const ObstacleSet wall =
-      test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(20, 9.5, 0), Eigen::Vector3d(80, 20, 10))});
   s.disturbance.wind = {0, 5, 0};
-  const RunResult r = run_strategy({"fixed", 8}, s, wall);
+  const RunResult r = run_strategy({"fixed", 8}, s, ObstacleSet{});
+  INFO(r.reason);
+  REQUIRE(r.reached);
   const auto& t = r.trajectory.samples;
-  REQUIRE(t.size() >= 10);
   REQUIRE(r.planned.size() == t.size() - 1);
-  int compared = 0;
-  for (const SolveRecord& rec : r.solves) {
-    if (rec.preflight || rec.fallback ||
-        (rec.status != SolveStatus::kOptimal && rec.status != SolveStatus::kFeasibleTimeLimit)) {
-      continue;
-    }
-    const auto k = static_cast<std::size_t>(rec.k);
-    // Replanned from the measured state at every step: the plan's next state, pushed.
+  REQUIRE(t.size() >= 10);
+  for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+    const double unlearnt = 1.5 / std::pow(2.0, static_cast<double>(k));
     const Eigen::Vector3d dp = t[k + 1].position - r.planned[k].position;
     const Eigen::Vector3d dv = t[k + 1].velocity - r.planned[k].velocity;
-    CHECK((dp - Eigen::Vector3d(0, 0.75, 0)).norm() < 1e-9);
-    CHECK((dv - Eigen::Vector3d(0, 1.5, 0)).norm() < 1e-9);
-    ++compared;
+    CHECK((dp - Eigen::Vector3d(0, 0.5 * unlearnt, 0)).norm() < 1e-9);
+    CHECK((dv - Eigen::Vector3d(0, unlearnt, 0)).norm() < 1e-9);
   }
-  CHECK(compared >= 8);
-  CHECK(r.max_deviation_m() >= 0.75 - 1e-9);  // more where a fallback flew an older plan
+  CHECK(r.max_deviation_m() == Approx(0.75).margin(1e-9));
   // The dense path at 0.01 s: the flown samples are on it.
   REQUIRE(r.flown_dense.size() == 100 * (t.size() - 1) + 1);
   for (std::size_t k = 0; k < t.size(); ++k) {
     CHECK((r.flown_dense[100 * k].state.position - t[k].position).norm() < 1e-9);
   }
-  // Without robust tightening the push carries the centre past the wall's inflated face.
-  double deepest = 0.0;
-  for (const TimedState& x : r.flown_dense) {
-    const Eigen::Vector3d& p = x.state.position;
-    if (p.x() > 20 && p.x() < 80) deepest = std::max(deepest, p.y() - 9.5);
-  }
-  INFO("deepest past the inflated face: " << deepest << " m; " << r.reason);
-  CHECK(deepest > 0.2);
-  // The same scene undisturbed: its flight is its plan, and stays out.
+  // Undisturbed: the flight is its plan.
   s.disturbance = Disturbance{};
-  const RunResult calm = run_strategy({"fixed", 8}, s, wall);
+  const RunResult calm = run_strategy({"fixed", 8}, s, ObstacleSet{});
   CHECK(calm.max_deviation_m() < 1e-9);
   CHECK(calm.flown_dense.empty());
 }
 
 TEST_CASE("robust tightening: along the same wall the flown path never enters the margin",
           "[planner][disturbance][robust]") {
-  // A 2 m/s wind toward the wall: the push is at most 0.6 m/s^2, a step's error
-  // w = (0.3 m, 0.6 m/s). By hand (robust_margins.h): positions tightened 0.3 m at step 1 and
-  // 0.6 m from step 2, velocities 0.6 and 1.2 m/s, inputs 1.2 and 1.8 m/s^2 (u_0 not at all).
+  // A wall (already inflated: its faces are the vehicle centre's limit) at y >= 9.5 along the
+  // straight line from start to goal at y = 9, and a 4 m/s wind toward it: the push is
+  // 1.2 m/s^2, so the first step, before the controller's estimate has learnt it, carries the
+  // vehicle 0.6 m, past the face 0.5 m away. Against the estimate (within the bound) a step's
+  // error is at most w = 2 (0.6 m, 1.2 m/s). By hand (robust_margins.h): positions tightened
+  // 1.2 m at step 1 and 2.4 m from step 2, velocities 2.4 and 4.8 m/s, inputs 4.8 and
+  // 7.2 m/s^2 (u_0 not at all): the vehicle has a_max = 10.
   Scene s = test::open_scene({0, 0, 0}, {100, 30, 10}, {5, 9, 5}, {95, 9, 5});
   s.planner.goal_tol_position = 1.0;
   s.planner.goal_tol_velocity = 2.0;
   const ObstacleSet wall =
       test::boxes({Eigen::AlignedBox3d(Eigen::Vector3d(20, 9.5, 0), Eigen::Vector3d(80, 20, 10))});
-  s.disturbance.wind = {0, 2, 0};
+  s.mission.vehicle.a_max = 10.0;
+  s.disturbance.wind = {0, 4, 0};
   s.planner.robust = true;
   const RunResult r = run_strategy({"fixed", 8}, s, wall);
   INFO(r.reason);
