@@ -13,11 +13,11 @@
 #include <utility>
 #include <vector>
 
-#include "app/internal/json_field.h"
 #include "app/internal/sweep_files.h"
 #include "app/names.h"
 #include "app/output_stage.h"
 #include "app/sweep.h"
+#include "planner/internal/json_field.h"
 #include "planner/scene.h"
 #include "planner/strategy.h"
 #include "world/error.h"
@@ -31,10 +31,10 @@ namespace fs = std::filesystem;
 namespace uavrhc::app {
 namespace {
 
-using internal::Field;
-using internal::kMaxAxisValues;
-using internal::show;
 using nlohmann::json;
+using uavrhc::internal::JsonField;
+using uavrhc::internal::kMaxAxisValues;
+using uavrhc::internal::show;
 
 constexpr std::size_t kMaxSpecBytes = 1 << 20;
 constexpr int kMaxScenes = 1000;
@@ -96,9 +96,9 @@ std::vector<std::string> sweep_strategies() {
   return names;
 }
 
-std::vector<Method> read_strategy(Field f) {
+std::vector<Method> read_strategy(JsonField f) {
   f.object();
-  const std::string s = f.at("strategy").string();
+  const std::string s = f.at("strategy").non_empty_string();
   const std::vector<std::string> known = sweep_strategies();
   if (std::find(known.begin(), known.end(), s) == known.end()) {
     std::string list;
@@ -111,8 +111,8 @@ std::vector<Method> read_strategy(Field f) {
     std::vector<double> times{1.0};
     std::uint64_t seed = 1;
     if (f.has("planner")) {
-      planners = f.at("planner").axis([](const Field& e) {
-        const std::string p = e.string();
+      planners = f.at("planner").axis([](const JsonField& e) {
+        const std::string p = e.non_empty_string();
         for (const char* name : kOmplPlanners) {
           if (p == name) return p;
         }
@@ -122,7 +122,7 @@ std::vector<Method> read_strategy(Field f) {
       });
     }
     if (f.has("time")) {
-      times = f.at("time").axis([](const Field& e) { return e.number(0, 3600, true); });
+      times = f.at("time").axis([](const JsonField& e) { return e.number(0, 3600, true); });
     }
     // OMPL 1.5.2 keeps 32 bits of its seed and takes 0 as 1 (uavrhc-ompl --seed).
     if (f.has("seed")) {
@@ -135,7 +135,8 @@ std::vector<Method> read_strategy(Field f) {
     return out;
   }
   if (strategy_info(s).fixed_horizon) {
-    for (long long n : f.at("horizon").axis([](const Field& e) { return e.integer(1, 1000); })) {
+    for (long long n :
+         f.at("horizon").axis([](const JsonField& e) { return e.integer(1, 1000); })) {
       out.push_back({s, static_cast<int>(n), "", 0, 0});
     }
   } else {
@@ -147,7 +148,7 @@ std::vector<Method> read_strategy(Field f) {
 
 // Splits `overrides` into fixed values and grid axes (every array is an axis; an array-valued
 // scene field is written as a one-value axis, [[...]]). Explicit stack, no recursion.
-void read_overrides(Field f, const std::string& file, Spec* spec) {
+void read_overrides(JsonField f, const std::string& file, Spec* spec) {
   f.object();
   std::vector<std::pair<const json*, std::vector<std::string>>> stack{{&f.value(), {}}};
   while (!stack.empty()) {
@@ -204,11 +205,11 @@ Spec parse_spec(const std::string& text, const fs::path& file) {
     throw Error(fmt::format("{}: not valid JSON: {}", name, e.what()));
   }
   Spec spec;
-  Field top(root, &name, "");
+  JsonField top(root, &name, "");
   top.object();
-  spec.name = top.has("name") ? top.at("name").string() : file.stem().string();
+  spec.name = top.has("name") ? top.at("name").non_empty_string() : file.stem().string();
   {
-    Field list = top.at("scenes");
+    JsonField list = top.at("scenes");
     if (!list.value().is_array() || list.value().empty()) {
       list.expected("a non-empty list of scene files");
     }
@@ -217,8 +218,8 @@ Spec parse_spec(const std::string& text, const fs::path& file) {
     }
     const fs::path dir = fs::absolute(file).parent_path();
     for (std::size_t i = 0; i < list.value().size(); ++i) {
-      const Field e = list.element(i);
-      const std::string written = e.string();
+      const JsonField e = list.element(i);
+      const std::string written = e.non_empty_string();
       const fs::path resolved = (dir / written).lexically_normal();
       // The error_code form: a name past NAME_MAX is "not found", not std::filesystem's
       // exception (found by tests/fuzz/sweep_spec_fuzz.cpp).
@@ -231,7 +232,7 @@ Spec parse_spec(const std::string& text, const fs::path& file) {
     }
   }
   if (top.has("pairs")) {
-    Field p = top.at("pairs").object();
+    JsonField p = top.at("pairs").object();
     PairsSpec ps;
     ps.count = static_cast<int>(p.at("count").integer(1, kMaxPairs));
     if (p.has("seed")) ps.seed = static_cast<std::uint64_t>(p.at("seed").integer(0, 1LL << 53));
@@ -243,7 +244,7 @@ Spec parse_spec(const std::string& text, const fs::path& file) {
     spec.pairs = ps;
   }
   if (top.has("strategies")) {
-    Field list = top.at("strategies");
+    JsonField list = top.at("strategies");
     if (!list.value().is_array() || list.value().empty()) {
       list.expected("a non-empty list of strategy objects");
     }

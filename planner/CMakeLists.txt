@@ -20,6 +20,7 @@ uavrhc_add_library(planner
     internal/cbc_worker_solver.h
     internal/cost_to_go.cpp
     internal/defaults.cpp
+    internal/json_field.cpp
     internal/avoidance_boxes.cpp
     internal/horizon_problem.cpp
     internal/horizon_readback.cpp

@@ -4,11 +4,12 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
-#include <set>
 #include <string>
+#include <string_view>
 #include <utility>
 
 #include "planner/internal/defaults.h"
+#include "planner/internal/json_field.h"
 #include "planner/scene.h"
 #include "world/error.h"
 #include "world/file_io.h"
@@ -18,6 +19,7 @@
 namespace uavrhc {
 namespace {
 
+using internal::JsonField;
 using nlohmann::json;
 
 // Limits of the scene table (README): coordinates, names, regular expressions.
@@ -27,139 +29,13 @@ constexpr double kMaxSpeedComponent = 1e3;    // m/s, start and goal velocity co
 constexpr std::size_t kMaxNameLength = 1024;  // characters
 constexpr std::size_t kMaxRegexLength = 256;  // characters
 
-// Shows a JSON value in a message the way the user wrote it, shortened.
-std::string show(const json& value) {
-  std::string text = value.dump();
-  if (text.size() > 60) text = text.substr(0, 57) + "...";
-  return text;
-}
+// What the scene's reader says of a required field that is absent.
+constexpr std::string_view kMissing = "missing (this field is required)";
 
-// A view of one JSON object of the scene file that knows its file and JSON pointer, so that
-// every error names both, and that rejects keys it was not asked about (catches typos).
-class Node {
- public:
-  Node(const json& value, std::string file, std::string pointer)
-      : value_(value), file_(std::move(file)), pointer_(std::move(pointer)) {}
-
-  [[noreturn]] void fail(const std::string& what) const {
-    throw Error(fmt::format("{}: {}: {}", file_, pointer_.empty() ? "/" : pointer_, what));
-  }
-  [[noreturn]] void expected(const std::string& what) const {
-    fail(fmt::format("expected {}, got {}", what, show(value_)));
-  }
-
-  const json& value() const { return value_; }
-  const std::string& pointer() const { return pointer_; }
-  const std::string& file() const { return file_; }
-
-  Node object() const {
-    if (!value_.is_object()) expected("an object");
-    return *this;
-  }
-  // An optional field: absent gives the default; null is an error (it used to mean the default
-  // silently).
-  bool has(const std::string& key) {
-    known_.insert(key);
-    if (!value_.contains(key)) return false;
-    if (value_.at(key).is_null()) {
-      Node(value_.at(key), file_, pointer_ + "/" + key)
-          .fail("null is not a value here (omit the field for its default)");
-    }
-    return true;
-  }
-  Node at(const std::string& key) {
-    known_.insert(key);
-    if (!value_.contains(key)) {
-      Node(value_, file_, pointer_ + "/" + key).fail("missing (this field is required)");
-    }
-    return Node(value_.at(key), file_, pointer_ + "/" + key);
-  }
-  Node element(std::size_t i) const {
-    return Node(value_.at(i), file_, fmt::format("{}/{}", pointer_, i));
-  }
-  // Rejects keys that were not asked about.
-  void finish() const {
-    for (const auto& item : value_.items()) {
-      if (known_.count(item.key()) == 0) {
-        std::string allowed;
-        for (const auto& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
-        Node(item.value(), file_, pointer_ + "/" + item.key())
-            .fail(fmt::format("unknown field (allowed here: {})", allowed));
-      }
-    }
-  }
-
-  double number() const {
-    if (!value_.is_number()) expected("a number");
-    const double x = value_.get<double>();
-    if (!std::isfinite(x)) expected("a finite number");
-    return x;
-  }
-  double positive() const {
-    if (!value_.is_number() || !(value_.get<double>() > 0) || !std::isfinite(value_.get<double>()))
-      expected("a positive number");
-    return value_.get<double>();
-  }
-  double non_negative() const {
-    if (!value_.is_number() || !(value_.get<double>() >= 0) || !std::isfinite(value_.get<double>()))
-      expected("a non-negative number");
-    return value_.get<double>();
-  }
-  // A number in [lo, hi] (the README's scene table gives each field's range).
-  double in_range(double lo, double hi) const {
-    const std::string what = fmt::format("a number in [{:g}, {:g}]", lo, hi);
-    if (!value_.is_number()) expected(what);
-    const double x = value_.get<double>();
-    if (!(x >= lo && x <= hi)) expected(what);
-    return x;
-  }
-  int integer(int min_value, int max_value) const {
-    const std::string what = fmt::format("an integer in [{}, {}]", min_value, max_value);
-    if (!value_.is_number() || std::floor(value_.get<double>()) != value_.get<double>())
-      expected(what);
-    const double x = value_.get<double>();
-    if (!(x >= min_value && x <= max_value)) expected(what);
-    return static_cast<int>(x);
-  }
-  std::string string(std::size_t max_length = kMaxNameLength) const {
-    if (!value_.is_string()) expected("a string");
-    std::string s = value_.get<std::string>();
-    if (s.size() > max_length) {
-      fail(fmt::format("expected a string of at most {} characters, got {}", max_length, s.size()));
-    }
-    return s;
-  }
-  bool boolean() const {
-    if (!value_.is_boolean()) expected("true or false");
-    return value_.get<bool>();
-  }
-  // [x, y, z], each in [-limit, limit].
-  Eigen::Vector3d vec3(double limit = kMaxCoordinate) const {
-    if (!value_.is_array() || value_.size() != 3) expected("an array of 3 numbers [x, y, z]");
-    Eigen::Vector3d v;
-    for (std::size_t i = 0; i < 3; ++i) v[static_cast<int>(i)] = element(i).in_range(-limit, limit);
-    return v;
-  }
-  // One of the enum's names (its table beside the enum).
-  template <typename Enum, std::size_t N>
-  Enum choice(const EnumName<Enum> (&table)[N]) const {
-    if (value_.is_string()) {
-      if (const auto e = value_named(table, value_.get<std::string>())) return *e;
-    }
-    expected("one of " + quoted_names(table));
-  }
-
- private:
-  const json& value_;
-  std::string file_;
-  std::string pointer_;
-  std::set<std::string> known_;
-};
-
-Eigen::AlignedBox3d read_box(Node node) {
+Eigen::AlignedBox3d read_box(JsonField node) {
   node.object();
-  const Eigen::Vector3d lo = node.at("min").vec3();
-  const Eigen::Vector3d hi = node.at("max").vec3();
+  const Eigen::Vector3d lo = node.at("min").vec3(kMaxCoordinate);
+  const Eigen::Vector3d hi = node.at("max").vec3(kMaxCoordinate);
   node.finish();
   for (int i = 0; i < 3; ++i) {
     if (!(hi[i] > lo[i])) {
@@ -172,20 +48,20 @@ Eigen::AlignedBox3d read_box(Node node) {
   return Eigen::AlignedBox3d(lo, hi);
 }
 
-State read_state(Node node) {
+State read_state(JsonField node) {
   node.object();
   State state;
-  state.position = node.at("position").vec3();
+  state.position = node.at("position").vec3(kMaxCoordinate);
   if (node.has("velocity")) state.velocity = node.at("velocity").vec3(kMaxSpeedComponent);
   node.finish();
   return state;
 }
 
-void read_vehicle(Node node, Vehicle* vehicle) {
+void read_vehicle(JsonField node, Vehicle* vehicle) {
   node.object();
-  if (node.has("radius")) vehicle->radius = node.at("radius").in_range(0, 100);
-  if (node.has("v_max")) vehicle->v_max = node.at("v_max").in_range(1e-2, 1e3);
-  if (node.has("a_max")) vehicle->a_max = node.at("a_max").in_range(1e-2, 1e3);
+  if (node.has("radius")) vehicle->radius = node.at("radius").number(0, 100);
+  if (node.has("v_max")) vehicle->v_max = node.at("v_max").number(1e-2, 1e3);
+  if (node.has("a_max")) vehicle->a_max = node.at("a_max").number(1e-2, 1e3);
   if (node.has("limit_norm")) {
     vehicle->limit_norm = node.at("limit_norm").choice(kLimitNormNames);
   }
@@ -193,15 +69,15 @@ void read_vehicle(Node node, Vehicle* vehicle) {
   node.finish();
 }
 
-void read_planner(Node node, PlannerSettings* p) {
+void read_planner(JsonField node, PlannerSettings* p) {
   node.object();
   if (node.has("preset")) p->preset = node.at("preset").choice(kPresetNames);
-  if (node.has("dt")) p->dt = node.at("dt").in_range(1e-3, 100);
+  if (node.has("dt")) p->dt = node.at("dt").number(1e-3, 100);
   if (node.has("weights")) {
-    Node w = node.at("weights").object();
-    if (w.has("a")) p->weights.a = w.at("a").in_range(0, 1e6);
-    if (w.has("b")) p->weights.b = w.at("b").in_range(0, 1e6);
-    if (w.has("c")) p->weights.c = w.at("c").in_range(0, 1e6);
+    JsonField w = node.at("weights").object();
+    if (w.has("a")) p->weights.a = w.at("a").number(0, 1e6);
+    if (w.has("b")) p->weights.b = w.at("b").number(0, 1e6);
+    if (w.has("c")) p->weights.c = w.at("c").number(0, 1e6);
     w.finish();
   }
   if (node.has("avoidance")) {
@@ -210,9 +86,9 @@ void read_planner(Node node, PlannerSettings* p) {
   if (node.has("formulation")) {
     p->formulation = node.at("formulation").choice(kFormulationNames);
   }
-  if (node.has("time_limit_s")) p->time_limit_s = node.at("time_limit_s").in_range(0, 86400);
+  if (node.has("time_limit_s")) p->time_limit_s = node.at("time_limit_s").number(0, 86400);
   if (node.has("preflight_time_limit_s")) {
-    p->preflight_time_limit_s = node.at("preflight_time_limit_s").in_range(0, 86400);
+    p->preflight_time_limit_s = node.at("preflight_time_limit_s").number(0, 86400);
   }
   if (node.has("terminal_cost")) {
     p->terminal_cost = node.at("terminal_cost").choice(kTerminalCostNames);
@@ -222,15 +98,15 @@ void read_planner(Node node, PlannerSettings* p) {
     p->horizon_rule = node.at("horizon_rule").choice(kHorizonRuleNames);
   }
   if (node.has("generation_margin_m")) {
-    p->generation_margin_m = node.at("generation_margin_m").in_range(0, 1000);
+    p->generation_margin_m = node.at("generation_margin_m").number(0, 1000);
   }
   if (node.has("cost_to_go")) {
-    Node c = node.at("cost_to_go").object();
+    JsonField c = node.at("cost_to_go").object();
     if (c.has("metric")) {
       p->cost_to_go.metric = c.at("metric").choice(CostToGoSettings::kMetricNames);
     }
     if (c.has("cell_m")) {
-      p->cost_to_go.cell_m = c.at("cell_m").in_range(0, 100);
+      p->cost_to_go.cell_m = c.at("cell_m").number(0, 100);
       if (p->cost_to_go.cell_m != 0.0 && p->cost_to_go.cell_m < 0.1) {
         c.at("cell_m").expected("0 (automatic) or a cell of at least 0.1 m");
       }
@@ -241,25 +117,25 @@ void read_planner(Node node, PlannerSettings* p) {
     c.finish();
   }
   if (node.has("goal_tolerance")) {
-    Node g = node.at("goal_tolerance").object();
-    if (g.has("position")) p->goal_tol_position = g.at("position").in_range(1e-6, 1e3);
-    if (g.has("velocity")) p->goal_tol_velocity = g.at("velocity").in_range(1e-6, 1e3);
+    JsonField g = node.at("goal_tolerance").object();
+    if (g.has("position")) p->goal_tol_position = g.at("position").number(1e-6, 1e3);
+    if (g.has("velocity")) p->goal_tol_velocity = g.at("velocity").number(1e-6, 1e3);
     g.finish();
   }
   if (node.has("max_steps")) p->max_steps = node.at("max_steps").integer(1, 10000);
-  if (node.has("margin")) p->margin = node.at("margin").in_range(0, 100);
-  if (node.has("relative_gap")) p->relative_gap = node.at("relative_gap").in_range(0, 1);
+  if (node.has("margin")) p->margin = node.at("margin").number(0, 100);
+  if (node.has("relative_gap")) p->relative_gap = node.at("relative_gap").number(0, 1);
   if (node.has("threads")) p->threads = node.at("threads").integer(1, 64);
   if (node.has("stall_steps")) p->stall_steps = node.at("stall_steps").integer(1, 10000);
   if (node.has("adaptive")) {
-    Node a = node.at("adaptive").object();
+    JsonField a = node.at("adaptive").object();
     AdaptiveSettings& s = p->adaptive;
     if (a.has("w_ini")) {
       s.w_ini = a.at("w_ini").positive();
       if (s.w_ini > 0.5) a.at("w_ini").expected("a number in (0, 0.5]");
     }
-    if (a.has("w_dis")) s.w_dis = a.at("w_dis").in_range(0, 1);
-    if (a.has("w_obs")) s.w_obs = a.at("w_obs").in_range(0, 1);
+    if (a.has("w_dis")) s.w_dis = a.at("w_dis").number(0, 1);
+    if (a.has("w_obs")) s.w_obs = a.at("w_obs").number(0, 1);
     if (a.has("w_n")) {
       s.w_n = a.at("w_n").positive();
       if (s.w_n <= 0.5 || s.w_n > 1) a.at("w_n").expected("a number in (0.5, 1]");
@@ -277,7 +153,7 @@ void read_planner(Node node, PlannerSettings* p) {
   node.finish();
 }
 
-void read_obstacles(Node node, ObstacleSettings* o) {
+void read_obstacles(JsonField node, ObstacleSettings* o) {
   node.object();
   if (node.has("cover")) {
     o->cover = node.at("cover").choice(kCoverModeNames);
@@ -298,16 +174,15 @@ void read_obstacles(Node node, ObstacleSettings* o) {
   }
   if (node.has("boxes_per_building"))
     o->boxes_per_building = node.at("boxes_per_building").integer(1, 64);
-  if (node.has("excess_tolerance"))
-    o->excess_tolerance = node.at("excess_tolerance").in_range(0, 1);
+  if (node.has("excess_tolerance")) o->excess_tolerance = node.at("excess_tolerance").number(0, 1);
   if (node.has("ground_extension"))
-    o->ground_extension = node.at("ground_extension").in_range(0, 1000);
+    o->ground_extension = node.at("ground_extension").number(0, 1000);
   if (node.has("ground_tolerance"))
-    o->ground_tolerance = node.at("ground_tolerance").in_range(0, 1000);
+    o->ground_tolerance = node.at("ground_tolerance").number(0, 1000);
   node.finish();
 }
 
-std::string checked_regex(Node node) {
+std::string checked_regex(JsonField node) {
   const std::string pattern = node.string(kMaxRegexLength);
   try {
     std::regex re(pattern, std::regex::ECMAScript);
@@ -318,17 +193,17 @@ std::string checked_regex(Node node) {
   return pattern;
 }
 
-MeshSource read_mesh_source(Node node, const std::filesystem::path& scene_dir) {
+MeshSource read_mesh_source(JsonField node, const std::filesystem::path& scene_dir) {
   MeshSource src;
-  const std::string rel = node.at("mesh").string();
+  const std::string rel = node.at("mesh").string(kMaxNameLength);
   src.path = (scene_dir / rel).lexically_normal();
-  if (node.has("name")) src.name = node.at("name").string();
+  if (node.has("name")) src.name = node.at("name").string(kMaxNameLength);
   const bool has_scale = node.has("scale");
   const bool has_units = node.has("units");
   if (has_scale && has_units) node.fail("give either \"scale\" or \"units\", not both");
-  if (has_scale) src.scale = node.at("scale").in_range(1e-6, 1e6);
+  if (has_scale) src.scale = node.at("scale").number(1e-6, 1e6);
   if (has_units) {
-    const std::string u = node.at("units").string();
+    const std::string u = node.at("units").string(kMaxNameLength);
     static const std::map<std::string, double> kUnits = {
         {"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}, {"inch", 0.0254}};
     if (u == "file") {
@@ -345,12 +220,12 @@ MeshSource read_mesh_source(Node node, const std::filesystem::path& scene_dir) {
   }
   if (node.has("origin")) src.origin = node.at("origin").vec3(kMaxMeshOffset);
   if (node.has("translate")) src.translate = node.at("translate").vec3(kMaxMeshOffset);
-  if (node.has("rotate_z_deg")) src.rotate_z_deg = node.at("rotate_z_deg").in_range(-3600, 3600);
+  if (node.has("rotate_z_deg")) src.rotate_z_deg = node.at("rotate_z_deg").number(-3600, 3600);
   if (node.has("include")) src.include = checked_regex(node.at("include"));
   if (node.has("exclude")) src.exclude = checked_regex(node.at("exclude"));
   if (node.has("group")) src.group = checked_regex(node.at("group"));
   if (node.has("materials")) {
-    Node m = node.at("materials");
+    JsonField m = node.at("materials");
     if (!m.value().is_array()) m.expected("an array of material indices");
     for (std::size_t i = 0; i < m.value().size(); ++i)
       src.materials.push_back(m.element(i).integer(0, 1000000));
@@ -364,11 +239,11 @@ MeshSource read_mesh_source(Node node, const std::filesystem::path& scene_dir) {
 }
 
 // The `buildings` list: boxes, and mesh entries imported (terrain entries flagged).
-void read_buildings(Node list, const std::filesystem::path& file, World* world) {
+void read_buildings(JsonField list, const std::filesystem::path& file, World* world) {
   if (!list.value().is_array()) list.expected("an array of buildings");
   const std::filesystem::path scene_dir = file.has_parent_path() ? file.parent_path() : ".";
   for (std::size_t i = 0; i < list.value().size(); ++i) {
-    Node entry = list.element(i).object();
+    JsonField entry = list.element(i).object();
     const bool is_mesh = entry.value().contains("mesh");
     const bool is_box = entry.value().contains("box");
     if (is_mesh == is_box) {
@@ -376,7 +251,8 @@ void read_buildings(Node list, const std::filesystem::path& file, World* world) 
     }
     if (is_box) {
       Building b;
-      b.name = entry.has("name") ? entry.at("name").string() : fmt::format("box{}", i);
+      b.name =
+          entry.has("name") ? entry.at("name").string(kMaxNameLength) : fmt::format("box{}", i);
       b.mesh = box_mesh(read_box(entry.at("box")));
       b.source_index = static_cast<int>(i);
       entry.finish();
@@ -413,9 +289,9 @@ Scene parse_scene(const std::string& json_text, const std::filesystem::path& fil
   World& world = scene.world;
   Mission& mission = scene.mission;
   world.file = file;
-  Node top(root, file_name, "");
+  JsonField top(root, &file_name, "", kMissing);
   top.object();
-  world.name = top.has("name") ? top.at("name").string() : file.stem().string();
+  world.name = top.has("name") ? top.at("name").string(kMaxNameLength) : file.stem().string();
   world.map = read_box(top.at("map"));
   if (top.has("vehicle")) read_vehicle(top.at("vehicle"), &mission.vehicle);
   mission.start = read_state(top.at("start"));
@@ -461,7 +337,7 @@ std::string apply_merge_patch(const std::string& document_json, const std::strin
     throw Error(
         fmt::format("{}: /: expected an object (a JSON merge patch of the scene, RFC "
                     "7386), got {}",
-                    patch_name, show(patch)));
+                    patch_name, internal::show(patch)));
   }
   internal::check_json_depth(document_json, patch_name + " (the document to patch)");
   json document;

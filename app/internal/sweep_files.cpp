@@ -10,8 +10,8 @@
 #include <set>
 #include <string_view>
 
-#include "app/internal/json_field.h"
 #include "app/sweep.h"
+#include "planner/internal/json_field.h"
 #include "planner/strategy.h"
 #include "world/error.h"
 #include "world/internal/json_limits.h"
@@ -19,8 +19,8 @@
 namespace uavrhc::app {
 namespace {
 
-using internal::Field;
 using nlohmann::json;
+using uavrhc::internal::JsonField;
 
 constexpr double kMaxSeconds = 1e9;  // any time a run reports, s
 constexpr double kMaxCoordinate = 1e7;
@@ -35,8 +35,8 @@ json parse_json(const std::string& text, const std::string& file) {
 }
 
 // The field `key`: required; null allowed when `nullable` (returns false for null).
-bool present(Field& object, const std::string& key, bool nullable) {
-  const Field f = object.at(key);  // "missing (required)"
+bool present(JsonField& object, const std::string& key, bool nullable) {
+  const JsonField f = object.at(key);  // "missing (required)"
   if (f.value().is_null()) {
     if (!nullable) f.expected("a value (not null)");
     return false;
@@ -44,37 +44,29 @@ bool present(Field& object, const std::string& key, bool nullable) {
   return true;
 }
 
-// Any string, empty included, at most 4096 characters.
-std::string text_of(const Field& f) {
-  if (!f.value().is_string()) f.expected("a string");
-  const std::string& s = f.value().get_ref<const std::string&>();
-  if (s.size() > 4096) f.fail("a string longer than 4096 characters");
-  return s;
-}
-
-std::string hex_id(const Field& f) {
-  const std::string s = text_of(f);
+std::string hex_id(const JsonField& f) {
+  const std::string s = f.string();
   if (s.size() != 16 || s.find_first_not_of("0123456789abcdef") != std::string::npos) {
     f.expected("16 hex digits");
   }
   return s;
 }
 
-double finite(const Field& f, double lo, double hi) { return f.number(lo, hi); }
+double finite(const JsonField& f, double lo, double hi) { return f.number(lo, hi); }
 
-Eigen::Vector3d point(const Field& f) {
+Eigen::Vector3d point(const JsonField& f) {
   if (!f.value().is_array() || f.value().size() != 3) f.expected("[x, y, z]");
   Eigen::Vector3d p;
   for (int i = 0; i < 3; ++i) p[i] = finite(f.element(i), -kMaxCoordinate, kMaxCoordinate);
   return p;
 }
 
-PlannedRun read_run(Field r) {
+PlannedRun read_run(JsonField r) {
   r.object();
   PlannedRun run;
   run.id = hex_id(r.at("id"));
   run.case_id = hex_id(r.at("case"));
-  run.scene = r.at("scene").string();
+  run.scene = r.at("scene").non_empty_string();
   if (present(r, "pair", true)) run.pair = r.at("pair").integer(0, 9999);
   const bool start = present(r, "start", true), goal = present(r, "goal", true);
   if (start != goal) r.fail("start and goal: expected both points or both null");
@@ -82,8 +74,8 @@ PlannedRun read_run(Field r) {
     run.start = point(r.at("start"));
     run.goal = point(r.at("goal"));
   }
-  Field m = r.at("method").object();
-  run.strategy = m.at("strategy").string();
+  JsonField m = r.at("method").object();
+  run.strategy = m.at("strategy").non_empty_string();
   std::vector<std::string> known = strategy_names();
   known.push_back("ompl");
   if (std::find(known.begin(), known.end(), run.strategy) == known.end()) {
@@ -93,8 +85,8 @@ PlannedRun read_run(Field r) {
     run.horizon = m.at("horizon").integer(1, 1000);
   }
   if (run.strategy == "ompl") {
-    const Field p = m.at("planner");
-    run.planner = p.string();
+    const JsonField p = m.at("planner");
+    run.planner = p.non_empty_string();
     if (std::none_of(std::begin(kOmplPlanners), std::end(kOmplPlanners),
                      [&](const char* name) { return *run.planner == name; })) {
       p.expected("an OMPL planner");
@@ -114,11 +106,11 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& file) {
     throw Error(fmt::format("{}: larger than {} bytes", file, kMaxPlanBytes));
   }
   const json root = parse_json(text, file);
-  Field top(root, &file, "");
+  JsonField top(root, &file, "");
   top.object();
   SweepPlan plan;
-  if (top.has("sweep")) plan.sweep = text_of(top.at("sweep"));
-  const Field runs = top.at("runs");
+  if (top.has("sweep")) plan.sweep = top.at("sweep").string();
+  const JsonField runs = top.at("runs");
   if (!runs.value().is_array() || runs.value().empty()) {
     runs.expected("a non-empty list of runs (sweep plan writes at least one)");
   }
@@ -127,10 +119,11 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& file) {
   }
   std::set<std::string> ids;
   for (std::size_t i = 0; i < runs.value().size(); ++i) {
-    const Field r = runs.element(i);
+    const JsonField r = runs.element(i);
     PlannedRun run = read_run(r);
     if (!ids.insert(run.id).second) {
-      Field(r.value().at("id"), &file, r.pointer() + "/id").fail("this id is another run's too");
+      JsonField(r.value().at("id"), &file, r.pointer() + "/id")
+          .fail("this id is another run's too");
     }
     plan.runs.push_back(std::move(run));
   }
@@ -139,11 +132,11 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& file) {
 
 RunOutcome parse_run_outcome(const std::string& text, const std::string& file) {
   const json root = parse_json(text, file);
-  Field top(root, &file, "");
+  JsonField top(root, &file, "");
   top.object();
   RunOutcome o;
-  const Field status = top.at("status");
-  o.status = status.string();
+  const JsonField status = top.at("status");
+  o.status = status.non_empty_string();
   const std::set<std::string> known = {"ok", "failed", "bad_input", "timeout", "crashed"};
   if (known.count(o.status) == 0) status.expected("ok, failed, bad_input, timeout or crashed");
   o.exit_status = top.at("exit_status").integer(0, 255);
@@ -153,7 +146,7 @@ RunOutcome parse_run_outcome(const std::string& text, const std::string& file) {
 
 RunSummary parse_run_summary(const std::string& text, const std::string& file) {
   const json root = parse_json(text, file);
-  Field top(root, &file, "");
+  JsonField top(root, &file, "");
   top.object();
   RunSummary s;
   s.reached = top.at("reached").boolean();
@@ -168,8 +161,8 @@ RunSummary parse_run_summary(const std::string& text, const std::string& file) {
   s.mean_solve_s = top.at("mean_solve_s").number(0, kMaxSeconds);
   s.max_solve_s = top.at("max_solve_s").number(0, kMaxSeconds);
   s.dt = top.at("dt").number(0, 3600, true);
-  s.reason = text_of(top.at("reason"));
-  Field v = top.at("verification").object();
+  s.reason = top.at("reason").string();
+  JsonField v = top.at("verification").object();
   s.collision_free = v.at("collision_free").boolean();
   s.within_limits = v.at("within_limits").boolean();
   if (present(v, "min_clearance_m", true)) {
