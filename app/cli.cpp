@@ -28,6 +28,7 @@
 #include "planner/milp_solver.h"
 #include "planner/planner.h"
 #include "planner/scene.h"
+#include "planner/scene_limits.h"
 #include "planner/strategy.h"
 #include "render/scene_view.h"
 #include "world/collision_check.h"
@@ -75,19 +76,19 @@ struct Overrides {
   std::optional<std::string> terminal_cost;
 
   void add_to(CLI::App* cmd) {
-    // The scene table's ranges (CLI::Range and NonNegativeNumber let NaN through).
-    const auto range = [](double lo, double hi) { return app::number_in(lo, hi); };
+    // The scene fields' ranges (CLI::Range and NonNegativeNumber let NaN through).
+    const auto range = [](const auto& field) { return app::number_in(field.lo, field.hi); };
     add_enum_option(cmd, "--terminal-cost", terminal_cost, kTerminalCostNames);
     cmd->add_option("--time-limit", time_limit_s, "CBC time limit per solve, s (0: no search)")
-        ->check(range(0, 86400));
+        ->check(range(scene_limits::kTimeLimit));
     add_enum_option(cmd, "--avoidance", avoidance, kAvoidanceNames);
     add_enum_option(cmd, "--formulation", formulation, kFormulationNames);
     add_enum_option(cmd, "--limit-norm", limit_norm, kLimitNormNames);
     cmd->add_option("--max-steps", max_steps, "steps before a run ends as not reached")
-        ->check(range(1, 10000));
+        ->check(range(scene_limits::kMaxSteps));
     cmd->add_option("--n-ref", n_ref, "N_ref of the adaptive strategy (overrides Table 1)")
-        ->check(range(0, 1000));
-    cmd->add_option("--threads", threads, "CBC threads")->check(range(1, 64));
+        ->check(range(scene_limits::kNRef));
+    cmd->add_option("--threads", threads, "CBC threads")->check(range(scene_limits::kThreads));
   }
   void apply(Scene* scene) const {
     if (time_limit_s) scene->planner.time_limit_s = *time_limit_s;

@@ -46,6 +46,7 @@ uavrhc_add_library(planner
     planner_settings.h
     planner_types.h
     scene.h
+    scene_limits.h
     strategy.h
     termination.h
   PUBLIC_DEPS uavrhc::world Eigen3::Eigen

@@ -4,13 +4,16 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
 #include "planner/internal/defaults.h"
 #include "planner/internal/json_field.h"
 #include "planner/scene.h"
+#include "planner/scene_limits.h"
 #include "world/error.h"
 #include "world/file_io.h"
 #include "world/internal/json_limits.h"
@@ -57,27 +60,44 @@ State read_state(JsonField node) {
   return state;
 }
 
+// The optional field `range` names, read into *value when present (absent: *value is kept).
+// `node` is the field's object: the table's pointer must name a field of it.
+template <typename T, typename Value>
+void read_in_range(JsonField& node, const FieldRange<T>& range, Value* value) {
+  const std::string key(range.key());
+  if (node.pointer() + "/" + key != range.pointer) {
+    throw std::logic_error(
+        fmt::format("scene_limits: {} read at {}", range.pointer, node.pointer()));
+  }
+  if (!node.has(key)) return;
+  if constexpr (std::is_integral_v<T>) {
+    *value = static_cast<T>(node.at(key).integer(range.lo, range.hi));
+  } else {
+    *value = node.at(key).number(range.lo, range.hi);
+  }
+}
+
 void read_vehicle(JsonField node, Vehicle* vehicle) {
   node.object();
-  if (node.has("radius")) vehicle->radius = node.at("radius").number(0, 100);
-  if (node.has("v_max")) vehicle->v_max = node.at("v_max").number(1e-2, 1e3);
-  if (node.has("a_max")) vehicle->a_max = node.at("a_max").number(1e-2, 1e3);
+  read_in_range(node, scene_limits::kRadius, &vehicle->radius);
+  read_in_range(node, scene_limits::kVMax, &vehicle->v_max);
+  read_in_range(node, scene_limits::kAMax, &vehicle->a_max);
   if (node.has("limit_norm")) {
     vehicle->limit_norm = node.at("limit_norm").choice(kLimitNormNames);
   }
-  if (node.has("poly_facets")) vehicle->poly_facets = node.at("poly_facets").integer(4, 64);
+  read_in_range(node, scene_limits::kPolyFacets, &vehicle->poly_facets);
   node.finish();
 }
 
 void read_planner(JsonField node, PlannerSettings* p) {
   node.object();
   if (node.has("preset")) p->preset = node.at("preset").choice(kPresetNames);
-  if (node.has("dt")) p->dt = node.at("dt").number(1e-3, 100);
+  read_in_range(node, scene_limits::kDt, &p->dt);
   if (node.has("weights")) {
     JsonField w = node.at("weights").object();
-    if (w.has("a")) p->weights.a = w.at("a").number(0, 1e6);
-    if (w.has("b")) p->weights.b = w.at("b").number(0, 1e6);
-    if (w.has("c")) p->weights.c = w.at("c").number(0, 1e6);
+    read_in_range(w, scene_limits::kWeightA, &p->weights.a);
+    read_in_range(w, scene_limits::kWeightB, &p->weights.b);
+    read_in_range(w, scene_limits::kWeightC, &p->weights.c);
     w.finish();
   }
   if (node.has("avoidance")) {
@@ -86,10 +106,8 @@ void read_planner(JsonField node, PlannerSettings* p) {
   if (node.has("formulation")) {
     p->formulation = node.at("formulation").choice(kFormulationNames);
   }
-  if (node.has("time_limit_s")) p->time_limit_s = node.at("time_limit_s").number(0, 86400);
-  if (node.has("preflight_time_limit_s")) {
-    p->preflight_time_limit_s = node.at("preflight_time_limit_s").number(0, 86400);
-  }
+  read_in_range(node, scene_limits::kTimeLimit, &p->time_limit_s);
+  read_in_range(node, scene_limits::kPreflightTimeLimit, &p->preflight_time_limit_s);
   if (node.has("terminal_cost")) {
     p->terminal_cost = node.at("terminal_cost").choice(kTerminalCostNames);
   }
@@ -97,36 +115,30 @@ void read_planner(JsonField node, PlannerSettings* p) {
   if (node.has("horizon_rule")) {
     p->horizon_rule = node.at("horizon_rule").choice(kHorizonRuleNames);
   }
-  if (node.has("generation_margin_m")) {
-    p->generation_margin_m = node.at("generation_margin_m").number(0, 1000);
-  }
+  read_in_range(node, scene_limits::kGenerationMargin, &p->generation_margin_m);
   if (node.has("cost_to_go")) {
     JsonField c = node.at("cost_to_go").object();
     if (c.has("metric")) {
       p->cost_to_go.metric = c.at("metric").choice(CostToGoSettings::kMetricNames);
     }
-    if (c.has("cell_m")) {
-      p->cost_to_go.cell_m = c.at("cell_m").number(0, 100);
-      if (p->cost_to_go.cell_m != 0.0 && p->cost_to_go.cell_m < 0.1) {
-        c.at("cell_m").expected("0 (automatic) or a cell of at least 0.1 m");
-      }
+    read_in_range(c, scene_limits::kCostToGoCell, &p->cost_to_go.cell_m);
+    if (c.has("cell_m") && p->cost_to_go.cell_m != 0.0 && p->cost_to_go.cell_m < 0.1) {
+      c.at("cell_m").expected("0 (automatic) or a cell of at least 0.1 m");
     }
-    if (c.has("candidates")) {
-      p->cost_to_go.candidates = c.at("candidates").integer(1, 200);
-    }
+    read_in_range(c, scene_limits::kCostToGoCandidates, &p->cost_to_go.candidates);
     c.finish();
   }
   if (node.has("goal_tolerance")) {
     JsonField g = node.at("goal_tolerance").object();
-    if (g.has("position")) p->goal_tol_position = g.at("position").number(1e-6, 1e3);
-    if (g.has("velocity")) p->goal_tol_velocity = g.at("velocity").number(1e-6, 1e3);
+    read_in_range(g, scene_limits::kGoalTolPosition, &p->goal_tol_position);
+    read_in_range(g, scene_limits::kGoalTolVelocity, &p->goal_tol_velocity);
     g.finish();
   }
-  if (node.has("max_steps")) p->max_steps = node.at("max_steps").integer(1, 10000);
-  if (node.has("margin")) p->margin = node.at("margin").number(0, 100);
-  if (node.has("relative_gap")) p->relative_gap = node.at("relative_gap").number(0, 1);
-  if (node.has("threads")) p->threads = node.at("threads").integer(1, 64);
-  if (node.has("stall_steps")) p->stall_steps = node.at("stall_steps").integer(1, 10000);
+  read_in_range(node, scene_limits::kMaxSteps, &p->max_steps);
+  read_in_range(node, scene_limits::kMargin, &p->margin);
+  read_in_range(node, scene_limits::kRelativeGap, &p->relative_gap);
+  read_in_range(node, scene_limits::kThreads, &p->threads);
+  read_in_range(node, scene_limits::kStallSteps, &p->stall_steps);
   if (node.has("adaptive")) {
     JsonField a = node.at("adaptive").object();
     AdaptiveSettings& s = p->adaptive;
@@ -134,16 +146,16 @@ void read_planner(JsonField node, PlannerSettings* p) {
       s.w_ini = a.at("w_ini").positive();
       if (s.w_ini > 0.5) a.at("w_ini").expected("a number in (0, 0.5]");
     }
-    if (a.has("w_dis")) s.w_dis = a.at("w_dis").number(0, 1);
-    if (a.has("w_obs")) s.w_obs = a.at("w_obs").number(0, 1);
+    read_in_range(a, scene_limits::kWDis, &s.w_dis);
+    read_in_range(a, scene_limits::kWObs, &s.w_obs);
     if (a.has("w_n")) {
       s.w_n = a.at("w_n").positive();
       if (s.w_n <= 0.5 || s.w_n > 1) a.at("w_n").expected("a number in (0.5, 1]");
     }
-    if (a.has("n_ref")) s.n_ref = a.at("n_ref").integer(0, 1000);
-    if (a.has("n0_retries")) s.n0_retries = a.at("n0_retries").integer(0, 10);
-    if (a.has("n_min")) s.n_min = a.at("n_min").integer(1, 1000);
-    if (a.has("n_max")) s.n_max = a.at("n_max").integer(0, 1000);
+    read_in_range(a, scene_limits::kNRef, &s.n_ref);
+    read_in_range(a, scene_limits::kN0Retries, &s.n0_retries);
+    read_in_range(a, scene_limits::kNMin, &s.n_min);
+    read_in_range(a, scene_limits::kNMax, &s.n_max);
     a.finish();
     if (std::abs(s.w_dis + s.w_obs - 1.0) > 1e-9) {
       a.fail(fmt::format("expected w_dis + w_obs = 1, got {} + {} = {}", s.w_dis, s.w_obs,
@@ -172,13 +184,10 @@ void read_obstacles(JsonField node, ObstacleSettings* o) {
     o->terrain_cell_m = node.at("terrain_cell_m").positive();
     if (o->terrain_cell_m < 0.5) node.at("terrain_cell_m").expected("a number >= 0.5 (metres)");
   }
-  if (node.has("boxes_per_building"))
-    o->boxes_per_building = node.at("boxes_per_building").integer(1, 64);
-  if (node.has("excess_tolerance")) o->excess_tolerance = node.at("excess_tolerance").number(0, 1);
-  if (node.has("ground_extension"))
-    o->ground_extension = node.at("ground_extension").number(0, 1000);
-  if (node.has("ground_tolerance"))
-    o->ground_tolerance = node.at("ground_tolerance").number(0, 1000);
+  read_in_range(node, scene_limits::kBoxesPerBuilding, &o->boxes_per_building);
+  read_in_range(node, scene_limits::kExcessTolerance, &o->excess_tolerance);
+  read_in_range(node, scene_limits::kGroundExtension, &o->ground_extension);
+  read_in_range(node, scene_limits::kGroundTolerance, &o->ground_tolerance);
   node.finish();
 }
 

@@ -10,8 +10,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "planner/scene.h"
+#include "planner/scene_limits.h"
 #include "shell.h"
 #include "world/file_io.h"
 #include "world/trajectory.h"
@@ -93,6 +97,39 @@ TEST_CASE("bad input exits 2 with the file and the field, and writes nothing",
   CHECK(!fs::exists(out));
   CHECK(run_cli("frobnicate").status == 2);
   CHECK(run_cli("compare " + scene("paper_scene_one.json") + " --horizons 5,x").status == 2);
+}
+
+TEST_CASE("the options that override scene fields take the scene table's ranges",
+          "[app][cli][errors]") {
+  // {option, the field it overrides}: past either end of the field's range is a usage error
+  // naming the range, and the help shows it.
+  const std::vector<std::pair<std::string, uavrhc::FieldRange<double>>> number_options = {
+      {"--time-limit", uavrhc::scene_limits::kTimeLimit}};
+  const std::vector<std::pair<std::string, uavrhc::FieldRange<int>>> integer_options = {
+      {"--max-steps", uavrhc::scene_limits::kMaxSteps},
+      {"--n-ref", uavrhc::scene_limits::kNRef},
+      {"--threads", uavrhc::scene_limits::kThreads}};
+  std::vector<std::tuple<std::string, double, double>> options;
+  for (const auto& [flag, f] : number_options) options.emplace_back(flag, f.lo, f.hi);
+  for (const auto& [flag, f] : integer_options) options.emplace_back(flag, f.lo, f.hi);
+  const CliResult run_help = run_cli("run --help"), compare_help = run_cli("compare --help");
+  const fs::path out = scratch() / "override_out";
+  for (const auto& [flag, lo, hi] : options) {
+    std::ostringstream range;
+    range << "[" << lo << ", " << hi << "]";  // %g, as the messages print them
+    INFO(flag << " " << range.str());
+    CHECK_THAT(run_help.out, Catch::Contains(flag) && Catch::Contains(":in " + range.str()));
+    CHECK_THAT(compare_help.out, Catch::Contains(flag) && Catch::Contains(":in " + range.str()));
+    for (const double bad : {lo - 1, hi + 1}) {
+      std::ostringstream value;
+      value << bad;
+      const CliResult r = run_cli("run " + scene("paper_scene_one.json") + " " + flag + " " +
+                                  value.str() + " --out " + out.string());
+      CHECK(r.status == 2);
+      CHECK_THAT(r.err, Catch::Contains(flag + ": expected a number in " + range.str()));
+    }
+  }
+  CHECK(!fs::exists(out));
 }
 
 TEST_CASE("run writes trajectory.csv, steps.csv and summary.json as DESIGN.md specifies",

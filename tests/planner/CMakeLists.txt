@@ -10,6 +10,7 @@ uavrhc_add_test(planner_test
     cost_to_go_test.cpp
     turned_box_test.cpp
     defaults_test.cpp
+    scene_limits_test.cpp
     closed_loop_test.cpp
   LIBS uavrhc::planner uavrhc::world)
 
