@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -168,6 +169,14 @@ int outcome_status(const app::StrategyOutcome& o) {
              : kExitFailed;
 }
 
+// The figures (unless --no-render), then viewer.html (unless --no-viewer): an output stage each.
+void write_figures_and_viewer(const fs::path& dir, bool no_render, bool no_viewer,
+                              const std::function<void()>& figures,
+                              const std::function<void()>& viewer) {
+  if (!no_render) app::output_stage("writing the figures into " + dir.string(), figures);
+  if (!no_viewer) app::output_stage("writing " + (dir / "viewer.html").string(), viewer);
+}
+
 int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::string& strategy,
             int horizon, std::optional<fs::path> out, bool no_render, bool quiet, bool verbose,
             std::optional<fs::path> export_dir, bool no_viewer,
@@ -192,14 +201,9 @@ int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::s
   app::require_run_outputs(scene, obstacles, dir, no_render, no_viewer);
   const app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, *planner, options, "");
   write_outcome(scene, o, dir);
-  if (!no_render) {
-    app::output_stage("writing the figures into " + dir.string(),
-                      [&] { app::write_run_figures(scene, obstacles, o, dir); });
-  }
-  if (!no_viewer) {
-    app::output_stage("writing " + (dir / "viewer.html").string(),
-                      [&] { app::write_run_viewer(scene, obstacles, o, dir); });
-  }
+  write_figures_and_viewer(
+      dir, no_render, no_viewer, [&] { app::write_run_figures(scene, obstacles, o, dir); },
+      [&] { app::write_run_viewer(scene, obstacles, o, dir); });
   if (!quiet) {
     std::cout << app::human_summary(scene, o) << "  outputs in " << dir.string() << "\n";
   }
@@ -227,25 +231,13 @@ std::vector<int> parse_horizons(const std::string& text) {
   return out;
 }
 
-int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
-                const std::string& horizons_text, std::optional<fs::path> out, bool no_render,
-                bool quiet, bool verbose, bool no_viewer) {
-  const std::vector<int> horizons = parse_horizons(horizons_text);
-  // One solver for every strategy (its worker started while the scene loads).
-  const std::unique_ptr<MilpSolver> solver = make_cbc_solver();
-  solver->prepare();
-  Scene scene = app::load_named_scene(scene_file);
-  overrides.apply(&scene);
-  app::require_horizons("--horizons", horizons, scene);
-  const ObstacleSet obstacles = extract_obstacles(scene);
-  validate_query(scene, obstacles);
-  const CollisionChecker checker(scene.world.buildings);
-  const fs::path dir = out.value_or(default_out(scene_file, ""));
-  const FolderLock lock(dir);  // one run owns the folder and its strategy folders
+// One strategy of compare, and its folder.
+using CompareJob = std::pair<std::unique_ptr<Strategy>, std::string>;
 
-  // The fixed horizons, then the registry's compare strategies in their order, each in its own
-  // folder.
-  std::vector<std::pair<std::unique_ptr<Strategy>, std::string>> jobs;
+// The fixed horizons, then the registry's compare strategies in their order, each in its own
+// folder.
+std::vector<CompareJob> compare_jobs(const std::vector<int>& horizons) {
+  std::vector<CompareJob> jobs;
   std::vector<const StrategyInfo*> ordered;
   for (const StrategyInfo& info : strategy_registry()) {
     if (!info.fixed_horizon) continue;
@@ -263,6 +255,26 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
   for (const StrategyInfo* info : ordered) {
     jobs.emplace_back(make_strategy({info->name}), info->name);
   }
+  return jobs;
+}
+
+int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
+                const std::string& horizons_text, std::optional<fs::path> out, bool no_render,
+                bool quiet, bool verbose, bool no_viewer) {
+  const std::vector<int> horizons = parse_horizons(horizons_text);
+  // One solver for every strategy (its worker started while the scene loads).
+  const std::unique_ptr<MilpSolver> solver = make_cbc_solver();
+  solver->prepare();
+  Scene scene = app::load_named_scene(scene_file);
+  overrides.apply(&scene);
+  app::require_horizons("--horizons", horizons, scene);
+  const ObstacleSet obstacles = extract_obstacles(scene);
+  validate_query(scene, obstacles);
+  const CollisionChecker checker(scene.world.buildings);
+  const fs::path dir = out.value_or(default_out(scene_file, ""));
+  const FolderLock lock(dir);  // one run owns the folder and its strategy folders
+
+  const std::vector<CompareJob> jobs = compare_jobs(horizons);
   std::vector<std::string> folders;
   for (const auto& job : jobs) folders.push_back(job.second);
   app::require_compare_outputs(scene, obstacles, dir, folders, horizons, no_render, no_viewer);
@@ -288,14 +300,10 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
     write_file_atomically(dir / "table.csv", app::table_csv(outcomes));
     write_file_atomically(dir / "table.md", table);
   });
-  if (!no_render) {
-    app::output_stage("writing the figures into " + dir.string(),
-                      [&] { app::write_compare_figures(scene, obstacles, outcomes, dir); });
-  }
-  if (!no_viewer) {
-    app::output_stage("writing " + (dir / "viewer.html").string(),
-                      [&] { app::write_compare_viewer(scene, obstacles, outcomes, dir); });
-  }
+  write_figures_and_viewer(
+      dir, no_render, no_viewer,
+      [&] { app::write_compare_figures(scene, obstacles, outcomes, dir); },
+      [&] { app::write_compare_viewer(scene, obstacles, outcomes, dir); });
   if (!quiet) std::cout << table << "\noutputs in " << dir.string() << "\n";
   // compare succeeds when every planned trajectory is collision free; strategies that do not
   // reach the goal (small N) are a finding of the comparison, not a failure.
@@ -305,8 +313,7 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
   return kExitOk;
 }
 
-int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool boxes_too,
-               bool quiet) {
+int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool boxes_too) {
   const Scene scene = app::load_named_scene(scene_file);
   const Trajectory trajectory = read_trajectory_csv(trajectory_file);
   const CollisionChecker checker(scene.world.buildings);
@@ -347,7 +354,6 @@ int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool
     std::cout << fmt::format("  against the planner's {} raw boxes: {}\n", obstacles.boxes.size(),
                              box_report.collision_free ? "collision free" : "COLLISION");
   }
-  (void)quiet;
   return report.collision_free && report.within_limits ? kExitOk : kExitFailed;
 }
 
@@ -360,77 +366,59 @@ std::string bounds_text(const Eigen::AlignedBox3d& b) {
       b.sizes().y(), b.sizes().z());
 }
 
-// The raster cell of `boxes --at-z`, m.
-constexpr double kAtZCell = 0.1;
-
-int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at_z) {
-  const Scene scene = app::load_named_scene(scene_file);
-  const ObstacleSet set = extract_obstacles(scene);
-  std::optional<AltitudeCoverage> at;
-  if (at_z) {
-    if (!std::isfinite(*at_z)) throw Error("--at-z: expected a finite altitude in metres");
-    const Eigen::Vector3d size = scene.world.map.sizes();
-    if (raster_cells(scene.world.map, kAtZCell) > kMaxRasterCells) {
-      throw Error(fmt::format(
-          "{}: /map: {:.0f} x {:.0f} m is too large for --at-z's {} m raster ({:.3g} cells, at "
-          "most {:.3g}); measure a smaller map",
-          scene_file.string(), size.x(), size.y(), kAtZCell,
-          raster_cells(scene.world.map, kAtZCell), kMaxRasterCells));
-    }
-    std::vector<TurnedBox> raw;
-    for (const ObstacleBox& b : set.boxes) raw.push_back(b.raw);
-    at = measure_at_z(scene.world.buildings, raw, scene.world.map, *at_z, kAtZCell);
-  }
+// `boxes --json`: the boxes exactly as the planner uses them, and what their making found.
+void print_boxes_json(const Scene& scene, const ObstacleSet& set,
+                      const std::optional<AltitudeCoverage>& at) {
   const MeshDefects& d = set.defects;
-  if (as_json) {
-    nlohmann::ordered_json j;
-    j["scene"] = scene.world.name;
-    j["inflation_m"] = set.inflation;
-    j["avoidance"] = to_string(scene.planner.avoidance);
-    // min and max in the box's frame (the world's when yaw_deg is 0).
-    auto box = [](const TurnedBox& t) {
-      const Eigen::AlignedBox3d& b = t.local();
-      return nlohmann::ordered_json{{"min", {b.min().x(), b.min().y(), b.min().z()}},
-                                    {"max", {b.max().x(), b.max().y(), b.max().z()}}};
-    };
-    nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const ObstacleBox& b : set.boxes) {
-      list.push_back({{"building", b.building},
-                      {"building_index", b.building_index},
-                      {"yaw_deg", b.raw.yaw() * 180.0 / 3.14159265358979323846},
-                      {"raw", box(b.raw)},
-                      {"inflated", box(b.inflated)}});
-    }
-    j["boxes"] = list;
-    j["dropped_outside_map"] = set.dropped_outside_map;
-    j["removed_contained"] = set.removed_contained;
-    j["cover"] = to_string(scene.world.obstacles.cover);
-    j["orientation"] = to_string(scene.world.obstacles.orientation);
-    if (!set.building_bounds.isEmpty()) j["building_bounds"] = box(TurnedBox(set.building_bounds));
-    if (!set.terrain_bounds.isEmpty()) j["terrain_bounds"] = box(TurnedBox(set.terrain_bounds));
-    j["terrain_boxes"] = set.terrain_boxes;
-    j["defects"] = {{"duplicate_vertices", d.duplicate_vertices},
-                    {"collapsed_triangles", d.collapsed_triangles},
-                    {"boundary_edges", d.boundary_edges},
-                    {"nonmanifold_edges", d.nonmanifold_edges},
-                    {"inconsistent_edges", d.inconsistent_edges},
-                    {"solids_winding", set.solids_winding},
-                    {"solids_parity", set.solids_parity},
-                    {"solids_open", set.solids_open}};
-    if (at) {
-      j["at_z"] = {{"z", at->z},
-                   {"cell_m", at->cell_m},
-                   {"solid_m2", at->solid_m2},
-                   {"enclosed_m2", at->enclosed_m2},
-                   {"free_air_m2", at->free_air_m2},
-                   {"blocked_m2", at->blocked_m2},
-                   {"blocked_fraction", at->blocked_fraction()},
-                   {"uncovered_m2", at->uncovered_m2},
-                   {"uncovered_fraction", at->uncovered_fraction()}};
-    }
-    std::cout << j.dump(2) << "\n";
-    return kExitOk;
+  nlohmann::ordered_json j;
+  j["scene"] = scene.world.name;
+  j["inflation_m"] = set.inflation;
+  j["avoidance"] = to_string(scene.planner.avoidance);
+  // min and max in the box's frame (the world's when yaw_deg is 0).
+  auto box = [](const TurnedBox& t) {
+    const Eigen::AlignedBox3d& b = t.local();
+    return nlohmann::ordered_json{{"min", {b.min().x(), b.min().y(), b.min().z()}},
+                                  {"max", {b.max().x(), b.max().y(), b.max().z()}}};
+  };
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const ObstacleBox& b : set.boxes) {
+    list.push_back({{"building", b.building},
+                    {"building_index", b.building_index},
+                    {"yaw_deg", b.raw.yaw() * 180.0 / 3.14159265358979323846},
+                    {"raw", box(b.raw)},
+                    {"inflated", box(b.inflated)}});
   }
+  j["boxes"] = list;
+  j["dropped_outside_map"] = set.dropped_outside_map;
+  j["removed_contained"] = set.removed_contained;
+  j["cover"] = to_string(scene.world.obstacles.cover);
+  j["orientation"] = to_string(scene.world.obstacles.orientation);
+  if (!set.building_bounds.isEmpty()) j["building_bounds"] = box(TurnedBox(set.building_bounds));
+  if (!set.terrain_bounds.isEmpty()) j["terrain_bounds"] = box(TurnedBox(set.terrain_bounds));
+  j["terrain_boxes"] = set.terrain_boxes;
+  j["defects"] = {
+      {"duplicate_vertices", d.duplicate_vertices}, {"collapsed_triangles", d.collapsed_triangles},
+      {"boundary_edges", d.boundary_edges},         {"nonmanifold_edges", d.nonmanifold_edges},
+      {"inconsistent_edges", d.inconsistent_edges}, {"solids_winding", set.solids_winding},
+      {"solids_parity", set.solids_parity},         {"solids_open", set.solids_open}};
+  if (at) {
+    j["at_z"] = {{"z", at->z},
+                 {"cell_m", at->cell_m},
+                 {"solid_m2", at->solid_m2},
+                 {"enclosed_m2", at->enclosed_m2},
+                 {"free_air_m2", at->free_air_m2},
+                 {"blocked_m2", at->blocked_m2},
+                 {"blocked_fraction", at->blocked_fraction()},
+                 {"uncovered_m2", at->uncovered_m2},
+                 {"uncovered_fraction", at->uncovered_fraction()}};
+  }
+  std::cout << j.dump(2) << "\n";
+}
+
+// `boxes`: the boxes' table, then what their making chose and found.
+void print_boxes_table(const Scene& scene, const ObstacleSet& set,
+                       const std::optional<AltitudeCoverage>& at) {
+  const MeshDefects& d = set.defects;
   const ImportStats& s = scene.world.import_stats;
   int triangles = 0;
   double excess = 0.0, boxes_volume = 0.0;
@@ -491,6 +479,34 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
         at->z, at->cell_m, at->solid_m2, at->enclosed_m2, at->free_air_m2, at->blocked_m2,
         100.0 * at->blocked_fraction(), at->uncovered_m2, 100.0 * at->uncovered_fraction());
   }
+}
+
+// The raster cell of `boxes --at-z`, m.
+constexpr double kAtZCell = 0.1;
+
+int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at_z) {
+  const Scene scene = app::load_named_scene(scene_file);
+  const ObstacleSet set = extract_obstacles(scene);
+  std::optional<AltitudeCoverage> at;
+  if (at_z) {
+    if (!std::isfinite(*at_z)) throw Error("--at-z: expected a finite altitude in metres");
+    const Eigen::Vector3d size = scene.world.map.sizes();
+    if (raster_cells(scene.world.map, kAtZCell) > kMaxRasterCells) {
+      throw Error(fmt::format(
+          "{}: /map: {:.0f} x {:.0f} m is too large for --at-z's {} m raster ({:.3g} cells, at "
+          "most {:.3g}); measure a smaller map",
+          scene_file.string(), size.x(), size.y(), kAtZCell,
+          raster_cells(scene.world.map, kAtZCell), kMaxRasterCells));
+    }
+    std::vector<TurnedBox> raw;
+    for (const ObstacleBox& b : set.boxes) raw.push_back(b.raw);
+    at = measure_at_z(scene.world.buildings, raw, scene.world.map, *at_z, kAtZCell);
+  }
+  if (as_json) {
+    print_boxes_json(scene, set, at);
+  } else {
+    print_boxes_table(scene, set, at);
+  }
   return kExitOk;
 }
 
@@ -510,6 +526,18 @@ bool parse_size(const std::string& text, int* width, int* height) {
   return number(text.substr(0, x), width) && number(text.substr(x + 1), height);
 }
 
+// The trajectories to draw, each labelled by its folder (without one, by its file's name).
+std::vector<std::pair<Trajectory, std::string>> labelled_trajectories(
+    const std::vector<fs::path>& files) {
+  std::vector<std::pair<Trajectory, std::string>> paths;
+  for (const fs::path& t : files) {
+    std::string label = t.parent_path().filename().string();
+    if (label.empty()) label = t.stem().string();
+    paths.emplace_back(read_trajectory_csv(t), label);
+  }
+  return paths;
+}
+
 int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajectories,
                const std::string& view, const std::string& size, std::optional<fs::path> out,
                bool show_boxes, bool opaque, std::optional<std::string> title) {
@@ -521,12 +549,7 @@ int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajecto
                     "1600x1200, got '{}'",
                     size));
   }
-  std::vector<std::pair<Trajectory, std::string>> paths;
-  for (const fs::path& t : trajectories) {
-    std::string label = t.parent_path().filename().string();
-    if (label.empty()) label = t.stem().string();
-    paths.emplace_back(read_trajectory_csv(t), label);
-  }
+  const std::vector<std::pair<Trajectory, std::string>> paths = labelled_trajectories(trajectories);
   const fs::path file = out.value_or(default_out(scene_file, "") / fmt::format("{}.png", view));
   app::write_render(
       scene, show_boxes ? std::optional<ObstacleSet>(extract_obstacles(scene)) : std::nullopt,
@@ -538,12 +561,7 @@ int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajecto
 int cmd_view(const fs::path& scene_file, const std::vector<fs::path>& trajectories,
              std::optional<fs::path> out, bool opaque, std::optional<std::string> title) {
   const Scene scene = app::load_named_scene(scene_file);
-  std::vector<std::pair<Trajectory, std::string>> paths;
-  for (const fs::path& t : trajectories) {
-    std::string label = t.parent_path().filename().string();
-    if (label.empty()) label = t.stem().string();
-    paths.emplace_back(read_trajectory_csv(t), label);
-  }
+  const std::vector<std::pair<Trajectory, std::string>> paths = labelled_trajectories(trajectories);
   const fs::path file = out.value_or(default_out(scene_file, "") / "viewer.html");
   app::require_file_target(file, "the viewer (--out)");
   app::write_view(scene, extract_obstacles(scene), paths, !opaque, title.value_or(scene.world.name),
@@ -690,7 +708,7 @@ int uavrhc::app::cli_main(int argc, char** argv) {
       return cmd_compare(scene_file, overrides, horizons, opt_path(out), no_render, quiet, verbose,
                          no_viewer);
     }
-    if (verify->parsed()) return cmd_verify(scene_file, trajectory_file, boxes_too, quiet);
+    if (verify->parsed()) return cmd_verify(scene_file, trajectory_file, boxes_too);
     if (boxes->parsed()) return cmd_boxes(scene_file, as_json, at_z);
     if (view_cmd->parsed()) {
       std::vector<fs::path> files(trajectory_files.begin(), trajectory_files.end());
