@@ -570,154 +570,223 @@ int cmd_view(const fs::path& scene_file, const std::vector<fs::path>& trajectori
   return kExitOk;
 }
 
-}  // namespace
+std::optional<fs::path> opt_path(const std::optional<std::string>& s) {
+  return s ? std::optional<fs::path>(*s) : std::nullopt;
+}
 
-int uavrhc::app::cli_main(int argc, char** argv) {
-  remove_temporary_files_on_signal();
-  CLI::App cli{"uavrhc: UAV path planning by receding-horizon MILP (Zhang et al., CCDC 2017)"};
-  cli.require_subcommand(1);
-  cli.set_version_flag("--version", "uavrhc 0.1.0");
+std::vector<fs::path> paths_of(const std::vector<std::string>& files) {
+  return std::vector<fs::path>(files.begin(), files.end());
+}
 
-  std::string scene_file, strategy = "adaptive", horizons = "5,8,10,14,19", view = "iso",
-                          size = "1600x1200";
+// The positional SCENE of a subcommand that reads a scene.
+void add_scene(CLI::App* cmd, std::string* scene_file) {
+  cmd->add_option("SCENE", *scene_file, "scene file (JSON)")->required();
+}
+
+// Each subcommand's options: add_to() sets them up on its command, run() runs it.
+
+// What run and compare write, and what they print.
+struct OutputArgs {
+  std::optional<std::string> out;
+  bool no_render = false, no_viewer = false, quiet = false, verbose = false;
+
+  void add_to(CLI::App* cmd, const std::string& out_help) {
+    cmd->add_option("--out", out, out_help);
+    cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
+    cmd->add_flag("--no-viewer", no_viewer, "do not write viewer.html");
+    cmd->add_flag("--quiet", quiet, "print nothing on success");
+    cmd->add_flag("--verbose", verbose, "show CBC's log");
+  }
+};
+
+struct RunArgs {
+  std::string scene_file, strategy = "adaptive";
   int horizon = 0;
-  std::optional<std::string> out, export_dir, title, patch;
-  bool no_render = false, quiet = false, verbose = false, as_json = false, boxes_too = false,
-       show_boxes = false, opaque = false, no_viewer = false;
-  std::string trajectory_file;
-  std::vector<std::string> trajectory_files;
+  OutputArgs outputs;
+  std::optional<std::string> export_dir, patch;
   Overrides overrides;
 
-  CLI::App* run = cli.add_subcommand("run", "plan one strategy, verify it, write its outputs");
-  run->add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  run->add_option("--strategy", strategy, "one of: " + strategy_list());
-  run->add_option("--horizon", horizon, "N for --strategy fixed");
-  run->add_option("--out", out, "output folder (default output/<scene>_<strategy>)");
-  run->add_flag("--no-render", no_render, "do not write the PNG figures");
-  run->add_flag("--no-viewer", no_viewer, "do not write viewer.html");
-  run->add_flag("--quiet", quiet, "print nothing on success");
-  run->add_flag("--verbose", verbose, "show CBC's log");
-  run->add_option("--export-model", export_dir, "write every horizon MILP as .lp and .mps here");
-  run->add_option("--patch", patch, "JSON merge patch (RFC 7386) applied to the scene first");
-  overrides.add_to(run);
+  void add_to(CLI::App* cmd) {
+    add_scene(cmd, &scene_file);
+    cmd->add_option("--strategy", strategy, "one of: " + strategy_list());
+    cmd->add_option("--horizon", horizon, "N for --strategy fixed");
+    outputs.add_to(cmd, "output folder (default output/<scene>_<strategy>)");
+    cmd->add_option("--export-model", export_dir, "write every horizon MILP as .lp and .mps here");
+    cmd->add_option("--patch", patch, "JSON merge patch (RFC 7386) applied to the scene first");
+    overrides.add_to(cmd);
+  }
+  int run() const {
+    return cmd_run(scene_file, overrides, strategy, horizon, opt_path(outputs.out),
+                   outputs.no_render, outputs.quiet, outputs.verbose, opt_path(export_dir),
+                   outputs.no_viewer, opt_path(patch));
+  }
+};
 
-  CLI::App* compare = cli.add_subcommand("compare",
-                                         "fixed horizons, fuel, real-time, adaptive "
-                                         "and full side by side (Table 2)");
-  compare->add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  compare->add_option("--horizons", horizons, "fixed horizons, comma-separated");
-  compare->add_option("--out", out, "output folder (default output/<scene>)");
-  compare->add_flag("--no-render", no_render, "do not write the PNG figures");
-  compare->add_flag("--no-viewer", no_viewer, "do not write viewer.html");
-  compare->add_flag("--quiet", quiet, "print nothing on success");
-  compare->add_flag("--verbose", verbose, "show CBC's log");
-  overrides.add_to(compare);
+struct CompareArgs {
+  std::string scene_file, horizons = "5,8,10,14,19";
+  OutputArgs outputs;
+  Overrides overrides;
 
-  CLI::App* verify = cli.add_subcommand("verify", "check a trajectory against the real buildings");
-  verify->add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  verify->add_option("TRAJECTORY", trajectory_file, "trajectory CSV (k,t,x,y,z,vx,vy,vz,ax,ay,az)")
-      ->required();
-  verify->add_flag("--boxes", boxes_too, "also check against the planner's raw boxes");
+  void add_to(CLI::App* cmd) {
+    add_scene(cmd, &scene_file);
+    cmd->add_option("--horizons", horizons, "fixed horizons, comma-separated");
+    outputs.add_to(cmd, "output folder (default output/<scene>)");
+    overrides.add_to(cmd);
+  }
+  int run() const {
+    return cmd_compare(scene_file, overrides, horizons, opt_path(outputs.out), outputs.no_render,
+                       outputs.quiet, outputs.verbose, outputs.no_viewer);
+  }
+};
 
-  CLI::App* render = cli.add_subcommand("render", "draw the scene and trajectories as a PNG");
-  render->add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  render->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
-  render->add_option("--view", view, "iso | top | front | side")
-      ->check(CLI::IsMember(names_of(kViewNames)));
-  render->add_option("--size", size, "WIDTHxHEIGHT");
-  render->add_option("--out", out, "PNG file (default output/<scene>/<view>.png)");
-  render->add_flag("--boxes", show_boxes, "draw the planner's boxes as wireframes");
-  render->add_flag("--opaque", opaque, "opaque buildings (default translucent)");
-  render->add_option("--title", title, "figure title (default the scene name)");
+struct VerifyArgs {
+  std::string scene_file, trajectory_file;
+  bool boxes_too = false;
 
-  CLI::App* view_cmd =
-      cli.add_subcommand("view", "write an interactive 3-D viewer (one HTML file)");
-  view_cmd->add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  view_cmd->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
-  view_cmd->add_option("--out", out, "HTML file (default output/<scene>/viewer.html)");
-  view_cmd->add_flag("--opaque", opaque, "opaque buildings at start (default translucent)");
-  view_cmd->add_option("--title", title, "page title (default the scene name)");
+  void add_to(CLI::App* cmd) {
+    add_scene(cmd, &scene_file);
+    cmd->add_option("TRAJECTORY", trajectory_file, "trajectory CSV (k,t,x,y,z,vx,vy,vz,ax,ay,az)")
+        ->required();
+    cmd->add_flag("--boxes", boxes_too, "also check against the planner's raw boxes");
+  }
+  int run() const { return cmd_verify(scene_file, trajectory_file, boxes_too); }
+};
 
-  CLI::App* boxes = cli.add_subcommand("boxes", "the planner's obstacle boxes");
-  boxes->add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  boxes->add_flag("--json", as_json, "print the boxes as JSON, exactly as the planner uses them");
+struct RenderArgs {
+  std::string scene_file, view = "iso", size = "1600x1200";
+  std::vector<std::string> trajectory_files;
+  std::optional<std::string> out, title;
+  bool show_boxes = false, opaque = false;
+
+  void add_to(CLI::App* cmd) {
+    add_scene(cmd, &scene_file);
+    cmd->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
+    cmd->add_option("--view", view, "iso | top | front | side")
+        ->check(CLI::IsMember(names_of(kViewNames)));
+    cmd->add_option("--size", size, "WIDTHxHEIGHT");
+    cmd->add_option("--out", out, "PNG file (default output/<scene>/<view>.png)");
+    cmd->add_flag("--boxes", show_boxes, "draw the planner's boxes as wireframes");
+    cmd->add_flag("--opaque", opaque, "opaque buildings (default translucent)");
+    cmd->add_option("--title", title, "figure title (default the scene name)");
+  }
+  int run() const {
+    return cmd_render(scene_file, paths_of(trajectory_files), view, size, opt_path(out), show_boxes,
+                      opaque, title);
+  }
+};
+
+struct ViewArgs {
+  std::string scene_file;
+  std::vector<std::string> trajectory_files;
+  std::optional<std::string> out, title;
+  bool opaque = false;
+
+  void add_to(CLI::App* cmd) {
+    add_scene(cmd, &scene_file);
+    cmd->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
+    cmd->add_option("--out", out, "HTML file (default output/<scene>/viewer.html)");
+    cmd->add_flag("--opaque", opaque, "opaque buildings at start (default translucent)");
+    cmd->add_option("--title", title, "page title (default the scene name)");
+  }
+  int run() const {
+    return cmd_view(scene_file, paths_of(trajectory_files), opt_path(out), opaque, title);
+  }
+};
+
+struct BoxesArgs {
+  std::string scene_file;
+  bool as_json = false;
   std::optional<double> at_z;
-  boxes->add_option("--at-z", at_z,
+
+  void add_to(CLI::App* cmd) {
+    add_scene(cmd, &scene_file);
+    cmd->add_flag("--json", as_json, "print the boxes as JSON, exactly as the planner uses them");
+    cmd->add_option("--at-z", at_z,
                     "measure the free air the raw boxes block at this altitude against the real "
                     "triangles");
-
-  // ---- sweep (issue 14): plan, collect, run ----
-  CLI::App* sweep = cli.add_subcommand("sweep", "grids of runs: plan, run (Snakemake), collect");
-  sweep->require_subcommand(1);
-  std::string sweep_spec, sweep_dir, sweep_snakefile = UAVRHC_SWEEP_SNAKEFILE;
-  std::optional<std::string> sweep_slurm;
-  int sweep_cores = 1, sweep_jobs = 8;
-  CLI::App* sweep_plan_cmd = sweep->add_subcommand("plan", "expand SPEC into DIR/runs.json");
-  sweep_plan_cmd->add_option("SPEC", sweep_spec, "sweep spec (JSON)")->required();
-  sweep_plan_cmd->add_option("--out", sweep_dir, "sweep folder")->required();
-  sweep_plan_cmd->add_flag("--quiet", quiet, "print nothing on success");
-  CLI::App* sweep_collect_cmd =
-      sweep->add_subcommand("collect", "merge DIR's runs into results.sqlite, .csv, figures");
-  sweep_collect_cmd->add_option("DIR", sweep_dir, "sweep folder")->required();
-  sweep_collect_cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
-  sweep_collect_cmd->add_flag("--quiet", quiet, "print nothing on success");
-  CLI::App* sweep_run_cmd = sweep->add_subcommand("run", "snakemake DIR's runs, then collect");
-  sweep_run_cmd->add_option("DIR", sweep_dir, "sweep folder (planned)")->required();
-  sweep_run_cmd->add_option("--cores", sweep_cores, "local cores")->check(CLI::Range(1, 1024));
-  sweep_run_cmd
-      ->add_option("--slurm", sweep_slurm,
-                   "submit each run with sbatch (value: extra sbatch arguments)")
-      ->expected(0, 1);
-  sweep_run_cmd->add_option("--jobs", sweep_jobs, "Slurm jobs in flight")
-      ->check(CLI::Range(1, 100000));
-  sweep_run_cmd->add_option("--snakefile", sweep_snakefile, "the workflow");
-  sweep_run_cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
-  sweep_run_cmd->add_flag("--quiet", quiet, "print nothing on success");
-  // ---- end sweep ----
-
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return cli.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return cli.exit(e);
-  } catch (const CLI::ParseError& e) {
-    cli.exit(e);
-    return kExitBadInput;
   }
+  int run() const { return cmd_boxes(scene_file, as_json, at_z); }
+};
 
+// ---- sweep (issue 14): plan, collect, run, the subcommands of `sweep` ----
+
+struct SweepPlanArgs {
+  std::string spec, dir;
+  bool quiet = false;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("SPEC", spec, "sweep spec (JSON)")->required();
+    cmd->add_option("--out", dir, "sweep folder")->required();
+    cmd->add_flag("--quiet", quiet, "print nothing on success");
+  }
+  int run() const {
+    return app::sweep_plan(spec, dir, fs::read_symlink("/proc/self/exe").parent_path(), quiet);
+  }
+};
+
+struct SweepCollectArgs {
+  std::string dir;
+  bool no_render = false, quiet = false;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("DIR", dir, "sweep folder")->required();
+    cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
+    cmd->add_flag("--quiet", quiet, "print nothing on success");
+  }
+  int run() const { return app::sweep_collect(dir, no_render, quiet); }
+};
+
+struct SweepRunArgs {
+  std::string dir, snakefile = UAVRHC_SWEEP_SNAKEFILE;
+  std::optional<std::string> slurm;
+  int cores = 1, jobs = 8;
+  bool no_render = false, quiet = false;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("DIR", dir, "sweep folder (planned)")->required();
+    cmd->add_option("--cores", cores, "local cores")->check(CLI::Range(1, 1024));
+    cmd->add_option("--slurm", slurm, "submit each run with sbatch (value: extra sbatch arguments)")
+        ->expected(0, 1);
+    cmd->add_option("--jobs", jobs, "Slurm jobs in flight")->check(CLI::Range(1, 100000));
+    cmd->add_option("--snakefile", snakefile, "the workflow");
+    cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
+    cmd->add_flag("--quiet", quiet, "print nothing on success");
+  }
+  int run() const { return app::sweep_run(dir, cores, slurm, jobs, snakefile, no_render, quiet); }
+};
+
+// A subcommand on the command line, whatever its options.
+class AnySubcommand {
+ public:
+  virtual ~AnySubcommand() = default;
+  virtual bool parsed() const = 0;
+  virtual int run() const = 0;
+};
+
+// The subcommand `name` of `parent` with the options `Args`. Neither copied nor moved: CLI11
+// writes into the options through pointers to them.
+template <typename Args>
+class Subcommand final : public AnySubcommand {
+ public:
+  Subcommand(CLI::App* parent, const std::string& name, const std::string& description)
+      : cmd_(parent->add_subcommand(name, description)) {
+    args_.add_to(cmd_);
+  }
+  Subcommand(const Subcommand&) = delete;
+  Subcommand& operator=(const Subcommand&) = delete;
+
+  bool parsed() const override { return cmd_->parsed(); }
+  int run() const override { return args_.run(); }
+
+ private:
+  CLI::App* cmd_;
+  Args args_;
+};
+
+// Runs the subcommand; its error is an exit status: 2 bad input, 1 a failure of the run.
+int exit_status_of(const std::function<int()>& run) {
   try {
-    app::require_utf8_arguments(argc, argv);  // names are UTF-8 (app/names.h)
-    auto opt_path = [](const std::optional<std::string>& s) {
-      return s ? std::optional<fs::path>(*s) : std::nullopt;
-    };
-    if (run->parsed()) {
-      return cmd_run(scene_file, overrides, strategy, horizon, opt_path(out), no_render, quiet,
-                     verbose, opt_path(export_dir), no_viewer, opt_path(patch));
-    }
-    if (sweep_plan_cmd->parsed()) {
-      return app::sweep_plan(sweep_spec, sweep_dir,
-                             fs::read_symlink("/proc/self/exe").parent_path(), quiet);
-    }
-    if (sweep_collect_cmd->parsed()) return app::sweep_collect(sweep_dir, no_render, quiet);
-    if (sweep_run_cmd->parsed()) {
-      return app::sweep_run(sweep_dir, sweep_cores, sweep_slurm, sweep_jobs, sweep_snakefile,
-                            no_render, quiet);
-    }
-    if (compare->parsed()) {
-      return cmd_compare(scene_file, overrides, horizons, opt_path(out), no_render, quiet, verbose,
-                         no_viewer);
-    }
-    if (verify->parsed()) return cmd_verify(scene_file, trajectory_file, boxes_too);
-    if (boxes->parsed()) return cmd_boxes(scene_file, as_json, at_z);
-    if (view_cmd->parsed()) {
-      std::vector<fs::path> files(trajectory_files.begin(), trajectory_files.end());
-      return cmd_view(scene_file, files, opt_path(out), opaque, title);
-    }
-    if (render->parsed()) {
-      std::vector<fs::path> files(trajectory_files.begin(), trajectory_files.end());
-      return cmd_render(scene_file, files, view, size, opt_path(out), show_boxes, opaque, title);
-    }
+    return run();
   } catch (const SolverFailure& e) {
     std::cerr << "uavrhc: solver failure: " << e.what() << "\n";
     return kExitFailed;
@@ -733,5 +802,48 @@ int uavrhc::app::cli_main(int argc, char** argv) {
     std::cerr << "uavrhc: internal error: " << e.what() << "\n";
     return kExitFailed;
   }
-  return kExitBadInput;
+}
+
+}  // namespace
+
+int uavrhc::app::cli_main(int argc, char** argv) {
+  remove_temporary_files_on_signal();
+  CLI::App cli{"uavrhc: UAV path planning by receding-horizon MILP (Zhang et al., CCDC 2017)"};
+  cli.require_subcommand(1);
+  cli.set_version_flag("--version", "uavrhc 0.1.0");
+  // In the help's order.
+  Subcommand<RunArgs> run(&cli, "run", "plan one strategy, verify it, write its outputs");
+  Subcommand<CompareArgs> compare(
+      &cli, "compare", "fixed horizons, fuel, real-time, adaptive and full side by side (Table 2)");
+  Subcommand<VerifyArgs> verify(&cli, "verify", "check a trajectory against the real buildings");
+  Subcommand<RenderArgs> render(&cli, "render", "draw the scene and trajectories as a PNG");
+  Subcommand<ViewArgs> view(&cli, "view", "write an interactive 3-D viewer (one HTML file)");
+  Subcommand<BoxesArgs> boxes(&cli, "boxes", "the planner's obstacle boxes");
+  CLI::App* sweep = cli.add_subcommand("sweep", "grids of runs: plan, run (Snakemake), collect");
+  sweep->require_subcommand(1);
+  Subcommand<SweepPlanArgs> sweep_plan(sweep, "plan", "expand SPEC into DIR/runs.json");
+  Subcommand<SweepCollectArgs> sweep_collect(sweep, "collect",
+                                             "merge DIR's runs into results.sqlite, .csv, figures");
+  Subcommand<SweepRunArgs> sweep_run(sweep, "run", "snakemake DIR's runs, then collect");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    cli.exit(e);
+    return kExitBadInput;
+  }
+
+  const AnySubcommand* const subcommands[] = {&run,   &compare,    &verify,        &render,   &view,
+                                              &boxes, &sweep_plan, &sweep_collect, &sweep_run};
+  return exit_status_of([&] {
+    app::require_utf8_arguments(argc, argv);  // names are UTF-8 (app/names.h)
+    for (const AnySubcommand* s : subcommands) {
+      if (s->parsed()) return s->run();
+    }
+    return kExitBadInput;
+  });
 }
