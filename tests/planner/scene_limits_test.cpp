@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
-#include <vector>
+#include <type_traits>
 
 #include "planner/scene.h"
 #include "world/error.h"
@@ -59,56 +59,54 @@ std::string range_text(double lo, double hi) {
   return out.str();
 }
 
+// Both ends of the field's range parse; past either end is refused naming the field's pointer
+// and the range, and so is a fraction for an integer field.
+template <typename T>
+void check_field(const FieldRange<T>& f) {
+  const std::string pointer(f.pointer);
+  INFO(pointer);
+  CHECK_NOTHROW(parse_with(f.pointer, f.lo));
+  CHECK_NOTHROW(parse_with(f.pointer, f.hi));
+  const std::string what = std::is_integral_v<T> ? "an integer" : "a number";
+  const auto refused =
+      Contains("s.json: " + pointer + ": expected " + what + " in " + range_text(f.lo, f.hi));
+  CHECK_THROWS_WITH(parse_with(f.pointer, f.lo - 1), refused);
+  CHECK_THROWS_WITH(parse_with(f.pointer, f.hi + 1), refused);
+  if (std::is_integral_v<T>) CHECK_THROWS_WITH(parse_with(f.pointer, f.lo + 0.5), refused);
+}
+
 }  // namespace
 
 TEST_CASE("the scene parser reads each number field in the table's range", "[planner][scene]") {
-  const std::vector<FieldRange<double>> fields = {limits::kRadius,
-                                                  limits::kVMax,
-                                                  limits::kAMax,
-                                                  limits::kDt,
-                                                  limits::kWeightA,
-                                                  limits::kWeightB,
-                                                  limits::kWeightC,
-                                                  limits::kTimeLimit,
-                                                  limits::kPreflightTimeLimit,
-                                                  limits::kGenerationMargin,
-                                                  limits::kCostToGoCell,
-                                                  limits::kGoalTolPosition,
-                                                  limits::kGoalTolVelocity,
-                                                  limits::kMargin,
-                                                  limits::kRelativeGap,
-                                                  limits::kWDis,
-                                                  limits::kWObs,
-                                                  limits::kExcessTolerance,
-                                                  limits::kGroundExtension,
-                                                  limits::kGroundTolerance};
-  for (const FieldRange<double>& f : fields) {
-    const std::string pointer(f.pointer);
-    INFO(pointer);
-    CHECK_NOTHROW(parse_with(f.pointer, f.lo));
-    CHECK_NOTHROW(parse_with(f.pointer, f.hi));
-    const auto refused =
-        Contains("s.json: " + pointer + ": expected a number in " + range_text(f.lo, f.hi));
-    CHECK_THROWS_WITH(parse_with(f.pointer, f.lo - 1), refused);
-    CHECK_THROWS_WITH(parse_with(f.pointer, f.hi + 1), refused);
+  for (const FieldRange<double>& f : {limits::kRadius,
+                                      limits::kVMax,
+                                      limits::kAMax,
+                                      limits::kDt,
+                                      limits::kWeightA,
+                                      limits::kWeightB,
+                                      limits::kWeightC,
+                                      limits::kTimeLimit,
+                                      limits::kPreflightTimeLimit,
+                                      limits::kGenerationMargin,
+                                      limits::kCostToGoCell,
+                                      limits::kGoalTolPosition,
+                                      limits::kGoalTolVelocity,
+                                      limits::kMargin,
+                                      limits::kRelativeGap,
+                                      limits::kWDis,
+                                      limits::kWObs,
+                                      limits::kExcessTolerance,
+                                      limits::kGroundExtension,
+                                      limits::kGroundTolerance}) {
+    check_field(f);
   }
 }
 
 TEST_CASE("the scene parser reads each integer field in the table's range", "[planner][scene]") {
-  const std::vector<FieldRange<int>> fields = {limits::kPolyFacets, limits::kCostToGoCandidates,
-                                               limits::kMaxSteps,   limits::kThreads,
-                                               limits::kStallSteps, limits::kNRef,
-                                               limits::kN0Retries,  limits::kNMin,
-                                               limits::kNMax,       limits::kBoxesPerBuilding};
-  for (const FieldRange<int>& f : fields) {
-    const std::string pointer(f.pointer);
-    INFO(pointer);
-    CHECK_NOTHROW(parse_with(f.pointer, f.lo));
-    CHECK_NOTHROW(parse_with(f.pointer, f.hi));
-    const auto refused =
-        Contains("s.json: " + pointer + ": expected an integer in " + range_text(f.lo, f.hi));
-    CHECK_THROWS_WITH(parse_with(f.pointer, f.lo - 1), refused);
-    CHECK_THROWS_WITH(parse_with(f.pointer, f.hi + 1), refused);
-    CHECK_THROWS_WITH(parse_with(f.pointer, f.lo + 0.5), refused);
+  for (const FieldRange<int>& f :
+       {limits::kPolyFacets, limits::kCostToGoCandidates, limits::kMaxSteps, limits::kThreads,
+        limits::kStallSteps, limits::kNRef, limits::kN0Retries, limits::kNMin, limits::kNMax,
+        limits::kBoxesPerBuilding}) {
+    check_field(f);
   }
 }
