@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -28,6 +29,7 @@
 #include "planner/milp_solver.h"
 #include "planner/planner.h"
 #include "planner/scene.h"
+#include "planner/scene_limits.h"
 #include "planner/strategy.h"
 #include "render/scene_view.h"
 #include "world/collision_check.h"
@@ -75,19 +77,19 @@ struct Overrides {
   std::optional<std::string> terminal_cost;
 
   void add_to(CLI::App* cmd) {
-    // The scene table's ranges (CLI::Range and NonNegativeNumber let NaN through).
-    const auto range = [](double lo, double hi) { return app::number_in(lo, hi); };
+    // The scene fields' ranges (CLI::Range and NonNegativeNumber let NaN through).
+    const auto range = [](const auto& field) { return app::number_in(field.lo, field.hi); };
     add_enum_option(cmd, "--terminal-cost", terminal_cost, kTerminalCostNames);
     cmd->add_option("--time-limit", time_limit_s, "CBC time limit per solve, s (0: no search)")
-        ->check(range(0, 86400));
+        ->check(range(scene_limits::kTimeLimit));
     add_enum_option(cmd, "--avoidance", avoidance, kAvoidanceNames);
     add_enum_option(cmd, "--formulation", formulation, kFormulationNames);
     add_enum_option(cmd, "--limit-norm", limit_norm, kLimitNormNames);
     cmd->add_option("--max-steps", max_steps, "steps before a run ends as not reached")
-        ->check(range(1, 10000));
+        ->check(range(scene_limits::kMaxSteps));
     cmd->add_option("--n-ref", n_ref, "N_ref of the adaptive strategy (overrides Table 1)")
-        ->check(range(0, 1000));
-    cmd->add_option("--threads", threads, "CBC threads")->check(range(1, 64));
+        ->check(range(scene_limits::kNRef));
+    cmd->add_option("--threads", threads, "CBC threads")->check(range(scene_limits::kThreads));
   }
   void apply(Scene* scene) const {
     if (time_limit_s) scene->planner.time_limit_s = *time_limit_s;
@@ -167,6 +169,14 @@ int outcome_status(const app::StrategyOutcome& o) {
              : kExitFailed;
 }
 
+// The figures (unless --no-render), then viewer.html (unless --no-viewer): an output stage each.
+void write_figures_and_viewer(const fs::path& dir, bool no_render, bool no_viewer,
+                              const std::function<void()>& figures,
+                              const std::function<void()>& viewer) {
+  if (!no_render) app::output_stage("writing the figures into " + dir.string(), figures);
+  if (!no_viewer) app::output_stage("writing " + (dir / "viewer.html").string(), viewer);
+}
+
 int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::string& strategy,
             int horizon, std::optional<fs::path> out, bool no_render, bool quiet, bool verbose,
             std::optional<fs::path> export_dir, bool no_viewer,
@@ -191,14 +201,9 @@ int cmd_run(const fs::path& scene_file, const Overrides& overrides, const std::s
   app::require_run_outputs(scene, obstacles, dir, no_render, no_viewer);
   const app::StrategyOutcome o = plan_and_verify(scene, obstacles, checker, *planner, options, "");
   write_outcome(scene, o, dir);
-  if (!no_render) {
-    app::output_stage("writing the figures into " + dir.string(),
-                      [&] { app::write_run_figures(scene, obstacles, o, dir); });
-  }
-  if (!no_viewer) {
-    app::output_stage("writing " + (dir / "viewer.html").string(),
-                      [&] { app::write_run_viewer(scene, obstacles, o, dir); });
-  }
+  write_figures_and_viewer(
+      dir, no_render, no_viewer, [&] { app::write_run_figures(scene, obstacles, o, dir); },
+      [&] { app::write_run_viewer(scene, obstacles, o, dir); });
   if (!quiet) {
     std::cout << app::human_summary(scene, o) << "  outputs in " << dir.string() << "\n";
   }
@@ -226,25 +231,13 @@ std::vector<int> parse_horizons(const std::string& text) {
   return out;
 }
 
-int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
-                const std::string& horizons_text, std::optional<fs::path> out, bool no_render,
-                bool quiet, bool verbose, bool no_viewer) {
-  const std::vector<int> horizons = parse_horizons(horizons_text);
-  // One solver for every strategy (its worker started while the scene loads).
-  const std::unique_ptr<MilpSolver> solver = make_cbc_solver();
-  solver->prepare();
-  Scene scene = app::load_named_scene(scene_file);
-  overrides.apply(&scene);
-  app::require_horizons("--horizons", horizons, scene);
-  const ObstacleSet obstacles = extract_obstacles(scene);
-  validate_query(scene, obstacles);
-  const CollisionChecker checker(scene.world.buildings);
-  const fs::path dir = out.value_or(default_out(scene_file, ""));
-  const FolderLock lock(dir);  // one run owns the folder and its strategy folders
+// One strategy of compare, and its folder.
+using CompareJob = std::pair<std::unique_ptr<Strategy>, std::string>;
 
-  // The fixed horizons, then the registry's compare strategies in their order, each in its own
-  // folder.
-  std::vector<std::pair<std::unique_ptr<Strategy>, std::string>> jobs;
+// The fixed horizons, then the registry's compare strategies in their order, each in its own
+// folder.
+std::vector<CompareJob> compare_jobs(const std::vector<int>& horizons) {
+  std::vector<CompareJob> jobs;
   std::vector<const StrategyInfo*> ordered;
   for (const StrategyInfo& info : strategy_registry()) {
     if (!info.fixed_horizon) continue;
@@ -262,6 +255,26 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
   for (const StrategyInfo* info : ordered) {
     jobs.emplace_back(make_strategy({info->name}), info->name);
   }
+  return jobs;
+}
+
+int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
+                const std::string& horizons_text, std::optional<fs::path> out, bool no_render,
+                bool quiet, bool verbose, bool no_viewer) {
+  const std::vector<int> horizons = parse_horizons(horizons_text);
+  // One solver for every strategy (its worker started while the scene loads).
+  const std::unique_ptr<MilpSolver> solver = make_cbc_solver();
+  solver->prepare();
+  Scene scene = app::load_named_scene(scene_file);
+  overrides.apply(&scene);
+  app::require_horizons("--horizons", horizons, scene);
+  const ObstacleSet obstacles = extract_obstacles(scene);
+  validate_query(scene, obstacles);
+  const CollisionChecker checker(scene.world.buildings);
+  const fs::path dir = out.value_or(default_out(scene_file, ""));
+  const FolderLock lock(dir);  // one run owns the folder and its strategy folders
+
+  const std::vector<CompareJob> jobs = compare_jobs(horizons);
   std::vector<std::string> folders;
   for (const auto& job : jobs) folders.push_back(job.second);
   app::require_compare_outputs(scene, obstacles, dir, folders, horizons, no_render, no_viewer);
@@ -287,14 +300,10 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
     write_file_atomically(dir / "table.csv", app::table_csv(outcomes));
     write_file_atomically(dir / "table.md", table);
   });
-  if (!no_render) {
-    app::output_stage("writing the figures into " + dir.string(),
-                      [&] { app::write_compare_figures(scene, obstacles, outcomes, dir); });
-  }
-  if (!no_viewer) {
-    app::output_stage("writing " + (dir / "viewer.html").string(),
-                      [&] { app::write_compare_viewer(scene, obstacles, outcomes, dir); });
-  }
+  write_figures_and_viewer(
+      dir, no_render, no_viewer,
+      [&] { app::write_compare_figures(scene, obstacles, outcomes, dir); },
+      [&] { app::write_compare_viewer(scene, obstacles, outcomes, dir); });
   if (!quiet) std::cout << table << "\noutputs in " << dir.string() << "\n";
   // compare succeeds when every planned trajectory is collision free; strategies that do not
   // reach the goal (small N) are a finding of the comparison, not a failure.
@@ -304,8 +313,7 @@ int cmd_compare(const fs::path& scene_file, const Overrides& overrides,
   return kExitOk;
 }
 
-int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool boxes_too,
-               bool quiet) {
+int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool boxes_too) {
   const Scene scene = app::load_named_scene(scene_file);
   const Trajectory trajectory = read_trajectory_csv(trajectory_file);
   const CollisionChecker checker(scene.world.buildings);
@@ -346,7 +354,6 @@ int cmd_verify(const fs::path& scene_file, const fs::path& trajectory_file, bool
     std::cout << fmt::format("  against the planner's {} raw boxes: {}\n", obstacles.boxes.size(),
                              box_report.collision_free ? "collision free" : "COLLISION");
   }
-  (void)quiet;
   return report.collision_free && report.within_limits ? kExitOk : kExitFailed;
 }
 
@@ -359,77 +366,59 @@ std::string bounds_text(const Eigen::AlignedBox3d& b) {
       b.sizes().y(), b.sizes().z());
 }
 
-// The raster cell of `boxes --at-z`, m.
-constexpr double kAtZCell = 0.1;
-
-int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at_z) {
-  const Scene scene = app::load_named_scene(scene_file);
-  const ObstacleSet set = extract_obstacles(scene);
-  std::optional<AltitudeCoverage> at;
-  if (at_z) {
-    if (!std::isfinite(*at_z)) throw Error("--at-z: expected a finite altitude in metres");
-    const Eigen::Vector3d size = scene.world.map.sizes();
-    if (raster_cells(scene.world.map, kAtZCell) > kMaxRasterCells) {
-      throw Error(fmt::format(
-          "{}: /map: {:.0f} x {:.0f} m is too large for --at-z's {} m raster ({:.3g} cells, at "
-          "most {:.3g}); measure a smaller map",
-          scene_file.string(), size.x(), size.y(), kAtZCell,
-          raster_cells(scene.world.map, kAtZCell), kMaxRasterCells));
-    }
-    std::vector<TurnedBox> raw;
-    for (const ObstacleBox& b : set.boxes) raw.push_back(b.raw);
-    at = measure_at_z(scene.world.buildings, raw, scene.world.map, *at_z, kAtZCell);
-  }
+// `boxes --json`: the boxes exactly as the planner uses them, and what their making found.
+void print_boxes_json(const Scene& scene, const ObstacleSet& set,
+                      const std::optional<AltitudeCoverage>& at) {
   const MeshDefects& d = set.defects;
-  if (as_json) {
-    nlohmann::ordered_json j;
-    j["scene"] = scene.world.name;
-    j["inflation_m"] = set.inflation;
-    j["avoidance"] = to_string(scene.planner.avoidance);
-    // min and max in the box's frame (the world's when yaw_deg is 0).
-    auto box = [](const TurnedBox& t) {
-      const Eigen::AlignedBox3d& b = t.local();
-      return nlohmann::ordered_json{{"min", {b.min().x(), b.min().y(), b.min().z()}},
-                                    {"max", {b.max().x(), b.max().y(), b.max().z()}}};
-    };
-    nlohmann::ordered_json list = nlohmann::ordered_json::array();
-    for (const ObstacleBox& b : set.boxes) {
-      list.push_back({{"building", b.building},
-                      {"building_index", b.building_index},
-                      {"yaw_deg", b.raw.yaw() * 180.0 / 3.14159265358979323846},
-                      {"raw", box(b.raw)},
-                      {"inflated", box(b.inflated)}});
-    }
-    j["boxes"] = list;
-    j["dropped_outside_map"] = set.dropped_outside_map;
-    j["removed_contained"] = set.removed_contained;
-    j["cover"] = to_string(scene.world.obstacles.cover);
-    j["orientation"] = to_string(scene.world.obstacles.orientation);
-    if (!set.building_bounds.isEmpty()) j["building_bounds"] = box(TurnedBox(set.building_bounds));
-    if (!set.terrain_bounds.isEmpty()) j["terrain_bounds"] = box(TurnedBox(set.terrain_bounds));
-    j["terrain_boxes"] = set.terrain_boxes;
-    j["defects"] = {{"duplicate_vertices", d.duplicate_vertices},
-                    {"collapsed_triangles", d.collapsed_triangles},
-                    {"boundary_edges", d.boundary_edges},
-                    {"nonmanifold_edges", d.nonmanifold_edges},
-                    {"inconsistent_edges", d.inconsistent_edges},
-                    {"solids_winding", set.solids_winding},
-                    {"solids_parity", set.solids_parity},
-                    {"solids_open", set.solids_open}};
-    if (at) {
-      j["at_z"] = {{"z", at->z},
-                   {"cell_m", at->cell_m},
-                   {"solid_m2", at->solid_m2},
-                   {"enclosed_m2", at->enclosed_m2},
-                   {"free_air_m2", at->free_air_m2},
-                   {"blocked_m2", at->blocked_m2},
-                   {"blocked_fraction", at->blocked_fraction()},
-                   {"uncovered_m2", at->uncovered_m2},
-                   {"uncovered_fraction", at->uncovered_fraction()}};
-    }
-    std::cout << j.dump(2) << "\n";
-    return kExitOk;
+  nlohmann::ordered_json j;
+  j["scene"] = scene.world.name;
+  j["inflation_m"] = set.inflation;
+  j["avoidance"] = to_string(scene.planner.avoidance);
+  // min and max in the box's frame (the world's when yaw_deg is 0).
+  auto box = [](const TurnedBox& t) {
+    const Eigen::AlignedBox3d& b = t.local();
+    return nlohmann::ordered_json{{"min", {b.min().x(), b.min().y(), b.min().z()}},
+                                  {"max", {b.max().x(), b.max().y(), b.max().z()}}};
+  };
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const ObstacleBox& b : set.boxes) {
+    list.push_back({{"building", b.building},
+                    {"building_index", b.building_index},
+                    {"yaw_deg", b.raw.yaw() * 180.0 / 3.14159265358979323846},
+                    {"raw", box(b.raw)},
+                    {"inflated", box(b.inflated)}});
   }
+  j["boxes"] = list;
+  j["dropped_outside_map"] = set.dropped_outside_map;
+  j["removed_contained"] = set.removed_contained;
+  j["cover"] = to_string(scene.world.obstacles.cover);
+  j["orientation"] = to_string(scene.world.obstacles.orientation);
+  if (!set.building_bounds.isEmpty()) j["building_bounds"] = box(TurnedBox(set.building_bounds));
+  if (!set.terrain_bounds.isEmpty()) j["terrain_bounds"] = box(TurnedBox(set.terrain_bounds));
+  j["terrain_boxes"] = set.terrain_boxes;
+  j["defects"] = {
+      {"duplicate_vertices", d.duplicate_vertices}, {"collapsed_triangles", d.collapsed_triangles},
+      {"boundary_edges", d.boundary_edges},         {"nonmanifold_edges", d.nonmanifold_edges},
+      {"inconsistent_edges", d.inconsistent_edges}, {"solids_winding", set.solids_winding},
+      {"solids_parity", set.solids_parity},         {"solids_open", set.solids_open}};
+  if (at) {
+    j["at_z"] = {{"z", at->z},
+                 {"cell_m", at->cell_m},
+                 {"solid_m2", at->solid_m2},
+                 {"enclosed_m2", at->enclosed_m2},
+                 {"free_air_m2", at->free_air_m2},
+                 {"blocked_m2", at->blocked_m2},
+                 {"blocked_fraction", at->blocked_fraction()},
+                 {"uncovered_m2", at->uncovered_m2},
+                 {"uncovered_fraction", at->uncovered_fraction()}};
+  }
+  std::cout << j.dump(2) << "\n";
+}
+
+// `boxes`: the boxes' table, then what their making chose and found.
+void print_boxes_table(const Scene& scene, const ObstacleSet& set,
+                       const std::optional<AltitudeCoverage>& at) {
+  const MeshDefects& d = set.defects;
   const ImportStats& s = scene.world.import_stats;
   int triangles = 0;
   double excess = 0.0, boxes_volume = 0.0;
@@ -490,6 +479,34 @@ int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at
         at->z, at->cell_m, at->solid_m2, at->enclosed_m2, at->free_air_m2, at->blocked_m2,
         100.0 * at->blocked_fraction(), at->uncovered_m2, 100.0 * at->uncovered_fraction());
   }
+}
+
+// The raster cell of `boxes --at-z`, m.
+constexpr double kAtZCell = 0.1;
+
+int cmd_boxes(const fs::path& scene_file, bool as_json, std::optional<double> at_z) {
+  const Scene scene = app::load_named_scene(scene_file);
+  const ObstacleSet set = extract_obstacles(scene);
+  std::optional<AltitudeCoverage> at;
+  if (at_z) {
+    if (!std::isfinite(*at_z)) throw Error("--at-z: expected a finite altitude in metres");
+    const Eigen::Vector3d size = scene.world.map.sizes();
+    if (raster_cells(scene.world.map, kAtZCell) > kMaxRasterCells) {
+      throw Error(fmt::format(
+          "{}: /map: {:.0f} x {:.0f} m is too large for --at-z's {} m raster ({:.3g} cells, at "
+          "most {:.3g}); measure a smaller map",
+          scene_file.string(), size.x(), size.y(), kAtZCell,
+          raster_cells(scene.world.map, kAtZCell), kMaxRasterCells));
+    }
+    std::vector<TurnedBox> raw;
+    for (const ObstacleBox& b : set.boxes) raw.push_back(b.raw);
+    at = measure_at_z(scene.world.buildings, raw, scene.world.map, *at_z, kAtZCell);
+  }
+  if (as_json) {
+    print_boxes_json(scene, set, at);
+  } else {
+    print_boxes_table(scene, set, at);
+  }
   return kExitOk;
 }
 
@@ -509,6 +526,18 @@ bool parse_size(const std::string& text, int* width, int* height) {
   return number(text.substr(0, x), width) && number(text.substr(x + 1), height);
 }
 
+// The trajectories to draw, each labelled by its folder (without one, by its file's name).
+std::vector<std::pair<Trajectory, std::string>> labelled_trajectories(
+    const std::vector<fs::path>& files) {
+  std::vector<std::pair<Trajectory, std::string>> paths;
+  for (const fs::path& t : files) {
+    std::string label = t.parent_path().filename().string();
+    if (label.empty()) label = t.stem().string();
+    paths.emplace_back(read_trajectory_csv(t), label);
+  }
+  return paths;
+}
+
 int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajectories,
                const std::string& view, const std::string& size, std::optional<fs::path> out,
                bool show_boxes, bool opaque, std::optional<std::string> title) {
@@ -520,12 +549,7 @@ int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajecto
                     "1600x1200, got '{}'",
                     size));
   }
-  std::vector<std::pair<Trajectory, std::string>> paths;
-  for (const fs::path& t : trajectories) {
-    std::string label = t.parent_path().filename().string();
-    if (label.empty()) label = t.stem().string();
-    paths.emplace_back(read_trajectory_csv(t), label);
-  }
+  const std::vector<std::pair<Trajectory, std::string>> paths = labelled_trajectories(trajectories);
   const fs::path file = out.value_or(default_out(scene_file, "") / fmt::format("{}.png", view));
   app::write_render(
       scene, show_boxes ? std::optional<ObstacleSet>(extract_obstacles(scene)) : std::nullopt,
@@ -537,12 +561,7 @@ int cmd_render(const fs::path& scene_file, const std::vector<fs::path>& trajecto
 int cmd_view(const fs::path& scene_file, const std::vector<fs::path>& trajectories,
              std::optional<fs::path> out, bool opaque, std::optional<std::string> title) {
   const Scene scene = app::load_named_scene(scene_file);
-  std::vector<std::pair<Trajectory, std::string>> paths;
-  for (const fs::path& t : trajectories) {
-    std::string label = t.parent_path().filename().string();
-    if (label.empty()) label = t.stem().string();
-    paths.emplace_back(read_trajectory_csv(t), label);
-  }
+  const std::vector<std::pair<Trajectory, std::string>> paths = labelled_trajectories(trajectories);
   const fs::path file = out.value_or(default_out(scene_file, "") / "viewer.html");
   app::require_file_target(file, "the viewer (--out)");
   app::write_view(scene, extract_obstacles(scene), paths, !opaque, title.value_or(scene.world.name),
@@ -551,154 +570,223 @@ int cmd_view(const fs::path& scene_file, const std::vector<fs::path>& trajectori
   return kExitOk;
 }
 
-}  // namespace
+std::optional<fs::path> opt_path(const std::optional<std::string>& s) {
+  return s ? std::optional<fs::path>(*s) : std::nullopt;
+}
 
-int uavrhc::app::cli_main(int argc, char** argv) {
-  remove_temporary_files_on_signal();
-  CLI::App cli{"uavrhc: UAV path planning by receding-horizon MILP (Zhang et al., CCDC 2017)"};
-  cli.require_subcommand(1);
-  cli.set_version_flag("--version", "uavrhc 0.1.0");
+std::vector<fs::path> paths_of(const std::vector<std::string>& files) {
+  return std::vector<fs::path>(files.begin(), files.end());
+}
 
-  std::string scene_file, strategy = "adaptive", horizons = "5,8,10,14,19", view = "iso",
-                          size = "1600x1200";
+// The positional SCENE of a subcommand that reads a scene.
+void add_scene(CLI::App* cmd, std::string* scene_file) {
+  cmd->add_option("SCENE", *scene_file, "scene file (JSON)")->required();
+}
+
+// Each subcommand's options: add_to() sets them up on its command, run() runs it.
+
+// What run and compare write, and what they print.
+struct OutputArgs {
+  std::optional<std::string> out;
+  bool no_render = false, no_viewer = false, quiet = false, verbose = false;
+
+  void add_to(CLI::App* cmd, const std::string& out_help) {
+    cmd->add_option("--out", out, out_help);
+    cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
+    cmd->add_flag("--no-viewer", no_viewer, "do not write viewer.html");
+    cmd->add_flag("--quiet", quiet, "print nothing on success");
+    cmd->add_flag("--verbose", verbose, "show CBC's log");
+  }
+};
+
+struct RunArgs {
+  std::string scene_file, strategy = "adaptive";
   int horizon = 0;
-  std::optional<std::string> out, export_dir, title, patch;
-  bool no_render = false, quiet = false, verbose = false, as_json = false, boxes_too = false,
-       show_boxes = false, opaque = false, no_viewer = false;
-  std::string trajectory_file;
-  std::vector<std::string> trajectory_files;
+  OutputArgs outputs;
+  std::optional<std::string> export_dir, patch;
   Overrides overrides;
 
-  CLI::App* run = cli.add_subcommand("run", "plan one strategy, verify it, write its outputs");
-  run->add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  run->add_option("--strategy", strategy, "one of: " + strategy_list());
-  run->add_option("--horizon", horizon, "N for --strategy fixed");
-  run->add_option("--out", out, "output folder (default output/<scene>_<strategy>)");
-  run->add_flag("--no-render", no_render, "do not write the PNG figures");
-  run->add_flag("--no-viewer", no_viewer, "do not write viewer.html");
-  run->add_flag("--quiet", quiet, "print nothing on success");
-  run->add_flag("--verbose", verbose, "show CBC's log");
-  run->add_option("--export-model", export_dir, "write every horizon MILP as .lp and .mps here");
-  run->add_option("--patch", patch, "JSON merge patch (RFC 7386) applied to the scene first");
-  overrides.add_to(run);
+  void add_to(CLI::App* cmd) {
+    add_scene(cmd, &scene_file);
+    cmd->add_option("--strategy", strategy, "one of: " + strategy_list());
+    cmd->add_option("--horizon", horizon, "N for --strategy fixed");
+    outputs.add_to(cmd, "output folder (default output/<scene>_<strategy>)");
+    cmd->add_option("--export-model", export_dir, "write every horizon MILP as .lp and .mps here");
+    cmd->add_option("--patch", patch, "JSON merge patch (RFC 7386) applied to the scene first");
+    overrides.add_to(cmd);
+  }
+  int run() const {
+    return cmd_run(scene_file, overrides, strategy, horizon, opt_path(outputs.out),
+                   outputs.no_render, outputs.quiet, outputs.verbose, opt_path(export_dir),
+                   outputs.no_viewer, opt_path(patch));
+  }
+};
 
-  CLI::App* compare = cli.add_subcommand("compare",
-                                         "fixed horizons, fuel, real-time, adaptive "
-                                         "and full side by side (Table 2)");
-  compare->add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  compare->add_option("--horizons", horizons, "fixed horizons, comma-separated");
-  compare->add_option("--out", out, "output folder (default output/<scene>)");
-  compare->add_flag("--no-render", no_render, "do not write the PNG figures");
-  compare->add_flag("--no-viewer", no_viewer, "do not write viewer.html");
-  compare->add_flag("--quiet", quiet, "print nothing on success");
-  compare->add_flag("--verbose", verbose, "show CBC's log");
-  overrides.add_to(compare);
+struct CompareArgs {
+  std::string scene_file, horizons = "5,8,10,14,19";
+  OutputArgs outputs;
+  Overrides overrides;
 
-  CLI::App* verify = cli.add_subcommand("verify", "check a trajectory against the real buildings");
-  verify->add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  verify->add_option("TRAJECTORY", trajectory_file, "trajectory CSV (k,t,x,y,z,vx,vy,vz,ax,ay,az)")
-      ->required();
-  verify->add_flag("--boxes", boxes_too, "also check against the planner's raw boxes");
+  void add_to(CLI::App* cmd) {
+    add_scene(cmd, &scene_file);
+    cmd->add_option("--horizons", horizons, "fixed horizons, comma-separated");
+    outputs.add_to(cmd, "output folder (default output/<scene>)");
+    overrides.add_to(cmd);
+  }
+  int run() const {
+    return cmd_compare(scene_file, overrides, horizons, opt_path(outputs.out), outputs.no_render,
+                       outputs.quiet, outputs.verbose, outputs.no_viewer);
+  }
+};
 
-  CLI::App* render = cli.add_subcommand("render", "draw the scene and trajectories as a PNG");
-  render->add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  render->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
-  render->add_option("--view", view, "iso | top | front | side")
-      ->check(CLI::IsMember(names_of(kViewNames)));
-  render->add_option("--size", size, "WIDTHxHEIGHT");
-  render->add_option("--out", out, "PNG file (default output/<scene>/<view>.png)");
-  render->add_flag("--boxes", show_boxes, "draw the planner's boxes as wireframes");
-  render->add_flag("--opaque", opaque, "opaque buildings (default translucent)");
-  render->add_option("--title", title, "figure title (default the scene name)");
+struct VerifyArgs {
+  std::string scene_file, trajectory_file;
+  bool boxes_too = false;
 
-  CLI::App* view_cmd =
-      cli.add_subcommand("view", "write an interactive 3-D viewer (one HTML file)");
-  view_cmd->add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  view_cmd->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
-  view_cmd->add_option("--out", out, "HTML file (default output/<scene>/viewer.html)");
-  view_cmd->add_flag("--opaque", opaque, "opaque buildings at start (default translucent)");
-  view_cmd->add_option("--title", title, "page title (default the scene name)");
+  void add_to(CLI::App* cmd) {
+    add_scene(cmd, &scene_file);
+    cmd->add_option("TRAJECTORY", trajectory_file, "trajectory CSV (k,t,x,y,z,vx,vy,vz,ax,ay,az)")
+        ->required();
+    cmd->add_flag("--boxes", boxes_too, "also check against the planner's raw boxes");
+  }
+  int run() const { return cmd_verify(scene_file, trajectory_file, boxes_too); }
+};
 
-  CLI::App* boxes = cli.add_subcommand("boxes", "the planner's obstacle boxes");
-  boxes->add_option("SCENE", scene_file, "scene file (JSON)")->required();
-  boxes->add_flag("--json", as_json, "print the boxes as JSON, exactly as the planner uses them");
+struct RenderArgs {
+  std::string scene_file, view = "iso", size = "1600x1200";
+  std::vector<std::string> trajectory_files;
+  std::optional<std::string> out, title;
+  bool show_boxes = false, opaque = false;
+
+  void add_to(CLI::App* cmd) {
+    add_scene(cmd, &scene_file);
+    cmd->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
+    cmd->add_option("--view", view, "iso | top | front | side")
+        ->check(CLI::IsMember(names_of(kViewNames)));
+    cmd->add_option("--size", size, "WIDTHxHEIGHT");
+    cmd->add_option("--out", out, "PNG file (default output/<scene>/<view>.png)");
+    cmd->add_flag("--boxes", show_boxes, "draw the planner's boxes as wireframes");
+    cmd->add_flag("--opaque", opaque, "opaque buildings (default translucent)");
+    cmd->add_option("--title", title, "figure title (default the scene name)");
+  }
+  int run() const {
+    return cmd_render(scene_file, paths_of(trajectory_files), view, size, opt_path(out), show_boxes,
+                      opaque, title);
+  }
+};
+
+struct ViewArgs {
+  std::string scene_file;
+  std::vector<std::string> trajectory_files;
+  std::optional<std::string> out, title;
+  bool opaque = false;
+
+  void add_to(CLI::App* cmd) {
+    add_scene(cmd, &scene_file);
+    cmd->add_option("TRAJECTORY", trajectory_files, "trajectory CSV files");
+    cmd->add_option("--out", out, "HTML file (default output/<scene>/viewer.html)");
+    cmd->add_flag("--opaque", opaque, "opaque buildings at start (default translucent)");
+    cmd->add_option("--title", title, "page title (default the scene name)");
+  }
+  int run() const {
+    return cmd_view(scene_file, paths_of(trajectory_files), opt_path(out), opaque, title);
+  }
+};
+
+struct BoxesArgs {
+  std::string scene_file;
+  bool as_json = false;
   std::optional<double> at_z;
-  boxes->add_option("--at-z", at_z,
+
+  void add_to(CLI::App* cmd) {
+    add_scene(cmd, &scene_file);
+    cmd->add_flag("--json", as_json, "print the boxes as JSON, exactly as the planner uses them");
+    cmd->add_option("--at-z", at_z,
                     "measure the free air the raw boxes block at this altitude against the real "
                     "triangles");
-
-  // ---- sweep (issue 14): plan, collect, run ----
-  CLI::App* sweep = cli.add_subcommand("sweep", "grids of runs: plan, run (Snakemake), collect");
-  sweep->require_subcommand(1);
-  std::string sweep_spec, sweep_dir, sweep_snakefile = UAVRHC_SWEEP_SNAKEFILE;
-  std::optional<std::string> sweep_slurm;
-  int sweep_cores = 1, sweep_jobs = 8;
-  CLI::App* sweep_plan_cmd = sweep->add_subcommand("plan", "expand SPEC into DIR/runs.json");
-  sweep_plan_cmd->add_option("SPEC", sweep_spec, "sweep spec (JSON)")->required();
-  sweep_plan_cmd->add_option("--out", sweep_dir, "sweep folder")->required();
-  sweep_plan_cmd->add_flag("--quiet", quiet, "print nothing on success");
-  CLI::App* sweep_collect_cmd =
-      sweep->add_subcommand("collect", "merge DIR's runs into results.sqlite, .csv, figures");
-  sweep_collect_cmd->add_option("DIR", sweep_dir, "sweep folder")->required();
-  sweep_collect_cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
-  sweep_collect_cmd->add_flag("--quiet", quiet, "print nothing on success");
-  CLI::App* sweep_run_cmd = sweep->add_subcommand("run", "snakemake DIR's runs, then collect");
-  sweep_run_cmd->add_option("DIR", sweep_dir, "sweep folder (planned)")->required();
-  sweep_run_cmd->add_option("--cores", sweep_cores, "local cores")->check(CLI::Range(1, 1024));
-  sweep_run_cmd
-      ->add_option("--slurm", sweep_slurm,
-                   "submit each run with sbatch (value: extra sbatch arguments)")
-      ->expected(0, 1);
-  sweep_run_cmd->add_option("--jobs", sweep_jobs, "Slurm jobs in flight")
-      ->check(CLI::Range(1, 100000));
-  sweep_run_cmd->add_option("--snakefile", sweep_snakefile, "the workflow");
-  sweep_run_cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
-  sweep_run_cmd->add_flag("--quiet", quiet, "print nothing on success");
-  // ---- end sweep ----
-
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return cli.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return cli.exit(e);
-  } catch (const CLI::ParseError& e) {
-    cli.exit(e);
-    return kExitBadInput;
   }
+  int run() const { return cmd_boxes(scene_file, as_json, at_z); }
+};
 
+// ---- sweep (issue 14): plan, collect, run, the subcommands of `sweep` ----
+
+struct SweepPlanArgs {
+  std::string spec, dir;
+  bool quiet = false;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("SPEC", spec, "sweep spec (JSON)")->required();
+    cmd->add_option("--out", dir, "sweep folder")->required();
+    cmd->add_flag("--quiet", quiet, "print nothing on success");
+  }
+  int run() const {
+    return app::sweep_plan(spec, dir, fs::read_symlink("/proc/self/exe").parent_path(), quiet);
+  }
+};
+
+struct SweepCollectArgs {
+  std::string dir;
+  bool no_render = false, quiet = false;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("DIR", dir, "sweep folder")->required();
+    cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
+    cmd->add_flag("--quiet", quiet, "print nothing on success");
+  }
+  int run() const { return app::sweep_collect(dir, no_render, quiet); }
+};
+
+struct SweepRunArgs {
+  std::string dir, snakefile = UAVRHC_SWEEP_SNAKEFILE;
+  std::optional<std::string> slurm;
+  int cores = 1, jobs = 8;
+  bool no_render = false, quiet = false;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("DIR", dir, "sweep folder (planned)")->required();
+    cmd->add_option("--cores", cores, "local cores")->check(CLI::Range(1, 1024));
+    cmd->add_option("--slurm", slurm, "submit each run with sbatch (value: extra sbatch arguments)")
+        ->expected(0, 1);
+    cmd->add_option("--jobs", jobs, "Slurm jobs in flight")->check(CLI::Range(1, 100000));
+    cmd->add_option("--snakefile", snakefile, "the workflow");
+    cmd->add_flag("--no-render", no_render, "do not write the PNG figures");
+    cmd->add_flag("--quiet", quiet, "print nothing on success");
+  }
+  int run() const { return app::sweep_run(dir, cores, slurm, jobs, snakefile, no_render, quiet); }
+};
+
+// A subcommand on the command line, whatever its options.
+class AnySubcommand {
+ public:
+  virtual ~AnySubcommand() = default;
+  virtual bool parsed() const = 0;
+  virtual int run() const = 0;
+};
+
+// The subcommand `name` of `parent` with the options `Args`. Neither copied nor moved: CLI11
+// writes into the options through pointers to them.
+template <typename Args>
+class Subcommand final : public AnySubcommand {
+ public:
+  Subcommand(CLI::App* parent, const std::string& name, const std::string& description)
+      : cmd_(parent->add_subcommand(name, description)) {
+    args_.add_to(cmd_);
+  }
+  Subcommand(const Subcommand&) = delete;
+  Subcommand& operator=(const Subcommand&) = delete;
+
+  bool parsed() const override { return cmd_->parsed(); }
+  int run() const override { return args_.run(); }
+
+ private:
+  CLI::App* cmd_;
+  Args args_;
+};
+
+// Runs the subcommand; its error is an exit status: 2 bad input, 1 a failure of the run.
+int exit_status_of(const std::function<int()>& run) {
   try {
-    app::require_utf8_arguments(argc, argv);  // names are UTF-8 (app/names.h)
-    auto opt_path = [](const std::optional<std::string>& s) {
-      return s ? std::optional<fs::path>(*s) : std::nullopt;
-    };
-    if (run->parsed()) {
-      return cmd_run(scene_file, overrides, strategy, horizon, opt_path(out), no_render, quiet,
-                     verbose, opt_path(export_dir), no_viewer, opt_path(patch));
-    }
-    if (sweep_plan_cmd->parsed()) {
-      return app::sweep_plan(sweep_spec, sweep_dir,
-                             fs::read_symlink("/proc/self/exe").parent_path(), quiet);
-    }
-    if (sweep_collect_cmd->parsed()) return app::sweep_collect(sweep_dir, no_render, quiet);
-    if (sweep_run_cmd->parsed()) {
-      return app::sweep_run(sweep_dir, sweep_cores, sweep_slurm, sweep_jobs, sweep_snakefile,
-                            no_render, quiet);
-    }
-    if (compare->parsed()) {
-      return cmd_compare(scene_file, overrides, horizons, opt_path(out), no_render, quiet, verbose,
-                         no_viewer);
-    }
-    if (verify->parsed()) return cmd_verify(scene_file, trajectory_file, boxes_too, quiet);
-    if (boxes->parsed()) return cmd_boxes(scene_file, as_json, at_z);
-    if (view_cmd->parsed()) {
-      std::vector<fs::path> files(trajectory_files.begin(), trajectory_files.end());
-      return cmd_view(scene_file, files, opt_path(out), opaque, title);
-    }
-    if (render->parsed()) {
-      std::vector<fs::path> files(trajectory_files.begin(), trajectory_files.end());
-      return cmd_render(scene_file, files, view, size, opt_path(out), show_boxes, opaque, title);
-    }
+    return run();
   } catch (const SolverFailure& e) {
     std::cerr << "uavrhc: solver failure: " << e.what() << "\n";
     return kExitFailed;
@@ -714,5 +802,48 @@ int uavrhc::app::cli_main(int argc, char** argv) {
     std::cerr << "uavrhc: internal error: " << e.what() << "\n";
     return kExitFailed;
   }
-  return kExitBadInput;
+}
+
+}  // namespace
+
+int uavrhc::app::cli_main(int argc, char** argv) {
+  remove_temporary_files_on_signal();
+  CLI::App cli{"uavrhc: UAV path planning by receding-horizon MILP (Zhang et al., CCDC 2017)"};
+  cli.require_subcommand(1);
+  cli.set_version_flag("--version", "uavrhc 0.1.0");
+  // In the help's order.
+  Subcommand<RunArgs> run(&cli, "run", "plan one strategy, verify it, write its outputs");
+  Subcommand<CompareArgs> compare(
+      &cli, "compare", "fixed horizons, fuel, real-time, adaptive and full side by side (Table 2)");
+  Subcommand<VerifyArgs> verify(&cli, "verify", "check a trajectory against the real buildings");
+  Subcommand<RenderArgs> render(&cli, "render", "draw the scene and trajectories as a PNG");
+  Subcommand<ViewArgs> view(&cli, "view", "write an interactive 3-D viewer (one HTML file)");
+  Subcommand<BoxesArgs> boxes(&cli, "boxes", "the planner's obstacle boxes");
+  CLI::App* sweep = cli.add_subcommand("sweep", "grids of runs: plan, run (Snakemake), collect");
+  sweep->require_subcommand(1);
+  Subcommand<SweepPlanArgs> sweep_plan(sweep, "plan", "expand SPEC into DIR/runs.json");
+  Subcommand<SweepCollectArgs> sweep_collect(sweep, "collect",
+                                             "merge DIR's runs into results.sqlite, .csv, figures");
+  Subcommand<SweepRunArgs> sweep_run(sweep, "run", "snakemake DIR's runs, then collect");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    cli.exit(e);
+    return kExitBadInput;
+  }
+
+  const AnySubcommand* const subcommands[] = {&run,   &compare,    &verify,        &render,   &view,
+                                              &boxes, &sweep_plan, &sweep_collect, &sweep_run};
+  return exit_status_of([&] {
+    app::require_utf8_arguments(argc, argv);  // names are UTF-8 (app/names.h)
+    for (const AnySubcommand* s : subcommands) {
+      if (s->parsed()) return s->run();
+    }
+    return kExitBadInput;
+  });
 }

@@ -21,6 +21,7 @@ uavrhc_add_library(planner
     internal/cbc_worker_solver.h
     internal/cost_to_go.cpp
     internal/defaults.cpp
+    internal/json_field.cpp
     internal/avoidance_boxes.cpp
     internal/horizon_problem.cpp
     internal/horizon_readback.cpp
@@ -49,6 +50,7 @@ uavrhc_add_library(planner
     planner_settings.h
     planner_types.h
     scene.h
+    scene_limits.h
     strategy.h
     termination.h
   PUBLIC_DEPS uavrhc::world Eigen3::Eigen
