@@ -112,6 +112,7 @@ void read_planner(JsonField node, PlannerSettings* p) {
     p->terminal_cost = node.at("terminal_cost").choice(kTerminalCostNames);
   }
   if (node.has("terminal_rest")) p->terminal_rest = node.at("terminal_rest").boolean();
+  if (node.has("robust")) p->robust = node.at("robust").boolean();
   if (node.has("horizon_rule")) {
     p->horizon_rule = node.at("horizon_rule").choice(kHorizonRuleNames);
   }
@@ -162,6 +163,46 @@ void read_planner(JsonField node, PlannerSettings* p) {
                          s.w_dis + s.w_obs));
     }
   }
+  node.finish();
+}
+
+// A vector of three numbers, each in [lo, hi].
+Eigen::Vector3d vec3_in(JsonField node, double lo, double hi) {
+  const Eigen::Vector3d v = node.vec3(std::max(std::abs(lo), std::abs(hi)));
+  if ((v.array() < lo).any() || (v.array() > hi).any()) {
+    node.expected(fmt::format("three numbers, each in [{:g}, {:g}]", lo, hi));
+  }
+  return v;
+}
+
+void read_disturbance(JsonField node, const PlannerSettings& planner, Disturbance* d) {
+  node.object();
+  if (node.has("wind_m_s")) d->wind = vec3_in(node.at("wind_m_s"), -100, 100);
+  if (node.has("gust")) {
+    JsonField g = node.at("gust").object();
+    if (g.has("sigma_m_s")) d->gust_sigma = vec3_in(g.at("sigma_m_s"), 0, 50);
+    if (g.has("length_m")) d->gust_length = vec3_in(g.at("length_m"), 1, 1e4);
+    read_in_range(g, scene_limits::kGustSpeed, &d->gust_speed_m_s);
+    g.finish();
+  }
+  if (node.has("accel_bias_m_s2")) d->accel_bias = vec3_in(node.at("accel_bias_m_s2"), -100, 100);
+  if (node.has("accel_scale")) d->accel_scale = vec3_in(node.at("accel_scale"), -0.9, 10);
+  read_in_range(node, scene_limits::kDragPerS, &d->drag_per_s);
+  if (node.has("drag_compensated")) d->drag_compensated = node.at("drag_compensated").boolean();
+  if (node.has("noise")) {
+    JsonField n = node.at("noise").object();
+    read_in_range(n, scene_limits::kNoisePosition, &d->noise_position_m);
+    read_in_range(n, scene_limits::kNoiseVelocity, &d->noise_velocity_m_s);
+    n.finish();
+  }
+  int seed = static_cast<int>(d->seed);
+  read_in_range(node, scene_limits::kDisturbanceSeed, &seed);
+  d->seed = static_cast<std::uint64_t>(seed);
+  read_in_range(node, scene_limits::kFineStep, &d->step_s);
+  if (node.has("step_s") && d->step_s > planner.dt) {
+    node.at("step_s").expected(fmt::format("a step of at most planner.dt = {:g} s", planner.dt));
+  }
+  read_in_range(node, scene_limits::kBoundSigmas, &d->bound_sigmas);
   node.finish();
 }
 
@@ -307,6 +348,9 @@ Scene parse_scene(const std::string& json_text, const std::filesystem::path& fil
   mission.goal = read_state(top.at("goal"));
   if (top.has("planner")) read_planner(top.at("planner"), &scene.planner);
   if (top.has("obstacles")) read_obstacles(top.at("obstacles"), &world.obstacles);
+  if (top.has("disturbance")) {
+    read_disturbance(top.at("disturbance"), scene.planner, &scene.disturbance);
+  }
   if (top.has("buildings")) read_buildings(top.at("buildings"), file, &world);
   top.finish();
   // What the scene left out of its obstacles: the buildings' cover (the boxes are made from it,

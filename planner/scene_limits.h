@@ -17,9 +17,9 @@ struct FieldRange {
   constexpr std::string_view key() const { return pointer.substr(pointer.rfind('/') + 1); }
 };
 
-/// The fields of the scene's `vehicle`, `planner` and `obstacles` objects that take any value in
-/// a range. Fields with a rule of their own (w_ini in (0, 0.5], cell_m 0 or at least 0.1, ...)
-/// are checked where they are read.
+/// The fields of the scene's `vehicle`, `planner`, `disturbance` and `obstacles` objects that take
+/// any value in a range. Fields with a rule of their own (w_ini in (0, 0.5], cell_m 0 or at least
+/// 0.1, ...) are checked where they are read.
 namespace scene_limits {
 
 inline constexpr FieldRange<double> kRadius{"/vehicle/radius", 0, 100};
@@ -50,6 +50,14 @@ inline constexpr FieldRange<int> kNRef{"/planner/adaptive/n_ref", 0, 1000};
 inline constexpr FieldRange<int> kN0Retries{"/planner/adaptive/n0_retries", 0, 10};
 inline constexpr FieldRange<int> kNMin{"/planner/adaptive/n_min", 1, 1000};
 inline constexpr FieldRange<int> kNMax{"/planner/adaptive/n_max", 0, 1000};
+
+inline constexpr FieldRange<double> kDragPerS{"/disturbance/drag_per_s", 0, 10};
+inline constexpr FieldRange<double> kGustSpeed{"/disturbance/gust/speed_m_s", 0.1, 100};
+inline constexpr FieldRange<double> kNoisePosition{"/disturbance/noise/position_m", 0, 10};
+inline constexpr FieldRange<double> kNoiseVelocity{"/disturbance/noise/velocity_m_s", 0, 10};
+inline constexpr FieldRange<int> kDisturbanceSeed{"/disturbance/seed", 0, 999999};
+inline constexpr FieldRange<double> kFineStep{"/disturbance/step_s", 1e-4, 1};
+inline constexpr FieldRange<double> kBoundSigmas{"/disturbance/bound_sigmas", 0, 10};
 
 inline constexpr FieldRange<int> kBoxesPerBuilding{"/obstacles/boxes_per_building", 1, 64};
 inline constexpr FieldRange<double> kExcessTolerance{"/obstacles/excess_tolerance", 0, 1};

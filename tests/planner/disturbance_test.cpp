@@ -289,3 +289,42 @@ TEST_CASE("robust tightening: along the same wall the flown path never enters th
   }
   CHECK(bare_deepest > 0.0);
 }
+
+TEST_CASE("the scene file's disturbance: every field read, bad values refused by pointer",
+          "[planner][disturbance][scene]") {
+  const std::string base = R"({"map": {"min": [0, 0, 0], "max": [100, 100, 50]},
+    "start": {"position": [5, 5, 0]}, "goal": {"position": [95, 95, 10]},
+    "planner": {"robust": true}, "disturbance": )";
+  const Scene s = parse_scene(base + R"({"wind_m_s": [1, -2, 0.5],
+      "gust": {"sigma_m_s": [1, 1, 0.5], "length_m": [100, 100, 50], "speed_m_s": 4},
+      "accel_bias_m_s2": [0, 0, -0.1], "accel_scale": [0.05, 0.05, 0], "drag_per_s": 0.4,
+      "drag_compensated": false, "noise": {"position_m": 0.1, "velocity_m_s": 0.05},
+      "seed": 17, "step_s": 0.02, "bound_sigmas": 2.5}})",
+                              "s.json");
+  const Disturbance& d = s.disturbance;
+  CHECK(s.planner.robust);
+  CHECK(d.wind == Eigen::Vector3d(1, -2, 0.5));
+  CHECK(d.gust_sigma == Eigen::Vector3d(1, 1, 0.5));
+  CHECK(d.gust_length == Eigen::Vector3d(100, 100, 50));
+  CHECK(d.gust_speed_m_s == 4.0);
+  CHECK(d.accel_bias == Eigen::Vector3d(0, 0, -0.1));
+  CHECK(d.accel_scale == Eigen::Vector3d(0.05, 0.05, 0));
+  CHECK(d.drag_per_s == 0.4);
+  CHECK_FALSE(d.drag_compensated);
+  CHECK(d.noise_position_m == 0.1);
+  CHECK(d.noise_velocity_m_s == 0.05);
+  CHECK(d.seed == 17);
+  CHECK(d.step_s == 0.02);
+  CHECK(d.bound_sigmas == 2.5);
+  // Absent: no disturbance at all.
+  const Scene calm = parse_scene(base.substr(0, base.find(R"(, "disturbance")")) + "}", "s.json");
+  CHECK_FALSE(calm.disturbance.active());
+  const auto refused = [&](const std::string& field, const std::string& message) {
+    CHECK_THROWS_WITH(parse_scene(base + field + "}", "s.json"), Catch::Contains(message));
+  };
+  refused(R"({"wind_m_s": [1, 2]})", "s.json: /disturbance/wind_m_s: expected");
+  refused(R"({"gust": {"sigma_m_s": [1, -1, 0]}})",
+          "s.json: /disturbance/gust/sigma_m_s: expected three numbers, each in [0, 50]");
+  refused(R"({"step_s": 0.5, "x": 1})", "s.json: /disturbance/x: unknown field");
+  refused(R"({"gust": {"sigma": 1}})", "s.json: /disturbance/gust/sigma: unknown field");
+}

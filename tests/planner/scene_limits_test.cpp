@@ -97,7 +97,13 @@ TEST_CASE("the scene parser reads each number field in the table's range", "[pla
                                       limits::kWObs,
                                       limits::kExcessTolerance,
                                       limits::kGroundExtension,
-                                      limits::kGroundTolerance}) {
+                                      limits::kGroundTolerance,
+                                      limits::kDragPerS,
+                                      limits::kGustSpeed,
+                                      limits::kNoisePosition,
+                                      limits::kNoiseVelocity,
+                                      limits::kFineStep,
+                                      limits::kBoundSigmas}) {
     check_field(f);
   }
 }
@@ -106,7 +112,7 @@ TEST_CASE("the scene parser reads each integer field in the table's range", "[pl
   for (const FieldRange<int>& f :
        {limits::kPolyFacets, limits::kCostToGoCandidates, limits::kMaxSteps, limits::kThreads,
         limits::kStallSteps, limits::kNRef, limits::kN0Retries, limits::kNMin, limits::kNMax,
-        limits::kBoxesPerBuilding}) {
+        limits::kBoxesPerBuilding, limits::kDisturbanceSeed}) {
     check_field(f);
   }
 }
