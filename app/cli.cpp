@@ -75,6 +75,11 @@ struct Overrides {
   std::optional<int> threads;
   std::optional<std::string> limit_norm;
   std::optional<std::string> terminal_cost;
+  // The disturbance (issue 32): the scene's, with these fields replaced.
+  std::optional<std::vector<double>> wind;
+  std::optional<double> gust_sigma;
+  std::optional<int> disturbance_seed;
+  bool robust = false;
 
   void add_to(CLI::App* cmd) {
     // The scene fields' ranges (CLI::Range and NonNegativeNumber let NaN through).
@@ -90,6 +95,15 @@ struct Overrides {
     cmd->add_option("--n-ref", n_ref, "N_ref of the adaptive strategy (overrides Table 1)")
         ->check(range(scene_limits::kNRef));
     cmd->add_option("--threads", threads, "CBC threads")->check(range(scene_limits::kThreads));
+    cmd->add_option("--wind", wind, "the disturbance's mean wind X Y Z, m/s (each in [-100, 100])")
+        ->expected(3)
+        ->check(app::number_in(-100, 100));
+    cmd->add_option("--gust-sigma", gust_sigma,
+                    "Dryden gust intensity on x and y, m/s (half on z); 0: none")
+        ->check(app::number_in(0, 50));
+    cmd->add_option("--disturbance-seed", disturbance_seed, "the gusts' and the noise's seed")
+        ->check(range(scene_limits::kDisturbanceSeed));
+    cmd->add_flag("--robust", robust, "tighten the plans against the disturbance's bound");
   }
   void apply(Scene* scene) const {
     if (time_limit_s) scene->planner.time_limit_s = *time_limit_s;
@@ -102,6 +116,11 @@ struct Overrides {
     if (threads) scene->planner.threads = *threads;
     if (terminal_cost)
       scene->planner.terminal_cost = *value_named(kTerminalCostNames, *terminal_cost);
+    Disturbance& d = scene->disturbance;
+    if (wind) d.wind = Eigen::Vector3d((*wind)[0], (*wind)[1], (*wind)[2]);
+    if (gust_sigma) d.gust_sigma = Eigen::Vector3d(*gust_sigma, *gust_sigma, 0.5 * *gust_sigma);
+    if (disturbance_seed) d.seed = static_cast<std::uint64_t>(*disturbance_seed);
+    if (robust) scene->planner.robust = true;
   }
 };
 
@@ -136,7 +155,11 @@ app::StrategyOutcome plan_and_verify(const Scene& scene, const ObstacleSet& obst
   app::StrategyOutcome o;
   o.folder = std::move(folder);
   o.result = strategy.run(scene, obstacles, options);
-  o.verification = verify_flight(checker, scene, o.result.trajectory);
+  // A disturbed flight is judged along its dense flown path (its fine steps), not the samples'
+  // parabolas: between two steps it flew what the wind made of the command.
+  o.verification = verify_flight(
+      checker, scene,
+      o.result.flown_dense.empty() ? o.result.trajectory : dense_trajectory(o.result.flown_dense));
   return o;
 }
 
@@ -145,6 +168,10 @@ void write_outcome(const Scene& scene, const app::StrategyOutcome& o, const fs::
   const std::string steps = app::steps_csv(o.result), summary = app::summary_json(scene, o);
   app::output_stage("writing the outcome into " + dir.string(), [&] {
     write_trajectory_csv(dir / "trajectory.csv", o.result.trajectory);
+    // The dense flown path of a disturbed flight: what `uavrhc verify` judges of it.
+    if (!o.result.flown_dense.empty()) {
+      write_trajectory_csv(dir / "flown.csv", dense_trajectory(o.result.flown_dense));
+    }
     write_file_atomically(dir / "steps.csv", steps);
     write_file_atomically(dir / "summary.json", summary);
   });

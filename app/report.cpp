@@ -121,6 +121,19 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
   j["formulation"] = to_string(scene.planner.formulation);
   j["limit_norm"] = to_string(scene.mission.vehicle.limit_norm);
   j["verification"] = verification_json(outcome.verification);
+  if (scene.disturbance.active()) {
+    // What the flight met (issue 32): its verification above judged the dense flown path.
+    const Disturbance& d = scene.disturbance;
+    const auto vec = [](const Eigen::Vector3d& v) { return ordered_json{v.x(), v.y(), v.z()}; };
+    j["disturbance"] = {{"seed", d.seed},
+                        {"robust", scene.planner.robust},
+                        {"wind_m_s", vec(d.wind)},
+                        {"gust_sigma_m_s", vec(d.gust_sigma)},
+                        {"accel_scale", vec(d.accel_scale)},
+                        {"step_s", d.step_s},
+                        {"max_deviation_m", clean(r.max_deviation_m())},
+                        {"flown_samples", r.flown_dense.size()}};
+  }
   return j.dump(2) + "\n";
 }
 
@@ -217,6 +230,14 @@ std::string human_summary(const Scene& scene, const StrategyOutcome& o) {
     const Contact& c = v.contacts.front();
     out += fmt::format("  COLLISION: {} contact(s); first at step {} (t = {:.3f} s) with '{}'\n",
                        v.contacts.size(), c.k, c.t, c.obstacle);
+  }
+  if (!v.within_limits) out += "  OUTSIDE THE LIMITS: " + v.limit_violation + "\n";
+  if (!r.flown_dense.empty()) {
+    out += fmt::format(
+        "  disturbed (seed {}{}): flown up to {:.3f} m off its plans, judged along the flown "
+        "path at {:g} s\n",
+        scene.disturbance.seed, scene.planner.robust ? ", robust" : "", r.max_deviation_m(),
+        scene.disturbance.step_s);
   }
   if (const std::string note = solids_note(v); !note.empty()) out += "  " + note + "\n";
   return out;
