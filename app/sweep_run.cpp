@@ -20,6 +20,7 @@
 #include "app/sweep.h"
 #include "world/error.h"
 #include "world/file_io.h"
+#include "world/internal/fd_io.h"
 
 namespace fs = std::filesystem;
 
@@ -107,7 +108,7 @@ pid_t spawn_snakemake(std::vector<std::string>& args, int lock_fd, const fs::pat
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
     if (::chdir(workdir.c_str()) != 0) {
       const int err = -errno;  // negative: the folder, not the program
-      [[maybe_unused]] const ssize_t n = ::write(report[1], &err, sizeof err);
+      internal::write_all(report[1], &err, sizeof err);
       ::_exit(127);
     }
     const int null = ::open("/dev/null", O_RDONLY);
@@ -117,19 +118,17 @@ pid_t spawn_snakemake(std::vector<std::string>& args, int lock_fd, const fs::pat
     }
     ::execv(program.c_str(), argv.data());
     const int err = errno;
-    [[maybe_unused]] const ssize_t n = ::write(report[1], &err, sizeof err);
+    internal::write_all(report[1], &err, sizeof err);
     ::_exit(127);
   }
   ::setpgid(pid, pid);  // here too: a stop before the child's own call still finds the group
   ::close(report[1]);
   int err = 0;
-  ssize_t n;
-  while ((n = ::read(report[0], &err, sizeof err)) < 0 && errno == EINTR) {
-  }
+  // A whole error number: the child could not start the program; end of file: it did.
+  const bool refused = internal::read_exactly(report[0], &err, sizeof err);
   ::close(report[0]);
-  if (n == static_cast<ssize_t>(sizeof err)) {
-    while (::waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
-    }
+  if (refused) {
+    internal::waitpid_retrying(pid, nullptr, 0);
     if (err < 0) {
       throw Error(fmt::format("snakemake: cannot start it in {}: {}", workdir.string(),
                               std::strerror(-err)));
@@ -175,8 +174,7 @@ int wait_for_snakemake(pid_t pid, const sigset_t& stops, int& stopped_by) {
   // Stopped: nothing of the sweep outlives it (what is left of Snakemake's group goes too).
   if (stopped_by != 0) ::kill(-pid, SIGKILL);
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  internal::waitpid_retrying(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 

@@ -1,6 +1,5 @@
 #include "bench/solver_section.h"
 
-#include <poll.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -24,6 +23,7 @@
 #include "planner/planner.h"
 #include "planner/scene.h"
 #include "planner/strategy.h"
+#include "world/internal/fd_io.h"
 #include "world/obstacle_boxes.h"
 
 namespace uavrhc::bench {
@@ -50,37 +50,25 @@ class ForkPerSolve : public MilpSolver {
       ::close(fds[0]);
       const std::string out =
           internal::encode_solution(internal::solve_cbc_in_process(model, options));
-      const char* p = out.data();
-      std::size_t left = out.size();
-      while (left > 0) {
-        const ssize_t n = ::write(fds[1], p, left);
-        if (n <= 0) ::_exit(3);
-        p += n;
-        left -= static_cast<std::size_t>(n);
-      }
+      if (!internal::write_all(fds[1], out)) ::_exit(3);
       ::_exit(0);
     }
     ::close(fds[1]);
-    const double hard = options.time_limit_s * 1.2 + 0.5;
+    const double hard_s = std::min(options.time_limit_s * 1.2 + 0.5, 1e9);
+    const auto hard =
+        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(hard_s));
     std::string out;
     char buffer[1 << 16];
-    bool timed_out = false;
-    for (;;) {
-      const double left = hard - since(start);
-      if (left <= 0) {
-        timed_out = true;
-        break;
-      }
-      pollfd p{fds[0], POLLIN, 0};
-      if (::poll(&p, 1, static_cast<int>(left * 1000) + 1) <= 0) continue;
-      const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
-      if (n <= 0) break;
-      out.append(buffer, static_cast<std::size_t>(n));
+    std::size_t n = 0;
+    internal::ReadSome got;
+    while ((got = internal::read_some_by(fds[0], buffer, sizeof buffer, n, hard)) ==
+           internal::ReadSome::kData) {
+      out.append(buffer, n);
     }
     ::close(fds[0]);
+    const bool timed_out = got == internal::ReadSome::kDeadline;
     if (timed_out) ::kill(pid, SIGKILL);
-    int status = 0;
-    ::waitpid(pid, &status, 0);
+    internal::waitpid_retrying(pid, nullptr, 0);
     MilpSolution s;
     if (timed_out) {
       s.status = SolveStatus::kNoSolutionTimeLimit;

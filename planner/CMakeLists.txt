@@ -54,7 +54,8 @@ target_sources(uavrhc_planner PRIVATE $<TARGET_OBJECTS:uavrhc_cbc_core>)
 # The solver worker (not a user command): in the build tree at libexec/uavrhc/, installed to
 # <prefix>/libexec/uavrhc/; the library looks in both (and beside <prefix>/bin programs).
 add_executable(uavrhc-solver-worker internal/solver_worker_main.cpp
-                                    $<TARGET_OBJECTS:uavrhc_cbc_core>)
+                                    $<TARGET_OBJECTS:uavrhc_cbc_core>
+                                    $<TARGET_OBJECTS:uavrhc_fd_io>)
 target_include_directories(uavrhc-solver-worker PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavrhc-solver-worker PRIVATE PkgConfig::CBC)
 uavrhc_set_warnings(uavrhc-solver-worker)

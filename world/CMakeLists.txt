@@ -1,3 +1,10 @@
+# Reads, writes and waits retried across signals: the world library, the mesh reader and the
+# planner's solver worker (planner/CMakeLists.txt) each take these objects (compiled once).
+add_library(uavrhc_fd_io OBJECT internal/fd_io.cpp)
+target_include_directories(uavrhc_fd_io PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_features(uavrhc_fd_io PRIVATE cxx_std_17)
+uavrhc_set_warnings(uavrhc_fd_io)
+
 uavrhc_add_library(world
   SOURCES
     collision_check.cpp
@@ -49,11 +56,13 @@ uavrhc_add_library(world
     xy_grid.h
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt fcl ccd)
+target_sources(uavrhc_world PRIVATE $<TARGET_OBJECTS:uavrhc_fd_io>)
 
 # The mesh reader (not a user command): assimp in its own process, run by import_mesh per file
 # (world/internal/mesh_reader_main.cpp). In the build tree at libexec/uavrhc/, installed to
 # <prefix>/libexec/uavrhc/; import_mesh looks in both (and beside <prefix>/bin programs).
-add_executable(uavrhc-mesh-reader internal/mesh_reader_main.cpp internal/mesh_wire.cpp)
+add_executable(uavrhc-mesh-reader internal/mesh_reader_main.cpp internal/mesh_wire.cpp
+                                  $<TARGET_OBJECTS:uavrhc_fd_io>)
 target_include_directories(uavrhc-mesh-reader PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavrhc-mesh-reader PRIVATE assimp::assimp Eigen3::Eigen)
 uavrhc_set_warnings(uavrhc-mesh-reader)

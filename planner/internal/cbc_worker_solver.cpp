@@ -1,8 +1,6 @@
 #include "planner/internal/cbc_worker_solver.h"
 
 #include <fcntl.h>
-#include <poll.h>
-#include <pthread.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/types.h>
@@ -17,6 +15,7 @@
 
 #include "planner/internal/cbc_solver.h"
 #include "planner/internal/milp_wire.h"
+#include "world/internal/fd_io.h"
 #include "world/internal/helper_process.h"
 
 namespace uavrhc::internal {
@@ -33,49 +32,6 @@ int high_fd(int fd) {
   const int moved = ::fcntl(fd, F_DUPFD_CLOEXEC, 10);
   ::close(fd);
   return moved;
-}
-
-enum class Wrote { kAll, kBroken, kDeadline };
-
-// Writes everything by `deadline` (the descriptor is non-blocking); SIGPIPE (a dead worker) is
-// blocked in this thread and consumed, so it becomes EPIPE instead of ending the program.
-Wrote write_all(int fd, const std::string& data, std::chrono::steady_clock::time_point deadline) {
-  sigset_t pipe_set, old;
-  sigemptyset(&pipe_set);
-  sigaddset(&pipe_set, SIGPIPE);
-  pthread_sigmask(SIG_BLOCK, &pipe_set, &old);
-  const char* p = data.data();
-  std::size_t left = data.size();
-  Wrote result = Wrote::kAll;
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n >= 0) {
-      p += n;
-      left -= static_cast<std::size_t>(n);
-      continue;
-    }
-    if (errno == EINTR) continue;
-    if (errno != EAGAIN && errno != EWOULDBLOCK) {
-      result = Wrote::kBroken;
-      break;
-    }
-    const auto us = std::chrono::duration_cast<std::chrono::microseconds>(
-                        deadline - std::chrono::steady_clock::now())
-                        .count();
-    if (us <= 0) {
-      result = Wrote::kDeadline;
-      break;
-    }
-    pollfd q{fd, POLLOUT, 0};
-    ::poll(&q, 1, static_cast<int>(std::min<long long>((us + 999) / 1000, 1 << 30)));
-  }
-  if (result == Wrote::kBroken && errno == EPIPE) {
-    const timespec zero{0, 0};
-    while (sigtimedwait(&pipe_set, nullptr, &zero) == SIGPIPE) {
-    }
-  }
-  pthread_sigmask(SIG_SETMASK, &old, nullptr);
-  return result;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
@@ -162,10 +118,8 @@ void CbcWorkerSolver::reap_stopped(bool wait) {
   std::vector<int> left;
   for (const int pid : stopped_) {
     int status = 0;
-    pid_t got;
-    while ((got = ::waitpid(pid, &status, wait ? 0 : WNOHANG)) < 0 && errno == EINTR) {
-    }
-    if (got == 0) left.push_back(pid);  // still going down: next time
+    if (waitpid_retrying(pid, &status, wait ? 0 : WNOHANG) == 0)
+      left.push_back(pid);  // still going down: next time
   }
   stopped_ = std::move(left);
 }
@@ -177,8 +131,7 @@ std::string CbcWorkerSolver::reap_after_failure() {
   to_worker_ = from_worker_ = -1;
   pid_.store(0);
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  waitpid_retrying(pid, &status, 0);
   const std::string who = "the solver worker " + path_ + " (pid " + std::to_string(pid) + ") ";
   if (WIFSIGNALED(status)) {
     return who + "was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
@@ -205,22 +158,11 @@ CbcWorkerSolver::Read CbcWorkerSolver::read_frame(Frame& frame, Clock::time_poin
         return Read::kFrame;
       }
     }
-    const auto left =
-        std::chrono::duration_cast<std::chrono::microseconds>(deadline - Clock::now());
-    if (left.count() <= 0) return Read::kDeadline;
-    // poll() counts milliseconds: round up so that a wake-up is never early.
-    const long long ms = std::min<long long>((left.count() + 999) / 1000, 1 << 30);
-    pollfd p{from_worker_, POLLIN, 0};
-    const int ready = ::poll(&p, 1, static_cast<int>(ms));
-    if (ready < 0) {
-      if (errno == EINTR) continue;
-      return Read::kClosed;
-    }
-    if (ready == 0) continue;
-    const ssize_t n = ::read(from_worker_, buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return Read::kClosed;
-    pending_.append(buffer, static_cast<std::size_t>(n));
+    std::size_t n = 0;
+    const ReadSome got = read_some_by(from_worker_, buffer, sizeof buffer, n, deadline);
+    if (got == ReadSome::kDeadline) return Read::kDeadline;
+    if (got != ReadSome::kData) return Read::kClosed;
+    pending_.append(buffer, n);
   }
 }
 
@@ -245,7 +187,7 @@ MilpSolution CbcWorkerSolver::solve(const MilpModel& model, const SolveOptions& 
   const std::uint64_t length = request.size();
   std::string framed(reinterpret_cast<const char*>(&length), sizeof length);
   framed += request;
-  const Wrote wrote = write_all(to_worker_, framed, deadline);
+  const Wrote wrote = write_all_by(to_worker_, framed, deadline);
   if (wrote == Wrote::kBroken) return failure(reap_after_failure(), start);
 
   std::vector<double> best;

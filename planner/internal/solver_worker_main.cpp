@@ -5,9 +5,7 @@
 // Test hook: UAVRHC_SOLVER_WORKER_TEST_KILL_AT=N makes the worker kill itself (SIGKILL) on
 // receiving its N-th model, as a crash of CBC would end it.
 #include <signal.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
@@ -16,43 +14,26 @@
 
 #include "planner/internal/cbc_in_process.h"
 #include "planner/internal/milp_wire.h"
+#include "world/internal/fd_io.h"
 
 namespace {
+
+using namespace uavrhc;
 
 constexpr int kReplyFd = 3;
 constexpr std::uint64_t kMaxRequestBytes = std::uint64_t{1} << 34;
 
-bool read_exactly(int fd, char* p, std::size_t n) {
-  while (n > 0) {
-    const ssize_t got = ::read(fd, p, n);
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) return false;
-    p += got;
-    n -= static_cast<std::size_t>(got);
-  }
-  return true;
-}
-
-void write_frame(uavrhc::internal::FrameKind kind, const std::string& bytes) {
+void write_frame(internal::FrameKind kind, const std::string& bytes) {
   std::string out(1, static_cast<char>(kind));
   const std::uint64_t length = bytes.size();
   out.append(reinterpret_cast<const char*>(&length), sizeof length);
   out += bytes;
-  const char* p = out.data();
-  std::size_t left = out.size();
-  while (left > 0) {
-    const ssize_t n = ::write(kReplyFd, p, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) std::_Exit(3);  // the planner is gone
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
+  if (!internal::write_all(kReplyFd, out)) std::_Exit(3);  // the planner is gone
 }
 
 }  // namespace
 
 int main() {
-  using namespace uavrhc;
   using internal::FrameKind;
   const char* kill_at_env = std::getenv("UAVRHC_SOLVER_WORKER_TEST_KILL_AT");
   const long kill_at = kill_at_env != nullptr ? std::strtol(kill_at_env, nullptr, 10) : 0;
@@ -60,10 +41,10 @@ int main() {
   long received = 0;
   for (;;) {
     std::uint64_t length = 0;
-    if (!read_exactly(0, reinterpret_cast<char*>(&length), sizeof length)) return 0;  // done
+    if (!internal::read_exactly(0, &length, sizeof length)) return 0;  // done
     if (length > kMaxRequestBytes) return 4;
     std::string request(static_cast<std::size_t>(length), '\0');
-    if (!read_exactly(0, request.data(), request.size())) return 4;
+    if (!internal::read_exactly(0, request.data(), request.size())) return 4;
     if (++received == kill_at) ::raise(SIGKILL);
     MilpSolution result;
     try {

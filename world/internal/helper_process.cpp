@@ -1,7 +1,6 @@
 #include "world/internal/helper_process.h"
 
 #include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/types.h>
@@ -15,6 +14,8 @@
 #include <cstring>
 #include <filesystem>
 #include <system_error>
+
+#include "world/internal/fd_io.h"
 
 extern char** environ;
 
@@ -104,39 +105,31 @@ HelperRun run_helper(const std::string& path, const std::vector<std::string>& ar
   const double limit_s = std::min(std::max(timeout_s, 0.0), 1e6);
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                            std::chrono::duration<double>(limit_s));
-  bool& timed_out = run.timed_out;
   char buffer[1 << 16];
   for (;;) {
-    const auto left =
-        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-    if (left <= 0) {
-      timed_out = true;
+    std::size_t n = 0;
+    const ReadSome got = read_some_by(pipe_fds[0], buffer, sizeof buffer, n, deadline);
+    if (got == ReadSome::kDeadline) {
+      run.timed_out = true;
       break;
     }
-    pollfd p{pipe_fds[0], POLLIN, 0};
-    const int ready = ::poll(&p, 1, static_cast<int>(std::min<long long>(left + 1, 1 << 30)));
-    if (ready < 0 && errno == EINTR) continue;
-    if (ready < 0) {
+    if (got == ReadSome::kPollError) {
       run.failure = errno_text("cannot wait for the helper's output", errno);
       break;
     }
-    if (ready == 0) continue;
-    const ssize_t n = ::read(pipe_fds[0], buffer, sizeof buffer);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;  // end of output (or a broken pipe: the exit status says which)
-    if (run.output.size() + static_cast<std::size_t>(n) > max_output) {
+    if (got == ReadSome::kEnd) break;  // end of output (or a broken pipe: the exit status says)
+    if (run.output.size() + n > max_output) {
       run.output_cut = true;
       break;
     }
-    run.output.append(buffer, static_cast<std::size_t>(n));
+    run.output.append(buffer, n);
   }
   ::close(pipe_fds[0]);
-  if (timed_out || run.output_cut || !run.failure.empty()) ::kill(pid, SIGKILL);
+  if (run.timed_out || run.output_cut || !run.failure.empty()) ::kill(pid, SIGKILL);
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  waitpid_retrying(pid, &status, 0);
   if (!run.failure.empty()) return run;
-  if (timed_out) {
+  if (run.timed_out) {
     run.failure = "ran past its " + limit_text(limit_s) + " s limit (killed)";
   } else if (run.output_cut) {
     run.failure = "wrote more than " + std::to_string(max_output) + " bytes (killed)";

@@ -17,13 +17,13 @@
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
-#include <cerrno>
 #include <cstdio>
 #include <exception>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "world/internal/fd_io.h"
 #include "world/internal/mesh_wire.h"
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -114,19 +114,6 @@ MeshFileContent read_with_assimp(const char* path) {
   return content;
 }
 
-bool write_all(int fd, const std::string& bytes) {
-  const char* p = bytes.data();
-  std::size_t left = bytes.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
 // Three quarters of the machine's memory: a file that makes assimp allocate without bound ends
 // this process with bad_alloc, before the kernel's out-of-memory killer picks a victim. Not
 // under a sanitizer, whose shadow memory reserves terabytes of address space.
@@ -167,5 +154,5 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     reply = uavrhc::internal::encode_mesh_refusal(std::string("assimp threw: ") + e.what());
   }
-  return write_all(kReplyFd, reply) ? 0 : 1;
+  return uavrhc::internal::write_all(kReplyFd, reply) ? 0 : 1;
 }
