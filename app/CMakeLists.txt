@@ -1,9 +1,11 @@
 find_package(SQLite3 REQUIRED)
-# The parts more than one program uses (uavrhc, uavrhc-ompl and the fuzz harnesses of
-# tests/fuzz), compiled once: a static library, so that each program takes only what it calls.
-# Internal: not installed.
-add_library(uavrhc_app_core STATIC names.cpp output_stage.cpp ompl_args.cpp sweep_plan.cpp
-                                   internal/sweep_files.cpp internal/verification_json.cpp)
+# The parts more than one program uses (uavrhc, uavrhc-ompl, the fuzz harnesses of tests/fuzz
+# and the benchmarks, which record runs and solves with report.cpp's serializer), compiled
+# once: a static library, so that each program takes only what it calls. Internal: not
+# installed.
+add_library(uavrhc_app_core STATIC names.cpp output_stage.cpp ompl_args.cpp report.cpp
+                                   sweep_plan.cpp internal/sweep_files.cpp
+                                   internal/verification_json.cpp)
 target_include_directories(uavrhc_app_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(uavrhc_app_core PUBLIC uavrhc::planner uavrhc::world CLI11::CLI11 fmt::fmt
                                              nlohmann_json::nlohmann_json)
@@ -11,7 +13,7 @@ uavrhc_set_warnings(uavrhc_app_core)
 
 # The uavrhc program as a library (cli_main, app/cli.h): the program is its main(), and a test
 # builds a uavrhc with a strategy of its own registered (tests/app/test_strategy_main.cpp).
-add_library(uavrhc_cli STATIC cli.cpp report.cpp figures.cpp viewer_output.cpp preflight.cpp
+add_library(uavrhc_cli STATIC cli.cpp figures.cpp viewer_output.cpp preflight.cpp
                               sweep_collect.cpp sweep_run.cpp internal/sqlite_db.cpp)
 target_link_libraries(uavrhc_cli PUBLIC uavrhc_app_core uavrhc::planner uavrhc::render
                                         uavrhc::world CLI11::CLI11 fmt::fmt

@@ -47,6 +47,7 @@
 #include "app/names.h"
 #include "app/ompl_args.h"
 #include "app/output_stage.h"
+#include "app/report.h"
 #include "app/sweep.h"
 #include "planner/cost.h"
 #include "planner/scene.h"
@@ -307,8 +308,7 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
                                       ? "approximate_solution"
                                       : std::string(status.asString());
   const std::string steps =
-      "k,horizon,obstacles,binaries,constraints,status,objective,solve_s,nodes,preflight,"
-      "fallback,rounds,cpu_s\n" +
+      app::steps_csv_header() + "\n" +
       fmt::format("0,0,{},0,0,{},{:.10g},{:.6f},{},0,0,0,{:.6f}\n", boxes.size(), status_text,
                   geometric_length, plan_s, data.numVertices(), cpu_s);
   nlohmann::ordered_json j;

@@ -5,29 +5,49 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <type_traits>
 #include <variant>
+#include <vector>
 
 #include "app/internal/verification_json.h"
 #include "planner/strategy.h"
 
 namespace uavrhc::app {
 
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 SolveFigures figures(const RunResult& r) {
   SolveFigures f;
   f.solves = r.solves_count();
   f.total_s = r.total_solve_s();
   f.preflight_s = r.preflight_solve_s;
+  f.cpu_s = r.total_cpu_s();
   // A run flown without in-flight solves (full: its one solve is the flight plan) reports
   // that solve as its per-solve figure.
   const bool any_in_flight = r.inflight_count() > 0;
   f.mean_s = any_in_flight ? r.inflight_mean_s() : r.mean_solve_s();
   f.max_s = any_in_flight ? r.inflight_max_s() : r.max_solve_s();
   f.nodes = r.total_nodes();
+  std::vector<double> per_solve;
+  double binaries = 0.0;
   for (const SolveRecord& s : r.solves) {
+    if (!any_in_flight || !s.preflight) per_solve.push_back(s.solve_s);
     f.max_binaries = std::max(f.max_binaries, s.binaries);
+    binaries += s.binaries;
     if (s.fallback) ++f.fallbacks;
+    if (s.status == SolveStatus::kFeasibleTimeLimit ||
+        s.status == SolveStatus::kNoSolutionTimeLimit) {
+      ++f.at_limit;
+    }
   }
+  f.median_s = median(per_solve);
+  if (f.solves > 0) f.mean_binaries = binaries / f.solves;
   return f;
 }
 
@@ -78,12 +98,9 @@ std::string strategy_label(const RunResult& r) {
   return uavrhc::strategy_label(strategy_info(r.strategy), r.horizon);
 }
 
-std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
-  const RunResult& r = outcome.result;
+ordered_json run_json(const RunResult& r) {
   const SolveFigures f = figures(r);
   ordered_json j;
-  j["scene"] = scene.world.name;
-  j["scene_file"] = scene.world.file.string();
   j["strategy"] = r.strategy;
   j["horizon"] = r.horizon ? ordered_json(*r.horizon) : ordered_json(nullptr);
   j["reached"] = r.reached;
@@ -92,11 +109,15 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
   j["solves"] = f.solves;
   j["total_solve_s"] = f.total_s;
   j["mean_solve_s"] = f.mean_s;
+  j["median_solve_s"] = f.median_s;
   j["max_solve_s"] = f.max_s;
   j["preflight_solve_s"] = f.preflight_s;
+  j["total_cpu_s"] = f.cpu_s;
   j["nodes"] = f.nodes;
   j["max_binaries"] = f.max_binaries;
+  j["mean_binaries"] = f.mean_binaries;
   j["fallbacks"] = f.fallbacks;
+  j["solves_at_limit"] = f.at_limit;
   j["m_min"] = r.m_min;
   j["m_star"] = r.m_star ? ordered_json(*r.m_star) : ordered_json(nullptr);
   j["n0"] = r.n0 ? ordered_json(*r.n0) : ordered_json(nullptr);
@@ -116,6 +137,14 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
   j["reason"] = r.reason;
   j["preset"] = to_string(r.settings.preset);
   j["chosen"] = chosen_json(r.chosen);
+  return j;
+}
+
+std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
+  ordered_json j;
+  j["scene"] = scene.world.name;
+  j["scene_file"] = scene.world.file.string();
+  j.update(run_json(outcome.result));
   j["dt"] = scene.planner.dt;
   j["avoidance"] = to_string(scene.planner.avoidance);
   j["formulation"] = to_string(scene.planner.formulation);
@@ -124,17 +153,54 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
   return j.dump(2) + "\n";
 }
 
+namespace {
+
+// A solve's fields in steps.csv's column order, each with its format there: the one list
+// behind steps.csv's header, its rows and solve_json().
+template <typename Field>
+void solve_fields(const SolveRecord& s, Field&& field) {
+  field("k", s.k, "{}");
+  field("horizon", s.horizon, "{}");
+  field("obstacles", s.obstacles, "{}");
+  field("binaries", s.binaries, "{}");
+  field("constraints", s.constraints, "{}");
+  field("status", to_string(s.status), "{}");
+  field("objective", clean(s.objective), "{:.10g}");
+  field("solve_s", s.solve_s, "{:.6f}");
+  field("nodes", s.nodes, "{}");
+  field("preflight", s.preflight, "{:d}");  // 1 or 0
+  field("fallback", s.fallback, "{:d}");
+  field("rounds", s.rounds, "{}");
+  field("cpu_s", s.cpu_s, "{:.6f}");
+}
+
+}  // namespace
+
+std::string steps_csv_header() {
+  std::string header;
+  solve_fields(SolveRecord{}, [&header](const char* name, const auto&, const char*) {
+    header += header.empty() ? name : std::string(",") + name;
+  });
+  return header;
+}
+
 std::string steps_csv(const RunResult& r) {
-  std::string out =
-      "k,horizon,obstacles,binaries,constraints,status,objective,solve_s,nodes,preflight,fallback,"
-      "rounds,cpu_s\n";
+  std::string out = steps_csv_header() + "\n";
   for (const SolveRecord& s : r.solves) {
-    out +=
-        fmt::format("{},{},{},{},{},{},{:.10g},{:.6f},{},{},{},{},{:.6f}\n", s.k, s.horizon,
-                    s.obstacles, s.binaries, s.constraints, to_string(s.status), clean(s.objective),
-                    s.solve_s, s.nodes, s.preflight ? 1 : 0, s.fallback ? 1 : 0, s.rounds, s.cpu_s);
+    const char* separator = "";
+    solve_fields(s, [&](const char*, const auto& value, const char* format) {
+      out += separator + fmt::format(fmt::runtime(format), value);
+      separator = ",";
+    });
+    out += "\n";
   }
   return out;
+}
+
+ordered_json solve_json(const SolveRecord& s) {
+  ordered_json j;
+  solve_fields(s, [&j](const char* name, const auto& value, const char*) { j[name] = value; });
+  return j;
 }
 
 std::string table_csv(const std::vector<StrategyOutcome>& outcomes) {

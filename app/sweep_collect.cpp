@@ -19,6 +19,7 @@
 #include "app/internal/sqlite_db.h"
 #include "app/internal/sweep_files.h"
 #include "app/output_stage.h"
+#include "app/report.h"
 #include "app/sweep.h"
 #include "render/chart.h"
 #include "render/image.h"
@@ -209,13 +210,6 @@ std::string insert_sql(const char* name, std::size_t n) {
   std::string sql = fmt::format("INSERT INTO {} VALUES (", name);
   for (std::size_t i = 0; i < n; ++i) sql += i ? ",?" : "?";
   return sql + ")";
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
 }  // namespace

@@ -13,8 +13,14 @@ endfunction()
 uavrhc_add_bench(load_bench SOURCES load_bench.cpp LIBS uavrhc::planner uavrhc::world)
 uavrhc_add_bench(verify_bench SOURCES verify_bench.cpp LIBS uavrhc::planner uavrhc::world)
 uavrhc_add_bench(render_bench SOURCES render_bench.cpp LIBS uavrhc::render uavrhc::planner uavrhc::world)
-uavrhc_add_bench(planner_bench SOURCES planner_bench.cpp city_section.cpp defaults_section.cpp street_pairs.cpp kino_reference.cpp solver_section.cpp
-                 LIBS uavrhc::planner uavrhc::render uavrhc::world nlohmann_json::nlohmann_json)
+# planner_bench records runs and solves with the app's serializer (app/report.h), so that a
+# field of bench.json is written by the code that writes summary.json and steps.csv.
+if(TARGET uavrhc_app_core)
+  uavrhc_add_bench(planner_bench SOURCES planner_bench.cpp city_section.cpp defaults_section.cpp street_pairs.cpp kino_reference.cpp solver_section.cpp
+                   LIBS uavrhc_app_core uavrhc::planner uavrhc::render uavrhc::world nlohmann_json::nlohmann_json)
+else()
+  message(STATUS "planner_bench not built: it needs the app (UAVRHC_BUILD_APP)")
+endif()
 uavrhc_add_bench(cover_bench SOURCES cover_bench.cpp LIBS uavrhc::planner uavrhc::world)
 uavrhc_add_bench(viewer_bench SOURCES viewer_bench.cpp LIBS uavrhc::render uavrhc::planner uavrhc::world)
 if(TARGET uavrhc)

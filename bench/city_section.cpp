@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "app/report.h"
 #include "bench/street_pairs.h"
 #include "planner/city_generator.h"
 #include "planner/planner.h"
@@ -259,36 +260,14 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
           ++infeasible;
         }
         preflight_max = std::max(preflight_max, r.preflight_solve_s + r.graph_build_s);
-        json j;
+        json j = app::run_json(r);
         j["city"] = c.name;
-        j["strategy"] = cfg.label;
-        j["terminal_cost"] = to_string(cfg.cost);
-        j["start"] = {p.start.x(), p.start.y(), p.start.z()};
-        j["goal"] = {p.goal.x(), p.goal.y(), p.goal.z()};
-        j["m_ref"] = p.m_ref;
-        j["m_kin"] = p.m_kin ? json(*p.m_kin) : json();
-        j["m_min"] = r.m_min;
-        j["reached"] = r.reached;
-        j["arrival_step"] = r.arrival_step ? json(*r.arrival_step) : json();
+        j["config"] = cfg.label;
+        j.update(pair_json(p));
         j["collision_free"] = free;
-        j["inflight_max_s"] = r.inflight_max_s();
-        j["preflight_s"] = r.preflight_solve_s + r.graph_build_s;
-        j["m_star_source"] = r.m_star_source;
-        j["reason"] = r.reason;
-        json solves = json::array();
-        for (const SolveRecord& rec : r.solves) {
-          solves.push_back({{"k", rec.k},
-                            {"N", rec.horizon},
-                            {"preflight", rec.preflight},
-                            {"status", to_string(rec.status)},
-                            {"rounds", rec.rounds},
-                            {"binaries", rec.binaries},
-                            {"rows", rec.constraints},
-                            {"nodes", rec.nodes},
-                            {"solve_s", rec.solve_s},
-                            {"cpu_s", rec.cpu_s}});
-        }
-        j["solves"] = solves;
+        json steps = json::array();
+        for (const SolveRecord& rec : r.solves) steps.push_back(json(app::solve_json(rec)));
+        j["steps"] = steps;
         out.push_back(j);
       }
       const int n = static_cast<int>(chosen.size());
@@ -302,8 +281,9 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
           reached ? fmt::format("{:.3f}", ratio_max).c_str() : "-",
           kin_n ? fmt::format("{:.3f}", kin_sum / kin_n).c_str() : "-",
           kin_n ? fmt::format("{:.3f}", kin_max).c_str() : "-", n ? m_min_sum / n : 0.0,
-          inflight_max, median(inflight), preflight_max, fallbacks, infeasible, inflight_cpu_max,
-          median(inflight_cpu), rounds_max, median(binaries), median(rows));
+          inflight_max, app::median(inflight), preflight_max, fallbacks, infeasible,
+          inflight_cpu_max, app::median(inflight_cpu), rounds_max, app::median(binaries),
+          app::median(rows));
       std::fflush(stdout);
     }
   }

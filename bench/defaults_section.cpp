@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "app/report.h"
 #include "bench/street_pairs.h"
 #include "planner/city_generator.h"
 #include "planner/planner.h"
@@ -70,12 +71,6 @@ Tile file_tile(const std::string& name, const std::filesystem::path& file,
          {}};
   t.obstacles = extract_obstacles(t.scene);
   return t;
-}
-
-std::string value_text(const ChosenValue::Value& v) {
-  if (const auto* s = std::get_if<std::string>(&v)) return *s;
-  if (const auto* i = std::get_if<int>(&v)) return std::to_string(*i);
-  return fmt::format("{:.3g}", std::get<double>(v));
 }
 
 // The spread of each chosen field over a row's flights: distinct texts with counts, or the
@@ -144,42 +139,26 @@ json fly_pair(const Tile& t, const Method& m, const StreetPair& pair,
     if (pair.m_kin) row.kin.push_back(*r.arrival_step / static_cast<double>(*pair.m_kin));
     if (pair.m_ref > 0.0) row.ref.push_back(*r.arrival_step / pair.m_ref);
   }
-  json horizons = json::array(), solves = json::array();
+  json steps = json::array();
   for (const SolveRecord& rec : r.solves) {
+    steps.push_back(json(app::solve_json(rec)));
     if (rec.preflight) continue;
-    // [N, binaries, rounds, nodes, wall s, CPU s, status]: what the budget rule reads, and what
-    // the solve cost.
-    solves.push_back({rec.horizon, rec.binaries, rec.rounds, rec.nodes, rec.solve_s, rec.cpu_s,
-                      to_string(rec.status)});
     ++row.solves;
     row.inflight.push_back(rec.solve_s);
     row.inflight_max = std::max(row.inflight_max, rec.solve_s);
     row.horizons.push_back(rec.horizon);
     row.limited += rec.status != SolveStatus::kOptimal;
     row.fallbacks += rec.fallback;
-    horizons.push_back(rec.horizon);
   }
-  json chosen = json::object();
-  for (const ChosenValue& c : r.chosen) {
-    row.chosen[c.field].add(c.value);
-    chosen[c.field] = value_text(c.value);
-  }
-  return {{"tile", t.name},
-          {"cover", t.cover},
-          {"strategy", m.label},
-          {"start", {pair.start.x(), pair.start.y(), pair.start.z()}},
-          {"goal", {pair.goal.x(), pair.goal.y(), pair.goal.z()}},
-          {"m_ref", pair.m_ref},
-          {"m_kin", pair.m_kin ? json(*pair.m_kin) : json()},
-          {"reached", r.reached},
-          {"arrival_step", r.arrival_step ? json(*r.arrival_step) : json()},
-          {"collision_free", clear},
-          {"inflight_max_s", r.inflight_max_s()},
-          {"preflight_s", preflight},
-          {"horizons", horizons},
-          {"solves", solves},
-          {"chosen", chosen},
-          {"reason", r.reason}};
+  for (const ChosenValue& c : r.chosen) row.chosen[c.field].add(c.value);
+  json j = app::run_json(r);
+  j["tile"] = t.name;
+  j["cover"] = t.cover;
+  j["method"] = m.label;
+  j.update(pair_json(pair));
+  j["collision_free"] = clear;
+  j["steps"] = steps;
+  return j;
 }
 
 void print_rows(const std::vector<Row>& rows) {
@@ -194,12 +173,12 @@ void print_rows(const std::vector<Row>& rows) {
         "%s |\n",
         r.tile.c_str(), r.cover.c_str(), r.method.c_str(), r.reached, r.flights, r.collision_free,
         r.flights, ratio_text(r.mean(r.kin)).c_str(), ratio_text(r.most(r.kin)).c_str(),
-        ratio_text(r.mean(r.ref)).c_str(), r.inflight_max, median(r.inflight), r.preflight_max,
+        ratio_text(r.mean(r.ref)).c_str(), r.inflight_max, app::median(r.inflight), r.preflight_max,
         r.limited, r.solves, r.fallbacks,
         r.horizons.empty() ? "-"
                            : fmt::format("{:.0f} / {:.0f} / {:.0f}",
                                          *std::min_element(r.horizons.begin(), r.horizons.end()),
-                                         median(r.horizons),
+                                         app::median(r.horizons),
                                          *std::max_element(r.horizons.begin(), r.horizons.end()))
                                  .c_str());
   }
@@ -262,13 +241,13 @@ void figures(const std::vector<Row>& rows, const std::filesystem::path& out) {
       rows, "Longest in-flight solve", "s", 3, [](const Row& r) { return r.inflight_max; },
       out / "defaults_inflight_max.png");
   figure(
-      rows, "Median in-flight solve", "s", 3, [](const Row& r) { return median(r.inflight); },
+      rows, "Median in-flight solve", "s", 3, [](const Row& r) { return app::median(r.inflight); },
       out / "defaults_inflight_median.png");
   figure(
       rows, "Longest pre-flight (graph and M* search)", "s", 2,
       [](const Row& r) { return r.preflight_max; }, out / "defaults_preflight.png");
   figure(
-      rows, "Median horizon flown", "N", 1, [](const Row& r) { return median(r.horizons); },
+      rows, "Median horizon flown", "N", 1, [](const Row& r) { return app::median(r.horizons); },
       out / "defaults_horizon.png");
 }
 

@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/report.h"
 #include "bench/city_section.h"
 #include "bench/defaults_section.h"
 #include "bench/solver_section.h"
@@ -88,58 +89,12 @@ RunResult run(const NamedScene& s, const BenchStrategy& st, const PlannerLevers&
   return run_strategy(st.spec, s.scene, s.obstacles, o);
 }
 
-double median_inflight(const RunResult& r) {
-  std::vector<double> t;
-  for (const auto& s : r.solves) {
-    if (!s.preflight) t.push_back(s.solve_s);
-  }
-  if (t.empty()) return 0.0;
-  std::sort(t.begin(), t.end());
-  const std::size_t n = t.size();
-  return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
-}
-
-double mean_binaries(const RunResult& r) {
-  if (r.solves.empty()) return 0.0;
-  double b = 0.0;
-  for (const auto& s : r.solves) b += s.binaries;
-  return b / static_cast<double>(r.solves.size());
-}
-
-bool capped(const RunResult& r) {
-  return std::any_of(r.solves.begin(), r.solves.end(), [](const SolveRecord& s) {
-    return s.status == SolveStatus::kFeasibleTimeLimit ||
-           s.status == SolveStatus::kNoSolutionTimeLimit;
-  });
-}
-
 std::string secs(double s, bool at_least = false) {
   return (at_least ? ">= " : "") + fmt::format("{:.3f}", s);
 }
 
-json record(const RunResult& r) {
-  json j;
-  j["strategy"] = r.strategy;
-  j["horizon"] = r.horizon ? json(*r.horizon) : json();
-  j["solves"] = r.solves_count();
-  j["total_solve_s"] = r.total_solve_s();
-  j["total_cpu_s"] = r.total_cpu_s();
-  j["mean_solve_s"] = r.mean_solve_s();
-  j["max_solve_s"] = r.max_solve_s();
-  j["inflight_max_s"] = r.inflight_max_s();
-  j["inflight_median_s"] = median_inflight(r);
-  j["inflight_total_s"] = r.inflight_total_s();
-  j["preflight_solve_s"] = r.preflight_solve_s;
-  j["nodes"] = r.total_nodes();
-  j["mean_binaries"] = mean_binaries(r);
-  j["cost"] = r.cost;
-  j["arrival_step"] = r.arrival_step ? json(*r.arrival_step) : json();
-  j["reached"] = r.reached;
-  j["m_star"] = r.m_star ? json(*r.m_star) : json();
-  j["time_limited"] = capped(r);
-  j["reason"] = r.reason;
-  return j;
-}
+// A run's record in bench.json: summary.json's fields of the run (app/report.h).
+json record(const RunResult& r) { return json(app::run_json(r)); }
 
 std::string arrival(const RunResult& r) {
   return r.arrival_step ? std::to_string(*r.arrival_step) : "-";
@@ -214,7 +169,8 @@ json versus(const std::vector<NamedScene>& scenes, double baseline_limit_s) {
       vo.radius = s.scene.mission.vehicle.radius;
       vo.compute_clearance = false;
       const bool free = r.reached && checker.verify(r.trajectory, vo).collision_free;
-      const bool cap = capped(rb);
+      const app::SolveFigures f = app::figures(r);
+      const bool cap = app::figures(rb).at_limit > 0;
       const double speedup = rb.total_solve_s() / std::max(1e-9, r.total_solve_s());
       const double cpu_speedup = rb.total_cpu_s() / std::max(1e-9, r.total_cpu_s());
       const std::string ratio =
@@ -222,10 +178,10 @@ json versus(const std::vector<NamedScene>& scenes, double baseline_limit_s) {
       std::printf(
           "| %s | %d | %.3f | %.3f | %.3f | %.3f | %ld | %.0f | %.2f | %s | %s | %s | %s |"
           " %s | %s | %.3f | %s | %s |\n",
-          st.label.c_str(), r.solves_count(), r.inflight_max_s(), median_inflight(r),
-          r.total_solve_s(), r.preflight_solve_s, r.total_nodes(), mean_binaries(r), r.cost,
-          ratio.c_str(), arrival(r).c_str(), free ? "yes" : "no",
-          secs(rb.total_solve_s(), cap).c_str(), secs(rb.inflight_max_s(), cap).c_str(),
+          st.label.c_str(), r.solves_count(), r.inflight_max_s(), f.median_s, r.total_solve_s(),
+          r.preflight_solve_s, r.total_nodes(), f.mean_binaries, r.cost, ratio.c_str(),
+          arrival(r).c_str(), free ? "yes" : "no", secs(rb.total_solve_s(), cap).c_str(),
+          secs(rb.inflight_max_s(), cap).c_str(),
           fmt::format("{}{:.1f}x", cap ? ">= " : "", speedup).c_str(), r.total_cpu_s(),
           secs(rb.total_cpu_s(), cap).c_str(),
           fmt::format("{}{:.1f}x", cap ? ">= " : "", cpu_speedup).c_str());
@@ -235,7 +191,6 @@ json versus(const std::vector<NamedScene>& scenes, double baseline_limit_s) {
       j["collision_free"] = free;
       j["cost_ratio_to_full"] = full_cost > 0.0 ? json(r.cost / full_cost) : json();
       j["baseline"] = record(rb);
-      j["baseline_capped"] = cap;
       j["speedup"] = speedup;
       j["cpu_speedup"] = cpu_speedup;
       out.push_back(j);
@@ -272,11 +227,7 @@ json scaling(const NamedScene& one, bool quick, double limit_s,
     std::fflush(stdout);
     by_n.x.push_back(n);
     by_n.y.push_back(std::max(1e-3, r.solve_s));
-    jn.push_back({{"N", n},
-                  {"binaries", r.binaries},
-                  {"solve_s", r.solve_s},
-                  {"nodes", r.nodes},
-                  {"status", to_string(r.status)}});
+    jn.push_back(json(app::solve_json(r)));
   }
   out["by_horizon"] = jn;
   const std::vector<int> counts =
@@ -298,14 +249,10 @@ json scaling(const NamedScene& one, bool quick, double limit_s,
     std::fflush(stdout);
     by_count.x.push_back(static_cast<double>(c.obstacles.boxes.size()));
     by_count.y.push_back(std::max(1e-3, r.solve_s));
-    jc.push_back({{"buildings", count},
-                  {"boxes", c.obstacles.boxes.size()},
-                  {"N", n_city},
-                  {"binaries", r.binaries},
-                  {"obstacles_used", r.obstacles},
-                  {"solve_s", r.solve_s},
-                  {"nodes", r.nodes},
-                  {"status", to_string(r.status)}});
+    json j = app::solve_json(r);
+    j["buildings"] = count;
+    j["boxes"] = c.obstacles.boxes.size();
+    jc.push_back(j);
   }
   out["by_obstacles"] = jc;
   try {

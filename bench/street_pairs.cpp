@@ -111,11 +111,11 @@ double reference_steps(double length, const Vehicle& v, double dt) {
   return t / dt;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+nlohmann::json pair_json(const StreetPair& p) {
+  return {{"start", {p.start.x(), p.start.y(), p.start.z()}},
+          {"goal", {p.goal.x(), p.goal.y(), p.goal.z()}},
+          {"m_ref", p.m_ref},
+          {"m_kin", p.m_kin ? nlohmann::json(*p.m_kin) : nlohmann::json()}};
 }
 
 StreetPair with_references(StreetPair pair, const Scene& scene, const ObstacleSet& obstacles) {

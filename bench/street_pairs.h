@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
 
@@ -65,6 +66,7 @@ std::vector<StreetPair> draw_street_pairs(const Scene& scene,
 /// The references of `pair` against `obstacles` (another cover of the same tile).
 StreetPair with_references(StreetPair pair, const Scene& scene, const ObstacleSet& obstacles);
 
-double median(std::vector<double> v);
+/// The pair in a flight's record of bench.json: start, goal, m_ref, m_kin (null: none).
+nlohmann::json pair_json(const StreetPair& pair);
 
 }  // namespace uavrhc::bench

@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "app/internal/json_field.h"
+#include "app/report.h"
 #include "app/sweep.h"
 #include "planner/strategy.h"
 #include "world/error.h"
@@ -180,9 +181,6 @@ RunSummary parse_run_summary(const std::string& text, const std::string& file) {
 
 namespace {
 
-constexpr const char* kStepsHeader =
-    "k,horizon,obstacles,binaries,constraints,status,objective,solve_s,nodes,preflight,fallback,"
-    "rounds,cpu_s";
 constexpr const char* kStepsColumns[] = {
     "k",       "horizon", "obstacles", "binaries", "constraints", "status", "objective",
     "solve_s", "nodes",   "preflight", "fallback", "rounds",      "cpu_s"};
@@ -227,8 +225,9 @@ void parse_steps_csv(const std::string& text, const std::string& file,
                      const std::function<void(const SolveRow&)>& each) {
   const std::string_view all(text);
   const std::size_t header_end = std::min(all.find('\n'), all.size());
-  if (all.substr(0, header_end) != kStepsHeader) {
-    throw Error(fmt::format("{}: line 1: expected the header '{}'", file, kStepsHeader));
+  const std::string header = steps_csv_header();  // the columns as `uavrhc run` writes them
+  if (all.substr(0, header_end) != header) {
+    throw Error(fmt::format("{}: line 1: expected the header '{}'", file, header));
   }
   int number = 1;
   for (std::size_t at = header_end + 1; at < all.size();) {

@@ -27,3 +27,6 @@ uavrhc_add_test(app_test_strategy_test SOURCES test_strategy_test.cpp
 target_compile_definitions(app_test_strategy_test PRIVATE
   UAVRHC_TEST_STRATEGY_EXE="$<TARGET_FILE:uavrhc_with_test_strategy>")
 add_dependencies(app_test_strategy_test uavrhc_with_test_strategy)
+
+# The app's serializer (app/report.h): figures, summary.json, steps.csv and their records.
+uavrhc_add_test(app_report_test SOURCES report_test.cpp LIBS uavrhc_app_core nlohmann_json::nlohmann_json)
