@@ -246,12 +246,18 @@ bool CostToGo::edge_free(int i, int j, int k, int di, int dj, int dk) const {
   return !element_blocked(std::min(i, ti), std::min(j, tj), std::min(k, tk), type);
 }
 
-void CostToGo::search(const Eigen::Vector3d& goal) {
-  goal_ = goal;
-  const std::size_t total = blocked_.size();
-  cost_.assign(total, kUnreached);
-  parent_.assign(total, -1);
-  // Seeds: the free lattice points within one cell of the goal (inf-norm) that it sees.
+// A move to one of the 26 neighbours as index offsets: to the neighbour, and to the element's
+// lowest point (blocked_ holds an element at its lowest corner), with the element's bit.
+struct CostToGo::Move {
+  std::array<int, 3> d;
+  int to;
+  int element;
+  unsigned char bit;
+  float weight;
+};
+
+std::vector<std::pair<int, double>> CostToGo::goal_seeds(const Eigen::Vector3d& goal) const {
+  // The free lattice points within one cell of the goal (inf-norm) that it sees.
   std::vector<std::pair<int, double>> seeds;
   const Eigen::Vector3d u = (goal - origin_) / h_;
   for (int k = static_cast<int>(std::floor(u.z())) - 1;
@@ -267,18 +273,12 @@ void CostToGo::search(const Eigen::Vector3d& goal) {
         if ((q - goal).lpNorm<Eigen::Infinity>() > h_ + kTol || !sees(goal, q)) continue;
         seeds.emplace_back(idx, metric(q - goal));
       }
-  // Moves: the 26 neighbours; for the 1-norm the 6 along the axes suffice (a diagonal element
-  // free of every box has free axis edges of the same total length). Each move as index
-  // offsets: to the neighbour, and to the element's lowest point (blocked_ holds an element at
-  // its lowest corner), with the element's bit; the map's bounds are tested only for points
-  // on its boundary.
-  struct Move {
-    std::array<int, 3> d;
-    int to;
-    int element;
-    unsigned char bit;
-    float weight;
-  };
+  return seeds;
+}
+
+std::vector<CostToGo::Move> CostToGo::lattice_moves() const {
+  // The 26 neighbours; for the 1-norm the 6 along the axes suffice (a diagonal element free of
+  // every box has free axis edges of the same total length).
   std::vector<Move> moves;
   const int row = nx_, layer = nx_ * ny_;
   for (int dk = -1; dk <= 1; ++dk)
@@ -299,98 +299,123 @@ void CostToGo::search(const Eigen::Vector3d& goal) {
                          static_cast<unsigned char>(1u << type),
                          static_cast<float>(w)});
       }
+  return moves;
+}
+
+// The free neighbours of point `idx` along free edges, with the move's weight; the map's
+// bounds are tested only for points on its boundary.
+template <typename Visit>
+void CostToGo::visit_neighbours(int idx, const std::vector<Move>& moves, Visit&& visit) const {
+  const int layer = nx_ * ny_;
+  const int i = idx % nx_, j = (idx / nx_) % ny_, k = idx / layer;
+  const bool inner = i > 0 && j > 0 && k > 0 && i < nx_ - 1 && j < ny_ - 1 && k < nz_ - 1;
+  for (const Move& m : moves) {
+    if (inner ? (blocked_[static_cast<std::size_t>(idx + m.element)] & m.bit) != 0
+              : !edge_free(i, j, k, m.d[0], m.d[1], m.d[2]))
+      continue;
+    const int to = idx + m.to;
+    if (blocked_[static_cast<std::size_t>(to)] & 1) continue;
+    visit(to, m.weight);
+  }
+}
+
+long CostToGo::search_unit_moves(std::vector<std::pair<int, double>> seeds,
+                                 const std::vector<Move>& moves) {
+  // Every move costs one cell, h: Dijkstra with the seeds in order of their offset and a
+  // first-in first-out queue, which stays sorted since each entry is its parent + h.
+  std::sort(seeds.begin(), seeds.end(),
+            [](const auto& x, const auto& y) { return x.second < y.second; });
+  const std::size_t total = blocked_.size();
+  std::vector<int> fifo;
+  fifo.reserve(total / 4);
+  std::vector<char> done(total, 0);
+  std::size_t head = 0, next_seed = 0;
+  for (const auto& [idx, off] : seeds) cost_[idx] = std::min(cost_[idx], static_cast<float>(off));
+  const float step = static_cast<float>(h_);
   long edges = 0;
-  auto neighbours = [&](int idx, auto&& visit) {
-    const int i = idx % nx_, j = (idx / nx_) % ny_, k = idx / layer;
-    const bool inner = i > 0 && j > 0 && k > 0 && i < nx_ - 1 && j < ny_ - 1 && k < nz_ - 1;
-    for (const Move& m : moves) {
-      if (inner ? (blocked_[static_cast<std::size_t>(idx + m.element)] & m.bit) != 0
-                : !edge_free(i, j, k, m.d[0], m.d[1], m.d[2]))
-        continue;
-      const int to = idx + m.to;
-      if (blocked_[static_cast<std::size_t>(to)] & 1) continue;
-      visit(to, m.weight);
+  while (head < fifo.size() || next_seed < seeds.size()) {
+    int idx;
+    if (next_seed < seeds.size() &&
+        (head >= fifo.size() || seeds[next_seed].second <= cost_[fifo[head]])) {
+      idx = seeds[next_seed++].first;
+    } else {
+      idx = fifo[head++];
     }
-  };
-  if (chebyshev_ || manhattan_) {
-    // Every move costs one cell, h: Dijkstra with the seeds in order of their offset and a
-    // first-in first-out queue, which stays sorted since each entry is its parent + h.
-    std::sort(seeds.begin(), seeds.end(),
-              [](const auto& x, const auto& y) { return x.second < y.second; });
-    std::vector<int> fifo;
-    fifo.reserve(total / 4);
-    std::vector<char> done(total, 0);
-    std::size_t head = 0, next_seed = 0;
-    for (const auto& [idx, off] : seeds) cost_[idx] = std::min(cost_[idx], static_cast<float>(off));
-    const float step = static_cast<float>(h_);
-    while (head < fifo.size() || next_seed < seeds.size()) {
-      int idx;
-      if (next_seed < seeds.size() &&
-          (head >= fifo.size() || seeds[next_seed].second <= cost_[fifo[head]])) {
-        idx = seeds[next_seed++].first;
-      } else {
-        idx = fifo[head++];
+    if (done[idx]) continue;
+    done[idx] = 1;
+    const float c = cost_[idx];
+    visit_neighbours(idx, moves, [&](int to, float) {
+      ++edges;
+      if (c + step < cost_[to]) {
+        cost_[to] = c + step;
+        parent_[to] = idx;
+        fifo.push_back(to);
       }
-      if (done[idx]) continue;
-      done[idx] = 1;
-      const float c = cost_[idx];
-      neighbours(idx, [&](int to, float) {
+    });
+  }
+  return edges;
+}
+
+long CostToGo::search_buckets(const std::vector<std::pair<int, double>>& seeds,
+                              const std::vector<Move>& moves) {
+  // Dijkstra with moves of 1-3 axes and seeds off the lattice, by buckets of cost (Dial): a
+  // bucket is `width`, half the cheapest move, wide, so a node's relaxations land in later
+  // buckets, and each bucket is sorted by (cost, index) when its turn comes. That is the
+  // order a binary heap of (cost, index) pops, without its log n per entry. Den Haag's
+  // street tile with `footprint` covers (2.6 million points at 1.21 m): 1.02 -> 0.74 s,
+  // and 0.50 s with the moves as index offsets.
+  float w_min = std::numeric_limits<float>::infinity(), w_max = 0.0f;
+  for (const Move& m : moves) {
+    w_min = std::min(w_min, m.weight);
+    w_max = std::max(w_max, m.weight);
+  }
+  const double width = 0.5 * w_min;
+  double span = w_max;
+  for (const auto& seed : seeds) span = std::max(span, seed.second);
+  const std::size_t ring = static_cast<std::size_t>(std::ceil(span / width)) + 2;
+  using Item = std::pair<float, int>;
+  std::vector<std::vector<Item>> buckets(ring);
+  std::size_t pending = 0;
+  auto push = [&](float c, int idx) {
+    buckets[static_cast<std::size_t>(std::floor(c / width)) % ring].emplace_back(c, idx);
+    ++pending;
+  };
+  for (const auto& [idx, off] : seeds) {
+    if (off < cost_[idx]) {
+      cost_[idx] = static_cast<float>(off);
+      push(cost_[idx], idx);
+    }
+  }
+  long edges = 0;
+  std::vector<Item> items;
+  for (std::size_t current = 0; pending > 0; ++current) {
+    items.swap(buckets[current % ring]);
+    pending -= items.size();
+    std::sort(items.begin(), items.end());
+    for (const auto& [c, idx] : items) {
+      if (c > cost_[idx]) continue;
+      visit_neighbours(idx, moves, [&, c = c, idx = idx](int to, float w) {
         ++edges;
-        if (c + step < cost_[to]) {
-          cost_[to] = c + step;
+        if (c + w < cost_[to]) {
+          cost_[to] = c + w;
           parent_[to] = idx;
-          fifo.push_back(to);
+          push(cost_[to], to);
         }
       });
     }
-  } else {
-    // Dijkstra with moves of 1-3 axes and seeds off the lattice, by buckets of cost (Dial): a
-    // bucket is `width`, half the cheapest move, wide, so a node's relaxations land in later
-    // buckets, and each bucket is sorted by (cost, index) when its turn comes. That is the
-    // order a binary heap of (cost, index) pops, without its log n per entry. Den Haag's
-    // street tile with `footprint` covers (2.6 million points at 1.21 m): 1.02 -> 0.74 s,
-    // and 0.50 s with the moves as index offsets.
-    float w_min = std::numeric_limits<float>::infinity(), w_max = 0.0f;
-    for (const Move& m : moves) {
-      w_min = std::min(w_min, m.weight);
-      w_max = std::max(w_max, m.weight);
-    }
-    const double width = 0.5 * w_min;
-    double span = w_max;
-    for (const auto& seed : seeds) span = std::max(span, seed.second);
-    const std::size_t ring = static_cast<std::size_t>(std::ceil(span / width)) + 2;
-    using Item = std::pair<float, int>;
-    std::vector<std::vector<Item>> buckets(ring);
-    std::size_t pending = 0;
-    auto push = [&](float c, int idx) {
-      buckets[static_cast<std::size_t>(std::floor(c / width)) % ring].emplace_back(c, idx);
-      ++pending;
-    };
-    for (const auto& [idx, off] : seeds) {
-      if (off < cost_[idx]) {
-        cost_[idx] = static_cast<float>(off);
-        push(cost_[idx], idx);
-      }
-    }
-    std::vector<Item> items;
-    for (std::size_t current = 0; pending > 0; ++current) {
-      items.swap(buckets[current % ring]);
-      pending -= items.size();
-      std::sort(items.begin(), items.end());
-      for (const auto& [c, idx] : items) {
-        if (c > cost_[idx]) continue;
-        neighbours(idx, [&, c = c, idx = idx](int to, float w) {
-          ++edges;
-          if (c + w < cost_[to]) {
-            cost_[to] = c + w;
-            parent_[to] = idx;
-            push(cost_[to], to);
-          }
-        });
-      }
-      items.clear();
-    }
+    items.clear();
   }
+  return edges;
+}
+
+void CostToGo::search(const Eigen::Vector3d& goal) {
+  goal_ = goal;
+  cost_.assign(blocked_.size(), kUnreached);
+  parent_.assign(blocked_.size(), -1);
+  const std::vector<std::pair<int, double>> seeds = goal_seeds(goal);
+  const std::vector<Move> moves = lattice_moves();
+  const long edges =
+      chebyshev_ || manhattan_ ? search_unit_moves(seeds, moves) : search_buckets(seeds, moves);
   stats_.edges = edges / 2;
   int reached = 0;
   for (float c : cost_) reached += c < kUnreached;

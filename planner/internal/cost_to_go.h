@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "planner/scene.h"
@@ -110,7 +111,18 @@ class CostToGo {
   // The index cell (column, row) of an x or a y, clamped to the map.
   int cell_x(double x) const;
   int cell_y(double y) const;
+  // The distances to the goal, in phases: the lattice points the goal sees, the moves, and
+  // Dijkstra (a first-in first-out queue when every move costs one cell, buckets otherwise);
+  // each search returns the edges it relaxed.
   void search(const Eigen::Vector3d& goal);
+  struct Move;
+  std::vector<std::pair<int, double>> goal_seeds(const Eigen::Vector3d& goal) const;
+  std::vector<Move> lattice_moves() const;
+  template <typename Visit>
+  void visit_neighbours(int idx, const std::vector<Move>& moves, Visit&& visit) const;
+  long search_unit_moves(std::vector<std::pair<int, double>> seeds, const std::vector<Move>& moves);
+  long search_buckets(const std::vector<std::pair<int, double>>& seeds,
+                      const std::vector<Move>& moves);
   std::optional<std::pair<int, double>> best_lattice_link(const Eigen::Vector3d& p) const;
   void add_waypoints(const Scene& scene);
   std::vector<int> boxes_meeting(const Eigen::AlignedBox3d& region) const;

@@ -197,8 +197,16 @@ class HorizonProblem {
   std::vector<int> u_q_;  // 3 per step 0..N-1
   std::vector<BoxStep> box_steps_;
   std::vector<BoxStep> deferred_;
+  // The terminal tie (terminal_tie.cpp), in stages: the node binaries, the estimate rows, and
+  // per box the visibility of the chosen node from p_N (one face forced, or a choice).
   void add_terminal_tie(const Scene& scene, const std::vector<Eigen::AlignedBox3d>& reach,
                         const PairSet* only, bool remove_faces, bool tight_m);
+  void add_node_columns(const CostWeights& w);
+  void add_estimate_rows(const CostWeights& w);
+  void add_visibility(int box, const Eigen::AlignedBox3d& here, const PairSet* only,
+                      bool remove_faces, bool tight_m);
+  void add_forced_visibility(int box, int face);
+  void add_visibility_choice(int box, const Eigen::AlignedBox3d& here, bool tight_m, BoxStep& step);
   // The terminal tie: node binaries and the visibility boxes (step = N + 1).
   const TerminalTarget* target_ = nullptr;
   std::vector<int> node_columns_;
