@@ -66,6 +66,50 @@ Scene generate_city(const CityOptions& o) {
   return scene;
 }
 
+namespace {
+
+// A street segment between neighbouring crossings a and b (of a cx x cy grid of them, row by
+// row), from crossing (i, j) along x or along y.
+struct Segment {
+  int a, b;
+  bool along_x;
+  int i, j;
+};
+
+std::vector<Segment> street_segments(int cx, int cy) {
+  std::vector<Segment> segments;
+  for (int j = 0; j < cy; ++j)
+    for (int i = 0; i < cx; ++i) {
+      if (i + 1 < cx) segments.push_back({j * cx + i, j * cx + i + 1, true, i, j});
+      if (j + 1 < cy) segments.push_back({j * cx + i, (j + 1) * cx + i, false, i, j});
+    }
+  return segments;
+}
+
+// Whether the open segments connect all `crossings` (a depth-first search from crossing 0).
+bool connected(const std::vector<Segment>& segments, const std::vector<bool>& closed,
+               int crossings) {
+  std::vector<int> seen(static_cast<std::size_t>(crossings), 0), stack{0};
+  seen[0] = 1;
+  int count = 1;
+  while (!stack.empty()) {
+    const int u = stack.back();
+    stack.pop_back();
+    for (std::size_t s = 0; s < segments.size(); ++s) {
+      if (closed[s] || (segments[s].a != u && segments[s].b != u)) continue;
+      const int v = segments[s].a == u ? segments[s].b : segments[s].a;
+      if (!seen[static_cast<std::size_t>(v)]) {
+        seen[static_cast<std::size_t>(v)] = 1;
+        ++count;
+        stack.push_back(v);
+      }
+    }
+  }
+  return count == crossings;
+}
+
+}  // namespace
+
 Scene generate_street_city(const StreetCityOptions& o) {
   Scene scene;
   scene.world.name = fmt::format("street-grid-{}x{}-seed{}", o.blocks_x, o.blocks_y, o.seed);
@@ -103,42 +147,12 @@ Scene generate_street_city(const StreetCityOptions& o) {
   }
   // Street segments between neighbouring crossings; close some, keeping every crossing
   // connected (checked by a breadth-first search over the crossings).
-  const int cx = o.blocks_x + 1, cy = o.blocks_y + 1;
-  struct Segment {
-    int a, b;
-    bool along_x;
-    int i, j;
-  };
-  std::vector<Segment> segments;
-  for (int j = 0; j < cy; ++j)
-    for (int i = 0; i < cx; ++i) {
-      if (i + 1 < cx) segments.push_back({j * cx + i, j * cx + i + 1, true, i, j});
-      if (j + 1 < cy) segments.push_back({j * cx + i, (j + 1) * cx + i, false, i, j});
-    }
+  const std::vector<Segment> segments = street_segments(o.blocks_x + 1, o.blocks_y + 1);
   std::vector<bool> closed(segments.size(), false);
-  auto connected = [&] {
-    std::vector<int> seen(static_cast<std::size_t>(cx * cy), 0), stack{0};
-    seen[0] = 1;
-    int count = 1;
-    while (!stack.empty()) {
-      const int u = stack.back();
-      stack.pop_back();
-      for (std::size_t s = 0; s < segments.size(); ++s) {
-        if (closed[s] || (segments[s].a != u && segments[s].b != u)) continue;
-        const int v = segments[s].a == u ? segments[s].b : segments[s].a;
-        if (!seen[static_cast<std::size_t>(v)]) {
-          seen[static_cast<std::size_t>(v)] = 1;
-          ++count;
-          stack.push_back(v);
-        }
-      }
-    }
-    return count == cx * cy;
-  };
   for (std::size_t s = 0; s < segments.size(); ++s) {
     if (uniform(0, 1) >= o.closed_fraction) continue;
     closed[s] = true;
-    if (!connected()) {
+    if (!connected(segments, closed, (o.blocks_x + 1) * (o.blocks_y + 1))) {
       closed[s] = false;
       continue;
     }

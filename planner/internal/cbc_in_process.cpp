@@ -243,6 +243,38 @@ void report_complete_start(const MilpModel& model, const SolveOptions& options,
   sink(x, model.objective_value(x), 0);
 }
 
+// A point that violates the model is no solution, whatever CBC's status says: out of time
+// (`stopped`), that is no solution in time; otherwise an error of the solver, reported.
+void refuse_violating_point(const MilpModel& model, bool stopped, int cbc_status,
+                            MilpSolution& result) {
+  if (!result.has_solution()) return;
+  const double violation = model.max_violation(result.values);
+  if (!(violation > kMaxViolation)) return;
+  const bool timed_out = stopped || result.status == SolveStatus::kFeasibleTimeLimit;
+  result.values.clear();
+  result.objective = 0.0;
+  result.status = timed_out ? SolveStatus::kNoSolutionTimeLimit : SolveStatus::kError;
+  if (!timed_out) {
+    result.message = "CBC returned a point that violates its model by " +
+                     std::to_string(violation) + " (status " + std::to_string(cbc_status) + ")";
+  }
+}
+
+// A solve the handlers stopped can read as "infeasible" (Clp's stopped LP) or as "optimal"
+// (measured: a 4,000-item knapsack stopped at its 2 s limit came back as CBC status 0 with the
+// MIP start, one run in four): it ran out of time, with the best incumbent reported on the way
+// (`best_values`) if CBC's result has none. Nothing stopped is a proof.
+void read_stopped_result(const MilpModel& model, const std::vector<double>& best_values,
+                         MilpSolution& result) {
+  if (!result.has_solution() && !best_values.empty()) {
+    result.values = best_values;
+    result.objective = model.objective_value(best_values);
+  }
+  result.status =
+      result.has_solution() ? SolveStatus::kFeasibleTimeLimit : SolveStatus::kNoSolutionTimeLimit;
+  result.message.clear();
+}
+
 }  // namespace
 
 MilpSolution solve_cbc_in_process(const MilpModel& model, const SolveOptions& options,
@@ -298,36 +330,8 @@ MilpSolution solve_cbc_in_process(const MilpModel& model, const SolveOptions& op
   } else {
     read_mip_result(cbc, model, result);
   }
-  // A point that violates the model is no solution, whatever CBC's status says: out of time,
-  // that is no solution in time; otherwise an error of the solver, reported.
-  if (result.has_solution()) {
-    const double violation = model.max_violation(result.values);
-    if (violation > kMaxViolation) {
-      const bool timed_out =
-          deadline.fired.load() || result.status == SolveStatus::kFeasibleTimeLimit;
-      result.values.clear();
-      result.objective = 0.0;
-      result.status = timed_out ? SolveStatus::kNoSolutionTimeLimit : SolveStatus::kError;
-      if (!timed_out) {
-        result.message = "CBC returned a point that violates its model by " +
-                         std::to_string(violation) + " (status " + std::to_string(cbc.status()) +
-                         ")";
-      }
-    }
-  }
-  // A solve the handlers stopped can read as "infeasible" (Clp's stopped LP) or as "optimal"
-  // (measured: a 4,000-item knapsack stopped at its 2 s limit came back as CBC status 0 with
-  // the MIP start, one run in four): it ran out of time, with the best incumbent reported on
-  // the way if CBC's result has none. Nothing stopped is a proof.
-  if (deadline.fired.load()) {
-    if (!result.has_solution() && !best_values.empty()) {
-      result.values = best_values;
-      result.objective = model.objective_value(best_values);
-    }
-    result.status =
-        result.has_solution() ? SolveStatus::kFeasibleTimeLimit : SolveStatus::kNoSolutionTimeLimit;
-    result.message.clear();
-  }
+  refuse_violating_point(model, deadline.fired.load(), cbc.status(), result);
+  if (deadline.fired.load()) read_stopped_result(model, best_values, result);
   result.solve_s = std::chrono::duration<double>(Clock::now() - start).count();
   result.cpu_s = cpu_seconds(options.threads) - cpu_start;
   return result;

@@ -195,87 +195,95 @@ void HorizonProblem::add_poly_limits(const Vehicle& veh) {
 // Obstacle avoidance: per (box, step) in reach, its usable faces; one face is a bound, more
 // are binaries with big-M rows (deferred when `only` leaves the pair out).
 void HorizonProblem::add_avoidance(const Shape& shape, const PairSet* only) {
-  const int n = horizon_;
-  const State& current = current_;
-  const auto& reach = shape.reach;
-  const bool optimised = shape.optimised, prune = shape.prune;
-  const bool remove_faces = shape.remove_faces, tight_m = shape.tight_m;
-  const double floor_z = shape.floor_z;
-  auto p = [&](int i, int j) { return p_q_[3 * (i - 1) + j]; };
   std::vector<bool> used(boxes_.size(), false);
   for (std::size_t o = 0; o < boxes_.size(); ++o) {
-    const TurnedBox& box = boxes_[o];
-    for (int i = 1; i <= n; ++i) {
-      const auto& here = reach[static_cast<std::size_t>(i)];
-      const auto& before = reach[static_cast<std::size_t>(i - 1)];
-      const std::string tag = std::to_string(o) + "_" + std::to_string(i);
-      BoxStep bs;
-      bs.box = static_cast<int>(o);
-      bs.step = i;
-      const Eigen::AlignedBox3d region = segments_ ? here.merged(before) : here;
-      if (prune && !interiors_overlap(region, box)) continue;
-      // Below the ground floor: every position of the problem clears it by its top face.
-      if (box.local().max().z() <= floor_z + kGeomTol) continue;
-      for (int f = 0; f < 6; ++f) {
-        // Step 1 starts at the current position (the region `before` is that point).
-        const bool from =
-            i == 1 ? face_holds(current.position, box, f, kFlownTol) : face_usable(before, box, f);
-        const bool usable = face_usable(here, box, f) && (!segments_ || from);
-        if (usable || !remove_faces) bs.faces.push_back(f);
-      }
-      if (optimised && bs.faces.empty()) {
-        trivially_infeasible_ = true;
-        continue;
-      }
-      if (only != nullptr && bs.faces.size() > 1 && !only->contains(static_cast<int>(o), i)) {
-        deferred_.push_back(bs);
-        continue;
-      }
-      used[o] = true;
-      if (bs.faces.size() == 1) {
-        // One usable face: a bound (a row without a binary for a turned box's side), the
-        // previous sample, if a variable, too.
-        const int f = bs.faces.front();
-        for (int step = segments_ ? i - 1 : i; step <= i; ++step) {
-          if (step == 0) continue;
-          if (face_on_world_axis(box, f)) {
-            const int j = f / 2;
-            Quantity& q = quantities_[static_cast<std::size_t>(p(step, j))];
-            if (f % 2 == 0) {
-              q.upper = std::min(q.upper, box.local().min()[j]);
-            } else {
-              q.lower = std::max(q.lower, box.local().max()[j]);
-            }
-          } else {
-            add_face_row("o_" + tag + "_" + std::to_string(f) + (step < i ? "p" : ""), box, f, step,
-                         -1, 0.0);
-          }
-        }
-        box_steps_.push_back(bs);
-        continue;
-      }
-      std::vector<int> sum_cols;
-      for (int f : bs.faces) {
-        const int b = model_.add_binary("b_" + tag + "_" + std::to_string(f));
-        bs.binaries.push_back(b);
-        sum_cols.push_back(b);
-        for (int step = segments_ ? i - 1 : i; step <= i; ++step) {
-          const auto& region = reach[static_cast<std::size_t>(step)];
-          const std::string row = "o_" + tag + "_" + std::to_string(f) + (step < i ? "p" : "");
-          double big_m = kBaselineBigM;
-          const double over = overshoot(region, box, f);
-          if (optimised && over <= 0.0) continue;  // every reachable point satisfies the face
-          if (tight_m) big_m = over + kBigMSlack;
-          if (step == 0 && optimised && face_holds(current.position, box, f, kFlownTol)) continue;
-          add_face_row(row, box, f, step, b, big_m);
-        }
-      }
-      model_.add_row("n_" + tag, sum_cols, std::vector<double>(sum_cols.size(), 1.0),
-                     MilpModel::Sense::kLe, static_cast<double>(sum_cols.size()) - 1.0);
-      box_steps_.push_back(bs);
+    for (int i = 1; i <= horizon_; ++i) {
+      if (add_box_step(shape, only, static_cast<int>(o), i)) used[o] = true;
     }
   }
   obstacles_used_ = static_cast<int>(std::count(used.begin(), used.end(), true));
+}
+
+bool HorizonProblem::add_box_step(const Shape& shape, const PairSet* only, int o, int i) {
+  const TurnedBox& box = boxes_[static_cast<std::size_t>(o)];
+  const auto& here = shape.reach[static_cast<std::size_t>(i)];
+  const auto& before = shape.reach[static_cast<std::size_t>(i - 1)];
+  const std::string tag = std::to_string(o) + "_" + std::to_string(i);
+  BoxStep bs;
+  bs.box = o;
+  bs.step = i;
+  const Eigen::AlignedBox3d region = segments_ ? here.merged(before) : here;
+  if (shape.prune && !interiors_overlap(region, box)) return false;
+  // Below the ground floor: every position of the problem clears it by its top face.
+  if (box.local().max().z() <= shape.floor_z + kGeomTol) return false;
+  for (int f = 0; f < 6; ++f) {
+    // Step 1 starts at the current position (the region `before` is that point).
+    const bool from =
+        i == 1 ? face_holds(current_.position, box, f, kFlownTol) : face_usable(before, box, f);
+    const bool usable = face_usable(here, box, f) && (!segments_ || from);
+    if (usable || !shape.remove_faces) bs.faces.push_back(f);
+  }
+  if (shape.optimised && bs.faces.empty()) {
+    trivially_infeasible_ = true;
+    return false;
+  }
+  if (only != nullptr && bs.faces.size() > 1 && !only->contains(o, i)) {
+    deferred_.push_back(bs);
+    return false;
+  }
+  if (bs.faces.size() == 1) {
+    // One usable face: a bound (a row without a binary for a turned box's side), the previous
+    // sample, if a variable, too.
+    const int f = bs.faces.front();
+    for (int step = segments_ ? i - 1 : i; step <= i; ++step) {
+      if (step == 0) continue;
+      add_face_bound("o_" + tag + "_" + std::to_string(f) + (step < i ? "p" : ""), box, f, step);
+    }
+  } else {
+    add_face_choice(shape, tag, bs);
+  }
+  box_steps_.push_back(bs);
+  return true;
+}
+
+void HorizonProblem::add_face_choice(const Shape& shape, const std::string& tag, BoxStep& bs) {
+  const TurnedBox& box = boxes_[static_cast<std::size_t>(bs.box)];
+  const int i = bs.step;
+  std::vector<int> sum_cols;
+  for (int f : bs.faces) {
+    const int b = model_.add_binary("b_" + tag + "_" + std::to_string(f));
+    bs.binaries.push_back(b);
+    sum_cols.push_back(b);
+    for (int step = segments_ ? i - 1 : i; step <= i; ++step) {
+      const auto& region = shape.reach[static_cast<std::size_t>(step)];
+      const std::string row = "o_" + tag + "_" + std::to_string(f) + (step < i ? "p" : "");
+      double big_m = kBaselineBigM;
+      const double over = overshoot(region, box, f);
+      if (shape.optimised && over <= 0.0) continue;  // every reachable point satisfies the face
+      if (shape.tight_m) big_m = over + kBigMSlack;
+      if (step == 0 && shape.optimised && face_holds(current_.position, box, f, kFlownTol)) {
+        continue;
+      }
+      add_face_row(row, box, f, step, b, big_m);
+    }
+  }
+  model_.add_row("n_" + tag, sum_cols, std::vector<double>(sum_cols.size(), 1.0),
+                 MilpModel::Sense::kLe, static_cast<double>(sum_cols.size()) - 1.0);
+}
+
+void HorizonProblem::add_face_bound(const std::string& name, const TurnedBox& box, int f,
+                                    int step) {
+  if (face_on_world_axis(box, f)) {
+    const int j = f / 2;
+    Quantity& q = quantities_[static_cast<std::size_t>(p_q_[3 * (step - 1) + j])];
+    if (f % 2 == 0) {
+      q.upper = std::min(q.upper, box.local().min()[j]);
+    } else {
+      q.lower = std::max(q.lower, box.local().max()[j]);
+    }
+  } else {
+    add_face_row(name, box, f, step, -1, 0.0);
+  }
 }
 
 // The ranges are final (one-face boxes tighten positions): set the columns' bounds.

@@ -172,6 +172,14 @@ class HorizonProblem {
   void add_dynamics(double dt);
   void add_poly_limits(const Vehicle& veh);
   void add_avoidance(const Shape& shape, const PairSet* only);
+  // Box `o` at step i: its usable faces, a bound or a choice of faces; false when the pair is
+  // left out (pruned, below the floor, infeasible or deferred).
+  bool add_box_step(const Shape& shape, const PairSet* only, int o, int i);
+  // A binary per usable face, the big-M rows and "at least one face holds".
+  void add_face_choice(const Shape& shape, const std::string& tag, BoxStep& bs);
+  // The position at `step` (1..N) outside face f: a bound when the face is on a world axis,
+  // else a row without a binary.
+  void add_face_bound(const std::string& name, const TurnedBox& box, int f, int step);
   void set_column_bounds();
   // The avoidance row of face f of `box` at `step` (0: the current position, a constant):
   // normal . p - big_m * binary <= bound (no binary when `binary` < 0).

@@ -182,6 +182,142 @@ std::vector<Eigen::Vector3d> positions_of(const HorizonPlan& plan) {
   return out;
 }
 
+// The pairs a solve starts with: those near each guess and, with a terminal target, the
+// sight pairs near the links from the first guess's end (or the current position).
+PairSet first_pairs(const std::vector<TurnedBox>& boxes, const State& current, int n,
+                    const std::vector<std::vector<Eigen::Vector3d>>& guesses,
+                    const TerminalTarget* target, double margin) {
+  // Step N + 1 is the terminal tie's visibility of a box.
+  PairSet active(static_cast<int>(boxes.size()), n + 1);
+  for (const std::vector<Eigen::Vector3d>& guess : guesses) {
+    if (guess.size() == static_cast<std::size_t>(n) + 1)
+      add_pairs_near(active, boxes, guess, margin);
+  }
+  if (target != nullptr) {
+    const Eigen::Vector3d from =
+        guesses.empty() || guesses.front().empty() ? current.position : guesses.front().back();
+    add_sight_pairs_near(active, boxes, from, target->nodes, margin, n + 1);
+  }
+  return active;
+}
+
+// What the rounds of one solve share: the pairs in the problem so far, and how often a start
+// has rebuilt it.
+struct Rounds {
+  const Scene& scene;
+  const SolveContext& context;
+  const std::vector<TurnedBox>& boxes;
+  const std::vector<std::vector<Eigen::Vector3d>>& guesses;
+  const Termination& deadline;
+  int n;
+  double margin;
+  bool generate;
+  PairSet active;
+  int start_rounds = 0;
+
+  // A plan's crossed pairs join the problem, with their neighbours in time and the pairs near
+  // the plan.
+  void add_crossed(const HorizonPlan& plan, const std::vector<std::pair<int, int>>& crossed) {
+    add_pairs_near(active, boxes, positions_of(plan), margin);
+    for (const auto& [o, i] : crossed) {
+      if (i == n + 1) {
+        active.insert(o, i);
+        continue;
+      }
+      for (int j = std::max(1, i - kViolationWindow); j <= std::min(n, i + kViolationWindow); ++j) {
+        active.insert(o, j);
+      }
+    }
+  }
+
+  struct Start {
+    std::vector<double> values;  // complete
+    std::vector<std::pair<std::string, double>> partial;
+    bool rebuild = false;  // pairs were added: build the problem again
+    double cpu_s = 0.0;    // of completing the starts
+  };
+
+  // The start: the first guess whose MIP start completes to a point of the problem that
+  // crosses no box. The LP may move the point off its guess and across a deferred pair: those
+  // pairs then join the problem, which is built again (at most kStartRounds times).
+  Start choose_start(const HorizonProblem& problem) {
+    Start out;
+    const bool starts =
+        scene.planner.formulation == Formulation::kOptimised && context.levers.mip_start;
+    MilpSolution spent;
+    for (const std::vector<Eigen::Vector3d>& guess : guesses) {
+      if (!starts || guess.size() != static_cast<std::size_t>(n) + 1) continue;
+      auto fixed = problem.mip_start(guess);
+      if (fixed.empty()) continue;
+      if (!context.complete_starts) {
+        out.partial = std::move(fixed);
+        break;
+      }
+      std::vector<double> x = complete_start(problem.model(), fixed, *context.solver,
+                                             solve_options(scene, context, deadline, false), spent);
+      if (x.empty()) continue;
+      const HorizonPlan p = problem.plan(x);
+      const std::vector<std::pair<int, int>> crossed = problem.violated(p);
+      if (!crossed.empty() && generate && start_rounds < kStartRounds) {
+        ++start_rounds;
+        add_crossed(p, crossed);
+        out.rebuild = true;
+        break;
+      }
+      if (!crossed.empty() || problem.first_crossing(p)) continue;
+      out.values = std::move(x);
+      break;
+    }
+    out.cpu_s = spent.cpu_s;
+    return out;
+  }
+
+  // The round's outcome in `out`: the solution's plan, the start's, or none, and false; or,
+  // when the optimum crosses deferred pairs, those pairs added and true (solve again).
+  bool take(const HorizonProblem& problem, const MilpSolution& solution,
+            const std::vector<double>& start, HorizonSolve& out) {
+    SolveRecord& r = out.record;
+    // Out of time without a plan that crosses no box: the start, if there is one (it is a
+    // point of P(k, N) that crosses none), else no plan for P(k, N).
+    auto fly_start = [&] {
+      r.status = SolveStatus::kNoSolutionTimeLimit;
+      if (start.empty()) return;
+      r.status = SolveStatus::kFeasibleTimeLimit;
+      r.objective = problem.model().objective_value(start);
+      out.plan = problem.plan(start);
+    };
+    if (!solution.has_solution()) {
+      if (solution.status == SolveStatus::kNoSolutionTimeLimit) fly_start();
+      return false;  // infeasible or out of time: so is P(k, N)
+    }
+    HorizonPlan plan = problem.plan(solution.values);
+    const std::vector<std::pair<int, int>> crossed = problem.violated(plan);
+    if (crossed.empty()) {
+      if (const auto c = problem.first_crossing(plan)) {
+        // The model's point crosses a box after all (a solver's bad point, or a pair the
+        // pruning lost): never flown. Out of time, it is no plan in time (the previous plan is
+        // flown); otherwise an error the run reports.
+        r.status = solution.status == SolveStatus::kOptimal ? SolveStatus::kError
+                                                            : SolveStatus::kNoSolutionTimeLimit;
+        std::fprintf(stderr,
+                     "uavrhc: the solve at k = %d returned a plan through box %d at step %d "
+                     "(status %s); not flown\n",
+                     r.k, c->first, c->second, to_string(solution.status).c_str());
+        return false;
+      }
+      r.objective = solution.objective;
+      out.plan = std::move(plan);
+      return false;
+    }
+    if (solution.status != SolveStatus::kOptimal || deadline.expired()) {
+      fly_start();  // out of time with a plan of a relaxation, which crosses a box
+      return false;
+    }
+    add_crossed(plan, crossed);
+    return true;
+  }
+};
+
 // Constraint generation (Earl and D'Andrea's iterative MILP): solve with the avoidance rows
 // of the pairs near the guess only; while the optimum crosses a deferred pair, add that pair,
 // its neighbours in time and the pairs near the new plan, and solve again. Every round is a
@@ -203,122 +339,30 @@ void solve_in_rounds(const Scene& scene, const ObstacleSet& obstacles, const Sta
   std::vector<TurnedBox> own;
   if (context.boxes == nullptr) own = avoidance_boxes(scene, obstacles, context.levers);
   const std::vector<TurnedBox>& boxes = context.boxes != nullptr ? *context.boxes : own;
-  // Step N + 1 is the terminal tie's visibility of a box.
-  PairSet active(static_cast<int>(boxes.size()), n + 1);
-  for (const std::vector<Eigen::Vector3d>& guess : guesses) {
-    if (guess.size() == static_cast<std::size_t>(n) + 1)
-      add_pairs_near(active, boxes, guess, margin);
-  }
-  if (target != nullptr) {
-    const Eigen::Vector3d from =
-        guesses.empty() || guesses.front().empty() ? current.position : guesses.front().back();
-    add_sight_pairs_near(active, boxes, from, target->nodes, margin, n + 1);
-  }
+  Rounds rounds{scene,   context,  boxes,
+                guesses, deadline, n,
+                margin,  generate, first_pairs(boxes, current, n, guesses, target, margin)};
   const auto begin = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-  };
-  // A plan's crossed pairs join the problem, with their neighbours in time and the pairs near
-  // the plan.
-  auto add_crossed = [&](const HorizonPlan& plan, const std::vector<std::pair<int, int>>& crossed) {
-    add_pairs_near(active, boxes, positions_of(plan), margin);
-    for (const auto& [o, i] : crossed) {
-      if (i == n + 1) {
-        active.insert(o, i);
-        continue;
-      }
-      for (int j = std::max(1, i - kViolationWindow); j <= std::min(n, i + kViolationWindow); ++j) {
-        active.insert(o, j);
-      }
-    }
-  };
-  const bool starts =
-      scene.planner.formulation == Formulation::kOptimised && context.levers.mip_start;
-  int start_rounds = 0;
   while (true) {
     const HorizonProblem problem(scene, boxes, current, n, context.levers,
-                                 generate ? &active : nullptr, target);
+                                 generate ? &rounds.active : nullptr, target);
     ++r.rounds;
     describe(r, problem);
     if (problem.trivially_infeasible()) {
       r.status = SolveStatus::kInfeasible;
       break;
     }
-    // The start: the first guess whose MIP start completes to a point of the problem that
-    // crosses no box. The LP may move the point off its guess and across a deferred pair:
-    // those pairs then join the problem, which is built again (at most kStartRounds times).
-    std::vector<double> start;
-    std::vector<std::pair<std::string, double>> partial;
-    bool rebuild = false;
-    MilpSolution spent;
-    for (const std::vector<Eigen::Vector3d>& guess : guesses) {
-      if (!starts || guess.size() != static_cast<std::size_t>(n) + 1) continue;
-      auto fixed = problem.mip_start(guess);
-      if (fixed.empty()) continue;
-      if (!context.complete_starts) {
-        partial = std::move(fixed);
-        break;
-      }
-      std::vector<double> x = complete_start(problem.model(), fixed, *context.solver,
-                                             solve_options(scene, context, deadline, false), spent);
-      if (x.empty()) continue;
-      const HorizonPlan p = problem.plan(x);
-      const std::vector<std::pair<int, int>> crossed = problem.violated(p);
-      if (!crossed.empty() && generate && start_rounds < kStartRounds) {
-        ++start_rounds;
-        add_crossed(p, crossed);
-        rebuild = true;
-        break;
-      }
-      if (!crossed.empty() || problem.first_crossing(p)) continue;
-      start = std::move(x);
-      break;
-    }
-    r.cpu_s += spent.cpu_s;
-    if (rebuild) continue;
-    const MilpSolution solution = solve_once(scene, problem, start, partial, deadline, context);
+    const Rounds::Start start = rounds.choose_start(problem);
+    r.cpu_s += start.cpu_s;
+    if (start.rebuild) continue;
+    const MilpSolution solution =
+        solve_once(scene, problem, start.values, start.partial, deadline, context);
     r.cpu_s += solution.cpu_s;
     r.nodes += solution.nodes;
     r.status = solution.status;
-    // Out of time without a plan that crosses no box: the start, if there is one (it is a
-    // point of P(k, N) that crosses none), else no plan for P(k, N).
-    auto fly_start = [&] {
-      r.status = SolveStatus::kNoSolutionTimeLimit;
-      if (start.empty()) return;
-      r.status = SolveStatus::kFeasibleTimeLimit;
-      r.objective = problem.model().objective_value(start);
-      out.plan = problem.plan(start);
-    };
-    if (!solution.has_solution()) {
-      if (solution.status == SolveStatus::kNoSolutionTimeLimit) fly_start();
-      break;  // infeasible or out of time: so is P(k, N)
-    }
-    HorizonPlan plan = problem.plan(solution.values);
-    const std::vector<std::pair<int, int>> crossed = problem.violated(plan);
-    if (crossed.empty()) {
-      if (const auto c = problem.first_crossing(plan)) {
-        // The model's point crosses a box after all (a solver's bad point, or a pair the
-        // pruning lost): never flown. Out of time, it is no plan in time (the previous plan is
-        // flown); otherwise an error the run reports.
-        r.status = solution.status == SolveStatus::kOptimal ? SolveStatus::kError
-                                                            : SolveStatus::kNoSolutionTimeLimit;
-        std::fprintf(stderr,
-                     "uavrhc: the solve at k = %d returned a plan through box %d at step %d "
-                     "(status %s); not flown\n",
-                     r.k, c->first, c->second, to_string(solution.status).c_str());
-        break;
-      }
-      r.objective = solution.objective;
-      out.plan = std::move(plan);
-      break;
-    }
-    if (solution.status != SolveStatus::kOptimal || deadline.expired()) {
-      fly_start();  // out of time with a plan of a relaxation, which crosses a box
-      break;
-    }
-    add_crossed(plan, crossed);
+    if (!rounds.take(problem, solution, start.values, out)) break;
   }
-  r.solve_s = elapsed();
+  r.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
 }
 
 }  // namespace

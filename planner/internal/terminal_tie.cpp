@@ -120,19 +120,8 @@ void HorizonProblem::add_visibility(int o, const Eigen::AlignedBox3d& here, cons
 }
 
 void HorizonProblem::add_forced_visibility(int o, int f) {
-  const int n = horizon_;
   const TurnedBox& box = boxes_[static_cast<std::size_t>(o)];
-  if (face_on_world_axis(box, f)) {
-    const int j = f / 2;
-    Quantity& pq = quantities_[static_cast<std::size_t>(p_q_[3 * (n - 1) + j])];
-    if (f % 2 == 0) {
-      pq.upper = std::min(pq.upper, box.local().min()[j]);
-    } else {
-      pq.lower = std::max(pq.lower, box.local().max()[j]);
-    }
-  } else {
-    add_face_row("c_" + std::to_string(o) + "_" + std::to_string(f), box, f, n, -1, 0.0);
-  }
+  add_face_bound("c_" + std::to_string(o) + "_" + std::to_string(f), box, f, horizon_);
   for (int q : nodes_off_face(*target_, box, f))
     model_.column(node_columns_[static_cast<std::size_t>(q)]).upper = 0.0;
 }
