@@ -190,6 +190,91 @@ void read_overrides(Field f, const std::string& file, Spec* spec) {
             [](const OverrideAxis& a, const OverrideAxis& b) { return a.path < b.path; });
 }
 
+// The scene files, resolved against the spec's folder.
+void read_scenes(Field& top, const fs::path& file, Spec* spec) {
+  Field list = top.at("scenes");
+  if (!list.value().is_array() || list.value().empty()) {
+    list.expected("a non-empty list of scene files");
+  }
+  if (list.value().size() > static_cast<std::size_t>(kMaxScenes)) {
+    list.fail(fmt::format("more than {} scenes", kMaxScenes));
+  }
+  const fs::path dir = fs::absolute(file).parent_path();
+  for (std::size_t i = 0; i < list.value().size(); ++i) {
+    const Field e = list.element(i);
+    const std::string written = e.string();
+    const fs::path resolved = (dir / written).lexically_normal();
+    // The error_code form: a name past NAME_MAX is "not found", not std::filesystem's
+    // exception (found by tests/fuzz/sweep_spec_fuzz.cpp).
+    std::error_code ec;
+    if (!fs::is_regular_file(resolved, ec)) {
+      e.fail(fmt::format("scene file not found: {}{}", resolved.string(),
+                         ec ? " (" + ec.message() + ")" : std::string()));
+    }
+    spec->scenes.emplace_back(fs::path(written).lexically_normal().generic_string(), resolved);
+  }
+}
+
+PairsSpec read_pairs(const Field& f) {
+  Field p = f.object();
+  PairsSpec ps;
+  ps.count = static_cast<int>(p.at("count").integer(1, kMaxPairs));
+  if (p.has("seed")) ps.seed = static_cast<std::uint64_t>(p.at("seed").integer(0, 1LL << 53));
+  if (p.has("altitude")) ps.altitude = p.at("altitude").number(-1e6, 1e6);
+  if (p.has("min_distance")) {
+    ps.min_distance = p.at("min_distance").number(0, 0.99);
+  }
+  p.finish();
+  return ps;
+}
+
+void read_strategies(Field& top, Spec* spec) {
+  if (!top.has("strategies")) {
+    spec->methods.push_back({"adaptive", std::nullopt, "", 0, 0});
+    return;
+  }
+  Field list = top.at("strategies");
+  if (!list.value().is_array() || list.value().empty()) {
+    list.expected("a non-empty list of strategy objects");
+  }
+  if (list.value().size() > kMaxAxisValues) list.fail("too many strategies");
+  for (std::size_t i = 0; i < list.value().size(); ++i) {
+    for (Method& m : read_strategy(list.element(i))) spec->methods.push_back(std::move(m));
+  }
+}
+
+void check_ompl_seeds(const Spec& spec, const std::string& name) {
+  for (const Method& m : spec.methods) {
+    if (m.strategy == "ompl" &&
+        m.seed + static_cast<std::uint64_t>(spec.repeat - 1) > kMaxOmplSeed) {
+      throw Error(fmt::format(
+          "{}: /strategies: an OMPL seed of {} with repeat {} passes {}, OMPL's largest seed "
+          "(the seed grows by one a repeat)",
+          name, m.seed, spec.repeat, kMaxOmplSeed));
+    }
+  }
+}
+
+// The grid's size before it expands, without overflow.
+long long count_runs(const Spec& spec, const std::string& name) {
+  long long runs = 1;
+  const auto times = [&](long long n) {
+    if (n <= 0 || runs > kMaxSweepRuns / n) {
+      throw Error(
+          fmt::format("{}: the grid expands to more than {} runs (scenes x pairs x "
+                      "strategies x override values x repeat); split the sweep",
+                      name, kMaxSweepRuns));
+    }
+    runs *= n;
+  };
+  times(static_cast<long long>(spec.scenes.size()));
+  if (spec.pairs) times(spec.pairs->count);
+  times(static_cast<long long>(spec.methods.size()));
+  for (const OverrideAxis& a : spec.axes) times(static_cast<long long>(a.values.size()));
+  times(spec.repeat);
+  return runs;
+}
+
 // The spec's text, read from `file` (its folder resolves the scenes; its name is in messages).
 Spec parse_spec(const std::string& text, const fs::path& file) {
   const std::string name = file.string();
@@ -207,87 +292,17 @@ Spec parse_spec(const std::string& text, const fs::path& file) {
   Field top(root, &name, "");
   top.object();
   spec.name = top.has("name") ? top.at("name").string() : file.stem().string();
-  {
-    Field list = top.at("scenes");
-    if (!list.value().is_array() || list.value().empty()) {
-      list.expected("a non-empty list of scene files");
-    }
-    if (list.value().size() > static_cast<std::size_t>(kMaxScenes)) {
-      list.fail(fmt::format("more than {} scenes", kMaxScenes));
-    }
-    const fs::path dir = fs::absolute(file).parent_path();
-    for (std::size_t i = 0; i < list.value().size(); ++i) {
-      const Field e = list.element(i);
-      const std::string written = e.string();
-      const fs::path resolved = (dir / written).lexically_normal();
-      // The error_code form: a name past NAME_MAX is "not found", not std::filesystem's
-      // exception (found by tests/fuzz/sweep_spec_fuzz.cpp).
-      std::error_code ec;
-      if (!fs::is_regular_file(resolved, ec)) {
-        e.fail(fmt::format("scene file not found: {}{}", resolved.string(),
-                           ec ? " (" + ec.message() + ")" : std::string()));
-      }
-      spec.scenes.emplace_back(fs::path(written).lexically_normal().generic_string(), resolved);
-    }
-  }
-  if (top.has("pairs")) {
-    Field p = top.at("pairs").object();
-    PairsSpec ps;
-    ps.count = static_cast<int>(p.at("count").integer(1, kMaxPairs));
-    if (p.has("seed")) ps.seed = static_cast<std::uint64_t>(p.at("seed").integer(0, 1LL << 53));
-    if (p.has("altitude")) ps.altitude = p.at("altitude").number(-1e6, 1e6);
-    if (p.has("min_distance")) {
-      ps.min_distance = p.at("min_distance").number(0, 0.99);
-    }
-    p.finish();
-    spec.pairs = ps;
-  }
-  if (top.has("strategies")) {
-    Field list = top.at("strategies");
-    if (!list.value().is_array() || list.value().empty()) {
-      list.expected("a non-empty list of strategy objects");
-    }
-    if (list.value().size() > kMaxAxisValues) list.fail("too many strategies");
-    for (std::size_t i = 0; i < list.value().size(); ++i) {
-      for (Method& m : read_strategy(list.element(i))) spec.methods.push_back(std::move(m));
-    }
-  } else {
-    spec.methods.push_back({"adaptive", std::nullopt, "", 0, 0});
-  }
+  read_scenes(top, file, &spec);
+  if (top.has("pairs")) spec.pairs = read_pairs(top.at("pairs"));
+  read_strategies(top, &spec);
   if (top.has("overrides")) {
     read_overrides(top.at("overrides"), name, &spec);
   }
   if (top.has("repeat")) spec.repeat = static_cast<int>(top.at("repeat").integer(1, 1000));
   if (top.has("run_timeout_s")) spec.run_timeout_s = top.at("run_timeout_s").number(0, 86400, true);
   top.finish();
-  for (std::size_t i = 0; i < spec.methods.size(); ++i) {
-    const Method& m = spec.methods[i];
-    if (m.strategy == "ompl" &&
-        m.seed + static_cast<std::uint64_t>(spec.repeat - 1) > kMaxOmplSeed) {
-      throw Error(fmt::format(
-          "{}: /strategies: an OMPL seed of {} with repeat {} passes {}, OMPL's largest seed "
-          "(the seed grows by one a repeat)",
-          name, m.seed, spec.repeat, kMaxOmplSeed));
-    }
-  }
-
-  // The grid's size before it expands, without overflow.
-  long long runs = 1;
-  const auto times = [&](long long n) {
-    if (n <= 0 || runs > kMaxSweepRuns / n) {
-      throw Error(
-          fmt::format("{}: the grid expands to more than {} runs (scenes x pairs x "
-                      "strategies x override values x repeat); split the sweep",
-                      name, kMaxSweepRuns));
-    }
-    runs *= n;
-  };
-  times(static_cast<long long>(spec.scenes.size()));
-  if (spec.pairs) times(spec.pairs->count);
-  times(static_cast<long long>(spec.methods.size()));
-  for (const OverrideAxis& a : spec.axes) times(static_cast<long long>(a.values.size()));
-  times(spec.repeat);
-  spec.runs = runs;
+  check_ompl_seeds(spec, name);
+  spec.runs = count_runs(spec, name);
   return spec;
 }
 
@@ -313,72 +328,46 @@ std::string stable_id(const std::string& text) {
 
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
-}  // namespace
+// A scene's query: its own start and goal, or one of the drawn pairs.
+struct Query {
+  std::optional<int> pair;
+  json patch = json::object();  // start/goal part of the patch
+  json params = nullptr;        // start/goal part of the id
+};
 
-long long check_sweep_spec(const std::string& text, const fs::path& file) {
-  return parse_spec(text, file).runs;
+// The pairs drawn in the scene `resolved` (written `written` in the spec) as queries.
+std::vector<Query> drawn_queries(const Spec& spec, const fs::path& spec_file,
+                                 const std::string& written, const fs::path& resolved) {
+  const Scene scene = load_scene(resolved);
+  const ObstacleSet set = extract_obstacles(scene);
+  std::vector<TurnedBox> boxes;
+  for (const ObstacleBox& b : set.boxes) boxes.push_back(b.inflated);
+  FreePairOptions fo;
+  fo.count = spec.pairs->count;
+  fo.seed = spec.pairs->seed;
+  fo.altitude = spec.pairs->altitude.value_or(scene.mission.start.position.z());
+  fo.min_distance = spec.pairs->min_distance;
+  std::vector<PointPair> pairs;
+  try {
+    pairs = free_pairs(scene.world.map, boxes, fo);
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: /pairs: {} ({})", spec_file.string(), e.what(), written));
+  }
+  std::vector<Query> list;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    Query q;
+    q.pair = static_cast<int>(i);
+    const json zero = json::array({0, 0, 0});
+    q.patch = {{"start", {{"position", vec(pairs[i].start)}, {"velocity", zero}}},
+               {"goal", {{"position", vec(pairs[i].goal)}, {"velocity", zero}}}};
+    q.params = {{"start", vec(pairs[i].start)}, {"goal", vec(pairs[i].goal)}};
+    list.push_back(std::move(q));
+  }
+  return list;
 }
 
-int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::path& programs_dir,
-               bool quiet) {
-  const Spec spec = read_spec(spec_file);
-  const bool any_ompl = std::any_of(spec.methods.begin(), spec.methods.end(),
-                                    [](const Method& m) { return m.strategy == "ompl"; });
-  const fs::path uavrhc = fs::absolute(programs_dir / "uavrhc");
-  const fs::path ompl = fs::absolute(programs_dir / "uavrhc-ompl");
-  std::error_code ec;
-  if (any_ompl && !fs::exists(ompl, ec)) {
-    throw Error(
-        fmt::format("{}: /strategies: names \"ompl\", but the OMPL adapter {} was not "
-                    "built (install libompl-dev and re-run cmake)",
-                    spec_file.string(), ompl.string()));
-  }
-  const fs::path dir = fs::absolute(out_dir).lexically_normal();
-  // runs.json records these paths for the workflow: they must reach it as they are.
-  require_workflow_path(dir, "--out", false);
-  require_utf8(uavrhc.string(), "the uavrhc program's path");
-
-  // Each scene's queries: its own start and goal, or the drawn pairs.
-  struct Query {
-    std::optional<int> pair;
-    json patch = json::object();  // start/goal part of the patch
-    json params = nullptr;        // start/goal part of the id
-  };
-  std::vector<std::vector<Query>> queries;
-  for (const auto& [written, resolved] : spec.scenes) {
-    std::vector<Query> list;
-    if (!spec.pairs) {
-      list.push_back({});
-    } else {
-      const Scene scene = load_scene(resolved);
-      const ObstacleSet set = extract_obstacles(scene);
-      std::vector<TurnedBox> boxes;
-      for (const ObstacleBox& b : set.boxes) boxes.push_back(b.inflated);
-      FreePairOptions fo;
-      fo.count = spec.pairs->count;
-      fo.seed = spec.pairs->seed;
-      fo.altitude = spec.pairs->altitude.value_or(scene.mission.start.position.z());
-      fo.min_distance = spec.pairs->min_distance;
-      std::vector<PointPair> pairs;
-      try {
-        pairs = free_pairs(scene.world.map, boxes, fo);
-      } catch (const Error& e) {
-        throw Error(fmt::format("{}: /pairs: {} ({})", spec_file.string(), e.what(), written));
-      }
-      for (std::size_t i = 0; i < pairs.size(); ++i) {
-        Query q;
-        q.pair = static_cast<int>(i);
-        const json zero = json::array({0, 0, 0});
-        q.patch = {{"start", {{"position", vec(pairs[i].start)}, {"velocity", zero}}},
-                   {"goal", {{"position", vec(pairs[i].goal)}, {"velocity", zero}}}};
-        q.params = {{"start", vec(pairs[i].start)}, {"goal", vec(pairs[i].goal)}};
-        list.push_back(std::move(q));
-      }
-    }
-    queries.push_back(std::move(list));
-  }
-
-  // Every combination of the override axes (the last axis fastest).
+// Every combination of the override axes (the last axis fastest).
+std::vector<json> override_combinations(const Spec& spec) {
   std::vector<json> combos{spec.fixed_overrides};
   for (const OverrideAxis& a : spec.axes) {
     std::vector<json> next;
@@ -391,104 +380,162 @@ int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::pat
     }
     combos = std::move(next);
   }
+  return combos;
+}
 
+// The programs a run calls.
+struct Programs {
+  fs::path uavrhc, ompl;
+};
+
+// The method of repeat `r`, as the run's id and record have it.
+json method_json(const Method& m, int r) {
+  json method = {{"strategy", m.strategy}};
+  if (m.horizon) method["horizon"] = *m.horizon;
+  if (m.strategy == "ompl") {
+    method["planner"] = m.planner;
+    method["time_s"] = m.time_s;
+    method["seed"] = m.seed + static_cast<std::uint64_t>(r);
+  }
+  return method;
+}
+
+// The run's program and its arguments.
+std::pair<std::string, json> run_command(const Programs& programs, const Method& m, int r,
+                                         const fs::path& resolved, const fs::path& patch_file) {
+  if (m.strategy == "ompl") {
+    return {
+        programs.ompl.string(),
+        {resolved.string(), "--planner", m.planner, "--time", fmt::format("{}", m.time_s), "--seed",
+         std::to_string(m.seed + static_cast<std::uint64_t>(r)), "--patch", patch_file.string()}};
+  }
+  json args = {"run", resolved.string(), "--strategy", m.strategy};
+  if (m.horizon) {
+    args.push_back("--horizon");
+    args.push_back(std::to_string(*m.horizon));
+  }
+  for (const char* a : {"--patch", "", "--no-render", "--no-viewer", "--quiet"}) {
+    args.push_back(std::string(a).empty() ? patch_file.string() : std::string(a));
+  }
+  return {programs.uavrhc.string(), args};
+}
+
+// The planned runs, and their patches (written only once every run is planned: a spec that
+// fails leaves nothing behind).
+struct Plan {
   json runs = json::array();
-  // Written only once every run is planned: a spec that fails leaves nothing behind.
   std::vector<std::pair<fs::path, std::string>> patches;
   std::set<std::string> ids;
-  for (std::size_t s = 0; s < spec.scenes.size(); ++s) {
-    const auto& [written, resolved] = spec.scenes[s];
-    for (const Query& q : queries[s]) {
-      const json case_params = {{"scene", written}, {"query", q.params}};
-      const std::string case_id = stable_id(case_params.dump());
-      for (const json& overrides : combos) {
-        json patch = overrides;
-        patch.merge_patch(q.patch);
-        for (const Method& m : spec.methods) {
-          for (int r = 0; r < spec.repeat; ++r) {
-            json method = {{"strategy", m.strategy}};
-            if (m.horizon) method["horizon"] = *m.horizon;
-            if (m.strategy == "ompl") {
-              method["planner"] = m.planner;
-              method["time_s"] = m.time_s;
-              method["seed"] = m.seed + static_cast<std::uint64_t>(r);
-            }
-            // The id hashes the run's canonical parameters (sorted keys): it does not change
-            // when the spec's order or its other axes change.
-            const json params = {{"scene", written},
-                                 {"query", q.params},
-                                 {"overrides", overrides},
-                                 {"method", method},
-                                 {"repeat", r}};
-            const std::string id = stable_id(params.dump());
-            if (!ids.insert(id).second) {
-              throw Error(
-                  fmt::format("{}: two runs have the same parameters ({}); list each "
-                              "scene, strategy and override value once",
-                              spec_file.string(), params.dump()));
-            }
-            const fs::path patch_file = dir / "patches" / (id + ".json");
-            patches.emplace_back(patch_file, patch.dump(2) + "\n");
-            json args = json::array();
-            std::string program;
-            if (m.strategy == "ompl") {
-              program = ompl.string();
-              args = {resolved.string(),
-                      "--planner",
-                      m.planner,
-                      "--time",
-                      fmt::format("{}", m.time_s),
-                      "--seed",
-                      std::to_string(m.seed + static_cast<std::uint64_t>(r)),
-                      "--patch",
-                      patch_file.string()};
-            } else {
-              program = uavrhc.string();
-              args = {"run", resolved.string(), "--strategy", m.strategy};
-              if (m.horizon) {
-                args.push_back("--horizon");
-                args.push_back(std::to_string(*m.horizon));
-              }
-              for (const char* a : {"--patch", "", "--no-render", "--no-viewer", "--quiet"}) {
-                args.push_back(std::string(a).empty() ? patch_file.string() : std::string(a));
-              }
-            }
-            json run = {{"id", id},
-                        {"case", case_id},
-                        {"scene", written},
-                        {"scene_file", resolved.string()},
-                        {"pair", q.pair ? json(*q.pair) : json(nullptr)},
-                        {"start", q.params.is_null() ? json(nullptr) : q.params["start"]},
-                        {"goal", q.params.is_null() ? json(nullptr) : q.params["goal"]},
-                        {"method", method},
-                        {"overrides", overrides},
-                        {"repeat", r},
-                        {"program", program},
-                        {"args", args}};
-            runs.push_back(std::move(run));
-          }
-        }
+};
+
+// The runs of one scene's query under one override combination.
+void plan_query_runs(const Spec& spec, const fs::path& spec_file, const Programs& programs,
+                     const fs::path& dir, std::size_t scene, const Query& q, const json& overrides,
+                     Plan& plan) {
+  const auto& [written, resolved] = spec.scenes[scene];
+  const json case_params = {{"scene", written}, {"query", q.params}};
+  const std::string case_id = stable_id(case_params.dump());
+  json patch = overrides;
+  patch.merge_patch(q.patch);
+  for (const Method& m : spec.methods) {
+    for (int r = 0; r < spec.repeat; ++r) {
+      const json method = method_json(m, r);
+      // The id hashes the run's canonical parameters (sorted keys): it does not change when
+      // the spec's order or its other axes change.
+      const json params = {{"scene", written},
+                           {"query", q.params},
+                           {"overrides", overrides},
+                           {"method", method},
+                           {"repeat", r}};
+      const std::string id = stable_id(params.dump());
+      if (!plan.ids.insert(id).second) {
+        throw Error(
+            fmt::format("{}: two runs have the same parameters ({}); list each "
+                        "scene, strategy and override value once",
+                        spec_file.string(), params.dump()));
       }
+      const fs::path patch_file = dir / "patches" / (id + ".json");
+      plan.patches.emplace_back(patch_file, patch.dump(2) + "\n");
+      auto [program, args] = run_command(programs, m, r, resolved, patch_file);
+      json run = {{"id", id},
+                  {"case", case_id},
+                  {"scene", written},
+                  {"scene_file", resolved.string()},
+                  {"pair", q.pair ? json(*q.pair) : json(nullptr)},
+                  {"start", q.params.is_null() ? json(nullptr) : q.params["start"]},
+                  {"goal", q.params.is_null() ? json(nullptr) : q.params["goal"]},
+                  {"method", method},
+                  {"overrides", overrides},
+                  {"repeat", r},
+                  {"program", program},
+                  {"args", args}};
+      plan.runs.push_back(std::move(run));
     }
   }
+}
+
+// runs.json and the patches, every name checked free before the first file is written; a
+// write that fails after it is exit 1.
+void write_plan(const Spec& spec, const fs::path& spec_file, const fs::path& dir,
+                const Plan& plan) {
   nlohmann::ordered_json doc;
   doc["sweep"] = spec.name;
   doc["spec"] = fs::absolute(spec_file).lexically_normal().string();
   doc["run_timeout_s"] = spec.run_timeout_s;
-  doc["runs_total"] = runs.size();
-  doc["runs"] = runs;
-  // Every name free before the first file is written; a write that fails after it is exit 1.
+  doc["runs_total"] = plan.runs.size();
+  doc["runs"] = plan.runs;
   require_folder_target(dir);
   require_folder_target(dir / "patches");
   require_file_target(dir / "runs.json", "the sweep's plan");
-  for (const auto& [file, text] : patches) require_file_target(file, "a run's patch");
+  for (const auto& [file, text] : plan.patches) require_file_target(file, "a run's patch");
   const std::string plan_text = doc.dump(1) + "\n";
   output_stage("writing the plan into " + dir.string(), [&] {
-    for (const auto& [file, text] : patches) write_file_atomically(file, text);
+    for (const auto& [file, text] : plan.patches) write_file_atomically(file, text);
     write_file_atomically(dir / "runs.json", plan_text);
   });
+}
+
+}  // namespace
+
+long long check_sweep_spec(const std::string& text, const fs::path& file) {
+  return parse_spec(text, file).runs;
+}
+
+int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::path& programs_dir,
+               bool quiet) {
+  const Spec spec = read_spec(spec_file);
+  const bool any_ompl = std::any_of(spec.methods.begin(), spec.methods.end(),
+                                    [](const Method& m) { return m.strategy == "ompl"; });
+  const Programs programs{fs::absolute(programs_dir / "uavrhc"),
+                          fs::absolute(programs_dir / "uavrhc-ompl")};
+  std::error_code ec;
+  if (any_ompl && !fs::exists(programs.ompl, ec)) {
+    throw Error(
+        fmt::format("{}: /strategies: names \"ompl\", but the OMPL adapter {} was not "
+                    "built (install libompl-dev and re-run cmake)",
+                    spec_file.string(), programs.ompl.string()));
+  }
+  const fs::path dir = fs::absolute(out_dir).lexically_normal();
+  // runs.json records these paths for the workflow: they must reach it as they are.
+  require_workflow_path(dir, "--out", false);
+  require_utf8(programs.uavrhc.string(), "the uavrhc program's path");
+  std::vector<std::vector<Query>> queries;
+  for (const auto& [written, resolved] : spec.scenes) {
+    queries.push_back(spec.pairs ? drawn_queries(spec, spec_file, written, resolved)
+                                 : std::vector<Query>(1));
+  }
+  const std::vector<json> combos = override_combinations(spec);
+  Plan plan;
+  for (std::size_t s = 0; s < spec.scenes.size(); ++s) {
+    for (const Query& q : queries[s]) {
+      for (const json& overrides : combos) {
+        plan_query_runs(spec, spec_file, programs, dir, s, q, overrides, plan);
+      }
+    }
+  }
+  write_plan(spec, spec_file, dir, plan);
   if (!quiet) {
-    std::cout << fmt::format("{}: {} runs planned in {}\n", spec.name, runs.size(),
+    std::cout << fmt::format("{}: {} runs planned in {}\n", spec.name, plan.runs.size(),
                              (dir / "runs.json").string());
   }
   return 0;
