@@ -133,8 +133,23 @@ void apply_settings(const std::string& settings, Scene& scene) {
   }
 }
 
-json city_section(const std::filesystem::path& root, int pairs, const std::string& only,
-                  const std::string& configs, const std::string& settings) {
+namespace {
+
+// A configuration's row of the city table: sums and extremes over its flights.
+struct ConfigRow {
+  int reached = 0, clear = 0, fallbacks = 0, infeasible = 0;
+  double kin_sum = 0.0, kin_max = 0.0;
+  int kin_n = 0;
+  double ratio_sum = 0.0, ratio_max = 0.0, m_min_sum = 0.0, inflight_max = 0.0, preflight_max = 0.0;
+  std::vector<double> inflight, inflight_cpu, binaries, rows;
+  double inflight_cpu_max = 0.0;
+  int rounds_max = 0;
+};
+
+// The real tiles at street level (settings applied before their boxes are extracted) and the
+// generated street-grid cities; `only`: one of them by name.
+std::vector<CityCase> city_cases(const std::filesystem::path& root, const std::string& only,
+                                 const std::string& settings) {
   std::vector<CityCase> cases;
   for (const char* tile : {"denhaag", "delft", "fuerth"}) {
     if (!only.empty() && only != tile) continue;
@@ -156,7 +171,11 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
     c.obstacles = extract_obstacles(c.scene);
     cases.push_back(std::move(c));
   }
-  const std::vector<Config> all_configs = {
+  return cases;
+}
+
+const std::vector<Config>& city_configs() {
+  static const std::vector<Config> kConfigs = {
       {"N = 5", StrategySpec{"fixed", 5}, TerminalCost::kGoal},
       {"N = 5", StrategySpec{"fixed", 5}, TerminalCost::kCostToGo},
       {"N = 8", StrategySpec{"fixed", 8}, TerminalCost::kGoal},
@@ -169,6 +188,10 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       // shortfall from the receding horizon's.
       {"full", StrategySpec{"full"}, TerminalCost::kGoal},
   };
+  return kConfigs;
+}
+
+void print_city_header(int pairs, const std::string& settings) {
   std::printf(
       "\n### City scale at street level (issue 10)\n\n%d seeded start/goal pairs per city at "
       "the "
@@ -202,89 +225,100 @@ json city_section(const std::filesystem::path& root, int pairs, const std::strin
       "max | binaries median | rows median "
       "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
       "---|---|---|---|---|---|---|---|\n");
+}
+
+// One flight of `cfg` between the pair's points: its record, its figures added to `row`.
+json fly_city_pair(const CityCase& c, const Config& cfg, const StreetPair& p,
+                   const CollisionChecker& checker, const std::string& settings, ConfigRow& row) {
+  Scene s = c.scene;
+  s.mission.start.position = p.start;
+  s.mission.goal.position = p.goal;
+  s.planner.terminal_cost = cfg.cost;
+  apply_settings(settings, s);
+  const RunResult r = run_strategy(cfg.spec, s, c.obstacles);
+  VerificationOptions vo;
+  vo.radius = s.mission.vehicle.radius;
+  vo.compute_clearance = false;
+  const bool free = checker.verify(r.trajectory, vo).collision_free;
+  row.clear += free;
+  row.m_min_sum += r.m_min;
+  if (r.reached && r.arrival_step) {
+    ++row.reached;
+    const double ratio = *r.arrival_step / p.m_ref;
+    row.ratio_sum += ratio;
+    row.ratio_max = std::max(row.ratio_max, ratio);
+    if (p.m_kin) {
+      const double kr = *r.arrival_step / static_cast<double>(*p.m_kin);
+      row.kin_sum += kr;
+      row.kin_max = std::max(row.kin_max, kr);
+      ++row.kin_n;
+    }
+  }
+  for (const SolveRecord& rec : r.solves) {
+    if (rec.preflight) continue;
+    row.inflight.push_back(rec.solve_s);
+    row.inflight_max = std::max(row.inflight_max, rec.solve_s);
+    row.inflight_cpu.push_back(rec.cpu_s);
+    row.inflight_cpu_max = std::max(row.inflight_cpu_max, rec.cpu_s);
+    row.binaries.push_back(rec.binaries);
+    row.rows.push_back(rec.constraints);
+    row.rounds_max = std::max(row.rounds_max, rec.rounds);
+    row.fallbacks += rec.fallback;
+  }
+  if (std::any_of(r.solves.begin(), r.solves.end(), [](const SolveRecord& rec) {
+        return !rec.preflight && rec.status == SolveStatus::kInfeasible;
+      })) {
+    ++row.infeasible;
+  }
+  row.preflight_max = std::max(row.preflight_max, r.preflight_solve_s + r.graph_build_s);
+  json j = app::run_json(r);
+  j["city"] = c.name;
+  j["config"] = cfg.label;
+  j.update(pair_json(p));
+  j["collision_free"] = free;
+  json steps = json::array();
+  for (const SolveRecord& rec : r.solves) steps.push_back(json(app::solve_json(rec)));
+  j["steps"] = steps;
+  return j;
+}
+
+void print_city_row(const CityCase& c, const Config& cfg, const ConfigRow& row, int n) {
+  std::printf(
+      "| %s | %zu | %s | %s | %d/%d | %d/%d | %s | %s | %s | %s | %.1f | %.3f | %.3f | "
+      "%.3f | "
+      "%d | %d "
+      "| %.3f | %.3f | %d | %.0f | %.0f |\n",
+      c.name.c_str(), c.obstacles.boxes.size(), cfg.label.c_str(), to_string(cfg.cost).c_str(),
+      row.reached, n, row.clear, n,
+      row.reached ? fmt::format("{:.3f}", row.ratio_sum / row.reached).c_str() : "-",
+      row.reached ? fmt::format("{:.3f}", row.ratio_max).c_str() : "-",
+      row.kin_n ? fmt::format("{:.3f}", row.kin_sum / row.kin_n).c_str() : "-",
+      row.kin_n ? fmt::format("{:.3f}", row.kin_max).c_str() : "-", n ? row.m_min_sum / n : 0.0,
+      row.inflight_max, app::median(row.inflight), row.preflight_max, row.fallbacks, row.infeasible,
+      row.inflight_cpu_max, app::median(row.inflight_cpu), row.rounds_max,
+      app::median(row.binaries), app::median(row.rows));
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+json city_section(const std::filesystem::path& root, int pairs, const std::string& only,
+                  const std::string& configs, const std::string& settings) {
+  const std::vector<CityCase> cases = city_cases(root, only, settings);
+  print_city_header(pairs, settings);
   json out = json::array();
-  for (CityCase& c : cases) {
+  for (const CityCase& c : cases) {
     const CollisionChecker checker(c.scene.world.buildings);
     std::string note;
     const std::vector<StreetPair> chosen = draw_street_pairs(c.scene, {&c.obstacles}, pairs, &note);
     if (!note.empty()) std::printf("| %s: %s |\n", c.name.c_str(), note.c_str());
-    for (const Config& cfg : all_configs) {
+    for (const Config& cfg : city_configs()) {
       if (!wanted(cfg, configs)) continue;
-      int reached = 0, clear = 0, fallbacks = 0, infeasible = 0;
-      double kin_sum = 0.0, kin_max = 0.0;
-      int kin_n = 0;
-      double ratio_sum = 0.0, ratio_max = 0.0, m_min_sum = 0.0, inflight_max = 0.0,
-             preflight_max = 0.0;
-      std::vector<double> inflight, inflight_cpu, binaries, rows;
-      double inflight_cpu_max = 0.0;
-      int rounds_max = 0;
+      ConfigRow row;
       for (const StreetPair& p : chosen) {
-        Scene s = c.scene;
-        s.mission.start.position = p.start;
-        s.mission.goal.position = p.goal;
-        s.planner.terminal_cost = cfg.cost;
-        apply_settings(settings, s);
-        const RunResult r = run_strategy(cfg.spec, s, c.obstacles);
-        VerificationOptions vo;
-        vo.radius = s.mission.vehicle.radius;
-        vo.compute_clearance = false;
-        const bool free = checker.verify(r.trajectory, vo).collision_free;
-        clear += free;
-        m_min_sum += r.m_min;
-        if (r.reached && r.arrival_step) {
-          ++reached;
-          const double ratio = *r.arrival_step / p.m_ref;
-          ratio_sum += ratio;
-          ratio_max = std::max(ratio_max, ratio);
-          if (p.m_kin) {
-            const double kr = *r.arrival_step / static_cast<double>(*p.m_kin);
-            kin_sum += kr;
-            kin_max = std::max(kin_max, kr);
-            ++kin_n;
-          }
-        }
-        for (const SolveRecord& rec : r.solves) {
-          if (rec.preflight) continue;
-          inflight.push_back(rec.solve_s);
-          inflight_max = std::max(inflight_max, rec.solve_s);
-          inflight_cpu.push_back(rec.cpu_s);
-          inflight_cpu_max = std::max(inflight_cpu_max, rec.cpu_s);
-          binaries.push_back(rec.binaries);
-          rows.push_back(rec.constraints);
-          rounds_max = std::max(rounds_max, rec.rounds);
-          fallbacks += rec.fallback;
-        }
-        if (std::any_of(r.solves.begin(), r.solves.end(), [](const SolveRecord& rec) {
-              return !rec.preflight && rec.status == SolveStatus::kInfeasible;
-            })) {
-          ++infeasible;
-        }
-        preflight_max = std::max(preflight_max, r.preflight_solve_s + r.graph_build_s);
-        json j = app::run_json(r);
-        j["city"] = c.name;
-        j["config"] = cfg.label;
-        j.update(pair_json(p));
-        j["collision_free"] = free;
-        json steps = json::array();
-        for (const SolveRecord& rec : r.solves) steps.push_back(json(app::solve_json(rec)));
-        j["steps"] = steps;
-        out.push_back(j);
+        out.push_back(fly_city_pair(c, cfg, p, checker, settings, row));
       }
-      const int n = static_cast<int>(chosen.size());
-      std::printf(
-          "| %s | %zu | %s | %s | %d/%d | %d/%d | %s | %s | %s | %s | %.1f | %.3f | %.3f | "
-          "%.3f | "
-          "%d | %d "
-          "| %.3f | %.3f | %d | %.0f | %.0f |\n",
-          c.name.c_str(), c.obstacles.boxes.size(), cfg.label.c_str(), to_string(cfg.cost).c_str(),
-          reached, n, clear, n, reached ? fmt::format("{:.3f}", ratio_sum / reached).c_str() : "-",
-          reached ? fmt::format("{:.3f}", ratio_max).c_str() : "-",
-          kin_n ? fmt::format("{:.3f}", kin_sum / kin_n).c_str() : "-",
-          kin_n ? fmt::format("{:.3f}", kin_max).c_str() : "-", n ? m_min_sum / n : 0.0,
-          inflight_max, app::median(inflight), preflight_max, fallbacks, infeasible,
-          inflight_cpu_max, app::median(inflight_cpu), rounds_max, app::median(binaries),
-          app::median(rows));
-      std::fflush(stdout);
+      print_city_row(c, cfg, row, static_cast<int>(chosen.size()));
     }
   }
   return out;
