@@ -517,16 +517,21 @@ struct MethodSummary {
   int done_total = 0;
 };
 
+// A chart of one bar and one line value per method.
+BarLineChartData method_chart(const char* title, const char* bar_label, const char* line_label) {
+  BarLineChartData chart;
+  chart.title = title;
+  chart.bar_label = bar_label;
+  chart.line_label = line_label;
+  chart.x_label = "Method";
+  return chart;
+}
+
 void title_charts(MethodSummary& out) {
-  out.reach.title = "Reach rate by method";
-  out.reach.bar_label = "Reach rate [%]";
-  out.reach.line_label = "Mean planning time [s]";
-  out.reach.x_label = "Method";
-  out.ratio.title = "Cost ratio to the best run of the same case (reached runs)";
-  out.ratio.bar_label = "Median cost ratio";
-  out.ratio.line_label = "Worst cost ratio";
+  out.reach = method_chart("Reach rate by method", "Reach rate [%]", "Mean planning time [s]");
+  out.ratio = method_chart("Cost ratio to the best run of the same case (reached runs)",
+                           "Median cost ratio", "Worst cost ratio");
   out.ratio.line_unit = "";
-  out.ratio.x_label = "Method";
   out.times.title = "Solve-time distribution (each MILP solve; OMPL: its planning time)";
   out.times.x_label = "Fraction of solves";
   out.times.y_label = "Solve time [s]";

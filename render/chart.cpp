@@ -174,6 +174,30 @@ void draw_y_axis(Canvas& canvas, const Frame& f, const std::vector<double>& valu
               HAlign::kCenter, side < 0 ? VAlign::kBottom : VAlign::kTop, true);
 }
 
+// The ticks of a value axis from zero, with headroom above `most` (the largest value) for the
+// values printed over it; the last tick is the top of the plot. An axis is drawn with the
+// ticks it took its top from (ticks of the top itself can differ: 0..9 by 1.5 re-ticked is
+// 0..10 by 2, above the plot).
+render_detail::Ticks value_ticks(double most) {
+  return render_detail::nice_ticks_from_zero(most * 1.12, 6);
+}
+
+// The pixel row of v on a value axis from 0 (the plot's bottom) to `top` (its top).
+double value_y(const Frame& f, double v, double top) {
+  const auto& r = f.plot;
+  return r[3] - (r[3] - r[1]) * v / top;
+}
+
+// A value axis from zero to `top` with value_ticks(most), named `name`, on `side` of the plot.
+void draw_value_axis(Canvas& canvas, const Frame& f, double most, double top,
+                     const std::string& name, int side, bool grid, const Rgba& ink) {
+  const auto ticks = value_ticks(most);
+  std::vector<std::string> labels;
+  for (double v : ticks.values) labels.push_back(ticks.label(v));
+  draw_y_axis(canvas, f, ticks.values, labels, name, side, grid, ink,
+              [&](double v) { return value_y(f, v, top); });
+}
+
 // The category labels of a bar chart, each broken at spaces into lines that fit its slot
 // (0.92 of it), at one scale for all (0.85 u, smaller when a single word would not fit; at
 // least 0.5 u).
@@ -279,10 +303,10 @@ BarLineChartLayout bar_line_chart_layout(const BarLineChartData& data, int width
   l.plot_rect = f.plot;
   const double bar_max = *std::max_element(data.bar_values.begin(), data.bar_values.end());
   // Headroom for the printed values above the tallest bar.
-  l.bar_axis_max = render_detail::nice_ticks_from_zero(bar_max * 1.12, 6).values.back();
+  l.bar_axis_max = value_ticks(bar_max).values.back();
   if (!data.line_values.empty()) {
     const double line_max = *std::max_element(data.line_values.begin(), data.line_values.end());
-    l.line_axis_max = render_detail::nice_ticks_from_zero(line_max * 1.12, 6).values.back();
+    l.line_axis_max = value_ticks(line_max).values.back();
   }
   const auto& r = f.plot;
   const double slot = (r[2] - r[0]) / n;
@@ -294,31 +318,16 @@ BarLineChartLayout bar_line_chart_layout(const BarLineChartData& data, int width
   return l;
 }
 
-Image render_bar_line_chart(const BarLineChartData& data, int width, int height) {
-  const BarLineChartLayout l = bar_line_chart_layout(data, width, height);
-  const bool has_line = !data.line_values.empty();
-  CategoryLabels categories;
-  const Frame f = bar_chart_frame(data, width, height, &categories);
+namespace {
+
+void draw_bars(Canvas& canvas, const Frame& f, const BarLineChartData& data,
+               const BarLineChartLayout& l) {
   const double u = f.u;
   const auto& r = f.plot;
   const Rgba ink = grey(0.15f);
-  Page page(width, height);
-  Canvas& canvas = page.canvas;
-
-  // The ticks the layout chose its axis maxima from (ticks of the maximum itself can differ:
-  // 0..9 by 1.5 re-ticked is 0..10 by 2, above the plot).
-  const auto bar_ticks = render_detail::nice_ticks_from_zero(
-      *std::max_element(data.bar_values.begin(), data.bar_values.end()) * 1.12, 6);
-  auto bar_y = [&](double v) { return r[3] - (r[3] - r[1]) * v / l.bar_axis_max; };
-  std::vector<std::string> labels;
-  for (double v : bar_ticks.values) labels.push_back(bar_ticks.label(v));
-  draw_y_axis(canvas, f, bar_ticks.values, labels, data.bar_label, -1, true, ink, bar_y);
-  canvas.flush({});
-
   const Rgba bar = rgba(data.bar_color);
   const Rgba bar_edge{data.bar_color[0] * 0.6f, data.bar_color[1] * 0.6f, data.bar_color[2] * 0.6f,
                       1.0f};
-  const double slot = (r[2] - r[0]) / data.categories.size();
   for (std::size_t i = 0; i < l.bars.size(); ++i) {
     const auto& b = l.bars[i];
     canvas.rect(b[0], b[1], b[2], b[3], bar_edge);
@@ -328,55 +337,77 @@ Image render_bar_line_chart(const BarLineChartData& data, int width, int height)
                 b[1] - 3.0 * u, 0.8 * u, ink, HAlign::kCenter, VAlign::kBottom);
     canvas.line(0.5 * (b[0] + b[2]), r[3], 0.5 * (b[0] + b[2]), r[3] + 3.0 * u, 0.7 * u, ink);
   }
-  draw_categories(canvas, f, categories, data.x_label);
-  canvas.flush({});
+}
 
+// The line over the bars, on its own axis on the right, each point's value beside it.
+void draw_bar_chart_line(Canvas& canvas, const Frame& f, const BarLineChartData& data,
+                         const BarLineChartLayout& l) {
+  const double u = f.u;
+  const auto& r = f.plot;
+  const Rgba line = rgba(data.line_color);
+  draw_value_axis(canvas, f, *std::max_element(data.line_values.begin(), data.line_values.end()),
+                  l.line_axis_max, data.line_label, +1, false, line);
+  const double slot = (r[2] - r[0]) / data.categories.size();
+  auto line_y = [&](double v) { return value_y(f, v, l.line_axis_max); };
+  std::vector<Eigen::Vector4d> points;
+  for (std::size_t i = 0; i < data.line_values.size(); ++i) {
+    points.push_back(canvas.at_pixel(r[0] + (i + 0.5) * slot, line_y(data.line_values[i])));
+  }
+  canvas.polyline(points, 1.3 * u, line);
+  for (std::size_t i = 0; i < data.line_values.size(); ++i) {
+    const double x = r[0] + (i + 0.5) * slot, y = line_y(data.line_values[i]);
+    canvas.circle(x, y, 3.3 * u, grey(1.0f));
+    canvas.circle(x, y, 2.6 * u, line);
+    // The value to the right of the point, on a white backing so bars do not hide it.
+    const std::string text = render_detail::format_value(data.line_values[i]) + data.line_unit;
+    const double tx = x + 5.0 * u, ty = y - 5.0 * u;
+    const double tw = text_width(text, 0.8 * u), th = text_height(0.8 * u);
+    canvas.rect(tx - 1.0 * u, ty - th - 1.5 * u, tx + tw + 1.0 * u, ty + 1.5 * u,
+                {1.0f, 1.0f, 1.0f, 0.85f});
+    canvas.text(text, tx, ty, 0.8 * u, line, HAlign::kLeft, VAlign::kBottom);
+  }
+}
+
+// The legend, centred under the title: the bars, and the line if there is one.
+void draw_bar_line_legend(Canvas& canvas, const Frame& f, const BarLineChartData& data, int width) {
+  const double u = f.u;
+  const Rgba ink = grey(0.15f);
+  const bool has_line = !data.line_values.empty();
+  const double s = 0.9 * u, sw = 9.0 * u, gap = 2.5 * u, item_gap = 10.0 * u;
+  double total = sw + gap + text_width(data.bar_label, s);
+  if (has_line) total += item_gap + sw + gap + text_width(data.line_label, s);
+  double x = 0.5 * (width - total);
+  const double cy = f.legend_y + 6.0 * u;
+  canvas.rect(x, cy - 3.0 * u, x + sw, cy + 3.0 * u, rgba(data.bar_color));
+  x += sw + gap;
+  canvas.text(data.bar_label, x, cy, s, ink, HAlign::kLeft, VAlign::kMiddle);
+  x += text_width(data.bar_label, s) + item_gap;
   if (has_line) {
     const Rgba line = rgba(data.line_color);
-    const auto line_ticks = render_detail::nice_ticks_from_zero(
-        *std::max_element(data.line_values.begin(), data.line_values.end()) * 1.12, 6);
-    auto line_y = [&](double v) { return r[3] - (r[3] - r[1]) * v / l.line_axis_max; };
-    labels.clear();
-    for (double v : line_ticks.values) labels.push_back(line_ticks.label(v));
-    draw_y_axis(canvas, f, line_ticks.values, labels, data.line_label, +1, false, line, line_y);
-    std::vector<Eigen::Vector4d> points;
-    for (std::size_t i = 0; i < data.line_values.size(); ++i) {
-      points.push_back(canvas.at_pixel(r[0] + (i + 0.5) * slot, line_y(data.line_values[i])));
-    }
-    canvas.polyline(points, 1.3 * u, line);
-    for (std::size_t i = 0; i < data.line_values.size(); ++i) {
-      const double x = r[0] + (i + 0.5) * slot, y = line_y(data.line_values[i]);
-      canvas.circle(x, y, 3.3 * u, grey(1.0f));
-      canvas.circle(x, y, 2.6 * u, line);
-      // The value to the right of the point, on a white backing so bars do not hide it.
-      const std::string text = render_detail::format_value(data.line_values[i]) + data.line_unit;
-      const double tx = x + 5.0 * u, ty = y - 5.0 * u;
-      const double tw = text_width(text, 0.8 * u), th = text_height(0.8 * u);
-      canvas.rect(tx - 1.0 * u, ty - th - 1.5 * u, tx + tw + 1.0 * u, ty + 1.5 * u,
-                  {1.0f, 1.0f, 1.0f, 0.85f});
-      canvas.text(text, tx, ty, 0.8 * u, line, HAlign::kLeft, VAlign::kBottom);
-    }
-  }
-  draw_frame(canvas, f);
-  // Legend, centred under the title.
-  {
-    const double s = 0.9 * u, sw = 9.0 * u, gap = 2.5 * u, item_gap = 10.0 * u;
-    double total = sw + gap + text_width(data.bar_label, s);
-    if (has_line) total += item_gap + sw + gap + text_width(data.line_label, s);
-    double x = 0.5 * (width - total);
-    const double cy = f.legend_y + 6.0 * u;
-    canvas.rect(x, cy - 3.0 * u, x + sw, cy + 3.0 * u, bar);
+    canvas.line(x, cy, x + sw, cy, 1.3 * u, line);
+    canvas.circle(x + 0.5 * sw, cy, 2.6 * u, line);
     x += sw + gap;
-    canvas.text(data.bar_label, x, cy, s, ink, HAlign::kLeft, VAlign::kMiddle);
-    x += text_width(data.bar_label, s) + item_gap;
-    if (has_line) {
-      const Rgba line = rgba(data.line_color);
-      canvas.line(x, cy, x + sw, cy, 1.3 * u, line);
-      canvas.circle(x + 0.5 * sw, cy, 2.6 * u, line);
-      x += sw + gap;
-      canvas.text(data.line_label, x, cy, s, ink, HAlign::kLeft, VAlign::kMiddle);
-    }
+    canvas.text(data.line_label, x, cy, s, ink, HAlign::kLeft, VAlign::kMiddle);
   }
+}
+
+}  // namespace
+
+Image render_bar_line_chart(const BarLineChartData& data, int width, int height) {
+  const BarLineChartLayout l = bar_line_chart_layout(data, width, height);
+  CategoryLabels categories;
+  const Frame f = bar_chart_frame(data, width, height, &categories);
+  Page page(width, height);
+  Canvas& canvas = page.canvas;
+  draw_value_axis(canvas, f, *std::max_element(data.bar_values.begin(), data.bar_values.end()),
+                  l.bar_axis_max, data.bar_label, -1, true, grey(0.15f));
+  canvas.flush({});
+  draw_bars(canvas, f, data, l);
+  draw_categories(canvas, f, categories, data.x_label);
+  canvas.flush({});
+  if (!data.line_values.empty()) draw_bar_chart_line(canvas, f, data, l);
+  draw_frame(canvas, f);
+  draw_bar_line_legend(canvas, f, data, width);
   draw_title(canvas, data.title, f);
   canvas.flush({});
   return page.context.read_pixels();
@@ -445,7 +476,7 @@ GroupedBarChartLayout grouped_bar_chart_layout(const GroupedBarChartData& data, 
   const Frame f = grouped_frame(data, width, height, &labels);
   GroupedBarChartLayout l;
   l.plot_rect = f.plot;
-  l.axis_max = render_detail::nice_ticks_from_zero(grouped_max(data) * 1.12, 6).values.back();
+  l.axis_max = value_ticks(grouped_max(data)).values.back();
   const auto& r = f.plot;
   const double slot = (r[2] - r[0]) / data.categories.size();
   const double bar = 0.8 * slot / data.series.size();
@@ -466,15 +497,10 @@ Image render_grouped_bar_chart(const GroupedBarChartData& data, int width, int h
   CategoryLabels categories;
   const Frame f = grouped_frame(data, width, height, &categories);
   const double u = f.u;
-  const auto& r = f.plot;
   const Rgba ink = grey(0.15f);
   Page page(width, height);
   Canvas& canvas = page.canvas;
-  const auto ticks = render_detail::nice_ticks_from_zero(grouped_max(data) * 1.12, 6);
-  auto y_of = [&](double v) { return r[3] - (r[3] - r[1]) * v / l.axis_max; };
-  std::vector<std::string> tick_labels;
-  for (double v : ticks.values) tick_labels.push_back(ticks.label(v));
-  draw_y_axis(canvas, f, ticks.values, tick_labels, data.y_label, -1, true, ink, y_of);
+  draw_value_axis(canvas, f, grouped_max(data), l.axis_max, data.y_label, -1, true, ink);
   canvas.flush({});
   // Values above the bars: small enough for the bar's width.
   const double bar_w = l.bars.front().front()[2] - l.bars.front().front()[0];
@@ -504,10 +530,16 @@ Image render_grouped_bar_chart(const GroupedBarChartData& data, int width, int h
   return page.context.read_pixels();
 }
 
-Image render_line_chart(const LineChartData& data, int width, int height) {
-  constexpr const char* kWhat = "line chart";
-  check_size(kWhat, width, height);
+namespace {
+
+// The data's extent, every point checked: finite, y > 0 on a log axis.
+struct Extent {
   double x_lo = 1e300, x_hi = -1e300, y_lo = 1e300, y_hi = -1e300;
+};
+
+Extent line_chart_extent(const LineChartData& data) {
+  constexpr const char* kWhat = "line chart";
+  Extent e;
   std::size_t points = 0;
   for (std::size_t s = 0; s < data.series.size(); ++s) {
     const auto& series = data.series[s];
@@ -523,12 +555,47 @@ Image render_line_chart(const LineChartData& data, int width, int height) {
         throw Error(fmt::format("{}: series \"{}\" point {} = ({}, {}): expected finite values{}",
                                 kWhat, series.label, i, x, y, data.log_y ? ", y > 0" : ""));
       }
-      x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x);
-      y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
+      e.x_lo = std::min(e.x_lo, x), e.x_hi = std::max(e.x_hi, x);
+      e.y_lo = std::min(e.y_lo, y), e.y_hi = std::max(e.y_hi, y);
       ++points;
     }
   }
   if (points == 0) throw Error(fmt::format("{}: no points: expected at least one", kWhat));
+  return e;
+}
+
+// The y axis of a line chart: its range in axis units (log10 y on a log axis), its ticks.
+struct LineAxis {
+  double lo = 0.0, hi = 0.0;
+  std::vector<double> ticks;
+  std::vector<std::string> labels;
+};
+
+LineAxis line_chart_y_axis(const LineChartData& data, const Extent& e) {
+  LineAxis a;
+  if (data.log_y) {
+    a.lo = std::floor(std::log10(e.y_lo));
+    a.hi = std::ceil(std::log10(e.y_hi));
+    if (a.hi - a.lo < 1.0) a.hi = a.lo + 1.0;
+    for (double p = a.lo; p <= a.hi + 1e-9; p += 1.0) {
+      a.ticks.push_back(p);
+      const int decimals = std::max(0, -static_cast<int>(p));
+      a.labels.push_back(fmt::format("{:.{}f}", std::pow(10.0, p), decimals));
+    }
+  } else {
+    const auto t = render_detail::nice_ticks_from_zero(e.y_hi * 1.08, 6);
+    a.lo = std::min(0.0, e.y_lo);
+    a.hi = t.values.back();
+    for (double v : t.values) a.ticks.push_back(v), a.labels.push_back(t.label(v));
+  }
+  return a;
+}
+
+}  // namespace
+
+Image render_line_chart(const LineChartData& data, int width, int height) {
+  check_size("line chart", width, height);
+  Extent e = line_chart_extent(data);
   std::vector<std::string> labels;
   for (const auto& series : data.series) labels.push_back(series.label);
   const double unit = unit_scale(width, height);
@@ -538,34 +605,17 @@ Image render_line_chart(const LineChartData& data, int width, int height) {
   const double u = f.u;
   const auto& r = f.plot;
   const Rgba ink = grey(0.15f);
-  if (x_hi - x_lo < 1e-12) x_lo -= 1.0, x_hi += 1.0;
-  const double pad = 0.04 * (x_hi - x_lo);
-  x_lo -= pad, x_hi += pad;
-  double ya, yb;  // axis range in axis units (log10 y for log axes)
-  std::vector<double> y_ticks;
-  std::vector<std::string> y_labels;
-  if (data.log_y) {
-    ya = std::floor(std::log10(y_lo));
-    yb = std::ceil(std::log10(y_hi));
-    if (yb - ya < 1.0) yb = ya + 1.0;
-    for (double e = ya; e <= yb + 1e-9; e += 1.0) {
-      y_ticks.push_back(e);
-      const int decimals = std::max(0, -static_cast<int>(e));
-      y_labels.push_back(fmt::format("{:.{}f}", std::pow(10.0, e), decimals));
-    }
-  } else {
-    const auto t = render_detail::nice_ticks_from_zero(y_hi * 1.08, 6);
-    ya = std::min(0.0, y_lo);
-    yb = t.values.back();
-    for (double v : t.values) y_ticks.push_back(v), y_labels.push_back(t.label(v));
-  }
-  auto axis_y = [&](double y) { return data.log_y ? std::log10(y) : y; };
+  if (e.x_hi - e.x_lo < 1e-12) e.x_lo -= 1.0, e.x_hi += 1.0;
+  const double pad = 0.04 * (e.x_hi - e.x_lo);
+  const double x_lo = e.x_lo - pad, x_hi = e.x_hi + pad;
+  const LineAxis y = line_chart_y_axis(data, e);
+  auto axis_y = [&](double v) { return data.log_y ? std::log10(v) : v; };
   auto px = [&](double x) { return r[0] + (r[2] - r[0]) * (x - x_lo) / (x_hi - x_lo); };
-  auto py = [&](double a) { return r[3] - (r[3] - r[1]) * (a - ya) / (yb - ya); };
+  auto py = [&](double a) { return r[3] - (r[3] - r[1]) * (a - y.lo) / (y.hi - y.lo); };
 
   Page page(width, height);
   Canvas& canvas = page.canvas;
-  draw_y_axis(canvas, f, y_ticks, y_labels, data.y_label, -1, true, ink, py);
+  draw_y_axis(canvas, f, y.ticks, y.labels, data.y_label, -1, true, ink, py);
   const auto xt = render_detail::nice_ticks(x_lo, x_hi, 8);
   for (double v : xt.values) {
     canvas.line(px(v), r[1], px(v), r[3], 0.5 * u, grey(0.9f));

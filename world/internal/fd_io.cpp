@@ -24,30 +24,30 @@ int poll_ms_until(Clock::time_point deadline) {
   return static_cast<int>(std::min<long long>((us + 999) / 1000, 1 << 30));
 }
 
-}  // namespace
-
-bool read_exactly(int fd, void* data, std::size_t size) {
-  char* p = static_cast<char*>(data);
+// Calls transfer(p, left), a read or a write, until `size` bytes have moved, retried across
+// signals: false at end of file or on an error.
+template <typename Byte, typename Transfer>
+bool transfer_all(Byte* p, std::size_t size, Transfer&& transfer) {
   while (size > 0) {
-    const ssize_t got = ::read(fd, p, size);
-    if (got < 0 && errno == EINTR) continue;
-    if (got <= 0) return false;
-    p += got;
-    size -= static_cast<std::size_t>(got);
-  }
-  return true;
-}
-
-bool write_all(int fd, const void* data, std::size_t size) {
-  const char* p = static_cast<const char*>(data);
-  while (size > 0) {
-    const ssize_t n = ::write(fd, p, size);
+    const ssize_t n = transfer(p, size);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) return false;
     p += n;
     size -= static_cast<std::size_t>(n);
   }
   return true;
+}
+
+}  // namespace
+
+bool read_exactly(int fd, void* data, std::size_t size) {
+  return transfer_all(static_cast<char*>(data), size,
+                      [fd](char* p, std::size_t n) { return ::read(fd, p, n); });
+}
+
+bool write_all(int fd, const void* data, std::size_t size) {
+  return transfer_all(static_cast<const char*>(data), size,
+                      [fd](const char* p, std::size_t n) { return ::write(fd, p, n); });
 }
 
 Wrote write_all_by(int fd, const std::string& bytes, Clock::time_point deadline) {
