@@ -35,6 +35,15 @@ json parse_json(const std::string& text, const std::string& file) {
   }
 }
 
+// `text`, the JSON of `file`, as an object whose fields `read(top)` reads.
+template <typename Read>
+auto read_object(const std::string& text, const std::string& file, Read&& read) {
+  const json root = parse_json(text, file);
+  Field top(root, &file, "");
+  top.object();
+  return read(top);
+}
+
 // The field `key`: required; null allowed when `nullable` (returns false for null).
 bool present(Field& object, const std::string& key, bool nullable) {
   const Field f = object.at(key);  // "missing (required)"
@@ -114,69 +123,66 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& file) {
   if (text.size() > kMaxPlanBytes) {
     throw Error(fmt::format("{}: larger than {} bytes", file, kMaxPlanBytes));
   }
-  const json root = parse_json(text, file);
-  Field top(root, &file, "");
-  top.object();
-  SweepPlan plan;
-  if (top.has("sweep")) plan.sweep = text_of(top.at("sweep"));
-  const Field runs = top.at("runs");
-  if (!runs.value().is_array() || runs.value().empty()) {
-    runs.expected("a non-empty list of runs (sweep plan writes at least one)");
-  }
-  if (runs.value().size() > static_cast<std::size_t>(kMaxSweepRuns)) {
-    runs.fail(fmt::format("more than {} runs", kMaxSweepRuns));
-  }
-  std::set<std::string> ids;
-  for (std::size_t i = 0; i < runs.value().size(); ++i) {
-    const Field r = runs.element(i);
-    PlannedRun run = read_run(r);
-    if (!ids.insert(run.id).second) {
-      Field(r.value().at("id"), &file, r.pointer() + "/id").fail("this id is another run's too");
+  return read_object(text, file, [&](Field& top) {
+    SweepPlan plan;
+    if (top.has("sweep")) plan.sweep = text_of(top.at("sweep"));
+    const Field runs = top.at("runs");
+    if (!runs.value().is_array() || runs.value().empty()) {
+      runs.expected("a non-empty list of runs (sweep plan writes at least one)");
     }
-    plan.runs.push_back(std::move(run));
-  }
-  return plan;
+    if (runs.value().size() > static_cast<std::size_t>(kMaxSweepRuns)) {
+      runs.fail(fmt::format("more than {} runs", kMaxSweepRuns));
+    }
+    std::set<std::string> ids;
+    for (std::size_t i = 0; i < runs.value().size(); ++i) {
+      const Field r = runs.element(i);
+      PlannedRun run = read_run(r);
+      if (!ids.insert(run.id).second) {
+        Field(r.value().at("id"), &file, r.pointer() + "/id").fail("this id is another run's too");
+      }
+      plan.runs.push_back(std::move(run));
+    }
+    return plan;
+  });
 }
 
 RunOutcome parse_run_outcome(const std::string& text, const std::string& file) {
-  const json root = parse_json(text, file);
-  Field top(root, &file, "");
-  top.object();
-  RunOutcome o;
-  const Field status = top.at("status");
-  o.status = status.string();
-  const std::set<std::string> known = {"ok", "failed", "bad_input", "timeout", "crashed"};
-  if (known.count(o.status) == 0) status.expected("ok, failed, bad_input, timeout or crashed");
-  o.exit_status = top.at("exit_status").integer(0, 255);
-  o.wall_s = top.at("wall_s").number(0, kMaxSeconds);
-  return o;
+  return read_object(text, file, [](Field& top) {
+    RunOutcome o;
+    const Field status = top.at("status");
+    o.status = status.string();
+    const std::set<std::string> known = {"ok", "failed", "bad_input", "timeout", "crashed"};
+    if (known.count(o.status) == 0) status.expected("ok, failed, bad_input, timeout or crashed");
+    o.exit_status = top.at("exit_status").integer(0, 255);
+    o.wall_s = top.at("wall_s").number(0, kMaxSeconds);
+    return o;
+  });
 }
 
 RunSummary parse_run_summary(const std::string& text, const std::string& file) {
-  const json root = parse_json(text, file);
-  Field top(root, &file, "");
-  top.object();
-  RunSummary s;
-  s.reached = top.at("reached").boolean();
-  if (present(top, "arrival_step", true)) {
-    s.arrival_step = top.at("arrival_step").integer(0, kMaxArrivalStep);
-  }
-  if (present(top, "cost", true)) {
-    s.cost = finite(top.at("cost"), 0, 1e300);
-  }
-  s.solves = top.at("solves").integer(0, static_cast<long long>(kMaxSweepSolves));
-  s.total_solve_s = top.at("total_solve_s").number(0, kMaxSeconds);
-  s.mean_solve_s = top.at("mean_solve_s").number(0, kMaxSeconds);
-  s.max_solve_s = top.at("max_solve_s").number(0, kMaxSeconds);
-  s.dt = top.at("dt").number(0, 3600, true);
-  s.reason = text_of(top.at("reason"));
-  Field v = top.at("verification").object();
-  s.collision_free = v.at("collision_free").boolean();
-  s.within_limits = v.at("within_limits").boolean();
-  if (present(v, "min_clearance_m", true)) {
-    s.min_clearance_m = finite(v.at("min_clearance_m"), -kMaxCoordinate, kMaxCoordinate);
-  }
-  return s;
+  return read_object(text, file, [](Field& top) {
+    RunSummary s;
+    s.reached = top.at("reached").boolean();
+    if (present(top, "arrival_step", true)) {
+      s.arrival_step = top.at("arrival_step").integer(0, kMaxArrivalStep);
+    }
+    if (present(top, "cost", true)) {
+      s.cost = finite(top.at("cost"), 0, 1e300);
+    }
+    s.solves = top.at("solves").integer(0, static_cast<long long>(kMaxSweepSolves));
+    s.total_solve_s = top.at("total_solve_s").number(0, kMaxSeconds);
+    s.mean_solve_s = top.at("mean_solve_s").number(0, kMaxSeconds);
+    s.max_solve_s = top.at("max_solve_s").number(0, kMaxSeconds);
+    s.dt = top.at("dt").number(0, 3600, true);
+    s.reason = text_of(top.at("reason"));
+    Field v = top.at("verification").object();
+    s.collision_free = v.at("collision_free").boolean();
+    s.within_limits = v.at("within_limits").boolean();
+    if (present(v, "min_clearance_m", true)) {
+      s.min_clearance_m = finite(v.at("min_clearance_m"), -kMaxCoordinate, kMaxCoordinate);
+    }
+    return s;
+  });
 }
 
 namespace {

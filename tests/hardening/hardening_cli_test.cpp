@@ -14,20 +14,12 @@
 #include "shell.h"
 #include "world/file_io.h"
 
-namespace fs = std::filesystem;
-using Catch::Matchers::Contains;
-using hardening::scratch;
-using hardening::write;
-using nlohmann::json;
-
 namespace {
 
 using CliResult = uavrhc::test::ShellResult;
 
-// Runs the program (killed after 60 s so that a regression fails instead of hanging the suite).
 CliResult run_cli(const std::string& args) {
-  return uavrhc::test::shell("timeout -s KILL 60 " + std::string(UAVRHC_EXE) + " " + args,
-                             scratch());
+  return hardening::run_killed_after_60s(UAVRHC_EXE, args);
 }
 
 // One building `box` in a 100 x 100 x 50 map, from (10, 50, 10) to (90, 50, 10).

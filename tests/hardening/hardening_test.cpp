@@ -24,13 +24,8 @@
 #include "world/obstacle_boxes.h"
 #include "world/trajectory.h"
 
-namespace fs = std::filesystem;
-using Catch::Matchers::Contains;
-using hardening::scratch;
 using hardening::triangle_gltf;
-using hardening::write;
 using hardening::write_gltf;
-using nlohmann::json;
 using uavrhc::Error;
 using uavrhc::MeshSource;
 

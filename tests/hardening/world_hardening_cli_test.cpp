@@ -6,18 +6,10 @@
 #include "hardening_support.h"
 #include "shell.h"
 
-namespace fs = std::filesystem;
-using Catch::Matchers::Contains;
-using hardening::scratch;
-using hardening::write;
-using nlohmann::json;
-
 namespace {
 
-// Runs the program (killed after 60 s: what hung before fails instead of hanging the suite).
 uavrhc::test::ShellResult run_cli(const std::string& args) {
-  return uavrhc::test::shell("timeout -s KILL 60 " + std::string(UAVRHC_EXE) + " " + args,
-                             scratch());
+  return hardening::run_killed_after_60s(UAVRHC_EXE, args);
 }
 
 fs::path scene_file(const std::string& name, const json& scene) {

@@ -22,12 +22,6 @@
 #include "world/obstacle_boxes.h"
 #include "world/trajectory.h"
 
-namespace fs = std::filesystem;
-using Catch::Matchers::Contains;
-using hardening::scratch;
-using hardening::write;
-using nlohmann::json;
-
 namespace {
 
 // A scene of one box building; `patch` is merged into it (JSON merge patch).

@@ -198,17 +198,19 @@ TEST_CASE("auto: mesh buildings get footprint covers turned to their walls",
   REQUIRE(scene.chosen.size() == 2);
   CHECK(scene.chosen[0].field == "/obstacles/cover");
   CHECK(scene.chosen[1].field == "/obstacles/orientation");
+  // The scene with `field` added at its top level.
+  const auto with = [&](const std::string& field) {
+    std::string more = text;
+    more.insert(more.rfind('}'), ", " + field);
+    return parse_scene(more, scenes / "x.json");
+  };
   // Set in the file: kept, not chosen; the paper preset chooses no cover either.
-  std::string bbox = text;
-  bbox.insert(bbox.rfind('}'), R"(, "obstacles": {"cover": "bbox"})");
-  const Scene given = parse_scene(bbox, scenes / "x.json");
+  const Scene given = with(R"("obstacles": {"cover": "bbox"})");
   CHECK(given.world.obstacles.cover == CoverMode::kBbox);
   CHECK(given.world.obstacles.orientation == BoxOrientation::kWalls);
   REQUIRE(given.chosen.size() == 1);
   CHECK(given.chosen[0].field == "/obstacles/orientation");
-  std::string paper = text;
-  paper.insert(paper.rfind('}'), R"(, "planner": {"preset": "paper"})");
-  const Scene p = parse_scene(paper, scenes / "x.json");
+  const Scene p = with(R"("planner": {"preset": "paper"})");
   CHECK(p.world.obstacles.cover == CoverMode::kBbox);
   CHECK(p.world.obstacles.orientation == BoxOrientation::kAxes);
   CHECK(p.chosen.empty());

@@ -1,8 +1,8 @@
-// Helpers of the hardening tests (issue 13): scratch files, a minimal valid glTF to break.
+// Helpers of the hardening tests (issues 13 and 34, tests/hardening): scratch files, a minimal
+// valid glTF to break, the program run with a time limit, and the names every one of them uses.
 #pragma once
 
-#include <unistd.h>
-
+#include <catch2/catch.hpp>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -12,19 +12,23 @@
 #include <string>
 #include <vector>
 
+#include "shell.h"
+
 namespace hardening {
 
 namespace fs = std::filesystem;
 
 /// One folder per process: ctest runs the cases of a binary in parallel.
 inline const fs::path& scratch() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("uavrhc_hardening_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
+  static const fs::path dir = uavrhc::test::make_scratch("uavrhc_hardening");
   return dir;
+}
+
+/// Runs `program args` in scratch(), killed after 60 s: what hung before fails its test
+/// instead of hanging the suite.
+inline uavrhc::test::ShellResult run_killed_after_60s(const std::string& program,
+                                                      const std::string& args) {
+  return uavrhc::test::shell("timeout -s KILL 60 " + program + " " + args, scratch());
 }
 
 inline fs::path write(const std::string& name, const std::string& content) {
@@ -87,3 +91,10 @@ inline fs::path write_gltf(const std::string& name, nlohmann::json doc,
 }
 
 }  // namespace hardening
+
+// The names every hardening test uses.
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using hardening::scratch;
+using hardening::write;
+using nlohmann::json;
