@@ -10,6 +10,7 @@
 #include <set>
 #include <string_view>
 
+#include "app/report.h"
 #include "app/sweep.h"
 #include "planner/internal/json_field.h"
 #include "planner/strategy.h"
@@ -19,8 +20,8 @@
 namespace uavrhc::app {
 namespace {
 
-using nlohmann::json;
 using uavrhc::internal::JsonField;
+using nlohmann::json;
 
 constexpr double kMaxSeconds = 1e9;  // any time a run reports, s
 constexpr double kMaxCoordinate = 1e7;
@@ -32,6 +33,15 @@ json parse_json(const std::string& text, const std::string& file) {
   } catch (const json::exception& e) {
     throw Error(fmt::format("{}: not valid JSON: {}", file, e.what()));
   }
+}
+
+// `text`, the JSON of `file`, as an object whose fields `read(top)` reads.
+template <typename Read>
+auto read_object(const std::string& text, const std::string& file, Read&& read) {
+  const json root = parse_json(text, file);
+  JsonField top(root, &file, "");
+  top.object();
+  return read(top);
 }
 
 // The field `key`: required; null allowed when `nullable` (returns false for null).
@@ -105,77 +115,70 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& file) {
   if (text.size() > kMaxPlanBytes) {
     throw Error(fmt::format("{}: larger than {} bytes", file, kMaxPlanBytes));
   }
-  const json root = parse_json(text, file);
-  JsonField top(root, &file, "");
-  top.object();
-  SweepPlan plan;
-  if (top.has("sweep")) plan.sweep = top.at("sweep").string();
-  const JsonField runs = top.at("runs");
-  if (!runs.value().is_array() || runs.value().empty()) {
-    runs.expected("a non-empty list of runs (sweep plan writes at least one)");
-  }
-  if (runs.value().size() > static_cast<std::size_t>(kMaxSweepRuns)) {
-    runs.fail(fmt::format("more than {} runs", kMaxSweepRuns));
-  }
-  std::set<std::string> ids;
-  for (std::size_t i = 0; i < runs.value().size(); ++i) {
-    const JsonField r = runs.element(i);
-    PlannedRun run = read_run(r);
-    if (!ids.insert(run.id).second) {
-      JsonField(r.value().at("id"), &file, r.pointer() + "/id")
-          .fail("this id is another run's too");
+  return read_object(text, file, [&](JsonField& top) {
+    SweepPlan plan;
+    if (top.has("sweep")) plan.sweep = top.at("sweep").string();
+    const JsonField runs = top.at("runs");
+    if (!runs.value().is_array() || runs.value().empty()) {
+      runs.expected("a non-empty list of runs (sweep plan writes at least one)");
     }
-    plan.runs.push_back(std::move(run));
-  }
-  return plan;
+    if (runs.value().size() > static_cast<std::size_t>(kMaxSweepRuns)) {
+      runs.fail(fmt::format("more than {} runs", kMaxSweepRuns));
+    }
+    std::set<std::string> ids;
+    for (std::size_t i = 0; i < runs.value().size(); ++i) {
+      const JsonField r = runs.element(i);
+      PlannedRun run = read_run(r);
+      if (!ids.insert(run.id).second) {
+        JsonField(r.value().at("id"), &file, r.pointer() + "/id").fail("this id is another run's too");
+      }
+      plan.runs.push_back(std::move(run));
+    }
+    return plan;
+  });
 }
 
 RunOutcome parse_run_outcome(const std::string& text, const std::string& file) {
-  const json root = parse_json(text, file);
-  JsonField top(root, &file, "");
-  top.object();
-  RunOutcome o;
-  const JsonField status = top.at("status");
-  o.status = status.non_empty_string();
-  const std::set<std::string> known = {"ok", "failed", "bad_input", "timeout", "crashed"};
-  if (known.count(o.status) == 0) status.expected("ok, failed, bad_input, timeout or crashed");
-  o.exit_status = top.at("exit_status").integer(0, 255);
-  o.wall_s = top.at("wall_s").number(0, kMaxSeconds);
-  return o;
+  return read_object(text, file, [](JsonField& top) {
+    RunOutcome o;
+    const JsonField status = top.at("status");
+    o.status = status.non_empty_string();
+    const std::set<std::string> known = {"ok", "failed", "bad_input", "timeout", "crashed"};
+    if (known.count(o.status) == 0) status.expected("ok, failed, bad_input, timeout or crashed");
+    o.exit_status = top.at("exit_status").integer(0, 255);
+    o.wall_s = top.at("wall_s").number(0, kMaxSeconds);
+    return o;
+  });
 }
 
 RunSummary parse_run_summary(const std::string& text, const std::string& file) {
-  const json root = parse_json(text, file);
-  JsonField top(root, &file, "");
-  top.object();
-  RunSummary s;
-  s.reached = top.at("reached").boolean();
-  if (present(top, "arrival_step", true)) {
-    s.arrival_step = top.at("arrival_step").integer(0, kMaxArrivalStep);
-  }
-  if (present(top, "cost", true)) {
-    s.cost = finite(top.at("cost"), 0, 1e300);
-  }
-  s.solves = top.at("solves").integer(0, static_cast<long long>(kMaxSweepSolves));
-  s.total_solve_s = top.at("total_solve_s").number(0, kMaxSeconds);
-  s.mean_solve_s = top.at("mean_solve_s").number(0, kMaxSeconds);
-  s.max_solve_s = top.at("max_solve_s").number(0, kMaxSeconds);
-  s.dt = top.at("dt").number(0, 3600, true);
-  s.reason = top.at("reason").string();
-  JsonField v = top.at("verification").object();
-  s.collision_free = v.at("collision_free").boolean();
-  s.within_limits = v.at("within_limits").boolean();
-  if (present(v, "min_clearance_m", true)) {
-    s.min_clearance_m = finite(v.at("min_clearance_m"), -kMaxCoordinate, kMaxCoordinate);
-  }
-  return s;
+  return read_object(text, file, [](JsonField& top) {
+    RunSummary s;
+    s.reached = top.at("reached").boolean();
+    if (present(top, "arrival_step", true)) {
+      s.arrival_step = top.at("arrival_step").integer(0, kMaxArrivalStep);
+    }
+    if (present(top, "cost", true)) {
+      s.cost = finite(top.at("cost"), 0, 1e300);
+    }
+    s.solves = top.at("solves").integer(0, static_cast<long long>(kMaxSweepSolves));
+    s.total_solve_s = top.at("total_solve_s").number(0, kMaxSeconds);
+    s.mean_solve_s = top.at("mean_solve_s").number(0, kMaxSeconds);
+    s.max_solve_s = top.at("max_solve_s").number(0, kMaxSeconds);
+    s.dt = top.at("dt").number(0, 3600, true);
+    s.reason = top.at("reason").string();
+    JsonField v = top.at("verification").object();
+    s.collision_free = v.at("collision_free").boolean();
+    s.within_limits = v.at("within_limits").boolean();
+    if (present(v, "min_clearance_m", true)) {
+      s.min_clearance_m = finite(v.at("min_clearance_m"), -kMaxCoordinate, kMaxCoordinate);
+    }
+    return s;
+  });
 }
 
 namespace {
 
-constexpr const char* kStepsHeader =
-    "k,horizon,obstacles,binaries,constraints,status,objective,solve_s,nodes,preflight,fallback,"
-    "rounds,cpu_s";
 constexpr const char* kStepsColumns[] = {
     "k",       "horizon", "obstacles", "binaries", "constraints", "status", "objective",
     "solve_s", "nodes",   "preflight", "fallback", "rounds",      "cpu_s"};
@@ -220,8 +223,9 @@ void parse_steps_csv(const std::string& text, const std::string& file,
                      const std::function<void(const SolveRow&)>& each) {
   const std::string_view all(text);
   const std::size_t header_end = std::min(all.find('\n'), all.size());
-  if (all.substr(0, header_end) != kStepsHeader) {
-    throw Error(fmt::format("{}: line 1: expected the header '{}'", file, kStepsHeader));
+  const std::string header = steps_csv_header();  // the columns as `uavrhc run` writes them
+  if (all.substr(0, header_end) != header) {
+    throw Error(fmt::format("{}: line 1: expected the header '{}'", file, header));
   }
   int number = 1;
   for (std::size_t at = header_end + 1; at < all.size();) {

@@ -176,6 +176,14 @@ class HorizonProblem {
   void add_dynamics(double dt);
   void add_poly_limits(const Vehicle& veh);
   void add_avoidance(const Shape& shape, const PairSet* only);
+  // Box `o` at step i: its usable faces, a bound or a choice of faces; false when the pair is
+  // left out (pruned, below the floor, infeasible or deferred).
+  bool add_box_step(const Shape& shape, const PairSet* only, int o, int i);
+  // A binary per usable face, the big-M rows and "at least one face holds".
+  void add_face_choice(const Shape& shape, const std::string& tag, BoxStep& bs);
+  // The position at `step` (1..N) outside face f: a bound when the face is on a world axis,
+  // else a row without a binary.
+  void add_face_bound(const std::string& name, const TurnedBox& box, int f, int step);
   void set_column_bounds();
   // The avoidance row of face f of `box` at `step` (0: the current position, a constant):
   // normal . p - big_m * binary <= bound (no binary when `binary` < 0).
@@ -210,8 +218,16 @@ class HorizonProblem {
   std::vector<int> u_q_;  // 3 per step 0..N-1
   std::vector<BoxStep> box_steps_;
   std::vector<BoxStep> deferred_;
+  // The terminal tie (terminal_tie.cpp), in stages: the node binaries, the estimate rows, and
+  // per box the visibility of the chosen node from p_N (one face forced, or a choice).
   void add_terminal_tie(const Scene& scene, const std::vector<Eigen::AlignedBox3d>& reach,
                         const PairSet* only, bool remove_faces, bool tight_m);
+  void add_node_columns(const CostWeights& w);
+  void add_estimate_rows(const CostWeights& w);
+  void add_visibility(int box, const Eigen::AlignedBox3d& here, const PairSet* only,
+                      bool remove_faces, bool tight_m);
+  void add_forced_visibility(int box, int face);
+  void add_visibility_choice(int box, const Eigen::AlignedBox3d& here, bool tight_m, BoxStep& step);
   // The terminal tie: node binaries and the visibility boxes (step = N + 1).
   const TerminalTarget* target_ = nullptr;
   std::vector<int> node_columns_;
