@@ -152,6 +152,7 @@ std::string summary_json(const Scene& scene, const StrategyOutcome& outcome) {
   j["verification"] = verification_json(outcome.verification);
   if (scene.disturbance.active()) {
     // What the flight met (issue 32): its verification above judged the dense flown path.
+    const RunResult& r = outcome.result;
     const Disturbance& d = scene.disturbance;
     const auto vec = [](const Eigen::Vector3d& v) { return ordered_json{v.x(), v.y(), v.z()}; };
     j["disturbance"] = {{"seed", d.seed},

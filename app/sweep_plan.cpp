@@ -31,10 +31,10 @@ namespace fs = std::filesystem;
 namespace uavrhc::app {
 namespace {
 
+using nlohmann::json;
 using uavrhc::internal::JsonField;
 using uavrhc::internal::kMaxAxisValues;
 using uavrhc::internal::show;
-using nlohmann::json;
 
 constexpr std::size_t kMaxSpecBytes = 1 << 20;
 constexpr int kMaxScenes = 1000;
@@ -135,7 +135,8 @@ std::vector<Method> read_strategy(JsonField f) {
     return out;
   }
   if (strategy_info(s).fixed_horizon) {
-    for (long long n : f.at("horizon").axis([](const JsonField& e) { return e.integer(1, 1000); })) {
+    for (long long n :
+         f.at("horizon").axis([](const JsonField& e) { return e.integer(1, 1000); })) {
       out.push_back({s, static_cast<int>(n), "", 0, 0});
     }
   } else {
@@ -208,7 +209,7 @@ void read_scenes(JsonField& top, const fs::path& file, Spec* spec) {
     // exception (found by tests/fuzz/sweep_spec_fuzz.cpp).
     std::error_code ec;
     if (!fs::is_regular_file(resolved, ec)) {
-      e.fail(fmt::format("scene file not found: {}{}", resolved.non_empty_string(),
+      e.fail(fmt::format("scene file not found: {}{}", resolved.string(),
                          ec ? " (" + ec.message() + ")" : std::string()));
     }
     spec->scenes.emplace_back(fs::path(written).lexically_normal().generic_string(), resolved);
@@ -277,7 +278,7 @@ long long count_runs(const Spec& spec, const std::string& name) {
 
 // The spec's text, read from `file` (its folder resolves the scenes; its name is in messages).
 Spec parse_spec(const std::string& text, const fs::path& file) {
-  const std::string name = file.non_empty_string();
+  const std::string name = file.string();
   if (text.size() > kMaxSpecBytes) {
     throw Error(fmt::format("{}: larger than {} bytes", name, kMaxSpecBytes));
   }
@@ -291,7 +292,7 @@ Spec parse_spec(const std::string& text, const fs::path& file) {
   Spec spec;
   JsonField top(root, &name, "");
   top.object();
-  spec.name = top.has("name") ? top.at("name").non_empty_string() : file.stem().non_empty_string();
+  spec.name = top.has("name") ? top.at("name").non_empty_string() : file.stem().string();
   read_scenes(top, file, &spec);
   if (top.has("pairs")) spec.pairs = read_pairs(top.at("pairs"));
   read_strategies(top, &spec);
@@ -307,7 +308,7 @@ Spec parse_spec(const std::string& text, const fs::path& file) {
 }
 
 Spec read_spec(const fs::path& file) {
-  const std::string name = file.non_empty_string();
+  const std::string name = file.string();
   std::error_code ec;
   if (!fs::exists(file, ec)) throw Error(fmt::format("{}: sweep spec not found", name));
   if (fs::is_regular_file(file, ec) && fs::file_size(file, ec) > kMaxSpecBytes) {
@@ -351,7 +352,7 @@ std::vector<Query> drawn_queries(const Spec& spec, const fs::path& spec_file,
   try {
     pairs = free_pairs(scene.world.map, boxes, fo);
   } catch (const Error& e) {
-    throw Error(fmt::format("{}: /pairs: {} ({})", spec_file.non_empty_string(), e.what(), written));
+    throw Error(fmt::format("{}: /pairs: {} ({})", spec_file.string(), e.what(), written));
   }
   std::vector<Query> list;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
@@ -405,19 +406,19 @@ std::pair<std::string, json> run_command(const Programs& programs, const Method&
                                          const fs::path& resolved, const fs::path& patch_file) {
   if (m.strategy == "ompl") {
     return {
-        programs.ompl.non_empty_string(),
-        {resolved.non_empty_string(), "--planner", m.planner, "--time", fmt::format("{}", m.time_s), "--seed",
-         std::to_string(m.seed + static_cast<std::uint64_t>(r)), "--patch", patch_file.non_empty_string()}};
+        programs.ompl.string(),
+        {resolved.string(), "--planner", m.planner, "--time", fmt::format("{}", m.time_s), "--seed",
+         std::to_string(m.seed + static_cast<std::uint64_t>(r)), "--patch", patch_file.string()}};
   }
-  json args = {"run", resolved.non_empty_string(), "--strategy", m.strategy};
+  json args = {"run", resolved.string(), "--strategy", m.strategy};
   if (m.horizon) {
     args.push_back("--horizon");
     args.push_back(std::to_string(*m.horizon));
   }
   for (const char* a : {"--patch", "", "--no-render", "--no-viewer", "--quiet"}) {
-    args.push_back(std::string(a).empty() ? patch_file.non_empty_string() : std::string(a));
+    args.push_back(std::string(a).empty() ? patch_file.string() : std::string(a));
   }
-  return {programs.uavrhc.non_empty_string(), args};
+  return {programs.uavrhc.string(), args};
 }
 
 // The planned runs, and their patches (written only once every run is planned: a spec that
@@ -452,7 +453,7 @@ void plan_query_runs(const Spec& spec, const fs::path& spec_file, const Programs
         throw Error(
             fmt::format("{}: two runs have the same parameters ({}); list each "
                         "scene, strategy and override value once",
-                        spec_file.non_empty_string(), params.dump()));
+                        spec_file.string(), params.dump()));
       }
       const fs::path patch_file = dir / "patches" / (id + ".json");
       plan.patches.emplace_back(patch_file, patch.dump(2) + "\n");
@@ -460,7 +461,7 @@ void plan_query_runs(const Spec& spec, const fs::path& spec_file, const Programs
       json run = {{"id", id},
                   {"case", case_id},
                   {"scene", written},
-                  {"scene_file", resolved.non_empty_string()},
+                  {"scene_file", resolved.string()},
                   {"pair", q.pair ? json(*q.pair) : json(nullptr)},
                   {"start", q.params.is_null() ? json(nullptr) : q.params["start"]},
                   {"goal", q.params.is_null() ? json(nullptr) : q.params["goal"]},
@@ -480,7 +481,7 @@ void write_plan(const Spec& spec, const fs::path& spec_file, const fs::path& dir
                 const Plan& plan) {
   nlohmann::ordered_json doc;
   doc["sweep"] = spec.name;
-  doc["spec"] = fs::absolute(spec_file).lexically_normal().non_empty_string();
+  doc["spec"] = fs::absolute(spec_file).lexically_normal().string();
   doc["run_timeout_s"] = spec.run_timeout_s;
   doc["runs_total"] = plan.runs.size();
   doc["runs"] = plan.runs;
@@ -489,7 +490,7 @@ void write_plan(const Spec& spec, const fs::path& spec_file, const fs::path& dir
   require_file_target(dir / "runs.json", "the sweep's plan");
   for (const auto& [file, text] : plan.patches) require_file_target(file, "a run's patch");
   const std::string plan_text = doc.dump(1) + "\n";
-  output_stage("writing the plan into " + dir.non_empty_string(), [&] {
+  output_stage("writing the plan into " + dir.string(), [&] {
     for (const auto& [file, text] : plan.patches) write_file_atomically(file, text);
     write_file_atomically(dir / "runs.json", plan_text);
   });
@@ -513,12 +514,12 @@ int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::pat
     throw Error(
         fmt::format("{}: /strategies: names \"ompl\", but the OMPL adapter {} was not "
                     "built (install libompl-dev and re-run cmake)",
-                    spec_file.non_empty_string(), programs.ompl.non_empty_string()));
+                    spec_file.string(), programs.ompl.string()));
   }
   const fs::path dir = fs::absolute(out_dir).lexically_normal();
   // runs.json records these paths for the workflow: they must reach it as they are.
   require_workflow_path(dir, "--out", false);
-  require_utf8(programs.uavrhc.non_empty_string(), "the uavrhc program's path");
+  require_utf8(programs.uavrhc.string(), "the uavrhc program's path");
   std::vector<std::vector<Query>> queries;
   for (const auto& [written, resolved] : spec.scenes) {
     queries.push_back(spec.pairs ? drawn_queries(spec, spec_file, written, resolved)
@@ -536,7 +537,7 @@ int sweep_plan(const fs::path& spec_file, const fs::path& out_dir, const fs::pat
   write_plan(spec, spec_file, dir, plan);
   if (!quiet) {
     std::cout << fmt::format("{}: {} runs planned in {}\n", spec.name, plan.runs.size(),
-                             (dir / "runs.json").non_empty_string());
+                             (dir / "runs.json").string());
   }
   return 0;
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "app/report.h"
 #include "bench/street_pairs.h"
 #include "planner/closed_loop.h"
 #include "planner/planner.h"
@@ -182,7 +183,7 @@ json disturbance_section(const std::filesystem::path& root, const DisturbanceOpt
                     c.name.c_str(), kind.label.c_str(), robust ? "yes" : "no", row.flights,
                     row.reached, row.collisions, row.entered,
                     *std::min_element(row.clearance.begin(), row.clearance.end()),
-                    median(row.clearance), ratio.c_str(), row.inflight_max, row.infeasible);
+                    app::median(row.clearance), ratio.c_str(), row.inflight_max, row.infeasible);
         std::fflush(stdout);
       }
     }

@@ -20,8 +20,8 @@
 namespace uavrhc::app {
 namespace {
 
-using uavrhc::internal::JsonField;
 using nlohmann::json;
+using uavrhc::internal::JsonField;
 
 constexpr double kMaxSeconds = 1e9;  // any time a run reports, s
 constexpr double kMaxCoordinate = 1e7;
@@ -130,7 +130,8 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& file) {
       const JsonField r = runs.element(i);
       PlannedRun run = read_run(r);
       if (!ids.insert(run.id).second) {
-        JsonField(r.value().at("id"), &file, r.pointer() + "/id").fail("this id is another run's too");
+        JsonField(r.value().at("id"), &file, r.pointer() + "/id")
+            .fail("this id is another run's too");
       }
       plan.runs.push_back(std::move(run));
     }

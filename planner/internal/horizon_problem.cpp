@@ -264,7 +264,6 @@ bool HorizonProblem::add_box_step(const Shape& shape, const PairSet* only, int o
 }
 
 void HorizonProblem::add_face_choice(const Shape& shape, const std::string& tag, BoxStep& bs) {
-  const TurnedBox& box = box_at(static_cast<std::size_t>(bs.box), bs.step);
   const int i = bs.step;
   std::vector<int> sum_cols;
   for (int f : bs.faces) {
