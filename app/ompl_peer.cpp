@@ -210,12 +210,8 @@ void fly_segment(const Eigen::Vector3d& from, const Eigen::Vector3d& to, const V
   }
 }
 
-int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
-        const std::string& planner_name, double time_s, std::uint64_t seed, const fs::path& out,
-        bool quiet, bool verbose) {
-  // Before any OMPL object exists: every sampler derives its seed from this one.
-  ompl::RNG::setSeed(seed);
-  ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_ERROR);
+// The scene, refused unless uavrhc-ompl can time its paths: per-axis limits, rest to rest.
+Scene load_rest_to_rest_scene(const fs::path& scene_file, const std::optional<fs::path>& patch) {
   Scene scene =
       patch ? app::load_named_scene(scene_file, *patch) : app::load_named_scene(scene_file);
   if (scene.mission.vehicle.limit_norm != LimitNorm::kInf) {
@@ -230,14 +226,21 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
                     "rest (both must be [0, 0, 0])",
                     scene_file.string()));
   }
-  const ObstacleSet obstacles = extract_obstacles(scene);
-  validate_query(scene, obstacles);
-  std::vector<Box> boxes;
-  for (const ObstacleBox& b : obstacles.boxes) boxes.push_back(b.inflated);
-  // The folder is this run's, and every output name free, before planning (as `uavrhc run`).
-  const FolderLock lock(out);
-  app::require_outcome_targets(out);
+  return scene;
+}
 
+// What OMPL's planner gave: its path's waypoints (the start first; the goal last when exact).
+struct OmplPlan {
+  bool exact = false;
+  std::string status_text;
+  std::vector<Eigen::Vector3d> waypoints;
+  double geometric_length = 0;
+  double plan_s = 0, cpu_s = 0;
+  unsigned vertices = 0;  // of the planner's graph
+};
+
+OmplPlan plan_with_ompl(const Scene& scene, const std::vector<Box>& boxes,
+                        const std::string& planner_name, double time_s) {
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
   for (int i = 0; i < 3; ++i) {
@@ -273,20 +276,32 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
   ob::PlannerData data(si);
   planner->getPlannerData(data);
 
-  const bool exact = status == ob::PlannerStatus::EXACT_SOLUTION;
-  std::vector<Eigen::Vector3d> waypoints{scene.mission.start.position};
-  double geometric_length = 0;
+  OmplPlan out;
+  out.plan_s = plan_s;
+  out.cpu_s = cpu_s;
+  out.vertices = data.numVertices();
+  out.exact = status == ob::PlannerStatus::EXACT_SOLUTION;
+  out.waypoints = {scene.mission.start.position};
   if (status == ob::PlannerStatus::EXACT_SOLUTION ||
       status == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
     const auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();
-    geometric_length = path.length();
+    out.geometric_length = path.length();
     for (std::size_t i = 1; i < path.getStateCount(); ++i) {
-      waypoints.push_back(point_of(path.getState(i)));
+      out.waypoints.push_back(point_of(path.getState(i)));
     }
     // The goal region's tolerance: end exactly at the goal (the last segment stays within
     // goal_tol_position of a valid one).
-    if (exact) waypoints.back() = scene.mission.goal.position;
+    if (out.exact) out.waypoints.back() = scene.mission.goal.position;
   }
+  out.status_text = out.exact ? "exact_solution"
+                    : status == ob::PlannerStatus::APPROXIMATE_SOLUTION
+                        ? "approximate_solution"
+                        : std::string(status.asString());
+  return out;
+}
+
+// The waypoints flown rest to rest, segment by segment, in whole steps.
+Trajectory fly_waypoints(const Scene& scene, const std::vector<Eigen::Vector3d>& waypoints) {
   Trajectory trajectory;
   trajectory.dt = scene.planner.dt;
   TrajectorySample first;
@@ -296,46 +311,68 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
     fly_segment(waypoints[i - 1], waypoints[i], scene.mission.vehicle, scene.planner.dt,
                 &trajectory.samples);
   }
+  return trajectory;
+}
 
-  const CollisionChecker checker(scene.world.buildings);
-  VerificationOptions vo;
-  vo.radius = scene.mission.vehicle.radius;
-  VerificationReport v = checker.verify(trajectory, vo);
-  check_flight_limits(trajectory, {scene.world.map, scene.mission.vehicle.v_max, false}, &v);
-
-  const std::string status_text = exact ? "exact_solution"
-                                  : status == ob::PlannerStatus::APPROXIMATE_SOLUTION
-                                      ? "approximate_solution"
-                                      : std::string(status.asString());
-  const std::string steps =
-      app::steps_csv_header() + "\n" +
-      fmt::format("0,0,{},0,0,{},{:.10g},{:.6f},{},0,0,0,{:.6f}\n", boxes.size(), status_text,
-                  geometric_length, plan_s, data.numVertices(), cpu_s);
+// summary.json of an OMPL run: the fields a sweep reads as for `uavrhc run`, and OMPL's own.
+std::string ompl_summary_json(const Scene& scene, const Trajectory& trajectory,
+                              const OmplPlan& plan, const std::string& planner_name, double time_s,
+                              std::uint64_t seed, const VerificationReport& v) {
   nlohmann::ordered_json j;
   j["scene"] = scene.world.name;
   j["scene_file"] = scene.world.file.string();
   j["strategy"] = "ompl";
   j["horizon"] = nullptr;
-  j["reached"] = exact;
-  j["arrival_step"] = exact ? nlohmann::ordered_json(trajectory.steps()) : nullptr;
+  j["reached"] = plan.exact;
+  j["arrival_step"] = plan.exact ? nlohmann::ordered_json(trajectory.steps()) : nullptr;
   j["cost"] = trajectory_cost(trajectory, scene.mission.goal, scene.planner.weights);
   j["solves"] = 1;
-  j["total_solve_s"] = plan_s;
-  j["mean_solve_s"] = plan_s;
-  j["max_solve_s"] = plan_s;
+  j["total_solve_s"] = plan.plan_s;
+  j["mean_solve_s"] = plan.plan_s;
+  j["max_solve_s"] = plan.plan_s;
   j["planner"] = planner_name;
   j["planning_time_s"] = time_s;
-  j["planner_status"] = status_text;
+  j["planner_status"] = plan.status_text;
   j["seed"] = seed;
-  j["path_length_m"] = geometric_length;
-  j["waypoints"] = waypoints.size();
-  j["planner_vertices"] = data.numVertices();
-  j["reason"] = exact ? "" : "OMPL found no exact solution in " + fmt::format("{:g} s", time_s);
+  j["path_length_m"] = plan.geometric_length;
+  j["waypoints"] = plan.waypoints.size();
+  j["planner_vertices"] = plan.vertices;
+  j["reason"] =
+      plan.exact ? "" : "OMPL found no exact solution in " + fmt::format("{:g} s", time_s);
   j["dt"] = scene.planner.dt;
   j["limit_norm"] = to_string(scene.mission.vehicle.limit_norm);
   j["timing"] = "rest-to-rest per segment, constant acceleration per step (uavrhc-ompl)";
   j["verification"] = app::verification_json(v);
-  const std::string summary = j.dump(2) + "\n";
+  return j.dump(2) + "\n";
+}
+
+int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
+        const std::string& planner_name, double time_s, std::uint64_t seed, const fs::path& out,
+        bool quiet, bool verbose) {
+  // Before any OMPL object exists: every sampler derives its seed from this one.
+  ompl::RNG::setSeed(seed);
+  ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_ERROR);
+  const Scene scene = load_rest_to_rest_scene(scene_file, patch);
+  const ObstacleSet obstacles = extract_obstacles(scene);
+  validate_query(scene, obstacles);
+  std::vector<Box> boxes;
+  for (const ObstacleBox& b : obstacles.boxes) boxes.push_back(b.inflated);
+  // The folder is this run's, and every output name free, before planning (as `uavrhc run`).
+  const FolderLock lock(out);
+  app::require_outcome_targets(out);
+  const OmplPlan plan = plan_with_ompl(scene, boxes, planner_name, time_s);
+  const Trajectory trajectory = fly_waypoints(scene, plan.waypoints);
+  const CollisionChecker checker(scene.world.buildings);
+  VerificationOptions vo;
+  vo.radius = scene.mission.vehicle.radius;
+  VerificationReport v = checker.verify(trajectory, vo);
+  check_flight_limits(trajectory, {scene.world.map, scene.mission.vehicle.v_max, false}, &v);
+  const std::string steps =
+      app::steps_csv_header() + "\n" +
+      fmt::format("0,0,{},0,0,{},{:.10g},{:.6f},{},0,0,0,{:.6f}\n", boxes.size(), plan.status_text,
+                  plan.geometric_length, plan.plan_s, plan.vertices, plan.cpu_s);
+  const std::string summary =
+      ompl_summary_json(scene, trajectory, plan, planner_name, time_s, seed, v);
   app::output_stage("writing the outcome into " + out.string(), [&] {
     write_trajectory_csv(out / "trajectory.csv", trajectory);
     write_file_atomically(out / "steps.csv", steps);
@@ -344,15 +381,16 @@ int run(const fs::path& scene_file, const std::optional<fs::path>& patch,
   if (!quiet) {
     std::cout << fmt::format(
         "{} {}: {} in {:.2f} s; path {:.1f} m, {} waypoints; arrival {}; {}; outputs in {}\n",
-        scene.world.name, planner_name, status_text, plan_s, geometric_length, waypoints.size(),
-        exact ? fmt::format("step {} (t = {:g} s)", trajectory.steps(),
-                            trajectory.steps() * scene.planner.dt)
-              : "none",
+        scene.world.name, planner_name, plan.status_text, plan.plan_s, plan.geometric_length,
+        plan.waypoints.size(),
+        plan.exact ? fmt::format("step {} (t = {:g} s)", trajectory.steps(),
+                                 trajectory.steps() * scene.planner.dt)
+                   : "none",
         v.collision_free && v.within_limits ? "collision free, within limits"
                                             : "VERIFICATION FAILED",
         out.string());
   }
-  return exact && v.collision_free && v.within_limits ? 0 : 1;
+  return plan.exact && v.collision_free && v.within_limits ? 0 : 1;
 }
 
 }  // namespace

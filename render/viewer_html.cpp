@@ -127,13 +127,9 @@ std::vector<std::uint32_t> feature_edges(const std::vector<QuantKey>& vertices,
   return out;
 }
 
-// One layer of triangles (buildings or terrain) as one indexed mesh: positions snapped to the
-// quantum grid, vertices shared by position (first occurrence order, so deterministic),
-// triangles that collapse on the grid dropped.
-Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
-                const std::string& what, bool with_edges) {
-  // The grid: `quantum`, doubled until the layer's span fits int32 offsets (a stray vertex far
-  // from the map coarsens this layer instead of stopping the page).
+// The layer's grid: `quantum`, doubled until the layer's span fits int32 offsets (a stray vertex
+// far from the map coarsens this layer instead of stopping the page).
+double layer_quantum(const std::vector<const TriangleMesh*>& meshes, double quantum) {
   Eigen::AlignedBox3d extent;
   for (const TriangleMesh* mesh : meshes) {
     for (const auto& tri : mesh->triangles) {
@@ -144,13 +140,24 @@ Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
   if (!extent.isEmpty() && std::isfinite(extent.sizes().maxCoeff())) {
     while (extent.sizes().maxCoeff() / quantum > kMaxOffset) quantum *= 2.0;
   }
+  return quantum;
+}
+
+// The layer's triangles on the grid: vertices shared by position (in first occurrence order,
+// so deterministic), triangles that collapse on the grid dropped.
+struct GridMesh {
   std::vector<QuantKey> vertices;
   std::vector<std::uint32_t> indices;
+};
+
+GridMesh grid_mesh(const std::vector<const TriangleMesh*>& meshes, double quantum,
+                   const std::string& what) {
+  GridMesh out;
   std::unordered_map<QuantKey, std::uint32_t, QuantKeyHash> index_of;
   const double limit = 9.0e15;
   auto snap = [&](const Eigen::Vector3d& p) {
     QuantKey k{};
-    std::int64_t* out[3] = {&k.x, &k.y, &k.z};
+    std::int64_t* coordinate[3] = {&k.x, &k.y, &k.z};
     for (int i = 0; i < 3; ++i) {
       const double q = std::round(p[i] / quantum);
       if (!std::isfinite(q) || std::abs(q) > limit) {
@@ -159,7 +166,7 @@ Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
                         "origin for a {} m grid",
                         what, p.x(), p.y(), p.z(), quantum));
       }
-      *out[i] = static_cast<std::int64_t>(q);
+      *coordinate[i] = static_cast<std::int64_t>(q);
     }
     return k;
   };
@@ -168,20 +175,36 @@ Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
       std::uint32_t id[3];
       for (int c = 0; c < 3; ++c) {
         const QuantKey key = snap(mesh->vertices[tri[c]]);
-        auto [it, added] = index_of.emplace(key, static_cast<std::uint32_t>(vertices.size()));
-        if (added) vertices.push_back(key);
+        auto [it, added] = index_of.emplace(key, static_cast<std::uint32_t>(out.vertices.size()));
+        if (added) out.vertices.push_back(key);
         id[c] = it->second;
       }
       if (id[0] == id[1] || id[1] == id[2] || id[0] == id[2]) continue;
-      indices.insert(indices.end(), id, id + 3);
+      out.indices.insert(out.indices.end(), id, id + 3);
     }
   }
-  if (indices.empty()) return nullptr;
+  return out;
+}
+
+std::string u32_bytes(const std::vector<std::uint32_t>& values) {
+  std::string bytes;
+  bytes.reserve(values.size() * 4);
+  for (std::uint32_t v : values) put_u32(&bytes, v);
+  return bytes;
+}
+
+// One layer of triangles (buildings or terrain) as one indexed mesh on its grid, its positions
+// as offsets from the lowest corner.
+Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
+                const std::string& what, bool with_edges) {
+  quantum = layer_quantum(meshes, quantum);
+  const GridMesh mesh = grid_mesh(meshes, quantum, what);
+  if (mesh.indices.empty()) return nullptr;
   QuantKey lo{std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::max(),
               std::numeric_limits<std::int64_t>::max()};
   QuantKey hi{std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::min(),
               std::numeric_limits<std::int64_t>::min()};
-  for (const QuantKey& v : vertices) {
+  for (const QuantKey& v : mesh.vertices) {
     lo = {std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z)};
     hi = {std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
   }
@@ -191,28 +214,22 @@ Json mesh_layer(const std::vector<const TriangleMesh*>& meshes, double quantum,
                             what, span * quantum, quantum));
   }
   std::string positions;
-  positions.reserve(vertices.size() * 12);
-  for (const QuantKey& v : vertices) {
+  positions.reserve(mesh.vertices.size() * 12);
+  for (const QuantKey& v : mesh.vertices) {
     put_u32(&positions, static_cast<std::uint32_t>(v.x - lo.x));
     put_u32(&positions, static_cast<std::uint32_t>(v.y - lo.y));
     put_u32(&positions, static_cast<std::uint32_t>(v.z - lo.z));
   }
-  std::string index_bytes;
-  index_bytes.reserve(indices.size() * 4);
-  for (std::uint32_t i : indices) put_u32(&index_bytes, i);
-  const std::vector<std::uint32_t> edges =
-      with_edges ? feature_edges(vertices, indices, quantum) : std::vector<std::uint32_t>{};
-  std::string edge_bytes;
-  edge_bytes.reserve(edges.size() * 4);
-  for (std::uint32_t i : edges) put_u32(&edge_bytes, i);
   Json j;
   j["quantum"] = quantum;
   j["origin"] = Json::array({lo.x, lo.y, lo.z});
-  j["vertices"] = vertices.size();
-  j["triangles"] = indices.size() / 3;
+  j["vertices"] = mesh.vertices.size();
+  j["triangles"] = mesh.indices.size() / 3;
   j["positions"] = base64(positions);
-  j["indices"] = base64(index_bytes);
-  if (with_edges) j["edges"] = base64(edge_bytes);
+  j["indices"] = base64(u32_bytes(mesh.indices));
+  if (with_edges) {
+    j["edges"] = base64(u32_bytes(feature_edges(mesh.vertices, mesh.indices, quantum)));
+  }
   return j;
 }
 
@@ -356,24 +373,23 @@ std::string html_escape(const std::string& s) {
 
 }  // namespace
 
-std::string viewer_html(const ViewerRequest& request) {
-  check_viewer_request(request);
+namespace {
+
+// The page's data before its layers: the scene, the frame it draws in (centred on the map, so
+// that float32 vertices stay precise for georeferenced scenes; the centre a multiple of the
+// quantum), start, goal and colours.
+Json scene_data(const ViewerRequest& request) {
   const World& world = *request.world;
   const Mission& mission = *request.mission;
   const double q = request.quantum_m;
-
-  // The page draws in a frame centred on the map (float32 vertices stay precise for
-  // georeferenced scenes); the centre is a multiple of the quantum.
   Eigen::Vector3d centre = world.map.center();
   for (int i = 0; i < 3; ++i) centre[i] = std::round(centre[i] / q) * q;
-
   Eigen::AlignedBox3d frame = world.map;
   frame.extend(mission.start.position);
   frame.extend(mission.goal.position);
   for (const PathInput& p : request.paths) {
     for (const auto& point : path_points(p.trajectory, 4)) frame.extend(point);
   }
-
   Json data;
   data["format"] = 1;
   data["title"] = request.title.empty() ? world.name : request.title;
@@ -389,38 +405,27 @@ std::string viewer_html(const ViewerRequest& request) {
   data["colors"] = {{"building", rgb(building_color())},
                     {"start", rgb(start_color())},
                     {"goal", rgb(goal_color())}};
+  return data;
+}
 
-  // Terrain entries (`"terrain": true`) are the terrain layer, not buildings.
-  std::vector<const TriangleMesh*> buildings;
-  std::size_t building_count = 0;
-  for (const Building& b : world.buildings) {
-    if (b.terrain) continue;
-    buildings.push_back(&b.mesh);
-    ++building_count;
+// The planner's boxes: seven doubles a box, its min and max in its own frame, then the frame's
+// yaw (radians; 0: axis-aligned, the world frame). Null without boxes.
+Json boxes_json(const ViewerRequest& request) {
+  if (request.boxes == nullptr || request.boxes->boxes.empty()) return nullptr;
+  std::string bytes;
+  for (const ObstacleBox& b : request.boxes->boxes) {
+    for (int i = 0; i < 3; ++i) put_f64(&bytes, b.inflated.local().min()[i]);
+    for (int i = 0; i < 3; ++i) put_f64(&bytes, b.inflated.local().max()[i]);
+    put_f64(&bytes, b.inflated.yaw());
   }
-  data["buildings"] = mesh_layer(buildings, q, "building", true);
-  data["building_count"] = building_count;
-  std::vector<const TriangleMesh*> terrain;
-  for (const TriangleMesh& m : request.terrain) terrain.push_back(&m);
-  data["terrain"] = mesh_layer(terrain, q, "terrain", false);
+  return {{"count", request.boxes->boxes.size()},
+          {"layout", "min_xyz max_xyz yaw_rad (the box's frame)"},
+          {"inflation", request.boxes->inflation},
+          {"data", base64(bytes)}};
+}
 
-  if (request.boxes != nullptr && !request.boxes->boxes.empty()) {
-    std::string bytes;
-    // Seven doubles a box: its min and max in its own frame, then the frame's yaw (radians;
-    // 0: axis-aligned, the world frame).
-    for (const ObstacleBox& b : request.boxes->boxes) {
-      for (int i = 0; i < 3; ++i) put_f64(&bytes, b.inflated.local().min()[i]);
-      for (int i = 0; i < 3; ++i) put_f64(&bytes, b.inflated.local().max()[i]);
-      put_f64(&bytes, b.inflated.yaw());
-    }
-    data["boxes"] = {{"count", request.boxes->boxes.size()},
-                     {"layout", "min_xyz max_xyz yaw_rad (the box's frame)"},
-                     {"inflation", request.boxes->inflation},
-                     {"data", base64(bytes)}};
-  } else {
-    data["boxes"] = nullptr;
-  }
-
+// Each path's samples: t, position, velocity and acceleration as doubles.
+Json paths_json(const ViewerRequest& request) {
   Json paths = Json::array();
   for (std::size_t i = 0; i < request.paths.size(); ++i) {
     const PathInput& p = request.paths[i];
@@ -439,8 +444,11 @@ std::string viewer_html(const ViewerRequest& request) {
                      {"samples", p.trajectory.samples.size()},
                      {"data", base64(bytes)}});
   }
-  data["paths"] = paths;
+  return paths;
+}
 
+// The template filled: the title, three.js and its licence, the data and the viewer's script.
+std::string page_html(const Json& data) {
   std::string dumped;
   try {
     dumped = data.dump();
@@ -453,7 +461,6 @@ std::string viewer_html(const ViewerRequest& request) {
                     e.what()));
   }
   const std::string json = script_safe(dumped);
-
   std::string three;
   three.reserve(render_detail::three_min_js().size() + render_detail::orbit_controls_js().size() +
                 64);
@@ -462,14 +469,38 @@ std::string viewer_html(const ViewerRequest& request) {
   three += "\n</script>\n<script>\n";
   three += render_detail::orbit_controls_js();
   three += "\n</script>";
-  const std::string title = html_escape(data["title"].get<std::string>());
-  std::string html = fill(render_detail::viewer_template_html(),
-                          {{"{{TITLE}}", title},
-                           {"{{THREE_LICENSE}}", render_detail::three_license()},
-                           {"<!--{{THREE}}-->", three},
-                           {"/*{{DATA}}*/", json},
-                           {"/*{{VIEWER_JS}}*/", render_detail::viewer_js()}});
-  return html;
+  const std::string title = html_escape(data.at("title").get<std::string>());
+  return fill(render_detail::viewer_template_html(),
+              {{"{{TITLE}}", title},
+               {"{{THREE_LICENSE}}", render_detail::three_license()},
+               {"<!--{{THREE}}-->", three},
+               {"/*{{DATA}}*/", json},
+               {"/*{{VIEWER_JS}}*/", render_detail::viewer_js()}});
+}
+
+}  // namespace
+
+std::string viewer_html(const ViewerRequest& request) {
+  check_viewer_request(request);
+  const World& world = *request.world;
+  const double q = request.quantum_m;
+  Json data = scene_data(request);
+  // Terrain entries (`"terrain": true`) are the terrain layer, not buildings.
+  std::vector<const TriangleMesh*> buildings;
+  std::size_t building_count = 0;
+  for (const Building& b : world.buildings) {
+    if (b.terrain) continue;
+    buildings.push_back(&b.mesh);
+    ++building_count;
+  }
+  data["buildings"] = mesh_layer(buildings, q, "building", true);
+  data["building_count"] = building_count;
+  std::vector<const TriangleMesh*> terrain;
+  for (const TriangleMesh& m : request.terrain) terrain.push_back(&m);
+  data["terrain"] = mesh_layer(terrain, q, "terrain", false);
+  data["boxes"] = boxes_json(request);
+  data["paths"] = paths_json(request);
+  return page_html(data);
 }
 
 void write_viewer_html(const std::filesystem::path& file, const ViewerRequest& request) {

@@ -242,8 +242,12 @@ void Canvas::push_glyph(const Eigen::Vector4d& p, float s, float t, const Rgba& 
                      t});
 }
 
-void Canvas::flush(const DrawState& state) {
-  if (vertices_.empty() && glyphs_.empty()) return;
+namespace {
+
+// The fixed-function state of a flush: identity matrices, no lighting or culling, and the
+// depth, blend, polygon offset and scissor `state` asks for (the scissor in pixels from the
+// top-left of a `height` pixels high canvas).
+void apply_draw_state(const DrawState& state, int height) {
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
   glMatrixMode(GL_MODELVIEW);
@@ -274,12 +278,36 @@ void Canvas::flush(const DrawState& state) {
     const auto& s = *state.scissor;
     glEnable(GL_SCISSOR_TEST);
     const int x0 = static_cast<int>(std::floor(s[0]));
-    const int y0 = static_cast<int>(std::floor(height_ - s[3]));
+    const int y0 = static_cast<int>(std::floor(height - s[3]));
     glScissor(x0, y0, static_cast<int>(std::ceil(s[2])) - x0,
-              static_cast<int>(std::ceil(height_ - s[1])) - y0);
+              static_cast<int>(std::ceil(height - s[1])) - y0);
   } else {
     glDisable(GL_SCISSOR_TEST);
   }
+}
+
+// The glyph atlas as a texture (alpha only, mipmapped); its name.
+unsigned int make_atlas_texture() {
+  const FontAtlas& font = font_atlas();
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_ALPHA, kAtlasWidth, kAtlasHeight, 0, GL_ALPHA, GL_UNSIGNED_BYTE,
+               font.pixels.data());
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return t;
+}
+
+}  // namespace
+
+void Canvas::flush(const DrawState& state) {
+  if (vertices_.empty() && glyphs_.empty()) return;
+  apply_draw_state(state, height_);
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_COLOR_ARRAY);
   if (!vertices_.empty()) {
@@ -288,21 +316,7 @@ void Canvas::flush(const DrawState& state) {
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices_.size()));
   }
   if (!glyphs_.empty()) {
-    if (texture_ == 0) {
-      const FontAtlas& font = font_atlas();
-      GLuint t = 0;
-      glGenTextures(1, &t);
-      texture_ = t;
-      glBindTexture(GL_TEXTURE_2D, t);
-      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_ALPHA, kAtlasWidth, kAtlasHeight, 0, GL_ALPHA,
-                   GL_UNSIGNED_BYTE, font.pixels.data());
-      glGenerateMipmap(GL_TEXTURE_2D);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    }
+    if (texture_ == 0) texture_ = make_atlas_texture();
     glBindTexture(GL_TEXTURE_2D, static_cast<GLuint>(texture_));
     glEnable(GL_TEXTURE_2D);
     // Colour from the vertex, coverage from the glyph atlas.
