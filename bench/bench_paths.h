@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <chrono>
 #include <cstddef>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "world/trajectory.h"
@@ -37,6 +39,25 @@ inline Trajectory fly_through(const std::vector<Eigen::Vector3d>& waypoints) {
     if (!final_leg && (goal - p).norm() < 8.0) ++target;
   }
   return t;
+}
+
+// Seven made-up paths from `start` to `goal`, labelled like the strategies of a comparison,
+// fanned out sideways and in altitude.
+inline std::vector<std::pair<std::string, Trajectory>> seven_paths(const Eigen::Vector3d& start,
+                                                                   const Eigen::Vector3d& goal) {
+  const Eigen::Vector3d& s = start;
+  const Eigen::Vector3d d = goal - s;
+  const Eigen::Vector3d side = Eigen::Vector3d(-d.y(), d.x(), 0.0).normalized();
+  const char* labels[] = {"N = 5", "N = 8", "N = 10", "N = 14", "N = 19", "Adaptive", "Full"};
+  std::vector<std::pair<std::string, Trajectory>> paths;
+  for (int i = 0; i < 7; ++i) {
+    const double offset = (i - 3) * 0.12 * d.norm();
+    const double altitude = 12.0 + 3.0 * i;
+    const Eigen::Vector3d lift(0, 0, altitude - s.z());
+    paths.emplace_back(labels[i], fly_through({s, s + 0.35 * d + side * offset + lift,
+                                               s + 0.7 * d + side * (0.6 * offset) + lift, goal}));
+  }
+  return paths;
 }
 
 }  // namespace uavrhc::bench

@@ -167,81 +167,106 @@ void bound_tile(const uavrhc::Scene& scene, double max_error) {
              static_cast<double>(boxes) / std::max(1L, bound), bound_cpu, worst);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   int repeat = 1;
   bool diagnose = false;
   bool footprint_only = false;
   bool bound = true;
   std::string only_tile;
+  bool skips(const char* file) const {
+    return !only_tile.empty() && std::string(file).find(only_tile) == std::string::npos;
+  }
+};
+
+Options parse_options(int argc, char** argv) {
+  Options o;
   for (int i = 1; i < argc; ++i) {
     if (std::string(argv[i]) == "--repeat" && i + 1 < argc) {
-      repeat = std::max(1, std::atoi(argv[i + 1]));
+      o.repeat = std::max(1, std::atoi(argv[i + 1]));
     }
-    if (std::string(argv[i]) == "--diagnose") diagnose = true;
-    if (std::string(argv[i]) == "--tile" && i + 1 < argc) only_tile = argv[i + 1];
-    if (std::string(argv[i]) == "--footprint-only") footprint_only = true;
-    if (std::string(argv[i]) == "--no-bound") bound = false;
+    if (std::string(argv[i]) == "--diagnose") o.diagnose = true;
+    if (std::string(argv[i]) == "--tile" && i + 1 < argc) o.only_tile = argv[i + 1];
+    if (std::string(argv[i]) == "--footprint-only") o.footprint_only = true;
+    if (std::string(argv[i]) == "--no-bound") o.bound = false;
   }
-  const fs::path scenes = fs::path(UAVRHC_SOURCE_DIR) / "scenes";
-  constexpr auto kWalls = uavrhc::BoxOrientation::kWalls;
-  const Mode modes[] = {
-      {"bbox", uavrhc::CoverMode::kBbox, 1},
-      {"boxes_per_building 4", uavrhc::CoverMode::kBbox, 4},
-      {"boxes_per_building 8", uavrhc::CoverMode::kBbox, 8},
-      {"footprint, max_error 1", uavrhc::CoverMode::kFootprint, 1, 1.0},
-      {"footprint, max_error 2", uavrhc::CoverMode::kFootprint, 1, 2.0},
-      {"bbox, walls", uavrhc::CoverMode::kBbox, 1, 1.0, kWalls},
-      {"footprint, max_error 1, walls", uavrhc::CoverMode::kFootprint, 1, 1.0, kWalls},
-      {"footprint, max_error 2, walls", uavrhc::CoverMode::kFootprint, 1, 2.0, kWalls}};
-  fmt::print("## Obstacle covers on whole tiles (z = 5 m, 0.1 m raster; best of {})\n\n", repeat);
+  return o;
+}
+
+constexpr auto kWalls = uavrhc::BoxOrientation::kWalls;
+const Mode kModes[] = {
+    {"bbox", uavrhc::CoverMode::kBbox, 1},
+    {"boxes_per_building 4", uavrhc::CoverMode::kBbox, 4},
+    {"boxes_per_building 8", uavrhc::CoverMode::kBbox, 8},
+    {"footprint, max_error 1", uavrhc::CoverMode::kFootprint, 1, 1.0},
+    {"footprint, max_error 2", uavrhc::CoverMode::kFootprint, 1, 2.0},
+    {"bbox, walls", uavrhc::CoverMode::kBbox, 1, 1.0, kWalls},
+    {"footprint, max_error 1, walls", uavrhc::CoverMode::kFootprint, 1, 1.0, kWalls},
+    {"footprint, max_error 2, walls", uavrhc::CoverMode::kFootprint, 1, 2.0, kWalls}};
+
+const fs::path& scenes_dir() {
+  static const fs::path dir = fs::path(UAVRHC_SOURCE_DIR) / "scenes";
+  return dir;
+}
+
+// Buildings only (the whole-tile comparison of the covers); the map becomes their bounds, 1 m
+// wider, and `tile` their extent.
+void keep_buildings_only(uavrhc::Scene& scene, Eigen::AlignedBox3d& tile) {
+  std::vector<uavrhc::Building> buildings;
+  for (const auto& b : scene.world.buildings) {
+    if (!b.terrain) buildings.push_back(b);
+  }
+  scene.world.buildings = buildings;
+  for (const auto& b : buildings) tile.extend(b.mesh.bounds());
+  scene.world.map = Eigen::AlignedBox3d(tile.min() - Eigen::Vector3d(1, 1, 1),
+                                        tile.max() + Eigen::Vector3d(1, 1, 1));
+}
+
+// One row of the whole-tile table: the cover `m` of the tile (best CPU time of the repeats).
+void cover_row(uavrhc::Scene& scene, const Mode& m, const Options& o) {
+  apply(m, scene.world.obstacles);
+  double best = 1e9;
+  uavrhc::ObstacleSet set;
+  for (int r = 0; r < o.repeat; ++r) {
+    const double t0 = cpu_now();
+    set = uavrhc::extract_obstacles(scene);
+    best = std::min(best, cpu_now() - t0);
+  }
+  std::vector<uavrhc::TurnedBox> raw;
+  for (const auto& b : set.boxes) raw.push_back(b.raw);
+  const uavrhc::AltitudeCoverage at =
+      uavrhc::measure_at_z(scene.world.buildings, raw, scene.world.map, 5.0, 0.1);
+  const std::size_t buildings = scene.world.buildings.size();
+  fmt::print("| {} | {} | {} | {} | {:.1f} | {:.2f} % | {:.3f} % ({:.1f} m^2) | {:.2f} |\n",
+             scene.world.name, m.label, buildings, set.boxes.size(),
+             static_cast<double>(set.boxes.size()) / static_cast<double>(buildings),
+             100.0 * at.blocked_fraction(), 100.0 * at.uncovered_fraction(), at.uncovered_m2, best);
+  if (o.diagnose && m.cover == uavrhc::CoverMode::kFootprint) {
+    diagnose_tile(scene, set, 5.0, scene.world.obstacles.max_error_m);
+  }
+}
+
+// The whole tiles, every cover; returns the tiles (buildings only, maps widened) for the bound.
+std::vector<uavrhc::Scene> whole_tiles_section(const Options& o) {
+  fmt::print("## Obstacle covers on whole tiles (z = 5 m, 0.1 m raster; best of {})\n\n", o.repeat);
   fmt::print(
       "| tile | cover | buildings | boxes | boxes / building | blocked free air at 5 m | "
       "uncovered real solid | cover CPU s |\n|---|---|---|---|---|---|---|---|\n");
-  std::vector<uavrhc::Scene> tiles;  // buildings only, maps widened: for the bound below
+  std::vector<uavrhc::Scene> tiles;
   for (const char* file : {"cities/denhaag.json", "cities/delft.json", "cities/fuerth.json",
                            "cities/gazebo_block.json"}) {
-    if (!only_tile.empty() && std::string(file).find(only_tile) == std::string::npos) continue;
+    if (o.skips(file)) continue;
     uavrhc::Scene scene;
     try {
-      scene = uavrhc::load_scene(scenes / file);
+      scene = uavrhc::load_scene(scenes_dir() / file);
     } catch (const uavrhc::Error& e) {
       fmt::print("| {} | skipped: {} | | | | | | |\n", file, e.what());
       continue;
     }
-    // Buildings only (the whole-tile comparison of the covers); the map becomes their bounds.
-    std::vector<uavrhc::Building> buildings;
-    for (const auto& b : scene.world.buildings) {
-      if (!b.terrain) buildings.push_back(b);
-    }
-    scene.world.buildings = buildings;
     Eigen::AlignedBox3d tile;
-    for (const auto& b : buildings) tile.extend(b.mesh.bounds());
-    scene.world.map = Eigen::AlignedBox3d(tile.min() - Eigen::Vector3d(1, 1, 1),
-                                          tile.max() + Eigen::Vector3d(1, 1, 1));
-    for (const Mode& m : modes) {
-      if (footprint_only && m.cover != uavrhc::CoverMode::kFootprint) continue;
-      apply(m, scene.world.obstacles);
-      double best = 1e9;
-      uavrhc::ObstacleSet set;
-      for (int r = 0; r < repeat; ++r) {
-        const double t0 = cpu_now();
-        set = uavrhc::extract_obstacles(scene);
-        best = std::min(best, cpu_now() - t0);
-      }
-      std::vector<uavrhc::TurnedBox> raw;
-      for (const auto& b : set.boxes) raw.push_back(b.raw);
-      const uavrhc::AltitudeCoverage at =
-          uavrhc::measure_at_z(scene.world.buildings, raw, scene.world.map, 5.0, 0.1);
-      fmt::print("| {} | {} | {} | {} | {:.1f} | {:.2f} % | {:.3f} % ({:.1f} m^2) | {:.2f} |\n",
-                 scene.world.name, m.label, buildings.size(), set.boxes.size(),
-                 static_cast<double>(set.boxes.size()) / static_cast<double>(buildings.size()),
-                 100.0 * at.blocked_fraction(), 100.0 * at.uncovered_fraction(), at.uncovered_m2,
-                 best);
-      if (diagnose && m.cover == uavrhc::CoverMode::kFootprint) {
-        diagnose_tile(scene, set, 5.0, scene.world.obstacles.max_error_m);
-      }
+    keep_buildings_only(scene, tile);
+    for (const Mode& m : kModes) {
+      if (o.footprint_only && m.cover != uavrhc::CoverMode::kFootprint) continue;
+      cover_row(scene, m, o);
     }
     fmt::print(
         "| {} | extent of the buildings | min [{:.1f}, {:.1f}, {:.1f}] max [{:.1f}, {:.1f}, "
@@ -250,37 +275,40 @@ int main(int argc, char** argv) {
         tile.max().y(), tile.max().z());
     tiles.push_back(scene);
   }
+  return tiles;
+}
 
-  if (bound) {
-    fmt::print(
-        "\n## Fewest boxes possible: the footprint cover against a certified lower bound\n\n"
-        "Per group of touching buildings, cover_lower_bound() (for axis-aligned covers): surface "
-        "points no two of which one "
-        "box within max_error can hold.\n\n| tile | max_error m | buildings | groups | footprint "
-        "boxes / building | lower bound, boxes | lower bound / building | footprint / bound | "
-        "bound CPU s | largest gaps (group: boxes vs bound) |\n"
-        "|---|---|---|---|---|---|---|---|---|---|\n");
-    for (const uavrhc::Scene& scene : tiles) {
-      for (double max_error : {1.0, 2.0}) bound_tile(scene, max_error);
-    }
+void bound_section(const std::vector<uavrhc::Scene>& tiles) {
+  fmt::print(
+      "\n## Fewest boxes possible: the footprint cover against a certified lower bound\n\n"
+      "Per group of touching buildings, cover_lower_bound() (for axis-aligned covers): surface "
+      "points no two of which one "
+      "box within max_error can hold.\n\n| tile | max_error m | buildings | groups | footprint "
+      "boxes / building | lower bound, boxes | lower bound / building | footprint / bound | "
+      "bound CPU s | largest gaps (group: boxes vs bound) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const uavrhc::Scene& scene : tiles) {
+    for (double max_error : {1.0, 2.0}) bound_tile(scene, max_error);
   }
+}
 
-  // The street scenes (maps of 8 to 16 m ceilings): the boxes the planner gets per cover.
+// The street scenes (maps of 8 to 16 m ceilings): the boxes the planner gets per cover.
+void street_section(const Options& o) {
   fmt::print(
       "\n## Street scenes: the planner's boxes\n\n| scene | cover | boxes | of them terrain | "
       "contained, removed | cover CPU s |\n|---|---|---|---|---|---|\n");
   for (const char* file :
        {"cities/denhaag_street.json", "cities/delft_street.json", "cities/fuerth_street.json"}) {
-    if (!only_tile.empty() && std::string(file).find(only_tile) == std::string::npos) continue;
+    if (o.skips(file)) continue;
     uavrhc::Scene scene;
     try {
-      scene = uavrhc::load_scene(scenes / file);
+      scene = uavrhc::load_scene(scenes_dir() / file);
     } catch (const uavrhc::Error& e) {
       fmt::print("| {} | skipped: {} | | | | |\n", file, e.what());
       continue;
     }
-    for (const Mode& m : {modes[0], modes[3], modes[5], modes[6]}) {
-      if (footprint_only && m.cover != uavrhc::CoverMode::kFootprint) continue;
+    for (const Mode& m : {kModes[0], kModes[3], kModes[5], kModes[6]}) {
+      if (o.footprint_only && m.cover != uavrhc::CoverMode::kFootprint) continue;
       apply(m, scene.world.obstacles);
       const double t0 = cpu_now();
       const uavrhc::ObstacleSet set = uavrhc::extract_obstacles(scene);
@@ -289,43 +317,62 @@ int main(int argc, char** argv) {
                  set.boxes.size(), set.terrain_boxes, set.removed_contained, t1 - t0);
     }
   }
-  if (!only_tile.empty()) return 0;
-  fmt::print("\n## Den Haag as shipped, terrain included: load + cover (best of {})\n\n", repeat);
+}
+
+// One row of the shipped scene's table: cover `m` over `map` ("scene map" or "whole tile");
+// false when the scene could not be read.
+bool shipped_row(const Mode& m, const char* map, const Options& o) {
+  double best_load = 1e9, best_cover = 1e9, best_wall = 1e9;
+  uavrhc::ObstacleSet set;
+  try {
+    for (int r = 0; r < o.repeat; ++r) {
+      const auto w0 = Clock::now();
+      const double t0 = cpu_now();
+      uavrhc::Scene scene = uavrhc::load_scene(scenes_dir() / "cities/denhaag.json");
+      const double t1 = cpu_now();
+      apply(m, scene.world.obstacles);
+      if (std::string(map) == "whole tile") {
+        Eigen::AlignedBox3d all;
+        for (const auto& b : scene.world.buildings) all.extend(b.mesh.bounds());
+        scene.world.map = Eigen::AlignedBox3d(Eigen::Vector3d(all.min().x(), all.min().y(), 0),
+                                              Eigen::Vector3d(all.max().x(), all.max().y(), 40));
+      }
+      set = uavrhc::extract_obstacles(scene);
+      const double t2 = cpu_now();
+      best_load = std::min(best_load, t1 - t0);
+      best_cover = std::min(best_cover, t2 - t1);
+      best_wall = std::min(best_wall, std::chrono::duration<double>(Clock::now() - w0).count());
+    }
+  } catch (const uavrhc::Error& e) {
+    fmt::print("| denhaag | skipped: {} | | | | | |\n", e.what());
+    return false;
+  }
+  fmt::print("| denhaag ({}) | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} |\n", map, m.label,
+             set.boxes.size(), set.terrain_boxes, best_load, best_cover, best_wall);
+  return true;
+}
+
+void shipped_section(const Options& o) {
+  fmt::print("\n## Den Haag as shipped, terrain included: load + cover (best of {})\n\n", o.repeat);
   fmt::print(
       "| scene | cover | boxes | terrain columns | load CPU s | cover CPU s | total wall s "
       "|\n|---|---|---|---|---|---|---|\n");
-  for (const Mode& m : {modes[0], modes[3], modes[6]}) {
+  for (const Mode& m : {kModes[0], kModes[3], kModes[6]}) {
     for (const char* map : {"scene map", "whole tile"}) {
-      double best_load = 1e9, best_cover = 1e9, best_wall = 1e9;
-      uavrhc::ObstacleSet set;
-      try {
-        for (int r = 0; r < repeat; ++r) {
-          const auto w0 = Clock::now();
-          const double t0 = cpu_now();
-          uavrhc::Scene scene = uavrhc::load_scene(scenes / "cities/denhaag.json");
-          const double t1 = cpu_now();
-          apply(m, scene.world.obstacles);
-          if (std::string(map) == "whole tile") {
-            Eigen::AlignedBox3d all;
-            for (const auto& b : scene.world.buildings) all.extend(b.mesh.bounds());
-            scene.world.map =
-                Eigen::AlignedBox3d(Eigen::Vector3d(all.min().x(), all.min().y(), 0),
-                                    Eigen::Vector3d(all.max().x(), all.max().y(), 40));
-          }
-          set = uavrhc::extract_obstacles(scene);
-          const double t2 = cpu_now();
-          best_load = std::min(best_load, t1 - t0);
-          best_cover = std::min(best_cover, t2 - t1);
-          best_wall = std::min(best_wall, std::chrono::duration<double>(Clock::now() - w0).count());
-        }
-      } catch (const uavrhc::Error& e) {
-        fmt::print("| denhaag | skipped: {} | | | | | |\n", e.what());
-        break;
-      }
-      fmt::print("| denhaag ({}) | {} | {} | {} | {:.2f} | {:.2f} | {:.2f} |\n", map, m.label,
-                 set.boxes.size(), set.terrain_boxes, best_load, best_cover, best_wall);
+      if (!shipped_row(m, map, o)) break;
     }
   }
   fmt::print("\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options o = parse_options(argc, argv);
+  const std::vector<uavrhc::Scene> tiles = whole_tiles_section(o);
+  if (o.bound) bound_section(tiles);
+  street_section(o);
+  if (!o.only_tile.empty()) return 0;
+  shipped_section(o);
   return 0;
 }

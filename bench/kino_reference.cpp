@@ -115,6 +115,30 @@ bool KinoReference::step_clear(const Vec3& p, const Vec3& v_step, const Vec3& u_
   return true;
 }
 
+std::optional<int> KinoReference::steps_to_rest_at(const Eigen::Vector3d& goal,
+                                                   const Eigen::Vector3d& q,
+                                                   const Eigen::Vector3d& v) const {
+  const Vec3 d = goal - q;
+  constexpr double kTol = 1e-6;
+  if (d.cwiseAbs().maxCoeff() <= kTol && v.cwiseAbs().maxCoeff() <= kTol) return 0;
+  // n = 1: u = -v / dt, displacement v dt / 2.
+  const Vec3 u1 = -v / dt_;
+  if ((d - 0.5 * dt_ * v).cwiseAbs().maxCoeff() <= kTol &&
+      u1.cwiseAbs().maxCoeff() <= a_max_ + kTol && step_clear(q, v, u1, dt_)) {
+    return 1;
+  }
+  // n = 2: u0 = (d - 1.5 v dt) / dt^2, u1 = -v / dt - u0.
+  const Vec3 c0 = (d - 1.5 * dt_ * v) / (dt_ * dt_);
+  const Vec3 c1 = -v / dt_ - c0;
+  const Vec3 mid_v = v + dt_ * c0;
+  if (c0.cwiseAbs().maxCoeff() <= a_max_ + kTol && c1.cwiseAbs().maxCoeff() <= a_max_ + kTol &&
+      mid_v.cwiseAbs().maxCoeff() <= v_max_ + kTol && step_clear(q, v, c0, dt_)) {
+    const Vec3 mid = q + dt_ * v + 0.5 * dt_ * dt_ * c0;
+    if (step_clear(mid, mid_v, c1, dt_)) return 2;
+  }
+  return std::nullopt;
+}
+
 std::optional<int> KinoReference::steps(const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
                                         int max_steps) const {
   transitions_ = 0;
@@ -157,37 +181,14 @@ std::optional<int> KinoReference::steps(const Eigen::Vector3d& start, const Eige
   const auto velocity = [&](const State& st) {
     return Vec3(w.cwiseProduct(Vec3(st.s[0], st.s[1], st.s[2])));
   };
-  // The goal at rest from (q, v) in n = 0, 1 or 2 steps with controls in [-a, a] (off the
-  // lattice), the steps flown checked like any other.
-  const auto finish = [&](const State& st) -> std::optional<int> {
-    const Vec3 q = position(st);
-    const Vec3 v = velocity(st);
-    const Vec3 d = goal - q;
-    constexpr double kTol = 1e-6;
-    if (d.cwiseAbs().maxCoeff() <= kTol && v.cwiseAbs().maxCoeff() <= kTol) return 0;
-    // n = 1: u = -v / dt, displacement v dt / 2.
-    const Vec3 u1 = -v / dt_;
-    if ((d - 0.5 * dt_ * v).cwiseAbs().maxCoeff() <= kTol &&
-        u1.cwiseAbs().maxCoeff() <= a_max_ + kTol && step_clear(q, v, u1, dt_)) {
-      return 1;
-    }
-    // n = 2: u0 = (d - 1.5 v dt) / dt^2, u1 = -v / dt - u0.
-    const Vec3 c0 = (d - 1.5 * dt_ * v) / (dt_ * dt_);
-    const Vec3 c1 = -v / dt_ - c0;
-    const Vec3 mid_v = v + dt_ * c0;
-    if (c0.cwiseAbs().maxCoeff() <= a_max_ + kTol && c1.cwiseAbs().maxCoeff() <= a_max_ + kTol &&
-        mid_v.cwiseAbs().maxCoeff() <= v_max_ + kTol && step_clear(q, v, c0, dt_)) {
-      const Vec3 mid = q + dt_ * v + 0.5 * dt_ * dt_ * c0;
-      if (step_clear(mid, mid_v, c1, dt_)) return 2;
-    }
-    return std::nullopt;
-  };
   std::vector<State> frontier{State{{0, 0, 0}, {0, 0, 0}}}, next;
   seen[id(frontier[0])] = 1;
   int best = std::numeric_limits<int>::max();
   for (int level = 0; level <= max_steps && level < best && !frontier.empty(); ++level) {
     for (const State& st : frontier) {
-      if (const auto more = finish(st)) best = std::min(best, level + *more);
+      if (const auto more = steps_to_rest_at(goal, position(st), velocity(st))) {
+        best = std::min(best, level + *more);
+      }
     }
     if (level + 1 >= best) break;
     next.clear();

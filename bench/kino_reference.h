@@ -44,6 +44,10 @@ class KinoReference {
   long long last_transitions() const { return transitions_; }
 
  private:
+  // The goal at rest from (q, v) in 0, 1 or 2 steps with controls in [-a_max, a_max] (off the
+  // lattice), the steps flown checked like any other; nullopt when none does it.
+  std::optional<int> steps_to_rest_at(const Eigen::Vector3d& goal, const Eigen::Vector3d& q,
+                                      const Eigen::Vector3d& v) const;
   bool step_clear(const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& u,
                   double t) const;
 

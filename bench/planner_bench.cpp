@@ -23,6 +23,7 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -315,9 +316,8 @@ NamedScene load(const std::string& name, const std::filesystem::path& file) {
   return s;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The command line; nothing (after the usage line) when it is not one.
+std::optional<Args> parse_args(int argc, char** argv) {
   Args args;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -350,67 +350,81 @@ int main(int argc, char** argv) {
           "[--configs 5|8|12|adaptive[:goal|:cost_to_go],...] [--city-set KEY=VALUE,...] "
           "[--strategies fixed8,adaptive,fuel,realtime] [--covers bbox,footprint] "
           "[--scene FILE ...]\n");
-      return 2;
+      return std::nullopt;
     }
   }
+  return args;
+}
+
+// The sections asked for, each printing its tables; their records.
+json run_sections(Args& args, const std::filesystem::path& root) {
+  const NamedScene one = load("paper_scene_one", root / "scenes/paper_scene_one.json");
+  const NamedScene two = load("paper_scene_two", root / "scenes/paper_scene_two.json");
+  std::vector<NamedScene> scenes = {one, two};
+  const std::filesystem::path fuerth = root / "scenes/cities/fuerth.json";
+  try {
+    scenes.push_back(load("fuerth", fuerth));
+  } catch (const std::exception& e) {
+    std::printf("\n(Fuerth tile skipped: %s)\n", e.what());
+  }
+  CityOptions co;
+  co.seed = 1;
+  co.buildings = 50;
+  NamedScene city{"city50", generate_city(co), {}};
+  city.obstacles = extract_obstacles(city.scene);
+  scenes.push_back(city);
+
+  json j;
+  j["machine"] = machine();
+  j["quick"] = args.quick;
+  if (args.want("table2")) j["table2"] = table2({one, two});
+  const double baseline_limit = args.quick ? 1.0 : 3.0;
+  if (args.want("versus"))
+    j["versus_baseline"] =
+        versus(args.quick ? std::vector<NamedScene>{one} : scenes, baseline_limit);
+  if (args.want("scaling"))
+    j["scaling"] = scaling(one, args.quick, args.quick ? 5.0 : 10.0, args.out);
+  // The adaptive run of scene one, and a larger instance that stays affordable with every
+  // lever off: fixed N = 10 on the generated city.
+  std::vector<std::pair<NamedScene, BenchStrategy>> cases = {
+      {one, {"adaptive", StrategySpec{"adaptive"}}}};
+  if (!args.quick) cases.push_back({city, {"fixed 10", StrategySpec{"fixed", 10}}});
+  if (args.want("levers")) j["levers"] = levers(cases);
+  if (args.want("city"))
+    j["city"] = bench::city_section(root, args.pairs, args.city, args.configs, args.city_set);
+  if (args.want("solver")) j["solver"] = bench::solver_section(root, args.quick);
+  if (args.want("defaults")) {
+    args.defaults.pairs = args.pairs;
+    args.defaults.only = args.city;
+    args.defaults.out = args.out;
+    j["defaults"] = bench::defaults_section(root, args.defaults);
+  }
+  return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::optional<Args> args = parse_args(argc, argv);
+  if (!args) return 2;
   try {
     Scene probe;  // a bad --city-set is an error before any work
-    bench::apply_settings(args.city_set, probe);
+    bench::apply_settings(args->city_set, probe);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "planner_bench: %s\n", e.what());
     return 2;
   }
   try {
-    std::filesystem::create_directories(args.out);
+    std::filesystem::create_directories(args->out);
     const auto t0 = std::chrono::steady_clock::now();
     const std::filesystem::path root(UAVRHC_SOURCE_DIR);
     std::printf("## Planner benchmark\n\nMachine: %s\n", machine().c_str());
-    const NamedScene one = load("paper_scene_one", root / "scenes/paper_scene_one.json");
-    const NamedScene two = load("paper_scene_two", root / "scenes/paper_scene_two.json");
-    std::vector<NamedScene> scenes = {one, two};
-    const std::filesystem::path fuerth = root / "scenes/cities/fuerth.json";
-    try {
-      scenes.push_back(load("fuerth", fuerth));
-    } catch (const std::exception& e) {
-      std::printf("\n(Fuerth tile skipped: %s)\n", e.what());
-    }
-    CityOptions co;
-    co.seed = 1;
-    co.buildings = 50;
-    NamedScene city{"city50", generate_city(co), {}};
-    city.obstacles = extract_obstacles(city.scene);
-    scenes.push_back(city);
-
-    json j;
-    j["machine"] = machine();
-    j["quick"] = args.quick;
-    if (args.want("table2")) j["table2"] = table2({one, two});
-    const double baseline_limit = args.quick ? 1.0 : 3.0;
-    if (args.want("versus"))
-      j["versus_baseline"] =
-          versus(args.quick ? std::vector<NamedScene>{one} : scenes, baseline_limit);
-    if (args.want("scaling"))
-      j["scaling"] = scaling(one, args.quick, args.quick ? 5.0 : 10.0, args.out);
-    // The adaptive run of scene one, and a larger instance that stays affordable with every
-    // lever off: fixed N = 10 on the generated city.
-    std::vector<std::pair<NamedScene, BenchStrategy>> cases = {
-        {one, {"adaptive", StrategySpec{"adaptive"}}}};
-    if (!args.quick) cases.push_back({city, {"fixed 10", StrategySpec{"fixed", 10}}});
-    if (args.want("levers")) j["levers"] = levers(cases);
-    if (args.want("city"))
-      j["city"] = bench::city_section(root, args.pairs, args.city, args.configs, args.city_set);
-    if (args.want("solver")) j["solver"] = bench::solver_section(root, args.quick);
-    if (args.want("defaults")) {
-      args.defaults.pairs = args.pairs;
-      args.defaults.only = args.city;
-      args.defaults.out = args.out;
-      j["defaults"] = bench::defaults_section(root, args.defaults);
-    }
+    json j = run_sections(*args, root);
     const double total =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     j["bench_s"] = total;
-    write_file_atomically(args.out / "bench.json", j.dump(2) + "\n");
-    std::printf("\nbench: %.0f s; %s\n", total, (args.out / "bench.json").c_str());
+    write_file_atomically(args->out / "bench.json", j.dump(2) + "\n");
+    std::printf("\nbench: %.0f s; %s\n", total, (args->out / "bench.json").c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "planner_bench: %s\n", e.what());
     return 1;

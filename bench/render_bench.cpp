@@ -22,8 +22,72 @@
 
 namespace fs = std::filesystem;
 using uavrhc::bench::Clock;
-using uavrhc::bench::fly_through;
 using uavrhc::bench::seconds_since;
+using uavrhc::bench::seven_paths;
+
+namespace {
+
+// The scene file's scene, or a generated city of about 40k triangles when there is none; its
+// map widened to every building (the figure frames the map box: the whole tile, not just the
+// part the scene plans in). `source` says which.
+uavrhc::Scene load_or_generate(const fs::path& scene_file, std::string& source) {
+  uavrhc::Scene scene;
+  if (!scene_file.empty() && fs::exists(scene_file)) {
+    scene = uavrhc::load_scene(scene_file);
+    source = scene_file.string();
+  } else {
+    uavrhc::CityOptions options;
+    options.buildings = 3400;  // 12 triangles each: ~40k triangles
+    options.size_x = 800.0;
+    options.size_y = 700.0;
+    options.street = 3.0;
+    scene = uavrhc::generate_city(options);
+    source = "generated city (Den Haag tile not found)";
+  }
+  Eigen::AlignedBox3d all = scene.world.map;
+  for (const auto& b : scene.world.buildings) all.extend(b.mesh.bounds());
+  scene.world.map = all;
+  return scene;
+}
+
+// The iso view of the scene with seven paths.
+uavrhc::RenderRequest seven_path_request(const uavrhc::Scene& scene) {
+  uavrhc::RenderRequest request;
+  request.world = &scene.world;
+  request.mission = &scene.mission;
+  request.view = uavrhc::View::kIso;
+  request.width = 1600;
+  request.height = 1200;
+  request.title = fmt::format("{}: seven strategies", scene.world.name);
+  for (auto& [label, path] :
+       seven_paths(scene.mission.start.position, scene.mission.goal.position)) {
+    request.paths.push_back({std::move(path), label, std::nullopt});
+  }
+  return request;
+}
+
+// One figure: a fresh context, the render and the PNG, each timed; a row of the table.
+void time_figure(uavrhc::RenderRequest& request, uavrhc::View view, bool translucent, bool first,
+                 const fs::path& out_dir) {
+  request.view = view;
+  request.translucent_buildings = translucent;
+  const auto t0 = Clock::now();
+  uavrhc::OffscreenContext context(request.width, request.height, 4);
+  const double context_s = seconds_since(t0);
+  const auto t1 = Clock::now();
+  const uavrhc::Image image = uavrhc::render_scene(context, request);
+  const double render_s = seconds_since(t1);
+  const auto t2 = Clock::now();
+  const std::string name =
+      fmt::format("{}{}.png", uavrhc::to_string(view), translucent ? "_glass" : "");
+  uavrhc::write_png(out_dir / name, image);
+  const double png_s = seconds_since(t2);
+  fmt::print("| {} 1600x1200{}{} | {:.3f} | {:.3f} | {:.3f} | {:.3f} |\n", uavrhc::to_string(view),
+             translucent ? " translucent" : "", first ? " (first)" : "", context_s, render_s, png_s,
+             seconds_since(t0));
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   fs::path scene_file;
@@ -40,51 +104,13 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    uavrhc::Scene scene;
     const auto t_load = Clock::now();
     std::string source;
-    if (!scene_file.empty() && fs::exists(scene_file)) {
-      scene = uavrhc::load_scene(scene_file);
-      source = scene_file.string();
-    } else {
-      uavrhc::CityOptions options;
-      options.buildings = 3400;  // 12 triangles each: ~40k triangles
-      options.size_x = 800.0;
-      options.size_y = 700.0;
-      options.street = 3.0;
-      scene = uavrhc::generate_city(options);
-      source = "generated city (Den Haag tile not found)";
-    }
+    const uavrhc::Scene scene = load_or_generate(scene_file, source);
     const double load_s = seconds_since(t_load);
-    // The whole tile, not just the part the scene plans in: the figure frames the map box.
-    Eigen::AlignedBox3d all = scene.world.map;
-    for (const auto& b : scene.world.buildings) all.extend(b.mesh.bounds());
-    scene.world.map = all;
     std::size_t triangles = 0;
     for (const auto& b : scene.world.buildings) triangles += b.mesh.triangles.size();
-
-    const Eigen::Vector3d s = scene.mission.start.position, g = scene.mission.goal.position;
-    const Eigen::Vector3d d = g - s;
-    const Eigen::Vector3d side = Eigen::Vector3d(-d.y(), d.x(), 0.0).normalized();
-    const char* labels[] = {"N = 5", "N = 8", "N = 10", "N = 14", "N = 19", "Adaptive", "Full"};
-    uavrhc::RenderRequest request;
-    request.world = &scene.world;
-    request.mission = &scene.mission;
-    request.view = uavrhc::View::kIso;
-    request.width = 1600;
-    request.height = 1200;
-    request.title = fmt::format("{}: seven strategies", scene.world.name);
-    for (int i = 0; i < 7; ++i) {
-      const double offset = (i - 3) * 0.12 * d.norm();
-      const double altitude = 12.0 + 3.0 * i;
-      std::vector<Eigen::Vector3d> waypoints = {s};
-      waypoints.push_back(s + 0.35 * d + side * offset + Eigen::Vector3d(0, 0, altitude - s.z()));
-      waypoints.push_back(s + 0.7 * d + side * (0.6 * offset) +
-                          Eigen::Vector3d(0, 0, altitude - s.z()));
-      waypoints.push_back(g);
-      request.paths.push_back({fly_through(waypoints), labels[i], std::nullopt});
-    }
-
+    uavrhc::RenderRequest request = seven_path_request(scene);
     fmt::print("## Rendering: {} ({} buildings, {} triangles; scene loaded in {:.2f} s)\n\n",
                source, scene.world.buildings.size(), triangles, load_s);
     fmt::print(
@@ -98,23 +124,8 @@ int main(int argc, char** argv) {
       for (const auto view : views) {
         for (bool translucent : {false, true}) {
           if (repeat == 1 && (view != uavrhc::View::kIso || translucent)) continue;
-          request.view = view;
-          request.translucent_buildings = translucent;
-          const auto t0 = Clock::now();
-          uavrhc::OffscreenContext context(request.width, request.height, 4);
-          const double context_s = seconds_since(t0);
-          const auto t1 = Clock::now();
-          const uavrhc::Image image = uavrhc::render_scene(context, request);
-          const double render_s = seconds_since(t1);
-          const auto t2 = Clock::now();
-          const std::string name =
-              fmt::format("{}{}.png", uavrhc::to_string(view), translucent ? "_glass" : "");
-          uavrhc::write_png(out_dir / name, image);
-          const double png_s = seconds_since(t2);
-          fmt::print("| {} 1600x1200{}{} | {:.3f} | {:.3f} | {:.3f} | {:.3f} |\n",
-                     uavrhc::to_string(view), translucent ? " translucent" : "",
-                     repeat == 0 && view == uavrhc::View::kIso && !translucent ? " (first)" : "",
-                     context_s, render_s, png_s, seconds_since(t0));
+          const bool first = repeat == 0 && view == uavrhc::View::kIso && !translucent;
+          time_figure(request, view, translucent, first, out_dir);
         }
       }
     }

@@ -177,13 +177,8 @@ std::string ms(double s) {
   return b;
 }
 
-}  // namespace
-
-json solver_section(const std::filesystem::path& root, bool quick) {
-  json out;
-  const std::vector<Mode> all = modes();
-  const int repeats = quick ? 50 : 200;
-
+// A trivial model solved `repeats` times by each mode: the overhead beyond CBC's own time.
+json trivial_overhead(const std::vector<Mode>& all, int repeats) {
   std::printf("\n### Solver: per-solve overhead beyond CBC's own time (issue 12)\n\n");
   std::printf("A trivial model (one binary, one row), %d solves each, after one warm-up:\n\n",
               repeats);
@@ -213,8 +208,11 @@ json solver_section(const std::filesystem::path& root, bool quick) {
                   {"p90_wall_s", quantile(rec.wall, 0.9)},
                   {"median_wall_minus_cpu_s", quantile(over, 0.5)}});
   }
-  out["trivial"] = jt;
+  return jt;
+}
 
+// Paper scene one's receding run (fixed N = 8) with each mode, every MILP solve recorded.
+json receding_overhead(const std::vector<Mode>& all, const std::filesystem::path& root) {
   const Scene scene = load_scene(root / "scenes/paper_scene_one.json");
   const ObstacleSet boxes = extract_obstacles(scene);
   std::printf("\nA real receding run (paper scene one, fixed N = 8), every MILP solve:\n\n");
@@ -262,8 +260,11 @@ json solver_section(const std::filesystem::path& root, bool quick) {
                   {"mean_wall_minus_cpu_after_first_s", rest_over},
                   {"same_trajectory", xs == reference}});
   }
-  out["receding"] = jr;
+  return jr;
+}
 
+// A hard root (a dense knapsack) with a 1 s limit: when each mode returns, with what.
+json hard_root(const std::vector<Mode>& all) {
   std::printf(
       "\nA hard root (dense knapsack, 4000 binaries x 200 rows, `-preprocess off`, a "
       "complete MIP start), limit 1 s:\n\n");
@@ -286,7 +287,17 @@ json solver_section(const std::filesystem::path& root, bool quick) {
                   {"status", to_string(s.status)},
                   {"objective", s.has_solution() ? json(s.objective) : json(nullptr)}});
   }
-  out["hard_root"] = jh;
+  return jh;
+}
+
+}  // namespace
+
+json solver_section(const std::filesystem::path& root, bool quick) {
+  const std::vector<Mode> all = modes();
+  json out;
+  out["trivial"] = trivial_overhead(all, quick ? 50 : 200);
+  out["receding"] = receding_overhead(all, root);
+  out["hard_root"] = hard_root(all);
   return out;
 }
 

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,71 @@
 
 namespace fs = std::filesystem;
 using uavrhc::bench::Clock;
-using uavrhc::bench::fly_through;
 using uavrhc::bench::seconds_since;
+using uavrhc::bench::seven_paths;
+
+namespace {
+
+// Den Haag's viewer (terrain, boxes, seven paths) written and timed: a row of the table; the
+// file, or nothing when the tile is absent.
+std::optional<fs::path> denhaag_viewer(const fs::path& denhaag, const fs::path& out_dir) {
+  if (!fs::exists(denhaag)) {
+    fmt::print("| Den Haag | skipped: {} not found | | | | |\n", denhaag.string());
+    return std::nullopt;
+  }
+  // denhaag.json has the terrain as its `"terrain": true` entry (issue 11).
+  const uavrhc::Scene scene = uavrhc::load_scene(denhaag);
+  const uavrhc::ObstacleSet boxes = uavrhc::extract_obstacles(scene);
+  uavrhc::ViewerRequest request;
+  request.world = &scene.world;
+  request.mission = &scene.mission;
+  request.boxes = &boxes;
+  for (const auto& b : scene.world.buildings) {
+    if (b.terrain) request.terrain.push_back(b.mesh);
+  }
+  for (auto& [label, path] :
+       seven_paths(scene.mission.start.position, scene.mission.goal.position)) {
+    request.paths.push_back({std::move(path), label, std::nullopt});
+  }
+  request.title = "Den Haag LoD2 with terrain: seven paths";
+  std::size_t triangles = 0, terrain_triangles = 0;
+  for (const auto& b : scene.world.buildings) triangles += b.mesh.triangles.size();
+  for (const auto& m : request.terrain) terrain_triangles += m.triangles.size();
+  const auto t0 = Clock::now();
+  const std::string html = uavrhc::viewer_html(request);
+  const fs::path file = out_dir / "denhaag_terrain.html";
+  uavrhc::write_file_atomically(file, html);
+  fmt::print("| {} | {} | {} + {} | 7 | {:.2f} | {:.3f} |\n", file.filename().string(),
+             scene.world.buildings.size(), triangles, terrain_triangles, html.size() / 1e6,
+             seconds_since(t0));
+  return file;
+}
+
+// Scene one's comparison, written by the program itself (default horizons): a row of the
+// table; its viewer.html, or nothing when the program failed.
+std::optional<fs::path> compare_viewer(const fs::path& source, const fs::path& out_dir) {
+  const fs::path compare_dir = out_dir / "paper_scene_one";
+  const std::string command =
+      fmt::format("\"{}\" compare \"{}\" --no-render --quiet --out \"{}\" > /dev/null", UAVRHC_EXE,
+                  (source / "scenes" / "paper_scene_one.json").string(), compare_dir.string());
+  const auto t1 = Clock::now();
+  if (std::system(command.c_str()) != 0) {
+    std::fprintf(stderr, "viewer_bench: failed: %s\n", command.c_str());
+    return std::nullopt;
+  }
+  const double compare_s = seconds_since(t1);
+  const fs::path file = compare_dir / "viewer.html";
+  const uavrhc::Scene one = uavrhc::load_scene(source / "scenes" / "paper_scene_one.json");
+  std::size_t triangles = 0;
+  for (const auto& b : one.world.buildings) triangles += b.mesh.triangles.size();
+  fmt::print(
+      "| paper_scene_one/viewer.html (`uavrhc compare`) | {} | {} + 0 | 9 | {:.2f} | "
+      "(whole compare {:.1f}) |\n",
+      one.world.buildings.size(), triangles, fs::file_size(file) / 1e6, compare_s);
+  return file;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   fs::path out_dir = "output/bench/viewer";
@@ -44,70 +108,17 @@ int main(int argc, char** argv) {
     }
   }
   const fs::path source = UAVRHC_SOURCE_DIR;
-  const fs::path denhaag = source / "scenes" / "cities" / "denhaag.json";
   std::vector<fs::path> files;
   fmt::print("## Viewer (viewer.html)\n\n");
   fmt::print("| file | buildings | triangles (buildings + terrain) | paths | MB | write s |\n");
   fmt::print("|---|---|---|---|---|---|\n");
   try {
-    if (fs::exists(denhaag)) {
-      // denhaag.json has the terrain as its `"terrain": true` entry (issue 11).
-      const uavrhc::Scene scene = uavrhc::load_scene(denhaag);
-      const uavrhc::ObstacleSet boxes = uavrhc::extract_obstacles(scene);
-      uavrhc::ViewerRequest request;
-      request.world = &scene.world;
-      request.mission = &scene.mission;
-      request.boxes = &boxes;
-      for (const auto& b : scene.world.buildings) {
-        if (b.terrain) request.terrain.push_back(b.mesh);
-      }
-      const Eigen::Vector3d s = scene.mission.start.position, g = scene.mission.goal.position;
-      const Eigen::Vector3d d = g - s;
-      const Eigen::Vector3d side = Eigen::Vector3d(-d.y(), d.x(), 0.0).normalized();
-      const char* labels[] = {"N = 5", "N = 8", "N = 10", "N = 14", "N = 19", "Adaptive", "Full"};
-      for (int i = 0; i < 7; ++i) {
-        const double offset = (i - 3) * 0.12 * d.norm();
-        const double altitude = 12.0 + 3.0 * i;
-        const Eigen::Vector3d lift(0, 0, altitude - s.z());
-        request.paths.push_back({fly_through({s, s + 0.35 * d + side * offset + lift,
-                                              s + 0.7 * d + side * (0.6 * offset) + lift, g}),
-                                 labels[i], std::nullopt});
-      }
-      request.title = "Den Haag LoD2 with terrain: seven paths";
-      std::size_t triangles = 0, terrain_triangles = 0;
-      for (const auto& b : scene.world.buildings) triangles += b.mesh.triangles.size();
-      for (const auto& m : request.terrain) terrain_triangles += m.triangles.size();
-      const auto t0 = Clock::now();
-      const std::string html = uavrhc::viewer_html(request);
-      const fs::path file = out_dir / "denhaag_terrain.html";
-      uavrhc::write_file_atomically(file, html);
-      fmt::print("| {} | {} | {} + {} | 7 | {:.2f} | {:.3f} |\n", file.filename().string(),
-                 scene.world.buildings.size(), triangles, terrain_triangles, html.size() / 1e6,
-                 seconds_since(t0));
-      files.push_back(file);
-    } else {
-      fmt::print("| Den Haag | skipped: {} not found | | | | |\n", denhaag.string());
+    if (const auto file = denhaag_viewer(source / "scenes" / "cities" / "denhaag.json", out_dir)) {
+      files.push_back(*file);
     }
-    // Scene one's comparison, written by the program itself (default horizons).
-    const fs::path compare_dir = out_dir / "paper_scene_one";
-    const std::string command = fmt::format(
-        "\"{}\" compare \"{}\" --no-render --quiet --out \"{}\" > /dev/null", UAVRHC_EXE,
-        (source / "scenes" / "paper_scene_one.json").string(), compare_dir.string());
-    const auto t1 = Clock::now();
-    if (std::system(command.c_str()) != 0) {
-      std::fprintf(stderr, "viewer_bench: failed: %s\n", command.c_str());
-      return 1;
-    }
-    const double compare_s = seconds_since(t1);
-    const fs::path file = compare_dir / "viewer.html";
-    const uavrhc::Scene one = uavrhc::load_scene(source / "scenes" / "paper_scene_one.json");
-    std::size_t triangles = 0;
-    for (const auto& b : one.world.buildings) triangles += b.mesh.triangles.size();
-    fmt::print(
-        "| paper_scene_one/viewer.html (`uavrhc compare`) | {} | {} + 0 | 9 | {:.2f} | "
-        "(whole compare {:.1f}) |\n",
-        one.world.buildings.size(), triangles, fs::file_size(file) / 1e6, compare_s);
-    files.push_back(file);
+    const auto file = compare_viewer(source, out_dir);
+    if (!file) return 1;
+    files.push_back(*file);
   } catch (const uavrhc::Error& e) {
     std::fprintf(stderr, "viewer_bench: %s\n", e.what());
     return 2;
