@@ -120,15 +120,23 @@ int outcomes_done(const fs::path& dir) {
   return n;
 }
 
-// Processes (not this one) whose command line mentions `dir`: Snakemake (--directory), the
-// jobs (run_one.sh's outcome path) and the runs (--out).
+// Processes (not this one) of the sweep in `dir`: those working in it (Snakemake, which `sweep
+// run` starts in the folder, and which holds the folder's lock until it ends) and those whose
+// command line mentions it (the jobs: run_one.sh's outcome path; the runs: --out).
 int processes_mentioning(const fs::path& dir) {
   int n = 0;
   const std::string needle = fs::absolute(dir).string();
+  std::error_code ec;
+  const std::string real = fs::weakly_canonical(dir, ec).string();  // as /proc/PID/cwd has it
   for (const auto& e : fs::directory_iterator("/proc")) {
     const std::string name = e.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
     if (std::stol(name) == static_cast<long>(getpid())) continue;
+    const std::string cwd = fs::read_symlink(e.path() / "cwd", ec).string();
+    if (!ec && (cwd == real || cwd.rfind(real + "/", 0) == 0)) {
+      ++n;
+      continue;
+    }
     std::string cmdline;
     try {
       cmdline = uavrhc::read_file(e.path() / "cmdline");
