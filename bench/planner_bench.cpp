@@ -90,9 +90,18 @@ struct BenchStrategy {
   StrategySpec spec;
 };
 
+// One CBC worker for the bench's runs, as `uavrhc compare` has one for its strategies (a run
+// without a solver starts a worker of its own: a few milliseconds a run that the program does
+// not pay).
+MilpSolver& bench_solver() {
+  static const std::unique_ptr<MilpSolver> solver = make_cbc_solver();
+  return *solver;
+}
+
 RunResult run(const NamedScene& s, const BenchStrategy& st, const PlannerLevers& levers = {}) {
   RunOptions o;
   o.levers = levers;
+  o.solver = &bench_solver();
   return run_strategy(st.spec, s.scene, s.obstacles, o);
 }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "planner/internal/cbc_in_process.h"
+#include "planner/internal/cbc_solver.h"
 #include "planner/internal/cbc_worker_solver.h"
 #include "planner/internal/milp_wire.h"
 #include "planner/milp_solver.h"
@@ -41,8 +42,10 @@ double since(Clock::time_point t) {
 // pipe, a kill at the limit + 20 % + 0.5 s (planner/deadline.cpp, deleted).
 class ForkPerSolve : public MilpSolver {
  public:
-  MilpSolution solve(const MilpModel& model, const SolveOptions& options) override {
+  MilpSolution solve(const MilpModel& model, const SolveOptions& given) override {
     const auto start = Clock::now();
+    // The hints as CBC's arguments, as the worker and the in-process solver turn them.
+    const SolveOptions options = internal::cbc_request(given);
     int fds[2];
     if (::pipe(fds) != 0) return {};
     const pid_t pid = ::fork();
