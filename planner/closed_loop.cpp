@@ -84,7 +84,13 @@ FlightRecord fly(Plant& plant, Sensing& sensing, Controller& controller,
   double best = controller.distance_to_goal(observation);
   int best_k = 0;
   for (int k = 0;; ++k) {
-    if (flown_at_goal(plant.state(), scene)) {
+    // Arrived: at the start, the goal itself; later, the last command's plan at the goal and the
+    // flown state within one step's error of it (a disturbance's bound never makes a state the
+    // plan did not bring there an arrival).
+    const bool arrived =
+        k == 0 ? at_goal(plant.state(), scene)
+               : at_goal(record.planned.back(), scene) && flown_at_goal(plant.state(), scene);
+    if (arrived) {
       record.reached = true;
       record.arrival_step = k;
       break;

@@ -134,10 +134,11 @@ Trajectory flown_trajectory(const FlightRecord& record, double dt);
 /// verification judges of a disturbed flight. Fewer than two states: one sample, dt 1.
 Trajectory dense_trajectory(const std::vector<TimedState>& dense);
 
-/// Flies `controller` on `plant` through `sensing` from the scene's start until the true state
-/// is at the goal (|p - p_f|_inf <= tol_p, |v - v_f|_inf <= tol_v, each grown by one step's error
-/// of the scene's disturbance: flown_at_goal()), the controller stops, or
-/// `termination`'s step limits end the flight (while the controller is not committed).
+/// Flies `controller` on `plant` through `sensing` from the scene's start until it arrives (the
+/// start at the goal: |p - p_f|_inf <= tol_p, |v - v_f|_inf <= tol_v; later, the last command's
+/// predicted state so and the true state within those tolerances grown by one step's error of
+/// the scene's disturbance, flown_at_goal()), the controller stops, or `termination`'s step
+/// limits end the flight (while the controller is not committed).
 FlightRecord fly(Plant& plant, Sensing& sensing, Controller& controller,
                  const Termination& termination, const Scene& scene);
 
