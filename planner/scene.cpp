@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <string>
 #include <utility>
 
 #include "world/error.h"
 #include "world/kinematics.h"
+#include "world/trajectory.h"
 
 namespace uavrhc {
 
@@ -69,6 +71,19 @@ void validate_query(const Scene& scene, const ObstacleSet& obstacles) {
                     "and /planner/dt = {}",
                     file, max_steps, scene.mission.vehicle.v_max, scene.mission.vehicle.a_max,
                     scene.planner.dt));
+  }
+  // A disturbed flight keeps its path at the fine step: at most as many samples as a trajectory
+  // file may hold, so that the flown path is bounded in memory and `verify` reads flown.csv back.
+  if (scene.disturbance.active()) {
+    const double per_step = std::ceil(scene.planner.dt / scene.disturbance.step_s - 1e-9);
+    const double samples = per_step * max_steps + 1;
+    if (!(samples <= kMaxTrajectoryRows)) {
+      throw Error(fmt::format(
+          "{}: /disturbance/step_s: {} s gives {} fine steps over /planner/max_steps = {} steps "
+          "of /planner/dt = {} s; at most {} (the flown path's rows): a longer step or fewer steps",
+          file, scene.disturbance.step_s, samples, max_steps, scene.planner.dt,
+          kMaxTrajectoryRows));
+    }
   }
   const Eigen::AlignedBox3d& map = scene.world.map;
   const std::pair<const State*, const char*> queries[] = {{&scene.mission.start, "/start/position"},

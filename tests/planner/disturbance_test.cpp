@@ -328,3 +328,21 @@ TEST_CASE("the scene file's disturbance: every field read, bad values refused by
   refused(R"({"step_s": 0.5, "x": 1})", "s.json: /disturbance/x: unknown field");
   refused(R"({"gust": {"sigma": 1}})", "s.json: /disturbance/gust/sigma: unknown field");
 }
+
+TEST_CASE("a flown path past the trajectory's row cap is refused before planning",
+          "[planner][disturbance][scene]") {
+  // dt = 10 s at the finest step, 1e-4 s: 100,000 fine steps a step, over 200 steps 2e7 samples
+  // (1.1 GB of states); the cap is a trajectory file's 100,000 rows.
+  Scene s = test::open_scene({0, 0, 0}, {100, 30, 10}, {5, 9, 5}, {95, 9, 5});
+  s.world.file = "s.json";
+  s.planner.dt = 10.0;
+  s.disturbance.wind = {0, 1, 0};
+  s.disturbance.step_s = 1e-4;
+  CHECK_THROWS_WITH(run_strategy({"fixed", 8}, s, ObstacleSet{}),
+                    Catch::Contains("s.json: /disturbance/step_s: 0.0001 s gives 20000001 fine "
+                                    "steps over /planner/max_steps = 200") &&
+                        Catch::Contains("at most 100000"));
+  // Under the cap it flies: 400 fine steps of 0.025 s a step over 200 steps, 80,001 rows.
+  s.disturbance.step_s = 0.025;
+  CHECK_NOTHROW(validate_query(s, ObstacleSet{}));
+}
