@@ -12,6 +12,7 @@
 #include "app/report.h"
 #include "bench/street_pairs.h"
 #include "planner/closed_loop.h"
+#include "planner/internal/box_faces.h"
 #include "planner/planner.h"
 #include "planner/scene.h"
 #include "planner/strategy.h"
@@ -62,24 +63,19 @@ Disturbance disturbance_of(const Kind& kind, std::uint64_t seed) {
   return d;
 }
 
-// The smallest distance of the flown centre outside the inflated boxes (negative: inside).
+// The smallest distance of the flown centre outside the inflated boxes (negative: inside, minus
+// the depth past the nearest face).
 double margin_left(const std::vector<TimedState>& dense, const ObstacleSet& obstacles) {
   double least = std::numeric_limits<double>::infinity();
   for (const TimedState& x : dense) {
     for (const ObstacleBox& b : obstacles.boxes) {
-      const double out = b.inflated.exterior_distance(x.state.position);
-      if (out > 0.0) {
-        least = std::min(least, out);
-        continue;
+      const Eigen::Vector3d& p = x.state.position;
+      double out = b.inflated.exterior_distance(p);
+      if (out <= 0.0) {
+        out = -std::numeric_limits<double>::infinity();
+        for (int f = 0; f < 6; ++f) out = std::max(out, face_margin(p, b.inflated, f));
       }
-      // Inside: minus the depth past the nearest face.
-      const Eigen::Vector3d l = b.inflated.to_local(x.state.position);
-      const auto& box = b.inflated.local();
-      double depth = std::numeric_limits<double>::infinity();
-      for (int a = 0; a < 3; ++a) {
-        depth = std::min({depth, l[a] - box.min()[a], box.max()[a] - l[a]});
-      }
-      least = std::min(least, -depth);
+      least = std::min(least, out);
     }
   }
   return least;

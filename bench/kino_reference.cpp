@@ -139,75 +139,95 @@ std::optional<int> KinoReference::steps_to_rest_at(const Eigen::Vector3d& goal,
   return std::nullopt;
 }
 
+namespace {
+
+// The search's lattice: positions in units of h = a dt^2 / 2 from the start (within the map),
+// velocities in units of w = a dt (within v_max; vertically within kVz), one byte a state.
+struct Lattice {
+  static constexpr int kVz = 2;
+  struct Node {
+    int p[3], s[3];
+  };
+  Eigen::Vector3d start, h, w;
+  int vm = 0, lo[3] = {0, 0, 0}, n[3] = {0, 0, 0};
+
+  int nv() const { return 2 * vm + 1; }
+  static int nvz() { return 2 * kVz + 1; }
+  std::size_t states() const {
+    return static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[1]) *
+           static_cast<std::size_t>(n[2]) * static_cast<std::size_t>(nv()) *
+           static_cast<std::size_t>(nv()) * static_cast<std::size_t>(nvz());
+  }
+  std::size_t id(const Node& st) const {
+    std::size_t k = static_cast<std::size_t>(st.p[2] - lo[2]);
+    k = k * static_cast<std::size_t>(n[1]) + static_cast<std::size_t>(st.p[1] - lo[1]);
+    k = k * static_cast<std::size_t>(n[0]) + static_cast<std::size_t>(st.p[0] - lo[0]);
+    k = k * static_cast<std::size_t>(nv()) + static_cast<std::size_t>(st.s[0] + vm);
+    k = k * static_cast<std::size_t>(nv()) + static_cast<std::size_t>(st.s[1] + vm);
+    return k * static_cast<std::size_t>(nvz()) + static_cast<std::size_t>(st.s[2] + kVz);
+  }
+  Eigen::Vector3d position(const Node& st) const {
+    return start + h.cwiseProduct(Eigen::Vector3d(st.p[0], st.p[1], st.p[2]));
+  }
+  Eigen::Vector3d velocity(const Node& st) const {
+    return w.cwiseProduct(Eigen::Vector3d(st.s[0], st.s[1], st.s[2]));
+  }
+  // The node control `ctl` leads to from `st`, or false when it leaves the lattice. In units of
+  // h: a step moves by 2 s + c (v dt = 2 s h, u dt^2 / 2 = c h).
+  bool successor(const Node& st, const int* ctl, Node* to) const {
+    for (int a = 0; a < 3; ++a) {
+      to->s[a] = st.s[a] + ctl[a];
+      to->p[a] = st.p[a] + 2 * st.s[a] + ctl[a];
+      const int limit = a == 2 ? kVz : vm;
+      if (to->s[a] < -limit || to->s[a] > limit || to->p[a] < lo[a] || to->p[a] >= lo[a] + n[a]) {
+        return false;
+      }
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
 std::optional<int> KinoReference::steps(const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
                                         int max_steps) const {
   transitions_ = 0;
   // Vertically the controls are +-a_max / 2 (a finer lattice: street bands are a few metres
   // high) and the speed at most a_max dt.
   const Vec3 ctl_unit(a_max_, a_max_, 0.5 * a_max_);
-  const Vec3 h = 0.5 * dt_ * dt_ * ctl_unit;  // position units
-  const Vec3 w = dt_ * ctl_unit;              // velocity units
-  const int vm = static_cast<int>(std::floor(v_max_ / w.x() + 1e-9));
-  if (vm < 1 || !(h.x() > 0)) return std::nullopt;
-  constexpr int kVz = 2;
-  int lo[3], n[3];
+  Lattice lat;
+  lat.start = start;
+  lat.h = 0.5 * dt_ * dt_ * ctl_unit;  // position units
+  lat.w = dt_ * ctl_unit;              // velocity units
+  lat.vm = static_cast<int>(std::floor(v_max_ / lat.w.x() + 1e-9));
+  if (lat.vm < 1 || !(lat.h.x() > 0)) return std::nullopt;
   for (int a = 0; a < 3; ++a) {
-    lo[a] = static_cast<int>(std::ceil((map_.min()[a] - start[a]) / h[a] - 1e-9));
-    const int hi = static_cast<int>(std::floor((map_.max()[a] - start[a]) / h[a] + 1e-9));
-    n[a] = hi - lo[a] + 1;
-    if (n[a] <= 0) return std::nullopt;
+    lat.lo[a] = static_cast<int>(std::ceil((map_.min()[a] - start[a]) / lat.h[a] - 1e-9));
+    const int hi = static_cast<int>(std::floor((map_.max()[a] - start[a]) / lat.h[a] + 1e-9));
+    lat.n[a] = hi - lat.lo[a] + 1;
+    if (lat.n[a] <= 0) return std::nullopt;
   }
-  const int nv = 2 * vm + 1;
-  const int nvz = 2 * kVz + 1;
-  const std::size_t states = static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[1]) *
-                             static_cast<std::size_t>(n[2]) * static_cast<std::size_t>(nv) *
-                             static_cast<std::size_t>(nv) * static_cast<std::size_t>(nvz);
-  if (states > (std::size_t{1} << 31)) return std::nullopt;  // beyond a bench's memory
-  std::vector<std::uint8_t> seen(states, 0);
-  struct State {
-    int p[3], s[3];
-  };
-  const auto id = [&](const State& st) {
-    std::size_t k = static_cast<std::size_t>(st.p[2] - lo[2]);
-    k = k * static_cast<std::size_t>(n[1]) + static_cast<std::size_t>(st.p[1] - lo[1]);
-    k = k * static_cast<std::size_t>(n[0]) + static_cast<std::size_t>(st.p[0] - lo[0]);
-    k = k * static_cast<std::size_t>(nv) + static_cast<std::size_t>(st.s[0] + vm);
-    k = k * static_cast<std::size_t>(nv) + static_cast<std::size_t>(st.s[1] + vm);
-    return k * static_cast<std::size_t>(nvz) + static_cast<std::size_t>(st.s[2] + kVz);
-  };
-  const auto position = [&](const State& st) {
-    return Vec3(start + h.cwiseProduct(Vec3(st.p[0], st.p[1], st.p[2])));
-  };
-  const auto velocity = [&](const State& st) {
-    return Vec3(w.cwiseProduct(Vec3(st.s[0], st.s[1], st.s[2])));
-  };
-  std::vector<State> frontier{State{{0, 0, 0}, {0, 0, 0}}}, next;
-  seen[id(frontier[0])] = 1;
+  if (lat.states() > (std::size_t{1} << 31)) return std::nullopt;  // beyond a bench's memory
+  std::vector<std::uint8_t> seen(lat.states(), 0);
+  std::vector<Lattice::Node> frontier{Lattice::Node{{0, 0, 0}, {0, 0, 0}}}, next;
+  seen[lat.id(frontier[0])] = 1;
   int best = std::numeric_limits<int>::max();
   for (int level = 0; level <= max_steps && level < best && !frontier.empty(); ++level) {
-    for (const State& st : frontier) {
-      if (const auto more = steps_to_rest_at(goal, position(st), velocity(st))) {
+    for (const Lattice::Node& st : frontier) {
+      if (const auto more = steps_to_rest_at(goal, lat.position(st), lat.velocity(st))) {
         best = std::min(best, level + *more);
       }
     }
     if (level + 1 >= best) break;
     next.clear();
-    for (const State& st : frontier) {
-      const Vec3 p = position(st);
-      const Vec3 v = velocity(st);
+    for (const Lattice::Node& st : frontier) {
+      const Vec3 p = lat.position(st);
+      const Vec3 v = lat.velocity(st);
       for (int c = 0; c < 27; ++c) {
         const int ctl[3] = {c % 3 - 1, (c / 3) % 3 - 1, c / 9 - 1};
-        State to;
-        bool ok = true;
-        for (int a = 0; a < 3 && ok; ++a) {
-          to.s[a] = st.s[a] + ctl[a];
-          // In units of h: a step moves by 2 s + c (v dt = 2 s h, u dt^2 / 2 = c h).
-          to.p[a] = st.p[a] + 2 * st.s[a] + ctl[a];
-          const int limit = a == 2 ? kVz : vm;
-          ok = to.s[a] >= -limit && to.s[a] <= limit && to.p[a] >= lo[a] && to.p[a] < lo[a] + n[a];
-        }
-        if (!ok) continue;
-        const std::size_t k = id(to);
+        Lattice::Node to;
+        if (!lat.successor(st, ctl, &to)) continue;
+        const std::size_t k = lat.id(to);
         if (seen[k]) continue;
         ++transitions_;
         if (!step_clear(p, v, ctl_unit.cwiseProduct(Vec3(ctl[0], ctl[1], ctl[2])), dt_)) continue;

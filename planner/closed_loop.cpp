@@ -1,7 +1,6 @@
 #include "planner/closed_loop.h"
 
 #include "planner/internal/receding_horizon.h"
-#include "planner/internal/robust_margins.h"
 #include "world/parabola.h"
 
 namespace uavrhc {

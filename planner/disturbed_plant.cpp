@@ -122,12 +122,8 @@ double DrydenAxis::autocorrelation(double tau) const {
 
 State drag_step(const State& x, const Eigen::Vector3d& a, const Eigen::Vector3d& w, double drag,
                 double h) {
+  if (drag * h < 1e-12) return step_dynamics(x, a, h);  // the planner's own parabola
   State next;
-  if (drag * h < 1e-12) {
-    next.position = x.position + h * x.velocity + 0.5 * h * h * a;
-    next.velocity = x.velocity + h * a;
-    return next;
-  }
   // v -> v_inf = a / drag + w with rate drag; p integrates it.
   const Eigen::Vector3d v_inf = a / drag + w;
   const double decayed = -std::expm1(-drag * h);  // 1 - e^{-drag h}

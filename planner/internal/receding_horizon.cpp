@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "planner/internal/defaults.h"
+#include "planner/internal/robust_margins.h"
 #include "planner/internal/terminal_target.h"
 #include "world/error.h"
 #include "world/file_io.h"
@@ -22,6 +23,15 @@ bool at_goal(const State& state, const Scene& scene) {
              scene.planner.goal_tol_position &&
          (state.velocity - scene.mission.goal.velocity).lpNorm<Eigen::Infinity>() <=
              scene.planner.goal_tol_velocity;
+}
+
+bool flown_at_goal(const State& state, const Scene& scene) {
+  const StepError e = step_error(scene);
+  const PlannerSettings& ps = scene.planner;
+  const Eigen::Vector3d dp = (state.position - scene.mission.goal.position).cwiseAbs();
+  const Eigen::Vector3d dv = (state.velocity - scene.mission.goal.velocity).cwiseAbs();
+  return (dp.array() <= ps.goal_tol_position + e.position.array()).all() &&
+         (dv.array() <= ps.goal_tol_velocity + e.velocity.array()).all();
 }
 
 std::optional<int> plan_arrival(const HorizonPlan& plan, const Scene& scene) {

@@ -81,6 +81,10 @@ HorizonSolve solve_horizon(const Scene& scene, const ObstacleSet& obstacles, con
 /// True when |p - p_f|_inf <= tol_p and |v - v_f|_inf <= tol_v.
 bool at_goal(const State& state, const Scene& scene);
 
+/// Whether the flown state has arrived: within the goal's tolerances grown by one step's
+/// error (a disturbed vehicle is only ever within that of its plan, which ends at the goal).
+bool flown_at_goal(const State& state, const Scene& scene);
+
 /// When the plan's last state is at the goal: the first step i from which every planned state
 /// is at the goal (the plan's arrival); otherwise nullopt.
 std::optional<int> plan_arrival(const HorizonPlan& plan, const Scene& scene);

@@ -23,15 +23,6 @@ StepError step_error(const Scene& scene) {
   return e;
 }
 
-bool flown_at_goal(const State& state, const Scene& scene) {
-  const StepError e = step_error(scene);
-  const PlannerSettings& ps = scene.planner;
-  const Eigen::Vector3d dp = (state.position - scene.mission.goal.position).cwiseAbs();
-  const Eigen::Vector3d dv = (state.velocity - scene.mission.goal.velocity).cwiseAbs();
-  return (dp.array() <= ps.goal_tol_position + e.position.array()).all() &&
-         (dv.array() <= ps.goal_tol_velocity + e.velocity.array()).all();
-}
-
 RobustMargins robust_margins(const Scene& scene) {
   RobustMargins r;
   if (!scene.planner.robust || !scene.disturbance.active()) return r;

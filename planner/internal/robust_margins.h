@@ -50,8 +50,4 @@ StepError step_error(const Scene& scene);
 /// The scene's margins: all zero unless planner.robust is on and a disturbance is.
 RobustMargins robust_margins(const Scene& scene);
 
-/// Whether the flown state has arrived: within the goal's tolerances grown by one step's
-/// error (a disturbed vehicle is only ever within that of its plan, which ends at the goal).
-bool flown_at_goal(const State& state, const Scene& scene);
-
 }  // namespace uavrhc
